@@ -1,0 +1,328 @@
+"""Robot parameters and the planar two-link kinematics every actor shares.
+
+Frames and signs (DESIGN.md): x forward, z up, the base never rotates. Joint angles are hinges
+about -y, so a positive angle swings the distal link forward (+x):
+
+* the thigh points along ``(sin q_hip, -cos q_hip)`` from the hip,
+* the shank along ``(sin(q_hip + q_knee), -cos(q_hip + q_knee))`` from the knee,
+* ``foot = hip + l_thigh·(sin q1, -cos q1) + l_shank·(sin q12, -cos q12)``.
+
+``knee: backward`` (the knee behind the foot–hip line) is the branch ``q_knee > 0``.
+
+The planner works with ``p`` = CoM (hip) relative to the foot, as in the paper, so
+``p = -(foot - hip)`` and its Jacobian is ``J = ∂p/∂q = -∂foot/∂q``. The joint torques that make
+the ground push on the robot with force ``F`` (massless leg, static balance of virtual work) are
+``τ = Jᵀ F`` — the paper's (6). All functions take scalars or arrays (broadcasting); the
+``*_scalar`` forms are for the per-tick controller and use only ``math``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+
+from leg_env.config import config_dir, from_dict, load_yaml
+
+DEFAULT_ROBOT = "leg"
+
+
+@dataclass(frozen=True)
+class Links:
+    """Link lengths (m), hip–knee and knee–foot-centre."""
+
+    thigh: float
+    shank: float
+
+    def __post_init__(self) -> None:
+        for name in ("thigh", "shank"):
+            if getattr(self, name) <= 0:
+                raise ValueError(f"links.{name} must be > 0 m, found {getattr(self, name)}")
+
+
+@dataclass(frozen=True)
+class TorqueLimit:
+    """Peak joint torques (N m)."""
+
+    hip: float
+    knee: float
+
+    def __post_init__(self) -> None:
+        for name in ("hip", "knee"):
+            if getattr(self, name) <= 0:
+                raise ValueError(
+                    f"torque_limit.{name} must be > 0 N m, found {getattr(self, name)}"
+                )
+
+
+@dataclass(frozen=True)
+class Workspace:
+    """The paper's workspace Ω, (3c)–(3d): radii (m) of ‖p‖ and the angle margin (deg)."""
+
+    r_min: float
+    r_max: float
+    theta_offset_deg: float
+
+    def __post_init__(self) -> None:
+        if not 0 < self.r_min < self.r_max:
+            raise ValueError(
+                f"workspace needs 0 < r_min < r_max, found r_min={self.r_min}, r_max={self.r_max}"
+            )
+        if not 0 <= self.theta_offset_deg < 90:
+            raise ValueError(
+                f"workspace.theta_offset_deg must be in [0, 90), found {self.theta_offset_deg}"
+            )
+
+
+@dataclass(frozen=True)
+class LinkMasses:
+    """Masses (kg) the simulation gives the links; the planner lumps everything at the base."""
+
+    thigh: float = 0.03
+    shank: float = 0.02
+    foot: float = 0.005
+
+    def __post_init__(self) -> None:
+        for name in ("thigh", "shank", "foot"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"link_masses.{name} must be >= 0 kg, found {getattr(self, name)}")
+
+    @property
+    def total(self) -> float:
+        return self.thigh + self.shank + self.foot
+
+
+@dataclass(frozen=True)
+class JointLimits:
+    """Joint ranges (deg) enforced by the simulation and the hardware backend."""
+
+    hip: tuple[float, float] = (-150.0, 150.0)
+    knee: tuple[float, float] = (3.0, 175.0)
+
+    def __post_init__(self) -> None:
+        for name in ("hip", "knee"):
+            lo, hi = getattr(self, name)
+            if not lo < hi:
+                raise ValueError(f"joint_limits_deg.{name} needs lower < upper, found [{lo}, {hi}]")
+
+
+@dataclass(frozen=True)
+class RobotParams:
+    """Everything about the leg that the env, the planner and the hardware share.
+
+    Attributes:
+        mass: total mass (kg), lumped at the base by the planner.
+        links: link lengths (m).
+        torque_limit: peak joint torques (N m).
+        knee: inverse-kinematics branch, ``backward`` (``q_knee > 0``) or ``forward``.
+        friction: Coulomb coefficient foot–ground.
+        workspace: radii (m) and angle margin (deg) of Ω, the paper's (3c)–(3d).
+        stance_time: fixed stance duration (s).
+        boom_radius: boom arm length (m); the rig turns boom angles into base x, z with it.
+        link_masses: simulated link masses (kg); their sum stays under 10 % of ``mass``.
+        foot_radius: radius of the foot sphere (m).
+        base_size: half-extents (m) of the base box (x, y, z).
+        joint_limits_deg: joint ranges (deg).
+        armature: reflected motor inertia per joint (kg m²).
+        joint_damping: viscous joint damping (N m s/rad).
+    """
+
+    mass: float
+    links: Links
+    torque_limit: TorqueLimit
+    knee: Literal["backward", "forward"]
+    friction: float
+    workspace: Workspace
+    stance_time: float
+    boom_radius: float
+    link_masses: LinkMasses = field(default_factory=LinkMasses)
+    foot_radius: float = 0.012
+    base_size: tuple[float, float, float] = (0.05, 0.04, 0.025)
+    joint_limits_deg: JointLimits = field(default_factory=JointLimits)
+    armature: float = 2e-4
+    joint_damping: float = 0.01
+
+    def __post_init__(self) -> None:
+        if self.mass <= 0:
+            raise ValueError(f"mass must be > 0 kg, found {self.mass}")
+        if self.knee not in ("backward", "forward"):
+            raise ValueError(f"knee must be 'backward' or 'forward', found {self.knee!r}")
+        if self.friction <= 0:
+            raise ValueError(f"friction must be > 0, found {self.friction}")
+        reach = self.links.thigh + self.links.shank
+        if self.workspace.r_max >= reach:
+            raise ValueError(
+                f"workspace.r_max must be < thigh + shank = {reach} m (singular at full "
+                f"extension), found {self.workspace.r_max}"
+            )
+        if self.workspace.r_min <= abs(self.links.thigh - self.links.shank):
+            raise ValueError(
+                f"workspace.r_min must be > |thigh - shank| = "
+                f"{abs(self.links.thigh - self.links.shank)} m, found {self.workspace.r_min}"
+            )
+        if self.stance_time <= 0:
+            raise ValueError(f"stance_time must be > 0 s, found {self.stance_time}")
+        if self.boom_radius <= 0:
+            raise ValueError(f"boom_radius must be > 0 m, found {self.boom_radius}")
+        if self.link_masses.total >= 0.1 * self.mass:
+            raise ValueError(
+                f"link_masses sum to {self.link_masses.total} kg, not under 10 % of mass "
+                f"{self.mass} kg (the point-mass model of the paper assumes it)"
+            )
+        if self.foot_radius <= 0:
+            raise ValueError(f"foot_radius must be > 0 m, found {self.foot_radius}")
+        if min(self.base_size) <= 0:
+            raise ValueError(f"base_size entries must be > 0 m, found {self.base_size}")
+        if self.armature < 0 or self.joint_damping < 0:
+            raise ValueError(
+                f"armature and joint_damping must be >= 0, found {self.armature}, "
+                f"{self.joint_damping}"
+            )
+
+    @property
+    def knee_sign(self) -> float:
+        """+1 for the backward-knee branch (q_knee > 0), -1 for forward."""
+        return 1.0 if self.knee == "backward" else -1.0
+
+    @property
+    def tau_max(self) -> np.ndarray:
+        """Torque limits as an array [hip, knee] (N m)."""
+        return np.array([self.torque_limit.hip, self.torque_limit.knee])
+
+    @property
+    def weight(self) -> float:
+        """m·g (N)."""
+        return self.mass * GRAVITY
+
+
+GRAVITY = 9.81
+"""m/s²; one value for the point-mass planner, the env and the MuJoCo model."""
+
+
+def load_robot(path: str | Path | None = None) -> RobotParams:
+    """Load a robot YAML (default ``configs/robot/leg.yaml``; a bare name looks there)."""
+    if path is None:
+        path = DEFAULT_ROBOT
+    path = Path(path)
+    if path.suffix not in (".yaml", ".yml") and not path.exists():
+        path = config_dir() / "robot" / f"{path}.yaml"
+    return from_dict(RobotParams, load_yaml(path), str(path))
+
+
+# --- kinematics ------------------------------------------------------------------------------
+
+
+def foot_position_scalar(l1, l2, q1, q2, sin=math.sin, cos=math.cos):
+    """Foot relative to the hip, (x, z) in m. ``sin``/``cos`` select math or numpy."""
+    q12 = q1 + q2
+    return l1 * sin(q1) + l2 * sin(q12), -l1 * cos(q1) - l2 * cos(q12)
+
+
+def foot_jacobian_scalar(l1, l2, q1, q2, sin=math.sin, cos=math.cos):
+    """∂foot/∂q as (j11, j12, j21, j22): rows x, z; columns hip, knee."""
+    q12 = q1 + q2
+    c12 = l2 * cos(q12)
+    s12 = l2 * sin(q12)
+    return l1 * cos(q1) + c12, c12, l1 * sin(q1) + s12, s12
+
+
+def forward_kinematics(robot: RobotParams, q: np.ndarray) -> np.ndarray:
+    """Foot position relative to the hip (m) for joint angles ``q[..., 2]`` (rad)."""
+    q = np.asarray(q, dtype=float)
+    x, z = foot_position_scalar(
+        robot.links.thigh, robot.links.shank, q[..., 0], q[..., 1], np.sin, np.cos
+    )
+    return np.stack([x, z], axis=-1)
+
+
+def knee_position(robot: RobotParams, q: np.ndarray) -> np.ndarray:
+    """Knee position relative to the hip (m)."""
+    q = np.asarray(q, dtype=float)
+    return robot.links.thigh * np.stack([np.sin(q[..., 0]), -np.cos(q[..., 0])], axis=-1)
+
+
+def inverse_kinematics(robot: RobotParams, foot: np.ndarray) -> np.ndarray:
+    """Joint angles (rad) putting the foot at ``foot`` (relative to the hip, m), on the
+    configured knee branch.
+
+    Raises:
+        ValueError: if a point is out of reach (distance not in [|l1 - l2|, l1 + l2]).
+    """
+    foot = np.asarray(foot, dtype=float)
+    l1, l2 = robot.links.thigh, robot.links.shank
+    x, z = foot[..., 0], foot[..., 1]
+    r2 = x * x + z * z
+    c2 = (r2 - l1 * l1 - l2 * l2) / (2 * l1 * l2)
+    if np.any(np.abs(c2) > 1 + 1e-12):
+        bad = np.asarray(foot).reshape(-1, 2)[np.abs(np.atleast_1d(c2)).ravel() > 1][0]
+        raise ValueError(
+            f"foot position {bad.tolist()} m out of reach: distance {np.hypot(*bad):.4f} m not "
+            f"in [{abs(l1 - l2)}, {l1 + l2}]"
+        )
+    q2 = robot.knee_sign * np.arccos(np.clip(c2, -1.0, 1.0))
+    q1 = np.arctan2(x, -z) - np.arctan2(l2 * np.sin(q2), l1 + l2 * np.cos(q2))
+    return np.stack([q1, q2], axis=-1)
+
+
+def foot_jacobian(robot: RobotParams, q: np.ndarray) -> np.ndarray:
+    """∂foot/∂q, shape ``q.shape[:-1] + (2, 2)`` (rows x, z; columns hip, knee)."""
+    q = np.asarray(q, dtype=float)
+    j = foot_jacobian_scalar(
+        robot.links.thigh, robot.links.shank, q[..., 0], q[..., 1], np.sin, np.cos
+    )
+    return np.stack([np.stack(j[:2], -1), np.stack(j[2:], -1)], axis=-2)
+
+
+def com_jacobian(robot: RobotParams, p: np.ndarray) -> np.ndarray:
+    """The paper's J(p) = ∂p/∂q for p = CoM relative to the foot (m), via IK."""
+    q = inverse_kinematics(robot, -np.asarray(p, dtype=float))
+    return -foot_jacobian(robot, q)
+
+
+def joint_torques(robot: RobotParams, q: np.ndarray, grf: np.ndarray) -> np.ndarray:
+    """Joint torques (N m) that make the ground push on the robot with ``grf`` (N, world
+    frame): τ = Jᵀ F with J = ∂p/∂q = -∂foot/∂q."""
+    jf = foot_jacobian(robot, q)
+    return -np.einsum("...ji,...j->...i", jf, np.asarray(grf, dtype=float))
+
+
+def torque_ratio(robot: RobotParams, tau: np.ndarray) -> np.ndarray:
+    """max over joints of |τ_i| / τ_max,i — 1.0 means a joint is at its limit."""
+    return np.max(np.abs(np.asarray(tau)) / robot.tau_max, axis=-1)
+
+
+def workspace_margin(robot: RobotParams, p: np.ndarray, slope_rad: float) -> np.ndarray:
+    """Smallest slack (m, or rad·m for the angle rows) of the paper's (3a)–(3d) at ``p``.
+
+    ``p`` is the CoM relative to the foot on a surface inclined by ``slope_rad``. Positive means
+    inside Ω. (3d) is used symmetrically, ``θ_ter + θ_off ≤ arg p ≤ θ_ter + π - θ_off``: the
+    printed ``+π`` upper bound would be implied by (3a) and leave the backward lean unbounded.
+    """
+    p = np.asarray(p, dtype=float)
+    ws = robot.workspace
+    c, s = math.cos(slope_rad), math.sin(slope_rad)
+    tangent = np.array([c, s])
+    normal = np.array([-s, c])
+    r = np.linalg.norm(p, axis=-1)
+    # (3b): the knee would touch the surface at p_c, l_shank behind (backward knee) the foot.
+    p_c = -robot.knee_sign * robot.links.shank * tangent
+    knee_clear = np.linalg.norm(p - p_c, axis=-1) - robot.links.thigh
+    ang = np.arctan2(p @ normal, p @ tangent)  # arg p measured from the surface
+    off = math.radians(ws.theta_offset_deg)
+    rows = [
+        p @ normal,  # (3a)
+        knee_clear,  # (3b)
+        r - ws.r_min,  # (3c) lower
+        ws.r_max - r,  # (3c) upper
+        r * (ang - off),  # (3d) lower, scaled to metres
+        r * (math.pi - off - ang),  # (3d) upper
+    ]
+    return np.min(np.stack(rows, axis=-1), axis=-1)
+
+
+def in_workspace(robot: RobotParams, p: np.ndarray, slope_rad: float) -> np.ndarray:
+    """True where ``p`` (CoM relative to the foot, m) lies in Ω for that slope."""
+    return workspace_margin(robot, p, slope_rad) >= 0
