@@ -1,0 +1,33 @@
+"""legjump's environment layer: robot, terrain, Bézier GRF, jump controller, IO backends, env.
+
+Importing it registers ``LegJump-v0`` with Gymnasium::
+
+    import gymnasium as gym
+    import leg_env  # noqa: F401
+
+    env = gym.make("LegJump-v0", terrain="paper-2")
+"""
+
+import gymnasium as gym
+
+from leg_env.action import ActionBounds, JumpAction, load_action_bounds
+from leg_env.robot import RobotParams, load_robot
+from leg_env.terrain import Segment, Terrain, generate_terrain, load_terrain
+
+ENV_ID = "LegJump-v0"
+
+if ENV_ID not in gym.registry:
+    gym.register(id=ENV_ID, entry_point="leg_env.env:LegJumpEnv")
+
+__all__ = [
+    "ENV_ID",
+    "ActionBounds",
+    "JumpAction",
+    "RobotParams",
+    "Segment",
+    "Terrain",
+    "generate_terrain",
+    "load_action_bounds",
+    "load_robot",
+    "load_terrain",
+]

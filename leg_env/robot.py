@@ -12,8 +12,8 @@ about -y, so a positive angle swings the distal link forward (+x):
 The planner works with ``p`` = CoM (hip) relative to the foot, as in the paper, so
 ``p = -(foot - hip)`` and its Jacobian is ``J = ∂p/∂q = -∂foot/∂q``. The joint torques that make
 the ground push on the robot with force ``F`` (massless leg, static balance of virtual work) are
-``τ = Jᵀ F`` — the paper's (6). All functions take scalars or arrays (broadcasting); the
-``*_scalar`` forms are for the per-tick controller and use only ``math``.
+``τ = Jᵀ F`` — the paper's (6). All functions take scalars or arrays (broadcasting);
+:func:`foot_state_scalar` is the one formula, used with ``math`` by the per-tick controller.
 """
 
 from __future__ import annotations
@@ -215,26 +215,20 @@ def load_robot(path: str | Path | None = None) -> RobotParams:
 # --- kinematics ------------------------------------------------------------------------------
 
 
-def foot_position_scalar(l1, l2, q1, q2, sin=math.sin, cos=math.cos):
-    """Foot relative to the hip, (x, z) in m. ``sin``/``cos`` select math or numpy."""
+def foot_state_scalar(l1, l2, q1, q2, sin=math.sin, cos=math.cos):
+    """Foot position and Jacobian in one pass: (x, z, j11, j12, j21, j22)."""
     q12 = q1 + q2
-    return l1 * sin(q1) + l2 * sin(q12), -l1 * cos(q1) - l2 * cos(q12)
-
-
-def foot_jacobian_scalar(l1, l2, q1, q2, sin=math.sin, cos=math.cos):
-    """∂foot/∂q as (j11, j12, j21, j22): rows x, z; columns hip, knee."""
-    q12 = q1 + q2
-    c12 = l2 * cos(q12)
-    s12 = l2 * sin(q12)
-    return l1 * cos(q1) + c12, c12, l1 * sin(q1) + s12, s12
+    s1, c1 = l1 * sin(q1), l1 * cos(q1)
+    s12, c12 = l2 * sin(q12), l2 * cos(q12)
+    return s1 + s12, -c1 - c12, c1 + c12, c12, s1 + s12, s12
 
 
 def forward_kinematics(robot: RobotParams, q: np.ndarray) -> np.ndarray:
     """Foot position relative to the hip (m) for joint angles ``q[..., 2]`` (rad)."""
     q = np.asarray(q, dtype=float)
-    x, z = foot_position_scalar(
+    x, z = foot_state_scalar(
         robot.links.thigh, robot.links.shank, q[..., 0], q[..., 1], np.sin, np.cos
-    )
+    )[:2]
     return np.stack([x, z], axis=-1)
 
 
@@ -270,9 +264,9 @@ def inverse_kinematics(robot: RobotParams, foot: np.ndarray) -> np.ndarray:
 def foot_jacobian(robot: RobotParams, q: np.ndarray) -> np.ndarray:
     """∂foot/∂q, shape ``q.shape[:-1] + (2, 2)`` (rows x, z; columns hip, knee)."""
     q = np.asarray(q, dtype=float)
-    j = foot_jacobian_scalar(
+    j = foot_state_scalar(
         robot.links.thigh, robot.links.shank, q[..., 0], q[..., 1], np.sin, np.cos
-    )
+    )[2:]
     return np.stack([np.stack(j[:2], -1), np.stack(j[2:], -1)], axis=-2)
 
 

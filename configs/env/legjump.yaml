@@ -1,0 +1,29 @@
+# Settings of LegJumpEnv and its jump controller; dataclass leg_env.env_config.EnvConfig.
+# Every key can be overridden by a keyword argument of the env (gym.make("LegJump-v0", ...)).
+timestep: 0.001          # s, physics and control tick (1 kHz, the rig's loop rate)
+max_jumps: 6             # jumps per episode before truncation
+settle_time: 0.5         # s the robot must stay up on the goal after the last touchdown
+reset_settle_time: 0.2   # s of standing control after reset, before the first jump
+stand_height: 0.25       # m, CoM above the foot when standing (start and settle pose)
+difficulty: 0.5          # random terrains: generate_terrain difficulty in [0, 1]
+n_obs_segments: 4        # terrain segments in the observation, from the current one on
+render_width: 640        # px
+render_height: 360       # px
+controller:
+  swing_kp: 400.0        # N/m, flight PD on the foot position relative to the base
+  swing_kd: 8.0          # N s/m; with ~0.03 kg effective foot mass, critically damped
+  swing_time: 0.12       # s to move the foot from its take-off place to foot_target
+  swing_lift: 0.06       # m the swing path lifts the foot (towards the base) mid-swing
+  stand_kp: 300.0        # N/m, standing/settle PD on the CoM over the foot
+  stand_kd: 25.0         # N s/m
+  min_flight_time: 0.02  # s of no contact before a new contact counts as touchdown
+  max_flight_time: 1.5   # s without touchdown before "no_touchdown"
+  slip_limit: 0.03       # m the foot may slide during stance before "slip"
+  wall_tolerance: 0.006  # m the foot centre may sit below the surface at touchdown (contact depth)
+  overextension: 0.995   # leg length / (thigh + shank) beyond which the leg is "overextended"
+  fall_height: 0.08      # m, settle fails if the CoM gets this close to the ground
+reward:
+  progress: 10.0         # per m the foothold moves towards the goal region
+  success: 10.0          # once, when the robot has settled on the goal
+  failure: -10.0         # once, on any failure
+  torque_saturation: -1.0  # times the fraction of ticks with a clamped torque

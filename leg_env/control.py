@@ -1,0 +1,404 @@
+"""The jump controller: stance feedforward GRF, swing PD, touchdown and failure detection.
+
+It talks only to an :class:`leg_env.backend.IOBackend`, so the simulator and the rig run the
+same code. Per tick it uses scalar ``math`` and preallocated lists: no numpy, no objects beyond
+the backend's ``Sensors`` tuple.
+
+Phases of one jump (DESIGN.md "One jump is one env step"):
+
+* **stance** for ``robot.stance_time``: τ = Jᵀ(q)·F(t) (:func:`stance_torques`) with F(t) the
+  action's Bézier GRF sampled at each tick's midpoint, clamped to the limits
+  (:func:`clamp_torques`, the count of clamped ticks is reported);
+* **flight**: PD on the foot position relative to the base along a swing path that lifts the
+  foot and ends at ``foot_target`` (:func:`swing_target`);
+* **touchdown**: the first contact after ``min_flight_time`` without one.
+
+Failures are one enum, :class:`Failure`; ``None`` means the jump went as commanded.
+"""
+
+from __future__ import annotations
+
+import bisect
+import enum
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from leg_env.action import JumpAction
+from leg_env.backend import IOBackend, Sensors
+from leg_env.bezier import evaluate
+from leg_env.env_config import ControllerConfig
+from leg_env.robot import GRAVITY, RobotParams, foot_state_scalar
+from leg_env.terrain import Terrain
+
+
+class Failure(enum.Enum):
+    """Why a jump (or the settle on the goal) failed; the value is ``info["failure"]``."""
+
+    BASE_CONTACT = "base_contact"
+    KNEE_CONTACT = "knee_contact"
+    FELL_IN_GAP = "fell_in_gap"
+    HIT_WALL = "hit_wall"
+    OFF_TERRAIN = "off_terrain"
+    NO_TOUCHDOWN = "no_touchdown"
+    OVEREXTENDED = "overextended"
+    SLIP = "slip"
+    FELL = "fell"
+
+
+class Phase(enum.IntEnum):
+    """Phase code stored per tick in a :class:`Trajectory`."""
+
+    STANCE = 0
+    FLIGHT = 1
+    STAND = 2
+
+
+def clamp_torques(
+    tau_hip: float, tau_knee: float, limit_hip: float, limit_knee: float
+) -> tuple[float, float, bool]:
+    """Clamp each torque to ±limit (N m); also say whether anything was clamped."""
+    th = limit_hip if tau_hip > limit_hip else (-limit_hip if tau_hip < -limit_hip else tau_hip)
+    tk = (
+        limit_knee
+        if tau_knee > limit_knee
+        else (-limit_knee if tau_knee < -limit_knee else tau_knee)
+    )
+    return th, tk, (th != tau_hip or tk != tau_knee)
+
+
+def stance_torques(
+    l1: float, l2: float, q1: float, q2: float, fx: float, fz: float
+) -> tuple[float, float]:
+    """τ = Jᵀ F (N m) making the ground push on the robot with (fx, fz) (N); J = -∂foot/∂q."""
+    _, _, j11, j12, j21, j22 = foot_state_scalar(l1, l2, q1, q2)
+    return -(j11 * fx + j21 * fz), -(j12 * fx + j22 * fz)
+
+
+def swing_target(
+    start: tuple[float, float], target: tuple[float, float], s: float, lift: float
+) -> tuple[float, float]:
+    """Foot set-point relative to the base at swing phase ``s`` in [0, 1]: a straight line
+    from ``start`` to ``target`` raised by ``lift·sin(πs)`` (m) so the foot clears the ground."""
+    if s >= 1.0:
+        return target
+    return (
+        start[0] + (target[0] - start[0]) * s,
+        start[1] + (target[1] - start[1]) * s + lift * math.sin(math.pi * s),
+    )
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """Per-tick record of a jump (arrays of equal length; SI units, world frame).
+
+    ``tau`` is the applied torque, ``grf`` the force of the ground on the foot measured by the
+    backend (NaN where the backend cannot measure it), ``grf_cmd`` the commanded stance GRF.
+    """
+
+    t: np.ndarray
+    base: np.ndarray  # (n, 2) x, z
+    base_vel: np.ndarray  # (n, 2)
+    q: np.ndarray  # (n, 2)
+    tau: np.ndarray  # (n, 2)
+    grf: np.ndarray  # (n, 2)
+    grf_cmd: np.ndarray  # (n, 2)
+    phase: np.ndarray  # (n,) Phase codes
+
+    @staticmethod
+    def concatenate(parts: list[Trajectory]) -> Trajectory:
+        return Trajectory(
+            *(np.concatenate([getattr(p, f) for p in parts]) for f in Trajectory.__annotations__)
+        )
+
+
+@dataclass(frozen=True)
+class JumpResult:
+    """Outcome of one jump.
+
+    Attributes:
+        failure: None, or why the jump failed.
+        sensors: the reading at touchdown (or at the failure).
+        foothold: foot centre (x, z), world (m), at touchdown (or at the failure).
+        takeoff: the reading when the foot left the ground (None if it never did).
+        flight_time: s from take-off to touchdown (0 if no take-off).
+        max_torque_ratio: max over stance ticks of max_i |τ_cmd,i| / τ_max,i (before clamping).
+        clamped_fraction: fraction of stance ticks in which a torque was clamped.
+        trajectory: the per-tick record, if asked for.
+    """
+
+    failure: Failure | None
+    sensors: Sensors
+    foothold: tuple[float, float]
+    takeoff: Sensors | None
+    flight_time: float
+    max_torque_ratio: float
+    clamped_fraction: float
+    trajectory: Trajectory | None
+
+
+class _Recorder:
+    """Collects per-tick rows; only used when a trajectory is requested."""
+
+    def __init__(self, io: IOBackend) -> None:
+        self.rows: list[tuple[float, ...]] = []
+        self._force = getattr(io, "contact_force", None)
+
+    def add(self, s: Sensors, tau: tuple[float, float], cmd: tuple[float, float], phase: Phase):
+        fx, fz = self._force() if self._force is not None else (math.nan, math.nan)
+        self.rows.append(
+            (s.time, s.x, s.z, s.vx, s.vz, s.q_hip, s.q_knee, *tau, fx, fz, *cmd, float(phase))
+        )
+
+    def trajectory(self) -> Trajectory:
+        a = np.array(self.rows, dtype=float).reshape(-1, 14)
+        return Trajectory(
+            a[:, 0],
+            a[:, 1:3],
+            a[:, 3:5],
+            a[:, 5:7],
+            a[:, 7:9],
+            a[:, 9:11],
+            a[:, 11:13],
+            a[:, 13].astype(int),
+        )
+
+
+class JumpController:
+    """Runs jumps and stands on an IO backend, with failure checks against the terrain.
+
+    Args:
+        robot: geometry, mass, torque limits, stance time.
+        terrain: the ground, for the base/knee clearance and foothold checks.
+        config: gains and failure bounds.
+        timestep: control period (s), equal to the backend's.
+    """
+
+    def __init__(
+        self, robot: RobotParams, terrain: Terrain, config: ControllerConfig, timestep: float
+    ) -> None:
+        self.robot = robot
+        self.terrain = terrain
+        self.cfg = config
+        self.dt = timestep
+        self.n_stance = round(robot.stance_time / timestep)
+        self._x0 = [s.x0 for s in terrain.segments]
+        self._seg = [(s.x0, s.x1, s.z0, s.slope) for s in terrain.segments]
+        self._lim = (robot.torque_limit.hip, robot.torque_limit.knee)
+        self._max_len = config.overextension * (robot.links.thigh + robot.links.shank)
+        self._bins_x0, self._bins_inv, self._bins_top = self._clearance_bins()
+
+    def _clearance_bins(self) -> tuple[float, float, list[float]]:
+        """Highest ground within base half-width + thigh of each 2 cm bin of x: above it, the
+        base and knee cannot touch the ground, so the per-tick check is one comparison."""
+        width = 0.02
+        reach = self.robot.base_size[0] + self.robot.links.thigh
+        x_lo, x_hi = self.terrain.x_range
+        lo = x_lo - reach - width
+        n = int((x_hi + reach - lo) / width) + 2
+        top = []
+        for i in range(n):
+            a, b = lo + i * width - reach, lo + (i + 1) * width + reach
+            zs = [
+                seg.height_at(min(max(x, seg.x0), seg.x1))
+                for seg in self.terrain.segments
+                if seg.x1 >= a and seg.x0 <= b
+                for x in (a, b, seg.x0, seg.x1)
+            ]
+            top.append(max(zs, default=-math.inf))
+        return lo, 1.0 / width, top
+
+    # -- geometry -------------------------------------------------------------------------
+
+    def ground(self, x: float) -> float | None:
+        """Ground height (m) under x, None over a gap or off the terrain (bisect, scalar)."""
+        i = bisect.bisect_right(self._x0, x) - 1
+        if i < 0:
+            return None
+        x0, x1, z0, slope = self._seg[i]
+        if x > x1:
+            return None
+        return z0 + slope * (x - x0)
+
+    def _body_failure(self, s: Sensors) -> Failure | None:
+        """Base box or knee below the ground (the paper's (3a)–(3b), checked on the robot)."""
+        hx, _, hz = self.robot.base_size
+        l1 = self.robot.links.thigh
+        kz = s.z - l1 * math.cos(s.q_hip)
+        i = int((s.x - self._bins_x0) * self._bins_inv)
+        top = self._bins_top
+        if 0 <= i < len(top) and s.z - hz > top[i] and kz > top[i]:
+            return None  # the fast path: well above all ground within reach
+        bottom = s.z - hz
+        for x in (s.x - hx, s.x + hx):
+            g = self.ground(x)
+            if g is not None and bottom < g:
+                return Failure.BASE_CONTACT
+        g = self.ground(s.x + l1 * math.sin(s.q_hip))
+        if g is not None and kz < g:
+            return Failure.KNEE_CONTACT
+        return None
+
+    def foot_position(self, s: Sensors) -> tuple[float, float]:
+        """Foot centre, world frame (m)."""
+        fx, fz = foot_state_scalar(
+            self.robot.links.thigh, self.robot.links.shank, s.q_hip, s.q_knee
+        )[:2]
+        return s.x + fx, s.z + fz
+
+    # -- phases ---------------------------------------------------------------------------
+
+    def stance_profile(self, action: JumpAction) -> tuple[list[float], list[float]]:
+        """The commanded GRF (N) at the midpoint of each stance tick."""
+        t = (np.arange(self.n_stance) + 0.5) * self.dt
+        T = self.n_stance * self.dt
+        fx = evaluate(np.array(action.grf_x_coeffs()), t, T)
+        fz = evaluate(np.array(action.grf_z_coeffs(self.robot.mass * GRAVITY)), t, T)
+        return fx.tolist(), fz.tolist()
+
+    def jump(
+        self, io: IOBackend, action: JumpAction, foothold: tuple[float, float], record: bool = False
+    ) -> JumpResult:
+        """Run one jump from a touchdown (or standing) state with the foot at ``foothold``."""
+        l1, l2 = self.robot.links.thigh, self.robot.links.shank
+        lim_h, lim_k = self._lim
+        rec = _Recorder(io) if record else None
+        fxs, fzs = self.stance_profile(action)
+        clamped = 0
+        peak = 0.0
+        s = io.sense()
+        for k in range(self.n_stance):
+            fx, fz = fxs[k], fzs[k]
+            th, tk = stance_torques(l1, l2, s.q_hip, s.q_knee, fx, fz)
+            r = abs(th) / lim_h
+            r2 = abs(tk) / lim_k
+            if r2 > r:
+                r = r2
+            if r > peak:
+                peak = r
+            th, tk, was_clamped = clamp_torques(th, tk, lim_h, lim_k)
+            clamped += was_clamped
+            applied = io.actuate(th, tk)
+            if rec is not None:
+                rec.add(s, applied, (fx, fz), Phase.STANCE)
+            io.advance()
+            s = io.sense()
+            failure = self._stance_failure(s, foothold)
+            if failure is not None:
+                return self._result(failure, s, foothold, None, 0.0, peak, clamped, rec)
+        return self._flight(io, action, s, peak, clamped, rec)
+
+    def _stance_failure(self, s: Sensors, foothold: tuple[float, float]) -> Failure | None:
+        """Leg beyond its length bound, foot sliding, or the body on the ground."""
+        fx, fz = foot_state_scalar(
+            self.robot.links.thigh, self.robot.links.shank, s.q_hip, s.q_knee
+        )[:2]
+        if fx * fx + fz * fz > self._max_len * self._max_len:
+            return Failure.OVEREXTENDED
+        if s.contact and abs(s.x + fx - foothold[0]) > self.cfg.slip_limit:
+            return Failure.SLIP
+        return self._body_failure(s)
+
+    def _flight(self, io, action, s, peak, clamped, rec) -> JumpResult:
+        cfg = self.cfg
+        l1, l2 = self.robot.links.thigh, self.robot.links.shank
+        lim_h, lim_k = self._lim
+        kp, kd = cfg.swing_kp, cfg.swing_kd
+        start = foot_state_scalar(l1, l2, s.q_hip, s.q_knee)[:2]
+        target = action.foot_target
+        t_end = s.time + cfg.max_flight_time
+        t_swing0 = s.time
+        takeoff: Sensors | None = None
+        while True:
+            if takeoff is None and not s.contact:
+                takeoff = s
+            elif takeoff is not None and s.contact and s.time - takeoff.time >= cfg.min_flight_time:
+                return self._touchdown(s, takeoff, peak, clamped, rec)
+            if s.time > t_end:
+                foot = self.foot_position(s)
+                return self._result(Failure.NO_TOUCHDOWN, s, foot, takeoff, 0.0, peak, clamped, rec)
+            phase = (s.time - t_swing0) / cfg.swing_time
+            tx, tz = swing_target(start, target, phase, cfg.swing_lift)
+            fx, fz, j11, j12, j21, j22 = foot_state_scalar(l1, l2, s.q_hip, s.q_knee)
+            vx = j11 * s.dq_hip + j12 * s.dq_knee
+            vz = j21 * s.dq_hip + j22 * s.dq_knee
+            ux = kp * (tx - fx) - kd * vx
+            uz = kp * (tz - fz) - kd * vz
+            th, tk, _ = clamp_torques(j11 * ux + j21 * uz, j12 * ux + j22 * uz, lim_h, lim_k)
+            applied = io.actuate(th, tk)
+            if rec is not None:
+                rec.add(s, applied, (0.0, 0.0), Phase.FLIGHT)
+            io.advance()
+            s = io.sense()
+            failure = self._body_failure(s)
+            if failure is not None:
+                return self._result(
+                    failure, s, self.foot_position(s), takeoff, 0.0, peak, clamped, rec
+                )
+
+    def _touchdown(self, s, takeoff, peak, clamped, rec) -> JumpResult:
+        foot = self.foot_position(s)
+        x_lo, x_hi = self.terrain.x_range
+        g = self.ground(foot[0])
+        if not x_lo <= foot[0] <= x_hi:
+            failure = Failure.OFF_TERRAIN
+        elif g is None:
+            failure = Failure.FELL_IN_GAP
+        elif foot[1] < g - self.cfg.wall_tolerance:
+            failure = Failure.HIT_WALL
+        else:
+            failure = None
+        return self._result(failure, s, foot, takeoff, s.time - takeoff.time, peak, clamped, rec)
+
+    def _result(self, failure, s, foot, takeoff, flight_time, peak, clamped, rec) -> JumpResult:
+        return JumpResult(
+            failure=failure,
+            sensors=s,
+            foothold=foot,
+            takeoff=takeoff,
+            flight_time=flight_time,
+            max_torque_ratio=peak,
+            clamped_fraction=clamped / self.n_stance,
+            trajectory=rec.trajectory() if rec is not None else None,
+        )
+
+    def stand(
+        self,
+        io: IOBackend,
+        foothold: tuple[float, float],
+        height: float,
+        duration: float,
+        record: bool = False,
+    ) -> tuple[Failure | None, Sensors, Trajectory | None]:
+        """Hold the CoM ``height`` (m) above the foot for ``duration`` (s): virtual-force PD
+        plus weight compensation, τ = Jᵀ F. Fails on body contact, slip, or a fall."""
+        cfg = self.cfg
+        l1, l2 = self.robot.links.thigh, self.robot.links.shank
+        lim_h, lim_k = self._lim
+        weight = self.robot.mass * GRAVITY
+        rec = _Recorder(io) if record else None
+        s = io.sense()
+        n = round(duration / self.dt)
+        for _ in range(n):
+            px = s.x - foothold[0]
+            pz = s.z - foothold[1]
+            fx = -cfg.stand_kp * px - cfg.stand_kd * s.vx
+            fz = weight + cfg.stand_kp * (height - pz) - cfg.stand_kd * s.vz
+            if fz < 0.0:
+                fz = 0.0
+            th, tk = stance_torques(l1, l2, s.q_hip, s.q_knee, fx, fz)
+            th, tk, _ = clamp_torques(th, tk, lim_h, lim_k)
+            applied = io.actuate(th, tk)
+            if rec is not None:
+                rec.add(s, applied, (fx, fz), Phase.STAND)
+            io.advance()
+            s = io.sense()
+            failure = self._stance_failure(s, foothold)
+            if failure is None:
+                g = self.ground(s.x)
+                if g is not None and s.z - g < cfg.fall_height:
+                    failure = Failure.FELL
+            if failure is not None:
+                return failure, s, rec.trajectory() if rec is not None else None
+        return None, s, rec.trajectory() if rec is not None else None

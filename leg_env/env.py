@@ -1,0 +1,338 @@
+"""``LegJump-v0``: a boom-mounted leg jumping across piecewise-affine terrain, one jump a step.
+
+The class docstring of :class:`LegJumpEnv` is the manual.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any, ClassVar
+
+import gymnasium as gym
+import mujoco
+import numpy as np
+
+from leg_env.action import ACTION_SIZE, ActionBounds, JumpAction, load_action_bounds
+from leg_env.backend import Sensors
+from leg_env.control import Failure, JumpController, JumpResult, Trajectory
+from leg_env.env_config import EnvConfig, load_env_config
+from leg_env.robot import RobotParams, load_robot
+from leg_env.sim import MujocoIO, standing_qpos
+from leg_env.terrain import Terrain, generate_terrain, load_terrain
+
+TerrainSpec = Terrain | str | os.PathLike | None
+
+
+def resolve_terrain(spec: TerrainSpec) -> Terrain | None:
+    """A :class:`Terrain`, a bundled name or a YAML path → Terrain; None stays None (random)."""
+    if spec is None or isinstance(spec, Terrain):
+        return spec
+    return load_terrain(spec)
+
+
+class LegJumpEnv(gym.Env):
+    """A single leg on a boom jumps towards a goal region; one ``step`` is one whole jump.
+
+    An episode starts with the robot standing at rest on ``terrain.start``. Each step runs a
+    stance of ``stance_time`` with the action's GRF profile as feedforward torques, a ballistic
+    flight with the swing foot held at ``foot_target``, and ends at the next touchdown or at a
+    failure. A touchdown in the goal region is followed by ``settle_time`` of standing control;
+    the episode succeeds if the robot stays up.
+
+    **Action** (``Box(10)``, physical units, bounds from ``configs/env/action.yaml``; wrap with
+    :func:`leg_env.wrappers.normalize_action` for [-1, 1]):
+
+    =====  ==============  ====  ===========================================================
+    index  name            unit  meaning
+    =====  ==============  ====  ===========================================================
+    0–3    grf_x[1:5]      N     free Bézier coefficients of the horizontal GRF
+    4–7    grf_z[1:5]      N     free Bézier coefficients of the vertical GRF (0 = m·g, 5 = 0)
+    8–9    foot_target     m     foot (x, z) relative to the base during flight
+    =====  ==============  ====  ===========================================================
+
+    **Observation** (``Box(5 + 5·K + 4)``, float32, K = ``n_obs_segments``), positions relative
+    to the current foothold (m):
+
+    ========  ===========================================================================
+    index     meaning
+    ========  ===========================================================================
+    0–1       base position x, z relative to the foothold (m)
+    2–3       base velocity x, z (m/s)
+    4         slope of the current segment (rad)
+    5+5k…     segment k from the current one on: x0, z0, x1, z1 (m), 1 if present else 0
+    −4…−2     goal region: lower x, upper x, ground z, relative to the foothold (m)
+    −1        fraction of the jump budget left
+    ========  ===========================================================================
+
+    **Reward** = sum of named terms, each in ``info["reward_<name>"]``: ``progress`` (weight ×
+    decrease of the foothold's x-distance to the goal region, m), ``success`` (once, after the
+    settle), ``failure`` (once, on a failure), ``torque_saturation`` (weight × fraction of
+    stance ticks whose torque was clamped).
+
+    **Episode end**: terminated on success or failure (``info["failure"]`` names it: one of
+    :class:`leg_env.control.Failure`); truncated after ``max_jumps`` jumps.
+
+    **info** keys: ``is_success``, ``failure``, ``foothold`` [x, z], ``segment`` (index or
+    None), ``com`` and ``com_vel`` (base at touchdown), ``flight_time`` (s),
+    ``max_torque_ratio``, ``clamped_fraction``, ``jump`` (1-based), the reward terms, and with
+    ``record_trajectory=True`` a :class:`leg_env.control.Trajectory` under ``trajectory``.
+    No wall-clock values (the same seed gives the same info).
+
+    Args:
+        terrain: None for a random terrain per reset (seeded), a bundled name, a YAML path, or
+            a :class:`Terrain`.
+        robot: robot YAML path or name (default ``configs/robot/leg.yaml``) or RobotParams.
+        config: env YAML path (default ``configs/env/legjump.yaml``) or an EnvConfig.
+        render_mode: ``"rgb_array"`` (headless, ``MUJOCO_GL=egl``) or ``"human"``.
+        record_trajectory: put the per-tick trajectory of each jump in ``info``.
+        **overrides: any :class:`EnvConfig` field (``difficulty``, ``max_jumps``,
+            ``timestep``, ``settle_time``, ``reward={...}``, ``controller={...}``,
+            ``render_width``, ...).
+    """
+
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 30}
+
+    def __init__(
+        self,
+        terrain: TerrainSpec = None,
+        robot: RobotParams | str | os.PathLike | None = None,
+        config: EnvConfig | str | os.PathLike | None = None,
+        render_mode: str | None = None,
+        record_trajectory: bool = False,
+        **overrides: Any,
+    ) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(
+                f"render_mode: expected one of {self.metadata['render_modes']} or None, "
+                f"found {render_mode!r}"
+            )
+        self.robot = robot if isinstance(robot, RobotParams) else load_robot(robot)
+        if isinstance(config, EnvConfig):
+            self.config = load_env_config(None, **overrides) if overrides else config
+        else:
+            self.config = load_env_config(config, **overrides)
+        self.bounds: ActionBounds = load_action_bounds()
+        self.fixed_terrain = resolve_terrain(terrain)
+        self.render_mode = render_mode
+        self.record_trajectory = record_trajectory
+        self.action_space = gym.spaces.Box(
+            self.bounds.low.astype(np.float32),
+            self.bounds.high.astype(np.float32),
+            (ACTION_SIZE,),
+            np.float32,
+        )
+        k = self.config.n_obs_segments
+        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (5 + 5 * k + 4,), np.float32)
+        self.terrain: Terrain | None = None
+        self.io: MujocoIO | None = None
+        self.controller: JumpController | None = None
+        self._renderer: mujoco.Renderer | None = None
+        self._viewer = None
+        self._done = True
+
+    # -- Gymnasium API ----------------------------------------------------------------------
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        super().reset(seed=seed)
+        options = options or {}
+        unknown = sorted(set(options) - {"terrain"})
+        if unknown:
+            raise ValueError(f"reset options: unknown key(s) {unknown}; valid: ['terrain']")
+        terrain = resolve_terrain(options.get("terrain")) or self.fixed_terrain
+        if terrain is None:
+            terrain = generate_terrain(self.np_random, self.config.difficulty)
+        self._load_terrain(terrain)
+        cfg = self.config
+        self.io.reset(standing_qpos(self.robot, terrain, cfg.stand_height))
+        self.foothold = (terrain.start, terrain.start_height)
+        failure, sensors, _ = self.controller.stand(
+            self.io, self.foothold, cfg.stand_height, cfg.reset_settle_time
+        )
+        if failure is not None:
+            raise RuntimeError(
+                f"the robot cannot stand at the start of terrain {terrain.name!r} "
+                f"({failure.value}); check the start point and stand_height"
+            )
+        self.sensors = sensors
+        self.segment = terrain.segment_at(terrain.start)
+        self.jumps = 0
+        self._done = False
+        info = {"terrain": terrain.name, "foothold": list(self.foothold), "segment": self.segment}
+        return self._get_obs(), info
+
+    def step(self, action: np.ndarray):
+        if self._done:
+            raise RuntimeError("step() called on a finished episode: call reset() first")
+        jump = JumpAction.from_array(action, self.bounds)
+        result = self.controller.jump(self.io, jump, self.foothold, self.record_trajectory)
+        self.jumps += 1
+        d_before = self._goal_distance(self.foothold[0])
+        failure = result.failure
+        success = False
+        trajectories = [result.trajectory] if result.trajectory is not None else []
+        if failure is None:
+            self.foothold = result.foothold
+            self.segment = self.terrain.segment_at(result.foothold[0])
+            if self.terrain.in_goal(result.foothold[0]):
+                failure, _, settle = self.controller.stand(
+                    self.io,
+                    self.foothold,
+                    self.config.stand_height,
+                    self.config.settle_time,
+                    self.record_trajectory,
+                )
+                if settle is not None:
+                    trajectories.append(settle)
+                success = failure is None
+        self.sensors = self.io.sense()
+        reward, reward_info = self._get_rew(d_before, result, failure, success)
+        terminated = success or failure is not None
+        truncated = not terminated and self.jumps >= self.config.max_jumps
+        self._done = terminated or truncated
+        info = self._get_info(result, failure, success, reward_info, trajectories)
+        if self.render_mode == "human":
+            self.render()
+        return self._get_obs(), reward, terminated, truncated, info
+
+    def render(self):
+        if self.io is None:
+            raise RuntimeError("render() before reset()")
+        if self.render_mode == "rgb_array":
+            return self.render_frame()
+        if self.render_mode == "human":
+            if self._viewer is None:
+                if not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
+                    raise RuntimeError(
+                        "render_mode='human' needs a display; use render_mode='rgb_array' "
+                        "(MUJOCO_GL=egl) on a headless machine"
+                    )
+                import mujoco.viewer
+
+                self._viewer = mujoco.viewer.launch_passive(self.io.model, self.io.data)
+            self._viewer.sync()
+        return None
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+        if self._viewer is not None:
+            self._viewer.close()
+            self._viewer = None
+
+    # -- hooks -----------------------------------------------------------------------------
+
+    def _load_terrain(self, terrain: Terrain) -> None:
+        if self.io is not None and terrain == self.terrain:
+            return
+        self.terrain = terrain
+        self.io = MujocoIO(self.robot, terrain, self.config.timestep)
+        self.controller = JumpController(
+            self.robot, terrain, self.config.controller, self.config.timestep
+        )
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+        if self._viewer is not None:
+            self._viewer.close()
+            self._viewer = None
+
+    def _goal_distance(self, x: float) -> float:
+        lo, hi = self.terrain.goal
+        return max(lo - x, 0.0, x - hi)
+
+    def _get_rew(
+        self, d_before: float, result: JumpResult, failure: Failure | None, success: bool
+    ) -> tuple[float, dict[str, float]]:
+        w = self.config.reward
+        progress = d_before - self._goal_distance(self.foothold[0]) if failure is None else 0.0
+        terms = {
+            "progress": w.progress * progress,
+            "success": w.success if success else 0.0,
+            "failure": w.failure if failure is not None else 0.0,
+            "torque_saturation": w.torque_saturation * result.clamped_fraction,
+        }
+        return float(sum(terms.values())), terms
+
+    def _get_info(self, result, failure, success, reward_info, trajectories) -> dict[str, Any]:
+        s = result.sensors
+        info: dict[str, Any] = {
+            "is_success": bool(success),
+            "failure": None if failure is None else failure.value,
+            "foothold": [float(result.foothold[0]), float(result.foothold[1])],
+            "segment": self.terrain.segment_at(result.foothold[0]),
+            "com": [s.x, s.z],
+            "com_vel": [s.vx, s.vz],
+            "flight_time": float(result.flight_time),
+            "max_torque_ratio": float(result.max_torque_ratio),
+            "clamped_fraction": float(result.clamped_fraction),
+            "jump": self.jumps,
+        }
+        info.update({f"reward_{k}": v for k, v in reward_info.items()})
+        if trajectories:
+            info["trajectory"] = Trajectory.concatenate(trajectories)
+        return info
+
+    def _current_segment_index(self) -> int:
+        """Segment of the foothold, or (after a failure over a gap) the next one ahead."""
+        x = self.foothold[0]
+        i = self.terrain.segment_at(x)
+        if i is not None:
+            return i
+        for j, seg in enumerate(self.terrain.segments):
+            if seg.x0 > x:
+                return j
+        return len(self.terrain.segments) - 1
+
+    def _get_obs(self) -> np.ndarray:
+        s: Sensors = self.sensors
+        fx, fz = self.foothold
+        segs = self.terrain.segments
+        i0 = self._current_segment_index()
+        obs = [s.x - fx, s.z - fz, s.vx, s.vz, segs[i0].angle]
+        for k in range(self.config.n_obs_segments):
+            if i0 + k < len(segs):
+                g = segs[i0 + k]
+                obs += [g.x0 - fx, g.z0 - fz, g.x1 - fx, g.z1 - fz, 1.0]
+            else:
+                obs += [0.0, 0.0, 0.0, 0.0, 0.0]
+        lo, hi = self.terrain.goal
+        goal_z = self.terrain.height_at(lo)
+        obs += [lo - fx, hi - fx, goal_z - fz, 1.0 - self.jumps / self.config.max_jumps]
+        return np.array(obs, dtype=np.float32)
+
+    # -- rendering -------------------------------------------------------------------------
+
+    def _get_renderer(self) -> mujoco.Renderer:
+        if self._renderer is None:
+            self._renderer = mujoco.Renderer(
+                self.io.model, self.config.render_height, self.config.render_width
+            )
+        return self._renderer
+
+    def render_frame(self, qpos: np.ndarray | None = None) -> np.ndarray:
+        """RGB frame (H, W, 3) of the current state, or of ``qpos`` [x, z, hip, knee]."""
+        renderer = self._get_renderer()
+        data = self.io.data
+        if qpos is not None:
+            data = mujoco.MjData(self.io.model)
+            data.qpos[:] = qpos
+            mujoco.mj_forward(self.io.model, data)
+        renderer.update_scene(data, camera="side")
+        return renderer.render().copy()
+
+    def render_trajectory(self, trajectory: Trajectory, fps: int = 30) -> list[np.ndarray]:
+        """Frames at ``fps`` (simulated time) of a recorded trajectory, for a video."""
+        if len(trajectory.t) == 0:
+            return []
+        times = np.arange(trajectory.t[0], trajectory.t[-1], 1.0 / fps)
+        idx = np.searchsorted(trajectory.t, times)
+        data = mujoco.MjData(self.io.model)
+        renderer = self._get_renderer()
+        frames = []
+        for i in idx:
+            data.qpos[:] = [*trajectory.base[i], *trajectory.q[i]]
+            mujoco.mj_forward(self.io.model, data)
+            renderer.update_scene(data, camera="side")
+            frames.append(renderer.render().copy())
+        return frames

@@ -1,0 +1,101 @@
+"""Settings of the env and its jump controller (``configs/env/legjump.yaml``)."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from leg_env.config import config_dir, from_dict, load_yaml, to_dict
+
+
+@dataclass(frozen=True)
+class ControllerConfig:
+    """Gains (N/m, N s/m) and failure bounds (s, m) of :mod:`leg_env.control`."""
+
+    swing_kp: float
+    swing_kd: float
+    swing_time: float
+    swing_lift: float
+    stand_kp: float
+    stand_kd: float
+    min_flight_time: float
+    max_flight_time: float
+    slip_limit: float
+    wall_tolerance: float
+    overextension: float
+    fall_height: float
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            if getattr(self, f.name) <= 0:
+                raise ValueError(f"controller.{f.name} must be > 0, found {getattr(self, f.name)}")
+        if self.min_flight_time >= self.max_flight_time:
+            raise ValueError(
+                f"controller.min_flight_time {self.min_flight_time} must be < max_flight_time "
+                f"{self.max_flight_time}"
+            )
+
+
+@dataclass(frozen=True)
+class RewardWeights:
+    """Weights of the named reward terms (see :class:`leg_env.env.LegJumpEnv`)."""
+
+    progress: float
+    success: float
+    failure: float
+    torque_saturation: float
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """Everything tunable of :class:`leg_env.env.LegJumpEnv` besides robot and terrain."""
+
+    timestep: float
+    max_jumps: int
+    settle_time: float
+    reset_settle_time: float
+    stand_height: float
+    difficulty: float
+    n_obs_segments: int
+    render_width: int
+    render_height: int
+    controller: ControllerConfig
+    reward: RewardWeights
+
+    def __post_init__(self) -> None:
+        if not 0 < self.timestep <= 0.01:
+            raise ValueError(f"timestep must be in (0, 0.01] s, found {self.timestep}")
+        if self.max_jumps < 1:
+            raise ValueError(f"max_jumps must be >= 1, found {self.max_jumps}")
+        if self.settle_time < 0 or self.reset_settle_time < 0:
+            raise ValueError("settle_time and reset_settle_time must be >= 0 s")
+        if self.stand_height <= 0:
+            raise ValueError(f"stand_height must be > 0 m, found {self.stand_height}")
+        if not 0 <= self.difficulty <= 1:
+            raise ValueError(f"difficulty must be in [0, 1], found {self.difficulty}")
+        if self.n_obs_segments < 1:
+            raise ValueError(f"n_obs_segments must be >= 1, found {self.n_obs_segments}")
+        if self.render_width < 16 or self.render_height < 16:
+            raise ValueError("render_width and render_height must be >= 16 px")
+
+
+def load_env_config(path: str | Path | None = None, **overrides: Any) -> EnvConfig:
+    """Load ``configs/env/legjump.yaml`` and apply keyword overrides (nested as dicts).
+
+    Raises:
+        ConfigError: on a malformed file, an unknown override or an invalid value.
+    """
+    path = Path(path) if path is not None else config_dir() / "env" / "legjump.yaml"
+    data = load_yaml(path)
+    source = str(path)
+    for key, value in overrides.items():
+        if dataclasses.is_dataclass(value):
+            value = to_dict(value)
+        if isinstance(value, dict) and isinstance(data.get(key), dict):
+            data[key] = {**data[key], **value}
+        else:
+            data[key] = value
+        source = f"{path} (with overrides {sorted(overrides)})"
+    return from_dict(EnvConfig, data, source)

@@ -1,0 +1,265 @@
+"""MuJoCo model of the boom-mounted leg on a terrain, and the ``MujocoIO`` backend.
+
+The model is generated with :class:`mujoco.MjSpec` from :class:`RobotParams` and
+:class:`Terrain` (a new terrain is a new model, ~1 ms to compile):
+
+* the base slides in x and z (``slide_x``, ``slide_z``) and never rotates — the boom holds it;
+* ``hip`` and ``knee`` hinge about -y (positive angle swings the link forward, as in
+  :mod:`leg_env.robot`), driven by torque motors limited to the torque limits;
+* the foot is a sphere; a ``touch`` sensor on it gives the contact signal;
+* each terrain segment is a solid prism from its surface down to below the lowest point, so
+  gaps are open pits and different heights make vertical walls. The prisms are lowered by the
+  foot radius: the foot *centre* then rests exactly on the YAML surface, which is what the
+  kinematics and the planner call the foot.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from leg_env.backend import Sensors
+from leg_env.robot import GRAVITY, RobotParams, inverse_kinematics
+from leg_env.terrain import Terrain
+
+PIT_DEPTH = 0.5
+"""m below the lowest segment point where the prisms end and the pit floor lies."""
+TERRAIN_WIDTH = 0.3
+"""m, y-extent of the terrain prisms (the leg moves in the x–z plane only)."""
+CONTACT_SOLREF = (0.004, 1.0)
+"""Contact time constant (s) and damping ratio: stiff, non-bouncy ground at a 1 ms step."""
+
+
+@dataclass(frozen=True)
+class ModelIds:
+    """Indices into the compiled model that the backend reads every tick."""
+
+    qpos_x: int
+    qpos_hip: int
+    touch: int
+    foot_geom: int
+
+
+def build_spec(robot: RobotParams, terrain: Terrain, timestep: float) -> mujoco.MjSpec:
+    """MjSpec of the leg standing on ``terrain`` (see the module docstring)."""
+    spec = mujoco.MjSpec()
+    spec.modelname = f"legjump-{terrain.name}"
+    spec.compiler.degree = False  # all angles below are radians
+    spec.option.timestep = timestep
+    spec.option.gravity = [0.0, 0.0, -GRAVITY]
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_EULER
+    spec.visual.global_.offwidth = 1920
+    spec.visual.global_.offheight = 1080
+    _add_terrain(spec, terrain, robot.foot_radius)
+    _add_leg(spec, robot)
+    return spec
+
+
+def _add_terrain(spec: mujoco.MjSpec, terrain: Terrain, lower: float) -> None:
+    world = spec.worldbody
+    light = world.add_light()
+    light.pos = [0.5, -1.0, 2.5]
+    light.dir = [0.0, 0.4, -1.0]
+    ground = spec.add_material()
+    ground.name = "ground"
+    ground.rgba = [0.55, 0.5, 0.45, 1.0]
+    pit = spec.add_material()
+    pit.name = "pit"
+    pit.rgba = [0.15, 0.15, 0.18, 1.0]
+    z_bottom = terrain.z_range[0] - PIT_DEPTH - lower
+    w = TERRAIN_WIDTH / 2
+    for i, s in enumerate(terrain.segments):
+        geom = world.add_geom()
+        geom.name = f"segment{i}"
+        top0, top1 = s.z0 - lower, s.z1 - lower
+        if top0 == top1:  # flat: a box (analytic collisions, the fast path)
+            geom.type = mujoco.mjtGeom.mjGEOM_BOX
+            geom.size = [(s.x1 - s.x0) / 2, w, (top0 - z_bottom) / 2]
+            geom.pos = [(s.x0 + s.x1) / 2, 0.0, (top0 + z_bottom) / 2]
+        else:  # sloped: a convex prism with vertical ends
+            mesh = spec.add_mesh()
+            mesh.name = f"segment{i}"
+            mesh.uservert = [
+                *(s.x0, -w, top0),
+                *(s.x1, -w, top1),
+                *(s.x1, -w, z_bottom),
+                *(s.x0, -w, z_bottom),
+                *(s.x0, w, top0),
+                *(s.x1, w, top1),
+                *(s.x1, w, z_bottom),
+                *(s.x0, w, z_bottom),
+            ]
+            geom.type = mujoco.mjtGeom.mjGEOM_MESH
+            geom.meshname = mesh.name
+        geom.material = "ground"
+        geom.contype, geom.conaffinity = 1, 2
+        geom.solref = list(CONTACT_SOLREF)
+    x0, x1 = terrain.x_range
+    floor = world.add_geom()
+    floor.name = "pit_floor"
+    floor.type = mujoco.mjtGeom.mjGEOM_PLANE
+    floor.pos = [(x0 + x1) / 2, 0.0, z_bottom]
+    floor.size = [(x1 - x0) / 2 + 1.0, 1.0, 0.1]
+    floor.material = "pit"
+    floor.contype, floor.conaffinity = 1, 2
+    floor.solref = list(CONTACT_SOLREF)
+
+
+def _add_leg(spec: mujoco.MjSpec, robot: RobotParams) -> None:
+    l1, l2 = robot.links.thigh, robot.links.shank
+    lm = robot.link_masses
+    base = spec.worldbody.add_body()
+    base.name = "base"
+    for name, axis in (("slide_x", [1, 0, 0]), ("slide_z", [0, 0, 1])):
+        j = base.add_joint()
+        j.name = name
+        j.type = mujoco.mjtJoint.mjJNT_SLIDE
+        j.axis = axis
+    box = base.add_geom()
+    box.name = "base"
+    box.type = mujoco.mjtGeom.mjGEOM_BOX
+    box.size = list(robot.base_size)
+    box.mass = robot.mass - lm.total
+    box.rgba = [0.2, 0.3, 0.6, 1.0]
+    box.contype, box.conaffinity = 0, 0  # body contact is a failure, found geometrically
+    cam = base.add_camera()
+    cam.name = "side"
+    cam.mode = mujoco.mjtCamLight.mjCAMLIGHT_TRACK
+    cam.pos = [0.0, -1.6, -0.05]
+    cam.quat = [math.sqrt(0.5), math.sqrt(0.5), 0.0, 0.0]  # looks along +y, z up
+
+    limits = robot.joint_limits_deg
+    parent = base
+    for name, length, mass, rng in (
+        ("thigh", l1, lm.thigh, limits.hip),
+        ("shank", l2, lm.shank, limits.knee),
+    ):
+        body = parent.add_body()
+        body.name = name
+        if name == "shank":
+            body.pos = [0.0, 0.0, -l1]
+        joint = body.add_joint()
+        joint.name = "hip" if name == "thigh" else "knee"
+        joint.type = mujoco.mjtJoint.mjJNT_HINGE
+        joint.axis = [0, -1, 0]
+        joint.range = [math.radians(rng[0]), math.radians(rng[1])]
+        joint.limited = mujoco.mjtLimited.mjLIMITED_TRUE
+        joint.armature = robot.armature
+        joint.damping = [robot.joint_damping, 0.0, 0.0]  # linear term only
+        link = body.add_geom()
+        link.name = name
+        link.type = mujoco.mjtGeom.mjGEOM_CAPSULE
+        link.fromto = [0, 0, 0, 0, 0, -length + (robot.foot_radius if name == "shank" else 0)]
+        link.size = [0.008, 0, 0]
+        link.mass = mass
+        link.rgba = [0.8, 0.8, 0.85, 1.0]
+        link.contype, link.conaffinity = 0, 0
+        parent = body
+    foot = parent.add_geom()
+    foot.name = "foot"
+    foot.type = mujoco.mjtGeom.mjGEOM_SPHERE
+    foot.pos = [0.0, 0.0, -l2]
+    foot.size = [robot.foot_radius, 0, 0]
+    foot.mass = lm.foot
+    foot.friction = [robot.friction, 0.005, 0.0001]
+    foot.rgba = [0.1, 0.1, 0.1, 1.0]
+    foot.contype, foot.conaffinity = 2, 1
+    foot.solref = list(CONTACT_SOLREF)
+    site = parent.add_site()
+    site.name = "foot"
+    site.pos = [0.0, 0.0, -l2]
+    site.size = [robot.foot_radius * 1.05, 0, 0]
+    touch = spec.add_sensor()
+    touch.name = "foot_touch"
+    touch.type = mujoco.mjtSensor.mjSENS_TOUCH
+    touch.objtype = mujoco.mjtObj.mjOBJ_SITE
+    touch.objname = "foot"
+    for joint, limit in (("hip", robot.torque_limit.hip), ("knee", robot.torque_limit.knee)):
+        act = spec.add_actuator()
+        act.name = joint
+        act.target = joint
+        act.trntype = mujoco.mjtTrn.mjTRN_JOINT
+        act.ctrlrange = [-limit, limit]
+        act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
+
+
+def standing_qpos(robot: RobotParams, terrain: Terrain, height: float) -> np.ndarray:
+    """qpos [x, z, hip, knee] with the foot centre on the start point, CoM ``height`` above."""
+    z0 = terrain.start_height
+    q = inverse_kinematics(robot, np.array([0.0, -height]))
+    return np.array([terrain.start, z0 + height, q[0], q[1]])
+
+
+class MujocoIO:
+    """IO backend on a MuJoCo model: ``sense()``, ``actuate(tau)``, ``advance()``.
+
+    The per-tick methods use plain floats and preallocated arrays only.
+    """
+
+    def __init__(self, robot: RobotParams, terrain: Terrain, timestep: float) -> None:
+        self.robot = robot
+        self.terrain = terrain
+        self.model = build_spec(robot, terrain, timestep).compile()
+        self.data = mujoco.MjData(self.model)
+        m = self.model
+        self.ids = ModelIds(
+            qpos_x=m.joint("slide_x").qposadr[0],
+            qpos_hip=m.joint("hip").qposadr[0],
+            touch=m.sensor("foot_touch").adr[0],
+            foot_geom=m.geom("foot").id,
+        )
+        self.timestep = timestep
+        self._tau_max = (robot.torque_limit.hip, robot.torque_limit.knee)
+        self._qpos = self.data.qpos
+        self._qvel = self.data.qvel
+        self._ctrl = self.data.ctrl
+        self._sensordata = self.data.sensordata
+
+    def reset(self, qpos: np.ndarray) -> Sensors:
+        """Put the robot at ``qpos`` [x, z, hip, knee] at rest; time restarts at 0."""
+        mujoco.mj_resetData(self.model, self.data)
+        self.data.qpos[:] = qpos
+        mujoco.mj_forward(self.model, self.data)
+        return self.sense()
+
+    def sense(self) -> Sensors:
+        x, z, q1, q2 = self._qpos.tolist()
+        vx, vz, dq1, dq2 = self._qvel.tolist()
+        touch = bool(self._sensordata[0] > 0.0)
+        return Sensors(q1, q2, dq1, dq2, x, z, vx, vz, touch, self.data.time)
+
+    def actuate(self, tau_hip: float, tau_knee: float) -> tuple[float, float]:
+        """Command joint torques (N m); returns the torques applied after the limit clamp."""
+        lim_h, lim_k = self._tau_max
+        th = lim_h if tau_hip > lim_h else (-lim_h if tau_hip < -lim_h else tau_hip)
+        tk = lim_k if tau_knee > lim_k else (-lim_k if tau_knee < -lim_k else tau_knee)
+        ctrl = self._ctrl
+        ctrl[0] = th
+        ctrl[1] = tk
+        return th, tk
+
+    def advance(self) -> None:
+        """One control tick: one ``mj_step``."""
+        mujoco.mj_step(self.model, self.data)
+
+    def contact_force(self) -> tuple[float, float]:
+        """Force (N) of the ground on the foot, world x and z, summed over contacts.
+
+        Used for recording only (allocates).
+        """
+        fx = fz = 0.0
+        wrench = np.zeros(6)
+        foot = self.ids.foot_geom
+        for i in range(self.data.ncon):
+            c = self.data.contact[i]
+            if foot not in (c.geom1, c.geom2):
+                continue
+            mujoco.mj_contactForce(self.model, self.data, i, wrench)
+            f_world = c.frame.reshape(3, 3).T @ wrench[:3]
+            sign = 1.0 if c.geom2 == foot else -1.0  # contact force acts on geom2 → on foot
+            fx += sign * f_world[0]
+            fz += sign * f_world[2]
+        return fx, fz
