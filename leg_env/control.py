@@ -333,9 +333,10 @@ class JumpController:
             s = io.sense()
             failure = self._body_failure(s)
             if failure is not None:
-                return self._result(
-                    failure, s, self.foot_position(s), takeoff, 0.0, peak, clamped, rec
-                )
+                foot = self.foot_position(s)
+                if self.ground(foot[0]) is None:  # the body hit the ground: the foot went in
+                    failure = Failure.FELL_IN_GAP
+                return self._result(failure, s, foot, takeoff, 0.0, peak, clamped, rec)
 
     def _touchdown(self, s, takeoff, peak, clamped, rec) -> JumpResult:
         foot = self.foot_position(s)

@@ -226,6 +226,8 @@ def load_terrain(name_or_path: str | Path) -> Terrain:
 # --- generator -----------------------------------------------------------------------------
 
 FEATURES = ("flat", "step_up", "step_down", "gap", "slope_up", "slope_down")
+FEATURES_END = 0.8
+"""m: generated features end before this x (plus one gap), so the goal stays within three jumps."""
 
 
 def generate_terrain(
@@ -256,6 +258,8 @@ def generate_terrain(
     for _ in range(n_features):
         kind = features[int(rng.integers(len(features)))]
         length = float(rng.uniform(0.12, 0.3))
+        if x + length > FEATURES_END:
+            break
         if kind == "gap":
             x += float(rng.uniform(0.04, 0.05 + 0.15 * d))
             segments.append(Segment(x, z, x + length, z))

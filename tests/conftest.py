@@ -1,0 +1,24 @@
+import os
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import numpy as np
+import pytest
+
+from leg_env.robot import load_robot
+from leg_env.terrain import load_terrain
+
+
+@pytest.fixture(scope="session")
+def robot():
+    return load_robot()
+
+
+@pytest.fixture(scope="session")
+def flat():
+    return load_terrain("flat")
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(1234)

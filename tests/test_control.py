@@ -1,0 +1,131 @@
+"""Physics sanity of the jump controller on MuJoCo, against hand-computed numbers."""
+
+import math
+
+import numpy as np
+import pytest
+
+from leg_env.action import JumpAction
+from leg_env.control import Failure, JumpController, clamp_torques, stance_torques, swing_target
+from leg_env.env_config import load_env_config
+from leg_env.robot import GRAVITY, foot_jacobian, joint_torques, load_robot
+from leg_env.sim import MujocoIO, standing_qpos
+from leg_env.terrain import load_terrain
+
+CFG = load_env_config()
+
+
+def standing(terrain_name):
+    robot = load_robot()
+    terrain = load_terrain(terrain_name)
+    io = MujocoIO(robot, terrain, CFG.timestep)
+    ctrl = JumpController(robot, terrain, CFG.controller, CFG.timestep)
+    io.reset(standing_qpos(robot, terrain, CFG.stand_height))
+    foothold = (terrain.start, terrain.start_height)
+    failure, _, _ = ctrl.stand(io, foothold, CFG.stand_height, CFG.reset_settle_time)
+    assert failure is None
+    return robot, io, ctrl, foothold
+
+
+def vertical(level, target_z=-0.28):
+    return JumpAction((0.0,) * 4, (level,) * 4, (0.0, target_z))
+
+
+def test_clamp_is_pure_and_reports():
+    assert clamp_torques(3.0, -4.0, 10.0, 10.0) == (3.0, -4.0, False)
+    assert clamp_torques(12.0, -4.0, 10.0, 10.0) == (10.0, -4.0, True)
+    assert clamp_torques(1.0, -14.0, 10.0, 10.0) == (1.0, -10.0, True)
+
+
+def test_stance_torques_match_vectorised_kinematics(robot, rng):
+    for _ in range(10):
+        q = np.array([rng.uniform(-1, 1), rng.uniform(0.3, 2.5)])
+        f = rng.normal(0, 20, 2)
+        np.testing.assert_allclose(
+            stance_torques(0.2, 0.2, q[0], q[1], f[0], f[1]), joint_torques(robot, q, f)
+        )
+        assert foot_jacobian(robot, q).shape == (2, 2)
+
+
+def test_swing_target_path():
+    assert swing_target((0.0, -0.3), (0.1, -0.25), 1.0, 0.05) == (0.1, -0.25)
+    x, z = swing_target((0.0, -0.3), (0.1, -0.3), 0.5, 0.05)
+    assert x == pytest.approx(0.05) and z == pytest.approx(-0.25)
+
+
+def test_vertical_impulse_sets_takeoff_velocity_and_flight_time():
+    robot, io, ctrl, foothold = standing("flat")
+    level = 20.0
+    s0 = io.sense()
+    # mean of a Bezier curve = mean of its coefficients: (m g + 4 level + 0) / 6
+    impulse = (robot.weight + 4 * level) / 6 * robot.stance_time - robot.weight * robot.stance_time
+    v_expected = s0.vz + impulse / robot.mass
+    first = ctrl.jump(io, vertical(level), foothold)
+    assert first.failure is None
+    v = first.takeoff.vz
+    # 6 % of the mass is in the leg, which the GRF also accelerates: allow 4 %
+    assert v == pytest.approx(v_expected, rel=0.04)
+    assert abs(first.takeoff.vx) < 0.05 and abs(first.foothold[0]) < 0.01
+
+    # land with the leg as long as at take-off: flight time is then 2 v / g
+    robot, io, ctrl, foothold = standing("flat")
+    to = first.takeoff
+    leg_z = ctrl.foot_position(to)[1] - to.z  # foot z relative to the base at take-off
+    again = ctrl.jump(io, vertical(level, leg_z), foothold)
+    assert again.failure is None
+    assert again.flight_time == pytest.approx(2 * again.takeoff.vz / GRAVITY, abs=0.006)
+
+
+def test_flight_time_to_lower_touchdown_is_ballistic():
+    robot, io, ctrl, foothold = standing("flat")
+    res = ctrl.jump(io, vertical(20.0, -0.28), foothold)
+    z0, v = res.takeoff.z, res.takeoff.vz
+    # z0 + v t - g t^2 / 2 = 0.28 (the base when the foot at -0.28 touches z = 0)
+    t = (v + math.sqrt(v * v + 2 * GRAVITY * (z0 - 0.28))) / GRAVITY
+    assert res.flight_time == pytest.approx(t, abs=0.008)
+
+
+def test_forward_profile_lands_forward():
+    _, io, ctrl, foothold = standing("flat")
+    res = ctrl.jump(io, JumpAction((4.0,) * 4, (20.0,) * 4, (0.08, -0.27)), foothold)
+    assert res.failure is None
+    assert res.takeoff.vx > 0.3
+    assert res.foothold[0] > 0.15
+    assert abs(res.foothold[1]) < 0.005  # the foot centre lands on the surface
+
+
+def test_jump_into_gap_fails_with_gap_reason():
+    _, io, ctrl, foothold = standing("gap")
+    res = ctrl.jump(io, JumpAction((8.0,) * 4, (20.0,) * 4, (0.1, -0.27)), foothold)
+    assert res.failure is Failure.FELL_IN_GAP
+    assert 0.25 < res.foothold[0] < 0.45
+
+
+def test_profile_beyond_limits_is_clamped_and_reported():
+    robot, io, ctrl, foothold = standing("flat")
+    res = ctrl.jump(io, JumpAction((60.0,) * 4, (80.0,) * 4, (0.1, -0.3)), foothold, record=True)
+    assert res.max_torque_ratio > 1.0
+    assert 0.0 < res.clamped_fraction <= 1.0
+    tau = res.trajectory.tau
+    assert np.all(np.abs(tau) <= robot.tau_max + 1e-12)
+    assert np.any(np.isclose(np.abs(tau), robot.tau_max))
+
+
+def test_no_touchdown_bound():
+    cfg = load_env_config(controller={**vars(CFG.controller), "max_flight_time": 0.05})
+    robot = load_robot()
+    terrain = load_terrain("flat")
+    io = MujocoIO(robot, terrain, cfg.timestep)
+    ctrl = JumpController(robot, terrain, cfg.controller, cfg.timestep)
+    io.reset(standing_qpos(robot, terrain, cfg.stand_height))
+    res = ctrl.jump(io, vertical(20.0), (0.0, 0.0))
+    assert res.failure is Failure.NO_TOUCHDOWN
+
+
+def test_recorded_grf_matches_command_in_stance():
+    robot, io, ctrl, foothold = standing("flat")
+    res = ctrl.jump(io, vertical(20.0), foothold, record=True)
+    tr = res.trajectory
+    stance = tr.phase == 0
+    # measured contact force follows the feedforward command (the leg's own inertia aside)
+    assert np.mean(tr.grf[stance, 1]) == pytest.approx(np.mean(tr.grf_cmd[stance, 1]), rel=0.05)

@@ -1,0 +1,191 @@
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+import leg_env
+from leg_env.config import ConfigError
+from leg_env.env import LegJumpEnv
+from leg_env.wrappers import normalize_action
+
+HOP = np.array([4, 4, 4, 4, 20, 20, 20, 20, 0.08, -0.27], dtype=np.float32)
+
+
+def test_registered_and_makes_with_terrain_path():
+    path = leg_env.config.config_dir() / "terrains" / "gap.yaml"
+    env = gym.make(leg_env.ENV_ID, terrain=str(path))
+    obs, info = env.reset(seed=0)
+    assert info["terrain"] == "gap"
+    assert env.observation_space.contains(obs)
+    assert env.action_space.shape == (10,)
+
+
+def test_gymnasium_check_env():
+    check_env(gym.make("LegJump-v0").unwrapped, skip_render_check=True)
+
+
+def test_sb3_check_env_on_normalised_actions():
+    env = normalize_action(gym.make("LegJump-v0"))
+    assert np.all(env.action_space.low == -1) and np.all(env.action_space.high == 1)
+    sb3_check_env(env, warn=True)
+
+
+def test_normalised_action_maps_onto_bounds():
+    env = normalize_action(gym.make("LegJump-v0", terrain="flat"))
+    base = env.unwrapped
+    assert np.allclose(env.action(np.ones(10, np.float32)), base.action_space.high)
+    assert np.allclose(env.action(-np.ones(10, np.float32)), base.action_space.low)
+
+
+def test_reward_is_sum_of_terms():
+    env = gym.make("LegJump-v0", terrain="flat")
+    env.reset(seed=0)
+    for _ in range(3):
+        _, reward, terminated, truncated, info = env.step(HOP)
+        terms = [v for k, v in info.items() if k.startswith("reward_")]
+        assert len(terms) == 4
+        assert reward == pytest.approx(sum(terms))
+        if terminated or truncated:
+            break
+
+
+def test_info_keys_and_progress():
+    env = gym.make("LegJump-v0", terrain="flat")
+    env.reset(seed=0)
+    _, reward, terminated, _, info = env.step(HOP)
+    for key in (
+        "is_success",
+        "failure",
+        "foothold",
+        "segment",
+        "com",
+        "com_vel",
+        "flight_time",
+        "max_torque_ratio",
+        "clamped_fraction",
+    ):
+        assert key in info
+    assert info["failure"] is None and not terminated
+    assert info["foothold"][0] > 0.15 and info["segment"] == 0
+    assert info["reward_progress"] == pytest.approx(10.0 * info["foothold"][0])
+    assert 0.15 < info["flight_time"] < 0.4
+
+
+def test_same_seed_same_terrain_and_trajectory_bit_for_bit():
+    def run(seed):
+        env = gym.make("LegJump-v0", record_trajectory=True)
+        obs, _ = env.reset(seed=seed)
+        out = [obs]
+        infos = []
+        for _ in range(2):
+            obs, r, te, tr, info = env.step(HOP)
+            out.append(obs)
+            infos.append(info)
+            if te or tr:
+                break
+        return env.unwrapped.terrain, out, infos
+
+    t1, o1, i1 = run(11)
+    t2, o2, i2 = run(11)
+    assert t1 == t2
+    for a, b in zip(o1, o2):
+        assert np.array_equal(a, b)
+    for a, b in zip(i1, i2):
+        ta, tb = a.pop("trajectory"), b.pop("trajectory")
+        assert a == b
+        for field in ("t", "base", "base_vel", "q", "tau", "grf", "phase"):
+            assert np.array_equal(getattr(ta, field), getattr(tb, field))
+    t3, _, _ = run(12)
+    assert t3 != t1
+
+
+def test_reset_options_terrain_and_rebuild():
+    env = gym.make("LegJump-v0", terrain="flat")
+    env.reset(seed=0)
+    _, info = env.reset(options={"terrain": "paper-2"})
+    assert info["terrain"] == "paper-2"
+    assert env.unwrapped.io.model.ngeom > 0
+    with pytest.raises(ValueError, match=r"unknown key\(s\) \['map'\]"):
+        env.reset(options={"map": "x"})
+
+
+@pytest.mark.parametrize(
+    ("action", "message"),
+    [
+        (np.zeros(9, np.float32), r"expected shape \(10,\), found \(9,\)"),
+        (np.zeros((2, 10), np.float32), r"expected shape \(10,\), found \(2, 10\)"),
+        (np.array([np.nan] + [0] * 9, np.float32), r"action\[0\] \(grf_x\[1\]\) is not finite"),
+        (
+            np.array([0] * 4 + [-1] + [0] * 3 + [0, -0.3], np.float32),
+            r"action\[4\] \(grf_z\[1\]\) = -1\.0 outside \[0\.0, 80\.0\]",
+        ),
+        (np.array([0] * 8 + [0.0, 0.5], np.float32), r"action\[9\] \(foot_target\[z\]\)"),
+    ],
+)
+def test_bad_actions_raise(action, message):
+    env = gym.make("LegJump-v0", terrain="flat")
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=message):
+        env.step(action)
+
+
+def test_step_after_end_raises():
+    env = LegJumpEnv(terrain="gap")
+    env.reset(seed=0)
+    _, _, terminated, _, info = env.step(np.array([8] * 4 + [20] * 4 + [0.1, -0.27], np.float32))
+    assert terminated and info["failure"] == "fell_in_gap"
+    assert info["reward_failure"] == -10.0
+    with pytest.raises(RuntimeError, match=r"call reset\(\)"):
+        env.step(HOP)
+
+
+def test_unknown_terrain_and_override_errors():
+    with pytest.raises(ConfigError, match=r"unknown terrain 'nowhere'"):
+        gym.make("LegJump-v0", terrain="nowhere")
+    with pytest.raises(ConfigError, match=r"unknown key\(s\) \['gravity'\]"):
+        gym.make("LegJump-v0", gravity=3.0)
+    with pytest.raises(ConfigError, match=r"difficulty must be in \[0, 1\], found 3"):
+        gym.make("LegJump-v0", difficulty=3.0)
+
+
+def test_overrides_reach_config():
+    env = LegJumpEnv(terrain="flat", max_jumps=1, reward={"failure": -3.0})
+    assert env.config.max_jumps == 1 and env.config.reward.failure == -3.0
+    env.reset(seed=0)
+    _, _, terminated, truncated, _ = env.step(HOP)
+    assert truncated and not terminated
+
+
+def test_rgb_render_shows_leg_on_terrain():
+    env = gym.make(
+        "LegJump-v0", terrain="paper-2", render_mode="rgb_array", render_width=160, render_height=96
+    )
+    env.reset(seed=0)
+    frame = env.render()
+    assert frame.shape == (96, 160, 3) and frame.dtype == np.uint8
+    assert frame.std() > 5  # not a blank image
+
+
+def test_one_long_jump_reaches_flat_goal_and_settles():
+    env = LegJumpEnv(terrain="flat")
+    env.reset(seed=0)
+    action = np.array([12] * 4 + [24] * 4 + [0.12, -0.27], np.float32)
+    _, reward, terminated, _, info = env.step(action)
+    assert terminated and info["is_success"] and info["failure"] is None
+    assert 0.5 <= info["foothold"][0] <= 0.8
+    assert info["reward_success"] == 10.0
+    # it stands at the configured height over the foothold after the settle
+    s = env.sensors
+    assert s.z - info["foothold"][1] == pytest.approx(env.config.stand_height, abs=0.01)
+    assert abs(s.vx) < 0.05 and abs(s.vz) < 0.05
+
+
+def test_settle_failure_is_not_success():
+    """Landing in the goal too fast to hold: the settle fails and it is no success."""
+    env = LegJumpEnv(terrain="flat", controller={"stand_kp": 5.0, "stand_kd": 0.5})
+    env.reset(seed=0)
+    action = np.array([12] * 4 + [24] * 4 + [0.12, -0.27], np.float32)
+    _, _, terminated, _, info = env.step(action)
+    assert terminated and not info["is_success"]
+    assert info["failure"] in {"fell", "base_contact", "knee_contact", "slip"}
