@@ -69,10 +69,13 @@ def clamp_torques(
 
 
 def stance_torques(
-    l1: float, l2: float, q1: float, q2: float, fx: float, fz: float
+    jacobian: tuple[float, float, float, float], fx: float, fz: float
 ) -> tuple[float, float]:
-    """τ = Jᵀ F (N m) making the ground push on the robot with (fx, fz) (N); J = -∂foot/∂q."""
-    _, _, j11, j12, j21, j22 = foot_state_scalar(l1, l2, q1, q2)
+    """τ = Jᵀ F (N m) making the ground push on the robot with (fx, fz) (N).
+
+    ``jacobian`` is ∂foot/∂q as (j11, j12, j21, j22); the paper's J = ∂p/∂q is its negative.
+    """
+    j11, j12, j21, j22 = jacobian
     return -(j11 * fx + j21 * fz), -(j12 * fx + j22 * fz)
 
 
@@ -186,7 +189,7 @@ class JumpController:
         self._x0 = [s.x0 for s in terrain.segments]
         self._seg = [(s.x0, s.x1, s.z0, s.slope) for s in terrain.segments]
         self._lim = (robot.torque_limit.hip, robot.torque_limit.knee)
-        self._max_len = config.overextension * (robot.links.thigh + robot.links.shank)
+        self._max_len_sq = (config.overextension * (robot.links.thigh + robot.links.shank)) ** 2
         self._bins_x0, self._bins_inv, self._bins_top = self._clearance_bins()
 
     def _clearance_bins(self) -> tuple[float, float, list[float]]:
@@ -261,16 +264,18 @@ class JumpController:
         self, io: IOBackend, action: JumpAction, foothold: tuple[float, float], record: bool = False
     ) -> JumpResult:
         """Run one jump from a touchdown (or standing) state with the foot at ``foothold``."""
-        l1, l2 = self.robot.links.thigh, self.robot.links.shank
         lim_h, lim_k = self._lim
         rec = _Recorder(io) if record else None
         fxs, fzs = self.stance_profile(action)
         clamped = 0
         peak = 0.0
         s = io.sense()
+        failure, kin = self._stance_check(s, foothold)
         for k in range(self.n_stance):
+            if failure is not None:
+                return self._result(failure, s, foothold, None, 0.0, peak, clamped, rec)
             fx, fz = fxs[k], fzs[k]
-            th, tk = stance_torques(l1, l2, s.q_hip, s.q_knee, fx, fz)
+            th, tk = stance_torques(kin[2:], fx, fz)
             r = abs(th) / lim_h
             r2 = abs(tk) / lim_k
             if r2 > r:
@@ -284,21 +289,23 @@ class JumpController:
                 rec.add(s, applied, (fx, fz), Phase.STANCE)
             io.advance()
             s = io.sense()
-            failure = self._stance_failure(s, foothold)
-            if failure is not None:
-                return self._result(failure, s, foothold, None, 0.0, peak, clamped, rec)
+            failure, kin = self._stance_check(s, foothold)
+        if failure is not None:
+            return self._result(failure, s, foothold, None, 0.0, peak, clamped, rec)
         return self._flight(io, action, s, peak, clamped, rec)
 
-    def _stance_failure(self, s: Sensors, foothold: tuple[float, float]) -> Failure | None:
-        """Leg beyond its length bound, foot sliding, or the body on the ground."""
-        fx, fz = foot_state_scalar(
-            self.robot.links.thigh, self.robot.links.shank, s.q_hip, s.q_knee
-        )[:2]
-        if fx * fx + fz * fz > self._max_len * self._max_len:
-            return Failure.OVEREXTENDED
+    def _stance_check(
+        self, s: Sensors, foothold: tuple[float, float]
+    ) -> tuple[Failure | None, tuple[float, ...]]:
+        """Leg beyond its length bound, foot sliding, or the body on the ground; also returns
+        the foot kinematics (x, z, j11, j12, j21, j22) so each tick computes them once."""
+        kin = foot_state_scalar(self.robot.links.thigh, self.robot.links.shank, s.q_hip, s.q_knee)
+        fx, fz = kin[0], kin[1]
+        if fx * fx + fz * fz > self._max_len_sq:
+            return Failure.OVEREXTENDED, kin
         if s.contact and abs(s.x + fx - foothold[0]) > self.cfg.slip_limit:
-            return Failure.SLIP
-        return self._body_failure(s)
+            return Failure.SLIP, kin
+        return self._body_failure(s), kin
 
     def _flight(self, io, action, s, peak, clamped, rec) -> JumpResult:
         cfg = self.cfg
@@ -375,31 +382,28 @@ class JumpController:
         """Hold the CoM ``height`` (m) above the foot for ``duration`` (s): virtual-force PD
         plus weight compensation, τ = Jᵀ F. Fails on body contact, slip, or a fall."""
         cfg = self.cfg
-        l1, l2 = self.robot.links.thigh, self.robot.links.shank
         lim_h, lim_k = self._lim
         weight = self.robot.mass * GRAVITY
         rec = _Recorder(io) if record else None
         s = io.sense()
-        n = round(duration / self.dt)
-        for _ in range(n):
-            px = s.x - foothold[0]
-            pz = s.z - foothold[1]
-            fx = -cfg.stand_kp * px - cfg.stand_kd * s.vx
-            fz = weight + cfg.stand_kp * (height - pz) - cfg.stand_kd * s.vz
-            if fz < 0.0:
-                fz = 0.0
-            th, tk = stance_torques(l1, l2, s.q_hip, s.q_knee, fx, fz)
-            th, tk, _ = clamp_torques(th, tk, lim_h, lim_k)
-            applied = io.actuate(th, tk)
-            if rec is not None:
-                rec.add(s, applied, (fx, fz), Phase.STAND)
-            io.advance()
-            s = io.sense()
-            failure = self._stance_failure(s, foothold)
+        failure, kin = self._stance_check(s, foothold)
+        for _ in range(round(duration / self.dt)):
             if failure is None:
                 g = self.ground(s.x)
                 if g is not None and s.z - g < cfg.fall_height:
                     failure = Failure.FELL
             if failure is not None:
                 return failure, s, rec.trajectory() if rec is not None else None
-        return None, s, rec.trajectory() if rec is not None else None
+            fx = -cfg.stand_kp * (s.x - foothold[0]) - cfg.stand_kd * s.vx
+            fz = weight + cfg.stand_kp * (height - s.z + foothold[1]) - cfg.stand_kd * s.vz
+            if fz < 0.0:
+                fz = 0.0
+            th, tk = stance_torques(kin[2:], fx, fz)
+            th, tk, _ = clamp_torques(th, tk, lim_h, lim_k)
+            applied = io.actuate(th, tk)
+            if rec is not None:
+                rec.add(s, applied, (fx, fz), Phase.STAND)
+            io.advance()
+            s = io.sense()
+            failure, kin = self._stance_check(s, foothold)
+        return failure, s, rec.trajectory() if rec is not None else None

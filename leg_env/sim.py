@@ -15,6 +15,7 @@ The model is generated with :class:`mujoco.MjSpec` from :class:`RobotParams` and
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -60,6 +61,14 @@ def build_spec(robot: RobotParams, terrain: Terrain, timestep: float) -> mujoco.
 
 def _add_terrain(spec: mujoco.MjSpec, terrain: Terrain, lower: float) -> None:
     world = spec.worldbody
+    sky = spec.add_texture()
+    sky.name = "sky"
+    sky.type = mujoco.mjtTexture.mjTEXTURE_SKYBOX
+    sky.builtin = mujoco.mjtBuiltin.mjBUILTIN_GRADIENT
+    sky.rgb1 = [0.75, 0.85, 0.95]
+    sky.rgb2 = [0.35, 0.45, 0.6]
+    sky.width = sky.height = 256
+    spec.visual.headlight.ambient = [0.35, 0.35, 0.35]
     light = world.add_light()
     light.pos = [0.5, -1.0, 2.5]
     light.dir = [0.0, 0.4, -1.0]
@@ -217,6 +226,7 @@ class MujocoIO:
         self._qvel = self.data.qvel
         self._ctrl = self.data.ctrl
         self._sensordata = self.data.sensordata
+        self.advance = functools.partial(mujoco.mj_step, self.model, self.data)
 
     def reset(self, qpos: np.ndarray) -> Sensors:
         """Put the robot at ``qpos`` [x, z, hip, knee] at rest; time restarts at 0."""
@@ -228,8 +238,9 @@ class MujocoIO:
     def sense(self) -> Sensors:
         x, z, q1, q2 = self._qpos.tolist()
         vx, vz, dq1, dq2 = self._qvel.tolist()
-        touch = bool(self._sensordata[0] > 0.0)
-        return Sensors(q1, q2, dq1, dq2, x, z, vx, vz, touch, self.data.time)
+        return Sensors(
+            q1, q2, dq1, dq2, x, z, vx, vz, self._sensordata.item(0) > 0.0, self.data.time
+        )
 
     def actuate(self, tau_hip: float, tau_knee: float) -> tuple[float, float]:
         """Command joint torques (N m); returns the torques applied after the limit clamp."""
@@ -242,7 +253,7 @@ class MujocoIO:
         return th, tk
 
     def advance(self) -> None:
-        """One control tick: one ``mj_step``."""
+        """One control tick: one ``mj_step`` (rebound in ``__init__`` to skip a Python frame)."""
         mujoco.mj_step(self.model, self.data)
 
     def contact_force(self) -> tuple[float, float]:

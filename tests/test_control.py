@@ -42,7 +42,8 @@ def test_stance_torques_match_vectorised_kinematics(robot, rng):
         q = np.array([rng.uniform(-1, 1), rng.uniform(0.3, 2.5)])
         f = rng.normal(0, 20, 2)
         np.testing.assert_allclose(
-            stance_torques(0.2, 0.2, q[0], q[1], f[0], f[1]), joint_torques(robot, q, f)
+            stance_torques(foot_jacobian(robot, q).ravel(), f[0], f[1]),
+            joint_torques(robot, q, f),
         )
         assert foot_jacobian(robot, q).shape == (2, 2)
 
@@ -77,7 +78,7 @@ def test_vertical_impulse_sets_takeoff_velocity_and_flight_time():
 
 
 def test_flight_time_to_lower_touchdown_is_ballistic():
-    robot, io, ctrl, foothold = standing("flat")
+    _robot, io, ctrl, foothold = standing("flat")
     res = ctrl.jump(io, vertical(20.0, -0.28), foothold)
     z0, v = res.takeoff.z, res.takeoff.vz
     # z0 + v t - g t^2 / 2 = 0.28 (the base when the foot at -0.28 touches z = 0)
@@ -123,7 +124,7 @@ def test_no_touchdown_bound():
 
 
 def test_recorded_grf_matches_command_in_stance():
-    robot, io, ctrl, foothold = standing("flat")
+    _robot, io, ctrl, foothold = standing("flat")
     res = ctrl.jump(io, vertical(20.0), foothold, record=True)
     tr = res.trajectory
     stance = tr.phase == 0

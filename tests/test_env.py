@@ -53,7 +53,7 @@ def test_reward_is_sum_of_terms():
 def test_info_keys_and_progress():
     env = gym.make("LegJump-v0", terrain="flat")
     env.reset(seed=0)
-    _, reward, terminated, _, info = env.step(HOP)
+    _, _reward, terminated, _, info = env.step(HOP)
     for key in (
         "is_success",
         "failure",
@@ -79,7 +79,7 @@ def test_same_seed_same_terrain_and_trajectory_bit_for_bit():
         out = [obs]
         infos = []
         for _ in range(2):
-            obs, r, te, tr, info = env.step(HOP)
+            obs, _r, te, tr, info = env.step(HOP)
             out.append(obs)
             infos.append(info)
             if te or tr:
@@ -171,7 +171,7 @@ def test_one_long_jump_reaches_flat_goal_and_settles():
     env = LegJumpEnv(terrain="flat")
     env.reset(seed=0)
     action = np.array([12] * 4 + [24] * 4 + [0.12, -0.27], np.float32)
-    _, reward, terminated, _, info = env.step(action)
+    _, _reward, terminated, _, info = env.step(action)
     assert terminated and info["is_success"] and info["failure"] is None
     assert 0.5 <= info["foothold"][0] <= 0.8
     assert info["reward_success"] == 10.0

@@ -1,0 +1,124 @@
+"""Env speed: jumps/s and physics ticks/s of LegJump-v0 next to Gymnasium's Hopper-v5.
+
+Both run in this process, one after the other, with valid random actions; the comparison is
+the real-time factor (simulated seconds per wall-clock second), so the different physics
+steps (1 ms here, 2 ms × frame_skip 4 for Hopper) do not bias it. Prints a table and writes
+``benchmarks/results/env_speed.json``.
+
+    python benchmarks/env_speed.py [--seconds 10]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import time
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+import leg_env  # noqa: F401  (registers LegJump-v0)
+
+OUT = Path(__file__).parent / "results" / "env_speed.json"
+
+
+def bench_legjump(seconds: float, seed: int) -> dict:
+    env = gym.make("LegJump-v0", terrain="flat").unwrapped
+    rng = np.random.default_rng(seed)
+    low, high = env.action_space.low, env.action_space.high
+    # a valid random jump: modest forces so most jumps land and episodes continue
+    scale = np.array([0.15] * 4 + [0.35] * 4 + [1.0, 1.0], np.float32)
+    env.reset(seed=seed)
+    jumps = ticks = 0
+    sim_time = 0.0
+    wall = 0.0
+    while wall < seconds:
+        a = (low + (high - low) * rng.random(10) * scale).astype(np.float32)
+        a[0:4] = rng.uniform(-0.15, 0.15, 4) * high[0:4]
+        a[8:10] = rng.uniform([-0.1, -0.3], [0.15, -0.22])
+        t_sim0 = env.io.data.time
+        t0 = time.perf_counter()
+        _, _, terminated, truncated, _ = env.step(a)
+        wall += time.perf_counter() - t0
+        dt_sim = env.io.data.time - t_sim0
+        sim_time += dt_sim
+        ticks += round(dt_sim / env.config.timestep)
+        jumps += 1
+        if terminated or truncated:
+            env.reset(seed=int(rng.integers(1 << 31)))
+    return {
+        "jumps_per_s": jumps / wall,
+        "ticks_per_s": ticks / wall,
+        "real_time_factor": sim_time / wall,
+        "us_per_tick": 1e6 * wall / ticks,
+        "mean_jump_duration_s": sim_time / jumps,
+        "jumps": jumps,
+    }
+
+
+def bench_hopper(seconds: float, seed: int) -> dict:
+    env = gym.make("Hopper-v5")
+    env.reset(seed=seed)
+    env.action_space.seed(seed)
+    dt = env.unwrapped.dt  # s of simulated time per env step
+    frame_skip = env.unwrapped.frame_skip
+    steps = 0
+    wall = 0.0
+    while wall < seconds:
+        a = env.action_space.sample()
+        t0 = time.perf_counter()
+        _, _, terminated, truncated, _ = env.step(a)
+        wall += time.perf_counter() - t0
+        steps += 1
+        if terminated or truncated:
+            env.reset()
+    return {
+        "env_steps_per_s": steps / wall,
+        "physics_steps_per_s": steps * frame_skip / wall,
+        "real_time_factor": steps * dt / wall,
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seconds", type=float, default=10.0, help="wall time per env (s)")
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args()
+    print(f"measuring LegJump-v0 and Hopper-v5, {args.seconds:.0f} s each ...", flush=True)
+    leg = bench_legjump(args.seconds, args.seed)
+    hop = bench_hopper(args.seconds, args.seed)
+    ratio = leg["real_time_factor"] / hop["real_time_factor"]
+    rows = [
+        ("LegJump-v0 jumps/s", f"{leg['jumps_per_s']:.0f}"),
+        ("LegJump-v0 physics ticks/s (1 kHz)", f"{leg['ticks_per_s']:.0f}"),
+        ("LegJump-v0 µs per tick", f"{leg['us_per_tick']:.1f}"),
+        ("LegJump-v0 real-time factor", f"{leg['real_time_factor']:.1f}"),
+        ("Hopper-v5 physics steps/s", f"{hop['physics_steps_per_s']:.0f}"),
+        ("Hopper-v5 real-time factor", f"{hop['real_time_factor']:.1f}"),
+        ("RTF ratio LegJump / Hopper (target >= 2)", f"{ratio:.2f}"),
+    ]
+    width = max(len(r[0]) for r in rows)
+    print(f"| {'metric'.ljust(width)} | value |\n|{'-' * (width + 2)}|-------|")
+    for name, value in rows:
+        print(f"| {name.ljust(width)} | {value} |")
+    OUT.parent.mkdir(parents=True, exist_ok=True)
+    OUT.write_text(
+        json.dumps(
+            {
+                "legjump": leg,
+                "hopper_v5": hop,
+                "rtf_ratio": ratio,
+                "python": platform.python_version(),
+                "machine": platform.machine(),
+                "seconds_per_env": args.seconds,
+            },
+            indent=2,
+        )
+    )
+    print(f"-> {OUT}")
+
+
+if __name__ == "__main__":
+    main()
