@@ -1,0 +1,248 @@
+"""Run a policy over an evaluation suite and summarise it (JSON, markdown table, PNG).
+
+The same code runs the planner, the random baseline and SB3 checkpoints (anything with SB3's
+``predict``). Episodes where the planner finds no plan at all are counted as ``no_plan``: the
+expert defines a suite's feasible subset, and ``success_rate_feasible`` is measured on it.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import multiprocessing as mp
+import time
+from collections import Counter
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from tqdm import tqdm
+
+from agents.policies import PolicyPredictor, make_policy
+from agents.suites import Suite
+from leg_env.env import LegJumpEnv
+from leg_env.terrain import Terrain
+
+Z_95 = 1.959964
+"""Two-sided 95 % normal quantile for the Wilson interval."""
+
+
+@dataclass(frozen=True)
+class EpisodeResult:
+    """One episode. Times in s, distances in m."""
+
+    index: int
+    terrain: str
+    success: bool
+    no_plan: bool
+    failure: str | None
+    jumps: int
+    reward: float
+    max_torque_ratio: float
+    clamped_fraction: float
+    landing_errors: list[float] = field(default_factory=list)
+    decision_times_s: list[float] = field(default_factory=list)
+
+
+def run_episode(
+    env: LegJumpEnv, policy: PolicyPredictor, terrain: Terrain, index: int, seed: int
+) -> EpisodeResult:
+    """Reset on ``terrain``, let ``policy`` act until the episode ends."""
+    obs, _ = env.reset(seed=seed, options={"terrain": terrain})
+    if hasattr(policy, "reseed"):
+        policy.reseed(seed)
+    state = None
+    start = True
+    decision, errors = [], []
+    total, peak, clamped, jumps = 0.0, 0.0, 0.0, 0
+    info: dict[str, Any] = {}
+    while True:
+        t0 = time.perf_counter()
+        action, state = policy.predict(obs, state, np.array([start]), deterministic=True)
+        decision.append(time.perf_counter() - t0)
+        if getattr(policy, "no_plan", False):
+            return EpisodeResult(
+                index, terrain.name, False, True, "no_plan", 0, 0.0, 0.0, 0.0, [], decision
+            )
+        start = False
+        planned = getattr(policy, "planned_foothold", None)
+        obs, reward, terminated, truncated, info = env.step(action)
+        jumps += 1
+        total += reward
+        peak = max(peak, info["max_torque_ratio"])
+        clamped = max(clamped, info["clamped_fraction"])
+        if planned is not None and info["failure"] is None:
+            errors.append(float(math.dist(planned, info["foothold"])))
+        if terminated or truncated:
+            break
+    failure = info["failure"] if not truncated or info["failure"] else "out_of_jumps"
+    if info["is_success"]:
+        failure = None
+    return EpisodeResult(
+        index,
+        terrain.name,
+        bool(info["is_success"]),
+        False,
+        failure,
+        jumps,
+        total,
+        peak,
+        clamped,
+        errors,
+        decision,
+    )
+
+
+# -- workers ----------------------------------------------------------------------------------
+
+_WORKER: dict[str, Any] = {}
+
+
+def _init_worker(policy_spec: str, env_kwargs: dict[str, Any], policy_options: dict) -> None:
+    env = LegJumpEnv(**env_kwargs)
+    _WORKER["env"] = env
+    _WORKER["policy"] = make_policy(policy_spec, env, **policy_options)
+
+
+def _run_index(args: tuple[Suite, int, int]) -> EpisodeResult:
+    suite, index, seed = args
+    return run_episode(_WORKER["env"], _WORKER["policy"], suite.terrain(index), index, seed)
+
+
+def evaluate(
+    policy_spec: str,
+    suite: Suite,
+    episodes: int | None = None,
+    jobs: int = 1,
+    seed: int = 0,
+    progress: bool = True,
+    env_kwargs: dict[str, Any] | None = None,
+    policy_options: dict[str, Any] | None = None,
+) -> dict[str, Any]:
+    """Evaluate ``policy_spec`` on the first ``episodes`` terrains of ``suite``.
+
+    Args:
+        policy_spec: see :func:`agents.policies.make_policy`.
+        suite: the terrains.
+        episodes: how many (default: all of the suite).
+        jobs: worker processes (episodes are independent; results do not depend on it).
+        seed: base seed of the env and policy per episode (episode i uses ``seed + i``).
+        progress: show a progress bar.
+        env_kwargs: extra :class:`LegJumpEnv` arguments.
+        policy_options: extra policy constructor arguments.
+
+    Returns:
+        The summary of :func:`summarise` with the per-episode results.
+    """
+    n = suite.n_terrains if episodes is None else episodes
+    if not 1 <= n <= suite.n_terrains:
+        raise ValueError(f"episodes must be in [1, {suite.n_terrains}], found {n}")
+    env_kwargs = dict(env_kwargs or {})
+    policy_options = dict(policy_options or {})
+    tasks = [(suite, i, seed + i) for i in range(n)]
+    bar = tqdm(total=n, desc=f"{policy_spec} on {suite.name}", disable=not progress, unit="ep")
+    results: list[EpisodeResult] = []
+    if jobs <= 1:
+        _init_worker(policy_spec, env_kwargs, policy_options)
+        for task in tasks:
+            results.append(_run_index(task))
+            bar.update()
+    else:
+        ctx = mp.get_context("spawn")
+        with ProcessPoolExecutor(
+            jobs, ctx, _init_worker, (policy_spec, env_kwargs, policy_options)
+        ) as pool:
+            for r in pool.map(_run_index, tasks):
+                results.append(r)
+                bar.update()
+    bar.close()
+    return summarise(policy_spec, suite.name, results)
+
+
+def wilson_interval(successes: int, n: int) -> tuple[float, float]:
+    """95 % Wilson score interval of a success rate."""
+    if n == 0:
+        return (0.0, 1.0)
+    p = successes / n
+    d = 1 + Z_95**2 / n
+    centre = (p + Z_95**2 / (2 * n)) / d
+    half = Z_95 * math.sqrt(p * (1 - p) / n + Z_95**2 / (4 * n * n)) / d
+    return (max(0.0, centre - half), min(1.0, centre + half))
+
+
+def _stats(values: list[float]) -> dict[str, float | None]:
+    if not values:
+        return {"median": None, "p95": None, "max": None}
+    a = np.asarray(values, dtype=float)
+    return {
+        "median": float(np.median(a)),
+        "p95": float(np.percentile(a, 95)),
+        "max": float(a.max()),
+    }
+
+
+def summarise(policy: str, suite: str, results: list[EpisodeResult]) -> dict[str, Any]:
+    """Aggregate episode results into the ``results.json`` structure."""
+    n = len(results)
+    successes = sum(r.success for r in results)
+    feasible = [r for r in results if not r.no_plan]
+    s_feasible = sum(r.success for r in feasible)
+    return {
+        "policy": policy,
+        "suite": suite,
+        "episodes": n,
+        "successes": successes,
+        "success_rate": successes / n if n else 0.0,
+        "success_ci95": list(wilson_interval(successes, n)),
+        "no_plan": n - len(feasible),
+        "success_rate_feasible": s_feasible / len(feasible) if feasible else None,
+        "success_ci95_feasible": list(wilson_interval(s_feasible, len(feasible))),
+        "jumps_used": _stats([float(r.jumps) for r in results if r.success]),
+        "landing_error_m": _stats([e for r in results for e in r.landing_errors]),
+        "max_torque_ratio": _stats([r.max_torque_ratio for r in feasible]),
+        "clamped_fraction": _stats([r.clamped_fraction for r in feasible]),
+        "decision_time_s": _stats([t for r in feasible for t in r.decision_times_s]),
+        "failures": dict(Counter(r.failure for r in results if not r.success)),
+        "per_episode": [asdict(r) for r in results],
+    }
+
+
+def markdown_table(summaries: list[dict[str, Any]]) -> str:
+    """One row per policy: the numbers a reader compares."""
+
+    def fmt(v, spec=".3f"):
+        return "–" if v is None else format(v, spec)
+
+    lines = [
+        "| policy | suite | episodes | success | 95 % CI | no plan | success (feasible) | "
+        "jumps (median) | landing error median (m) | torque ratio max | clamped max | "
+        "decision median / p95 (s) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for s in summaries:
+        lo, hi = s["success_ci95"]
+        dt = s["decision_time_s"]
+        lines.append(
+            f"| {s['policy']} | {s['suite']} | {s['episodes']} | {s['success_rate']:.2f} | "
+            f"[{lo:.2f}, {hi:.2f}] | {s['no_plan']} | {fmt(s['success_rate_feasible'], '.2f')} | "
+            f"{fmt(s['jumps_used']['median'], '.0f')} | {fmt(s['landing_error_m']['median'])} | "
+            f"{fmt(s['max_torque_ratio']['max'], '.2f')} | "
+            f"{fmt(s['clamped_fraction']['max'], '.2f')} | "
+            f"{fmt(dt['median'], '.4f')} / {fmt(dt['p95'], '.4f')} |"
+        )
+    return "\n".join(lines)
+
+
+def write_results(summary: dict[str, Any], out_dir: str | Path) -> dict[str, Path]:
+    """``results.json``, ``results.md`` and ``results.png`` in ``out_dir``."""
+    from agents.plot import plot_results
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = {"json": out / "results.json", "md": out / "results.md", "png": out / "results.png"}
+    paths["json"].write_text(json.dumps(summary, indent=2))
+    paths["md"].write_text(markdown_table([summary]) + "\n")
+    plot_results(summary, paths["png"])
+    return paths
