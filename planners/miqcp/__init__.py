@@ -1,0 +1,12 @@
+"""The paper's MIQCP jump planner (TOWR-like layout: a module per constraint group + builder).
+
+Modules: ``config`` (PlannerConfig), ``workspace`` (cells of Ω), ``torque`` (X_d SDP, cache,
+polygons), ``stance`` (Bézier dynamics), ``flight`` (McCormick, piecewise T²), ``footholds``
+(Ξ, friction), ``builder`` (assembly with Parameters), ``solvers``, ``planner``.
+"""
+
+from planners.miqcp.config import PlannerConfig, load_planner_config
+from planners.miqcp.planner import MiqcpPlanner
+from planners.miqcp.solvers import SolverUnavailable
+
+__all__ = ["MiqcpPlanner", "PlannerConfig", "SolverUnavailable", "load_planner_config"]

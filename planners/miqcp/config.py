@@ -1,0 +1,158 @@
+"""Planner settings (``configs/planner/miqcp.yaml``), one frozen dataclass.
+
+Every resolution and the solver are read from the YAML file; :func:`load_planner_config`
+accepts overrides (``{"n_r": 4}``) so benchmarks and the ``--set`` CLI option change one value
+without editing the file. Speed/quality trade-offs are stated per field.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from leg_env.config import ConfigError, config_dir, from_dict, load_yaml
+
+SOLVERS = ("HIGHS", "SCIP", "GUROBI", "CPLEX", "MOSEK")
+TORQUE_MODELS = ("polygon", "quadratic")
+
+
+@dataclass(frozen=True)
+class PlannerConfig:
+    """Resolutions, ranges and solver of the MIQCP planner.
+
+    Attributes:
+        n_r: radial cells of Ω. More cells: tighter torque bounds, more binaries.
+        n_theta: angular cells of Ω.
+        sdp_points: points per cell at which X_d ⪰ J Jᵀ is imposed; 0 means the cell's vertices
+            (the paper's choice, Fig. 4), n > vertices adds interior grid points.
+        n_t: CoM/GRF samples per stance at equal phases including touchdown and take-off.
+        refine_factor: candidate samples per interval between two ``n_t`` samples; the torque
+            refinement switches them on only where the dense check fails.
+        dense_check: instants per stance where true torques and Ω are re-checked.
+        mccormick_v: intervals of each take-off velocity axis in the McCormick grid.
+        mccormick_t: intervals of the flight time (McCormick grid and piecewise-affine T²).
+        flight_time: range (s) of the flight time.
+        takeoff_vx: range (m/s) of the take-off velocity, x.
+        takeoff_vz: range (m/s) of the take-off velocity, z.
+        max_jumps: largest number of jumps the fewest-jumps mode tries.
+        standing_height: CoM height (m) above the foothold when at rest at the start.
+        edge_margin: distance (m) footholds keep from segment ends.
+        solver: HIGHS, SCIP, GUROBI, CPLEX or MOSEK.
+        torque_model: ``polygon`` (inscribed n-gon: a MILP) or ``quadratic`` (the paper's
+            FᵀX_dF ≤ τ²: needs SCIP, Gurobi, CPLEX or MOSEK).
+        polygon_sides: sides of the inscribed n-gon; the bound loses 1 - cos(π/n) of τ_max.
+        relax_cells: solve with the hull of the cells first and restore the exact cell
+            disjunction only where a sample fails the check (exact, faster).
+        max_rounds: cap on relax-and-check and refinement rounds.
+        torque_tighten: factor on the torque bound when a dense violation is found at an
+            instant whose nearest candidate sample is already enforced.
+        mip_gap: relative MIP gap accepted as optimal.
+        time_limit_s: limit (s) per solver call.
+        highs_options: options passed verbatim to HiGHS.
+    """
+
+    n_r: int = 3
+    n_theta: int = 5
+    sdp_points: int = 0
+    n_t: int = 3
+    refine_factor: int = 2
+    dense_check: int = 41
+    mccormick_v: int = 8
+    mccormick_t: int = 8
+    flight_time: tuple[float, float] = (0.05, 0.8)
+    takeoff_vx: tuple[float, float] = (-1.5, 3.5)
+    takeoff_vz: tuple[float, float] = (-1.0, 4.5)
+    max_jumps: int = 3
+    standing_height: float = 0.25
+    edge_margin: float = 0.02
+    solver: str = "HIGHS"
+    torque_model: str = "polygon"
+    polygon_sides: int = 16
+    relax_cells: bool = True
+    max_rounds: int = 30
+    torque_tighten: float = 0.97
+    mip_gap: float = 1e-4
+    time_limit_s: float = 120.0
+    highs_options: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        for name in ("n_r", "n_theta", "mccormick_v", "mccormick_t", "max_jumps"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"{name} must be >= 1, found {getattr(self, name)}")
+        if self.n_t < 2:
+            raise ValueError(f"n_t must be >= 2 (touchdown and take-off), found {self.n_t}")
+        if self.refine_factor < 1:
+            raise ValueError(f"refine_factor must be >= 1, found {self.refine_factor}")
+        if self.sdp_points < 0:
+            raise ValueError(f"sdp_points must be >= 0, found {self.sdp_points}")
+        if self.dense_check < 3:
+            raise ValueError(f"dense_check must be >= 3, found {self.dense_check}")
+        for name in ("flight_time", "takeoff_vx", "takeoff_vz"):
+            lo, hi = getattr(self, name)
+            if not lo < hi:
+                raise ValueError(f"{name} needs lower < upper, found [{lo}, {hi}]")
+        if self.flight_time[0] <= 0:
+            raise ValueError(f"flight_time must be > 0 s, found {list(self.flight_time)}")
+        if self.solver.upper() not in SOLVERS:
+            raise ValueError(f"solver must be one of {list(SOLVERS)}, found {self.solver!r}")
+        if self.torque_model not in TORQUE_MODELS:
+            raise ValueError(
+                f"torque_model must be one of {list(TORQUE_MODELS)}, found {self.torque_model!r}"
+            )
+        if self.torque_model == "quadratic" and self.solver.upper() == "HIGHS":
+            raise ValueError(
+                "torque_model 'quadratic' needs a MIQCP solver (SCIP, GUROBI, CPLEX, MOSEK); "
+                "HIGHS solves the 'polygon' MILP only"
+            )
+        if self.polygon_sides < 3:
+            raise ValueError(f"polygon_sides must be >= 3, found {self.polygon_sides}")
+        if not 0 < self.torque_tighten < 1:
+            raise ValueError(f"torque_tighten must be in (0, 1), found {self.torque_tighten}")
+        if self.standing_height <= 0 or self.edge_margin < 0:
+            raise ValueError(
+                f"standing_height must be > 0 and edge_margin >= 0, found "
+                f"{self.standing_height}, {self.edge_margin}"
+            )
+
+    @property
+    def n_candidates(self) -> int:
+        """Candidate samples per stance: the ``n_t`` samples and the refinement ones between."""
+        return (self.n_t - 1) * self.refine_factor + 1
+
+
+def _parse_override(value: Any) -> Any:
+    """``--set key=value`` strings are YAML scalars or lists (``[0.1, 0.5]``)."""
+    import yaml
+
+    return yaml.safe_load(value) if isinstance(value, str) else value
+
+
+def load_planner_config(
+    path: str | Path | None = None, overrides: dict[str, Any] | None = None
+) -> PlannerConfig:
+    """Read ``configs/planner/miqcp.yaml`` (or ``path``) and apply ``overrides``.
+
+    Raises:
+        ConfigError: on an unknown key (in the file or the overrides) or a bad value.
+    """
+    path = Path(path) if path is not None else config_dir() / "planner" / "miqcp.yaml"
+    data = load_yaml(path)
+    for key, value in (overrides or {}).items():
+        if key == "highs_options" or key.startswith("highs_options."):
+            sub = dict(data.get("highs_options") or {})
+            if key == "highs_options":
+                sub = dict(_parse_override(value))
+            else:
+                sub[key.split(".", 1)[1]] = _parse_override(value)
+            data["highs_options"] = sub
+            continue
+        if key not in PlannerConfig.__dataclass_fields__:
+            raise ConfigError(
+                f"override {key!r}: unknown key; valid keys are "
+                f"{sorted(PlannerConfig.__dataclass_fields__)}"
+            )
+        data[key] = _parse_override(value)
+    if isinstance(data.get("solver"), str):
+        data["solver"] = data["solver"].upper()
+    return from_dict(PlannerConfig, data, str(path))

@@ -1,0 +1,71 @@
+"""Solver selection and options: HiGHS and SCIP (open source), Gurobi, CPLEX, MOSEK if installed.
+
+The size-limited pip licences of Gurobi (2000 rows) and CPLEX Community Edition (1000 rows) do
+not fit most of these models; when such a solver fails, the error says so with the model size
+instead of cvxpy's generic "solver failed".
+"""
+
+from __future__ import annotations
+
+import cvxpy as cp
+
+from planners.miqcp.config import PlannerConfig
+
+PACKAGES = {
+    "HIGHS": "highspy",
+    "SCIP": "pyscipopt",
+    "GUROBI": "gurobipy",
+    "CPLEX": "cplex",
+    "MOSEK": "mosek",
+}
+SIZE_LIMITS = {"GUROBI": 2000, "CPLEX": 1000}
+"""Rows allowed by the free pip licences."""
+
+
+class SolverUnavailable(RuntimeError):
+    """The configured solver is not installed (the message names the package)."""
+
+
+def check_solver(name: str) -> None:
+    if name not in cp.installed_solvers():
+        raise SolverUnavailable(
+            f"solver {name} is not installed: pip install {PACKAGES.get(name, name.lower())} "
+            f"(installed: {', '.join(cp.installed_solvers())})"
+        )
+
+
+def solver_options(cfg: PlannerConfig) -> dict:
+    """cvxpy ``solve`` keyword arguments for the configured solver."""
+    gap, tl = cfg.mip_gap, cfg.time_limit_s
+    name = cfg.solver
+    if name == "HIGHS":
+        return {"mip_rel_gap": gap, "time_limit": tl, **cfg.highs_options}
+    if name == "SCIP":
+        return {"scip_params": {"limits/gap": gap, "limits/time": tl}}
+    if name == "GUROBI":
+        return {"MIPGap": gap, "TimeLimit": tl}
+    if name == "CPLEX":
+        return {"cplex_params": {"mip.tolerances.mipgap": gap, "timelimit": tl}}
+    return {"mosek_params": {"MSK_DPAR_MIO_TOL_REL_GAP": gap, "MSK_DPAR_OPTIMIZER_MAX_TIME": tl}}
+
+
+def n_rows(problem: cp.Problem) -> int:
+    m = problem.size_metrics
+    return int(m.num_scalar_eq_constr + m.num_scalar_leq_constr)
+
+
+def solve(problem: cp.Problem, cfg: PlannerConfig) -> str:
+    """Solve; returns cvxpy's status. Raises with the model size when a solver fails."""
+    try:
+        problem.solve(solver=cfg.solver, **solver_options(cfg))
+    except cp.SolverError as exc:
+        rows = n_rows(problem)
+        limit = SIZE_LIMITS.get(cfg.solver)
+        hint = (
+            f"; the model has {rows} rows, over the {limit}-row limit of {cfg.solver}'s free "
+            f"licence — use HIGHS or SCIP"
+            if limit is not None and rows > limit
+            else ""
+        )
+        raise RuntimeError(f"solver {cfg.solver} failed: {exc}{hint}") from exc
+    return problem.status

@@ -1,0 +1,367 @@
+"""The planner's result (:class:`Plan`), its JSON (DESIGN.md "Plan") and :func:`check_plan`.
+
+``check_plan`` re-evaluates a plan without the optimizer: it integrates the point-mass dynamics
+from the GRF with :mod:`leg_env.bezier` (the env's integrator), the ballistic flights in closed
+form, and computes true joint torques by inverse kinematics at dense instants of every stance.
+Each check names the approximation of the planner it re-verifies.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from leg_env import bezier
+from leg_env.action import ActionBounds, JumpAction, load_action_bounds
+from leg_env.robot import (
+    GRAVITY,
+    RobotParams,
+    inverse_kinematics,
+    joint_torques,
+    torque_ratio,
+    workspace_margin,
+)
+from leg_env.terrain import Terrain
+
+STATUSES = ("optimal", "feasible", "infeasible", "time_limit", "error")
+TOL_STATE = 1e-6
+"""m, m/s: integrated and planned states must agree to this (rounding only)."""
+TOL_SURFACE = 1e-6
+"""m: footholds on their segment line."""
+TOL_WORKSPACE = 1e-7
+"""m: workspace margin accepted as inside Ω."""
+TOL_TORQUE = 1e-6
+"""Accepted excess of the true torque ratio over 1."""
+TOL_FORCE = 1e-6
+"""N: friction-cone and unilateral slack."""
+DENSE_INSTANTS = 201
+"""Instants per stance at which check_plan evaluates torques, Ω and friction."""
+
+
+def _vec(v: Any) -> tuple[float, float]:
+    return (float(v[0]), float(v[1]))
+
+
+@dataclass(frozen=True)
+class TouchdownState:
+    """State at a touchdown, the start of a stance (world frame).
+
+    Attributes:
+        foothold: foot-centre position (m) on the terrain.
+        segment: index of the terrain segment under the foot.
+        com: CoM position (m).
+        com_vel: CoM velocity (m/s).
+    """
+
+    foothold: tuple[float, float]
+    segment: int
+    com: tuple[float, float]
+    com_vel: tuple[float, float]
+
+    @classmethod
+    def at_rest(cls, terrain: Terrain, standing_height: float) -> TouchdownState:
+        """Standing still on ``terrain.start`` with the CoM ``standing_height`` (m) above."""
+        x = terrain.start
+        z = terrain.start_height
+        return cls((x, z), terrain.segment_at(x), (x, z + standing_height), (0.0, 0.0))  # type: ignore[arg-type]
+
+
+@dataclass(frozen=True)
+class PlanJump:
+    """One jump: stance on ``foothold`` then flight (DESIGN.md "Plan" field names)."""
+
+    segment: int
+    foothold: tuple[float, float]
+    stance_time: float
+    com_touchdown: tuple[float, float]
+    vel_touchdown: tuple[float, float]
+    grf_x: tuple[float, ...]
+    grf_z: tuple[float, ...]
+    com_takeoff: tuple[float, float]
+    vel_takeoff: tuple[float, float]
+    flight_time: float
+    com_landing: tuple[float, float]
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "segment": self.segment,
+            "foothold": list(self.foothold),
+            "stance_time": self.stance_time,
+            "com_touchdown": list(self.com_touchdown),
+            "vel_touchdown": list(self.vel_touchdown),
+            "grf_x": list(self.grf_x),
+            "grf_z": list(self.grf_z),
+            "com_takeoff": list(self.com_takeoff),
+            "vel_takeoff": list(self.vel_takeoff),
+            "flight_time": self.flight_time,
+            "com_landing": list(self.com_landing),
+        }
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> PlanJump:
+        return cls(
+            segment=int(d["segment"]),
+            foothold=_vec(d["foothold"]),
+            stance_time=float(d["stance_time"]),
+            com_touchdown=_vec(d["com_touchdown"]),
+            vel_touchdown=_vec(d["vel_touchdown"]),
+            grf_x=tuple(float(v) for v in d["grf_x"]),
+            grf_z=tuple(float(v) for v in d["grf_z"]),
+            com_takeoff=_vec(d["com_takeoff"]),
+            vel_takeoff=_vec(d["vel_takeoff"]),
+            flight_time=float(d["flight_time"]),
+            com_landing=_vec(d["com_landing"]),
+        )
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A jump plan and how it was obtained.
+
+    Attributes:
+        status: one of :data:`STATUSES`; ``infeasible`` plans have no jumps.
+        solver: solver name (``HIGHS``, ``SCIP``, ...).
+        solve_time_s: wall time (s) in solver calls, all rounds.
+        build_time_s: wall time (s) building and compiling models (0 when reused).
+        objective: GRF impulse Σ (T/6)(|a_x| + a_z) (N s), or None.
+        robot: the robot parameters as a dict (file-edge form).
+        terrain: the terrain as a dict.
+        jumps: the jumps in order.
+        final: ``{"segment": i, "foothold": [x, z]}`` of the last landing, or None.
+        stats: solve statistics: ``mip_gap``, ``n_variables``, ``n_binaries``,
+            ``n_constraints``, ``rounds``, ``message`` (why infeasible, when known).
+    """
+
+    status: str
+    solver: str
+    solve_time_s: float
+    build_time_s: float
+    objective: float | None
+    robot: dict[str, Any]
+    terrain: dict[str, Any]
+    jumps: tuple[PlanJump, ...] = ()
+    final: dict[str, Any] | None = None
+    stats: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if self.status not in STATUSES:
+            raise ValueError(f"status must be one of {list(STATUSES)}, found {self.status!r}")
+
+    @property
+    def feasible(self) -> bool:
+        return self.status in ("optimal", "feasible")
+
+    @property
+    def message(self) -> str:
+        return str(self.stats.get("message", ""))
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "status": self.status,
+            "solver": self.solver,
+            "solve_time_s": self.solve_time_s,
+            "build_time_s": self.build_time_s,
+            "objective": self.objective,
+            "robot": self.robot,
+            "terrain": self.terrain,
+            "jumps": [j.to_dict() for j in self.jumps],
+            "final": self.final,
+            "stats": self.stats,
+        }
+
+    def to_json(self, indent: int | None = None) -> str:
+        return json.dumps(self.to_dict(), indent=indent)
+
+    @classmethod
+    def from_json(cls, text: str) -> Plan:
+        d = json.loads(text)
+        final = d.get("final")
+        if final is not None:
+            final = {"segment": int(final["segment"]), "foothold": list(final["foothold"])}
+        return cls(
+            status=d["status"],
+            solver=d["solver"],
+            solve_time_s=float(d["solve_time_s"]),
+            build_time_s=float(d["build_time_s"]),
+            objective=None if d["objective"] is None else float(d["objective"]),
+            robot=d["robot"],
+            terrain=d["terrain"],
+            jumps=tuple(PlanJump.from_dict(j) for j in d["jumps"]),
+            final=final,
+            stats=dict(d.get("stats", {})),
+        )
+
+    def actions(self) -> list[JumpAction]:
+        """Per-jump env actions; foot_target = next foothold - planned landing CoM."""
+        out = []
+        for i, j in enumerate(self.jumps):
+            nxt = self.jumps[i + 1].foothold if i + 1 < len(self.jumps) else self.final["foothold"]  # type: ignore[index]
+            target = (nxt[0] - j.com_landing[0], nxt[1] - j.com_landing[1])
+            out.append(JumpAction(tuple(j.grf_x[1:5]), tuple(j.grf_z[1:5]), target))  # type: ignore[arg-type]
+        return out
+
+
+# --- check ------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class PlanCheck:
+    """Result of :func:`check_plan`.
+
+    Attributes:
+        ok: no violation.
+        violations: one line per violated check, naming the jump and the quantity.
+        worst_torque_ratio: max over dense stance instants of max_i |τ_i|/τ_max,i.
+        torque_ratio: per jump, the (times s, ratios) at the dense instants.
+    """
+
+    ok: bool
+    violations: tuple[str, ...]
+    worst_torque_ratio: float
+    torque_ratio: tuple[tuple[np.ndarray, np.ndarray], ...] = ()
+
+
+def stance_profile(
+    robot: RobotParams, jump: PlanJump, times: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """CoM (n, 2), velocity (n, 2) and GRF (n, 2) at ``times`` (s) of the stance, integrated
+    with :mod:`leg_env.bezier` from the plan's touchdown state."""
+    t_st = jump.stance_time
+    acc = np.stack([np.asarray(jump.grf_x), np.asarray(jump.grf_z)]) / robot.mass
+    acc[1] -= GRAVITY
+    vel = bezier.integrate(acc, t_st, np.asarray(jump.vel_touchdown))
+    pos = bezier.integrate(vel, t_st, np.asarray(jump.com_touchdown))
+    f = np.stack([bezier.evaluate(c, times, t_st) for c in (jump.grf_x, jump.grf_z)], -1)
+    v = np.stack([bezier.evaluate(c, times, t_st) for c in vel], -1)
+    p = np.stack([bezier.evaluate(c, times, t_st) for c in pos], -1)
+    return p, v, f
+
+
+def check_plan(
+    plan: Plan,
+    robot: RobotParams,
+    terrain: Terrain,
+    bounds: ActionBounds | None = None,
+    start: TouchdownState | None = None,
+) -> PlanCheck:
+    """Re-verify ``plan`` with exact kinematics and dynamics.
+
+    Checks (and the planner approximation each one re-verifies): take-off states from the GRF
+    (none: exact linear maps); landing from the ballistic flight (McCormick envelope, piecewise
+    T²); continuity flight → stance; footholds on their segments and the last one in the goal
+    (big-M of Ξ); p in Ω at dense instants and at the last touchdown (cells at samples only);
+    true torque ratio ≤ 1 at dense instants (X_d bound at samples only, 2-norm bound); friction
+    cone and F_n ≥ 0 at dense instants; actions inside the env's action box; the first touchdown
+    equals ``start`` when given.
+    """
+    bounds = bounds or load_action_bounds()
+    bad: list[str] = []
+    worst = 0.0
+    ratios = []
+    if not plan.feasible:
+        return PlanCheck(False, (f"plan status is {plan.status!r}",), math.nan)
+    if not plan.jumps or plan.final is None:
+        return PlanCheck(False, ("plan has no jumps or no final foothold",), math.nan)
+    mu = robot.friction
+    if start is not None:
+        j0 = plan.jumps[0]
+        for name, a, b in (
+            ("foothold", j0.foothold, start.foothold),
+            ("com_touchdown", j0.com_touchdown, start.com),
+            ("vel_touchdown", j0.vel_touchdown, start.com_vel),
+        ):
+            if np.max(np.abs(np.subtract(a, b))) > TOL_STATE:
+                bad.append(f"jump 0: {name} {list(a)} differs from the start state {list(b)}")
+
+    def on_segment(where: str, seg: int, foot) -> None:
+        if not 0 <= seg < len(terrain.segments):
+            bad.append(f"{where}: segment {seg} does not exist")
+            return
+        s = terrain.segments[seg]
+        if not s.contains(foot[0], TOL_SURFACE):
+            bad.append(f"{where}: foothold x={foot[0]:.4f} off segment {seg} [{s.x0}, {s.x1}]")
+        if abs(s.height_at(foot[0]) - foot[1]) > TOL_SURFACE:
+            bad.append(
+                f"{where}: foothold z={foot[1]:.5f} not on segment {seg} "
+                f"(z={s.height_at(foot[0]):.5f})"
+            )
+
+    for i, j in enumerate(plan.jumps):
+        where = f"jump {i}"
+        on_segment(where, j.segment, j.foothold)
+        if len(j.grf_x) != 6 or len(j.grf_z) != 6:
+            bad.append(f"{where}: expected 6 GRF coefficients per axis")
+            continue
+        if j.grf_x[0] != 0 or j.grf_x[5] != 0 or j.grf_z[5] != 0:
+            bad.append(f"{where}: fixed coefficients grf_x[0], grf_x[5], grf_z[5] must be 0")
+        if abs(j.grf_z[0] - robot.weight) > 1e-9:
+            bad.append(f"{where}: grf_z[0]={j.grf_z[0]} must be m·g = {robot.weight}")
+        free = np.array([*j.grf_x[1:5], *j.grf_z[1:5]])
+        lo, hi = bounds.low[:8], bounds.high[:8]
+        if np.any(free < lo - 1e-6) or np.any(free > hi + 1e-6):
+            bad.append(f"{where}: GRF coefficients outside the action box ±{bounds.f_max} N")
+        times = np.linspace(0, j.stance_time, DENSE_INSTANTS)
+        p, v, f = stance_profile(robot, j, times)
+        if np.max(np.abs(p[-1] - j.com_takeoff)) > TOL_STATE:
+            bad.append(f"{where}: integrated take-off CoM {p[-1].tolist()} != {j.com_takeoff}")
+        if np.max(np.abs(v[-1] - j.vel_takeoff)) > TOL_STATE:
+            bad.append(f"{where}: integrated take-off velocity {v[-1].tolist()} != {j.vel_takeoff}")
+        tf = j.flight_time
+        land = np.array(j.com_takeoff) + np.array(j.vel_takeoff) * tf
+        land[1] -= GRAVITY * tf**2 / 2
+        if tf < 0 or np.max(np.abs(land - j.com_landing)) > TOL_STATE:
+            bad.append(f"{where}: ballistic landing {land.tolist()} != planned {j.com_landing}")
+        if i + 1 < len(plan.jumps):
+            nxt = plan.jumps[i + 1]
+            v_land = np.array([j.vel_takeoff[0], j.vel_takeoff[1] - GRAVITY * tf])
+            if np.max(np.abs(np.array(nxt.com_touchdown) - j.com_landing)) > TOL_STATE:
+                bad.append(f"jump {i + 1}: com_touchdown != landing of jump {i}")
+            if np.max(np.abs(np.array(nxt.vel_touchdown) - v_land)) > TOL_STATE:
+                bad.append(f"jump {i + 1}: vel_touchdown != landing velocity of jump {i}")
+        slope = terrain.slope_angle(j.segment) if 0 <= j.segment < len(terrain.segments) else 0
+        rel = p - np.array(j.foothold)
+        margin = workspace_margin(robot, rel, slope)
+        if margin.min() < -TOL_WORKSPACE:
+            k = int(np.argmin(margin))
+            bad.append(
+                f"{where}: CoM leaves the workspace at t={times[k]:.3f} s "
+                f"(margin {margin[k]:.4f} m)"
+            )
+            ratio = np.full(len(times), np.nan)
+        else:
+            q = inverse_kinematics(robot, -rel)
+            ratio = torque_ratio(robot, joint_torques(robot, q, f))
+            w = float(np.max(ratio))
+            worst = max(worst, w)
+            if w > 1 + TOL_TORQUE:
+                k = int(np.argmax(ratio))
+                bad.append(f"{where}: torque ratio {w:.3f} > 1 at t={times[k]:.3f} s")
+        ratios.append((times, ratio))
+        c, s = math.cos(slope), math.sin(slope)
+        ft, fn = f @ np.array([c, s]), f @ np.array([-s, c])
+        if np.min(fn) < -TOL_FORCE:
+            bad.append(f"{where}: normal force {np.min(fn):.3f} N < 0")
+        if np.max(np.abs(ft) - mu * fn) > TOL_FORCE:
+            bad.append(f"{where}: GRF outside the friction cone (μ={mu})")
+    # final landing
+    last = plan.jumps[-1]
+    foot = plan.final["foothold"]
+    seg = int(plan.final["segment"])
+    on_segment("final", seg, foot)
+    if not terrain.in_goal(foot[0]):
+        bad.append(f"final: foothold x={foot[0]:.4f} not in the goal {list(terrain.goal)}")
+    rel = np.array(last.com_landing) - np.array(foot)
+    slope = terrain.slope_angle(seg) if 0 <= seg < len(terrain.segments) else 0
+    if float(workspace_margin(robot, rel, slope)) < -TOL_WORKSPACE:
+        bad.append(f"final: touchdown CoM-foot {rel.tolist()} outside the workspace")
+    for i, a in enumerate(plan.actions()):
+        ft = np.array(a.foot_target)
+        lo = np.array([bounds.foot_target_x[0], bounds.foot_target_z[0]])
+        hi = np.array([bounds.foot_target_x[1], bounds.foot_target_z[1]])
+        if np.any(ft < lo - 1e-6) or np.any(ft > hi + 1e-6):
+            bad.append(f"jump {i}: foot_target {ft.tolist()} outside the action box")
+    return PlanCheck(not bad, tuple(bad), worst, tuple(ratios))
