@@ -1,0 +1,1 @@
+"""Subcommands of the ``legjump`` command line; each module exposes ``register(subparsers)``."""

@@ -1,0 +1,79 @@
+"""``legjump plan``: plan jumps over a terrain with the MIQCP planner.
+
+Exit status: 0 with a plan, 2 when the problem is infeasible (the message says why), 1 on a
+configuration error or a missing solver.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+EXIT_INFEASIBLE = 2
+
+
+def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Add the ``plan`` subcommand."""
+    p = subparsers.add_parser("plan", help="plan jumps to the goal with the MIQCP planner")
+    p.add_argument("--terrain", required=True, help="terrain YAML path or bundled name")
+    group = p.add_mutually_exclusive_group()
+    group.add_argument("--jumps", type=int, help="exactly N jumps")
+    group.add_argument("--max-jumps", type=int, help="fewest jumps up to N (default: config)")
+    p.add_argument("--solver", help="HIGHS, SCIP, GUROBI, CPLEX or MOSEK (default: config)")
+    p.add_argument("--json", action="store_true", help="print the plan JSON on stdout")
+    p.add_argument("--png", help="write a plot of the plan to this file")
+    p.add_argument("--robot", default=None, help="robot YAML (default configs/robot/leg.yaml)")
+    p.add_argument(
+        "--set", action="append", default=[], metavar="KEY=VALUE",
+        help="override a key of configs/planner/miqcp.yaml (repeatable)",
+    )  # fmt: skip
+    p.set_defaults(func=run)
+    return p
+
+
+def run(args: argparse.Namespace) -> int:
+    from leg_env.config import ConfigError
+    from leg_env.robot import load_robot
+    from leg_env.terrain import load_terrain
+    from planners import MiqcpPlanner, check_plan, load_planner_config
+    from planners.miqcp import SolverUnavailable
+    from planners.plot import plot_plan
+
+    overrides = {}
+    for item in args.set:
+        if "=" not in item:
+            print(f"--set {item!r}: expected KEY=VALUE", file=sys.stderr)
+            return 1
+        k, v = item.split("=", 1)
+        overrides[k.strip()] = v
+    if args.solver:
+        overrides["solver"] = args.solver.upper()
+    if args.max_jumps is not None:
+        overrides["max_jumps"] = args.max_jumps
+    try:
+        robot = load_robot(args.robot)
+        terrain = load_terrain(args.terrain)
+        cfg = load_planner_config(overrides=overrides)
+        print(f"planning {terrain.name} with {cfg.solver} ...", file=sys.stderr, flush=True)
+        planner = MiqcpPlanner(robot, terrain, cfg)
+        plan = planner.plan(n_jumps=args.jumps)
+    except (ConfigError, SolverUnavailable, ValueError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+    if args.json:
+        print(plan.to_json())
+    if not plan.feasible:
+        print(f"infeasible: {plan.message}", file=sys.stderr)
+        return EXIT_INFEASIBLE
+    chk = check_plan(plan, robot, terrain)
+    if not args.json:
+        segs = [j.segment for j in plan.jumps] + [plan.final["segment"]]  # type: ignore[index]
+        print(
+            f"{plan.status}: {len(plan.jumps)} jump(s) over segments {segs}, solve "
+            f"{plan.solve_time_s:.3f} s, build {plan.build_time_s:.3f} s, objective "
+            f"{plan.objective:.4f} N s, worst torque ratio {chk.worst_torque_ratio:.3f}"
+        )
+    if args.png:
+        plot_plan(plan, robot, terrain, args.png)
+        print(f"wrote {args.png}", file=sys.stderr)
+    return 0
