@@ -7,9 +7,25 @@ configuration error or a missing solver.
 from __future__ import annotations
 
 import argparse
+import contextlib
+import os
 import sys
 
 EXIT_INFEASIBLE = 2
+
+
+@contextlib.contextmanager
+def _stdout_to_stderr():
+    """Solver banners (HiGHS prints from C) must not mix into ``--json`` output."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    os.dup2(2, 1)
+    try:
+        yield
+    finally:
+        sys.stdout.flush()
+        os.dup2(saved, 1)
+        os.close(saved)
 
 
 def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -55,8 +71,9 @@ def run(args: argparse.Namespace) -> int:
         terrain = load_terrain(args.terrain)
         cfg = load_planner_config(overrides=overrides)
         print(f"planning {terrain.name} with {cfg.solver} ...", file=sys.stderr, flush=True)
-        planner = MiqcpPlanner(robot, terrain, cfg)
-        plan = planner.plan(n_jumps=args.jumps)
+        with _stdout_to_stderr():
+            planner = MiqcpPlanner(robot, terrain, cfg)
+            plan = planner.plan(n_jumps=args.jumps)
     except (ConfigError, SolverUnavailable, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1

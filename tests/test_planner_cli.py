@@ -1,0 +1,24 @@
+import json
+
+from agents.cli import main
+
+
+def test_plan_json_and_png(tmp_path, capfd):
+    png = tmp_path / "plan.png"
+    rc = main(["plan", "--terrain", "flat", "--jumps", "1", "--json", "--png", str(png)])
+    out = capfd.readouterr().out
+    assert rc == 0
+    assert json.loads(out)["status"] == "optimal"
+    assert png.stat().st_size > 1000
+
+
+def test_infeasible_exit_code(tmp_path, capfd):
+    terrain = tmp_path / "far.yaml"
+    terrain.write_text(
+        "name: far\nsegments:\n  - [[-0.5, 0.0], [2.5, 0.0]]\ngoal: [2.3, 2.45]\nstart: 0.0\n"
+    )
+    rc = main(["plan", "--terrain", str(terrain), "--jumps", "1", "--json"])
+    cap = capfd.readouterr()
+    assert rc == 2
+    assert json.loads(cap.out)["status"] == "infeasible"
+    assert "infeasible" in cap.err
