@@ -5,11 +5,11 @@ n_r: 3                    # radial cells of the workspace
 n_theta: 5                # angular cells of the workspace
 sdp_points: 0             # sample points per cell for X_d; 0 = the cell's vertices (paper)
 n_t: 3                    # CoM/GRF samples per stance (paper's N_t), at equal phases incl. ends
-refine_factor: 2          # extra candidate samples between two N_t samples for torque refinement
+refine_factor: 4          # extra candidate samples between two N_t samples (refinement)
 dense_check: 41           # instants per stance where true torques and workspace are checked
 mccormick_v: 1            # velocity intervals per axis; paper: 8. Measured on paper-2: 8 -> 48 s, 1 -> 0.8 s
                           # (objective 6.75 vs 6.92 N s after the exact polish): 1 is the default
-mccormick_t: 8            # flight-time intervals (McCormick grid and piecewise T^2)
+mccormick_t: 16           # flight-time intervals (McCormick grid, piecewise T^2); paper: 8
 flight_time: [0.05, 0.8]  # s, range of T_flt
 takeoff_vx: [-1.5, 3.5]   # m/s, range of the take-off velocity x (McCormick grid)
 takeoff_vz: [-1.0, 4.5]   # m/s, range of the take-off velocity z

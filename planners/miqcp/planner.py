@@ -48,6 +48,8 @@ _STATUS = {
     cp.INFEASIBLE_INACCURATE: "infeasible",
     cp.USER_LIMIT: "time_limit",
 }
+POLISH_SCALES = (1.0, 1.1, 0.9, 1.2, 0.8, 1.35, 0.7)
+"""Factors on the search's flight times tried by the exact-flight polish, in order."""
 TOL_CHECK = 1e-7
 """Slack (m, or normalised torque) accepted when testing a sample against a cell."""
 
@@ -202,17 +204,23 @@ class MiqcpPlanner:
         status, message = self._relax_check(search, run, hull, exact, kappa)
         if status != "ok":
             return stop(status, message.format(n=n))
-        t_flt = np.asarray(search.vars["flight_time"].value, dtype=float)
-        polish.params["flight_time"].value = t_flt
-        polish.params["flight_time_sq"].value = t_flt**2
-        # 2. polish with exact flight; relax-and-check, then dense refinement
+        t_search = np.asarray(search.vars["flight_time"].value, dtype=float)
+        # 2. polish with exact flight; relax-and-check, then dense refinement. The McCormick
+        # error can make T_search itself infeasible; nearby flight times are tried in turn.
+        scales = iter(POLISH_SCALES)
+        scale = next(scales)
         while rounds < cfg.max_rounds:
+            t_flt = np.clip(t_search * scale, *cfg.flight_time)
+            polish.params["flight_time"].value = t_flt
+            polish.params["flight_time_sq"].value = t_flt**2
             status, message = self._relax_check(polish, run, hull, exact, kappa)
+            if status == "infeasible" and (scale := next(scales, None)) is not None:
+                continue
             if status != "ok":
                 return stop(
                     status,
-                    f"{n} jump(s): the flight-time polish at T_flt={np.round(t_flt, 3).tolist()} "
-                    f"s failed ({message.format(n=n)})",
+                    f"{n} jump(s): the flight-time polish near T_flt="
+                    f"{np.round(t_search, 3).tolist()} s failed ({message.format(n=n)})",
                 )
             plan = self._extract(polish, start, build, solve_s, rounds)
             changed, kappa = self._refine(polish, plan, hull, exact, kappa)
