@@ -6,7 +6,7 @@ import argparse
 import importlib
 import sys
 
-COMMANDS = ("terrain", "rollout")
+COMMANDS = ("terrain", "rollout", "plan")
 """Subcommand modules in ``agents/commands``; each has ``register(subparsers)``."""
 
 

@@ -22,3 +22,9 @@ def flat():
 @pytest.fixture
 def rng():
     return np.random.default_rng(1234)
+
+
+@pytest.fixture(autouse=True, scope="session")
+def _cache(tmp_path_factory):
+    """SDP torque matrices are cached on disk; tests use a fresh cache of their own."""
+    os.environ.setdefault("LEGJUMP_CACHE", str(tmp_path_factory.mktemp("cache")))
