@@ -8,12 +8,12 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from leg_env.robot import GRAVITY, RobotParams  # noqa: E402
-from leg_env.terrain import Terrain  # noqa: E402
-from planners.plan import Plan, check_plan, stance_profile  # noqa: E402
+from leg_env.robot import GRAVITY, RobotParams
+from leg_env.terrain import Terrain
+from planners.plan import Plan, check_plan, stance_profile
 
 FLIGHT_POINTS = 60
 """Instants drawn per flight arc."""

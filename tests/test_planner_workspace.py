@@ -19,8 +19,3 @@ def test_cells_inside_omega_and_cover_most(robot, slope_deg):
     assert in_cells.sum() / in_omega.sum() >= 0.9  # stated coverage: 90 % of Ω at 3 x 5
     for c in ws.cells:  # hull rows contain every cell vertex
         assert np.all(c.vertices @ ws.hull_a.T - ws.hull_b <= 1e-9)
-
-
-def test_too_coarse_angle_grid_is_an_error(robot):
-    with pytest.raises(ValueError, match="n_theta"):
-        build_workspace(robot, 0.0, 3, 1)

@@ -21,7 +21,6 @@ refinement ones between), and the final touchdown. At each point p = CoM - footh
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import cvxpy as cp
@@ -33,7 +32,7 @@ from leg_env.terrain import Terrain
 from planners.miqcp.config import PlannerConfig
 from planners.miqcp.flight import flight_search
 from planners.miqcp.footholds import foothold_rows, friction_rows, standable
-from planners.miqcp.stance import StanceMatrices, stance_matrices
+from planners.miqcp.stance import stance_matrices
 from planners.miqcp.torque import bounding_matrices, polygon_rows
 from planners.miqcp.workspace import Workspace, build_workspace
 
@@ -311,7 +310,9 @@ def _cell_rows(robot, cfg, groups, points, pts, frc, xi, segs, seg_group, start_
             if len(pt.groups) == 1:
                 sel[g] = 1.0
             else:
-                sel[g] = cp.sum(xi[pt.jump - 1, [i for i, s in enumerate(segs) if seg_group[s] == g]])
+                sel[g] = cp.sum(
+                    xi[pt.jump - 1, [i for i, s in enumerate(segs) if seg_group[s] == g]]
+                )
         for g in pt.groups:
             ws = groups[g].workspace
             a, b = ws.hull_a, ws.hull_b
@@ -325,24 +326,19 @@ def _cell_rows(robot, cfg, groups, points, pts, frc, xi, segs, seg_group, start_
             for d, cell in enumerate(ws.cells):
                 m_d = np.maximum((box @ cell.a.T - cell.b).max(axis=0), 0.0)
                 m_in = np.maximum((union @ cell.a.T - cell.b).max(axis=0), 0.0)
-                rows.append(
-                    cell.a @ p <= cell.b + m_in * (1 - h[d]) + m_d * (1 - exact_on[idx])
-                )
+                rows.append(cell.a @ p <= cell.b + m_in * (1 - h[d]) + m_d * (1 - exact_on[idx]))
                 xd = groups[g].x[d]
                 if cfg.torque_model == "polygon":
                     c_mat, c0 = polygon_rows(xd, cfg.polygon_sides)
                     m_f = np.maximum((fbox @ c_mat.T).max(axis=0), 0.0)
                     rows.append(
-                        c_mat @ force
-                        <= c0 * kappa + m_f * (1 - h[d]) + m_f * (1 - exact_on[idx])
+                        c_mat @ force <= c0 * kappa + m_f * (1 - h[d]) + m_f * (1 - exact_on[idx])
                     )
                 else:
                     lower = np.linalg.cholesky(xd)
                     m_q = float(max(c @ xd @ c for c in fbox))
                     rows.append(
                         cp.sum_squares(lower.T @ force)
-                        <= params["kappa_sq"]
-                        + m_q * (1 - h[d])
-                        + m_q * (1 - exact_on[idx])
+                        <= params["kappa_sq"] + m_q * (1 - h[d]) + m_q * (1 - exact_on[idx])
                     )
     return rows, n_h

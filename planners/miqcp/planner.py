@@ -26,8 +26,14 @@ import numpy as np
 
 from leg_env.action import ActionBounds, load_action_bounds
 from leg_env.config import to_dict
-from leg_env.robot import GRAVITY, RobotParams, inverse_kinematics, joint_torques, torque_ratio
-from leg_env.robot import workspace_margin
+from leg_env.robot import (
+    GRAVITY,
+    RobotParams,
+    inverse_kinematics,
+    joint_torques,
+    torque_ratio,
+    workspace_margin,
+)
 from leg_env.terrain import Terrain
 from planners.miqcp.builder import (
     SLOPE_DECIMALS,
@@ -154,9 +160,7 @@ class MiqcpPlanner:
         assert result is not None
         stats = dict(result.stats)
         if not result.feasible and len(counts) > 1:
-            stats["message"] = (
-                f"no plan with 1 to {cfg.max_jumps} jumps: " + "; ".join(messages)
-            )
+            stats["message"] = f"no plan with 1 to {cfg.max_jumps} jumps: " + "; ".join(messages)
         return Plan(
             result.status,
             result.solver,
@@ -382,9 +386,17 @@ class MiqcpPlanner:
             land = p[0] + v[0] * tf - np.array([0.0, GRAVITY * tf**2 / 2])
             jumps.append(
                 PlanJump(
-                    segs[j], tuple(map(float, footholds[j])), ts, tuple(map(float, com)),
-                    tuple(map(float, vel)), gx, gz, tuple(map(float, p[0])),
-                    tuple(map(float, v[0])), tf, tuple(map(float, land)),
+                    segs[j],
+                    tuple(map(float, footholds[j])),
+                    ts,
+                    tuple(map(float, com)),
+                    tuple(map(float, vel)),
+                    gx,
+                    gz,
+                    tuple(map(float, p[0])),
+                    tuple(map(float, v[0])),
+                    tf,
+                    tuple(map(float, land)),
                 )  # fmt: skip
             )
             com, vel = land, v[0] - np.array([0.0, GRAVITY * tf])
