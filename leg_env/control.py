@@ -69,14 +69,21 @@ def clamp_torques(
 
 
 def stance_torques(
-    jacobian: tuple[float, float, float, float], fx: float, fz: float
+    jacobian: tuple[float, float, float, float],
+    fx: float,
+    fz: float,
+    roll: tuple[float, float] = (0.0, 0.0),
 ) -> tuple[float, float]:
-    """τ = Jᵀ F (N m) making the ground push on the robot with (fx, fz) (N).
+    """τ = J_cᵀ F (N m) making the ground push on the robot with (fx, fz) (N).
 
-    ``jacobian`` is ∂foot/∂q as (j11, j12, j21, j22); the paper's J = ∂p/∂q is its negative.
+    ``jacobian`` is ∂foot/∂q of the foot centre as (j11, j12, j21, j22). The ground pushes at
+    the contact point, one foot radius r below the centre along the surface normal; as the
+    shank turns, that point rolls, which adds r·t (t the surface tangent) to both columns of
+    the Jacobian. ``roll`` is r·t (m); (0, 0) gives the point-foot torques of the paper.
     """
     j11, j12, j21, j22 = jacobian
-    return -(j11 * fx + j21 * fz), -(j12 * fx + j22 * fz)
+    rf = roll[0] * fx + roll[1] * fz
+    return -(j11 * fx + j21 * fz) - rf, -(j12 * fx + j22 * fz) - rf
 
 
 def swing_target(
@@ -243,6 +250,13 @@ class JumpController:
             return Failure.KNEE_CONTACT
         return None
 
+    def rolling(self, foothold: tuple[float, float]) -> tuple[float, float]:
+        """r·t (m) of the surface under ``foothold``: see :func:`stance_torques`."""
+        i = self.terrain.segment_at(foothold[0])
+        angle = self.terrain.slope_angle(i) if i is not None else 0.0
+        r = self.robot.foot_radius
+        return r * math.cos(angle), r * math.sin(angle)
+
     def foot_position(self, s: Sensors) -> tuple[float, float]:
         """Foot centre, world frame (m)."""
         fx, fz = foot_state_scalar(
@@ -267,6 +281,8 @@ class JumpController:
         lim_h, lim_k = self._lim
         rec = _Recorder(io) if record else None
         fxs, fzs = self.stance_profile(action)
+        damping = self.robot.joint_damping
+        roll = self.rolling(foothold)
         clamped = 0
         peak = 0.0
         s = io.sense()
@@ -275,7 +291,9 @@ class JumpController:
             if failure is not None:
                 return self._result(failure, s, foothold, None, 0.0, peak, clamped, rec)
             fx, fz = fxs[k], fzs[k]
-            th, tk = stance_torques(kin[2:], fx, fz)
+            th, tk = stance_torques(kin[2:], fx, fz, roll)
+            th += damping * s.dq_hip  # viscous joint friction, compensated
+            tk += damping * s.dq_knee
             r = abs(th) / lim_h
             r2 = abs(tk) / lim_k
             if r2 > r:
@@ -384,6 +402,9 @@ class JumpController:
         cfg = self.cfg
         lim_h, lim_k = self._lim
         weight = self.robot.mass * GRAVITY
+        damping = self.robot.joint_damping
+        friction = cfg.stand_friction * self.robot.friction
+        roll = self.rolling(foothold)
         rec = _Recorder(io) if record else None
         s = io.sense()
         failure, kin = self._stance_check(s, foothold)
@@ -394,11 +415,18 @@ class JumpController:
                     failure = Failure.FELL
             if failure is not None:
                 return failure, s, rec.trajectory() if rec is not None else None
-            fx = -cfg.stand_kp * (s.x - foothold[0]) - cfg.stand_kd * s.vx
-            fz = weight + cfg.stand_kp * (height - s.z + foothold[1]) - cfg.stand_kd * s.vz
+            fx = -cfg.stand_kp_x * (s.x - foothold[0]) - cfg.stand_kd_x * s.vx
+            fz = weight + cfg.stand_kp_z * (height - s.z + foothold[1]) - cfg.stand_kd_z * s.vz
             if fz < 0.0:
                 fz = 0.0
-            th, tk = stance_torques(kin[2:], fx, fz)
+            limit = friction * fz  # stay inside the friction cone: braking, not slipping
+            if fx > limit:
+                fx = limit
+            elif fx < -limit:
+                fx = -limit
+            th, tk = stance_torques(kin[2:], fx, fz, roll)
+            th += damping * s.dq_hip
+            tk += damping * s.dq_knee
             th, tk, _ = clamp_torques(th, tk, lim_h, lim_k)
             applied = io.actuate(th, tk)
             if rec is not None:

@@ -18,8 +18,11 @@ class ControllerConfig:
     swing_kd: float
     swing_time: float
     swing_lift: float
-    stand_kp: float
-    stand_kd: float
+    stand_kp_x: float
+    stand_kd_x: float
+    stand_kp_z: float
+    stand_kd_z: float
+    stand_friction: float
     min_flight_time: float
     max_flight_time: float
     slip_limit: float

@@ -60,16 +60,22 @@ class TorqueLimit:
 
 @dataclass(frozen=True)
 class Workspace:
-    """The paper's workspace Ω, (3c)–(3d): radii (m) of ‖p‖ and the angle margin (deg)."""
+    """The paper's workspace Ω: radii (m) of ‖p‖ (3c), the angle margin (deg) (3d), and the
+    knee's clearance (m) above the surface, added to the thigh length in (3b)."""
 
     r_min: float
     r_max: float
     theta_offset_deg: float
+    knee_clearance: float = 0.0
 
     def __post_init__(self) -> None:
         if not 0 < self.r_min < self.r_max:
             raise ValueError(
                 f"workspace needs 0 < r_min < r_max, found r_min={self.r_min}, r_max={self.r_max}"
+            )
+        if self.knee_clearance < 0:
+            raise ValueError(
+                f"workspace.knee_clearance must be >= 0 m, found {self.knee_clearance}"
             )
         if not 0 <= self.theta_offset_deg < 90:
             raise ValueError(
@@ -283,6 +289,32 @@ def joint_torques(robot: RobotParams, q: np.ndarray, grf: np.ndarray) -> np.ndar
     return -np.einsum("...ji,...j->...i", jf, np.asarray(grf, dtype=float))
 
 
+def com_offset(robot: RobotParams, q: np.ndarray) -> np.ndarray:
+    """Whole-robot CoM minus the base origin (m) for joint angles ``q``.
+
+    The planner's point mass is the whole robot; the base carries all but the link masses
+    (:class:`LinkMasses`), so the CoM sits this far from the base: each link's mass at its
+    midpoint, the foot's at the foot centre. With no external horizontal force in flight, the
+    CoM — not the base — follows the ballistic path.
+    """
+    q = np.asarray(q, dtype=float)
+    lm = robot.link_masses
+    knee = knee_position(robot, q)
+    foot = forward_kinematics(robot, q)
+    moment = lm.thigh * knee / 2 + lm.shank * (knee + foot) / 2 + lm.foot * foot
+    return moment / robot.mass
+
+
+def com_state(
+    robot: RobotParams, q: np.ndarray, base: np.ndarray, dq: np.ndarray, base_vel: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Whole-robot CoM position (m) and velocity (m/s) from joint and base state."""
+    h = 1e-6  # rad; central difference of com_offset along dq
+    dq = np.asarray(dq, dtype=float)
+    rate = (com_offset(robot, q + h * dq) - com_offset(robot, q - h * dq)) / (2 * h)
+    return np.asarray(base) + com_offset(robot, q), np.asarray(base_vel) + rate
+
+
 def torque_ratio(robot: RobotParams, tau: np.ndarray) -> np.ndarray:
     """max over joints of |τ_i| / τ_max,i — 1.0 means a joint is at its limit."""
     return np.max(np.abs(np.asarray(tau)) / robot.tau_max, axis=-1)
@@ -301,9 +333,10 @@ def workspace_margin(robot: RobotParams, p: np.ndarray, slope_rad: float) -> np.
     tangent = np.array([c, s])
     normal = np.array([-s, c])
     r = np.linalg.norm(p, axis=-1)
-    # (3b): the knee would touch the surface at p_c, l_shank behind (backward knee) the foot.
+    # (3b): the knee would touch the surface at p_c, l_shank behind (backward knee) the foot;
+    # the clearance keeps it that much further off, room for the leg to give at a touchdown.
     p_c = -robot.knee_sign * robot.links.shank * tangent
-    knee_clear = np.linalg.norm(p - p_c, axis=-1) - robot.links.thigh
+    knee_clear = np.linalg.norm(p - p_c, axis=-1) - robot.links.thigh - ws.knee_clearance
     ang = np.arctan2(p @ normal, p @ tangent)  # arg p measured from the surface
     off = math.radians(ws.theta_offset_deg)
     rows = [

@@ -161,7 +161,7 @@ def _add_leg(spec: mujoco.MjSpec, robot: RobotParams) -> None:
         link = body.add_geom()
         link.name = name
         link.type = mujoco.mjtGeom.mjGEOM_CAPSULE
-        link.fromto = [0, 0, 0, 0, 0, -length + (robot.foot_radius if name == "shank" else 0)]
+        link.fromto = [0, 0, 0, 0, 0, -length]
         link.size = [0.008, 0, 0]
         link.mass = mass
         link.rgba = [0.8, 0.8, 0.85, 1.0]

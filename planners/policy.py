@@ -8,21 +8,74 @@ plan's next :class:`leg_env.action.JumpAction` as the flat action. Two modes:
 * ``replan`` — re-solve from every actual touchdown state with the number of jumps the last
   plan had left, on the already built problem (only its Parameters change); where that has no
   solution it tries fewest-jumps again, and where nothing is found it plays on the last plan.
+
+The planner's point mass is the whole robot, so the policy hands it the whole-robot CoM
+(:func:`leg_env.robot.com_offset`), not the base, and converts the planned landing back into a
+foot target relative to the *base* (leg-mass compensation): without it, the ~6 % of the mass
+in the leg shifts each landing by a centimetre or more. It also aims ``goal_margin`` inside the
+goal and keeps ``foot_target_margin`` inside the action box (``configs/planner/policy.yaml``).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import time
+from dataclasses import dataclass
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
+from leg_env.action import ActionBounds, JumpAction
+from leg_env.config import config_dir, from_dict, load_yaml
 from leg_env.env import LegJumpEnv
+from leg_env.robot import RobotParams, com_offset, com_state, inverse_kinematics
+from leg_env.terrain import Terrain
 from planners.miqcp import MiqcpPlanner, load_planner_config
 from planners.plan import Plan, TouchdownState
 
 MODES = ("replan", "open_loop")
+
+
+@dataclass(frozen=True)
+class PolicyConfig:
+    """Margins of :class:`PlannerPolicy` (``configs/planner/policy.yaml``), in m."""
+
+    goal_margin: float
+    foot_target_margin: float
+    friction_safety: float
+    compensation_iterations: int
+
+    def __post_init__(self) -> None:
+        if self.goal_margin < 0 or self.foot_target_margin < 0:
+            raise ValueError("goal_margin and foot_target_margin must be >= 0 m")
+        if not 0 < self.friction_safety <= 1:
+            raise ValueError(f"friction_safety must be in (0, 1], found {self.friction_safety}")
+        if self.compensation_iterations < 0:
+            raise ValueError("compensation_iterations must be >= 0")
+
+
+def load_policy_config() -> PolicyConfig:
+    path = config_dir() / "planner" / "policy.yaml"
+    return from_dict(PolicyConfig, load_yaml(path), str(path))
+
+
+def compensated_foot_target(
+    robot: RobotParams, com_landing: np.ndarray, foothold: np.ndarray, iterations: int
+) -> np.ndarray:
+    """Foot target relative to the base that puts the foot on ``foothold`` when the whole-robot
+    CoM is at ``com_landing``: solves f = foothold - com + com_offset(IK(f)) by fixed point."""
+    f = foothold - com_landing
+    for _ in range(iterations):
+        f = foothold - com_landing + com_offset(robot, inverse_kinematics(robot, f))
+    return f
+
+
+def _shrunk(bounds: ActionBounds, margin: float) -> ActionBounds:
+    (xl, xh), (zl, zh) = bounds.foot_target_x, bounds.foot_target_z
+    return dataclasses.replace(
+        bounds, foot_target_x=(xl + margin, xh - margin), foot_target_z=(zl + margin, zh - margin)
+    )
 
 
 class PlannerPolicy:
@@ -52,7 +105,9 @@ class PlannerPolicy:
         self.env: LegJumpEnv = base
         self.mode = mode
         self.config = load_planner_config(overrides=planner_options or None)
+        self.policy_config = load_policy_config()
         self._planner: MiqcpPlanner | None = None
+        self._terrain: Terrain | None = None
         self._reset_episode()
 
     def _reset_episode(self) -> None:
@@ -65,20 +120,41 @@ class PlannerPolicy:
         self._step_in_plan = 0
 
     def planner(self) -> MiqcpPlanner:
-        """The planner of the env's current terrain (built once per terrain)."""
+        """The planner of the env's current terrain (built once per terrain), aiming
+        ``goal_margin`` inside the goal and ``foot_target_margin`` inside the action box."""
         env = self.env
-        if self._planner is None or self._planner.terrain != env.terrain:
-            self._planner = MiqcpPlanner(env.robot, env.terrain, self.config, env.bounds)
+        if self._planner is None or self._terrain != env.terrain:
+            t = env.terrain
+            gm = min(self.policy_config.goal_margin, 0.25 * (t.goal[1] - t.goal[0]))
+            aim = Terrain(t.name, t.segments, (t.goal[0] + gm, t.goal[1] - gm), t.start)
+            bounds = _shrunk(env.bounds, self.policy_config.foot_target_margin)
+            robot = dataclasses.replace(
+                env.robot, friction=env.robot.friction * self.policy_config.friction_safety
+            )
+            self._planner = MiqcpPlanner(robot, aim, self.config, bounds)
+            self._terrain = env.terrain
         return self._planner
 
     def touchdown_state(self) -> TouchdownState:
-        """The env's state at the current touchdown, as the planner's start."""
+        """The env's state at the current touchdown (whole-robot CoM), as the planner's start."""
         env = self.env
         s = env.sensors
-        segment = (
-            env.segment if env.segment is not None else env.terrain.segment_at(env.foothold[0])
+        com, vel = com_state(
+            env.robot,
+            np.array([s.q_hip, s.q_knee]),
+            np.array([s.x, s.z]),
+            np.array([s.dq_hip, s.dq_knee]),
+            np.array([s.vx, s.vz]),
         )
-        return TouchdownState(tuple(env.foothold), segment, (s.x, s.z), (s.vx, s.vz))
+        segment = env.segment
+        if segment is None:
+            segment = env.terrain.segment_at(env.foothold[0])
+        return TouchdownState(
+            tuple(env.foothold),
+            segment,
+            (float(com[0]), float(com[1])),
+            (float(vel[0]), float(vel[1])),
+        )
 
     def predict(
         self,
@@ -122,15 +198,22 @@ class PlannerPolicy:
             self.plan, self._step_in_plan = plan, 0
             self.plans.append(plan)
         k = self._step_in_plan
-        actions = self.plan.actions()
-        jumps = self.plan.jumps
-        self.planned_foothold = (
-            tuple(jumps[k + 1].foothold)
-            if k + 1 < len(jumps)
-            else tuple(self.plan.final["foothold"])
+        jump = self.plan.jumps[k]
+        nxt = (
+            self.plan.jumps[k + 1].foothold
+            if k + 1 < len(self.plan.jumps)
+            else self.plan.final["foothold"]
+        )
+        self.planned_foothold = (float(nxt[0]), float(nxt[1]))
+        target = compensated_foot_target(
+            self.env.robot,
+            np.array(jump.com_landing),
+            np.array(nxt),
+            self.policy_config.compensation_iterations,
         )
         self._step_in_plan += 1
-        return actions[k].to_array().astype(np.float32)
+        action = JumpAction(tuple(jump.grf_x[1:5]), tuple(jump.grf_z[1:5]), tuple(target))
+        return action.to_array().astype(np.float32)
 
     def _idle_action(self) -> np.ndarray:
         """A small in-place hop, returned only when there is no plan to follow."""

@@ -8,7 +8,7 @@ import pytest
 from leg_env.action import JumpAction
 from leg_env.control import Failure, JumpController, clamp_torques, stance_torques, swing_target
 from leg_env.env_config import load_env_config
-from leg_env.robot import GRAVITY, foot_jacobian, joint_torques, load_robot
+from leg_env.robot import GRAVITY, com_state, foot_jacobian, joint_torques, load_robot
 from leg_env.sim import MujocoIO, standing_qpos
 from leg_env.terrain import load_terrain
 
@@ -42,7 +42,7 @@ def test_stance_torques_match_vectorised_kinematics(robot, rng):
         q = np.array([rng.uniform(-1, 1), rng.uniform(0.3, 2.5)])
         f = rng.normal(0, 20, 2)
         np.testing.assert_allclose(
-            stance_torques(foot_jacobian(robot, q).ravel(), f[0], f[1]),
+            stance_torques(tuple(foot_jacobian(robot, q).ravel()), f[0], f[1]),
             joint_torques(robot, q, f),
         )
         assert foot_jacobian(robot, q).shape == (2, 2)
@@ -63,10 +63,18 @@ def test_vertical_impulse_sets_takeoff_velocity_and_flight_time():
     v_expected = s0.vz + impulse / robot.mass
     first = ctrl.jump(io, vertical(level), foothold)
     assert first.failure is None
-    v = first.takeoff.vz
-    # 6 % of the mass is in the leg, which the GRF also accelerates: allow 4 %
-    assert v == pytest.approx(v_expected, rel=0.04)
-    assert abs(first.takeoff.vx) < 0.05 and abs(first.foothold[0]) < 0.01
+    to = first.takeoff
+    _, vel = com_state(
+        robot,
+        np.array([to.q_hip, to.q_knee]),
+        np.array([to.x, to.z]),
+        np.array([to.dq_hip, to.dq_knee]),
+        np.array([to.vx, to.vz]),
+    )
+    # the whole-robot CoM gets the impulse over the mass; the GRF the feedforward torques
+    # deliver differs from the command by the leg's own inertia: allow 3 %
+    assert vel[1] == pytest.approx(v_expected, rel=0.03)
+    assert abs(vel[0]) < 0.05 and abs(first.foothold[0]) < 0.01
 
     # land with the leg as long as at take-off: flight time is then 2 v / g
     robot, io, ctrl, foothold = standing("flat")

@@ -183,7 +183,7 @@ def test_one_long_jump_reaches_flat_goal_and_settles():
 
 def test_settle_failure_is_not_success():
     """Landing in the goal too fast to hold: the settle fails and it is no success."""
-    env = LegJumpEnv(terrain="flat", controller={"stand_kp": 5.0, "stand_kd": 0.5})
+    env = LegJumpEnv(terrain="flat", controller={"stand_kp_z": 5.0, "stand_kd_z": 0.5})
     env.reset(seed=0)
     action = np.array([12] * 4 + [24] * 4 + [0.12, -0.27], np.float32)
     _, _, terminated, _, info = env.step(action)

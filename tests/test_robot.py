@@ -131,3 +131,17 @@ def test_malformed_robot_yaml(tmp_path, changes, message):
     with pytest.raises(ConfigError, match=message) as err:
         load_robot(path)
     assert str(path) in str(err.value)
+
+
+def test_com_offset_matches_mujoco_subtree_com(robot, flat, rng):
+    from leg_env.robot import com_offset
+
+    io = MujocoIO(robot, flat, 0.001)
+    m, d = io.model, io.data
+    base = m.body("base").id
+    for _ in range(10):
+        q = np.array([rng.uniform(-1, 1), rng.uniform(0.3, 2.5)])
+        d.qpos[:] = [0.1, 0.5, *q]
+        mujoco.mj_forward(m, d)
+        com = d.subtree_com[base][[0, 2]]
+        np.testing.assert_allclose(com - [0.1, 0.5], com_offset(robot, q), atol=1e-12)

@@ -14,8 +14,11 @@ controller:
   swing_kd: 8.0          # N s/m; with ~0.03 kg effective foot mass, critically damped
   swing_time: 0.12       # s to move the foot from its take-off place to foot_target
   swing_lift: 0.06       # m the swing path lifts the foot (towards the base) mid-swing
-  stand_kp: 300.0        # N/m, standing/settle PD on the CoM over the foot
-  stand_kd: 25.0         # N s/m
+  stand_kp_x: 40.0       # N/m, standing/settle PD of the CoM over the foot, horizontal: soft, so
+  stand_kd_x: 12.0       # N s/m  a landing at ~1 m/s is braked, not thrown over the foot
+  stand_kp_z: 300.0      # N/m, vertical: stiff enough to catch the landing
+  stand_kd_z: 33.0       # N s/m, about critically damped for 0.91 kg
+  stand_friction: 0.8    # fraction of the friction coefficient the settle GRF may use
   min_flight_time: 0.02  # s of no contact before a new contact counts as touchdown
   max_flight_time: 1.5   # s without touchdown before "no_touchdown"
   slip_limit: 0.03       # m the foot may slide during stance before "slip"

@@ -6,7 +6,9 @@ links: {thigh: 0.2, shank: 0.2}        # m, hip-knee and knee-foot centre (DESIG
 torque_limit: {hip: 10.0, knee: 10.0}  # N m peak per joint (DESIGN.md, QDD class)
 knee: backward        # IK branch: knee behind (-x of) the foot-hip line, i.e. q_knee > 0
 friction: 0.8         # foot-ground Coulomb coefficient (DESIGN.md)
-workspace: {r_min: 0.12, r_max: 0.36, theta_offset_deg: 30}   # paper (3c), (3d)
+workspace: {r_min: 0.12, r_max: 0.36, theta_offset_deg: 30, knee_clearance: 0.04}
+  # r_min, r_max, theta_offset_deg: the paper's (3c), (3d). knee_clearance (m), ours: added to the
+  # thigh length in (3b) so a touchdown leaves the knee room to give (at 0 it lands 1 cm up)
 stance_time: 0.15     # s, fixed stance duration (paper, III-B)
 boom_radius: 1.25     # m (paper, III-A)
 # Simulation-only numbers (not in the paper): light carbon links and a small foot so the legs

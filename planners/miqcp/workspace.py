@@ -103,7 +103,7 @@ def build_workspace(robot: RobotParams, slope_rad: float, n_r: int, n_theta: int
     angles = slope_rad + off + d_theta * np.arange(n_theta + 1)
     c, s = math.cos(slope_rad), math.sin(slope_rad)
     p_c = -robot.knee_sign * robot.links.shank * np.array([c, s])
-    radius = robot.links.thigh
+    radius = robot.links.thigh + robot.workspace.knee_clearance
     cells = []
     for i in range(n_r):
         for j in range(n_theta):
