@@ -6,7 +6,7 @@ import argparse
 import importlib
 import sys
 
-COMMANDS = ("terrain", "rollout", "plan")
+COMMANDS = ("terrain", "rollout", "plan", "demo", "evaluate")
 """Subcommand modules in ``agents/commands``; each has ``register(subparsers)``."""
 
 

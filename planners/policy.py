@@ -32,7 +32,7 @@ from leg_env.env import LegJumpEnv
 from leg_env.robot import RobotParams, com_offset, com_state, inverse_kinematics
 from leg_env.terrain import Terrain
 from planners.miqcp import MiqcpPlanner, load_planner_config
-from planners.plan import Plan, TouchdownState
+from planners.plan import Plan, PlanJump, TouchdownState
 
 MODES = ("replan", "open_loop")
 
@@ -94,6 +94,7 @@ class PlannerPolicy:
         planned_foothold: where the plan expects the current jump to land (world, m).
         decision_times_s: wall time (s) of each ``predict`` in this episode.
         plans: every plan of the episode, in order.
+        executed: the planned jump behind each action of the episode, in order.
     """
 
     def __init__(self, env: gym.Env, mode: str = "replan", **planner_options: Any) -> None:
@@ -117,6 +118,7 @@ class PlannerPolicy:
         self.planned_foothold: tuple[float, float] | None = None
         self.decision_times_s: list[float] = []
         self.plans: list[Plan] = []
+        self.executed: list[PlanJump] = []
         self._step_in_plan = 0
 
     def planner(self) -> MiqcpPlanner:
@@ -212,6 +214,7 @@ class PlannerPolicy:
             self.policy_config.compensation_iterations,
         )
         self._step_in_plan += 1
+        self.executed.append(jump)
         action = JumpAction(tuple(jump.grf_x[1:5]), tuple(jump.grf_z[1:5]), tuple(target))
         return action.to_array().astype(np.float32)
 
