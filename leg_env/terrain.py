@@ -254,7 +254,8 @@ def generate_terrain(
     x = float(rng.uniform(0.1, 0.25))
     z = 0.0
     segments.append(Segment(-0.5, 0.0, x, 0.0))
-    n_features = int(rng.integers(0, 2 + round(2 * d)))
+    # at least one feature unless plain ground is among the kinds asked for
+    n_features = int(rng.integers(0 if "flat" in features else 1, 2 + round(2 * d)))
     for _ in range(n_features):
         kind = features[int(rng.integers(len(features)))]
         length = float(rng.uniform(0.12, 0.3))
@@ -275,12 +276,15 @@ def generate_terrain(
         else:
             segments.append(Segment(x, z, x + length, z))
         x += length
-    # goal platform, possibly after a last step or gap
-    if rng.random() < 0.5 * d + 0.2:
-        if rng.random() < 0.5:
+    # goal platform, possibly after a last step or gap (of the kinds asked for)
+    last = [k for k in ("gap", "step_up", "step_down") if k in features]
+    if last and rng.random() < 0.5 * d + 0.2:
+        kind = last[int(rng.integers(len(last)))]
+        if kind == "gap":
             x += float(rng.uniform(0.04, 0.05 + 0.1 * d))
         else:
-            z += float(rng.uniform(-0.05 - 0.1 * d, 0.05 + 0.15 * d))
+            dz = float(rng.uniform(0.03, 0.05 + 0.15 * d))
+            z += dz if kind == "step_up" else -dz
     goal_lo = max(x + 0.05, float(rng.uniform(0.25, 0.4 + 0.8 * d)))
     goal_hi = goal_lo + float(rng.uniform(0.15, 0.3))
     segments.append(Segment(x, z, goal_hi + 0.3, z))

@@ -1,0 +1,71 @@
+import json
+
+import pytest
+
+from agents.evaluate import evaluate, markdown_table, wilson_interval, write_results
+from agents.suites import load_suite
+
+KEYS = {
+    "policy",
+    "suite",
+    "episodes",
+    "successes",
+    "success_rate",
+    "no_plan",
+    "success_rate_feasible",
+    "per_episode",
+}
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    path = tmp_path_factory.mktemp("suite") / "tiny.yaml"
+    path.write_text(
+        "name: tiny\nseed: 7\nn_terrains: 3\ndifficulty: 0.2\n"
+        "features: [flat, step_up, step_down]\n"
+    )
+    return load_suite(path)
+
+
+def test_planner_beats_random_on_tiny_suite(tiny, tmp_path):
+    planner = evaluate("planner", tiny, progress=False)
+    rand = evaluate("random", tiny, progress=False)
+    for summary in (planner, rand):
+        assert KEYS <= set(summary)
+        assert summary["episodes"] == 3 and len(summary["per_episode"]) == 3
+    assert planner["success_rate"] > rand["success_rate"]
+    assert planner["decision_time_s"]["median"] > 0
+    paths = write_results(planner, tmp_path)
+    data = json.loads(paths["json"].read_text())
+    assert KEYS <= set(data)
+    assert "| planner | tiny | 3 |" in paths["md"].read_text()
+    assert paths["png"].read_bytes()[:4] == b"\x89PNG"
+
+
+def test_results_do_not_depend_on_jobs(tiny):
+    one = evaluate("random", tiny, progress=False, jobs=1)
+    two = evaluate("random", tiny, progress=False, jobs=2)
+    strip = [{k: v for k, v in e.items() if k != "decision_times_s"} for e in one["per_episode"]]
+    assert strip == [
+        {k: v for k, v in e.items() if k != "decision_times_s"} for e in two["per_episode"]
+    ]
+
+
+def test_wilson_interval_and_table():
+    lo, hi = wilson_interval(8, 10)
+    assert 0.44 < lo < 0.5 and 0.94 < hi < 0.97
+    assert wilson_interval(0, 0) == (0.0, 1.0)
+    with pytest.raises(ValueError, match=r"episodes must be in \[1, 3\], found 9"):
+        evaluate("random", _tiny(), episodes=9, progress=False)
+
+
+def _tiny():
+    from agents.suites import Suite
+
+    return Suite("t", 1, 3, 0.2, ("flat",))
+
+
+def test_bad_policy_spec():
+    with pytest.raises(ValueError, match=r"unknown spec 'greedy'"):
+        evaluate("greedy", _tiny(), progress=False)
+    assert markdown_table([]).count("\n") == 1

@@ -1,0 +1,68 @@
+"""The planner as a policy: closed-loop success, plan-vs-simulation agreement, predict API."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import leg_env  # noqa: F401
+from leg_env.robot import com_offset, inverse_kinematics, load_robot
+from planners.policy import PlannerPolicy, compensated_foot_target
+from planners.rollout import plot_rollout, rollout, summary_lines
+
+
+@pytest.mark.parametrize("terrain", ["paper-1", "paper-2"])
+def test_planner_policy_reaches_goal_with_replanning(terrain, tmp_path):
+    env = gym.make("LegJump-v0", terrain=terrain, record_trajectory=True)
+    policy = PlannerPolicy(env, mode="replan")
+    result = rollout(env.unwrapped, policy)
+    assert result.success, "\n".join(summary_lines(result))
+    assert not result.no_plan and result.failure is None
+    # the simulation lands where the plan said, within 3 cm, every jump
+    assert max(result.landing_errors) < 0.03
+    if terrain == "paper-2":
+        assert 1 in [j.segment for j in result.jumps], "paper-2 uses the sloped stone"
+    png = plot_rollout(result, env.unwrapped.robot, tmp_path / "r.png")
+    assert png.stat().st_size > 10_000
+
+
+def test_predict_follows_sb3_convention_and_records_decision_time():
+    env = gym.make("LegJump-v0", terrain="flat")
+    obs, _ = env.reset(seed=0)
+    policy = PlannerPolicy(env, mode="open_loop")
+    action, state = policy.predict(obs, None, np.array([True]), deterministic=True)
+    assert state is None
+    assert action.dtype == np.float32 and action.shape == (10,)
+    assert env.action_space.contains(action)
+    assert len(policy.decision_times_s) == 1 and policy.decision_times_s[0] > 0
+    assert policy.initial_plan is not None and policy.initial_plan.feasible
+
+
+def test_no_plan_on_unreachable_goal():
+    from leg_env.terrain import Segment, Terrain
+
+    far = Terrain(
+        "far", (Segment(-0.5, 0.0, 0.3, 0.0), Segment(2.5, 0.0, 3.5, 0.0)), (2.8, 3.2), 0.0
+    )
+    env = gym.make("LegJump-v0", terrain=far)
+    obs, _ = env.reset(seed=0)
+    policy = PlannerPolicy(env, max_jumps=2)
+    action, _ = policy.predict(obs)
+    assert policy.no_plan
+    assert env.action_space.contains(action)
+
+
+def test_bad_mode_and_env():
+    with pytest.raises(ValueError, match=r"mode: expected one of \['replan', 'open_loop'\]"):
+        PlannerPolicy(gym.make("LegJump-v0"), mode="greedy")
+    with pytest.raises(TypeError, match="needs a LegJump-v0 env"):
+        PlannerPolicy(gym.make("CartPole-v1"))
+
+
+def test_leg_mass_compensation_puts_foot_on_target():
+    robot = load_robot()
+    com = np.array([0.3, 0.25])
+    foothold = np.array([0.45, 0.0])
+    f = compensated_foot_target(robot, com, foothold, iterations=5)
+    q = inverse_kinematics(robot, f)
+    base = com - com_offset(robot, q)
+    np.testing.assert_allclose(base + f, foothold, atol=1e-5)

@@ -1,0 +1,52 @@
+import json
+import subprocess
+import sys
+
+import pytest
+
+from agents.suites import bundled_suites, load_suite
+from leg_env.config import ConfigError
+
+
+def test_bundled_suites_have_fifty_terrains_or_more():
+    names = bundled_suites()
+    assert {"easy", "gaps", "steps", "slopes", "mixed"} <= set(names)
+    for name in names:
+        assert load_suite(name).n_terrains >= 50
+
+
+def test_suite_terrains_are_deterministic_and_distinct():
+    s = load_suite("mixed")
+    a, b = s.terrains(8), s.terrains(8)
+    assert a == b
+    assert len({t.segments for t in a}) == 8
+    # terrain i does not depend on how many are drawn
+    assert s.terrain(5) == s.terrains()[5]
+
+
+def test_suite_terrains_same_in_another_process():
+    s = load_suite("gaps")
+    code = (
+        "import json; from agents.suites import load_suite; "
+        "print(json.dumps([t.to_dict() for t in load_suite('gaps').terrains(4)]))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert json.loads(out.stdout) == [t.to_dict() for t in s.terrains(4)]
+
+
+def test_suite_features_are_respected():
+    slopes = load_suite("slopes").terrains(30)
+    assert sum(any(seg.slope != 0 for seg in t.segments) for t in slopes) > 10
+    gaps = load_suite("gaps").terrains(30)
+    assert sum(any(b.x0 > a.x1 for a, b in zip(t.segments, t.segments[1:])) for t in gaps) > 10
+    for t in load_suite("steps").terrains(30):
+        assert all(a.x1 == b.x0 for a, b in zip(t.segments, t.segments[1:]))
+
+
+def test_unknown_suite_and_bad_field(tmp_path):
+    with pytest.raises(ConfigError, match=r"unknown suite 'hard'.*'mixed'"):
+        load_suite("hard")
+    path = tmp_path / "s.yaml"
+    path.write_text("name: x\nseed: 1\nn_terrains: 0\ndifficulty: 0.5\nfeatures: [gap]\n")
+    with pytest.raises(ConfigError, match=r"n_terrains must be >= 1, found 0"):
+        load_suite(path)
