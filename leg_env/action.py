@@ -15,7 +15,7 @@ The GRF is the force of the ground on the robot, in the world frame, over the st
 
 from __future__ import annotations
 
-import math
+import functools
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -56,14 +56,14 @@ class ActionBounds:
             if not lo < hi:
                 raise ValueError(f"{name} needs lower < upper, found [{lo}, {hi}]")
 
-    @property
+    @functools.cached_property
     def low(self) -> np.ndarray:
         f = self.f_max
         return np.array(
             [-f] * N_FREE + [0.0] * N_FREE + [self.foot_target_x[0], self.foot_target_z[0]]
         )
 
-    @property
+    @functools.cached_property
     def high(self) -> np.ndarray:
         f = self.f_max
         return np.array([f] * (2 * N_FREE) + [self.foot_target_x[1], self.foot_target_z[1]])
@@ -108,20 +108,19 @@ class JumpAction:
                 f"action: expected shape ({ACTION_SIZE},), found {a.shape}; layout "
                 f"grf_x[1:5], grf_z[1:5], foot_target (DESIGN.md)"
             )
-        for i, v in enumerate(a):
-            if not math.isfinite(v):
-                raise ValueError(f"action[{i}] ({_FIELDS[i]}) is not finite: {v}")
+        finite = np.isfinite(a)
+        if not finite.all():
+            i = int(np.flatnonzero(~finite)[0])
+            raise ValueError(f"action[{i}] ({_FIELDS[i]}) is not finite: {a[i]}")
         if bounds is not None:
             low, high = bounds.low, bounds.high
             # float32 round-off of a valid float64 action is tolerated, nothing more
             tol = 1e-6 * np.maximum(1.0, np.abs(high - low))
-            for i in range(ACTION_SIZE):
-                if not low[i] - tol[i] <= a[i] <= high[i] + tol[i]:
-                    raise ValueError(
-                        f"action[{i}] ({_FIELDS[i]}) = {a[i]} outside [{low[i]}, {high[i]}]"
-                    )
-        return cls(
-            tuple(float(v) for v in a[0:4]),  # type: ignore[arg-type]
-            tuple(float(v) for v in a[4:8]),  # type: ignore[arg-type]
-            (float(a[8]), float(a[9])),
-        )
+            outside = (a < low - tol) | (a > high + tol)
+            if outside.any():
+                i = int(np.flatnonzero(outside)[0])
+                raise ValueError(
+                    f"action[{i}] ({_FIELDS[i]}) = {a[i]} outside [{low[i]}, {high[i]}]"
+                )
+        v = a.tolist()
+        return cls(tuple(v[0:4]), tuple(v[4:8]), (v[8], v[9]))  # type: ignore[arg-type]

@@ -27,10 +27,13 @@ import numpy as np
 
 from leg_env.action import JumpAction
 from leg_env.backend import IOBackend, Sensors
-from leg_env.bezier import evaluate
+from leg_env.bezier import bernstein
 from leg_env.env_config import ControllerConfig
 from leg_env.robot import GRAVITY, RobotParams, foot_state_scalar
 from leg_env.terrain import Terrain
+
+BEZIER_ORDER = 5
+"""Order of the GRF Bézier curves (DESIGN.md: 6 coefficients per axis)."""
 
 
 class Failure(enum.Enum):
@@ -69,19 +72,20 @@ def clamp_torques(
 
 
 def stance_torques(
-    jacobian: tuple[float, float, float, float],
+    foot_state: tuple[float, ...],
     fx: float,
     fz: float,
     roll: tuple[float, float] = (0.0, 0.0),
 ) -> tuple[float, float]:
     """τ = J_cᵀ F (N m) making the ground push on the robot with (fx, fz) (N).
 
-    ``jacobian`` is ∂foot/∂q of the foot centre as (j11, j12, j21, j22). The ground pushes at
+    ``foot_state`` is :func:`leg_env.robot.foot_state_scalar`'s (x, z, j11, j12, j21, j22),
+    the Jacobian ∂foot/∂q of the foot centre in its last four entries. The ground pushes at
     the contact point, one foot radius r below the centre along the surface normal; as the
     shank turns, that point rolls, which adds r·t (t the surface tangent) to both columns of
     the Jacobian. ``roll`` is r·t (m); (0, 0) gives the point-foot torques of the paper.
     """
-    j11, j12, j21, j22 = jacobian
+    _, _, j11, j12, j21, j22 = foot_state
     rf = roll[0] * fx + roll[1] * fz
     return -(j11 * fx + j21 * fz) - rf, -(j12 * fx + j22 * fz) - rf
 
@@ -193,11 +197,18 @@ class JumpController:
         self.cfg = config
         self.dt = timestep
         self.n_stance = round(robot.stance_time / timestep)
+        # Bernstein basis at each stance tick's midpoint phase: the GRF profile is one matmul
+        self._stance_basis = bernstein(
+            BEZIER_ORDER, (np.arange(self.n_stance) + 0.5) / self.n_stance
+        )
         self._x0 = [s.x0 for s in terrain.segments]
         self._seg = [(s.x0, s.x1, s.z0, s.slope) for s in terrain.segments]
         self._lim = (robot.torque_limit.hip, robot.torque_limit.knee)
         self._max_len_sq = (config.overextension * (robot.links.thigh + robot.links.shank)) ** 2
         self._bins_x0, self._bins_inv, self._bins_top = self._clearance_bins()
+        self._n_bins = len(self._bins_top)
+        self._l1 = robot.links.thigh
+        self._hx, _, self._hz = robot.base_size
 
     def _clearance_bins(self) -> tuple[float, float, list[float]]:
         """Highest ground within base half-width + thigh of each 2 cm bin of x: above it, the
@@ -233,14 +244,15 @@ class JumpController:
 
     def _body_failure(self, s: Sensors) -> Failure | None:
         """Base box or knee below the ground (the paper's (3a)–(3b), checked on the robot)."""
-        hx, _, hz = self.robot.base_size
-        l1 = self.robot.links.thigh
+        l1 = self._l1
         kz = s.z - l1 * math.cos(s.q_hip)
+        bottom = s.z - self._hz
         i = int((s.x - self._bins_x0) * self._bins_inv)
-        top = self._bins_top
-        if 0 <= i < len(top) and s.z - hz > top[i] and kz > top[i]:
-            return None  # the fast path: well above all ground within reach
-        bottom = s.z - hz
+        if 0 <= i < self._n_bins:
+            top = self._bins_top[i]
+            if bottom > top and kz > top:
+                return None  # the fast path: well above all ground within reach
+        hx = self._hx
         for x in (s.x - hx, s.x + hx):
             g = self.ground(x)
             if g is not None and bottom < g:
@@ -268,10 +280,8 @@ class JumpController:
 
     def stance_profile(self, action: JumpAction) -> tuple[list[float], list[float]]:
         """The commanded GRF (N) at the midpoint of each stance tick."""
-        t = (np.arange(self.n_stance) + 0.5) * self.dt
-        T = self.n_stance * self.dt
-        fx = evaluate(np.array(action.grf_x_coeffs()), t, T)
-        fz = evaluate(np.array(action.grf_z_coeffs(self.robot.mass * GRAVITY)), t, T)
+        fx = self._stance_basis @ np.array(action.grf_x_coeffs())
+        fz = self._stance_basis @ np.array(action.grf_z_coeffs(self.robot.weight))
         return fx.tolist(), fz.tolist()
 
     def jump(
@@ -291,7 +301,7 @@ class JumpController:
             if failure is not None:
                 return self._result(failure, s, foothold, None, 0.0, peak, clamped, rec)
             fx, fz = fxs[k], fzs[k]
-            th, tk = stance_torques(kin[2:], fx, fz, roll)
+            th, tk = stance_torques(kin, fx, fz, roll)
             th += damping * s.dq_hip  # viscous joint friction, compensated
             tk += damping * s.dq_knee
             r = abs(th) / lim_h
@@ -334,6 +344,7 @@ class JumpController:
         target = action.foot_target
         t_end = s.time + cfg.max_flight_time
         t_swing0 = s.time
+        inv_swing, lift = 1.0 / cfg.swing_time, cfg.swing_lift
         takeoff: Sensors | None = None
         while True:
             if takeoff is None and not s.contact:
@@ -343,8 +354,7 @@ class JumpController:
             if s.time > t_end:
                 foot = self.foot_position(s)
                 return self._result(Failure.NO_TOUCHDOWN, s, foot, takeoff, 0.0, peak, clamped, rec)
-            phase = (s.time - t_swing0) / cfg.swing_time
-            tx, tz = swing_target(start, target, phase, cfg.swing_lift)
+            tx, tz = swing_target(start, target, (s.time - t_swing0) * inv_swing, lift)
             fx, fz, j11, j12, j21, j22 = foot_state_scalar(l1, l2, s.q_hip, s.q_knee)
             vx = j11 * s.dq_hip + j12 * s.dq_knee
             vz = j21 * s.dq_hip + j22 * s.dq_knee
@@ -424,7 +434,7 @@ class JumpController:
                 fx = limit
             elif fx < -limit:
                 fx = -limit
-            th, tk = stance_torques(kin[2:], fx, fz, roll)
+            th, tk = stance_torques(kin, fx, fz, roll)
             th += damping * s.dq_hip
             tk += damping * s.dq_knee
             th, tk, _ = clamp_torques(th, tk, lim_h, lim_k)

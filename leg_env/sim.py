@@ -26,6 +26,8 @@ from leg_env.backend import Sensors
 from leg_env.robot import GRAVITY, RobotParams, inverse_kinematics
 from leg_env.terrain import Terrain
 
+_new_sensors = tuple.__new__
+
 PIT_DEPTH = 0.5
 """m below the lowest segment point where the prisms end and the pit floor lies."""
 TERRAIN_WIDTH = 0.3
@@ -238,8 +240,10 @@ class MujocoIO:
     def sense(self) -> Sensors:
         x, z, q1, q2 = self._qpos.tolist()
         vx, vz, dq1, dq2 = self._qvel.tolist()
-        return Sensors(
-            q1, q2, dq1, dq2, x, z, vx, vz, self._sensordata.item(0) > 0.0, self.data.time
+        # tuple.__new__ skips the NamedTuple's Python-level __new__ (this runs every tick)
+        return _new_sensors(
+            Sensors,
+            (q1, q2, dq1, dq2, x, z, vx, vz, self._sensordata.item(0) > 0.0, self.data.time),
         )
 
     def actuate(self, tau_hip: float, tau_knee: float) -> tuple[float, float]:

@@ -42,7 +42,7 @@ def test_stance_torques_match_vectorised_kinematics(robot, rng):
         q = np.array([rng.uniform(-1, 1), rng.uniform(0.3, 2.5)])
         f = rng.normal(0, 20, 2)
         np.testing.assert_allclose(
-            stance_torques(tuple(foot_jacobian(robot, q).ravel()), f[0], f[1]),
+            stance_torques((0.0, 0.0, *foot_jacobian(robot, q).ravel()), f[0], f[1]),
             joint_torques(robot, q, f),
         )
         assert foot_jacobian(robot, q).shape == (2, 2)
