@@ -58,6 +58,23 @@ def bench_legjump(seconds: float, seed: int) -> dict:
     }
 
 
+def bench_rebuild(n: int, seed: int) -> dict:
+    """Cost of a new terrain: MjSpec generation + compile + MjData (``MujocoIO``) per reset."""
+    from leg_env.robot import load_robot
+    from leg_env.sim import MujocoIO
+    from leg_env.terrain import generate_terrain
+
+    robot = load_robot()
+    rng = np.random.default_rng(seed)
+    terrains = [generate_terrain(rng, 1.0) for _ in range(n)]
+    times = []
+    for t in terrains:
+        t0 = time.perf_counter()
+        MujocoIO(robot, t, 0.001)
+        times.append(time.perf_counter() - t0)
+    return {"median_ms": 1e3 * float(np.median(times)), "max_ms": 1e3 * float(np.max(times))}
+
+
 def bench_hopper(seconds: float, seed: int) -> dict:
     env = gym.make("Hopper-v5")
     env.reset(seed=seed)
@@ -89,6 +106,7 @@ def main() -> None:
     print(f"measuring LegJump-v0 and Hopper-v5, {args.seconds:.0f} s each ...", flush=True)
     leg = bench_legjump(args.seconds, args.seed)
     hop = bench_hopper(args.seconds, args.seed)
+    rebuild = bench_rebuild(50, args.seed)
     ratio = leg["real_time_factor"] / hop["real_time_factor"]
     rows = [
         ("LegJump-v0 jumps/s", f"{leg['jumps_per_s']:.0f}"),
@@ -98,6 +116,7 @@ def main() -> None:
         ("Hopper-v5 physics steps/s", f"{hop['physics_steps_per_s']:.0f}"),
         ("Hopper-v5 real-time factor", f"{hop['real_time_factor']:.1f}"),
         ("RTF ratio LegJump / Hopper (target >= 2)", f"{ratio:.2f}"),
+        ("model rebuild for a new terrain, median ms", f"{rebuild['median_ms']:.1f}"),
     ]
     width = max(len(r[0]) for r in rows)
     print(f"| {'metric'.ljust(width)} | value |\n|{'-' * (width + 2)}|-------|")
