@@ -32,6 +32,8 @@ from leg_env.env_config import ControllerConfig
 from leg_env.robot import GRAVITY, RobotParams, foot_state_scalar
 from leg_env.terrain import Terrain
 
+FLIGHT_PREDICTION_STEP = 0.005
+"""s, time step of the touchdown prediction that times the swing."""
 BEZIER_ORDER = 5
 """Order of the GRF Bézier curves (DESIGN.md: 6 coefficients per axis)."""
 
@@ -71,6 +73,20 @@ def clamp_torques(
     return th, tk, (th != tau_hip or tk != tau_knee)
 
 
+def scale_torques(
+    tau_hip: float, tau_knee: float, limit_hip: float, limit_knee: float
+) -> tuple[float, float]:
+    """Scale both torques by one factor so neither exceeds its limit (N m).
+
+    Unlike :func:`clamp_torques` this keeps the direction of the force at the foot, which the
+    swing PD needs: clamping the joints apart turns a pull upwards into a kick forwards.
+    """
+    r = max(abs(tau_hip) / limit_hip, abs(tau_knee) / limit_knee)
+    if r <= 1.0:
+        return tau_hip, tau_knee
+    return tau_hip / r, tau_knee / r
+
+
 def stance_torques(
     foot_state: tuple[float, ...],
     fx: float,
@@ -90,17 +106,37 @@ def stance_torques(
     return -(j11 * fx + j21 * fz) - rf, -(j12 * fx + j22 * fz) - rf
 
 
+def _ease(a: tuple[float, float], b: tuple[float, float], u: float) -> tuple[float, float]:
+    """Cosine blend from a to b, u in [0, 1] (zero velocity at both ends)."""
+    w = 0.5 - 0.5 * math.cos(math.pi * u)
+    return a[0] + (b[0] - a[0]) * w, a[1] + (b[1] - a[1]) * w
+
+
 def swing_target(
-    start: tuple[float, float], target: tuple[float, float], s: float, lift: float
+    start: tuple[float, float],
+    tuck: tuple[float, float],
+    target: tuple[float, float],
+    t: float,
+    times: tuple[float, float, float],
 ) -> tuple[float, float]:
-    """Foot set-point relative to the base at swing phase ``s`` in [0, 1]: a straight line
-    from ``start`` to ``target`` raised by ``lift·sin(πs)`` (m) so the foot clears the ground."""
-    if s >= 1.0:
+    """Foot set-point relative to the base, ``t`` s after take-off.
+
+    The foot retracts from ``start`` to ``tuck`` (under the hip, leg folded) until
+    ``times[0]`` — first straight up, then forward, so it lifts off an edge before moving
+    towards it — stays tucked, clear of steps and edges the body flies over, until
+    ``times[1]``, then extends to ``target``, arriving at ``times[2]`` before touchdown.
+    """
+    t_tucked, t_extend, t_end = times
+    if t >= t_end:
         return target
-    return (
-        start[0] + (target[0] - start[0]) * s,
-        start[1] + (target[1] - start[1]) * s + lift * math.sin(math.pi * s),
-    )
+    if t >= t_extend:
+        return _ease(tuck, target, (t - t_extend) / (t_end - t_extend))
+    if t >= t_tucked:
+        return tuck
+    half = 0.5 * t_tucked
+    if t < half:
+        return _ease(start, (start[0], tuck[1]), t / half)
+    return _ease((start[0], tuck[1]), tuck, (t - half) / half)
 
 
 @dataclass(frozen=True)
@@ -344,7 +380,8 @@ class JumpController:
         target = action.foot_target
         t_end = s.time + cfg.max_flight_time
         t_swing0 = s.time
-        inv_swing, lift = 1.0 / cfg.swing_time, cfg.swing_lift
+        times = self.swing_timing(s, target)
+        tuck = (0.0, -cfg.swing_tuck_depth)
         takeoff: Sensors | None = None
         while True:
             if takeoff is None and not s.contact:
@@ -354,13 +391,13 @@ class JumpController:
             if s.time > t_end:
                 foot = self.foot_position(s)
                 return self._result(Failure.NO_TOUCHDOWN, s, foot, takeoff, 0.0, peak, clamped, rec)
-            tx, tz = swing_target(start, target, (s.time - t_swing0) * inv_swing, lift)
+            tx, tz = swing_target(start, tuck, target, s.time - t_swing0, times)
             fx, fz, j11, j12, j21, j22 = foot_state_scalar(l1, l2, s.q_hip, s.q_knee)
             vx = j11 * s.dq_hip + j12 * s.dq_knee
             vz = j21 * s.dq_hip + j22 * s.dq_knee
             ux = kp * (tx - fx) - kd * vx
             uz = kp * (tz - fz) - kd * vz
-            th, tk, _ = clamp_torques(j11 * ux + j21 * uz, j12 * ux + j22 * uz, lim_h, lim_k)
+            th, tk = scale_torques(j11 * ux + j21 * uz, j12 * ux + j22 * uz, lim_h, lim_k)
             applied = io.actuate(th, tk)
             if rec is not None:
                 rec.add(s, applied, (0.0, 0.0), Phase.FLIGHT)
@@ -372,6 +409,30 @@ class JumpController:
                 if self.ground(foot[0]) is None:  # the body hit the ground: the foot went in
                     failure = Failure.FELL_IN_GAP
                 return self._result(failure, s, foot, takeoff, 0.0, peak, clamped, rec)
+
+    def swing_timing(self, s: Sensors, target: tuple[float, float]) -> tuple[float, float, float]:
+        """Phase times (s after take-off) of :func:`swing_target` for a flight from ``s``.
+
+        They are shares of the predicted flight time: the base flies ballistically and the
+        foot, held at ``target``, meets the ground when it first comes down onto it.
+        """
+        cfg = self.cfg
+        dt = FLIGHT_PREDICTION_STEP
+        t = dt
+        above = False  # the target point starts inside an obstacle ahead: wait till it is out
+        while t < cfg.max_flight_time:
+            x = s.x + s.vx * t + target[0]
+            z = s.z + s.vz * t - 0.5 * GRAVITY * t * t + target[1]
+            g = self.ground(x)
+            if g is not None and z <= g:
+                if above:
+                    break
+            else:
+                above = True
+            t += dt
+        t_end = cfg.swing_end * t
+        t_extend = t_end - cfg.swing_extend * t
+        return cfg.swing_retract * t, t_extend, t_end
 
     def _touchdown(self, s, takeoff, peak, clamped, rec) -> JumpResult:
         foot = self.foot_position(s)

@@ -16,8 +16,10 @@ class ControllerConfig:
 
     swing_kp: float
     swing_kd: float
-    swing_time: float
-    swing_lift: float
+    swing_tuck_depth: float
+    swing_retract: float
+    swing_extend: float
+    swing_end: float
     stand_kp_x: float
     stand_kd_x: float
     stand_kp_z: float
@@ -34,6 +36,11 @@ class ControllerConfig:
         for f in dataclasses.fields(self):
             if getattr(self, f.name) <= 0:
                 raise ValueError(f"controller.{f.name} must be > 0, found {getattr(self, f.name)}")
+        if not self.swing_retract < self.swing_end - self.swing_extend < self.swing_end <= 1.0:
+            raise ValueError(
+                "controller: need swing_retract < swing_end - swing_extend < swing_end <= 1, "
+                f"found {self.swing_retract}, {self.swing_extend}, {self.swing_end}"
+            )
         if self.min_flight_time >= self.max_flight_time:
             raise ValueError(
                 f"controller.min_flight_time {self.min_flight_time} must be < max_flight_time "

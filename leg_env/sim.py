@@ -8,9 +8,9 @@ The model is generated with :class:`mujoco.MjSpec` from :class:`RobotParams` and
   :mod:`leg_env.robot`), driven by torque motors limited to the torque limits;
 * the foot is a sphere; a ``touch`` sensor on it gives the contact signal;
 * each terrain segment is a solid prism from its surface down to below the lowest point, so
-  gaps are open pits and different heights make vertical walls. The prisms are lowered by the
-  foot radius: the foot *centre* then rests exactly on the YAML surface, which is what the
-  kinematics and the planner call the foot.
+  gaps are open pits and different heights make vertical walls. Each prism is offset along its
+  normal by the foot radius: the foot *centre* then rests exactly on the YAML surface, on flat
+  and sloped segments alike, which is what the kinematics and the planner call the foot.
 """
 
 from __future__ import annotations
@@ -85,7 +85,8 @@ def _add_terrain(spec: mujoco.MjSpec, terrain: Terrain, lower: float) -> None:
     for i, s in enumerate(terrain.segments):
         geom = world.add_geom()
         geom.name = f"segment{i}"
-        top0, top1 = s.z0 - lower, s.z1 - lower
+        drop = lower / math.cos(s.angle)  # the normal offset r, measured vertically
+        top0, top1 = s.z0 - drop, s.z1 - drop
         if top0 == top1:  # flat: a box (analytic collisions, the fast path)
             geom.type = mujoco.mjtGeom.mjGEOM_BOX
             geom.size = [(s.x1 - s.x0) / 2, w, (top0 - z_bottom) / 2]

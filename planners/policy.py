@@ -151,8 +151,11 @@ class PlannerPolicy:
         segment = env.segment
         if segment is None:
             segment = env.terrain.segment_at(env.foothold[0])
+        # the measured foot centre sits within a contact depth of the surface: put it on it
+        x = float(env.foothold[0])
+        foothold = (x, env.terrain.segments[segment].height_at(x))
         return TouchdownState(
-            tuple(env.foothold),
+            foothold,
             segment,
             (float(com[0]), float(com[1])),
             (float(vel[0]), float(vel[1])),

@@ -6,7 +6,14 @@ import numpy as np
 import pytest
 
 from leg_env.action import JumpAction
-from leg_env.control import Failure, JumpController, clamp_torques, stance_torques, swing_target
+from leg_env.control import (
+    Failure,
+    JumpController,
+    clamp_torques,
+    scale_torques,
+    stance_torques,
+    swing_target,
+)
 from leg_env.env_config import load_env_config
 from leg_env.robot import GRAVITY, com_state, foot_jacobian, joint_torques, load_robot
 from leg_env.sim import MujocoIO, standing_qpos
@@ -31,6 +38,12 @@ def vertical(level, target_z=-0.28):
     return JumpAction((0.0,) * 4, (level,) * 4, (0.0, target_z))
 
 
+def test_scale_keeps_direction():
+    assert scale_torques(3.0, -4.0, 10.0, 10.0) == (3.0, -4.0)
+    th, tk = scale_torques(30.0, -15.0, 10.0, 10.0)
+    assert (th, tk) == pytest.approx((10.0, -5.0))
+
+
 def test_clamp_is_pure_and_reports():
     assert clamp_torques(3.0, -4.0, 10.0, 10.0) == (3.0, -4.0, False)
     assert clamp_torques(12.0, -4.0, 10.0, 10.0) == (10.0, -4.0, True)
@@ -49,9 +62,13 @@ def test_stance_torques_match_vectorised_kinematics(robot, rng):
 
 
 def test_swing_target_path():
-    assert swing_target((0.0, -0.3), (0.1, -0.25), 1.0, 0.05) == (0.1, -0.25)
-    x, z = swing_target((0.0, -0.3), (0.1, -0.3), 0.5, 0.05)
-    assert x == pytest.approx(0.05) and z == pytest.approx(-0.25)
+    start, tuck, target = (-0.1, -0.3), (0.0, -0.14), (0.2, -0.25)
+    times = (0.03, 0.05, 0.09)
+    assert swing_target(start, tuck, target, 0.0, times) == pytest.approx(start)
+    assert swing_target(start, tuck, target, 0.015, times) == pytest.approx((-0.1, -0.14))
+    assert swing_target(start, tuck, target, 0.04, times) == tuck
+    assert swing_target(start, tuck, target, 0.07, times) == pytest.approx((0.1, -0.195))
+    assert swing_target(start, tuck, target, 0.2, times) == target
 
 
 def test_vertical_impulse_sets_takeoff_velocity_and_flight_time():

@@ -11,9 +11,11 @@ render_width: 640        # px
 render_height: 360       # px
 controller:
   swing_kp: 400.0        # N/m, flight PD on the foot position relative to the base
-  swing_kd: 8.0          # N s/m; with ~0.03 kg effective foot mass, critically damped
-  swing_time: 0.12       # s to move the foot from its take-off place to foot_target
-  swing_lift: 0.06       # m the swing path lifts the foot (towards the base) mid-swing
+  swing_kd: 8.0          # N s/m; with ~0.03 kg effective foot mass, slightly over-damped
+  swing_tuck_depth: 0.14 # m, foot below the hip while tucked (the leg folded, r_min 0.12 m)
+  swing_retract: 0.3     # the phases of the swing, as shares of the predicted flight time:
+  swing_extend: 0.35     #   retract to the tuck by 0.3, extend during the 0.35 before 0.85,
+  swing_end: 0.85        #   so the foot is at foot_target before touchdown
   stand_kp_x: 40.0       # N/m, standing/settle PD of the CoM over the foot, horizontal: soft, so
   stand_kd_x: 12.0       # N s/m  a landing at ~1 m/s is braked, not thrown over the foot
   stand_kp_z: 300.0      # N/m, vertical: stiff enough to catch the landing
