@@ -1,17 +1,16 @@
 # MIQCP jump planner (planners.miqcp, dataclass planners.miqcp.config.PlannerConfig).
-# Resolutions default to the paper's benchmark (Sec. III-B): N_r = 3, N_theta = 5, N_t = 3,
-# 8 x 8 McCormick grid.
+# Resolutions default to the paper's benchmark (Sec. III-B): N_r = 3, N_theta = 5, N_t = 3.
 n_r: 3                    # radial cells of the workspace
 n_theta: 5                # angular cells of the workspace
 sdp_points: 0             # sample points per cell for X_d; 0 = the cell's vertices (paper)
 n_t: 3                    # CoM/GRF samples per stance (paper's N_t), at equal phases incl. ends
 refine_factor: 4          # extra candidate samples between two N_t samples (refinement)
-dense_check: 41           # instants per stance where true torques and workspace are checked
-mccormick_v: 1            # velocity intervals per axis; paper: 8. Measured on paper-2: 8 -> 48 s, 1 -> 0.8 s
-                          # (objective 6.75 vs 6.92 N s after the exact polish): 1 is the default
-mccormick_t: 16           # flight-time intervals (McCormick grid, piecewise T^2); paper: 8
+dense_check: 201          # instants per stance where true torques and workspace are checked
+                          # (as many as check_plan uses, so a refined plan always passes it)
+flight_time_step: 0.02    # s, flight-time grid (exact flight: McCormick of v*T at grid points;
+                          # replaces the paper's 8 x 8 envelope grid, which needed a polish)
 flight_time: [0.05, 0.8]  # s, range of T_flt
-takeoff_vx: [-1.5, 3.5]   # m/s, range of the take-off velocity x (McCormick grid)
+takeoff_vx: [-1.5, 3.5]   # m/s, range of the take-off velocity x
 takeoff_vz: [-1.0, 4.5]   # m/s, range of the take-off velocity z
 max_jumps: 3              # fewest-jumps mode tries 1..max_jumps
 standing_height: 0.25     # m, CoM above the foothold when at rest at the start
@@ -21,10 +20,11 @@ torque_model: polygon     # polygon (MILP, inscribed n-gon) | quadratic (paper's
 polygon_sides: 16         # sides of the n-gon inscribed in each torque ellipse
 relax_cells: true         # relax-and-check of the cell disjunction (issue 3, lesson a)
 max_rounds: 30            # relax-and-check / refinement rounds before giving up
-torque_tighten: 0.97      # factor on the torque bound when a dense violation has no sample left
+torque_tighten: 0.97      # factor on a sample's torque bound when its true torque is violated
 mip_gap: 1.0e-4           # relative MIP gap accepted as optimal
 time_limit_s: 120.0       # per solver call
 highs_options:            # HiGHS: sub-MIP heuristics and restarts took half the root time
+  output_flag: false      # no banner on stdout (legjump plan --json prints only JSON)
   mip_heuristic_run_rins: false
   mip_heuristic_run_rens: false
   mip_heuristic_run_root_reduced_cost: false

@@ -1,22 +1,40 @@
-"""Assembles the MIQCP of the paper (Sec. II) as one cvxpy problem per structure.
+"""Assembles the MIQCP of the paper (Sec. II) as one matrix model per structure.
 
-Structure = (number of jumps, slope of the start segment, model kind). Everything that changes
-between calls of the same structure is a ``cp.Parameter`` (DPP), so a re-plan from a new
-touchdown state, a relax-and-check round or a torque tightening only re-solves:
+Structure = (number of jumps, slope group of the start segment). The rows are assembled in
+numpy (sparse COO blocks, no per-row cvxpy expressions) and handed to cvxpy as a handful of
+vectorised constraints, ``A x <= b0 + B θ`` and ``A_eq x == b0_eq + B_eq θ`` (plus, for the
+quadratic torque model, one vectorised ``Σ (L_d F)² <= ...`` block), so the cvxpy compile takes
+tens of milliseconds and a new touchdown state or a relax-and-check round only re-solves.
 
-* ``start_com``, ``start_vel``, ``start_foot``: the touchdown state of jump 0;
-* ``hull_on[k]``, ``exact_on[k]``: per sample point, whether the hull of the cells or the exact
-  cell disjunction with its torque rows is enforced (big-M switched by the parameter);
-* ``kappa``: torque bound scale (1 = τ_max), lowered only by the dense refinement;
-* ``flight_time`` (polish model only): T_flt per jump, which makes the flight exact.
+Everything that changes between solves of one structure is in ONE parameter vector θ (DPP
+compile time grows with the number of parameters), and θ enters only right-hand sides:
 
-Kinds: ``search`` (McCormick grid for v·T, piecewise T²) and ``polish`` (T fixed at the search
-optimum). Objective: least GRF impulse, Σ_j (T_st/6)·Σ_i (|a_x,i| + a_z,i) (N s), linear so the
-polygon variant is a MILP.
+* ``start_com``, ``start_vel``, ``start_foot`` (6): the touchdown state of jump 0;
+* ``hull_off`` (per sample point): 1 switches the sample's workspace rows off (refinement
+  candidates that are not yet used);
+* ``exact_off`` (per sample point): 1 fixes the sample's cell binaries H at 0, leaving only the
+  convex hull of the cells (relax-and-check, issue 3 lesson a); 0 restores the exact cell
+  disjunction with its torque rows;
+* ``kappa`` (per sample point): torque bound scale κ (1 = τ_max; the quadratic model reads it
+  as κ²), lowered only by the dense refinement.
+
+Flight (the paper's (12), Sec. II-C): the flight time is chosen from a grid t_1 < … < t_K with
+binaries λ_k (Σλ = 1, T = Σλ_k t_k), and the take-off velocity is disaggregated, v = Σ v_k with
+λ_k v_lo ≤ v_k ≤ λ_k v_hi, so that v·T = Σ t_k v_k and T² = Σ t_k² λ_k. This is the McCormick
+envelope of v·T on the (v box × T grid) cells with T restricted to the grid points, where the
+envelope is exact: the landing state is exact and the MILP optimum is the global optimum over
+flight times on the grid (no polish stage; see :mod:`planners.miqcp.flight`).
+
+Footholds (the paper's (13)–(14)): Ξ picks the segment; the foothold is disaggregated per
+segment (convex hull of the union of the segments, tighter than big-M). The friction cone (15)
+of the chosen segment's slope is imposed on the free GRF coefficients with a per-row big-M.
+
+Objective: least GRF impulse, Σ_j (T_st/6)·Σ_i (|a_x,i| + a_z,i) (N s) over the free Bézier
+coefficients, linear so the polygon variant is a MILP.
 
 Sample points: per stance, ``n_candidates`` phases (the ``n_t`` samples of the paper and the
-refinement ones between), and the final touchdown. At each point p = CoM - foothold must lie in
-Ω of the foothold's slope; F is the GRF there.
+refinement candidates between), and the final touchdown. At each point p = CoM - foothold must
+lie in Ω of the foothold's slope; F is the GRF there.
 """
 
 from __future__ import annotations
@@ -25,19 +43,22 @@ from dataclasses import dataclass, field
 
 import cvxpy as cp
 import numpy as np
+import scipy.sparse as sp
 
 from leg_env.action import ActionBounds
 from leg_env.robot import GRAVITY, RobotParams
 from leg_env.terrain import Terrain
 from planners.miqcp.config import PlannerConfig
-from planners.miqcp.flight import flight_search
-from planners.miqcp.footholds import foothold_rows, friction_rows, standable
+from planners.miqcp.flight import flight_grid
+from planners.miqcp.footholds import friction_rows, standable
 from planners.miqcp.stance import stance_matrices
 from planners.miqcp.torque import bounding_matrices, polygon_rows
 from planners.miqcp.workspace import Workspace, build_workspace
 
 SLOPE_DECIMALS = 9
 """Slopes equal to this many decimals (rad) share cells and torque matrices."""
+N_START = 6
+"""θ[0:6] = start_com, start_vel, start_foot."""
 
 
 @dataclass(frozen=True)
@@ -62,19 +83,32 @@ class Point:
 
 @dataclass
 class BuiltModel:
-    """A compiled structure and handles to its variables and parameters."""
+    """A compiled structure: the cvxpy problem, θ, and column indices of the named variables.
+
+    ``cols[name]`` are indices into the stacked vector ``x = [binaries, continuous]`` whose
+    value after a solve is :meth:`values`.
+    """
 
     problem: cp.Problem
-    kind: str
     n_jumps: int
     points: list[Point]
     groups: list[SlopeGroup]
-    params: dict[str, cp.Parameter]
-    vars: dict[str, object]
-    n_binaries: int
+    theta: cp.Parameter
+    theta_slices: dict[str, slice]
+    cols: dict[str, np.ndarray]
+    x_bin: cp.Variable
+    x_cont: cp.Variable
     segment_ids: list[int]
+    flight_times: np.ndarray
+    n_binaries: int
     build_time_s: float = 0.0
     stats: dict[str, int] = field(default_factory=dict)
+
+    def values(self) -> np.ndarray:
+        """The stacked solution vector."""
+        return np.concatenate(
+            [np.asarray(self.x_bin.value).ravel(), np.asarray(self.x_cont.value).ravel()]
+        )
 
 
 def slope_groups(robot: RobotParams, terrain: Terrain, cfg: PlannerConfig) -> dict[float, int]:
@@ -99,6 +133,68 @@ def _box_corners(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     return np.array([[a, b] for a in (lo[0], hi[0]) for b in (lo[1], hi[1])])
 
 
+class _Assembly:
+    """Columns (bounds, integrality) and sparse rows ``A x (<=|==) b0 + B θ``."""
+
+    def __init__(self) -> None:
+        self.lb: list[np.ndarray] = []
+        self.ub: list[np.ndarray] = []
+        self.binary: list[np.ndarray] = []
+        self.n = 0
+        # per sense (eq?): row/col/coef of A, row/col/coef of B, row count; and the rhs pieces
+        self.rows = {True: [[], [], [], [], [], [], 0], False: [[], [], [], [], [], [], 0]}
+        self.rhs: dict[bool, list[np.ndarray]] = {True: [], False: []}
+
+    def var(self, shape, lb=-np.inf, ub=np.inf, binary: bool = False) -> np.ndarray:
+        shape = (shape,) if isinstance(shape, int) else tuple(shape)
+        size = int(np.prod(shape))
+        idx = np.arange(self.n, self.n + size).reshape(shape)
+        self.n += size
+        self.lb.append(np.broadcast_to(np.asarray(lb, float), shape).ravel().copy())
+        self.ub.append(np.broadcast_to(np.asarray(ub, float), shape).ravel().copy())
+        self.binary.append(np.full(size, binary))
+        return idx
+
+    def add(self, terms, rhs, theta_terms=(), eq: bool = False) -> None:
+        """Rows r = 0..R-1: Σ coef[r]·x[col[r]] (<= or ==) rhs[r] + Σ coef[r]·θ[idx[r]].
+
+        ``terms`` and ``theta_terms`` are (indices, coefficients) pairs, each of shape (R,) or
+        (R, K) (coefficients broadcast against indices).
+        """
+        rhs = np.atleast_1d(np.asarray(rhs, float))
+        block = self.rows[eq]
+        r0 = block[6]
+        n_rows = len(rhs)
+        for k, items in ((0, terms), (3, theta_terms)):
+            for cols, coef in items:
+                cols = np.asarray(cols)
+                if cols.ndim == 1:
+                    cols = cols[:, None]
+                coef = np.asarray(coef, float)
+                coef = np.broadcast_to(coef[:, None] if coef.ndim == 1 else coef, cols.shape)
+                rr = np.broadcast_to(np.arange(r0, r0 + n_rows)[:, None], cols.shape)
+                block[k].append(rr.ravel())
+                block[k + 1].append(cols.ravel())
+                block[k + 2].append(coef.ravel())
+        block[6] = r0 + n_rows
+        self.rhs[eq].append(rhs)
+
+    def matrices(self, eq: bool, n_theta: int, perm: np.ndarray):
+        block = self.rows[eq]
+        m = block[6]
+        cat = lambda a: np.concatenate(a) if a else np.zeros(0)  # noqa: E731
+        a = sp.csr_matrix(
+            (cat(block[2]), (cat(block[0]).astype(int), perm[cat(block[1]).astype(int)])),
+            shape=(m, self.n),
+        )
+        b = sp.csr_matrix(
+            (cat(block[5]), (cat(block[3]).astype(int), cat(block[4]).astype(int))),
+            shape=(m, n_theta),
+        )
+        rhs = cat(self.rhs[eq])
+        return a, b, rhs
+
+
 def build_model(
     robot: RobotParams,
     terrain: Terrain,
@@ -107,15 +203,13 @@ def build_model(
     groups: list[SlopeGroup],
     n_jumps: int,
     start_group: int,
-    kind: str,
 ) -> BuiltModel:
     """Build (and compile once) the problem for ``n_jumps`` jumps from a segment of
-    ``start_group``'s slope. ``kind`` is ``search`` or ``polish``."""
-    if kind not in ("search", "polish"):
-        raise ValueError(f"kind must be 'search' or 'polish', found {kind!r}")
+    ``start_group``'s slope."""
     n = n_jumps
-    m, w = robot.mass, robot.weight
-    st = stance_matrices(robot.stance_time, np.linspace(0, 1, cfg.n_candidates))
+    m, w, g = robot.mass, robot.weight, GRAVITY
+    ts = robot.stance_time
+    st = stance_matrices(ts, np.linspace(0, 1, cfg.n_candidates))
     seg_key = slope_groups(robot, terrain, cfg)
     segs = [
         i
@@ -134,211 +228,304 @@ def build_model(
             points.append(Point(j, float(s), k, gs))
     points.append(Point(n, 0.0, 0, (goal_group,)))
     n_pts = len(points)
-
-    params = {
-        "start_com": cp.Parameter(2, name="start_com"),
-        "start_vel": cp.Parameter(2, name="start_vel"),
-        "start_foot": cp.Parameter(2, name="start_foot"),
-        "hull_on": cp.Parameter(n_pts, nonneg=True, name="hull_on"),
-        "exact_on": cp.Parameter(n_pts, nonneg=True, name="exact_on"),
-        "kappa": cp.Parameter(nonneg=True, name="kappa"),
-        "kappa_sq": cp.Parameter(nonneg=True, name="kappa_sq"),
+    th_sl = {
+        "start": slice(0, N_START),
+        "hull_off": slice(N_START, N_START + n_pts),
+        "exact_off": slice(N_START + n_pts, N_START + 2 * n_pts),
+        "kappa": slice(N_START + 2 * n_pts, N_START + 3 * n_pts),
     }
-    if kind == "polish":
-        params["flight_time"] = cp.Parameter(n, nonneg=True, name="flight_time")
-        params["flight_time_sq"] = cp.Parameter(n, nonneg=True, name="flight_time_sq")
+    n_theta = N_START + 3 * n_pts
+    hull_off = np.arange(n_theta)[th_sl["hull_off"]]
+    exact_off = np.arange(n_theta)[th_sl["exact_off"]]
+    kappa = np.arange(n_theta)[th_sl["kappa"]]
 
+    asm = _Assembly()
     f = bounds.f_max
-    ax = cp.Variable((n, 4), name="grf_x", bounds=[-f, f])
-    az = cp.Variable((n, 4), name="grf_z", bounds=[0.0, f])
-    ux = cp.Variable((n, 4), name="grf_x_abs", nonneg=True)
+    ax = asm.var((n, 4), -f, f)
+    az = asm.var((n, 4), 0.0, f)
+    ux = asm.var((n, 4), 0.0, f)
     x_lo, x_hi = terrain.x_range
     z_lo, z_hi = terrain.z_range
-    feet = cp.Variable((n, 2), name="foothold")  # feet[j] = foothold of jump j+1 (landing j)
-    com_to = cp.Variable((n, 2), name="com_takeoff")
-    vel_to = cp.Variable(
-        (n, 2),
-        name="vel_takeoff",
-        bounds=[
-            np.array([[cfg.takeoff_vx[0], cfg.takeoff_vz[0]]] * n),
-            np.array([[cfg.takeoff_vx[1], cfg.takeoff_vz[1]]] * n),
-        ],
-    )
+    feet = asm.var((n, 2), [x_lo, z_lo], [x_hi, z_hi])  # feet[j]: foothold after flight j
+    com_to = asm.var((n, 2))
+    v_lo = np.array([cfg.takeoff_vx[0], cfg.takeoff_vz[0]])
+    v_hi = np.array([cfg.takeoff_vx[1], cfg.takeoff_vz[1]])
+    vel_to = asm.var((n, 2), v_lo, v_hi)
+    land = asm.var((n, 2))
+    vland = asm.var((n, 2))
     r = robot.workspace.r_max
-    pts = cp.Variable((n_pts, 2), name="p", bounds=[-r, r])
-    frc = cp.Variable((n_pts, 2), name="F")
-    cons: list[cp.Constraint] = [ux >= ax, ux >= -ax]
-    cons += [feet[:, 0] >= x_lo, feet[:, 0] <= x_hi, feet[:, 1] >= z_lo, feet[:, 1] <= z_hi]
-    xi = cp.Variable((max(n - 1, 1), len(segs)), boolean=True, name="xi") if n > 1 else None
-    n_bin = xi.size if xi is not None else 0
-
-    if kind == "search":
-        t = cp.Variable(n, name="flight_time", bounds=[cfg.flight_time[0], cfg.flight_time[1]])
-    else:
-        t = params["flight_time"]
-    t_breaks = np.linspace(*cfg.flight_time, cfg.mccormick_t + 1)
-    v_breaks = (
-        np.linspace(*cfg.takeoff_vx, cfg.mccormick_v + 1),
-        np.linspace(*cfg.takeoff_vz, cfg.mccormick_v + 1),
-    )
-
-    def stance_start(j: int):
-        if j == 0:
-            return params["start_com"], params["start_vel"], params["start_foot"]
-        return land[j - 1], vland[j - 1], feet[j - 1]
-
-    land, vland = [], []
-    for j in range(n):
-        com0, v0, foot = stance_start(j)
-        cx = cp.hstack([0.0, ax[j], 0.0])
-        cz = cp.hstack([w, az[j], 0.0])
-        # take-off state (phase 1), exact
-        ts = st.duration
-        pe = st.position[-1]
-        cons += [
-            com_to[j, 0] == com0[0] + v0[0] * ts + pe @ cx / m,
-            com_to[j, 1] == com0[1] + v0[1] * ts + pe @ cz / m - GRAVITY * ts**2 / 2,
-            vel_to[j, 0] == v0[0] + st.velocity_end @ cx / m,
-            vel_to[j, 1] == v0[1] + st.velocity_end @ cz / m - GRAVITY * ts,
-        ]
-        if kind == "search":
-            wx, wz, sq, rows = flight_search(vel_to[j], t[j], v_breaks, t_breaks, f"jump{j}")
-            cons += rows
-            n_bin += 2 * cfg.mccormick_t * cfg.mccormick_v
-        else:
-            wx, wz, sq = vel_to[j, 0] * t[j], vel_to[j, 1] * t[j], params["flight_time_sq"][j]
-        land.append(cp.hstack([com_to[j, 0] + wx, com_to[j, 1] + wz - GRAVITY / 2 * sq]))
-        vland.append(cp.hstack([vel_to[j, 0], vel_to[j, 1] - GRAVITY * t[j]]))
-        # friction on the free coefficients (the fixed ones are checked by `standable`)
-        coeff = cp.vstack([ax[j], az[j]])  # (2, 4)
-        if j == 0:
-            cons.append(groups[start_group].friction @ coeff <= 0)
-        else:
-            for g in mid_groups:
-                sel = cp.sum(xi[j - 1, [i for i, s in enumerate(segs) if seg_group[s] == g]])
-                rr = groups[g].friction
-                big = np.max(np.abs(rr) @ np.array([f, f]))
-                cons.append(rr @ coeff <= big * (1 - sel))
-        if j >= 1:
-            cons += foothold_rows(
-                feet[j - 1],
-                xi[j - 1],
-                [terrain.segments[i] for i in segs],
-                cfg.edge_margin,
-                terrain,
-            )
-        # sample points of this stance
-        for idx, pt in enumerate(points):
-            if pt.jump != j:
-                continue
-            k = pt.candidate
-            cons += [
-                pts[idx, 0] == com0[0] - foot[0] + v0[0] * ts * pt.phase + st.position[k] @ cx / m,
-                pts[idx, 1]
-                == com0[1]
-                - foot[1]
-                + v0[1] * ts * pt.phase
-                + st.position[k] @ cz / m
-                - GRAVITY * (ts * pt.phase) ** 2 / 2,
-                frc[idx, 0] == st.force[k] @ cx,
-                frc[idx, 1] == st.force[k] @ cz,
-            ]
-    # final touchdown: goal segment, p in Ω, F = (0, m g)
-    goal = terrain.segments[goal_seg]
-    fin = n_pts - 1
-    cons += [
-        feet[n - 1, 0] >= terrain.goal[0],
-        feet[n - 1, 0] <= terrain.goal[1],
-        feet[n - 1, 1] == goal.slope * feet[n - 1, 0] + goal.offset,
-        pts[fin] == land[n - 1] - feet[n - 1],
-        frc[fin] == np.array([0.0, w]),
-    ]
-    # touchdown p (phase 0 of stances 1..n-1 and the final one) must be a valid foot target
-    for idx, pt in enumerate(points):
+    p_lo = np.full((n_pts, 2), -r)
+    p_hi = np.full((n_pts, 2), r)
+    for idx, pt in enumerate(points):  # touchdown p must be a valid foot target (action box)
         if pt.jump >= 1 and pt.candidate == 0:
-            cons += [
-                -pts[idx, 0] >= bounds.foot_target_x[0],
-                -pts[idx, 0] <= bounds.foot_target_x[1],
-                -pts[idx, 1] >= bounds.foot_target_z[0],
-                -pts[idx, 1] <= bounds.foot_target_z[1],
-            ]
-    cell_rows, h_count = _cell_rows(
-        robot, cfg, groups, points, pts, frc, xi, segs, seg_group, start_group, params, f
-    )
-    cons += cell_rows
-    n_bin += h_count
-    impulse = robot.stance_time / 6 * (cp.sum(ux) + cp.sum(az))
-    prob = cp.Problem(cp.Minimize(impulse), cons)
-    if not prob.is_dcp(dpp=True):
-        raise RuntimeError("planner model is not DPP; it would be recompiled on every solve")
-    return BuiltModel(
-        problem=prob,
-        kind=kind,
-        n_jumps=n,
-        points=points,
-        groups=groups,
-        params=params,
-        vars={
-            "grf_x": ax,
-            "grf_z": az,
-            "feet": feet,
-            "com_takeoff": com_to,
-            "vel_takeoff": vel_to,
-            "flight_time": t,
-            "p": pts,
-            "F": frc,
-            "xi": xi,
-        },
-        n_binaries=n_bin,
-        segment_ids=segs,
-    )
+            p_lo[idx] = np.maximum(p_lo[idx], [-bounds.foot_target_x[1], -bounds.foot_target_z[1]])
+            p_hi[idx] = np.minimum(p_hi[idx], [-bounds.foot_target_x[0], -bounds.foot_target_z[0]])
+    pts = asm.var((n_pts, 2), p_lo, p_hi)
+    f_lo, f_hi = np.array([-f, 0.0]), np.array([f, max(f, w)])
+    frc = asm.var((n_pts, 2), f_lo, f_hi)  # Bernstein weights sum to 1: F inside the coeff box
 
+    one = np.ones(1)
+    # |a_x|
+    asm.add([(ax.ravel(), 1.0), (ux.ravel(), -1.0)], np.zeros(4 * n))
+    asm.add([(ax.ravel(), -1.0), (ux.ravel(), -1.0)], np.zeros(4 * n))
 
-def _cell_rows(robot, cfg, groups, points, pts, frc, xi, segs, seg_group, start_group, params, f):
-    """Hull rows (relaxation) and exact cell disjunction with torque rows, both switchable."""
-    r = robot.workspace.r_max
+    # flight-time grid with disaggregated take-off velocity (exact at the grid points)
+    t_grid = flight_grid(cfg)
+    n_k = len(t_grid)
+    lam = asm.var((n, n_k), 0.0, 1.0, binary=True)
+    vk = asm.var((n, 2, n_k), np.minimum(v_lo, 0)[None, :, None], np.maximum(v_hi, 0)[None, :, None])
+    for j in range(n):
+        asm.add([(lam[j][None, :], 1.0)], one, eq=True)
+        for a in range(2):
+            asm.add([(vk[j, a][None, :], 1.0), (vel_to[j, a : a + 1], -1.0)], [0.0], eq=True)
+            asm.add([(vk[j, a], -1.0), (lam[j], v_lo[a])], np.zeros(n_k))
+            asm.add([(vk[j, a], 1.0), (lam[j], -v_hi[a])], np.zeros(n_k))
+        # landing = take-off + Σ t_k v_k - [0, g/2 Σ t_k² λ_k]
+        asm.add(
+            [(land[j, 0:1], 1.0), (com_to[j, 0:1], -1.0), (vk[j, 0][None, :], -t_grid[None, :])],
+            [0.0],
+            eq=True,
+        )
+        asm.add(
+            [
+                (land[j, 1:2], 1.0),
+                (com_to[j, 1:2], -1.0),
+                (vk[j, 1][None, :], -t_grid[None, :]),
+                (lam[j][None, :], g / 2 * t_grid[None, :] ** 2),
+            ],
+            [0.0],
+            eq=True,
+        )
+        asm.add([(vland[j, 0:1], 1.0), (vel_to[j, 0:1], -1.0)], [0.0], eq=True)
+        asm.add(
+            [(vland[j, 1:2], 1.0), (vel_to[j, 1:2], -1.0), (lam[j][None, :], g * t_grid[None, :])],
+            [0.0],
+            eq=True,
+        )
+
+    # foothold choice Ξ for the intermediate footholds, disaggregated per segment
+    n_bin = n * n_k
+    xi = None
+    if n > 1:
+        xi = asm.var((n - 1, len(segs)), 0.0, 1.0, binary=True)
+        n_bin += xi.size
+        fx = asm.var((n - 1, len(segs)), min(x_lo, 0.0), max(x_hi, 0.0))
+        lo_s = np.array([terrain.segments[i].x0 + cfg.edge_margin for i in segs])
+        hi_s = np.array([terrain.segments[i].x1 - cfg.edge_margin for i in segs])
+        slope_s = np.array([terrain.segments[i].slope for i in segs])
+        off_s = np.array([terrain.segments[i].offset for i in segs])
+        for j in range(n - 1):
+            asm.add([(xi[j][None, :], 1.0)], one, eq=True)
+            asm.add([(fx[j], -1.0), (xi[j], lo_s)], np.zeros(len(segs)))
+            asm.add([(fx[j], 1.0), (xi[j], -hi_s)], np.zeros(len(segs)))
+            asm.add([(feet[j, 0:1], 1.0), (fx[j][None, :], -1.0)], [0.0], eq=True)
+            asm.add(
+                [(feet[j, 1:2], 1.0), (fx[j][None, :], -slope_s[None, :]),
+                 (xi[j][None, :], -off_s[None, :])],
+                [0.0],
+                eq=True,
+            )  # fmt: skip
+    # last foothold: in the goal interval on the goal segment
+    goal = terrain.segments[goal_seg]
+    asm.add([(feet[n - 1, 0:1], -1.0)], [-terrain.goal[0]])
+    asm.add([(feet[n - 1, 0:1], 1.0)], [terrain.goal[1]])
+    asm.add([(feet[n - 1, 1:2], 1.0), (feet[n - 1, 0:1], -goal.slope)], [goal.offset], eq=True)
+
+    def sel_terms(j: int, grp: int):
+        """Σ Ξ over the segments of slope group ``grp`` at stance j (None: always 1)."""
+        if j == 0 or len(mid_groups) == 1:
+            return None
+        cols = [xi[j - 1, i] for i, s in enumerate(segs) if seg_group[s] == grp]
+        return np.array(cols)
+
+    # stance dynamics (exact linear maps of the GRF coefficients)
+    pe, ve = st.position[-1], st.velocity_end
+    for j in range(n):
+        if j == 0:
+            com0 = ("th", np.array([0, 1]))
+            v0 = ("th", np.array([2, 3]))
+            foot = ("th", np.array([4, 5]))
+        else:
+            com0, v0, foot = ("x", land[j - 1]), ("x", vland[j - 1]), ("x", feet[j - 1])
+
+        def row(lhs, src_terms, rhs, a):
+            """lhs_terms + Σ sign·src[a] (moved to the side where it belongs) == rhs."""
+            xt, tt = list(lhs), []
+            for (kind, idx), coef in src_terms:
+                if kind == "x":
+                    xt.append((idx[a : a + 1], -coef))
+                else:
+                    tt.append((idx[a : a + 1], coef))
+            asm.add(xt, [rhs], tt, eq=True)
+
+        coef_free = (ax[j], az[j])
+        for a in range(2):
+            c0 = 0.0 if a == 0 else w
+            grav = 0.0 if a == 0 else 1.0
+            row(
+                [(com_to[j, a : a + 1], 1.0), (coef_free[a][None, :], -pe[None, 1:5] / m)],
+                [(com0, 1.0), (v0, ts)],
+                pe[0] * c0 / m - grav * g * ts**2 / 2,
+                a,
+            )
+            row(
+                [(vel_to[j, a : a + 1], 1.0), (coef_free[a][None, :], -ve[None, 1:5] / m)],
+                [(v0, 1.0)],
+                ve[0] * c0 / m - grav * g * ts,
+                a,
+            )
+            for idx, pt in enumerate(points):
+                if pt.jump != j:
+                    continue
+                k, s = pt.candidate, pt.phase
+                row(
+                    [(pts[idx, a : a + 1], 1.0), (coef_free[a][None, :], -st.position[None, k, 1:5] / m)],
+                    [(com0, 1.0), (foot, -1.0), (v0, ts * s)],
+                    st.position[k, 0] * c0 / m - grav * g * (ts * s) ** 2 / 2,
+                    a,
+                )
+                asm.add(
+                    [(frc[idx, a : a + 1], 1.0), (coef_free[a][None, :], -st.force[None, k, 1:5])],
+                    [st.force[k, 0] * c0],
+                    eq=True,
+                )
+        # friction cone of the foothold's slope on the free coefficients (Bézier hull property)
+        for grp in (start_group,) if j == 0 else mid_groups:
+            rr = groups[grp].friction  # (3, 2)
+            sel = sel_terms(j, grp)
+            for i in range(4):
+                t_i = [(ax[j, i : i + 1].repeat(3), rr[:, 0]), (az[j, i : i + 1].repeat(3), rr[:, 1])]
+                if sel is None:
+                    asm.add(t_i, np.zeros(3))
+                else:
+                    big = np.abs(rr) @ np.array([f, f])
+                    asm.add([*t_i, (np.repeat(sel[None, :], 3, 0), big[:, None])], big)
+    # final touchdown: p = landing - foothold, F = (0, m g)
+    fin = n_pts - 1
+    for a in range(2):
+        asm.add(
+            [(pts[fin, a : a + 1], 1.0), (land[n - 1, a : a + 1], -1.0), (feet[n - 1, a : a + 1], 1.0)],
+            [0.0],
+            eq=True,
+        )
+    asm.add([(frc[fin], 1.0)], np.array([0.0, w]), eq=True)
+
+    # workspace cells and torque
+    quad = []
+    union = np.concatenate([gr.workspace.vertices for gr in groups])
     box = _box_corners(np.array([-r, -r]), np.array([r, r]))
-    union = np.concatenate([g.workspace.vertices for g in groups])
-    fbox = _box_corners(np.array([-f, 0.0]), np.array([f, max(f, robot.weight)]))
-    rows: list[cp.Constraint] = []
-    hull_on, exact_on, kappa = params["hull_on"], params["exact_on"], params["kappa"]
-    n_h = 0
+    fbox = _box_corners(f_lo, f_hi)
     for idx, pt in enumerate(points):
         p, force = pts[idx], frc[idx]
-        sel = {}
-        for g in pt.groups:
-            if len(pt.groups) == 1:
-                sel[g] = 1.0
-            else:
-                sel[g] = cp.sum(
-                    xi[pt.jump - 1, [i for i, s in enumerate(segs) if seg_group[s] == g]]
-                )
-        for g in pt.groups:
-            ws = groups[g].workspace
-            a, b = ws.hull_a, ws.hull_b
-            m_u = np.maximum((union @ a.T - b).max(axis=0), 0.0)
-            m_box = np.maximum((box @ a.T - b).max(axis=0), 0.0)
-            rows.append(a @ p <= b + m_u * (1 - sel[g]) + m_box * (1 - hull_on[idx]))
+        for grp in pt.groups:
+            sel = sel_terms(pt.jump, grp) if pt.jump < n else None
+            ws = groups[grp].workspace
+            a_h, b_h = ws.hull_a, ws.hull_b
+            m_u = np.maximum((union @ a_h.T - b_h).max(axis=0), 0.0)
+            m_box = np.maximum((box @ a_h.T - b_h).max(axis=0), 0.0)
+            nh = len(b_h)
+            terms = [(np.repeat(p[None, :], nh, 0), a_h)]
+            rhs = b_h.copy()
+            if sel is not None:
+                terms.append((np.repeat(sel[None, :], nh, 0), m_u[:, None]))
+                rhs = rhs + m_u
+            asm.add(terms, rhs, [(np.full(nh, hull_off[idx]), m_box)])
+            # exact disjunction: H fixed at 0 while exact_off = 1
             nd = len(ws.cells)
-            h = cp.Variable(nd, boolean=True, name=f"H_{idx}_{g}")
-            n_h += nd
-            rows.append(cp.sum(h) == sel[g])
+            h = asm.var(nd, 0.0, 1.0, binary=True)
+            n_bin += nd
+            asm.add([(h, 1.0)], np.ones(nd), [(np.full(nd, exact_off[idx]), -1.0)])
+            s_terms = [(h[None, :], 1.0)]
+            if sel is not None:
+                s_terms.append((sel[None, :], -1.0))
+                s_rhs = 0.0
+            else:
+                s_rhs = 1.0
+            asm.add(s_terms, [s_rhs])
+            asm.add([(c, -v) for c, v in s_terms], [-s_rhs], [(exact_off[idx : idx + 1], 1.0)])
             for d, cell in enumerate(ws.cells):
-                m_d = np.maximum((box @ cell.a.T - cell.b).max(axis=0), 0.0)
+                nr = len(cell.b)
                 m_in = np.maximum((union @ cell.a.T - cell.b).max(axis=0), 0.0)
-                rows.append(cell.a @ p <= cell.b + m_in * (1 - h[d]) + m_d * (1 - exact_on[idx]))
-                xd = groups[g].x[d]
+                m_bx = np.maximum((box @ cell.a.T - cell.b).max(axis=0), 0.0)
+                asm.add(
+                    [(np.repeat(p[None, :], nr, 0), cell.a), (np.full(nr, h[d]), m_in)],
+                    cell.b + m_in,
+                    [(np.full(nr, hull_off[idx]), np.maximum(m_bx - m_in, 0.0))],
+                )
+                xd = groups[grp].x[d]
                 if cfg.torque_model == "polygon":
                     c_mat, c0 = polygon_rows(xd, cfg.polygon_sides)
                     m_f = np.maximum((fbox @ c_mat.T).max(axis=0), 0.0)
-                    rows.append(
-                        c_mat @ force <= c0 * kappa + m_f * (1 - h[d]) + m_f * (1 - exact_on[idx])
+                    ns = len(c_mat)
+                    asm.add(
+                        [(np.repeat(force[None, :], ns, 0), c_mat), (np.full(ns, h[d]), m_f)],
+                        m_f,
+                        [(np.full(ns, kappa[idx]), c0)],
                     )
                 else:
-                    lower = np.linalg.cholesky(xd)
                     m_q = float(max(c @ xd @ c for c in fbox))
-                    rows.append(
-                        cp.sum_squares(lower.T @ force)
-                        <= params["kappa_sq"] + m_q * (1 - h[d]) + m_q * (1 - exact_on[idx])
-                    )
-    return rows, n_h
+                    quad.append((force, np.linalg.cholesky(xd).T, h[d], m_q, kappa[idx]))
+
+    # cvxpy: x = [binaries, continuous]
+    binary = np.concatenate(asm.binary)
+    lb, ub = np.concatenate(asm.lb), np.concatenate(asm.ub)
+    order = np.concatenate([np.flatnonzero(binary), np.flatnonzero(~binary)])
+    perm = np.empty(asm.n, dtype=int)
+    perm[order] = np.arange(asm.n)
+    nb = int(binary.sum())
+    x_bin = cp.Variable(nb, boolean=True, name="binaries")
+    cont = order[nb:]
+    x_cont = cp.Variable(asm.n - nb, name="continuous", bounds=[lb[cont], ub[cont]])
+    x = cp.hstack([x_bin, x_cont])
+    theta = cp.Parameter(n_theta, name="theta")
+    a_in, b_in, r_in = asm.matrices(False, n_theta, perm)
+    a_eq, b_eq, r_eq = asm.matrices(True, n_theta, perm)
+    cons = [a_in @ x <= r_in + b_in @ theta, a_eq @ x == r_eq + b_eq @ theta]
+    if quad:
+        n_q = len(quad)
+        rows_f = np.array([perm[q[0]] for q in quad])  # (n_q, 2)
+        lt = np.array([q[1] for q in quad])  # (n_q, 2, 2)
+        # U[q] = Lᵀ F_q as one sparse map
+        ri = np.repeat(np.arange(2 * n_q), 2)
+        ci = np.repeat(rows_f, 2, axis=0).ravel()
+        vals = lt.reshape(-1)
+        lmap = sp.csr_matrix((vals, (ri, ci)), shape=(2 * n_q, asm.n))
+        u = cp.reshape(lmap @ x, (n_q, 2), order="C")
+        hm = sp.csr_matrix(
+            ([q[3] for q in quad], (np.arange(n_q), [perm[q[2]] for q in quad])),
+            shape=(n_q, asm.n),
+        )
+        km = sp.csr_matrix((np.ones(n_q), (np.arange(n_q), [q[4] for q in quad])), (n_q, n_theta))
+        m_q = np.array([q[3] for q in quad])
+        cons.append(cp.sum(cp.square(u), axis=1) + hm @ x <= m_q + km @ theta)
+    c = np.zeros(asm.n)
+    c[perm[ux.ravel()]] = ts / 6
+    c[perm[az.ravel()]] = ts / 6
+    prob = cp.Problem(cp.Minimize(c @ x), cons)
+    if not prob.is_dcp(dpp=True):
+        raise RuntimeError("planner model is not DPP; it would be recompiled on every solve")
+    cols = {
+        "grf_x": ax, "grf_z": az, "feet": feet, "com_takeoff": com_to, "vel_takeoff": vel_to,
+        "lambda": lam, "p": pts, "F": frc, "xi": xi,
+    }  # fmt: skip
+    cols = {k: (perm[v] if v is not None else None) for k, v in cols.items()}
+    return BuiltModel(
+        problem=prob,
+        n_jumps=n,
+        points=points,
+        groups=groups,
+        theta=theta,
+        theta_slices=th_sl,
+        cols=cols,
+        x_bin=x_bin,
+        x_cont=x_cont,
+        segment_ids=segs,
+        flight_times=t_grid,
+        n_binaries=n_bin,
+        stats={
+            "n_variables": asm.n,
+            "n_binaries": nb,
+            "n_constraints": a_in.shape[0] + a_eq.shape[0] + len(quad),
+            "n_nonzeros": a_in.nnz + a_eq.nnz,
+        },
+    )

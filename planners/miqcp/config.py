@@ -30,10 +30,11 @@ class PlannerConfig:
         refine_factor: candidate samples per interval between two ``n_t`` samples; the torque
             refinement switches them on only where the dense check fails.
         dense_check: instants per stance where true torques and Ω are re-checked.
-        mccormick_v: intervals of each take-off velocity axis in the McCormick grid.
-        mccormick_t: intervals of the flight time (McCormick grid and piecewise-affine T²).
+        flight_time_step: spacing (s) of the flight-time grid (one binary per grid point and
+            jump, exact flight; see :mod:`planners.miqcp.flight`). Finer: closer to the
+            continuous-T optimum, more binaries.
         flight_time: range (s) of the flight time.
-        takeoff_vx: range (m/s) of the take-off velocity, x.
+        takeoff_vx: range (m/s) of the take-off velocity, x (the disaggregation's box).
         takeoff_vz: range (m/s) of the take-off velocity, z.
         max_jumps: largest number of jumps the fewest-jumps mode tries.
         standing_height: CoM height (m) above the foothold when at rest at the start.
@@ -58,8 +59,7 @@ class PlannerConfig:
     n_t: int = 3
     refine_factor: int = 2
     dense_check: int = 41
-    mccormick_v: int = 8
-    mccormick_t: int = 8
+    flight_time_step: float = 0.02
     flight_time: tuple[float, float] = (0.05, 0.8)
     takeoff_vx: tuple[float, float] = (-1.5, 3.5)
     takeoff_vz: tuple[float, float] = (-1.0, 4.5)
@@ -77,7 +77,7 @@ class PlannerConfig:
     highs_options: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        for name in ("n_r", "n_theta", "mccormick_v", "mccormick_t", "max_jumps"):
+        for name in ("n_r", "n_theta", "max_jumps"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1, found {getattr(self, name)}")
         if self.n_t < 2:
@@ -92,6 +92,11 @@ class PlannerConfig:
             lo, hi = getattr(self, name)
             if not lo < hi:
                 raise ValueError(f"{name} needs lower < upper, found [{lo}, {hi}]")
+        if not 0 < self.flight_time_step <= self.flight_time[1] - self.flight_time[0]:
+            raise ValueError(
+                f"flight_time_step must be in (0, {self.flight_time[1] - self.flight_time[0]}] s, "
+                f"found {self.flight_time_step}"
+            )
         if self.flight_time[0] <= 0:
             raise ValueError(f"flight_time must be > 0 s, found {list(self.flight_time)}")
         if self.solver.upper() not in SOLVERS:

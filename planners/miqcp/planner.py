@@ -1,24 +1,27 @@
 """``MiqcpPlanner``: the paper's MIQCP (Sec. II) with relax-and-check and torque refinement.
 
-One call of :meth:`MiqcpPlanner.plan` for N jumps:
+One call of :meth:`MiqcpPlanner.plan` for N jumps solves ONE model (exact flight on a
+flight-time grid, see :mod:`planners.miqcp.flight`) repeatedly with new θ:
 
-1. **search** (McCormick model): the cell disjunction is relaxed to the hull of the cells at the
-   ``n_t`` samples; after each solve every sample is checked to lie in a cell whose torque
-   constraint it meets, and the exact disjunction is switched on for those that fail — exact,
-   since the reduced model relaxes the full one (issue 3, lesson a). An infeasible relaxation
-   proves the N-jump problem infeasible.
-2. **polish** (T_flt fixed at the search optimum): the same loop, so the flight is exact; then
-   true torques and Ω are checked at ``dense_check`` instants per stance, and a violation
-   switches on the nearest candidate sample (or, with none left, lowers the torque bound by
-   ``torque_tighten``) until the plan passes. So a returned plan never exceeds τ_max.
+1. **relax-and-check** of the cells: at the ``n_t`` samples the cell disjunction is relaxed to
+   the convex hull of the cells; after each solve every sample is checked to lie in a cell whose
+   torque constraint it meets, and the exact disjunction is switched on for those that fail —
+   exact, since the reduced model relaxes the full one (issue 3, lesson a). An infeasible
+   relaxation proves the N-jump problem infeasible.
+2. **dense refinement**: true torques (IK) and Ω are checked at ``dense_check`` instants per
+   stance; a violation switches on the neighbouring candidate samples (first their hull rows,
+   then their exact cells) and, where both are exact already, lowers those samples' torque
+   bound by ``torque_tighten`` (the X_d bound holds at the cell's sample points only). So a
+   returned plan never exceeds τ_max; when the tightened model becomes infeasible the status is
+   ``infeasible`` with a message naming the torque limit.
 3. the plan is rebuilt by forward integration and must pass :func:`planners.plan.check_plan`.
 
-Models are built once per (N, start slope, kind) and re-solved with new Parameters.
+Models are built once per (N, start slope) and re-solved with a new θ (touchdown state,
+switches, torque scales): replanning from a moving state does not rebuild.
 """
 
 from __future__ import annotations
 
-import math
 import time
 
 import cvxpy as cp
@@ -36,6 +39,7 @@ from leg_env.robot import (
 )
 from leg_env.terrain import Terrain
 from planners.miqcp.builder import (
+    N_START,
     SLOPE_DECIMALS,
     BuiltModel,
     build_model,
@@ -43,7 +47,7 @@ from planners.miqcp.builder import (
     slope_groups,
 )
 from planners.miqcp.config import PlannerConfig, load_planner_config
-from planners.miqcp.solvers import check_solver, n_rows, solve
+from planners.miqcp.solvers import check_solver, solve
 from planners.miqcp.torque import polygon_rows
 from planners.plan import Plan, PlanJump, TouchdownState, check_plan, stance_profile
 
@@ -54,10 +58,10 @@ _STATUS = {
     cp.INFEASIBLE_INACCURATE: "infeasible",
     cp.USER_LIMIT: "time_limit",
 }
-POLISH_SCALES = (1.0, 1.1, 0.9, 1.2, 0.8, 1.35, 0.7)
-"""Factors on the search's flight times tried by the exact-flight polish, in order."""
 TOL_CHECK = 1e-7
 """Slack (m, or normalised torque) accepted when testing a sample against a cell."""
+TOL_REFINE = 1e-9
+"""Torque-ratio / workspace-margin slack of the dense refinement (stricter than check_plan)."""
 
 
 class MiqcpPlanner:
@@ -85,14 +89,14 @@ class MiqcpPlanner:
         t0 = time.perf_counter()
         self.groups = make_groups(robot, terrain, self.config)
         self._setup_time_s = time.perf_counter() - t0
-        self._models: dict[tuple[int, int, str], BuiltModel] = {}
+        self._models: dict[tuple[int, int], BuiltModel] = {}
         self._group_of = slope_groups(robot, terrain, self.config)
 
     # -- models -------------------------------------------------------------------------------
 
-    def model(self, n_jumps: int, start_group: int, kind: str) -> BuiltModel:
+    def model(self, n_jumps: int, start_group: int) -> BuiltModel:
         """The built (and compiled) model of this structure, built on first use."""
-        key = (n_jumps, start_group, kind)
+        key = (n_jumps, start_group)
         if key not in self._models:
             t0 = time.perf_counter()
             mdl = build_model(
@@ -103,28 +107,12 @@ class MiqcpPlanner:
                 self.groups,
                 n_jumps,
                 start_group,
-                kind,
             )
-            self._defaults(mdl)
+            mdl.theta.value = np.zeros(mdl.theta.shape)
             mdl.problem.get_problem_data(self.config.solver, enforce_dpp=True)
             mdl.build_time_s = time.perf_counter() - t0
-            prob = mdl.problem
-            mdl.stats = {
-                "n_variables": int(sum(v.size for v in prob.variables())),
-                "n_binaries": mdl.n_binaries,
-                "n_constraints": n_rows(prob),
-            }
             self._models[key] = mdl
         return self._models[key]
-
-    def _defaults(self, mdl: BuiltModel) -> None:
-        for p in mdl.params.values():
-            p.value = np.zeros(p.shape) if p.shape else 1.0
-        mdl.params["flight_time"].value if "flight_time" in mdl.params else None
-        if "flight_time" in mdl.params:
-            t = np.full(mdl.n_jumps, self.config.flight_time[0])
-            mdl.params["flight_time"].value = t
-            mdl.params["flight_time_sq"].value = t**2
 
     # -- planning -----------------------------------------------------------------------------
 
@@ -157,7 +145,8 @@ class MiqcpPlanner:
             if result.feasible:
                 break
             messages.append(result.message)
-        assert result is not None
+        if result is None:  # counts is never empty
+            raise RuntimeError("no jump count to try")
         stats = dict(result.stats)
         if not result.feasible and len(counts) > 1:
             stats["message"] = f"no plan with 1 to {cfg.max_jumps} jumps: " + "; ".join(messages)
@@ -177,109 +166,79 @@ class MiqcpPlanner:
     def _plan_n(self, start: TouchdownState, n: int) -> Plan:
         cfg = self.config
         g0 = self._group_of[round(self.terrain.slope_angle(start.segment), SLOPE_DECIMALS)]
-        build0 = sum(m.build_time_s for m in self._models.values())
-        search = self.model(n, g0, "search")
-        polish = self.model(n, g0, "polish")
-        build = sum(m.build_time_s for m in self._models.values()) - build0
+        built = (n, g0) in self._models
+        mdl = self.model(n, g0)
+        build = 0.0 if built else mdl.build_time_s
         solve_s = 0.0
         rounds = 0
-        hull, exact = self._initial_switches(search)
-        kappa = 1.0
-
-        def run(mdl: BuiltModel) -> str:
-            nonlocal solve_s, rounds
-            mdl.params["start_com"].value = np.array(start.com)
-            mdl.params["start_vel"].value = np.array(start.com_vel)
-            mdl.params["start_foot"].value = np.array(start.foothold)
-            mdl.params["hull_on"].value = hull
-            mdl.params["exact_on"].value = exact
-            mdl.params["kappa"].value = kappa
-            mdl.params["kappa_sq"].value = kappa**2
-            t0 = time.perf_counter()
-            status = solve(mdl.problem, cfg)
-            solve_s += time.perf_counter() - t0
-            rounds += 1
-            return _STATUS.get(status, "error")
+        r = cfg.refine_factor
+        n_pts = len(mdl.points)
+        hull = np.array([1.0 if p.candidate % r == 0 else 0.0 for p in mdl.points])
+        exact = np.zeros(n_pts) if cfg.relax_cells else hull.copy()
+        kappa = np.ones(n_pts)
+        theta = np.zeros(mdl.theta.shape)
+        theta[:N_START] = [*start.com, *start.com_vel, *start.foothold]
 
         def stop(status: str, message: str) -> Plan:
-            return self._empty(status, build, solve_s, rounds, search, message)
+            return self._base(status, build, solve_s, rounds, mdl, message)
 
-        # 1. search with McCormick flight, relax-and-check of the cells
-        status, message = self._relax_check(search, run, hull, exact, kappa)
-        if status != "ok":
-            return stop(status, message.format(n=n))
-        t_search = np.asarray(search.vars["flight_time"].value, dtype=float)
-        # 2. polish with exact flight; relax-and-check, then dense refinement. The McCormick
-        # error can make T_search itself infeasible; nearby flight times are tried in turn.
-        scales = iter(POLISH_SCALES)
-        scale = next(scales)
         while rounds < cfg.max_rounds:
-            t_flt = np.clip(t_search * scale, *cfg.flight_time)
-            polish.params["flight_time"].value = t_flt
-            polish.params["flight_time_sq"].value = t_flt**2
-            status, message = self._relax_check(polish, run, hull, exact, kappa)
-            if status == "infeasible" and (scale := next(scales, None)) is not None:
+            sl = mdl.theta_slices
+            theta[sl["hull_off"]] = 1.0 - hull
+            theta[sl["exact_off"]] = 1.0 - exact
+            theta[sl["kappa"]] = kappa if cfg.torque_model == "polygon" else kappa**2
+            mdl.theta.value = theta
+            t0 = time.perf_counter()
+            status = _STATUS.get(solve(mdl.problem, cfg), "error")
+            solve_s += time.perf_counter() - t0
+            rounds += 1
+            if status == "infeasible":
+                if kappa.min() < 1.0:
+                    why = (
+                        "torque limits (the true-torque refinement tightened the bound to "
+                        f"{kappa.min():.2f} τ_max at some samples)"
+                    )
+                elif exact.any():
+                    why = "torque limits or workspace cells"
+                else:
+                    why = "goal out of reach (kinematics, friction)"
+                return stop("infeasible", f"{n} jump(s) infeasible: {why}")
+            if status not in ("optimal", "feasible"):
+                return stop(status, f"{n} jump(s): solver returned {status}")
+            values = mdl.values()
+            fails = self._failing_points(mdl, values, hull, exact, kappa)
+            if fails:
+                exact[fails] = 1.0
                 continue
-            if status != "ok":
-                return stop(
-                    status,
-                    f"{n} jump(s): the flight-time polish near T_flt="
-                    f"{np.round(t_search, 3).tolist()} s failed ({message.format(n=n)})",
-                )
-            plan = self._extract(polish, start, build, solve_s, rounds)
-            changed, kappa = self._refine(polish, plan, hull, exact, kappa)
-            if not changed:
-                chk = check_plan(plan, self.robot, self.terrain, self.bounds, start)
-                if not chk.ok:
-                    return stop("error", "plan failed check_plan: " + "; ".join(chk.violations))
-                stats = dict(plan.stats, worst_torque_ratio=chk.worst_torque_ratio)
-                return Plan(**{**plan.__dict__, "stats": stats})
+            plan = self._extract(mdl, values, start, build, solve_s, rounds)
+            if self._refine(mdl, plan, hull, exact, kappa):
+                continue
+            chk = check_plan(plan, self.robot, self.terrain, self.bounds, start)
+            if not chk.ok:
+                return stop("error", "plan failed check_plan: " + "; ".join(chk.violations))
+            stats = dict(plan.stats, worst_torque_ratio=chk.worst_torque_ratio)
+            return Plan(**{**plan.__dict__, "stats": stats})
         return stop("error", f"no torque-feasible plan after {cfg.max_rounds} rounds")
 
-    def _initial_switches(self, mdl: BuiltModel) -> tuple[np.ndarray, np.ndarray]:
-        r = self.config.refine_factor
-        hull = np.array([1.0 if p.candidate % r == 0 else 0.0 for p in mdl.points])
-        exact = np.zeros_like(hull) if self.config.relax_cells else hull.copy()
-        return hull, exact
-
-    def _relax_check(self, mdl, run, hull, exact, kappa) -> tuple[str, str]:
-        """Solve; switch the exact disjunction on where a sample fails; repeat until none."""
-        torque_on = exact.any()
-        while True:
-            status = run(mdl)
-            if status == "infeasible":
-                why = "torque limits" if torque_on else "goal out of reach (kinematics, friction)"
-                return "infeasible", "{n} jump(s) infeasible: " + why
-            if status not in ("optimal", "feasible"):
-                return status, "{n} jump(s): solver returned " + status
-            fails = self._failing_points(mdl, hull, exact, kappa)
-            if not fails:
-                return "ok", ""
-            exact[fails] = 1.0
-            torque_on = True
-            if mdl.params["exact_on"].value is None:
-                break
-        return "ok", ""
-
-    def _point_group(self, mdl: BuiltModel, idx: int) -> int:
+    def _point_group(self, mdl: BuiltModel, values: np.ndarray, idx: int) -> int:
         pt = mdl.points[idx]
         if len(pt.groups) == 1:
             return pt.groups[0]
-        xi = np.asarray(mdl.vars["xi"].value)[pt.jump - 1]
+        xi = values[mdl.cols["xi"]][pt.jump - 1]
         seg = mdl.segment_ids[int(np.argmax(xi))]
         return self._group_of[round(self.terrain.slope_angle(seg), SLOPE_DECIMALS)]
 
-    def _failing_points(self, mdl, hull, exact, kappa) -> list[int]:
-        p_all = np.asarray(mdl.vars["p"].value)
-        f_all = np.asarray(mdl.vars["F"].value)
+    def _failing_points(self, mdl, values, hull, exact, kappa) -> list[int]:
+        p_all = values[mdl.cols["p"]]
+        f_all = values[mdl.cols["F"]]
         fails = []
         for idx in range(len(mdl.points)):
             if hull[idx] == 0 or exact[idx] == 1:
                 continue
-            grp = mdl.groups[self._point_group(mdl, idx)]
+            grp = mdl.groups[self._point_group(mdl, values, idx)]
             ok = False
             for d in grp.workspace.cell_of(p_all[idx], TOL_CHECK):
-                ok = self._torque_ok(grp.x[d], f_all[idx], kappa)
+                ok = self._torque_ok(grp.x[d], f_all[idx], kappa[idx])
                 if ok:
                     break
             if not ok:
@@ -292,41 +251,49 @@ class MiqcpPlanner:
             return bool(np.all(c_mat @ force <= c0 * kappa + TOL_CHECK))
         return float(force @ x @ force) <= kappa**2 + TOL_CHECK
 
-    def _refine(self, mdl, plan: Plan, hull, exact, kappa) -> tuple[bool, float]:
-        """Dense true-torque and Ω check; switch on samples near violations."""
+    def _refine(self, mdl: BuiltModel, plan: Plan, hull, exact, kappa) -> bool:
+        """Dense true-torque and Ω check; enforce or tighten the samples next to violations.
+
+        Returns whether anything changed (then the model is re-solved)."""
         cfg = self.config
         nc = cfg.n_candidates
+        index = {(pt.jump, pt.candidate): i for i, pt in enumerate(mdl.points)}
         changed = False
-        tighten = False
         for j, jump in enumerate(plan.jumps):
             times = np.linspace(0, jump.stance_time, cfg.dense_check)
             p, _, f = stance_profile(self.robot, jump, times)
             rel = p - np.array(jump.foothold)
-            slope = self.terrain.slope_angle(jump.segment)
-            margin = workspace_margin(self.robot, rel, slope)
-            bad = margin < 0
-            good = ~bad
+            margin = workspace_margin(self.robot, rel, self.terrain.slope_angle(jump.segment))
+            outside = margin < TOL_REFINE
             ratio = np.zeros(len(times))
-            if good.any():
-                q = inverse_kinematics(self.robot, -rel[good])
-                ratio[good] = torque_ratio(self.robot, joint_torques(self.robot, q, f[good]))
-            bad |= ratio > 1.0
-            for k in np.flatnonzero(bad):
-                cand = int(round(times[k] / jump.stance_time * (nc - 1)))
-                idx = next(
-                    i for i, pt in enumerate(mdl.points) if pt.jump == j and pt.candidate == cand
-                )
-                if hull[idx] == 0:
-                    hull[idx] = 1.0
+            if (~outside).any():
+                q = inverse_kinematics(self.robot, -rel[~outside])
+                ratio[~outside] = torque_ratio(self.robot, joint_torques(self.robot, q, f[~outside]))
+            over = ratio > 1.0 - TOL_REFINE
+            for k in np.flatnonzero(outside | over):
+                phase = times[k] / jump.stance_time * (nc - 1)
+                near = sorted({int(np.floor(phase)), int(np.ceil(phase))})
+                near = [index[(j, c)] for c in near if 0 <= c < nc]
+                todo = [i for i in near if hull[i] == 0] or [i for i in near if exact[i] == 0]
+                if todo:
+                    self._enforce(todo, hull, exact)
                     changed = True
-                elif exact[idx] == 0:
-                    exact[idx] = 1.0
+                elif over[k]:
+                    # exact samples on both sides and still over: X_d bounds the cell's sample
+                    # points only, so lower these samples' bound by the excess and a margin
+                    for i in near:
+                        kappa[i] *= cfg.torque_tighten / max(float(ratio[k]), 1.0)
                     changed = True
-                else:
-                    tighten = True
-        if tighten and not changed:
-            return True, kappa * cfg.torque_tighten
-        return changed, kappa
+        return changed
+
+    @staticmethod
+    def _enforce(todo, hull, exact) -> None:
+        """Candidates not yet used get their workspace rows; used ones their exact cells."""
+        for i in todo:
+            if hull[i] == 0:
+                hull[i] = 1.0
+            else:
+                exact[i] = 1.0
 
     # -- results ------------------------------------------------------------------------------
 
@@ -350,21 +317,16 @@ class MiqcpPlanner:
             **kw,
         )
 
-    def _empty(self, status, build, solve_s, rounds, mdl, message) -> Plan:
-        return self._base(status, build, solve_s, rounds, mdl, message)
-
-    def _extract(self, mdl: BuiltModel, start: TouchdownState, build, solve_s, rounds) -> Plan:
+    def _extract(self, mdl: BuiltModel, values, start: TouchdownState, build, solve_s, rounds):
         """Rebuild the plan by forward integration of the solved GRF and flight times."""
         robot, terrain = self.robot, self.terrain
-        ax = np.asarray(mdl.vars["grf_x"].value)
-        az = np.asarray(mdl.vars["grf_z"].value)
-        az = np.maximum(az, 0.0)
-        feet = np.asarray(mdl.vars["feet"].value)
-        t_flt = np.asarray(mdl.params["flight_time"].value)
-        xi = mdl.vars["xi"]
+        ax = values[mdl.cols["grf_x"]]
+        az = np.maximum(values[mdl.cols["grf_z"]], 0.0)
+        feet = values[mdl.cols["feet"]]
+        t_flt = mdl.flight_times[np.argmax(values[mdl.cols["lambda"]], axis=1)]
         segs = [start.segment]
         for j in range(1, mdl.n_jumps):
-            segs.append(mdl.segment_ids[int(np.argmax(np.asarray(xi.value)[j - 1]))])
+            segs.append(mdl.segment_ids[int(np.argmax(values[mdl.cols["xi"]][j - 1]))])
         segs.append(terrain.goal_segment)
         footholds = [np.array(start.foothold)]
         for j in range(mdl.n_jumps):
@@ -414,4 +376,4 @@ def planner_for(robot: RobotParams, terrain: Terrain, **overrides) -> MiqcpPlann
     return MiqcpPlanner(robot, terrain, load_planner_config(overrides=overrides or None))
 
 
-__all__ = ["MiqcpPlanner", "math", "planner_for"]
+__all__ = ["MiqcpPlanner", "planner_for"]
