@@ -24,8 +24,9 @@ torque_tighten: 0.97      # factor on a sample's torque bound when its true torq
 mip_gap: 1.0e-4           # relative MIP gap accepted as optimal
 time_limit_s: 120.0       # per solver call
 highs_options:            # HiGHS: sub-MIP heuristics and restarts took half the root time
-  output_flag: false      # no banner on stdout (legjump plan --json prints only JSON)
+  output_flag: false      # no solver log
   mip_heuristic_run_rins: false
   mip_heuristic_run_rens: false
   mip_heuristic_run_root_reduced_cost: false
   mip_allow_restart: false
+  mip_pscost_minreliable: 1  # less strong branching: paper-2 1.56 -> 1.07 s (one run, same optimum)

@@ -175,6 +175,9 @@ class MiqcpPlanner:
         n_pts = len(mdl.points)
         hull = np.array([1.0 if p.candidate % r == 0 else 0.0 for p in mdl.points])
         exact = np.zeros(n_pts) if cfg.relax_cells else hull.copy()
+        # the final touchdown (F = m·g, so only its kinematic cells matter) was the sample
+        # failing the first relax-and-check round on every bundled terrain: exact from the start
+        exact[-1] = 1.0
         kappa = np.ones(n_pts)
         theta = np.zeros(mdl.theta.shape)
         theta[:N_START] = [*start.com, *start.com_vel, *start.foothold]
