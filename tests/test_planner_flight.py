@@ -1,6 +1,7 @@
 import numpy as np
 
-from planners.miqcp.flight import mccormick_bounds, secant_square
+from planners.miqcp.config import load_planner_config
+from planners.miqcp.flight import flight_grid, mccormick_bounds, secant_square
 
 
 def test_mccormick_envelopes_bound_the_product():
@@ -17,3 +18,19 @@ def test_piecewise_square_error():
     err = secant_square(t, breaks) - t**2
     assert np.all(err >= -1e-12)
     assert np.max(err) <= (breaks[1] - breaks[0]) ** 2 / 4 + 1e-12
+
+
+def test_envelope_is_exact_at_grid_points():
+    # the planner's flight: T on grid points, where the McCormick envelope collapses to t·v
+    v = np.linspace(-1.5, 3.5, 101)
+    for t in flight_grid(load_planner_config()):
+        lo, hi = mccormick_bounds(v, np.full_like(v, t), -1.5, 3.5, t, t)
+        np.testing.assert_allclose(lo, v * t, atol=1e-12)
+        np.testing.assert_allclose(hi, v * t, atol=1e-12)
+
+
+def test_flight_grid_spans_range_at_step():
+    cfg = load_planner_config(overrides={"flight_time_step": 0.05})
+    grid = flight_grid(cfg)
+    assert grid[0] == cfg.flight_time[0] and grid[-1] == cfg.flight_time[1]
+    assert np.allclose(np.diff(grid), 0.05)

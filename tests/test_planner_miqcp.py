@@ -24,9 +24,12 @@ def test_paper2_uses_sloped_stone_and_passes_check(robot, paper2):
     assert chk.worst_torque_ratio <= 1.0
 
 
-@pytest.mark.xfail(reason="with mccormick_t=16 the optimum hops on the ground first", strict=False)
 def test_paper2_uses_the_stone(paper2):
-    assert [j.segment for j in paper2[1].jumps] == [0, 1]
+    planner, plan = paper2
+    assert [j.segment for j in plan.jumps] == [0, 1]
+    stone = planner.terrain.segments[1]
+    x, z = plan.jumps[1].foothold
+    assert stone.x0 < x < stone.x1 and z == pytest.approx(stone.height_at(x))
 
 
 def test_replan_from_moving_state_reuses_model(robot, paper2):
@@ -34,8 +37,16 @@ def test_replan_from_moving_state_reuses_model(robot, paper2):
     j = plan.jumps[1]
     start = TouchdownState(j.foothold, j.segment, j.com_touchdown, j.vel_touchdown)
     again = planner.plan(start, n_jumps=1)
-    assert again.feasible and again.build_time_s < 0.05
+    assert again.feasible, again.message
     assert check_plan(again, robot, planner.terrain, start=start).ok
+    # a perturbed start on the same segment re-solves the same built model: no build time
+    j0 = plan.jumps[0]
+    moved = TouchdownState(
+        j0.foothold, 0, (j0.com_touchdown[0] + 0.02, j0.com_touchdown[1]), (0.1, 0.0)
+    )
+    replan = planner.plan(moved, n_jumps=2)
+    assert replan.feasible and replan.build_time_s == 0.0
+    assert check_plan(replan, robot, planner.terrain, start=moved).ok
 
 
 def test_paper1_solves(robot):
@@ -53,17 +64,37 @@ def test_out_of_reach_goal_is_infeasible(robot):
     assert "out of reach" in plan.message and not plan.jumps
 
 
-@pytest.mark.xfail(reason="refinement loop does not yet converge at 4 N m", strict=False)
-def test_torque_binding_plan_respects_true_limit(robot):
-    weak = dataclasses.replace(
-        robot, torque_limit=dataclasses.replace(robot.torque_limit, hip=4.0, knee=4.0)
+def _weak(robot, tau):
+    return dataclasses.replace(
+        robot, torque_limit=dataclasses.replace(robot.torque_limit, hip=tau, knee=tau)
     )
+
+
+def test_torque_binding_plan_respects_true_limit(robot):
     terrain = load_terrain("paper-1")
+    nominal = MiqcpPlanner(robot, terrain).plan(n_jumps=2)
+    weak = _weak(robot, 5.0)
     plan = MiqcpPlanner(weak, terrain).plan(n_jumps=2)
     assert plan.feasible, plan.message
     chk = check_plan(plan, weak, terrain)
     assert chk.ok, chk.violations
-    assert chk.worst_torque_ratio > 0.8  # the limit binds
+    assert chk.worst_torque_ratio <= 1.0
+    assert plan.objective > nominal.objective + 1e-3  # the limit binds: a costlier plan
+
+
+@pytest.mark.slow
+def test_torque_binding_refinement_converges_at_4nm(robot):
+    weak = _weak(robot, 4.0)
+    terrain = load_terrain("paper-1")
+    plan = MiqcpPlanner(weak, terrain).plan(n_jumps=2)
+    assert plan.feasible, plan.message
+    assert check_plan(plan, weak, terrain).ok
+
+
+def test_torque_too_weak_is_infeasible_with_reason(robot):
+    plan = MiqcpPlanner(_weak(robot, 1.0), load_terrain("flat")).plan(n_jumps=1)
+    assert plan.status == "infeasible" and not plan.jumps
+    assert "torque limits" in plan.message
 
 
 @pytest.mark.slow
@@ -71,7 +102,11 @@ def test_quadratic_model_on_scip(robot):
     terrain = load_terrain("paper-1")
     cfg = load_planner_config(overrides={"solver": "SCIP", "torque_model": "quadratic"})
     plan = MiqcpPlanner(robot, terrain, cfg).plan(n_jumps=2)
-    assert plan.status == "optimal" and check_plan(plan, robot, terrain).ok
+    assert plan.status == "optimal" and plan.solver == "SCIP"
+    chk = check_plan(plan, robot, terrain)
+    assert chk.ok, chk.violations
+    milp = MiqcpPlanner(robot, terrain).plan(n_jumps=2)  # the quadratic model is less conservative
+    assert plan.objective <= milp.objective + 1e-3
 
 
 def test_config_errors_name_the_key():
@@ -80,4 +115,6 @@ def test_config_errors_name_the_key():
     with pytest.raises(ConfigError, match="quadratic"):
         load_planner_config(overrides={"torque_model": "quadratic", "solver": "HIGHS"})
     assert load_planner_config(overrides={"flight_time": "[0.1, 0.5]"}).flight_time == (0.1, 0.5)
+    with pytest.raises(ConfigError, match="flight_time_step"):
+        load_planner_config(overrides={"flight_time_step": 0})
     assert np.isclose(load_planner_config().mip_gap, 1e-4)

@@ -277,7 +277,9 @@ def build_model(
 
     # flight-time grid with disaggregated take-off velocity (exact at the grid points)
     lam = asm.var((n, n_k), 0.0, 1.0, binary=True)
-    vk = asm.var((n, 2, n_k), np.minimum(v_lo, 0)[None, :, None], np.maximum(v_hi, 0)[None, :, None])
+    vk = asm.var(
+        (n, 2, n_k), np.minimum(v_lo, 0)[None, :, None], np.maximum(v_hi, 0)[None, :, None]
+    )
     lam_off = np.arange(n_theta)[th_sl["lam_off"]].reshape(n, n_k)
     for j in range(n):
         asm.add([(lam[j][None, :], 1.0)], one, eq=True)
@@ -389,7 +391,10 @@ def build_model(
                     continue
                 k, s = pt.candidate, pt.phase
                 row(
-                    [(pts[idx, a : a + 1], 1.0), (coef_free[a][None, :], -st.position[None, k, 1:5] / m)],
+                    [
+                        (pts[idx, a : a + 1], 1.0),
+                        (coef_free[a][None, :], -st.position[None, k, 1:5] / m),
+                    ],
                     [(com0, 1.0), (foot, -1.0), (v0, ts * s)],
                     st.position[k, 0] * c0 / m - grav * g * (ts * s) ** 2 / 2,
                     a,
@@ -404,7 +409,10 @@ def build_model(
             rr = groups[grp].friction  # (3, 2)
             sel = sel_terms(j, grp)
             for i in range(4):
-                t_i = [(ax[j, i : i + 1].repeat(3), rr[:, 0]), (az[j, i : i + 1].repeat(3), rr[:, 1])]
+                t_i = [
+                    (ax[j, i : i + 1].repeat(3), rr[:, 0]),
+                    (az[j, i : i + 1].repeat(3), rr[:, 1]),
+                ]
                 if sel is None:
                     asm.add(t_i, np.zeros(3))
                 else:
@@ -414,7 +422,11 @@ def build_model(
     fin = n_pts - 1
     for a in range(2):
         asm.add(
-            [(pts[fin, a : a + 1], 1.0), (land[n - 1, a : a + 1], -1.0), (feet[n - 1, a : a + 1], 1.0)],
+            [
+                (pts[fin, a : a + 1], 1.0),
+                (land[n - 1, a : a + 1], -1.0),
+                (feet[n - 1, a : a + 1], 1.0),
+            ],
             [0.0],
             eq=True,
         )

@@ -39,5 +39,5 @@ def flight_grid(cfg: PlannerConfig) -> np.ndarray:
     """Flight times (s) the planner chooses from: ``flight_time`` range, ``flight_time_step``
     apart, both ends included."""
     lo, hi = cfg.flight_time
-    k = max(int(round((hi - lo) / cfg.flight_time_step)), 1)
+    k = max(round((hi - lo) / cfg.flight_time_step), 1)
     return np.linspace(lo, hi, k + 1)

@@ -201,8 +201,10 @@ class MiqcpPlanner:
                         "torque limits (the true-torque refinement tightened the bound to "
                         f"{kappa.min():.2f} τ_max at some samples)"
                     )
-                elif exact.any():
+                elif exact[:-1].any():
                     why = "torque limits or workspace cells"
+                elif self._torque_free_feasible(mdl, theta):
+                    why = "torque limits (even standing at the landing needs more than τ_max)"
                 else:
                     why = "goal out of reach (kinematics, friction)"
                 return stop("infeasible", f"{n} jump(s) infeasible: {why}")
@@ -222,6 +224,14 @@ class MiqcpPlanner:
             stats = dict(plan.stats, worst_torque_ratio=chk.worst_torque_ratio)
             return Plan(**{**plan.__dict__, "stats": stats})
         return stop("error", f"no torque-feasible plan after {cfg.max_rounds} rounds")
+
+    def _torque_free_feasible(self, mdl: BuiltModel, theta: np.ndarray) -> bool:
+        """Diagnosis only (after an infeasible first round): is it feasible with the torque
+        bound lifted (κ = 10⁶)? Then the torque limit, not the kinematics, is the reason."""
+        lifted = theta.copy()
+        lifted[mdl.theta_slices["kappa"]] = 1e6
+        mdl.theta.value = lifted
+        return _STATUS.get(solve(mdl.problem, self.config), "error") in ("optimal", "feasible")
 
     def _point_group(self, mdl: BuiltModel, values: np.ndarray, idx: int) -> int:
         pt = mdl.points[idx]
@@ -262,6 +272,7 @@ class MiqcpPlanner:
         nc = cfg.n_candidates
         index = {(pt.jump, pt.candidate): i for i, pt in enumerate(mdl.points)}
         changed = False
+        excess: dict[int, float] = {}
         for j, jump in enumerate(plan.jumps):
             times = np.linspace(0, jump.stance_time, cfg.dense_check)
             p, _, f = stance_profile(self.robot, jump, times)
@@ -271,7 +282,9 @@ class MiqcpPlanner:
             ratio = np.zeros(len(times))
             if (~outside).any():
                 q = inverse_kinematics(self.robot, -rel[~outside])
-                ratio[~outside] = torque_ratio(self.robot, joint_torques(self.robot, q, f[~outside]))
+                ratio[~outside] = torque_ratio(
+                    self.robot, joint_torques(self.robot, q, f[~outside])
+                )
             over = ratio > 1.0 - TOL_REFINE
             for k in np.flatnonzero(outside | over):
                 phase = times[k] / jump.stance_time * (nc - 1)
@@ -282,12 +295,13 @@ class MiqcpPlanner:
                     self._enforce(todo, hull, exact)
                     changed = True
                 elif over[k]:
-                    # exact samples on both sides and still over: X_d bounds the cell's sample
-                    # points only, so lower these samples' bound by the excess and a margin
                     for i in near:
-                        kappa[i] *= cfg.torque_tighten / max(float(ratio[k]), 1.0)
-                    changed = True
-        return changed
+                        excess[i] = max(excess.get(i, 0.0), float(ratio[k]))
+        # exact samples on both sides and still over: X_d bounds the cell's sample points only,
+        # so lower these samples' bound once per round by the worst excess and a margin
+        for i, worst in excess.items():
+            kappa[i] *= cfg.torque_tighten / max(worst, 1.0)
+        return changed or bool(excess)
 
     @staticmethod
     def _enforce(todo, hull, exact) -> None:
@@ -362,7 +376,7 @@ class MiqcpPlanner:
                     tuple(map(float, v[0])),
                     tf,
                     tuple(map(float, land)),
-                )  # fmt: skip
+                )
             )
             com, vel = land, v[0] - np.array([0.0, GRAVITY * tf])
         final = {"segment": segs[-1], "foothold": [float(v) for v in footholds[-1]]}

@@ -7,6 +7,10 @@ instead of cvxpy's generic "solver failed".
 
 from __future__ import annotations
 
+import contextlib
+import os
+import sys
+
 import cvxpy as cp
 
 from planners.miqcp.config import PlannerConfig
@@ -54,10 +58,31 @@ def n_rows(problem: cp.Problem) -> int:
     return int(m.num_scalar_eq_constr + m.num_scalar_leq_constr)
 
 
-def solve(problem: cp.Problem, cfg: PlannerConfig) -> str:
-    """Solve; returns cvxpy's status. Raises with the model size when a solver fails."""
+@contextlib.contextmanager
+def stdout_to_stderr():
+    """C-level solver banners (HiGHS prints one on its first run) go to stderr, so planner
+    users' stdout (``legjump plan --json``) stays clean."""
     try:
-        problem.solve(solver=cfg.solver, **solver_options(cfg))
+        fd = sys.stdout.fileno()
+    except (AttributeError, OSError, ValueError):  # captured / replaced stdout: nothing to do
+        yield
+        return
+    sys.stdout.flush()
+    saved = os.dup(fd)
+    os.dup2(2, fd)
+    try:
+        yield
+    finally:
+        os.dup2(saved, fd)
+        os.close(saved)
+
+
+def solve(problem: cp.Problem, cfg: PlannerConfig) -> str:
+    """Solve (warm-started from the previous solution of the same problem where the solver
+    supports it); returns cvxpy's status. Raises with the model size when a solver fails."""
+    try:
+        with stdout_to_stderr():
+            problem.solve(solver=cfg.solver, warm_start=True, **solver_options(cfg))
     except cp.SolverError as exc:
         rows = n_rows(problem)
         limit = SIZE_LIMITS.get(cfg.solver)
