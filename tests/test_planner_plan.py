@@ -43,7 +43,7 @@ def test_actions_reproduce_takeoff(robot, plan_flat):
 def test_check_plan_reports_violations(robot, plan_flat):
     terrain, plan = plan_flat
     j = plan.jumps[0]
-    strong = tuple(v * 3 for v in j.grf_z[:5]) + (0.0,)
+    strong = (*(v * 3 for v in j.grf_z[:5]), 0.0)
     bad = dataclasses.replace(plan, jumps=(dataclasses.replace(j, grf_z=strong),))
     chk = check_plan(bad, robot, terrain)
     assert not chk.ok

@@ -1,0 +1,113 @@
+"""Torque bounding ellipses X_d: area against sample points per cell (the paper's Fig. 4), and
+how conservative the vertex-only bound is.
+
+For each cell of Ω (flat ground, default N_r × N_θ) the minimum-trace X_d ⪰ G Gᵀ is solved with
+N_n sample points (the vertices, then interior points of :func:`sample_cell`); the area of
+{F : FᵀX_dF ≤ 1} is reported relative to the vertex-only one (a smaller area = a tighter bound,
+more points = safer between the points). Conservativeness: for the vertex-only X_d, the largest
+TRUE torque ratio max_i |τ_i|/τ_max,i over random points inside each cell and forces F on the
+ellipse boundary FᵀX_dF = 1 (> 1 means the bound is not safe everywhere in the cell, which is
+why the planner re-checks true torques densely). Prints a markdown table and writes
+``benchmarks/results/ellipsoid_samples.json`` and ``ellipsoid_samples.png``.
+
+    python benchmarks/ellipsoid_samples.py
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from leg_env.robot import load_robot  # noqa: E402
+from planners import load_planner_config  # noqa: E402
+from planners.miqcp.torque import (  # noqa: E402
+    ellipse_area,
+    normalized_jacobians,
+    solve_bounding_matrices,
+)
+from planners.miqcp.workspace import build_workspace  # noqa: E402
+
+OUT = Path(__file__).parent / "results" / "ellipsoid_samples.json"
+SAMPLES = [0, 6, 8, 10, 12, 16, 20, 28]
+"""0 = the cell's vertices (4 or 5)."""
+
+
+def inside_points(cell, n: int, rng) -> np.ndarray:
+    lo, hi = cell.vertices.min(axis=0), cell.vertices.max(axis=0)
+    pts = rng.uniform(lo, hi, (n * 4, 2))
+    return pts[cell.contains(pts)][:n]
+
+
+def main() -> None:
+    robot = load_robot()
+    cfg = load_planner_config()
+    ws = build_workspace(robot, 0.0, cfg.n_r, cfg.n_theta)
+    areas = {}
+    times = {}
+    for n in SAMPLES:
+        t0 = time.perf_counter()
+        xs = solve_bounding_matrices(robot, ws, n)
+        times[n] = time.perf_counter() - t0
+        areas[n] = [ellipse_area(x) for x in xs]
+    rel = {n: (np.array(areas[n]) / np.array(areas[0])).tolist() for n in SAMPLES}
+    # conservativeness of the vertex-only bound
+    rng = np.random.default_rng(0)
+    x0 = solve_bounding_matrices(robot, ws, 0)
+    ang = np.linspace(0, 2 * np.pi, 181)[:-1]
+    u = np.stack([np.cos(ang), np.sin(ang)], axis=1)
+    worst = []
+    for x, cell in zip(x0, ws.cells):
+        forces = np.linalg.solve(np.linalg.cholesky(x).T, u.T).T  # FᵀXF = 1
+        g = normalized_jacobians(robot, inside_points(cell, 400, rng))  # (n, 2, 2)
+        tau = np.einsum("nij,fi->nfj", g, forces)  # normalised torques
+        worst.append(float(np.abs(tau).max()))
+    lines = ["| N_n | mean area / vertex-only | min | max | SDP s (all cells) |",
+             "| --- | --- | --- | --- | --- |"]  # fmt: skip
+    for n in SAMPLES:
+        r = np.array(rel[n])
+        label = "vertices" if n == 0 else str(n)
+        lines.append(
+            f"| {label} | {r.mean():.4f} | {r.min():.4f} | {r.max():.4f} | {times[n]:.3f} |"
+        )
+    lines += [
+        "",
+        "| cell | worst true torque ratio inside, F on the X_d boundary |",
+        "| --- | --- |",
+    ]
+    lines += [f"| {d} | {w:.3f} |" for d, w in enumerate(worst)]
+    lines.append(
+        f"\nworst over all cells: {max(worst):.3f} (1 = the bound is exact at the worst point)"
+    )
+    table = "\n".join(lines)
+    print(table)
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    xs_n = [4.5 if n == 0 else n for n in SAMPLES]
+    a1.plot(xs_n, [np.mean(rel[n]) for n in SAMPLES], "o-", label="mean over cells")
+    a1.fill_between(xs_n, [min(rel[n]) for n in SAMPLES], [max(rel[n]) for n in SAMPLES],
+                    alpha=0.3, label="min–max")  # fmt: skip
+    a1.set_xlabel("sample points per cell N_n (first: the vertices)")
+    a1.set_ylabel("ellipse area / vertex-only area")
+    a1.set_title("bounding ellipse area (paper Fig. 4)")
+    a1.legend()
+    a2.bar(range(len(worst)), worst)
+    a2.axhline(1.0, color="k", lw=0.8)
+    a2.set_xlabel("cell d")
+    a2.set_ylabel("max true |τ|/τ_max inside the cell")
+    a2.set_title("vertex-only X_d: F on FᵀX_dF = 1")
+    fig.tight_layout()
+    OUT.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(OUT.with_suffix(".png"), dpi=90)
+    OUT.write_text(json.dumps({"samples": SAMPLES, "relative_area": rel, "sdp_s": times,
+                               "worst_inside_ratio": worst, "table": table}, indent=1))  # fmt: skip
+    print(f"wrote {OUT} and {OUT.with_suffix('.png')}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,105 @@
+"""Planner scaling: solve time against the number of workspace cells N_d and against the
+number of jumps (the paper's Fig. 10, with its quadratic regression).
+
+paper-2 with the default solver (HiGHS, polygon MILP), 2 jumps, at several (N_r, N_θ); then
+paper-2 at the default resolution with 1, 2 and 3 jumps (1 jump is infeasible there: its time
+is the proof of infeasibility). Solve time is the median of ``--repeats`` ``plan`` calls on the
+built model; N_d counts the cells actually used (clipped slivers dropped). Prints a markdown
+table, writes ``benchmarks/results/planner_scaling.json`` and ``planner_scaling.png``.
+
+    python benchmarks/planner_scaling.py [--repeats 3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from leg_env.robot import load_robot  # noqa: E402
+from leg_env.terrain import load_terrain  # noqa: E402
+from planners import MiqcpPlanner, load_planner_config  # noqa: E402
+
+OUT = Path(__file__).parent / "results" / "planner_scaling.json"
+RESOLUTIONS = [(2, 3), (2, 4), (3, 4), (3, 5), (4, 5), (4, 6), (5, 6)]
+
+
+def timed(planner, n_jumps, repeats):
+    plans = [planner.plan(n_jumps=n_jumps) for _ in range(repeats)]
+    return plans[0], statistics.median(p.solve_time_s for p in plans)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--terrain", default="paper-2")
+    args = ap.parse_args()
+    robot = load_robot()
+    terrain = load_terrain(args.terrain)
+    by_cells = []
+    for n_r, n_theta in RESOLUTIONS:
+        planner = MiqcpPlanner(
+            robot, terrain, load_planner_config(overrides={"n_r": n_r, "n_theta": n_theta})
+        )
+        plan, solve = timed(planner, 2, args.repeats)
+        n_d = len(planner.groups[0].workspace.cells)
+        by_cells.append({"n_r": n_r, "n_theta": n_theta, "n_d": n_d, "solve_s": solve,
+                         "build_s": plan.build_time_s, "status": plan.status,
+                         "objective": plan.objective})  # fmt: skip
+        print(f"N_r={n_r} N_θ={n_theta} N_d={n_d}: {solve:.3f} s {plan.status}", flush=True)
+    planner = MiqcpPlanner(robot, terrain)
+    by_jumps = []
+    for n in (1, 2, 3):
+        plan, solve = timed(planner, n, args.repeats)
+        by_jumps.append({"n_jumps": n, "solve_s": solve, "build_s": plan.build_time_s,
+                         "status": plan.status, "objective": plan.objective})  # fmt: skip
+        print(f"{n} jump(s): {solve:.3f} s {plan.status}", flush=True)
+    nd = np.array([r["n_d"] for r in by_cells], float)
+    ts = np.array([r["solve_s"] for r in by_cells])
+    fit = np.polyfit(nd, ts, 2)
+    lines = ["| N_r × N_θ | N_d | build s | solve s | status | objective N s |",
+             "| --- | --- | --- | --- | --- | --- |"]  # fmt: skip
+    for r in by_cells:
+        obj = f"{r['objective']:.4f}" if r["objective"] is not None else "–"
+        lines.append(f"| {r['n_r']} × {r['n_theta']} | {r['n_d']} | {r['build_s']:.3f} | "
+                     f"{r['solve_s']:.3f} | {r['status']} | {obj} |")  # fmt: skip
+    lines += ["", "| jumps | build s | solve s | status |", "| --- | --- | --- | --- |"]
+    for r in by_jumps:
+        lines.append(
+            f"| {r['n_jumps']} | {r['build_s']:.3f} | {r['solve_s']:.3f} | {r['status']} |"
+        )
+    lines.append("")
+    lines.append(f"quadratic fit: T_solve ≈ {fit[0]:.2e}·N_d² + {fit[1]:.2e}·N_d + {fit[2]:.3f} s")
+    table = "\n".join(lines)
+    print(table)
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    a1.plot(nd, ts, "o", label="measured (median)")
+    xs = np.linspace(nd.min(), nd.max(), 100)
+    a1.plot(xs, np.polyval(fit, xs), "-", label="quadratic fit")
+    a1.set_xlabel("number of cells N_d")
+    a1.set_ylabel("solve time (s)")
+    a1.set_title(f"{args.terrain}, 2 jumps, HiGHS polygon MILP")
+    a1.legend()
+    a2.bar([str(r["n_jumps"]) for r in by_jumps], [r["solve_s"] for r in by_jumps])
+    for i, r in enumerate(by_jumps):
+        a2.text(i, r["solve_s"], r["status"], ha="center", va="bottom", fontsize=8)
+    a2.set_xlabel("jumps")
+    a2.set_ylabel("solve time (s)")
+    a2.set_title(f"{args.terrain}, N_r = 3, N_θ = 5")
+    fig.tight_layout()
+    OUT.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(OUT.with_suffix(".png"), dpi=90)
+    OUT.write_text(json.dumps({"by_cells": by_cells, "by_jumps": by_jumps,
+                               "quadratic_fit": fit.tolist(), "table": table}, indent=1))  # fmt: skip
+    print(f"wrote {OUT} and {OUT.with_suffix('.png')}")
+
+
+if __name__ == "__main__":
+    main()

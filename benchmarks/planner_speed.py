@@ -1,0 +1,155 @@
+"""Planner speed: build and solve time of the MIQCP planner next to the paper's numbers.
+
+paper-1 and paper-2 at the paper's resolution (N_r = 3, N_θ = 5, N_t = 3), for every
+available solver / torque model (HiGHS polygon MILP — the default —, SCIP polygon, SCIP
+quadratic); a replan from a perturbed touchdown state on the already-built model; and a
+torque-binding case (τ_max lowered to 5 N m on paper-1) so the cost of the true-torque
+guarantee shows. Build = numpy assembly + cvxpy compile of a new structure (once); solve = all
+solver rounds of one ``plan`` call, median of ``--repeats`` calls on the built model. Ratios are
+against the paper's 0.71 s (paper-1) and 0.9 s (paper-2) with CPLEX on a desktop, and the issue's
+0.25 s target. Prints a markdown table and writes ``benchmarks/results/planner_speed.json``.
+
+    python benchmarks/planner_speed.py [--repeats 5] [--no-scip-quadratic]
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import platform
+import statistics
+import time
+from pathlib import Path
+
+import cvxpy as cp
+
+from leg_env.robot import load_robot
+from leg_env.terrain import load_terrain
+from planners import MiqcpPlanner, TouchdownState, check_plan, load_planner_config
+
+OUT = Path(__file__).parent / "results" / "planner_speed.json"
+PAPER_S = {"paper-1": 0.71, "paper-2": 0.9}
+TARGET_S = 0.25
+
+
+def run_case(robot, terrain_name, overrides, repeats, label, n_jumps=2):
+    terrain = load_terrain(terrain_name)
+    cfg = load_planner_config(overrides=overrides)
+    planner = MiqcpPlanner(robot, terrain, cfg)
+    t0 = time.perf_counter()
+    first = planner.plan(n_jumps=n_jumps)
+    wall_first = time.perf_counter() - t0
+    solves = [first.solve_time_s]
+    for _ in range(repeats - 1):
+        solves.append(planner.plan(n_jumps=n_jumps).solve_time_s)
+    chk = check_plan(first, robot, terrain) if first.feasible else None
+    row = {
+        "case": label,
+        "terrain": terrain_name,
+        "solver": cfg.solver,
+        "torque_model": cfg.torque_model,
+        "tau_max": float(robot.tau_max.max()),
+        "status": first.status,
+        "build_s": first.build_time_s,
+        "solve_s_median": statistics.median(solves),
+        "solve_s_all": solves,
+        "first_call_wall_s": wall_first,
+        "objective": first.objective,
+        "segments": [j.segment for j in first.jumps] + [first.final["segment"]]
+        if first.final
+        else [],
+        "rounds": first.stats.get("rounds"),
+        "worst_torque_ratio": chk.worst_torque_ratio if chk else None,
+        "check_ok": chk.ok if chk else None,
+        "n_binaries": first.stats.get("n_binaries"),
+        "n_constraints": first.stats.get("n_constraints"),
+    }
+    if terrain_name in PAPER_S:
+        row["ratio_vs_paper"] = row["solve_s_median"] / PAPER_S[terrain_name]
+        row["ratio_vs_target"] = row["solve_s_median"] / TARGET_S
+    return row, planner, first
+
+
+def replan_case(robot, planner, plan, repeats):
+    j0 = plan.jumps[0]
+    times, builds, ok = [], [], True
+    for i in range(repeats):
+        dx = 0.01 * (i + 1)
+        start = TouchdownState(j0.foothold, j0.segment, (j0.com_touchdown[0] + dx,
+                               j0.com_touchdown[1] - 0.01), (0.05 * i, 0.0))  # fmt: skip
+        p = planner.plan(start, n_jumps=len(plan.jumps))
+        times.append(p.solve_time_s)
+        builds.append(p.build_time_s)
+        ok &= p.feasible and check_plan(p, robot, planner.terrain, start=start).ok
+    return {
+        "case": "replan (perturbed start, built model)",
+        "terrain": planner.terrain.name,
+        "solver": planner.config.solver,
+        "torque_model": planner.config.torque_model,
+        "build_s": max(builds),
+        "solve_s_median": statistics.median(times),
+        "solve_s_all": times,
+        "check_ok": ok,
+    }
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--no-scip-quadratic", action="store_true", help="skip the slow SCIP MIQCP")
+    args = ap.parse_args()
+    robot = load_robot()
+    rows = []
+    variants = [("HiGHS polygon (default)", {})]
+    if "SCIP" in cp.installed_solvers():
+        variants.append(("SCIP polygon", {"solver": "SCIP"}))
+        if not args.no_scip_quadratic:
+            variants.append(("SCIP quadratic", {"solver": "SCIP", "torque_model": "quadratic"}))
+    for label, ov in variants:
+        reps = args.repeats if ov.get("solver", "HIGHS") == "HIGHS" else 1
+        for name in ("paper-1", "paper-2"):
+            row, planner, plan = run_case(robot, name, ov, reps, label)
+            rows.append(row)
+            print(f"{label:24s} {name}: solve {row['solve_s_median']:.3f} s", flush=True)
+            if not ov and name == "paper-2":
+                rows.append(replan_case(robot, planner, plan, args.repeats))
+    weak = dataclasses.replace(
+        robot, torque_limit=dataclasses.replace(robot.torque_limit, hip=5.0, knee=5.0)
+    )
+    row, _, _ = run_case(weak, "paper-1", {}, 1, "HiGHS polygon, τ_max = 5 N m")
+    rows.append(row)
+    lines = [
+        "| case | terrain | build s | solve s (median) | ÷ paper | ÷ 0.25 s | objective N s "
+        "| segments | rounds | worst τ ratio |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for r in rows:
+        f = lambda k, fmt="{:.3f}": fmt.format(r[k]) if r.get(k) is not None else "–"  # noqa: E731
+        lines.append(
+            f"| {r['case']} | {r['terrain']} | {f('build_s')} | {f('solve_s_median')} | "
+            f"{f('ratio_vs_paper', '{:.2f}')} | {f('ratio_vs_target', '{:.2f}')} | "
+            f"{f('objective', '{:.4f}')} | {r.get('segments', '–')} | {r.get('rounds', '–')} | "
+            f"{f('worst_torque_ratio', '{:.3f}')} |"
+        )
+    table = "\n".join(lines)
+    print(table)
+    OUT.parent.mkdir(parents=True, exist_ok=True)
+    OUT.write_text(
+        json.dumps(
+            {
+                "machine": platform.processor() or platform.machine(),
+                "mip_gap": 1e-4,
+                "paper_s": PAPER_S,
+                "target_s": TARGET_S,
+                "rows": rows,
+                "table": table,
+            },
+            indent=1,
+        )  # fmt: skip
+    )
+    print(f"wrote {OUT}")
+
+
+if __name__ == "__main__":
+    main()
