@@ -22,17 +22,17 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from leg_env.robot import load_robot  # noqa: E402
-from planners import load_planner_config  # noqa: E402
-from planners.miqcp.torque import (  # noqa: E402
+from leg_env.robot import load_robot
+from planners import load_planner_config
+from planners.miqcp.torque import (
     ellipse_area,
     normalized_jacobians,
     solve_bounding_matrices,
 )
-from planners.miqcp.workspace import build_workspace  # noqa: E402
+from planners.miqcp.workspace import build_workspace
 
 OUT = Path(__file__).parent / "results" / "ellipsoid_samples.json"
 SAMPLES = [0, 6, 8, 10, 12, 16, 20, 28]

@@ -20,12 +20,12 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from leg_env.robot import load_robot  # noqa: E402
-from leg_env.terrain import load_terrain  # noqa: E402
-from planners import MiqcpPlanner, load_planner_config  # noqa: E402
+from leg_env.robot import load_robot
+from leg_env.terrain import load_terrain
+from planners import MiqcpPlanner, load_planner_config
 
 OUT = Path(__file__).parent / "results" / "planner_scaling.json"
 RESOLUTIONS = [(2, 3), (2, 4), (3, 4), (3, 5), (4, 5), (4, 6), (5, 6)]

@@ -125,7 +125,10 @@ def main() -> None:
         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for r in rows:
-        f = lambda k, fmt="{:.3f}": fmt.format(r[k]) if r.get(k) is not None else "–"  # noqa: E731
+
+        def f(k, fmt="{:.3f}", r=r):
+            return fmt.format(r[k]) if r.get(k) is not None else "–"
+
         lines.append(
             f"| {r['case']} | {r['terrain']} | {f('build_s')} | {f('solve_s_median')} | "
             f"{f('ratio_vs_paper', '{:.2f}')} | {f('ratio_vs_target', '{:.2f}')} | "
