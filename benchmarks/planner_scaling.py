@@ -96,8 +96,8 @@ def main() -> None:
     fig.tight_layout()
     OUT.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(OUT.with_suffix(".png"), dpi=90)
-    OUT.write_text(json.dumps({"by_cells": by_cells, "by_jumps": by_jumps,
-                               "quadratic_fit": fit.tolist(), "table": table}, indent=1))  # fmt: skip
+    data = {"by_cells": by_cells, "by_jumps": by_jumps, "quadratic_fit": fit.tolist()}
+    OUT.write_text(json.dumps({**data, "table": table}, indent=1))
     print(f"wrote {OUT} and {OUT.with_suffix('.png')}")
 
 

@@ -149,7 +149,7 @@ def main() -> None:
                 "table": table,
             },
             indent=1,
-        )  # fmt: skip
+        )
     )
     print(f"wrote {OUT}")
 
