@@ -15,7 +15,9 @@ takeoff_vz: [-1.0, 4.5]   # m/s, range of the take-off velocity z
 max_jumps: 3              # fewest-jumps mode tries 1..max_jumps
 standing_height: 0.25     # m, CoM above the foothold when at rest at the start
 edge_margin: 0.02         # m, footholds keep this far from segment ends
-solver: HIGHS             # HIGHS (polygon MILP) | SCIP | GUROBI | CPLEX | MOSEK
+solver: HIGHS             # HIGHS (polygon MILP) | SCIP | GUROBI | CPLEX | MOSEK. Default HIGHS +
+                          # polygon: same optima, paper-2 ~1 s vs SCIP polygon ~10 s, SCIP
+                          # quadratic ~34 s (benchmarks/planner_speed.py)
 torque_model: polygon     # polygon (MILP, inscribed n-gon) | quadratic (paper's MIQCP)
 polygon_sides: 16         # sides of the n-gon inscribed in each torque ellipse
 relax_cells: true         # relax-and-check of the cell disjunction (issue 3, lesson a)

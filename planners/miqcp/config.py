@@ -58,7 +58,7 @@ class PlannerConfig:
     sdp_points: int = 0
     n_t: int = 3
     refine_factor: int = 2
-    dense_check: int = 41
+    dense_check: int = 201
     flight_time_step: float = 0.02
     flight_time: tuple[float, float] = (0.05, 0.8)
     takeoff_vx: tuple[float, float] = (-1.5, 3.5)
