@@ -32,6 +32,8 @@ from leg_env.env_config import ControllerConfig
 from leg_env.robot import GRAVITY, RobotParams, foot_state_scalar
 from leg_env.terrain import Terrain
 
+EDGE_HEIGHT = 0.02
+"""m: ground this much above the landing height counts as something to fly over."""
 FLIGHT_PREDICTION_STEP = 0.005
 """s, time step of the touchdown prediction that times the swing."""
 BEZIER_ORDER = 5
@@ -298,6 +300,20 @@ class JumpController:
             return Failure.KNEE_CONTACT
         return None
 
+    def last_edge_above(self, x0: float, x1: float, z: float | None) -> float | None:
+        """The largest x in [x0, x1] where ground higher than ``z`` ends (None if there is
+        none, or ``z`` is None)."""
+        if z is None:
+            return None
+        edge = None
+        for sx0, sx1, sz0, slope in self._seg:
+            if sx1 < x0 or sx0 > x1:
+                continue
+            hi = max(sz0, sz0 + slope * (sx1 - sx0))
+            if hi > z + EDGE_HEIGHT:
+                edge = min(sx1, x1)
+        return edge
+
     def rolling(self, foothold: tuple[float, float]) -> tuple[float, float]:
         """r·t (m) of the surface under ``foothold``: see :func:`stance_torques`."""
         i = self.terrain.segment_at(foothold[0])
@@ -432,7 +448,17 @@ class JumpController:
             t += dt
         t_end = cfg.swing_end * t
         t_extend = t_end - cfg.swing_extend * t
-        return cfg.swing_retract * t, t_extend, t_end
+        # ground higher than the landing between here and there (a step or an edge flown
+        # over): the leg stays tucked until the hip is past it, then extends quickly
+        x_land = s.x + s.vx * t + target[0]
+        z_land = self.ground(x_land)
+        edge = self.last_edge_above(s.x, x_land, z_land)
+        if edge is not None and s.vx > 0:
+            t_past = (edge + self.robot.links.thigh * 0.5 - s.x) / s.vx
+            if t_past > t_extend:
+                t_extend = min(t_past, t_end - cfg.min_extend_time)
+        t_tucked = min(cfg.swing_retract * t, 0.5 * t_extend)
+        return t_tucked, max(t_extend, t_tucked), t_end
 
     def _touchdown(self, s, takeoff, peak, clamped, rec) -> JumpResult:
         foot = self.foot_position(s)

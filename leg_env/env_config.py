@@ -20,6 +20,7 @@ class ControllerConfig:
     swing_retract: float
     swing_extend: float
     swing_end: float
+    min_extend_time: float
     stand_kp_x: float
     stand_kd_x: float
     stand_kp_z: float

@@ -54,6 +54,8 @@ def build_spec(robot: RobotParams, terrain: Terrain, timestep: float) -> mujoco.
     spec.option.timestep = timestep
     spec.option.gravity = [0.0, 0.0, -GRAVITY]
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_EULER
+    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    spec.option.impratio = 10.0
     spec.visual.global_.offwidth = 1920
     spec.visual.global_.offheight = 1080
     _add_terrain(spec, terrain, robot.foot_radius)

@@ -43,14 +43,11 @@ class PolicyConfig:
 
     goal_margin: float
     foot_target_margin: float
-    friction_safety: float
     compensation_iterations: int
 
     def __post_init__(self) -> None:
         if self.goal_margin < 0 or self.foot_target_margin < 0:
             raise ValueError("goal_margin and foot_target_margin must be >= 0 m")
-        if not 0 < self.friction_safety <= 1:
-            raise ValueError(f"friction_safety must be in (0, 1], found {self.friction_safety}")
         if self.compensation_iterations < 0:
             raise ValueError("compensation_iterations must be >= 0")
 
@@ -130,10 +127,7 @@ class PlannerPolicy:
             gm = min(self.policy_config.goal_margin, 0.25 * (t.goal[1] - t.goal[0]))
             aim = Terrain(t.name, t.segments, (t.goal[0] + gm, t.goal[1] - gm), t.start)
             bounds = _shrunk(env.bounds, self.policy_config.foot_target_margin)
-            robot = dataclasses.replace(
-                env.robot, friction=env.robot.friction * self.policy_config.friction_safety
-            )
-            self._planner = MiqcpPlanner(robot, aim, self.config, bounds)
+            self._planner = MiqcpPlanner(env.robot, aim, self.config, bounds)
             self._terrain = env.terrain
         return self._planner
 

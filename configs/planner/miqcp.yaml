@@ -15,6 +15,11 @@ takeoff_vz: [-1.0, 4.5]   # m/s, range of the take-off velocity z
 max_jumps: 3              # fewest-jumps mode tries 1..max_jumps
 standing_height: 0.25     # m, CoM above the foothold when at rest at the start
 edge_margin: 0.02         # m, footholds keep this far from segment ends
+flight_clearance: [0.15, 0.2]  # m the CoM keeps above the ground it flies over (steps, edges) at
+clearance_fractions: [0.5, 0.75]  # these shares of each flight; not in the paper (it models
+                          # the CoM only), but without it plans skim edges the leg then hits
+min_normal_force: 2.0     # N, inner GRF coefficients 1-3 press at least this hard (ours): a GRF
+                          # that dips to 0 mid-stance lets the foot lift and slide (seen on paper-2)
 solver: HIGHS             # HIGHS (polygon MILP) | SCIP | GUROBI | CPLEX | MOSEK. Default HIGHS +
                           # polygon: same optima, paper-2 ~1 s vs SCIP polygon ~10 s, SCIP
                           # quadratic ~34 s (benchmarks/planner_speed.py)

@@ -195,6 +195,60 @@ class _Assembly:
         return a, b, rhs
 
 
+def _between_height(terrain: Terrain, a: int, b: int) -> float | None:
+    """Highest ground a flight from segment ``a`` to a later segment ``b`` passes over: the
+    segments strictly between and the near end of ``b``; None when ``b`` is not after ``a``."""
+    if b <= a:
+        return None
+    segs = terrain.segments
+    zs = [max(segs[i].z0, segs[i].z1) for i in range(a + 1, b)] + [segs[b].z0]
+    return max(zs)
+
+
+def _flight_clearance(asm, terrain, cfg, segs, goal_seg, n, xi, lam, vk, com_to, t_grid, start_th):
+    """CoM height at the clearance fractions α of flight j ≥ (ground flown over) + clearance.
+
+    z(αT) = z_to + α Σ t_k v_z,k − (g α²/2) Σ t_k² λ_k is linear in the disaggregated flight
+    variables, so each (take-off segment a, landing segment b) pair is one big-M row per α,
+    active when Ξ (or, for the first jump, the start segment in θ) picks a and b. M is the
+    largest violation any state in the variable boxes can have.
+    """
+    if not cfg.flight_clearance:
+        return
+    g = GRAVITY
+    z_lo = terrain.z_range[0]
+    t_max = cfg.flight_time[1]
+    z_floor = z_lo - 2 * (abs(cfg.takeoff_vz[0]) * t_max + g * t_max**2 / 2)
+    n_all = len(terrain.segments)
+    for j in range(n):
+        lands = [goal_seg] if j == n - 1 else list(segs)
+        takes = list(range(n_all)) if j == 0 else list(segs)
+        for a in takes:
+            for b in lands:
+                height = _between_height(terrain, a, b)
+                if height is None:
+                    continue
+                for alpha, h in zip(cfg.clearance_fractions, cfg.flight_clearance, strict=True):
+                    big = height + h - z_floor
+                    terms = [
+                        (com_to[j, 1:2], -1.0),
+                        (vk[j, 1][None, :], -alpha * t_grid[None, :]),
+                        (lam[j][None, :], g * alpha**2 / 2 * t_grid[None, :] ** 2),
+                    ]
+                    rhs = -(height + h)
+                    theta_terms = []
+                    if j == 0:
+                        rhs += big
+                        theta_terms.append((start_th[a : a + 1], -big))
+                    else:
+                        terms.append((xi[j - 1, segs.index(a) : segs.index(a) + 1], big))
+                        rhs += big
+                    if j < n - 1:
+                        terms.append((xi[j, segs.index(b) : segs.index(b) + 1], big))
+                        rhs += big
+                    asm.add(terms, [rhs], theta_terms)
+
+
 def build_model(
     robot: RobotParams,
     terrain: Terrain,
@@ -241,6 +295,9 @@ def build_model(
     n_k = len(t_grid)
     th_sl["lam_off"] = slice(n_theta, n_theta + n * n_k)
     n_theta += n * n_k
+    n_seg = len(terrain.segments)
+    th_sl["start_segment"] = slice(n_theta, n_theta + n_seg)  # one-hot: the start's segment
+    n_theta += n_seg
     hull_off = np.arange(n_theta)[th_sl["hull_off"]]
     exact_off = np.arange(n_theta)[th_sl["exact_off"]]
     kappa = np.arange(n_theta)[th_sl["kappa"]]
@@ -343,6 +400,9 @@ def build_model(
     asm.add([(feet[n - 1, 0:1], 1.0)], [terrain.goal[1]])
     asm.add([(feet[n - 1, 1:2], 1.0), (feet[n - 1, 0:1], -goal.slope)], [goal.offset], eq=True)
 
+    _flight_clearance(asm, terrain, cfg, segs, goal_seg, n, xi, lam, vk, com_to, t_grid,
+                      np.arange(n_theta)[th_sl["start_segment"]])
+
     def sel_terms(j: int, grp: int):
         """Σ Ξ over the segments of slope group ``grp`` at stance j (None: always 1)."""
         if j == 0 or len(mid_groups) == 1:
@@ -413,11 +473,14 @@ def build_model(
                     (ax[j, i : i + 1].repeat(3), rr[:, 0]),
                     (az[j, i : i + 1].repeat(3), rr[:, 1]),
                 ]
+                # normal force ≥ min_normal_force on the inner coefficients (1–3): a GRF that
+                # dips to zero mid-stance lets the foot lift off and slide before the push
+                rhs = np.array([0.0, 0.0, -cfg.min_normal_force if i < 3 else 0.0])
                 if sel is None:
-                    asm.add(t_i, np.zeros(3))
+                    asm.add(t_i, rhs)
                 else:
                     big = np.abs(rr) @ np.array([f, f])
-                    asm.add([*t_i, (np.repeat(sel[None, :], 3, 0), big[:, None])], big)
+                    asm.add([*t_i, (np.repeat(sel[None, :], 3, 0), big[:, None])], big + rhs)
     # final touchdown: p = landing - foothold, F = (0, m g)
     fin = n_pts - 1
     for a in range(2):

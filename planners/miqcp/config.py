@@ -39,6 +39,13 @@ class PlannerConfig:
         max_jumps: largest number of jumps the fewest-jumps mode tries.
         standing_height: CoM height (m) above the foothold when at rest at the start.
         edge_margin: distance (m) footholds keep from segment ends.
+        flight_clearance: heights (m) the CoM keeps above the ground it flies over (the
+            segments between take-off and landing, and the landing segment's near edge) at
+            the matching ``clearance_fractions`` of each flight: room for the tucked, then
+            extending leg. Empty disables it.
+        clearance_fractions: shares of the flight time at which the clearances are imposed.
+        min_normal_force: least normal force (N) of the inner Bézier coefficients 1–3 of each
+            stance GRF (the Bézier stays above it there): keeps the foot loaded until push-off.
         solver: HIGHS, SCIP, GUROBI, CPLEX or MOSEK.
         torque_model: ``polygon`` (inscribed n-gon: a MILP) or ``quadratic`` (the paper's
             FᵀX_dF ≤ τ²: needs SCIP, Gurobi, CPLEX or MOSEK).
@@ -66,6 +73,9 @@ class PlannerConfig:
     max_jumps: int = 3
     standing_height: float = 0.25
     edge_margin: float = 0.02
+    flight_clearance: tuple[float, ...] = (0.15, 0.22)
+    clearance_fractions: tuple[float, ...] = (0.5, 0.75)
+    min_normal_force: float = 2.0
     solver: str = "HIGHS"
     torque_model: str = "polygon"
     polygon_sides: int = 16
@@ -77,6 +87,14 @@ class PlannerConfig:
     highs_options: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
+        if len(self.flight_clearance) != len(self.clearance_fractions):
+            raise ValueError(
+                f"flight_clearance {list(self.flight_clearance)} and clearance_fractions "
+                f"{list(self.clearance_fractions)} need the same length"
+            )
+        if any(not 0 < a < 1 for a in self.clearance_fractions):
+            raise ValueError(f"clearance_fractions must be in (0, 1), found "
+                             f"{list(self.clearance_fractions)}")
         for name in ("n_r", "n_theta", "max_jumps"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1, found {getattr(self, name)}")

@@ -181,6 +181,7 @@ class MiqcpPlanner:
         kappa = np.ones(n_pts)
         theta = np.zeros(mdl.theta.shape)
         theta[:N_START] = [*start.com, *start.com_vel, *start.foothold]
+        theta[mdl.theta_slices["start_segment"]] = np.eye(len(self.terrain.segments))[start.segment]
 
         def stop(status: str, message: str) -> Plan:
             return self._base(status, build, solve_s, rounds, mdl, message)
