@@ -65,7 +65,7 @@ def main() -> None:
     worst = []
     for x, cell in zip(x0, ws.cells):
         forces = np.linalg.solve(np.linalg.cholesky(x).T, u.T).T  # FᵀXF = 1
-        g = normalized_jacobians(robot, inside_points(cell, 400, rng))  # (n, 2, 2)
+        g = normalized_jacobians(robot, inside_points(cell, 400, rng), ws.slope_rad)  # (n, 2, 2)
         tau = np.einsum("nij,fi->nfj", g, forces)  # normalised torques
         worst.append(float(np.abs(tau).max()))
     lines = ["| N_n | mean area / vertex-only | min | max | SDP s (all cells) |",

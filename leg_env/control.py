@@ -29,7 +29,7 @@ from leg_env.action import JumpAction
 from leg_env.backend import IOBackend, Sensors
 from leg_env.bezier import bernstein
 from leg_env.env_config import ControllerConfig
-from leg_env.robot import GRAVITY, RobotParams, foot_state_scalar
+from leg_env.robot import GRAVITY, RobotParams, foot_state_scalar, rolling_offset
 from leg_env.terrain import Terrain
 
 EDGE_HEIGHT = 0.02
@@ -317,9 +317,8 @@ class JumpController:
     def rolling(self, foothold: tuple[float, float]) -> tuple[float, float]:
         """r·t (m) of the surface under ``foothold``: see :func:`stance_torques`."""
         i = self.terrain.segment_at(foothold[0])
-        angle = self.terrain.slope_angle(i) if i is not None else 0.0
-        r = self.robot.foot_radius
-        return r * math.cos(angle), r * math.sin(angle)
+        rx, rz = rolling_offset(self.robot, self.terrain.slope_angle(i) if i is not None else 0.0)
+        return float(rx), float(rz)
 
     def foot_position(self, s: Sensors) -> tuple[float, float]:
         """Foot centre, world frame (m)."""

@@ -276,16 +276,35 @@ def foot_jacobian(robot: RobotParams, q: np.ndarray) -> np.ndarray:
     return np.stack([np.stack(j[:2], -1), np.stack(j[2:], -1)], axis=-2)
 
 
-def com_jacobian(robot: RobotParams, p: np.ndarray) -> np.ndarray:
-    """The paper's J(p) = ∂p/∂q for p = CoM relative to the foot (m), via IK."""
+def rolling_offset(robot: RobotParams, slope_rad: float) -> np.ndarray:
+    """r·t (m): what the round foot's rolling adds to each column of ∂foot/∂q on a surface of
+    that slope. The ground pushes at the contact point, one foot radius below the centre along
+    the normal; as the shank turns, that point rolls along the tangent t."""
+    return robot.foot_radius * np.array([math.cos(slope_rad), math.sin(slope_rad)])
+
+
+def com_jacobian(robot: RobotParams, p: np.ndarray, slope_rad: float | None = None) -> np.ndarray:
+    """The paper's J(p) = ∂p/∂q for p = CoM relative to the foot (m), via IK.
+
+    With ``slope_rad`` (the stance surface) it is the Jacobian of the contact point that the
+    round foot rolls on (:func:`rolling_offset`), so Jᵀ F are the torques the leg really needs.
+    """
     q = inverse_kinematics(robot, -np.asarray(p, dtype=float))
-    return -foot_jacobian(robot, q)
-
-
-def joint_torques(robot: RobotParams, q: np.ndarray, grf: np.ndarray) -> np.ndarray:
-    """Joint torques (N m) that make the ground push on the robot with ``grf`` (N, world
-    frame): τ = Jᵀ F with J = ∂p/∂q = -∂foot/∂q."""
     jf = foot_jacobian(robot, q)
+    if slope_rad is not None:
+        jf = jf + rolling_offset(robot, slope_rad)[:, None]
+    return -jf
+
+
+def joint_torques(
+    robot: RobotParams, q: np.ndarray, grf: np.ndarray, slope_rad: float | None = None
+) -> np.ndarray:
+    """Joint torques (N m) that make the ground push on the robot with ``grf`` (N, world
+    frame): τ = Jᵀ F with J = ∂p/∂q = -∂foot/∂q; with ``slope_rad`` including the rolling
+    of the round foot on that surface (:func:`rolling_offset`)."""
+    jf = foot_jacobian(robot, q)
+    if slope_rad is not None:
+        jf = jf + rolling_offset(robot, slope_rad)[:, None]
     return -np.einsum("...ji,...j->...i", jf, np.asarray(grf, dtype=float))
 
 

@@ -334,7 +334,7 @@ def check_plan(
             ratio = np.full(len(times), np.nan)
         else:
             q = inverse_kinematics(robot, -rel)
-            ratio = torque_ratio(robot, joint_torques(robot, q, f))
+            ratio = torque_ratio(robot, joint_torques(robot, q, f, slope))
             w = float(np.max(ratio))
             worst = max(worst, w)
             if w > 1 + TOL_TORQUE:

@@ -175,12 +175,13 @@ def _stance_starts(trajectory: Trajectory) -> np.ndarray:
     return trajectory.t[begin]
 
 
-def _planned_jump_samples(robot: RobotParams, jump: PlanJump, dt: float):
+def _planned_jump_samples(robot: RobotParams, terrain: Terrain, jump: PlanJump, dt: float):
     """Planned CoM, GRF and torque ratio of one jump at ``dt`` steps from its touchdown."""
     times = np.arange(0.0, jump.stance_time + 1e-12, dt)
     p, _, f = stance_profile(robot, jump, times)
     rel = p - np.asarray(jump.foothold)
-    ratio = torque_ratio(robot, joint_torques(robot, inverse_kinematics(robot, -rel), f))
+    q = inverse_kinematics(robot, -rel)
+    ratio = torque_ratio(robot, joint_torques(robot, q, f, terrain.slope_angle(jump.segment)))
     tf = np.arange(FLIGHT_DT, jump.flight_time + 1e-12, FLIGHT_DT)
     arc = np.asarray(jump.com_takeoff) + np.outer(tf, jump.vel_takeoff)
     arc[:, 1] -= GRAVITY * tf**2 / 2
@@ -210,7 +211,7 @@ def plot_rollout(r: Rollout, robot: RobotParams, path: str | Path) -> Path:
         label="footholds, simulation",
     )
     for i, jump in enumerate(r.executed):
-        times, p, f, ratio, arc = _planned_jump_samples(robot, jump, 0.002)
+        times, p, f, ratio, arc = _planned_jump_samples(robot, r.terrain, jump, 0.002)
         first = i == 0
         ax.plot(
             p[:, 0],
@@ -260,7 +261,7 @@ def plot_rollout(r: Rollout, robot: RobotParams, path: str | Path) -> Path:
                 "--",
                 color="tab:purple",
                 lw=1.5,
-                label="plan (point foot)" if first else None,
+                label="plan" if first else None,
             )
     planned = [j.planned_foothold for j in r.jumps if j.planned_foothold is not None]
     if planned:

@@ -8,7 +8,7 @@ def test_bounding_matrices_dominate_and_are_small(robot):
     ws = build_workspace(robot, 0.3, 3, 5)
     xs = torque.solve_bounding_matrices(robot, ws)
     for x, cell in zip(xs, ws.cells):
-        gs = torque.normalized_jacobians(robot, sample_cell(cell, 0))
+        gs = torque.normalized_jacobians(robot, sample_cell(cell, 0), ws.slope_rad)
         simple = max(np.linalg.eigvalsh(g @ g.T).max() for g in gs)  # λ_max·I is feasible
         for g in gs:
             assert np.linalg.eigvalsh(x - g @ g.T).min() >= -1e-12

@@ -145,3 +145,29 @@ def test_com_offset_matches_mujoco_subtree_com(robot, flat, rng):
         mujoco.mj_forward(m, d)
         com = d.subtree_com[base][[0, 2]]
         np.testing.assert_allclose(com - [0.1, 0.5], com_offset(robot, q), atol=1e-12)
+
+
+def test_rolling_foot_torques_match_mujoco_contact_point_jacobian(robot, flat, rng):
+    import math
+
+    from leg_env.robot import rolling_offset
+
+    io = MujocoIO(robot, flat, 0.001)
+    m, d = io.model, io.data
+    shank = m.body("shank").id
+    jacp = np.zeros((3, m.nv))
+    for slope in (0.0, math.radians(25)):
+        normal = np.array([-math.sin(slope), 0.0, math.cos(slope)])
+        q = np.array([rng.uniform(-1, 1), rng.uniform(0.3, 2.5)])
+        d.qpos[:] = [0.0, 0.5, *q]
+        mujoco.mj_forward(m, d)
+        contact = d.site_xpos[m.site("foot").id] - robot.foot_radius * normal
+        mujoco.mj_jac(m, d, jacp, None, contact, shank)
+        j_contact = jacp[[0, 2]][:, 2:4]
+        np.testing.assert_allclose(
+            foot_jacobian(robot, q) + rolling_offset(robot, slope)[:, None], j_contact, atol=1e-10
+        )
+        grf = np.array([5.0, 20.0])
+        np.testing.assert_allclose(
+            joint_torques(robot, q, grf, slope), -(j_contact.T @ grf), atol=1e-9
+        )

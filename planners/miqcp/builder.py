@@ -400,8 +400,20 @@ def build_model(
     asm.add([(feet[n - 1, 0:1], 1.0)], [terrain.goal[1]])
     asm.add([(feet[n - 1, 1:2], 1.0), (feet[n - 1, 0:1], -goal.slope)], [goal.offset], eq=True)
 
-    _flight_clearance(asm, terrain, cfg, segs, goal_seg, n, xi, lam, vk, com_to, t_grid,
-                      np.arange(n_theta)[th_sl["start_segment"]])
+    _flight_clearance(
+        asm,
+        terrain,
+        cfg,
+        segs,
+        goal_seg,
+        n,
+        xi,
+        lam,
+        vk,
+        com_to,
+        t_grid,
+        np.arange(n_theta)[th_sl["start_segment"]],
+    )
 
     def sel_terms(j: int, grp: int):
         """Σ Ξ over the segments of slope group ``grp`` at stance j (None: always 1)."""

@@ -93,8 +93,9 @@ class PlannerConfig:
                 f"{list(self.clearance_fractions)} need the same length"
             )
         if any(not 0 < a < 1 for a in self.clearance_fractions):
-            raise ValueError(f"clearance_fractions must be in (0, 1), found "
-                             f"{list(self.clearance_fractions)}")
+            raise ValueError(
+                f"clearance_fractions must be in (0, 1), found {list(self.clearance_fractions)}"
+            )
         for name in ("n_r", "n_theta", "max_jumps"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1, found {getattr(self, name)}")

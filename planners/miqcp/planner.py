@@ -283,8 +283,9 @@ class MiqcpPlanner:
             ratio = np.zeros(len(times))
             if (~outside).any():
                 q = inverse_kinematics(self.robot, -rel[~outside])
+                slope = self.terrain.slope_angle(jump.segment)
                 ratio[~outside] = torque_ratio(
-                    self.robot, joint_torques(self.robot, q, f[~outside])
+                    self.robot, joint_torques(self.robot, q, f[~outside], slope)
                 )
             over = ratio > 1.0 - TOL_REFINE
             for k in np.flatnonzero(outside | over):

@@ -26,7 +26,7 @@ from leg_env.config import to_dict
 from leg_env.robot import RobotParams, com_jacobian
 from planners.miqcp.workspace import Workspace, sample_cell
 
-CACHE_VERSION = 1
+CACHE_VERSION = 2  # 2: contact-point Jacobian of the rolling foot
 """Bumped whenever the cell or SDP construction changes, so old cache files are not reused."""
 
 
@@ -35,9 +35,10 @@ def cache_dir() -> Path:
     return Path(os.environ.get("LEGJUMP_CACHE", Path.home() / ".cache" / "legjump"))
 
 
-def normalized_jacobians(robot: RobotParams, points: np.ndarray) -> np.ndarray:
-    """G = J(p) diag(1/τ_max) at ``points`` (m), shape (n, 2, 2): τ_i/τ_max,i = (Gᵀ F)_i."""
-    return com_jacobian(robot, points) / robot.tau_max[None, None, :]
+def normalized_jacobians(robot: RobotParams, points: np.ndarray, slope_rad: float) -> np.ndarray:
+    """G = J(p) diag(1/τ_max) at ``points`` (m), shape (n, 2, 2): τ_i/τ_max,i = (Gᵀ F)_i,
+    with J of the round foot's contact point on that slope (:func:`com_jacobian`)."""
+    return com_jacobian(robot, points, slope_rad) / robot.tau_max[None, None, :]
 
 
 def solve_bounding_matrices(
@@ -47,7 +48,7 @@ def solve_bounding_matrices(
     xs = [cp.Variable((2, 2), PSD=True) for _ in workspace.cells]
     cons = []
     for x, cell in zip(xs, workspace.cells):
-        for g in normalized_jacobians(robot, sample_cell(cell, sdp_points)):
+        for g in normalized_jacobians(robot, sample_cell(cell, sdp_points), workspace.slope_rad):
             cons.append(x >> g @ g.T)
     prob = cp.Problem(cp.Minimize(sum(cp.trace(x) for x in xs)), cons)
     prob.solve(solver=cp.CLARABEL)
@@ -57,7 +58,7 @@ def solve_bounding_matrices(
     out = 0.5 * (out + np.transpose(out, (0, 2, 1)))
     # the interior-point solution meets the LMIs to ~1e-8; lift it so they hold exactly
     for d, cell in enumerate(workspace.cells):
-        gs = normalized_jacobians(robot, sample_cell(cell, sdp_points))
+        gs = normalized_jacobians(robot, sample_cell(cell, sdp_points), workspace.slope_rad)
         worst = max(float(np.linalg.eigvalsh(g @ g.T - out[d]).max()) for g in gs)
         if worst > 0:
             out[d] += (worst + 1e-12) * np.eye(2)
