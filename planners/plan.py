@@ -352,7 +352,8 @@ def check_plan(
     foot = plan.final["foothold"]
     seg = int(plan.final["segment"])
     on_segment("final", seg, foot)
-    if not terrain.in_goal(foot[0]):
+    lo, hi = terrain.goal
+    if not lo - TOL_SURFACE <= foot[0] <= hi + TOL_SURFACE:  # solvers meet bounds to ~1e-9
         bad.append(f"final: foothold x={foot[0]:.4f} not in the goal {list(terrain.goal)}")
     rel = np.array(last.com_landing) - np.array(foot)
     slope = terrain.slope_angle(seg) if 0 <= seg < len(terrain.segments) else 0

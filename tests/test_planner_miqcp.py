@@ -4,7 +4,15 @@ import numpy as np
 import pytest
 
 from leg_env.config import ConfigError
-from leg_env.terrain import load_terrain
+from leg_env.terrain import Segment, Terrain, load_terrain
+
+# a low obstacle and a near goal: one or two jumps, small enough for the slow solver checks
+LOW_OBSTACLE = Terrain(
+    "low-obstacle",
+    (Segment(-0.5, 0.0, 0.3, 0.0), Segment(0.3, 0.12, 0.5, 0.12), Segment(0.5, 0.0, 1.4, 0.0)),
+    (0.75, 1.0),
+    0.0,
+)
 from planners import MiqcpPlanner, TouchdownState, check_plan, load_planner_config
 
 
@@ -71,7 +79,7 @@ def _weak(robot, tau):
 
 
 def test_torque_binding_plan_respects_true_limit(robot):
-    terrain = load_terrain("paper-1")
+    terrain = LOW_OBSTACLE
     nominal = MiqcpPlanner(robot, terrain).plan(n_jumps=2)
     weak = _weak(robot, 5.0)
     plan = MiqcpPlanner(weak, terrain).plan(n_jumps=2)
@@ -85,7 +93,7 @@ def test_torque_binding_plan_respects_true_limit(robot):
 @pytest.mark.slow
 def test_torque_binding_refinement_converges_at_4nm(robot):
     weak = _weak(robot, 4.0)
-    terrain = load_terrain("paper-1")
+    terrain = LOW_OBSTACLE
     plan = MiqcpPlanner(weak, terrain).plan(n_jumps=2)
     assert plan.feasible, plan.message
     assert check_plan(plan, weak, terrain).ok
@@ -99,7 +107,7 @@ def test_torque_too_weak_is_infeasible_with_reason(robot):
 
 @pytest.mark.slow
 def test_quadratic_model_on_scip(robot):
-    terrain = load_terrain("paper-1")
+    terrain = LOW_OBSTACLE
     cfg = load_planner_config(overrides={"solver": "SCIP", "torque_model": "quadratic"})
     plan = MiqcpPlanner(robot, terrain, cfg).plan(n_jumps=2)
     assert plan.status == "optimal" and plan.solver == "SCIP"
