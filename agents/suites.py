@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from leg_env.config import ConfigError, config_dir, from_dict, load_yaml
+from leg_env.config import bundled_names, from_dict, load_yaml, resolve_config_file
 from leg_env.terrain import FEATURES, Terrain, generate_terrain
 
 
@@ -56,17 +56,10 @@ class Suite:
 
 
 def bundled_suites() -> list[str]:
-    return sorted(p.stem for p in (config_dir() / "suites").glob("*.yaml"))
+    return bundled_names("suites")
 
 
 def load_suite(name_or_path: str | Path) -> Suite:
     """A suite by bundled name (``mixed``) or YAML path."""
-    path = Path(name_or_path)
-    if not path.is_file():
-        path = config_dir() / "suites" / f"{name_or_path}.yaml"
-        if not path.is_file():
-            raise ConfigError(
-                f"unknown suite {str(name_or_path)!r}: not a file, and not one of the bundled "
-                f"suites {bundled_suites()}"
-            )
+    path = resolve_config_file(name_or_path, "suites")
     return from_dict(Suite, load_yaml(path), str(path))

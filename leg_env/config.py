@@ -32,6 +32,29 @@ def config_dir() -> Path:
     return Path(__file__).resolve().parent.parent / "configs"
 
 
+def bundled_names(kind: str) -> list[str]:
+    """Names of the YAML files in ``configs/<kind>/`` (``terrains``, ``suites``, ``robot``)."""
+    return sorted(p.stem for p in (config_dir() / kind).glob("*.yaml"))
+
+
+def resolve_config_file(name_or_path: str | os.PathLike, kind: str) -> Path:
+    """A YAML path as given, or the bundled ``configs/<kind>/<name>.yaml``.
+
+    Raises:
+        ConfigError: if it is neither, naming the bundled choices.
+    """
+    path = Path(name_or_path)
+    if path.is_file():
+        return path
+    bundled = config_dir() / kind / f"{name_or_path}.yaml"
+    if not bundled.is_file():
+        raise ConfigError(
+            f"unknown {kind.rstrip('s')} {str(name_or_path)!r}: not a file, and not one of the "
+            f"bundled {kind} {bundled_names(kind)}"
+        )
+    return bundled
+
+
 def load_yaml(path: str | os.PathLike) -> dict[str, Any]:
     """Read a YAML mapping, raising :class:`ConfigError` if the file is missing or not a mapping."""
     path = Path(path)

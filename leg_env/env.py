@@ -230,12 +230,7 @@ class LegJumpEnv(gym.Env):
         self.controller = JumpController(
             self.robot, terrain, self.config.controller, self.config.timestep
         )
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None
-        if self._viewer is not None:
-            self._viewer.close()
-            self._viewer = None
+        self.close()  # renderer and viewer belong to the old model
 
     def _goal_distance(self, x: float) -> float:
         lo, hi = self.terrain.goal

@@ -25,7 +25,7 @@ from typing import Literal
 
 import numpy as np
 
-from leg_env.config import config_dir, from_dict, load_yaml
+from leg_env.config import from_dict, load_yaml, resolve_config_file
 
 DEFAULT_ROBOT = "leg"
 
@@ -210,11 +210,7 @@ GRAVITY = 9.81
 
 def load_robot(path: str | Path | None = None) -> RobotParams:
     """Load a robot YAML (default ``configs/robot/leg.yaml``; a bare name looks there)."""
-    if path is None:
-        path = DEFAULT_ROBOT
-    path = Path(path)
-    if path.suffix not in (".yaml", ".yml") and not path.exists():
-        path = config_dir() / "robot" / f"{path}.yaml"
+    path = resolve_config_file(DEFAULT_ROBOT if path is None else path, "robot")
     return from_dict(RobotParams, load_yaml(path), str(path))
 
 

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from leg_env.config import ConfigError, config_dir, load_yaml
+from leg_env.config import ConfigError, bundled_names, load_yaml, resolve_config_file
 
 MAX_SLOPE_DEG = 60.0
 """Steepest segment accepted (deg); the friction cone of μ = 0.8 holds no stance beyond ~39°."""
@@ -202,7 +202,7 @@ class Terrain:
 
 def bundled_terrains() -> list[str]:
     """Names of the terrains in ``configs/terrains``."""
-    return sorted(p.stem for p in (config_dir() / "terrains").glob("*.yaml"))
+    return bundled_names("terrains")
 
 
 def load_terrain(name_or_path: str | Path) -> Terrain:
@@ -211,15 +211,7 @@ def load_terrain(name_or_path: str | Path) -> Terrain:
     Raises:
         ConfigError: if the file is malformed, or the name is neither a file nor bundled.
     """
-    path = Path(name_or_path)
-    if not path.is_file():
-        bundled = config_dir() / "terrains" / f"{name_or_path}.yaml"
-        if not bundled.is_file():
-            raise ConfigError(
-                f"unknown terrain {str(name_or_path)!r}: not a file, and not one of the bundled "
-                f"terrains {bundled_terrains()}"
-            )
-        path = bundled
+    path = resolve_config_file(name_or_path, "terrains")
     return Terrain.from_dict(load_yaml(path), str(path))
 
 

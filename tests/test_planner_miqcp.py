@@ -5,6 +5,7 @@ import pytest
 
 from leg_env.config import ConfigError
 from leg_env.terrain import Segment, Terrain, load_terrain
+from planners import MiqcpPlanner, TouchdownState, check_plan, load_planner_config
 
 # a low obstacle and a near goal: one or two jumps, small enough for the slow solver checks
 LOW_OBSTACLE = Terrain(
@@ -13,7 +14,6 @@ LOW_OBSTACLE = Terrain(
     (0.75, 1.0),
     0.0,
 )
-from planners import MiqcpPlanner, TouchdownState, check_plan, load_planner_config
 
 
 @pytest.fixture(scope="module")
