@@ -6,7 +6,15 @@ Importing it registers ``LegJump-v0`` with Gymnasium::
     import leg_env  # noqa: F401
 
     env = gym.make("LegJump-v0", terrain="paper-2")
+
+Without a display it selects MuJoCo's headless EGL renderer (``MUJOCO_GL=egl``) unless
+``MUJOCO_GL`` is set already; MuJoCo reads it when it is first imported.
 """
+
+import os
+
+if "MUJOCO_GL" not in os.environ and not os.environ.get("DISPLAY"):
+    os.environ["MUJOCO_GL"] = "egl"
 
 import gymnasium as gym
 

@@ -301,17 +301,18 @@ class JumpController:
         return None
 
     def last_edge_above(self, x0: float, x1: float, z: float | None) -> float | None:
-        """The largest x in [x0, x1] where ground higher than ``z`` ends (None if there is
-        none, or ``z`` is None)."""
+        """The last x in [x0, x1] the leg must fly clear of: where ground higher than ``z``
+        ends, or, for the segment holding ``x1`` (a step up onto the landing), where it
+        starts. None if there is no such ground (or ``z`` is None)."""
         if z is None:
             return None
         edge = None
         for sx0, sx1, sz0, slope in self._seg:
             if sx1 < x0 or sx0 > x1:
                 continue
-            hi = max(sz0, sz0 + slope * (sx1 - sx0))
-            if hi > z + EDGE_HEIGHT:
-                edge = min(sx1, x1)
+            if max(sz0, sz0 + slope * (sx1 - sx0)) > z + EDGE_HEIGHT:
+                x = sx0 if sx0 <= x1 <= sx1 else sx1
+                edge = x if edge is None else max(edge, x)
         return edge
 
     def rolling(self, foothold: tuple[float, float]) -> tuple[float, float]:
@@ -395,8 +396,7 @@ class JumpController:
         target = action.foot_target
         t_end = s.time + cfg.max_flight_time
         t_swing0 = s.time
-        times = self.swing_timing(s, target)
-        tuck = (0.0, -cfg.swing_tuck_depth)
+        tuck, times = self.swing_plan(s, start, target)
         takeoff: Sensors | None = None
         while True:
             if takeoff is None and not s.contact:
@@ -425,11 +425,17 @@ class JumpController:
                     failure = Failure.FELL_IN_GAP
                 return self._result(failure, s, foot, takeoff, 0.0, peak, clamped, rec)
 
-    def swing_timing(self, s: Sensors, target: tuple[float, float]) -> tuple[float, float, float]:
-        """Phase times (s after take-off) of :func:`swing_target` for a flight from ``s``.
+    def swing_plan(
+        self, s: Sensors, start: tuple[float, float], target: tuple[float, float]
+    ) -> tuple[tuple[float, float], tuple[float, float, float]]:
+        """Via point and phase times (s after take-off) of :func:`swing_target` for a flight
+        from ``s`` with the foot at ``start`` (relative to the base).
 
-        They are shares of the predicted flight time: the base flies ballistically and the
-        foot, held at ``target``, meets the ground when it first comes down onto it.
+        The times are shares of the predicted flight time: the base flies ballistically and the
+        foot, held at ``target``, meets the ground when it first comes down onto it. Over ground
+        higher than the landing (a step or an edge) the via point is the tuck under the hip and
+        the leg stays tucked until the hip is past it; otherwise it is the midpoint of start
+        and target lifted by ``swing_lift``, so a short hop is not delayed by a deep tuck.
         """
         cfg = self.cfg
         dt = FLIGHT_PREDICTION_STEP
@@ -451,13 +457,19 @@ class JumpController:
         # over): the leg stays tucked until the hip is past it, then extends quickly
         x_land = s.x + s.vx * t + target[0]
         z_land = self.ground(x_land)
-        edge = self.last_edge_above(s.x, x_land, z_land)
-        if edge is not None and s.vx > 0:
-            t_past = (edge + self.robot.links.thigh * 0.5 - s.x) / s.vx
-            if t_past > t_extend:
-                t_extend = min(t_past, t_end - cfg.min_extend_time)
+        z_here = self.ground(s.x + start[0])
+        z_ref = z_land if z_here is None or z_land is None else min(z_here, z_land)
+        edge = self.last_edge_above(s.x + start[0], x_land, z_ref)
+        if edge is None:
+            via = (0.5 * (start[0] + target[0]), max(start[1], target[1]) + cfg.swing_lift)
+        else:
+            via = (0.0, -cfg.swing_tuck_depth)
+            if s.vx > 0:
+                t_past = (edge + self.robot.links.thigh * 0.5 - s.x) / s.vx
+                if t_past > t_extend:
+                    t_extend = min(t_past, t_end - cfg.min_extend_time)
         t_tucked = min(cfg.swing_retract * t, 0.5 * t_extend)
-        return t_tucked, max(t_extend, t_tucked), t_end
+        return via, (t_tucked, max(t_extend, t_tucked), t_end)
 
     def _touchdown(self, s, takeoff, peak, clamped, rec) -> JumpResult:
         foot = self.foot_position(s)

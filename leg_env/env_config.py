@@ -17,6 +17,7 @@ class ControllerConfig:
     swing_kp: float
     swing_kd: float
     swing_tuck_depth: float
+    swing_lift: float
     swing_retract: float
     swing_extend: float
     swing_end: float

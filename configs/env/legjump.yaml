@@ -13,6 +13,7 @@ controller:
   swing_kp: 400.0        # N/m, flight PD on the foot position relative to the base
   swing_kd: 8.0          # N s/m; with ~0.03 kg effective foot mass, slightly over-damped
   swing_tuck_depth: 0.14 # m, foot below the hip while tucked (the leg folded, r_min 0.12 m)
+  swing_lift: 0.04       # m, via point above the straight swing when there is no edge to clear
   swing_retract: 0.3     # the phases of the swing, as shares of the predicted flight time:
   swing_extend: 0.35     #   retract to the tuck by 0.3, extend during the 0.35 before 0.85,
   swing_end: 0.85        #   so the foot is at foot_target before touchdown

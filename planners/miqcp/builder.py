@@ -58,6 +58,8 @@ from planners.miqcp.workspace import Workspace, build_workspace
 SLOPE_DECIMALS = 9
 """Slopes equal to this many decimals (rad) share cells and torque matrices."""
 N_START = 6
+STEP_HEIGHT = 0.02
+"""m: ground behind a segment this much higher than its start makes a step down."""
 """θ[0:6] = start_com, start_vel, start_foot."""
 
 
@@ -193,6 +195,18 @@ class _Assembly:
         )
         rhs = cat(self.rhs[eq])
         return a, b, rhs
+
+
+def _landing_lower_x(terrain: Terrain, index: int, cfg: PlannerConfig) -> float:
+    """Smallest foothold x on segment ``index``: ``edge_margin`` past its start, or
+    ``step_margin`` where higher ground lies just behind it (a step down), so the knee, which
+    trails the foot, lands clear of the edge."""
+    seg = terrain.segments[index]
+    behind = [
+        s for s in terrain.segments[:index]
+        if s.x1 > seg.x0 - cfg.step_margin and max(s.z0, s.z1) > seg.z0 + STEP_HEIGHT
+    ]  # fmt: skip
+    return seg.x0 + (cfg.step_margin if behind else cfg.edge_margin)
 
 
 def _between_height(terrain: Terrain, a: int, b: int) -> float | None:
@@ -369,6 +383,22 @@ def build_model(
             eq=True,
         )
 
+    # the swing: the foot moves from its take-off place to its landing place (relative to the
+    # CoM) at most swing_speed·T_flt per axis, so a plan leaves the leg time to get there
+    for j in range(n):
+        for a in range(2):
+            for sign in (1.0, -1.0):
+                terms = [
+                    (feet[j, a : a + 1], sign),
+                    (land[j, a : a + 1], -sign),
+                    (com_to[j, a : a + 1], sign),
+                    (lam[j][None, :], -cfg.swing_speed * t_grid[None, :]),
+                ]
+                if j == 0:
+                    asm.add(terms, [0.0], [(np.array([4 + a]), sign)])
+                else:
+                    asm.add([*terms, (feet[j - 1, a : a + 1], -sign)], [0.0])
+
     # foothold choice Ξ for the intermediate footholds, disaggregated per segment
     n_bin = n * n_k
     xi = None
@@ -376,7 +406,7 @@ def build_model(
         xi = asm.var((n - 1, len(segs)), 0.0, 1.0, binary=True)
         n_bin += xi.size
         fx = asm.var((n - 1, len(segs)), min(x_lo, 0.0), max(x_hi, 0.0))
-        lo_s = np.array([terrain.segments[i].x0 + cfg.edge_margin for i in segs])
+        lo_s = np.array([_landing_lower_x(terrain, i, cfg) for i in segs])
         hi_s = np.array([terrain.segments[i].x1 - cfg.edge_margin for i in segs])
         slope_s = np.array([terrain.segments[i].slope for i in segs])
         off_s = np.array([terrain.segments[i].offset for i in segs])
@@ -396,9 +426,17 @@ def build_model(
             )  # fmt: skip
     # last foothold: in the goal interval on the goal segment
     goal = terrain.segments[goal_seg]
-    asm.add([(feet[n - 1, 0:1], -1.0)], [-terrain.goal[0]])
+    asm.add(
+        [(feet[n - 1, 0:1], -1.0)],
+        [-max(terrain.goal[0], _landing_lower_x(terrain, goal_seg, cfg))],
+    )
     asm.add([(feet[n - 1, 0:1], 1.0)], [terrain.goal[1]])
     asm.add([(feet[n - 1, 1:2], 1.0), (feet[n - 1, 0:1], -goal.slope)], [goal.offset], eq=True)
+    # the final landing must be one the robot can stand up from: bounded speed
+    vx_max, vz_max = cfg.final_landing_speed
+    asm.add([(vland[n - 1, 0:1], 1.0)], [vx_max])
+    asm.add([(vland[n - 1, 0:1], -1.0)], [vx_max])
+    asm.add([(vland[n - 1, 1:2], -1.0)], [vz_max])
 
     _flight_clearance(
         asm,

@@ -39,6 +39,12 @@ class PlannerConfig:
         max_jumps: largest number of jumps the fewest-jumps mode tries.
         standing_height: CoM height (m) above the foothold when at rest at the start.
         edge_margin: distance (m) footholds keep from segment ends.
+        swing_speed: how fast (m/s, per axis) the flight leg can move the foot relative to the
+            CoM: the foot's move from take-off to landing must fit in swing_speed·T_flt.
+        final_landing_speed: largest |v_x| and downward v_z (m/s) of the final touchdown, so
+            the settle on the goal can stop the robot within its torque limits.
+        step_margin: distance (m) footholds keep from the start of a segment that lies below
+            the ground behind it (a step down): the trailing knee clears the edge.
         flight_clearance: heights (m) the CoM keeps above the ground it flies over (the
             segments between take-off and landing, and the landing segment's near edge) at
             the matching ``clearance_fractions`` of each flight: room for the tucked, then
@@ -73,6 +79,9 @@ class PlannerConfig:
     max_jumps: int = 3
     standing_height: float = 0.25
     edge_margin: float = 0.02
+    step_margin: float = 0.12
+    final_landing_speed: tuple[float, float] = (1.2, 1.0)
+    swing_speed: float = 2.5
     flight_clearance: tuple[float, ...] = (0.15, 0.22)
     clearance_fractions: tuple[float, ...] = (0.5, 0.75)
     min_normal_force: float = 2.0
