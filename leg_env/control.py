@@ -465,7 +465,7 @@ class JumpController:
         else:
             via = (0.0, -cfg.swing_tuck_depth)
             if s.vx > 0:
-                t_past = (edge + self.robot.links.thigh * 0.5 - s.x) / s.vx
+                t_past = (edge + self.robot.links.thigh - s.x) / s.vx  # knee ≤ a thigh behind
                 if t_past > t_extend:
                     t_extend = min(t_past, t_end - cfg.min_extend_time)
         t_tucked = min(cfg.swing_retract * t, 0.5 * t_extend)

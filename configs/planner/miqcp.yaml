@@ -14,12 +14,12 @@ takeoff_vx: [-1.5, 3.5]   # m/s, range of the take-off velocity x
 takeoff_vz: [-1.0, 4.5]   # m/s, range of the take-off velocity z
 max_jumps: 3              # fewest-jumps mode tries 1..max_jumps
 standing_height: 0.25     # m, CoM above the foothold when at rest at the start
-edge_margin: 0.02         # m, footholds keep this far from segment ends
+edge_margin: 0.03         # m, footholds keep this far from segment ends
 final_landing_speed: [1.2, 1.0]  # m/s, |v_x| and downward v_z of the final touchdown (ours:
                           # a 2 m/s drop onto the goal cannot be caught within 10 N m)
 swing_speed: 2.5          # m/s per axis the flight leg moves the foot relative to the CoM (ours:
                           # the paper's massless leg would teleport the foot in a 50 ms hop)
-step_margin: 0.12         # m, ... and this far past a step down (ours: the trailing knee clears it)
+step_margin: 0.2          # m, ... and this far past a step down (ours: the trailing knee clears it)
 flight_clearance: [0.15, 0.2]  # m the CoM keeps above the ground it flies over (steps, edges) at
 clearance_fractions: [0.5, 0.75]  # these shares of each flight; not in the paper (it models
                           # the CoM only), but without it plans skim edges the leg then hits

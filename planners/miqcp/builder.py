@@ -211,11 +211,12 @@ def _landing_lower_x(terrain: Terrain, index: int, cfg: PlannerConfig) -> float:
 
 def _between_height(terrain: Terrain, a: int, b: int) -> float | None:
     """Highest ground a flight from segment ``a`` to a later segment ``b`` passes over: the
-    segments strictly between and the near end of ``b``; None when ``b`` is not after ``a``."""
+    far end of ``a`` (the trailing knee leaves over it), the segments strictly between and
+    the near end of ``b``; None when ``b`` is not after ``a``."""
     if b <= a:
         return None
     segs = terrain.segments
-    zs = [max(segs[i].z0, segs[i].z1) for i in range(a + 1, b)] + [segs[b].z0]
+    zs = [segs[a].z1] + [max(segs[i].z0, segs[i].z1) for i in range(a + 1, b)] + [segs[b].z0]
     return max(zs)
 
 
