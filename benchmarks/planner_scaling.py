@@ -23,6 +23,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from leg_env.config import config_dir, load_yaml
 from leg_env.robot import load_robot
 from leg_env.terrain import load_terrain
 from planners import MiqcpPlanner, load_planner_config
@@ -40,13 +41,19 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--terrain", default="paper-2")
+    ap.add_argument(
+        "--paper-only",
+        action="store_true",
+        help="the paper's rows only (configs/planner/paper-only.yaml)",
+    )
     args = ap.parse_args()
+    base = load_yaml(config_dir() / "planner" / "paper-only.yaml") if args.paper_only else {}
     robot = load_robot()
     terrain = load_terrain(args.terrain)
     by_cells = []
     for n_r, n_theta in RESOLUTIONS:
         planner = MiqcpPlanner(
-            robot, terrain, load_planner_config(overrides={"n_r": n_r, "n_theta": n_theta})
+            robot, terrain, load_planner_config(overrides={**base, "n_r": n_r, "n_theta": n_theta})
         )
         plan, solve = timed(planner, 2, args.repeats)
         n_d = len(planner.groups[0].workspace.cells)
@@ -54,7 +61,7 @@ def main() -> None:
                          "build_s": plan.build_time_s, "status": plan.status,
                          "objective": plan.objective})  # fmt: skip
         print(f"N_r={n_r} N_θ={n_theta} N_d={n_d}: {solve:.3f} s {plan.status}", flush=True)
-    planner = MiqcpPlanner(robot, terrain)
+    planner = MiqcpPlanner(robot, terrain, load_planner_config(overrides=base or None))
     by_jumps = []
     for n in (1, 2, 3):
         plan, solve = timed(planner, n, args.repeats)
@@ -97,7 +104,7 @@ def main() -> None:
     OUT.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(OUT.with_suffix(".png"), dpi=90)
     data = {"by_cells": by_cells, "by_jumps": by_jumps, "quadratic_fit": fit.tolist()}
-    OUT.write_text(json.dumps({**data, "table": table}, indent=1))
+    OUT.write_text(json.dumps({**data, "paper_only": args.paper_only, "table": table}, indent=1))
     print(f"wrote {OUT} and {OUT.with_suffix('.png')}")
 
 

@@ -24,6 +24,7 @@ from pathlib import Path
 
 import cvxpy as cp
 
+from leg_env.config import config_dir, load_yaml
 from leg_env.robot import load_robot
 from leg_env.terrain import load_terrain
 from planners import MiqcpPlanner, TouchdownState, check_plan, load_planner_config
@@ -98,11 +99,13 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--no-scip-quadratic", action="store_true", help="skip the slow SCIP MIQCP")
+    ap.add_argument("--no-scip", action="store_true", help="skip SCIP altogether")
     args = ap.parse_args()
     robot = load_robot()
     rows = []
-    variants = [("HiGHS polygon (default)", {})]
-    if "SCIP" in cp.installed_solvers():
+    paper_only = load_yaml(config_dir() / "planner" / "paper-only.yaml")
+    variants = [("HiGHS polygon (default)", {}), ("HiGHS polygon, paper's rows only", paper_only)]
+    if "SCIP" in cp.installed_solvers() and not args.no_scip:
         variants.append(("SCIP polygon", {"solver": "SCIP"}))
         if not args.no_scip_quadratic:
             variants.append(("SCIP quadratic", {"solver": "SCIP", "torque_model": "quadratic"}))

@@ -1,0 +1,9 @@
+# Overrides of miqcp.yaml that switch off what legjump adds to the paper's program (flight
+# clearance, swing speed, least normal force, final landing speed, step-down margin), for
+# benchmarks that compare with the paper's formulation: load_planner_config(overrides=...).
+flight_clearance: []
+clearance_fractions: []
+swing_speed: 1000.0              # m/s: no bound in practice
+min_normal_force: 0.0
+final_landing_speed: [1000.0, 1000.0]
+step_margin: 0.03                # = edge_margin
