@@ -297,19 +297,15 @@ def build_model(
             points.append(Point(j, float(s), k, gs))
     points.append(Point(n, 0.0, 0, (goal_group,)))
     n_pts = len(points)
-    n_xi = (n - 1) * len(segs)
     th_sl = {
         "start": slice(0, N_START),
         "hull_off": slice(N_START, N_START + n_pts),
         "exact_off": slice(N_START + n_pts, N_START + 2 * n_pts),
         "kappa": slice(N_START + 2 * n_pts, N_START + 3 * n_pts),
-        "xi_off": slice(N_START + 3 * n_pts, N_START + 3 * n_pts + n_xi),
     }
-    n_theta = N_START + 3 * n_pts + n_xi
+    n_theta = N_START + 3 * n_pts
     t_grid = flight_grid(cfg)
     n_k = len(t_grid)
-    th_sl["lam_off"] = slice(n_theta, n_theta + n * n_k)
-    n_theta += n * n_k
     n_seg = len(terrain.segments)
     th_sl["start_segment"] = slice(n_theta, n_theta + n_seg)  # one-hot: the start's segment
     n_theta += n_seg
@@ -352,11 +348,8 @@ def build_model(
     vk = asm.var(
         (n, 2, n_k), np.minimum(v_lo, 0)[None, :, None], np.maximum(v_hi, 0)[None, :, None]
     )
-    lam_off = np.arange(n_theta)[th_sl["lam_off"]].reshape(n, n_k)
     for j in range(n):
         asm.add([(lam[j][None, :], 1.0)], one, eq=True)
-        # lam_off = 1 removes a flight time (coarse-grid pass)
-        asm.add([(lam[j], 1.0)], np.ones(n_k), [(lam_off[j], -1.0)])
         for a in range(2):
             asm.add([(vk[j, a][None, :], 1.0), (vel_to[j, a : a + 1], -1.0)], [0.0], eq=True)
             asm.add([(vk[j, a], -1.0), (lam[j], v_lo[a])], np.zeros(n_k))
@@ -411,11 +404,8 @@ def build_model(
         hi_s = np.array([terrain.segments[i].x1 - cfg.edge_margin for i in segs])
         slope_s = np.array([terrain.segments[i].slope for i in segs])
         off_s = np.array([terrain.segments[i].offset for i in segs])
-        xi_off = np.arange(n_theta)[th_sl["xi_off"]].reshape(n - 1, len(segs))
         for j in range(n - 1):
             asm.add([(xi[j][None, :], 1.0)], one, eq=True)
-            # xi_off = 1 forbids a segment (decomposition over segment sequences)
-            asm.add([(xi[j], 1.0)], np.ones(len(segs)), [(xi_off[j], -1.0)])
             asm.add([(fx[j], -1.0), (xi[j], lo_s)], np.zeros(len(segs)))
             asm.add([(fx[j], 1.0), (xi[j], -hi_s)], np.zeros(len(segs)))
             asm.add([(feet[j, 0:1], 1.0), (fx[j][None, :], -1.0)], [0.0], eq=True)
