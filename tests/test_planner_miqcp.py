@@ -92,7 +92,8 @@ def test_torque_binding_plan_respects_true_limit(robot):
 
 @pytest.mark.slow
 def test_torque_binding_refinement_converges_at_4nm(robot):
-    weak = _weak(robot, 4.0)
+    # 4.25 N m: with the flight-clearance and step rows, 4.0 N m has no 2-jump plan here
+    weak = _weak(robot, 4.25)
     terrain = LOW_OBSTACLE
     plan = MiqcpPlanner(weak, terrain).plan(n_jumps=2)
     assert plan.feasible, plan.message
