@@ -91,7 +91,7 @@ def test_torque_binding_plan_respects_true_limit(robot):
 
 
 @pytest.mark.slow
-def test_torque_binding_refinement_converges_at_4nm(robot):
+def test_torque_binding_refinement_converges_at_low_torque(robot):
     # 4.25 N m: with the flight-clearance and step rows, 4.0 N m has no 2-jump plan here
     weak = _weak(robot, 4.25)
     terrain = LOW_OBSTACLE
