@@ -69,3 +69,20 @@ def test_bad_policy_spec():
     with pytest.raises(ValueError, match=r"unknown spec 'greedy'"):
         evaluate("greedy", _tiny(), progress=False)
     assert markdown_table([]).count("\n") == 1
+
+
+def test_sb3_checkpoint_policy_runs_on_suite(tmp_path):
+    """A tiny-budget PPO checkpoint trained on normalised actions evaluates like any policy."""
+    import gymnasium as gym
+    from stable_baselines3 import PPO
+
+    from leg_env.wrappers import normalize_action
+
+    env = normalize_action(gym.make("LegJump-v0", terrain="flat"))
+    model = PPO("MlpPolicy", env, n_steps=32, batch_size=16, n_epochs=1, seed=0, device="cpu")
+    model.learn(64)
+    path = tmp_path / "ppo.zip"
+    model.save(path)
+    summary = evaluate(f"ppo:{path}", _tiny(), progress=False)
+    assert summary["episodes"] == 3 and summary["no_plan"] == 0
+    assert all(e["jumps"] >= 1 for e in summary["per_episode"])
