@@ -134,6 +134,9 @@ class RobotParams:
         joint_limits_deg: joint ranges (deg).
         armature: reflected motor inertia per joint (kg m²).
         joint_damping: viscous joint damping (N m s/rad).
+
+    The fields after ``boom_radius`` have defaults so that a robot YAML with only DESIGN.md's
+    keys still loads; ``configs/robot/leg.yaml`` states every value and where it comes from.
     """
 
     mass: float

@@ -13,7 +13,6 @@ flight_time: [0.05, 0.8]  # s, range of T_flt
 takeoff_vx: [-1.5, 3.5]   # m/s, range of the take-off velocity x
 takeoff_vz: [-1.0, 4.5]   # m/s, range of the take-off velocity z
 max_jumps: 3              # fewest-jumps mode tries 1..max_jumps
-standing_height: 0.25     # m, CoM above the foothold when at rest at the start
 edge_margin: 0.03         # m, footholds keep this far from segment ends
 final_landing_speed: [1.2, 1.0]  # m/s, |v_x| and downward v_z of the final touchdown (ours:
                           # a 2 m/s drop onto the goal cannot be caught within 10 N m)

@@ -7,7 +7,7 @@ without editing the file. Speed/quality trade-offs are stated per field.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -37,7 +37,6 @@ class PlannerConfig:
         takeoff_vx: range (m/s) of the take-off velocity, x (the disaggregation's box).
         takeoff_vz: range (m/s) of the take-off velocity, z.
         max_jumps: largest number of jumps the fewest-jumps mode tries.
-        standing_height: CoM height (m) above the foothold when at rest at the start.
         edge_margin: distance (m) footholds keep from segment ends.
         swing_speed: how fast (m/s, per axis) the flight leg can move the foot relative to the
             CoM: the foot's move from take-off to landing must fit in swing_speed·T_flt.
@@ -66,34 +65,33 @@ class PlannerConfig:
         highs_options: options passed verbatim to HiGHS.
     """
 
-    n_r: int = 3
-    n_theta: int = 5
-    sdp_points: int = 0
-    n_t: int = 3
-    refine_factor: int = 2
-    dense_check: int = 201
-    flight_time_step: float = 0.02
-    flight_time: tuple[float, float] = (0.05, 0.8)
-    takeoff_vx: tuple[float, float] = (-1.5, 3.5)
-    takeoff_vz: tuple[float, float] = (-1.0, 4.5)
-    max_jumps: int = 3
-    standing_height: float = 0.25
-    edge_margin: float = 0.02
-    step_margin: float = 0.12
-    final_landing_speed: tuple[float, float] = (1.2, 1.0)
-    swing_speed: float = 2.5
-    flight_clearance: tuple[float, ...] = (0.15, 0.22)
-    clearance_fractions: tuple[float, ...] = (0.5, 0.75)
-    min_normal_force: float = 2.0
-    solver: str = "HIGHS"
-    torque_model: str = "polygon"
-    polygon_sides: int = 16
-    relax_cells: bool = True
-    max_rounds: int = 30
-    torque_tighten: float = 0.97
-    mip_gap: float = 1e-4
-    time_limit_s: float = 120.0
-    highs_options: dict[str, Any] = field(default_factory=dict)
+    n_r: int
+    n_theta: int
+    sdp_points: int
+    n_t: int
+    refine_factor: int
+    dense_check: int
+    flight_time_step: float
+    flight_time: tuple[float, float]
+    takeoff_vx: tuple[float, float]
+    takeoff_vz: tuple[float, float]
+    max_jumps: int
+    edge_margin: float
+    step_margin: float
+    final_landing_speed: tuple[float, float]
+    swing_speed: float
+    flight_clearance: tuple[float, ...]
+    clearance_fractions: tuple[float, ...]
+    min_normal_force: float
+    solver: str
+    torque_model: str
+    polygon_sides: int
+    relax_cells: bool
+    max_rounds: int
+    torque_tighten: float
+    mip_gap: float
+    time_limit_s: float
+    highs_options: dict[str, Any]
 
     def __post_init__(self) -> None:
         if len(self.flight_clearance) != len(self.clearance_fractions):
@@ -142,10 +140,10 @@ class PlannerConfig:
             raise ValueError(f"polygon_sides must be >= 3, found {self.polygon_sides}")
         if not 0 < self.torque_tighten < 1:
             raise ValueError(f"torque_tighten must be in (0, 1), found {self.torque_tighten}")
-        if self.standing_height <= 0 or self.edge_margin < 0:
+        if self.edge_margin < 0 or self.step_margin < self.edge_margin:
             raise ValueError(
-                f"standing_height must be > 0 and edge_margin >= 0, found "
-                f"{self.standing_height}, {self.edge_margin}"
+                f"need 0 <= edge_margin <= step_margin, found {self.edge_margin}, "
+                f"{self.step_margin}"
             )
 
     @property

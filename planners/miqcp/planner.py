@@ -29,6 +29,7 @@ import numpy as np
 
 from leg_env.action import ActionBounds, load_action_bounds
 from leg_env.config import to_dict
+from leg_env.env_config import load_env_config
 from leg_env.robot import (
     GRAVITY,
     RobotParams,
@@ -84,6 +85,8 @@ class MiqcpPlanner:
         self.robot = robot
         self.terrain = terrain
         self.config = config or load_planner_config()
+        # the at-rest start stands like the env's robot (configs/env/legjump.yaml)
+        self._stand_height = load_env_config().stand_height
         self.bounds = bounds or load_action_bounds()
         check_solver(self.config.solver)
         t0 = time.perf_counter()
@@ -129,7 +132,7 @@ class MiqcpPlanner:
             why) when no plan exists. A feasible plan has passed :func:`check_plan`.
         """
         cfg = self.config
-        start = start or TouchdownState.at_rest(self.terrain, cfg.standing_height)
+        start = start or TouchdownState.at_rest(self.terrain, self._stand_height)
         if not 0 <= start.segment < len(self.terrain.segments):
             raise ValueError(f"start.segment: no segment {start.segment}")
         if n_jumps is not None and n_jumps < 1:
