@@ -479,7 +479,7 @@ class JumpController:
             failure = Failure.OFF_TERRAIN
         elif g is None:
             failure = Failure.FELL_IN_GAP
-        elif foot[1] < g - self.cfg.wall_tolerance:
+        elif abs(foot[1] - g) > self.cfg.wall_tolerance:  # against a wall, not on the top
             failure = Failure.HIT_WALL
         else:
             failure = None

@@ -19,6 +19,7 @@ final_landing_speed: [1.2, 1.0]  # m/s, |v_x| and downward v_z of the final touc
 swing_speed: 2.5          # m/s per axis the flight leg moves the foot relative to the CoM (ours:
                           # the paper's massless leg would teleport the foot in a 50 ms hop)
 step_margin: 0.2          # m, ... and this far past a step down (ours: the trailing knee clears it)
+step_up_margin: 0.08      # m, ... and this far past a step up (ours: the swinging foot clears its corner)
 flight_clearance: [0.15, 0.2]  # m the CoM keeps above the ground it flies over (steps, edges) at
 clearance_fractions: [0.5, 0.75]  # these shares of each flight; not in the paper (it models
                           # the CoM only), but without it plans skim edges the leg then hits

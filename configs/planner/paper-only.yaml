@@ -7,3 +7,4 @@ swing_speed: 1000.0              # m/s: no bound in practice
 min_normal_force: 0.0
 final_landing_speed: [1000.0, 1000.0]
 step_margin: 0.03                # = edge_margin
+step_up_margin: 0.03
