@@ -201,12 +201,13 @@ def _landing_lower_x(terrain: Terrain, index: int, cfg: PlannerConfig) -> float:
     """Smallest foothold x on segment ``index``: ``edge_margin`` past its start, or
     ``step_margin`` where higher ground lies just behind it (a step down: the knee, which
     trails the foot, lands clear of the edge), or ``step_up_margin`` where it starts with a
-    wall up from the ground before it (the swinging foot clears the corner)."""
+    wall up from the segment it touches (the swinging foot clears the corner)."""
     seg = terrain.segments[index]
     near = [s for s in terrain.segments[:index] if s.x1 > seg.x0 - cfg.step_margin]
     if any(max(s.z0, s.z1) > seg.z0 + STEP_HEIGHT for s in near):
         return seg.x0 + cfg.step_margin
-    if index > 0 and terrain.segments[index - 1].z1 < seg.z0 - STEP_HEIGHT:
+    before = terrain.segments[index - 1] if index > 0 else None
+    if before is not None and before.x1 == seg.x0 and before.z1 < seg.z0 - STEP_HEIGHT:
         return seg.x0 + cfg.step_up_margin
     return seg.x0 + cfg.edge_margin
 

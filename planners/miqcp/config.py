@@ -41,7 +41,7 @@ class PlannerConfig:
         swing_speed: how fast (m/s, per axis) the flight leg can move the foot relative to the
             CoM: the foot's move from take-off to landing must fit in swing_speed·T_flt.
         step_up_margin: distance (m) footholds keep from the start of a segment that rises
-            above the ground before it (a step up or the far side of a gap).
+            above the segment it touches (a step up).
         final_landing_speed: largest |v_x| and downward v_z (m/s) of the final touchdown, so
             the settle on the goal can stop the robot within its torque limits.
         step_margin: distance (m) footholds keep from the start of a segment that lies below
