@@ -28,17 +28,6 @@ def evaluate(coeffs: np.ndarray, t: np.ndarray, duration: float) -> np.ndarray:
     return basis @ coeffs if coeffs.ndim == 1 else np.einsum("...k,...k->...", basis, coeffs)
 
 
-def evaluate_scalar(coeffs: tuple[float, ...], s: float) -> float:
-    """De Casteljau evaluation at phase ``s`` in [0, 1], pure Python (per-tick controller)."""
-    b = list(coeffs)
-    n = len(b)
-    u = 1.0 - s
-    for r in range(1, n):
-        for k in range(n - r):
-            b[k] = u * b[k] + s * b[k + 1]
-    return b[0]
-
-
 def integration_matrix(order: int, duration: float) -> tuple[np.ndarray, np.ndarray]:
     """Linear map of integration: ``c = A @ a + e * x0``.
 

@@ -38,10 +38,8 @@ CONTACT_SOLREF = (0.004, 1.0)
 
 @dataclass(frozen=True)
 class ModelIds:
-    """Indices into the compiled model that the backend reads every tick."""
+    """Indices into the compiled model that the backend reads (touch sensor, foot geom)."""
 
-    qpos_x: int
-    qpos_hip: int
     touch: int
     foot_geom: int
 
@@ -220,8 +218,6 @@ class MujocoIO:
         self.data = mujoco.MjData(self.model)
         m = self.model
         self.ids = ModelIds(
-            qpos_x=m.joint("slide_x").qposadr[0],
-            qpos_hip=m.joint("hip").qposadr[0],
             touch=m.sensor("foot_touch").adr[0],
             foot_geom=m.geom("foot").id,
         )
@@ -231,6 +227,7 @@ class MujocoIO:
         self._qvel = self.data.qvel
         self._ctrl = self.data.ctrl
         self._sensordata = self.data.sensordata
+        self._touch = int(self.ids.touch)
         self.advance = functools.partial(mujoco.mj_step, self.model, self.data)
 
     def reset(self, qpos: np.ndarray) -> Sensors:
@@ -246,7 +243,18 @@ class MujocoIO:
         # tuple.__new__ skips the NamedTuple's Python-level __new__ (this runs every tick)
         return _new_sensors(
             Sensors,
-            (q1, q2, dq1, dq2, x, z, vx, vz, self._sensordata.item(0) > 0.0, self.data.time),
+            (
+                q1,
+                q2,
+                dq1,
+                dq2,
+                x,
+                z,
+                vx,
+                vz,
+                self._sensordata.item(self._touch) > 0.0,
+                self.data.time,
+            ),
         )
 
     def actuate(self, tau_hip: float, tau_knee: float) -> tuple[float, float]:

@@ -241,6 +241,14 @@ def stance_profile(
     return p, v, f
 
 
+def flight_arc(jump: PlanJump, times: np.ndarray) -> np.ndarray:
+    """Planned CoM (n, 2) at ``times`` (s) after take-off: the ballistic flight."""
+    t = np.asarray(times, dtype=float)
+    arc = np.asarray(jump.com_takeoff) + np.outer(t, jump.vel_takeoff)
+    arc[:, 1] -= GRAVITY * t**2 / 2
+    return arc
+
+
 def check_plan(
     plan: Plan,
     robot: RobotParams,

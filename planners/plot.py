@@ -11,9 +11,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from leg_env.robot import GRAVITY, RobotParams
+from leg_env.robot import RobotParams
 from leg_env.terrain import Terrain
-from planners.plan import Plan, check_plan, stance_profile
+from planners.plan import Plan, check_plan, flight_arc, stance_profile
 
 FLIGHT_POINTS = 60
 """Instants drawn per flight arc."""
@@ -37,9 +37,7 @@ def plot_plan(plan: Plan, robot: RobotParams, terrain: Terrain, path: str | Path
         p, _, f = stance_profile(robot, j, times)
         ax_path.plot(p[:, 0], p[:, 1], "r-", lw=2, label="stance" if i == 0 else None)
         ax_path.plot(*j.foothold, "ko", ms=6)
-        tf = np.linspace(0, j.flight_time, FLIGHT_POINTS)
-        arc = np.array(j.com_takeoff) + np.outer(tf, j.vel_takeoff)
-        arc[:, 1] -= GRAVITY * tf**2 / 2
+        arc = flight_arc(j, np.linspace(0, j.flight_time, FLIGHT_POINTS))
         ax_path.plot(arc[:, 0], arc[:, 1], "b--", lw=1.5, label="flight" if i == 0 else None)
         ax_f.plot(t0 + times, f[:, 0], "C0-", label="F_x" if i == 0 else None)
         ax_f.plot(t0 + times, f[:, 1], "C1-", label="F_z" if i == 0 else None)

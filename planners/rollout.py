@@ -22,7 +22,6 @@ from leg_env.control import Phase, Trajectory
 from leg_env.env import LegJumpEnv
 from leg_env.plot import draw_terrain
 from leg_env.robot import (
-    GRAVITY,
     RobotParams,
     com_offset,
     inverse_kinematics,
@@ -30,7 +29,7 @@ from leg_env.robot import (
     torque_ratio,
 )
 from leg_env.terrain import Terrain
-from planners.plan import Plan, PlanJump, stance_profile
+from planners.plan import Plan, PlanJump, flight_arc, stance_profile
 
 FLIGHT_DT = 0.005
 """s between drawn points of a planned flight arc."""
@@ -182,9 +181,7 @@ def _planned_jump_samples(robot: RobotParams, terrain: Terrain, jump: PlanJump, 
     rel = p - np.asarray(jump.foothold)
     q = inverse_kinematics(robot, -rel)
     ratio = torque_ratio(robot, joint_torques(robot, q, f, terrain.slope_angle(jump.segment)))
-    tf = np.arange(FLIGHT_DT, jump.flight_time + 1e-12, FLIGHT_DT)
-    arc = np.asarray(jump.com_takeoff) + np.outer(tf, jump.vel_takeoff)
-    arc[:, 1] -= GRAVITY * tf**2 / 2
+    arc = flight_arc(jump, np.arange(FLIGHT_DT, jump.flight_time + 1e-12, FLIGHT_DT))
     return times, p, f, ratio, arc
 
 

@@ -4,7 +4,6 @@ from scipy.integrate import quad
 from leg_env.bezier import (
     bernstein,
     evaluate,
-    evaluate_scalar,
     integrate,
     integration_matrix,
     phi_matrix,
@@ -14,12 +13,6 @@ from leg_env.bezier import (
 def test_bernstein_partition_of_unity():
     s = np.linspace(0, 1, 11)
     np.testing.assert_allclose(bernstein(5, s).sum(-1), 1.0)
-
-
-def test_scalar_evaluation_matches_basis(rng):
-    c = rng.normal(size=6)
-    for s in np.linspace(0, 1, 7):
-        assert abs(evaluate_scalar(tuple(c), s) - evaluate(c, s, 1.0)) < 1e-12
 
 
 def test_integration_matches_numerical_quadrature(rng):
