@@ -276,6 +276,7 @@ class MiqcpPlanner:
         nc = cfg.n_candidates
         index = {(pt.jump, pt.candidate): i for i, pt in enumerate(mdl.points)}
         changed = False
+        hull0, exact0 = hull.copy(), exact.copy()  # one escalation step per sample and round
         excess: dict[int, float] = {}
         for j, jump in enumerate(plan.jumps):
             times = np.linspace(0, jump.stance_time, cfg.dense_check)
@@ -295,9 +296,9 @@ class MiqcpPlanner:
                 phase = times[k] / jump.stance_time * (nc - 1)
                 near = sorted({int(np.floor(phase)), int(np.ceil(phase))})
                 near = [index[(j, c)] for c in near if 0 <= c < nc]
-                todo = [i for i in near if hull[i] == 0] or [i for i in near if exact[i] == 0]
+                todo = [i for i in near if hull0[i] == 0] or [i for i in near if exact0[i] == 0]
                 if todo:
-                    self._enforce(todo, hull, exact)
+                    self._enforce(todo, hull0, hull, exact)
                     changed = True
                 elif over[k]:
                     for i in near:
@@ -309,10 +310,11 @@ class MiqcpPlanner:
         return changed or bool(excess)
 
     @staticmethod
-    def _enforce(todo, hull, exact) -> None:
-        """Candidates not yet used get their workspace rows; used ones their exact cells."""
+    def _enforce(todo, hull0, hull, exact) -> None:
+        """One level up per round (``hull0``: the levels when the round started): candidates
+        not yet used get their workspace rows, used ones their exact cells."""
         for i in todo:
-            if hull[i] == 0:
+            if hull0[i] == 0:
                 hull[i] = 1.0
             else:
                 exact[i] = 1.0
