@@ -2,12 +2,15 @@
 
 paper-1 and paper-2 at the paper's resolution (N_r = 3, N_θ = 5, N_t = 3), for every
 available solver / torque model (HiGHS polygon MILP — the default —, SCIP polygon, SCIP
-quadratic); a replan from a perturbed touchdown state on the already-built model; and a
-torque-binding case (τ_max lowered to 5 N m on paper-1) so the cost of the true-torque
+quadratic); on paper-2, replans on the already-built model from a perturbed moving start
+(all jumps) and from the last touchdown of the plan, perturbed (the remaining jump: what the
+closed-loop policy solves after each landing; target 0.1 s); and a
+torque-binding case (τ_max lowered to 6 N m on paper-1) so the cost of the true-torque
 guarantee shows. Build = numpy assembly + cvxpy compile of a new structure (once); solve = all
 solver rounds of one ``plan`` call, median of ``--repeats`` calls on the built model. Ratios are
-against the paper's 0.71 s (paper-1) and 0.9 s (paper-2) with CPLEX on a desktop, and the issue's
-0.25 s target. Prints a markdown table and writes ``benchmarks/results/planner_speed.json``.
+against the paper's 0.71 s (paper-1) and 0.9 s (paper-2) with CPLEX on a desktop, and the
+issue's 0.25 s target (0.1 s for replans). Prints a markdown table and writes
+``benchmarks/results/planner_speed.json``.
 
     python benchmarks/planner_speed.py [--repeats 5] [--no-scip-quadratic]
 """
@@ -23,6 +26,7 @@ import time
 from pathlib import Path
 
 import cvxpy as cp
+import numpy as np
 
 from leg_env.config import config_dir, load_yaml
 from leg_env.robot import load_robot
@@ -32,6 +36,7 @@ from planners import MiqcpPlanner, TouchdownState, check_plan, load_planner_conf
 OUT = Path(__file__).parent / "results" / "planner_speed.json"
 PAPER_S = {"paper-1": 0.71, "paper-2": 0.9}
 TARGET_S = 0.25
+REPLAN_TARGET_S = 0.1
 
 
 def run_case(robot, terrain_name, overrides, repeats, label, n_jumps=2):
@@ -72,7 +77,41 @@ def run_case(robot, terrain_name, overrides, repeats, label, n_jumps=2):
     return row, planner, first
 
 
-def replan_case(robot, planner, plan, repeats):
+def midsequence_case(robot, planner, plan, repeats, label, seed=0):
+    """Replan the remaining jumps from the last stance's touchdown, perturbed (seeded) by
+    ~1 cm and ~5 cm/s as a measured touchdown would be: what the closed-loop policy does after
+    every landing. The first call builds the structure (fewer jumps, that segment's slope);
+    the median is over the re-solves on the built model."""
+    last = len(plan.jumps) - 1
+    jump = plan.jumps[last]
+    rng = np.random.default_rng(seed)
+    times, builds, ok, statuses = [], [], True, []
+    for _ in range(repeats + 1):
+        d = rng.normal(size=4) * [0.01, 0.01, 0.05, 0.05]
+        com = (jump.com_touchdown[0] + d[0], jump.com_touchdown[1] + d[1])
+        vel = (jump.vel_touchdown[0] + d[2], jump.vel_touchdown[1] + d[3])
+        start = TouchdownState(jump.foothold, jump.segment, com, vel)
+        p = planner.plan(start, n_jumps=len(plan.jumps) - last)
+        statuses.append(p.status)
+        builds.append(p.build_time_s)
+        times.append(p.solve_time_s)
+        if p.feasible:
+            ok &= check_plan(p, robot, planner.terrain, start=start).ok
+    return {
+        "case": f"{label}: replan from touchdown {last} ({len(plan.jumps) - last} jump left)",
+        "terrain": planner.terrain.name,
+        "solver": planner.config.solver,
+        "torque_model": planner.config.torque_model,
+        "build_s": builds[0],
+        "solve_s_median": statistics.median(times[1:]),
+        "solve_s_all": times,
+        "statuses": statuses,
+        "check_ok": ok,
+        "ratio_vs_target": statistics.median(times[1:]) / REPLAN_TARGET_S,
+    }
+
+
+def replan_case(robot, planner, plan, repeats, label):
     j0 = plan.jumps[0]
     times, builds, ok = [], [], True
     for i in range(repeats):
@@ -84,7 +123,7 @@ def replan_case(robot, planner, plan, repeats):
         builds.append(p.build_time_s)
         ok &= p.feasible and check_plan(p, robot, planner.terrain, start=start).ok
     return {
-        "case": "replan (perturbed start, built model)",
+        "case": f"{label}: replan, perturbed moving start (all jumps)",
         "terrain": planner.terrain.name,
         "solver": planner.config.solver,
         "torque_model": planner.config.torque_model,
@@ -92,6 +131,7 @@ def replan_case(robot, planner, plan, repeats):
         "solve_s_median": statistics.median(times),
         "solve_s_all": times,
         "check_ok": ok,
+        "ratio_vs_target": statistics.median(times) / REPLAN_TARGET_S,
     }
 
 
@@ -115,15 +155,16 @@ def main() -> None:
             row, planner, plan = run_case(robot, name, ov, reps, label)
             rows.append(row)
             print(f"{label:24s} {name}: solve {row['solve_s_median']:.3f} s", flush=True)
-            if not ov and name == "paper-2":
-                rows.append(replan_case(robot, planner, plan, args.repeats))
+            if name == "paper-2" and ov.get("solver", "HIGHS") == "HIGHS":
+                rows.append(replan_case(robot, planner, plan, args.repeats, label))
+                rows.append(midsequence_case(robot, planner, plan, args.repeats, label))
     weak = dataclasses.replace(
-        robot, torque_limit=dataclasses.replace(robot.torque_limit, hip=5.0, knee=5.0)
+        robot, torque_limit=dataclasses.replace(robot.torque_limit, hip=6.0, knee=6.0)
     )
-    row, _, _ = run_case(weak, "paper-1", {}, 1, "HiGHS polygon, τ_max = 5 N m")
+    row, _, _ = run_case(weak, "paper-1", {}, 1, "HiGHS polygon, τ_max = 6 N m (binding)")
     rows.append(row)
     lines = [
-        "| case | terrain | build s | solve s (median) | ÷ paper | ÷ 0.25 s | objective N s "
+        "| case | terrain | build s | solve s (median) | ÷ paper | ÷ target | objective N s "
         "| segments | rounds | worst τ ratio |",
         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
