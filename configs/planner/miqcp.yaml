@@ -26,8 +26,9 @@ clearance_fractions: [0.5, 0.75]  # these shares of each flight; not in the pape
 min_normal_force: 2.0     # N, inner GRF coefficients 1-3 press at least this hard (ours): a GRF
                           # that dips to 0 mid-stance lets the foot lift and slide (seen on paper-2)
 solver: HIGHS             # HIGHS (polygon MILP) | SCIP | GUROBI | CPLEX | MOSEK. Default HIGHS +
-                          # polygon: same optima, paper-2 ~1 s vs SCIP polygon ~10 s, SCIP
-                          # quadratic ~34 s (benchmarks/planner_speed.py)
+                          # polygon: the same optima (within the gap), paper-2 26 s vs SCIP polygon
+                          # 270 s, SCIP quadratic 384 s; paper-1 0.6 / 4.7 / 21 s (one run of
+                          # benchmarks/planner_speed.py, 2 cores)
 torque_model: polygon     # polygon (MILP, inscribed n-gon) | quadratic (paper's MIQCP)
 polygon_sides: 16         # sides of the n-gon inscribed in each torque ellipse
 relax_cells: true         # relax-and-check of the cell disjunction (issue 3, lesson a)
