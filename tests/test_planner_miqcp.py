@@ -57,6 +57,21 @@ def test_replan_from_moving_state_reuses_model(robot, paper2):
     assert check_plan(replan, robot, planner.terrain, start=moved).ok
 
 
+def test_relax_and_check_is_exact(robot, paper2):
+    """The hull relaxation with checked samples reaches the optimum of the exact cells."""
+    planner, plan = paper2
+    j = plan.jumps[1]
+    start = TouchdownState(j.foothold, j.segment, j.com_touchdown, j.vel_touchdown)
+    exact = planner.plan(start, n_jumps=1)  # 1 jump < relax_cells_min_jumps: exact cells
+    relaxed = MiqcpPlanner(
+        robot, planner.terrain, load_planner_config(overrides={"relax_cells_min_jumps": 1})
+    ).plan(start, n_jumps=1)
+    assert exact.feasible and relaxed.feasible
+    assert relaxed.objective == pytest.approx(exact.objective, rel=2e-4)
+    with pytest.raises(ValueError, match="relax_cells_min_jumps"):
+        load_planner_config(overrides={"relax_cells_min_jumps": 0})
+
+
 def test_paper1_solves(robot):
     terrain = load_terrain("paper-1")
     plan = MiqcpPlanner(robot, terrain).plan(n_jumps=2)

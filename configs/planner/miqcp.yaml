@@ -31,7 +31,10 @@ solver: HIGHS             # HIGHS (polygon MILP) | SCIP | GUROBI | CPLEX | MOSEK
                           # benchmarks/planner_speed.py, 2 cores)
 torque_model: polygon     # polygon (MILP, inscribed n-gon) | quadratic (paper's MIQCP)
 polygon_sides: 16         # sides of the n-gon inscribed in each torque ellipse
-relax_cells: true         # relax-and-check of the cell disjunction (issue 3, lesson a)
+relax_cells_min_jumps: 2  # relax-and-check of the cell disjunction (issue 3, lesson a) for plans
+                          # of at least this many jumps; shorter ones use the exact cells from the
+                          # start (1-jump replans on paper-2: median 0.088 vs 0.101 s, max 0.15
+                          # vs 0.32 s, same optima)
 max_rounds: 30            # relax-and-check / refinement rounds before giving up
 torque_tighten: 0.97      # factor on a sample's torque bound when its true torque is violated
 mip_gap: 1.0e-4           # relative MIP gap accepted as optimal

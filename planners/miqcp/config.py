@@ -57,8 +57,9 @@ class PlannerConfig:
         torque_model: ``polygon`` (inscribed n-gon: a MILP) or ``quadratic`` (the paper's
             FᵀX_dF ≤ τ²: needs SCIP, Gurobi, CPLEX or MOSEK).
         polygon_sides: sides of the inscribed n-gon; the bound loses 1 - cos(π/n) of τ_max.
-        relax_cells: solve with the hull of the cells first and restore the exact cell
-            disjunction only where a sample fails the check (exact, faster).
+        relax_cells_min_jumps: plans of at least this many jumps solve with the hull of the
+            cells first and restore the exact cell disjunction only where a sample fails the
+            check (exact, faster there); shorter plans use the exact cells from the start.
         max_rounds: cap on relax-and-check and refinement rounds.
         torque_tighten: factor on the torque bound when a dense violation is found at an
             instant whose nearest candidate sample is already enforced.
@@ -89,7 +90,7 @@ class PlannerConfig:
     solver: str
     torque_model: str
     polygon_sides: int
-    relax_cells: bool
+    relax_cells_min_jumps: int
     max_rounds: int
     torque_tighten: float
     mip_gap: float
@@ -106,7 +107,7 @@ class PlannerConfig:
             raise ValueError(
                 f"clearance_fractions must be in (0, 1), found {list(self.clearance_fractions)}"
             )
-        for name in ("n_r", "n_theta", "max_jumps"):
+        for name in ("n_r", "n_theta", "max_jumps", "relax_cells_min_jumps"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1, found {getattr(self, name)}")
         if self.n_t < 2:

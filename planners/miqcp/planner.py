@@ -177,7 +177,7 @@ class MiqcpPlanner:
         r = cfg.refine_factor
         n_pts = len(mdl.points)
         hull = np.array([1.0 if p.candidate % r == 0 else 0.0 for p in mdl.points])
-        exact = np.zeros(n_pts) if cfg.relax_cells else hull.copy()
+        exact = np.zeros(n_pts) if n >= cfg.relax_cells_min_jumps else hull.copy()
         # the final touchdown (F = m·g, so only its kinematic cells matter) was the sample
         # failing the first relax-and-check round on every bundled terrain: exact from the start
         exact[-1] = 1.0
@@ -205,9 +205,9 @@ class MiqcpPlanner:
                         "torque limits (the true-torque refinement tightened the bound to "
                         f"{kappa.min():.2f} τ_max at some samples)"
                     )
-                elif exact[:-1].any():
+                elif exact[:-1].any() and self._feasible(mdl, self._relaxed(mdl, theta)):
                     why = "torque limits or workspace cells"
-                elif self._torque_free_feasible(mdl, theta):
+                elif self._torque_free_feasible(mdl, self._relaxed(mdl, theta)):
                     why = "torque limits (even standing at the landing needs more than τ_max)"
                 else:
                     why = "goal out of reach (kinematics, friction)"
@@ -229,13 +229,25 @@ class MiqcpPlanner:
             return Plan(**{**plan.__dict__, "stats": stats})
         return stop("error", f"no torque-feasible plan after {cfg.max_rounds} rounds")
 
+    @staticmethod
+    def _relaxed(mdl: BuiltModel, theta: np.ndarray) -> np.ndarray:
+        """θ with every cell disjunction but the final touchdown's relaxed to the hull."""
+        out = theta.copy()
+        sl = mdl.theta_slices["exact_off"]
+        out[sl.start : sl.stop - 1] = 1.0
+        return out
+
+    def _feasible(self, mdl: BuiltModel, theta: np.ndarray) -> bool:
+        """Diagnosis only: is the model feasible with this θ?"""
+        mdl.theta.value = theta
+        return _STATUS.get(solve(mdl.problem, self.config), "error") in ("optimal", "feasible")
+
     def _torque_free_feasible(self, mdl: BuiltModel, theta: np.ndarray) -> bool:
         """Diagnosis only (after an infeasible first round): is it feasible with the torque
         bound lifted (κ = 10⁶)? Then the torque limit, not the kinematics, is the reason."""
         lifted = theta.copy()
         lifted[mdl.theta_slices["kappa"]] = 1e6
-        mdl.theta.value = lifted
-        return _STATUS.get(solve(mdl.problem, self.config), "error") in ("optimal", "feasible")
+        return self._feasible(mdl, lifted)
 
     def _point_group(self, mdl: BuiltModel, values: np.ndarray, idx: int) -> int:
         pt = mdl.points[idx]
