@@ -81,22 +81,15 @@ def save_rollout_png(
         )
     axes[1].plot(t, trajectory.grf[:, 0], color="tab:blue", lw=1, label="F_x measured")
     axes[1].plot(t, trajectory.grf[:, 1], color="tab:orange", lw=1, label="F_z measured")
-    axes[1].plot(
-        t,
-        np.where(stance, trajectory.grf_cmd[:, 0], np.nan),
-        "--",
-        color="tab:blue",
-        lw=1,
-        label="F_x commanded",
-    )
-    axes[1].plot(
-        t,
-        np.where(stance, trajectory.grf_cmd[:, 1], np.nan),
-        "--",
-        color="tab:orange",
-        lw=1,
-        label="F_z commanded",
-    )
+    for a, (axis, colour) in enumerate((("x", "tab:blue"), ("z", "tab:orange"))):
+        axes[1].plot(
+            t,
+            np.where(stance, trajectory.grf_cmd[:, a], np.nan),
+            "--",
+            color=colour,
+            lw=1,
+            label=f"F_{axis} commanded",
+        )
     axes[1].set_ylabel("GRF (N)")
     axes[1].legend(fontsize=7, ncol=3)
     ratio = np.max(np.abs(trajectory.tau) / tau_max, axis=1)

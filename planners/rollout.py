@@ -236,22 +236,15 @@ def plot_rollout(r: Rollout, robot: RobotParams, path: str | Path) -> Path:
         )
         if i < len(starts):
             t0 = starts[i]
-            axes[1].plot(
-                t0 + times,
-                f[:, 0],
-                "--",
-                color="tab:blue",
-                lw=1.5,
-                label="F_x plan" if first else None,
-            )
-            axes[1].plot(
-                t0 + times,
-                f[:, 1],
-                "--",
-                color="tab:orange",
-                lw=1.5,
-                label="F_z plan" if first else None,
-            )
+            for a, (axis, colour) in enumerate((("x", "tab:blue"), ("z", "tab:orange"))):
+                axes[1].plot(
+                    t0 + times,
+                    f[:, a],
+                    "--",
+                    color=colour,
+                    lw=1.5,
+                    label=f"F_{axis} plan" if first else None,
+                )
             axes[2].plot(
                 t0 + times,
                 ratio,

@@ -200,17 +200,7 @@ class MiqcpPlanner:
             solve_s += time.perf_counter() - t0
             rounds += 1
             if status == "infeasible":
-                if kappa.min() < 1.0:
-                    why = (
-                        "torque limits (the true-torque refinement tightened the bound to "
-                        f"{kappa.min():.2f} τ_max at some samples)"
-                    )
-                elif exact[:-1].any() and self._feasible(mdl, self._relaxed(mdl, theta)):
-                    why = "torque limits or workspace cells"
-                elif self._torque_free_feasible(mdl, self._relaxed(mdl, theta)):
-                    why = "torque limits (even standing at the landing needs more than τ_max)"
-                else:
-                    why = "goal out of reach (kinematics, friction)"
+                why = self._why_infeasible(mdl, theta, exact, kappa)
                 return stop("infeasible", f"{n} jump(s) infeasible: {why}")
             if status not in ("optimal", "feasible"):
                 return stop(status, f"{n} jump(s): solver returned {status}")
@@ -229,25 +219,30 @@ class MiqcpPlanner:
             return Plan(**{**plan.__dict__, "stats": stats})
         return stop("error", f"no torque-feasible plan after {cfg.max_rounds} rounds")
 
-    @staticmethod
-    def _relaxed(mdl: BuiltModel, theta: np.ndarray) -> np.ndarray:
-        """θ with every cell disjunction but the final touchdown's relaxed to the hull."""
-        out = theta.copy()
+    def _why_infeasible(self, mdl: BuiltModel, theta, exact, kappa) -> str:
+        """Diagnosis of an infeasible round by re-solving relaxed versions of it: with every
+        cell disjunction but the final touchdown's relaxed to the hull (feasible: the cells or
+        their torque rows are the reason), then also with the torque bound lifted (κ = 10⁶;
+        feasible: the torque limit, not the kinematics, is the reason)."""
+        if kappa.min() < 1.0:
+            return (
+                "torque limits (the true-torque refinement tightened the bound to "
+                f"{kappa.min():.2f} τ_max at some samples)"
+            )
+        relaxed = theta.copy()
         sl = mdl.theta_slices["exact_off"]
-        out[sl.start : sl.stop - 1] = 1.0
-        return out
+        relaxed[sl.start : sl.stop - 1] = 1.0
+        if exact[:-1].any() and self._feasible(mdl, relaxed):
+            return "torque limits or workspace cells"
+        relaxed[mdl.theta_slices["kappa"]] = 1e6
+        if self._feasible(mdl, relaxed):
+            return "torque limits (even standing at the landing needs more than τ_max)"
+        return "goal out of reach (kinematics, friction)"
 
     def _feasible(self, mdl: BuiltModel, theta: np.ndarray) -> bool:
         """Diagnosis only: is the model feasible with this θ?"""
         mdl.theta.value = theta
         return _STATUS.get(solve(mdl.problem, self.config), "error") in ("optimal", "feasible")
-
-    def _torque_free_feasible(self, mdl: BuiltModel, theta: np.ndarray) -> bool:
-        """Diagnosis only (after an infeasible first round): is it feasible with the torque
-        bound lifted (κ = 10⁶)? Then the torque limit, not the kinematics, is the reason."""
-        lifted = theta.copy()
-        lifted[mdl.theta_slices["kappa"]] = 1e6
-        return self._feasible(mdl, lifted)
 
     def _point_group(self, mdl: BuiltModel, values: np.ndarray, idx: int) -> int:
         pt = mdl.points[idx]
@@ -288,7 +283,7 @@ class MiqcpPlanner:
         nc = cfg.n_candidates
         index = {(pt.jump, pt.candidate): i for i, pt in enumerate(mdl.points)}
         changed = False
-        hull0, exact0 = hull.copy(), exact.copy()  # one escalation step per sample and round
+        hull0, exact0 = hull.copy(), exact.copy()
         excess: dict[int, float] = {}
         for j, jump in enumerate(plan.jumps):
             times = np.linspace(0, jump.stance_time, cfg.dense_check)
@@ -308,9 +303,15 @@ class MiqcpPlanner:
                 phase = times[k] / jump.stance_time * (nc - 1)
                 near = sorted({int(np.floor(phase)), int(np.ceil(phase))})
                 near = [index[(j, c)] for c in near if 0 <= c < nc]
-                todo = [i for i in near if hull0[i] == 0] or [i for i in near if exact0[i] == 0]
-                if todo:
-                    self._enforce(todo, hull0, hull, exact)
+                # one level up per round: unused candidates get their workspace rows, used
+                # ones their exact cells (levels as they were when the round started)
+                new_hull = [i for i in near if hull0[i] == 0]
+                new_exact = [i for i in near if exact0[i] == 0]
+                if new_hull:
+                    hull[new_hull] = 1.0
+                    changed = True
+                elif new_exact:
+                    exact[new_exact] = 1.0
                     changed = True
                 elif over[k]:
                     for i in near:
@@ -320,16 +321,6 @@ class MiqcpPlanner:
         for i, worst in excess.items():
             kappa[i] *= cfg.torque_tighten / max(worst, 1.0)
         return changed or bool(excess)
-
-    @staticmethod
-    def _enforce(todo, hull0, hull, exact) -> None:
-        """One level up per round (``hull0``: the levels when the round started): candidates
-        not yet used get their workspace rows, used ones their exact cells."""
-        for i in todo:
-            if hull0[i] == 0:
-                hull[i] = 1.0
-            else:
-                exact[i] = 1.0
 
     # -- results ------------------------------------------------------------------------------
 
