@@ -6,6 +6,7 @@ import pytest
 from leg_env.config import ConfigError
 from leg_env.terrain import Segment, Terrain, load_terrain
 from planners import MiqcpPlanner, TouchdownState, check_plan, load_planner_config
+from planners.miqcp.solvers import solve
 
 # a low obstacle and a near goal: one or two jumps, small enough for the slow solver checks
 LOW_OBSTACLE = Terrain(
@@ -70,6 +71,45 @@ def test_relax_and_check_is_exact(robot, paper2):
     assert relaxed.objective == pytest.approx(exact.objective, rel=2e-4)
     with pytest.raises(ValueError, match="relax_cells_min_jumps"):
         load_planner_config(overrides={"relax_cells_min_jumps": 0})
+
+
+def test_deferred_sequences_reach_the_same_optimum(robot):
+    """Solves stopped by a tiny time budget and put back (then cut off by an incumbent found
+    elsewhere) change the work done, not the optimum over the foothold-segment sequences."""
+    terrain = load_terrain("paper-1")
+    plan = MiqcpPlanner(robot, terrain).plan(n_jumps=2)
+    hurried = MiqcpPlanner(
+        robot, terrain, load_planner_config(overrides={"probe_time_s": 0.02})
+    ).plan(n_jumps=2)
+    assert plan.feasible and hurried.feasible
+    assert plan.stats["sequences"] == hurried.stats["sequences"] == 3
+    assert hurried.stats["deferred"] > 0
+    assert hurried.objective == pytest.approx(plan.objective, rel=2e-4)
+    assert check_plan(hurried, robot, terrain).ok
+
+
+def test_cutoff_keeps_the_optimum_and_cell_shrink_holds(robot):
+    """A cutoff above the optimum keeps it (the search prunes with the incumbent's objective);
+    θ's shrink keeps the sample that far inside its cell."""
+    terrain = load_terrain("paper-1")
+    planner = MiqcpPlanner(robot, terrain)
+    assert planner.plan(n_jumps=2).feasible
+    mdl = planner.model(2, 0)  # θ: the last round's switches; now with every segment allowed
+    theta = mdl.theta.value.copy()
+    theta[mdl.theta_slices["segment_off"]] = 0.0
+    mdl.theta.value = theta
+    cfg = planner.config
+    assert solve(mdl.problem, cfg).status == "optimal"
+    best = mdl.problem.value
+    assert solve(mdl.problem, cfg, cutoff=best * 1.001).status == "optimal"
+    assert mdl.problem.value == pytest.approx(best, rel=2e-4)
+    theta[mdl.theta_slices["shrink"].stop - 1] = 0.01  # the final touchdown: exact cells
+    mdl.theta.value = theta
+    assert solve(mdl.problem, cfg).status == "optimal"
+    p = mdl.values()[mdl.cols["p"]][-1]
+    depth = max(-np.max(c.a @ p - c.b) for c in planner.groups[0].workspace.cells)
+    assert depth >= 0.01 - 1e-6
+    assert mdl.problem.value >= best * (1 - 2e-4)
 
 
 def test_paper1_solves(robot):

@@ -4,7 +4,8 @@ n_r: 3                    # radial cells of the workspace
 n_theta: 5                # angular cells of the workspace
 sdp_points: 0             # sample points per cell for X_d; 0 = the cell's vertices (paper)
 n_t: 3                    # CoM/GRF samples per stance (paper's N_t), at equal phases incl. ends
-refine_factor: 4          # extra candidate samples between two N_t samples (refinement)
+refine_factor: 8          # candidate samples per interval between two N_t samples (refinement;
+                          # 4 left paper-2's CoM path outside Ω between two exact samples)
 dense_check: 201          # instants per stance where true torques and workspace are checked
                           # (as many as check_plan uses, so a refined plan always passes it)
 flight_time_step: 0.02    # s, flight-time grid (exact flight: McCormick of v*T at grid points;
@@ -37,6 +38,9 @@ relax_cells_min_jumps: 2  # relax-and-check of the cell disjunction (issue 3, le
                           # vs 0.32 s, same optima)
 max_rounds: 30            # relax-and-check / refinement rounds before giving up
 torque_tighten: 0.97      # factor on a sample's torque bound when its true torque is violated
+cell_shrink: 0.001        # m, beyond the violation depth, cells shrink where Ω is left between
+                          # two exact samples
+probe_time_s: 1.0         # s, first budget of a sequence's solve before the others go first
 mip_gap: 1.0e-4           # relative MIP gap accepted as optimal
 time_limit_s: 120.0       # per solver call
 highs_options:            # HiGHS: sub-MIP heuristics and restarts took half the root time

@@ -16,7 +16,12 @@ compile time grows with the number of parameters), and θ enters only right-hand
   convex hull of the cells (relax-and-check, issue 3 lesson a); 0 restores the exact cell
   disjunction with its torque rows;
 * ``kappa`` (per sample point): torque bound scale κ (1 = τ_max; the quadratic model reads it
-  as κ²), lowered only by the dense refinement.
+  as κ²), lowered only by the dense refinement;
+* ``shrink`` (per sample point, m): the sample's cells shrink by this much (their rows have
+  unit normals), set only by the dense refinement where Ω is left between two exact samples;
+* ``start_segment`` (one-hot per terrain segment): the segment of the start's foothold;
+* ``segment_off`` (per intermediate foothold and candidate segment): 1 forbids that segment
+  (Ξ fixed at 0), so the planner can solve one foothold-segment sequence at a time.
 
 Flight (the paper's (12), Sec. II-C): the flight time is chosen from a grid t_1 < … < t_K with
 binaries λ_k (Σλ = 1, T = Σλ_k t_k), and the take-off velocity is disaggregated, v = Σ v_k with
@@ -305,16 +310,21 @@ def build_model(
         "hull_off": slice(N_START, N_START + n_pts),
         "exact_off": slice(N_START + n_pts, N_START + 2 * n_pts),
         "kappa": slice(N_START + 2 * n_pts, N_START + 3 * n_pts),
+        "shrink": slice(N_START + 3 * n_pts, N_START + 4 * n_pts),
     }
-    n_theta = N_START + 3 * n_pts
+    n_theta = N_START + 4 * n_pts
     t_grid = flight_grid(cfg)
     n_k = len(t_grid)
     n_seg = len(terrain.segments)
     th_sl["start_segment"] = slice(n_theta, n_theta + n_seg)  # one-hot: the start's segment
     n_theta += n_seg
+    n_off = (n - 1) * len(segs)
+    th_sl["segment_off"] = slice(n_theta, n_theta + n_off)  # 1 forbids Ξ[j, s]
+    n_theta += n_off
     hull_off = np.arange(n_theta)[th_sl["hull_off"]]
     exact_off = np.arange(n_theta)[th_sl["exact_off"]]
     kappa = np.arange(n_theta)[th_sl["kappa"]]
+    shrink = np.arange(n_theta)[th_sl["shrink"]]
 
     asm = _Assembly()
     f = bounds.f_max
@@ -407,8 +417,10 @@ def build_model(
         hi_s = np.array([terrain.segments[i].x1 - cfg.edge_margin for i in segs])
         slope_s = np.array([terrain.segments[i].slope for i in segs])
         off_s = np.array([terrain.segments[i].offset for i in segs])
+        seg_off = np.arange(n_theta)[th_sl["segment_off"]].reshape(n - 1, len(segs))
         for j in range(n - 1):
             asm.add([(xi[j][None, :], 1.0)], one, eq=True)
+            asm.add([(xi[j], 1.0)], np.ones(len(segs)), [(seg_off[j], -1.0)])
             asm.add([(fx[j], -1.0), (xi[j], lo_s)], np.zeros(len(segs)))
             asm.add([(fx[j], 1.0), (xi[j], -hi_s)], np.zeros(len(segs)))
             asm.add([(feet[j, 0:1], 1.0), (fx[j][None, :], -1.0)], [0.0], eq=True)
@@ -579,7 +591,10 @@ def build_model(
                 asm.add(
                     [(np.repeat(p[None, :], nr, 0), cell.a), (np.full(nr, h[d]), m_in)],
                     cell.b + m_in,
-                    [(np.full(nr, hull_off[idx]), np.maximum(m_bx - m_in, 0.0))],
+                    [
+                        (np.full(nr, hull_off[idx]), np.maximum(m_bx - m_in, 0.0)),
+                        (np.full(nr, shrink[idx]), -1.0),
+                    ],
                 )
                 xd = groups[grp].x[d]
                 if cfg.torque_model == "polygon":

@@ -60,9 +60,14 @@ class PlannerConfig:
         relax_cells_min_jumps: plans of at least this many jumps solve with the hull of the
             cells first and restore the exact cell disjunction only where a sample fails the
             check (exact, faster there); shorter plans use the exact cells from the start.
-        max_rounds: cap on relax-and-check and refinement rounds.
+        max_rounds: cap on relax-and-check and refinement rounds per foothold-segment sequence.
         torque_tighten: factor on the torque bound when a dense violation is found at an
             instant whose nearest candidate sample is already enforced.
+        cell_shrink: m added to the depth of a dense workspace violation between two exact
+            samples when their cells are shrunk by it.
+        probe_time_s: first time budget (s) of a sequence's solve; one that runs out is put
+            back with twice the budget while the other sequences go on (so an incumbent found
+            there can cut it off).
         mip_gap: relative MIP gap accepted as optimal.
         time_limit_s: limit (s) per solver call.
         highs_options: options passed verbatim to HiGHS.
@@ -93,6 +98,8 @@ class PlannerConfig:
     relax_cells_min_jumps: int
     max_rounds: int
     torque_tighten: float
+    cell_shrink: float
+    probe_time_s: float
     mip_gap: float
     time_limit_s: float
     highs_options: dict[str, Any]
@@ -140,6 +147,10 @@ class PlannerConfig:
                 "torque_model 'quadratic' needs a MIQCP solver (SCIP, GUROBI, CPLEX, MOSEK); "
                 "HIGHS solves the 'polygon' MILP only"
             )
+        if self.cell_shrink < 0:
+            raise ValueError(f"cell_shrink must be >= 0 m, found {self.cell_shrink}")
+        if self.probe_time_s <= 0:
+            raise ValueError(f"probe_time_s must be > 0 s, found {self.probe_time_s}")
         if self.polygon_sides < 3:
             raise ValueError(f"polygon_sides must be >= 3, found {self.polygon_sides}")
         if not 0 < self.torque_tighten < 1:

@@ -1,28 +1,41 @@
 """``MiqcpPlanner``: the paper's MIQCP (Sec. II) with relax-and-check and torque refinement.
 
 One call of :meth:`MiqcpPlanner.plan` for N jumps solves ONE model (exact flight on a
-flight-time grid, see :mod:`planners.miqcp.flight`) repeatedly with new θ:
+flight-time grid, see :mod:`planners.miqcp.flight`) repeatedly with new θ, one foothold-segment
+sequence (the segments of the N - 1 intermediate footholds, fixed through θ) at a time:
 
 1. **relax-and-check** of the cells: at the ``n_t`` samples the cell disjunction is relaxed to
    the convex hull of the cells; after each solve every sample is checked to lie in a cell whose
    torque constraint it meets, and the exact disjunction is switched on for those that fail —
    exact, since the reduced model relaxes the full one (issue 3, lesson a). An infeasible
-   relaxation proves the N-jump problem infeasible.
+   relaxation proves the sequence infeasible.
 2. **dense refinement**: true torques (IK) and Ω are checked at ``dense_check`` instants per
    stance; a violation switches on the neighbouring candidate samples (first their hull rows,
-   then their exact cells) and, where both are exact already, lowers those samples' torque
-   bound by ``torque_tighten`` (the X_d bound holds at the cell's sample points only). So a
-   returned plan never exceeds τ_max; when the tightened model becomes infeasible the status is
-   ``infeasible`` with a message naming the torque limit.
+   then their exact cells). Where both are exact already, a torque violation lowers those
+   samples' torque bound by ``torque_tighten`` (the X_d bound holds at the cell's sample points
+   only) and a CoM path that bulges out of Ω between the two cells shrinks them by the depth
+   and ``cell_shrink``. So a returned plan never exceeds τ_max nor leaves Ω; when the tightened
+   model becomes infeasible the status is ``infeasible`` with a message naming the torque limit.
 3. the plan is rebuilt by forward integration and must pass :func:`planners.plan.check_plan`.
 
+**Search over sequences** (issue 3, lesson d): each sequence refines its own samples, and a
+round's optimum bounds that sequence's final optimum from below (rounds only add rows). The
+next round is solved for the open sequence with the lowest bound, with the incumbent's
+objective as the solver's cutoff; a sequence whose bound reaches the incumbent is pruned. A
+solve that runs past its time budget (``probe_time_s``, doubled each time) is put back behind
+the others, so an incumbent found elsewhere can cut it off: on paper-2 the flat-ground
+sequence's hard round falls from 8.5 s to 0.8 s once the stone's plan is known. The result is
+the optimum over all sequences, each with the refinement its own plan needs.
+
 Models are built once per (N, start slope) and re-solved with a new θ (touchdown state,
-switches, torque scales): replanning from a moving state does not rebuild.
+switches, torque scales, sequence): replanning from a moving state does not rebuild.
 """
 
 from __future__ import annotations
 
+import itertools
 import time
+from dataclasses import dataclass
 
 import cvxpy as cp
 import numpy as np
@@ -48,7 +61,7 @@ from planners.miqcp.builder import (
     slope_groups,
 )
 from planners.miqcp.config import PlannerConfig, load_planner_config
-from planners.miqcp.solvers import check_solver, solve
+from planners.miqcp.solvers import TIME_OPTIONS, check_solver, solve
 from planners.miqcp.torque import polygon_rows
 from planners.plan import Plan, PlanJump, TouchdownState, check_plan, stance_profile
 
@@ -63,6 +76,25 @@ TOL_CHECK = 1e-7
 """Slack (m, or normalised torque) accepted when testing a sample against a cell."""
 TOL_REFINE = 1e-9
 """Torque-ratio / workspace-margin slack of the dense refinement (stricter than check_plan)."""
+
+
+@dataclass
+class _Sequence:
+    """Search state of one foothold-segment sequence (indices into the model's segments):
+    its sample levels (hull, exact), torque scales κ, cell shrinks (m), the time budget (s)
+    of its next solve, rounds solved, a lower bound on its final optimum (N s: the last
+    round's optimum, or the proven bound of a solve stopped by its budget) and how often it
+    was put back."""
+
+    segments: tuple[int, ...]
+    hull: np.ndarray
+    exact: np.ndarray
+    kappa: np.ndarray
+    shrink: np.ndarray
+    budget: float
+    rounds: int = 0
+    bound: float = -np.inf
+    deferrals: int = 0
 
 
 class MiqcpPlanner:
@@ -181,58 +213,106 @@ class MiqcpPlanner:
         # the final touchdown (F = m·g, so only its kinematic cells matter) was the sample
         # failing the first relax-and-check round on every bundled terrain: exact from the start
         exact[-1] = 1.0
-        kappa = np.ones(n_pts)
         theta = np.zeros(mdl.theta.shape)
         theta[:N_START] = [*start.com, *start.com_vel, *start.foothold]
         theta[mdl.theta_slices["start_segment"]] = np.eye(len(self.terrain.segments))[start.segment]
+        n_seg = len(mdl.segment_ids)
+        budget = cfg.probe_time_s if cfg.solver in TIME_OPTIONS else np.inf
+        open_ = [
+            _Sequence(seq, hull.copy(), exact.copy(), np.ones(n_pts), np.zeros(n_pts), budget)
+            for seq in itertools.product(range(n_seg), repeat=n - 1)
+        ]
+        best: Plan | None = None
+        closed: list[_Sequence] = []
+        deferred = 0  # solves put back after their time budget
 
         def stop(status: str, message: str) -> Plan:
             return self._base(status, build, solve_s, rounds, mdl, message)
 
-        while rounds < cfg.max_rounds:
-            sl = mdl.theta_slices
-            theta[sl["hull_off"]] = 1.0 - hull
-            theta[sl["exact_off"]] = 1.0 - exact
-            theta[sl["kappa"]] = kappa if cfg.torque_model == "polygon" else kappa**2
-            mdl.theta.value = theta
+        while open_:
+            if best is not None:  # bounded below by the incumbent (within the MIP gap)
+                open_ = [q for q in open_ if q.bound < best.objective * (1 - cfg.mip_gap)]
+                if not open_:
+                    break
+            seq = min(open_, key=lambda q: (q.deferrals, q.bound))
+            if seq.rounds >= cfg.max_rounds:
+                return stop("error", f"no torque-feasible plan after {cfg.max_rounds} rounds")
+            self._set_theta(mdl, theta, seq)
+            # a time budget only where another sequence can go on meanwhile
+            limit = seq.budget if len(open_) > 1 and seq.budget < cfg.time_limit_s else None
             t0 = time.perf_counter()
-            status = _STATUS.get(solve(mdl.problem, cfg), "error")
+            res = solve(mdl.problem, cfg, None if best is None else best.objective, limit)
+            status = _STATUS.get(res.status, "error")
             solve_s += time.perf_counter() - t0
             rounds += 1
-            if status == "infeasible":
-                why = self._why_infeasible(mdl, theta, exact, kappa)
-                return stop("infeasible", f"{n} jump(s) infeasible: {why}")
+            if status == "time_limit" and limit is not None:
+                # put back: the others go first, and their incumbent can cut this one off
+                seq.bound = max(seq.bound, res.dual_bound)
+                seq.budget *= 2
+                seq.deferrals += 1
+                deferred += 1
+                continue
+            seq.rounds += 1
+            if status == "infeasible":  # (or nothing better than the incumbent)
+                open_.remove(seq)
+                closed.append(seq)
+                continue
             if status not in ("optimal", "feasible"):
                 return stop(status, f"{n} jump(s): solver returned {status}")
+            seq.bound = float(mdl.problem.value)
+            if best is not None and seq.bound >= best.objective * (1 - cfg.mip_gap):
+                continue  # no better than the incumbent: pruned at the top of the loop
             values = mdl.values()
-            fails = self._failing_points(mdl, values, hull, exact, kappa)
+            fails = self._failing_points(mdl, values, seq)
             if fails:
-                exact[fails] = 1.0
+                seq.exact[fails] = 1.0
                 continue
             plan = self._extract(mdl, values, start, build, solve_s, rounds)
-            if self._refine(mdl, plan, hull, exact, kappa):
+            if self._refine(mdl, plan, seq):
                 continue
             chk = check_plan(plan, self.robot, self.terrain, self.bounds, start)
             if not chk.ok:
                 return stop("error", "plan failed check_plan: " + "; ".join(chk.violations))
             stats = dict(plan.stats, worst_torque_ratio=chk.worst_torque_ratio)
-            return Plan(**{**plan.__dict__, "stats": stats})
-        return stop("error", f"no torque-feasible plan after {cfg.max_rounds} rounds")
+            best = Plan(**{**plan.__dict__, "stats": stats})
+            open_.remove(seq)
+        if best is None:
+            why = self._why_infeasible(mdl, theta, hull, closed)
+            return stop("infeasible", f"{n} jump(s) infeasible: {why}")
+        stats = dict(best.stats, rounds=rounds, sequences=n_seg ** (n - 1), deferred=deferred)
+        return Plan(**{**best.__dict__, "solve_time_s": solve_s, "stats": stats})
 
-    def _why_infeasible(self, mdl: BuiltModel, theta, exact, kappa) -> str:
-        """Diagnosis of an infeasible round by re-solving relaxed versions of it: with every
-        cell disjunction but the final touchdown's relaxed to the hull (feasible: the cells or
-        their torque rows are the reason), then also with the torque bound lifted (κ = 10⁶;
-        feasible: the torque limit, not the kinematics, is the reason)."""
-        if kappa.min() < 1.0:
+    def _set_theta(self, mdl: BuiltModel, theta: np.ndarray, seq: _Sequence) -> None:
+        """θ of one round of ``seq``: its sample levels, torque scales, shrinks and segments."""
+        sl = mdl.theta_slices
+        theta[sl["hull_off"]] = 1.0 - seq.hull
+        theta[sl["exact_off"]] = 1.0 - seq.exact
+        polygon = self.config.torque_model == "polygon"
+        theta[sl["kappa"]] = seq.kappa if polygon else seq.kappa**2
+        theta[sl["shrink"]] = seq.shrink
+        off = np.ones((mdl.n_jumps - 1, len(mdl.segment_ids)))
+        off[np.arange(mdl.n_jumps - 1), list(seq.segments)] = 0.0
+        theta[sl["segment_off"]] = off.ravel()
+        mdl.theta.value = theta
+
+    def _why_infeasible(self, mdl: BuiltModel, theta, hull, closed: list[_Sequence]) -> str:
+        """Diagnosis when every foothold-segment sequence came out infeasible, by re-solving
+        relaxed versions of the model with every sequence allowed: with every cell disjunction
+        but the final touchdown's relaxed to the hull (feasible: the cells or their torque rows
+        are the reason), then also with the torque bound lifted (κ = 10⁶; feasible: the torque
+        limit, not the kinematics, is the reason)."""
+        kappa = min(float(q.kappa.min()) for q in closed)
+        if kappa < 1.0:
             return (
                 "torque limits (the true-torque refinement tightened the bound to "
-                f"{kappa.min():.2f} τ_max at some samples)"
+                f"{kappa:.2f} τ_max at some samples)"
             )
         relaxed = theta.copy()
+        relaxed[mdl.theta_slices["segment_off"]] = 0.0
+        relaxed[mdl.theta_slices["hull_off"]] = 1.0 - hull
         sl = mdl.theta_slices["exact_off"]
         relaxed[sl.start : sl.stop - 1] = 1.0
-        if exact[:-1].any() and self._feasible(mdl, relaxed):
+        if any(q.exact[:-1].any() for q in closed) and self._feasible(mdl, relaxed):
             return "torque limits or workspace cells"
         relaxed[mdl.theta_slices["kappa"]] = 1e6
         if self._feasible(mdl, relaxed):
@@ -242,7 +322,8 @@ class MiqcpPlanner:
     def _feasible(self, mdl: BuiltModel, theta: np.ndarray) -> bool:
         """Diagnosis only: is the model feasible with this θ?"""
         mdl.theta.value = theta
-        return _STATUS.get(solve(mdl.problem, self.config), "error") in ("optimal", "feasible")
+        status = _STATUS.get(solve(mdl.problem, self.config).status, "error")
+        return status in ("optimal", "feasible")
 
     def _point_group(self, mdl: BuiltModel, values: np.ndarray, idx: int) -> int:
         pt = mdl.points[idx]
@@ -252,7 +333,8 @@ class MiqcpPlanner:
         seg = mdl.segment_ids[int(np.argmax(xi))]
         return self._group_of[round(self.terrain.slope_angle(seg), SLOPE_DECIMALS)]
 
-    def _failing_points(self, mdl, values, hull, exact, kappa) -> list[int]:
+    def _failing_points(self, mdl: BuiltModel, values, seq: _Sequence) -> list[int]:
+        hull, exact, kappa = seq.hull, seq.exact, seq.kappa
         p_all = values[mdl.cols["p"]]
         f_all = values[mdl.cols["F"]]
         fails = []
@@ -275,7 +357,7 @@ class MiqcpPlanner:
             return bool(np.all(c_mat @ force <= c0 * kappa + TOL_CHECK))
         return float(force @ x @ force) <= kappa**2 + TOL_CHECK
 
-    def _refine(self, mdl: BuiltModel, plan: Plan, hull, exact, kappa) -> bool:
+    def _refine(self, mdl: BuiltModel, plan: Plan, seq: _Sequence) -> bool:
         """Dense true-torque and Ω check; enforce or tighten the samples next to violations.
 
         Returns whether anything changed (then the model is re-solved)."""
@@ -283,8 +365,9 @@ class MiqcpPlanner:
         nc = cfg.n_candidates
         index = {(pt.jump, pt.candidate): i for i, pt in enumerate(mdl.points)}
         changed = False
-        hull0, exact0 = hull.copy(), exact.copy()
+        hull0, exact0 = seq.hull.copy(), seq.exact.copy()
         excess: dict[int, float] = {}
+        depth: dict[int, float] = {}
         for j, jump in enumerate(plan.jumps):
             times = np.linspace(0, jump.stance_time, cfg.dense_check)
             p, _, f = stance_profile(self.robot, jump, times)
@@ -308,19 +391,24 @@ class MiqcpPlanner:
                 new_hull = [i for i in near if hull0[i] == 0]
                 new_exact = [i for i in near if exact0[i] == 0]
                 if new_hull:
-                    hull[new_hull] = 1.0
+                    seq.hull[new_hull] = 1.0
                     changed = True
                 elif new_exact:
-                    exact[new_exact] = 1.0
+                    seq.exact[new_exact] = 1.0
                     changed = True
-                elif over[k]:
+                else:
+                    worst = excess if over[k] else depth
+                    value = float(ratio[k]) if over[k] else TOL_REFINE - float(margin[k])
                     for i in near:
-                        excess[i] = max(excess.get(i, 0.0), float(ratio[k]))
+                        worst[i] = max(worst.get(i, 0.0), value)
         # exact samples on both sides and still over: X_d bounds the cell's sample points only,
-        # so lower these samples' bound once per round by the worst excess and a margin
+        # so lower these samples' bound once per round by the worst excess and a margin; still
+        # outside Ω: the path bulges out between the cells, so shrink them by the depth
         for i, worst in excess.items():
-            kappa[i] *= cfg.torque_tighten / max(worst, 1.0)
-        return changed or bool(excess)
+            seq.kappa[i] *= cfg.torque_tighten / max(worst, 1.0)
+        for i, worst in depth.items():
+            seq.shrink[i] += worst + cfg.cell_shrink
+        return changed or bool(excess) or bool(depth)
 
     # -- results ------------------------------------------------------------------------------
 
