@@ -73,19 +73,18 @@ def test_relax_and_check_is_exact(robot, paper2):
         load_planner_config(overrides={"relax_cells_min_jumps": 0})
 
 
-def test_deferred_sequences_reach_the_same_optimum(robot):
-    """Solves stopped by a tiny time budget and put back (then cut off by an incumbent found
-    elsewhere) change the work done, not the optimum over the foothold-segment sequences."""
-    terrain = load_terrain("paper-1")
-    plan = MiqcpPlanner(robot, terrain).plan(n_jumps=2)
-    hurried = MiqcpPlanner(
-        robot, terrain, load_planner_config(overrides={"probe_time_s": 0.02})
+def test_sequence_search_order_does_not_change_the_optimum(robot, paper2):
+    """Every sequence taking turns (window 1) does other work than the default window on
+    paper-2 (the flat-ground and the stone sequences), and reaches the same optimum."""
+    planner, plan = paper2
+    turns = MiqcpPlanner(
+        robot, planner.terrain, load_planner_config(overrides={"sequence_window": 1.0})
     ).plan(n_jumps=2)
-    assert plan.feasible and hurried.feasible
-    assert plan.stats["sequences"] == hurried.stats["sequences"] == 3
-    assert hurried.stats["deferred"] > 0
-    assert hurried.objective == pytest.approx(plan.objective, rel=2e-4)
-    assert check_plan(hurried, robot, terrain).ok
+    assert turns.feasible and check_plan(turns, robot, planner.terrain).ok
+    assert plan.stats["sequences"] == turns.stats["sequences"] == 3
+    assert turns.objective == pytest.approx(plan.objective, rel=2e-4)
+    with pytest.raises(ValueError, match="sequence_window"):
+        load_planner_config(overrides={"sequence_window": -0.1})
 
 
 def test_cutoff_keeps_the_optimum_and_cell_shrink_holds(robot):
@@ -99,13 +98,13 @@ def test_cutoff_keeps_the_optimum_and_cell_shrink_holds(robot):
     theta[mdl.theta_slices["segment_off"]] = 0.0
     mdl.theta.value = theta
     cfg = planner.config
-    assert solve(mdl.problem, cfg).status == "optimal"
+    assert solve(mdl.problem, cfg) == "optimal"
     best = mdl.problem.value
-    assert solve(mdl.problem, cfg, cutoff=best * 1.001).status == "optimal"
+    assert solve(mdl.problem, cfg, cutoff=best * 1.001) == "optimal"
     assert mdl.problem.value == pytest.approx(best, rel=2e-4)
     theta[mdl.theta_slices["shrink"].stop - 1] = 0.01  # the final touchdown: exact cells
     mdl.theta.value = theta
-    assert solve(mdl.problem, cfg).status == "optimal"
+    assert solve(mdl.problem, cfg) == "optimal"
     p = mdl.values()[mdl.cols["p"]][-1]
     depth = max(-np.max(c.a @ p - c.b) for c in planner.groups[0].workspace.cells)
     assert depth >= 0.01 - 1e-6

@@ -65,9 +65,9 @@ class PlannerConfig:
             instant whose nearest candidate sample is already enforced.
         cell_shrink: m added to the depth of a dense workspace violation between two exact
             samples when their cells are shrunk by it.
-        probe_time_s: first time budget (s) of a sequence's solve; one that runs out is put
-            back with twice the budget while the other sequences go on (so an incumbent found
-            there can cut it off).
+        sequence_window: the open foothold-segment sequences whose lower bound is within this
+            share of the lowest take turns, fewest rounds first, so the one that is cheapest
+            to finish gives the incumbent that cuts the others off.
         mip_gap: relative MIP gap accepted as optimal.
         time_limit_s: limit (s) per solver call.
         highs_options: options passed verbatim to HiGHS.
@@ -99,7 +99,7 @@ class PlannerConfig:
     max_rounds: int
     torque_tighten: float
     cell_shrink: float
-    probe_time_s: float
+    sequence_window: float
     mip_gap: float
     time_limit_s: float
     highs_options: dict[str, Any]
@@ -149,8 +149,8 @@ class PlannerConfig:
             )
         if self.cell_shrink < 0:
             raise ValueError(f"cell_shrink must be >= 0 m, found {self.cell_shrink}")
-        if self.probe_time_s <= 0:
-            raise ValueError(f"probe_time_s must be > 0 s, found {self.probe_time_s}")
+        if self.sequence_window < 0:
+            raise ValueError(f"sequence_window must be >= 0, found {self.sequence_window}")
         if self.polygon_sides < 3:
             raise ValueError(f"polygon_sides must be >= 3, found {self.polygon_sides}")
         if not 0 < self.torque_tighten < 1:

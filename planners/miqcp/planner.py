@@ -20,12 +20,12 @@ sequence (the segments of the N - 1 intermediate footholds, fixed through θ) at
 
 **Search over sequences** (issue 3, lesson d): each sequence refines its own samples, and a
 round's optimum bounds that sequence's final optimum from below (rounds only add rows). The
-next round is solved for the open sequence with the lowest bound, with the incumbent's
-objective as the solver's cutoff; a sequence whose bound reaches the incumbent is pruned. A
-solve that runs past its time budget (``probe_time_s``, doubled each time) is put back behind
-the others, so an incumbent found elsewhere can cut it off: on paper-2 the flat-ground
-sequence's hard round falls from 8.5 s to 0.8 s once the stone's plan is known. The result is
-the optimum over all sequences, each with the refinement its own plan needs.
+open sequences whose bound is within ``sequence_window`` of the lowest take turns, fewest
+rounds first, each solve with the incumbent's objective as the solver's cutoff; a sequence
+whose bound reaches the incumbent is pruned. Taking turns lets the sequence that is cheapest
+to finish set the cutoff: on paper-2 the flat-ground sequence's hard round takes 8.5 s alone
+and 0.9 s once the stone's plan is known. The result is the optimum over all sequences, each
+with the refinement its own plan needs; the search is deterministic (no time budgets).
 
 Models are built once per (N, start slope) and re-solved with a new θ (touchdown state,
 switches, torque scales, sequence): replanning from a moving state does not rebuild.
@@ -61,7 +61,7 @@ from planners.miqcp.builder import (
     slope_groups,
 )
 from planners.miqcp.config import PlannerConfig, load_planner_config
-from planners.miqcp.solvers import TIME_OPTIONS, check_solver, solve
+from planners.miqcp.solvers import check_solver, solve
 from planners.miqcp.torque import polygon_rows
 from planners.plan import Plan, PlanJump, TouchdownState, check_plan, stance_profile
 
@@ -81,20 +81,24 @@ TOL_REFINE = 1e-9
 @dataclass
 class _Sequence:
     """Search state of one foothold-segment sequence (indices into the model's segments):
-    its sample levels (hull, exact), torque scales κ, cell shrinks (m), the time budget (s)
-    of its next solve, rounds solved, a lower bound on its final optimum (N s: the last
-    round's optimum, or the proven bound of a solve stopped by its budget) and how often it
-    was put back."""
+    its sample levels (hull, exact), torque scales κ, cell shrinks (m), rounds solved and a
+    lower bound on its final optimum (N s: the last round's optimum)."""
 
     segments: tuple[int, ...]
     hull: np.ndarray
     exact: np.ndarray
     kappa: np.ndarray
     shrink: np.ndarray
-    budget: float
     rounds: int = 0
     bound: float = -np.inf
-    deferrals: int = 0
+
+
+def _next_sequence(open_: list[_Sequence], window: float) -> _Sequence:
+    """Of the sequences whose bound is within ``window`` (a share) of the lowest, the one with
+    the fewest rounds (then the lowest bound); unsolved ones (bound -inf) first."""
+    lowest = min(q.bound for q in open_)
+    near = [q for q in open_ if q.bound == lowest or q.bound <= lowest + abs(lowest) * window]
+    return min(near, key=lambda q: (q.rounds, q.bound))
 
 
 class MiqcpPlanner:
@@ -217,41 +221,33 @@ class MiqcpPlanner:
         theta[:N_START] = [*start.com, *start.com_vel, *start.foothold]
         theta[mdl.theta_slices["start_segment"]] = np.eye(len(self.terrain.segments))[start.segment]
         n_seg = len(mdl.segment_ids)
-        budget = cfg.probe_time_s if cfg.solver in TIME_OPTIONS else np.inf
         open_ = [
-            _Sequence(seq, hull.copy(), exact.copy(), np.ones(n_pts), np.zeros(n_pts), budget)
+            _Sequence(seq, hull.copy(), exact.copy(), np.ones(n_pts), np.zeros(n_pts))
             for seq in itertools.product(range(n_seg), repeat=n - 1)
         ]
         best: Plan | None = None
-        closed: list[_Sequence] = []
-        deferred = 0  # solves put back after their time budget
+        closed: list[_Sequence] = []  # infeasible, or nothing below the cutoff
+        pruned = 0  # bounded below by the incumbent
 
         def stop(status: str, message: str) -> Plan:
             return self._base(status, build, solve_s, rounds, mdl, message)
 
         while open_:
             if best is not None:  # bounded below by the incumbent (within the MIP gap)
-                open_ = [q for q in open_ if q.bound < best.objective * (1 - cfg.mip_gap)]
+                kept = [q for q in open_ if q.bound < best.objective * (1 - cfg.mip_gap)]
+                pruned += len(open_) - len(kept)
+                open_ = kept
                 if not open_:
                     break
-            seq = min(open_, key=lambda q: (q.deferrals, q.bound))
+            seq = _next_sequence(open_, cfg.sequence_window)
             if seq.rounds >= cfg.max_rounds:
                 return stop("error", f"no torque-feasible plan after {cfg.max_rounds} rounds")
             self._set_theta(mdl, theta, seq)
-            # a time budget only where another sequence can go on meanwhile
-            limit = seq.budget if len(open_) > 1 and seq.budget < cfg.time_limit_s else None
             t0 = time.perf_counter()
-            res = solve(mdl.problem, cfg, None if best is None else best.objective, limit)
-            status = _STATUS.get(res.status, "error")
+            cutoff = None if best is None else best.objective
+            status = _STATUS.get(solve(mdl.problem, cfg, cutoff), "error")
             solve_s += time.perf_counter() - t0
             rounds += 1
-            if status == "time_limit" and limit is not None:
-                # put back: the others go first, and their incumbent can cut this one off
-                seq.bound = max(seq.bound, res.dual_bound)
-                seq.budget *= 2
-                seq.deferrals += 1
-                deferred += 1
-                continue
             seq.rounds += 1
             if status == "infeasible":  # (or nothing better than the incumbent)
                 open_.remove(seq)
@@ -279,7 +275,7 @@ class MiqcpPlanner:
         if best is None:
             why = self._why_infeasible(mdl, theta, hull, closed)
             return stop("infeasible", f"{n} jump(s) infeasible: {why}")
-        stats = dict(best.stats, rounds=rounds, sequences=n_seg ** (n - 1), deferred=deferred)
+        stats = dict(best.stats, rounds=rounds, sequences=n_seg ** (n - 1), pruned=pruned)
         return Plan(**{**best.__dict__, "solve_time_s": solve_s, "stats": stats})
 
     def _set_theta(self, mdl: BuiltModel, theta: np.ndarray, seq: _Sequence) -> None:
@@ -322,7 +318,7 @@ class MiqcpPlanner:
     def _feasible(self, mdl: BuiltModel, theta: np.ndarray) -> bool:
         """Diagnosis only: is the model feasible with this θ?"""
         mdl.theta.value = theta
-        status = _STATUS.get(solve(mdl.problem, self.config).status, "error")
+        status = _STATUS.get(solve(mdl.problem, self.config), "error")
         return status in ("optimal", "feasible")
 
     def _point_group(self, mdl: BuiltModel, values: np.ndarray, idx: int) -> int:

@@ -8,11 +8,8 @@ instead of cvxpy's generic "solver failed".
 from __future__ import annotations
 
 import contextlib
-import math
 import os
 import sys
-import warnings
-from dataclasses import dataclass
 
 import cvxpy as cp
 
@@ -82,43 +79,23 @@ def stdout_to_stderr():
 
 CUTOFF_OPTIONS = {"HIGHS": "objective_bound", "GUROBI": "Cutoff"}
 """Solver options that prune every node whose bound is not below a given objective."""
-TIME_OPTIONS = {"HIGHS": "time_limit"}
-"""Solver options for a time limit of one call (the others keep ``time_limit_s``)."""
 
 
-@dataclass(frozen=True)
-class SolveResult:
-    """One solver call: cvxpy's status, and the solver's proven lower bound on the objective
-    (HiGHS; -inf where unknown), which a call stopped by its time limit still reports."""
-
-    status: str
-    dual_bound: float
-
-
-def solve(
-    problem: cp.Problem,
-    cfg: PlannerConfig,
-    cutoff: float | None = None,
-    time_limit_s: float | None = None,
-) -> SolveResult:
-    """Solve with the config's options; raises with the model size when a solver fails.
+def solve(problem: cp.Problem, cfg: PlannerConfig, cutoff: float | None = None) -> str:
+    """Solve with the config's options; returns cvxpy's status. Raises with the model size
+    when a solver fails.
 
     ``cutoff`` (where the solver takes one) prunes every node whose bound is not below it:
     when no solution beats it, the status is ``infeasible`` or the solution returned is not
     below it (HiGHS keeps a worse one its heuristics found), so callers compare the objective.
-    ``time_limit_s`` (HiGHS; else the config's limit) stops the call with ``user_limit``.
     No warm start: the previous solution breaks the next round's new rows, or has another
     start state or sequence.
     """
     opts = solver_options(cfg)
     if cutoff is not None and cfg.solver in CUTOFF_OPTIONS:
         opts[CUTOFF_OPTIONS[cfg.solver]] = cutoff
-    if time_limit_s is not None and cfg.solver in TIME_OPTIONS:
-        opts[TIME_OPTIONS[cfg.solver]] = min(time_limit_s, cfg.time_limit_s)
     try:
-        with stdout_to_stderr(), warnings.catch_warnings():
-            # cvxpy warns "inaccurate" on a call its time limit stopped; the status says it
-            warnings.filterwarnings("ignore", "Solution may be inaccurate", UserWarning)
+        with stdout_to_stderr():
             problem.solve(solver=cfg.solver, **opts)
     except cp.SolverError as exc:
         rows = n_rows(problem)
@@ -130,5 +107,4 @@ def solve(
             else ""
         )
         raise RuntimeError(f"solver {cfg.solver} failed: {exc}{hint}") from exc
-    info = problem.solver_stats.extra_stats if cfg.solver == "HIGHS" else None
-    return SolveResult(problem.status, float(getattr(info, "mip_dual_bound", -math.inf)))
+    return problem.status
