@@ -87,6 +87,21 @@ def test_sequence_search_order_does_not_change_the_optimum(robot, paper2):
         load_planner_config(overrides={"sequence_window": -0.1})
 
 
+def test_parallel_workers_are_deterministic(robot):
+    """Two workers solve batches of sequences; the search does not depend on which solve
+    ends first (the same plan twice), and one worker reaches the same optimum."""
+    terrain = load_terrain("paper-1")
+    plans = [
+        MiqcpPlanner(robot, terrain, load_planner_config(overrides={"workers": w})).plan(n_jumps=2)
+        for w in (2, 2, 1)
+    ]
+    assert [p.stats["workers"] for p in plans] == [2, 2, 1]
+    assert plans[0].jumps == plans[1].jumps and plans[0].stats["rounds"] == plans[1].stats["rounds"]
+    assert plans[2].objective == pytest.approx(plans[0].objective, rel=2e-4)
+    with pytest.raises(ValueError, match="workers"):
+        load_planner_config(overrides={"workers": 0})
+
+
 def test_cutoff_keeps_the_optimum_and_cell_shrink_holds(robot):
     """A cutoff above the optimum keeps it (the search prunes with the incumbent's objective);
     θ's shrink keeps the sample that far inside its cell."""

@@ -40,6 +40,7 @@ max_rounds: 30            # relax-and-check / refinement rounds before giving up
 torque_tighten: 0.97      # factor on a sample's torque bound when its true torque is violated
 cell_shrink: 0.001        # m, beyond the violation depth, cells shrink where Ω is left between
                           # two exact samples
+workers: 2                # threads solving foothold-segment sequences in parallel
 sequence_window: 0.05     # foothold-segment sequences within this share of the lowest bound take
                           # turns (paper-2: 4.0 s; best bound first: 11 s, as the flat-ground
                           # sequence's hard round then runs before the stone's plan cuts it off)
@@ -47,6 +48,7 @@ mip_gap: 1.0e-4           # relative MIP gap accepted as optimal
 time_limit_s: 120.0       # per solver call
 highs_options:            # HiGHS: sub-MIP heuristics and restarts took half the root time
   output_flag: false      # no solver log
+  threads: 1              # one thread per solve: the planner runs `workers` solves at once
   mip_heuristic_run_rins: false
   mip_heuristic_run_rens: false
   mip_heuristic_run_root_reduced_cost: false

@@ -65,6 +65,8 @@ class PlannerConfig:
             instant whose nearest candidate sample is already enforced.
         cell_shrink: m added to the depth of a dense workspace violation between two exact
             samples when their cells are shrunk by it.
+        workers: threads solving foothold-segment sequences in parallel, each with its own copy
+            of the model (HiGHS releases the GIL while it solves).
         sequence_window: the open foothold-segment sequences whose lower bound is within this
             share of the lowest take turns, fewest rounds first, so the one that is cheapest
             to finish gives the incumbent that cuts the others off.
@@ -100,6 +102,7 @@ class PlannerConfig:
     torque_tighten: float
     cell_shrink: float
     sequence_window: float
+    workers: int
     mip_gap: float
     time_limit_s: float
     highs_options: dict[str, Any]
@@ -114,7 +117,7 @@ class PlannerConfig:
             raise ValueError(
                 f"clearance_fractions must be in (0, 1), found {list(self.clearance_fractions)}"
             )
-        for name in ("n_r", "n_theta", "max_jumps", "relax_cells_min_jumps"):
+        for name in ("n_r", "n_theta", "max_jumps", "relax_cells_min_jumps", "workers"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1, found {getattr(self, name)}")
         if self.n_t < 2:

@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import itertools
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import cvxpy as cp
@@ -61,7 +62,7 @@ from planners.miqcp.builder import (
     slope_groups,
 )
 from planners.miqcp.config import PlannerConfig, load_planner_config
-from planners.miqcp.solvers import check_solver, solve
+from planners.miqcp.solvers import check_solver, solve, stdout_to_stderr
 from planners.miqcp.torque import polygon_rows
 from planners.plan import Plan, PlanJump, TouchdownState, check_plan, stance_profile
 
@@ -93,12 +94,22 @@ class _Sequence:
     bound: float = -np.inf
 
 
-def _next_sequence(open_: list[_Sequence], window: float) -> _Sequence:
-    """Of the sequences whose bound is within ``window`` (a share) of the lowest, the one with
-    the fewest rounds (then the lowest bound); unsolved ones (bound -inf) first."""
+def _next_sequence(
+    open_: list[_Sequence], taken: list[_Sequence], window: float
+) -> _Sequence | None:
+    """Of the open sequences not ``taken`` whose bound is within ``window`` (a share) of the
+    lowest open bound, the one with the fewest rounds (then the lowest bound); unsolved ones
+    (bound -inf) first. None when there is none."""
+    if not open_:
+        return None
     lowest = min(q.bound for q in open_)
-    near = [q for q in open_ if q.bound == lowest or q.bound <= lowest + abs(lowest) * window]
-    return min(near, key=lambda q: (q.rounds, q.bound))
+    near = [
+        q
+        for q in open_
+        if all(q is not b for b in taken)
+        and (q.bound == lowest or q.bound <= lowest + abs(lowest) * window)
+    ]
+    return min(near, key=lambda q: (q.rounds, q.bound), default=None)
 
 
 class MiqcpPlanner:
@@ -128,15 +139,16 @@ class MiqcpPlanner:
         t0 = time.perf_counter()
         self.groups = make_groups(robot, terrain, self.config)
         self._setup_time_s = time.perf_counter() - t0
-        self._models: dict[tuple[int, int], BuiltModel] = {}
+        self._models: dict[tuple[int, int], list[BuiltModel]] = {}
         self._group_of = slope_groups(robot, terrain, self.config)
 
     # -- models -------------------------------------------------------------------------------
 
-    def model(self, n_jumps: int, start_group: int) -> BuiltModel:
-        """The built (and compiled) model of this structure, built on first use."""
-        key = (n_jumps, start_group)
-        if key not in self._models:
+    def model(self, n_jumps: int, start_group: int, copy: int = 0) -> BuiltModel:
+        """The built (and compiled) model of this structure, built on first use; ``copy`` > 0
+        are the parallel workers' own copies (a cvxpy problem holds one θ and solution)."""
+        copies = self._models.setdefault((n_jumps, start_group), [])
+        while len(copies) <= copy:
             t0 = time.perf_counter()
             mdl = build_model(
                 self.robot,
@@ -150,8 +162,8 @@ class MiqcpPlanner:
             mdl.theta.value = np.zeros(mdl.theta.shape)
             mdl.problem.get_problem_data(self.config.solver, enforce_dpp=True)
             mdl.build_time_s = time.perf_counter() - t0
-            self._models[key] = mdl
-        return self._models[key]
+            copies.append(mdl)
+        return copies[copy]
 
     # -- planning -----------------------------------------------------------------------------
 
@@ -205,11 +217,9 @@ class MiqcpPlanner:
     def _plan_n(self, start: TouchdownState, n: int) -> Plan:
         cfg = self.config
         g0 = self._group_of[round(self.terrain.slope_angle(start.segment), SLOPE_DECIMALS)]
+        t_build = time.perf_counter()
         built = (n, g0) in self._models
         mdl = self.model(n, g0)
-        build = 0.0 if built else mdl.build_time_s
-        solve_s = 0.0
-        rounds = 0
         r = cfg.refine_factor
         n_pts = len(mdl.points)
         hull = np.array([1.0 if p.candidate % r == 0 else 0.0 for p in mdl.points])
@@ -225,58 +235,80 @@ class MiqcpPlanner:
             _Sequence(seq, hull.copy(), exact.copy(), np.ones(n_pts), np.zeros(n_pts))
             for seq in itertools.product(range(n_seg), repeat=n - 1)
         ]
+        workers = min(cfg.workers, len(open_))
+        models = [self.model(n, g0, k) for k in range(workers)]
+        build = 0.0 if built else time.perf_counter() - t_build
+        t0 = time.perf_counter()
         best: Plan | None = None
         closed: list[_Sequence] = []  # infeasible, or nothing below the cutoff
-        pruned = 0  # bounded below by the incumbent
+        pruned = rounds = 0  # sequences bounded below by the incumbent; solves
 
         def stop(status: str, message: str) -> Plan:
-            return self._base(status, build, solve_s, rounds, mdl, message)
+            return self._base(status, build, time.perf_counter() - t0, rounds, mdl, message)
 
-        while open_:
-            if best is not None:  # bounded below by the incumbent (within the MIP gap)
-                kept = [q for q in open_ if q.bound < best.objective * (1 - cfg.mip_gap)]
-                pruned += len(open_) - len(kept)
-                open_ = kept
-                if not open_:
-                    break
-            seq = _next_sequence(open_, cfg.sequence_window)
-            if seq.rounds >= cfg.max_rounds:
-                return stop("error", f"no torque-feasible plan after {cfg.max_rounds} rounds")
-            self._set_theta(mdl, theta, seq)
-            t0 = time.perf_counter()
-            cutoff = None if best is None else best.objective
-            status = _STATUS.get(solve(mdl.problem, cfg, cutoff), "error")
-            solve_s += time.perf_counter() - t0
-            rounds += 1
-            seq.rounds += 1
-            if status == "infeasible":  # (or nothing better than the incumbent)
-                open_.remove(seq)
-                closed.append(seq)
-                continue
-            if status not in ("optimal", "feasible"):
-                return stop(status, f"{n} jump(s): solver returned {status}")
-            seq.bound = float(mdl.problem.value)
-            if best is not None and seq.bound >= best.objective * (1 - cfg.mip_gap):
-                continue  # no better than the incumbent: pruned at the top of the loop
-            values = mdl.values()
-            fails = self._failing_points(mdl, values, seq)
-            if fails:
-                seq.exact[fails] = 1.0
-                continue
-            plan = self._extract(mdl, values, start, build, solve_s, rounds)
-            if self._refine(mdl, plan, seq):
-                continue
-            chk = check_plan(plan, self.robot, self.terrain, self.bounds, start)
-            if not chk.ok:
-                return stop("error", "plan failed check_plan: " + "; ".join(chk.violations))
-            stats = dict(plan.stats, worst_torque_ratio=chk.worst_torque_ratio)
-            best = Plan(**{**plan.__dict__, "stats": stats})
-            open_.remove(seq)
+        with ThreadPoolExecutor(workers) as pool, stdout_to_stderr():
+            while open_:
+                if best is not None:  # bounded below by the incumbent (within the MIP gap)
+                    kept = [q for q in open_ if q.bound < best.objective * (1 - cfg.mip_gap)]
+                    pruned += len(open_) - len(kept)
+                    open_ = kept
+                # a batch of up to `workers` rounds, all started with the same cutoff and
+                # taken in the order chosen: the search does not depend on timing
+                batch: list[_Sequence] = []
+                while len(batch) < workers and (
+                    seq := _next_sequence(open_, batch, cfg.sequence_window)
+                ):
+                    batch.append(seq)
+                if any(q.rounds >= cfg.max_rounds for q in batch):
+                    return stop("error", f"no torque-feasible plan after {cfg.max_rounds} rounds")
+                cutoff = None if best is None else best.objective
+                futures = []
+                for seq, worker in zip(batch, models, strict=False):
+                    self._set_theta(worker, theta, seq)
+                    futures.append(pool.submit(solve, worker.problem, cfg, cutoff))
+                for seq, worker, fut in zip(batch, models, futures, strict=False):
+                    rounds += 1
+                    seq.rounds += 1
+                    status = _STATUS.get(fut.result(), "error")
+                    if status == "infeasible":  # (or nothing better than the incumbent)
+                        open_.remove(seq)
+                        closed.append(seq)
+                        continue
+                    if status not in ("optimal", "feasible"):
+                        return stop(status, f"{n} jump(s): solver returned {status}")
+                    seq.bound = float(worker.problem.value)
+                    if best is not None and seq.bound >= best.objective * (1 - cfg.mip_gap):
+                        continue  # no better than the incumbent: pruned above
+                    plan = self._round_plan(worker, seq, start)
+                    if plan is None:
+                        continue  # the sequence's next round has more rows
+                    chk = check_plan(plan, self.robot, self.terrain, self.bounds, start)
+                    if not chk.ok:
+                        msg = "plan failed check_plan: " + "; ".join(chk.violations)
+                        return stop("error", msg)
+                    stats = dict(plan.stats, worst_torque_ratio=chk.worst_torque_ratio)
+                    best = Plan(**{**plan.__dict__, "stats": stats})
+                    open_.remove(seq)
         if best is None:
             why = self._why_infeasible(mdl, theta, hull, closed)
             return stop("infeasible", f"{n} jump(s) infeasible: {why}")
         stats = dict(best.stats, rounds=rounds, sequences=n_seg ** (n - 1), pruned=pruned)
-        return Plan(**{**best.__dict__, "solve_time_s": solve_s, "stats": stats})
+        stats["workers"] = workers
+        solve_s = time.perf_counter() - t0
+        return Plan(
+            **{**best.__dict__, "solve_time_s": solve_s, "build_time_s": build, "stats": stats}
+        )
+
+    def _round_plan(self, mdl: BuiltModel, seq: _Sequence, start: TouchdownState) -> Plan | None:
+        """The plan of a solved round of ``seq``, or None when the check or the dense
+        refinement switched on more of its rows (then it needs another round)."""
+        values = mdl.values()
+        fails = self._failing_points(mdl, values, seq)
+        if fails:
+            seq.exact[fails] = 1.0
+            return None
+        plan = self._extract(mdl, values, start, 0.0, 0.0, seq.rounds)
+        return None if self._refine(mdl, plan, seq) else plan
 
     def _set_theta(self, mdl: BuiltModel, theta: np.ndarray, seq: _Sequence) -> None:
         """θ of one round of ``seq``: its sample levels, torque scales, shrinks and segments."""
@@ -289,7 +321,7 @@ class MiqcpPlanner:
         off = np.ones((mdl.n_jumps - 1, len(mdl.segment_ids)))
         off[np.arange(mdl.n_jumps - 1), list(seq.segments)] = 0.0
         theta[sl["segment_off"]] = off.ravel()
-        mdl.theta.value = theta
+        mdl.theta.value = theta.copy()  # cvxpy keeps the array: no sharing between workers
 
     def _why_infeasible(self, mdl: BuiltModel, theta, hull, closed: list[_Sequence]) -> str:
         """Diagnosis when every foothold-segment sequence came out infeasible, by re-solving
@@ -305,6 +337,7 @@ class MiqcpPlanner:
             )
         relaxed = theta.copy()
         relaxed[mdl.theta_slices["segment_off"]] = 0.0
+        relaxed[mdl.theta_slices["shrink"]] = 0.0
         relaxed[mdl.theta_slices["hull_off"]] = 1.0 - hull
         sl = mdl.theta_slices["exact_off"]
         relaxed[sl.start : sl.stop - 1] = 1.0

@@ -10,6 +10,7 @@ from __future__ import annotations
 import contextlib
 import os
 import sys
+import threading
 
 import cvxpy as cp
 
@@ -58,23 +59,33 @@ def n_rows(problem: cp.Problem) -> int:
     return int(m.num_scalar_eq_constr + m.num_scalar_leq_constr)
 
 
+_REDIRECT = {"lock": threading.Lock(), "depth": 0, "saved": -1}
+
+
 @contextlib.contextmanager
 def stdout_to_stderr():
     """C-level solver banners (HiGHS prints one on its first run) go to stderr, so planner
-    users' stdout (``legjump plan --json``) stays clean."""
+    users' stdout (``legjump plan --json``) stays clean. Nestable and thread-safe: the
+    outermost entry redirects file descriptor 1, the last exit restores it."""
     try:
         fd = sys.stdout.fileno()
     except (AttributeError, OSError, ValueError):  # captured / replaced stdout: nothing to do
         yield
         return
-    sys.stdout.flush()
-    saved = os.dup(fd)
-    os.dup2(2, fd)
+    with _REDIRECT["lock"]:
+        if _REDIRECT["depth"] == 0:
+            sys.stdout.flush()
+            _REDIRECT["saved"] = os.dup(fd)
+            os.dup2(2, fd)
+        _REDIRECT["depth"] += 1
     try:
         yield
     finally:
-        os.dup2(saved, fd)
-        os.close(saved)
+        with _REDIRECT["lock"]:
+            _REDIRECT["depth"] -= 1
+            if _REDIRECT["depth"] == 0:
+                os.dup2(_REDIRECT["saved"], fd)
+                os.close(_REDIRECT["saved"])
 
 
 CUTOFF_OPTIONS = {"HIGHS": "objective_bound", "GUROBI": "Cutoff"}
