@@ -99,15 +99,16 @@ def solve(problem: cp.Problem, cfg: PlannerConfig, cutoff: float | None = None) 
     ``cutoff`` (where the solver takes one) prunes every node whose bound is not below it:
     when no solution beats it, the status is ``infeasible`` or the solution returned is not
     below it (HiGHS keeps a worse one its heuristics found), so callers compare the objective.
-    No warm start: the previous solution breaks the next round's new rows, or has another
-    start state or sequence.
+    Warm-started from the problem's previous solution (cvxpy's default; HiGHS repairs an
+    infeasible start with a small sub-MIP, which on paper-2's rounds pays: the same model
+    from its own optimum 2.9 s, cold 9 s).
     """
     opts = solver_options(cfg)
     if cutoff is not None and cfg.solver in CUTOFF_OPTIONS:
         opts[CUTOFF_OPTIONS[cfg.solver]] = cutoff
     try:
         with stdout_to_stderr():
-            problem.solve(solver=cfg.solver, **opts)
+            problem.solve(solver=cfg.solver, warm_start=True, **opts)
     except cp.SolverError as exc:
         rows = n_rows(problem)
         limit = SIZE_LIMITS.get(cfg.solver)
