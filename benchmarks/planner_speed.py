@@ -6,8 +6,10 @@ quadratic); on paper-2, replans on the already-built model from a perturbed movi
 (all jumps) and from the last touchdown of the plan, perturbed (the remaining jump: what the
 closed-loop policy solves after each landing; target 0.1 s); and a
 torque-binding case (τ_max lowered to 6 N m on paper-1) so the cost of the true-torque
-guarantee shows. Build = numpy assembly + cvxpy compile of a new structure (once); solve = all
-solver rounds of one ``plan`` call, median of ``--repeats`` calls on the built model. Ratios are
+guarantee shows. Build = numpy assembly + cvxpy compile of a new structure (once per worker);
+solve = the wall time of one ``plan`` call's search (all rounds of all foothold-segment
+sequences, on ``workers`` threads; one row with a single worker), median of ``--repeats``
+calls on the built model. Ratios are
 against the paper's 0.71 s (paper-1) and 0.9 s (paper-2) with CPLEX on a desktop, and the
 issue's 0.25 s target (0.1 s for replans). Prints a markdown table and writes
 ``benchmarks/results/planner_speed.json``.
@@ -66,6 +68,8 @@ def run_case(robot, terrain_name, overrides, repeats, label, n_jumps=2):
         if first.final
         else [],
         "rounds": first.stats.get("rounds"),
+        "sequences": first.stats.get("sequences"),
+        "workers": first.stats.get("workers"),
         "worst_torque_ratio": chk.worst_torque_ratio if chk else None,
         "check_ok": chk.ok if chk else None,
         "n_binaries": first.stats.get("n_binaries"),
@@ -144,7 +148,11 @@ def main() -> None:
     robot = load_robot()
     rows = []
     paper_only = load_yaml(config_dir() / "planner" / "paper-only.yaml")
-    variants = [("HiGHS polygon (default)", {}), ("HiGHS polygon, paper's rows only", paper_only)]
+    variants = [
+        ("HiGHS polygon (default)", {}),
+        ("HiGHS polygon, 1 worker", {"workers": 1}),
+        ("HiGHS polygon, paper's rows only", paper_only),
+    ]
     if "SCIP" in cp.installed_solvers() and not args.no_scip:
         variants.append(("SCIP polygon", {"solver": "SCIP"}))
         if not args.no_scip_quadratic:
@@ -155,7 +163,7 @@ def main() -> None:
             row, planner, plan = run_case(robot, name, ov, reps, label)
             rows.append(row)
             print(f"{label:24s} {name}: solve {row['solve_s_median']:.3f} s", flush=True)
-            if name == "paper-2" and ov.get("solver", "HIGHS") == "HIGHS":
+            if name == "paper-2" and ov.get("solver", "HIGHS") == "HIGHS" and "workers" not in ov:
                 rows.append(replan_case(robot, planner, plan, args.repeats, label))
                 rows.append(midsequence_case(robot, planner, plan, args.repeats, label))
     weak = dataclasses.replace(
@@ -165,8 +173,8 @@ def main() -> None:
     rows.append(row)
     lines = [
         "| case | terrain | build s | solve s (median) | ÷ paper | ÷ target | objective N s "
-        "| segments | rounds | worst τ ratio |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        "| segments | rounds | workers | worst τ ratio |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for r in rows:
 
@@ -177,7 +185,7 @@ def main() -> None:
             f"| {r['case']} | {r['terrain']} | {f('build_s')} | {f('solve_s_median')} | "
             f"{f('ratio_vs_paper', '{:.2f}')} | {f('ratio_vs_target', '{:.2f}')} | "
             f"{f('objective', '{:.4f}')} | {r.get('segments', '–')} | {r.get('rounds', '–')} | "
-            f"{f('worst_torque_ratio', '{:.3f}')} |"
+            f"{r.get('workers', '–')} | {f('worst_torque_ratio', '{:.3f}')} |"
         )
     table = "\n".join(lines)
     print(table)

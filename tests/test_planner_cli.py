@@ -6,10 +6,13 @@ from agents.cli import main
 def test_plan_json_and_png(tmp_path, capfd):
     png = tmp_path / "plan.png"
     rc = main(["plan", "--terrain", "flat", "--jumps", "1", "--json", "--png", str(png)])
-    out = capfd.readouterr().out
+    cap = capfd.readouterr()
     assert rc == 0
-    assert json.loads(out)["status"] == "optimal"
+    assert json.loads(cap.out)["status"] == "optimal"  # stdout: the JSON only
     assert png.stat().st_size > 1000
+    # progress on stderr: each solver round, then the incumbent
+    assert "1 jump(s), segments [], round 1: optimal" in cap.err
+    assert "1 jump(s): incumbent" in cap.err
 
 
 def test_infeasible_exit_code(tmp_path, capfd):

@@ -8,24 +8,27 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import os
+import logging
 import sys
 
 EXIT_INFEASIBLE = 2
 
 
 @contextlib.contextmanager
-def _stdout_to_stderr():
-    """Solver banners (HiGHS prints from C) must not mix into ``--json`` output."""
-    sys.stdout.flush()
-    saved = os.dup(1)
-    os.dup2(2, 1)
+def _progress():
+    """The planner's progress log (one line per solver round) on stderr while it plans:
+    stdout stays the plan JSON or the summary."""
+    log = logging.getLogger("planners.miqcp.planner")
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter("  %(message)s"))
+    level = log.level
+    log.addHandler(handler)
+    log.setLevel(logging.INFO)
     try:
         yield
     finally:
-        sys.stdout.flush()
-        os.dup2(saved, 1)
-        os.close(saved)
+        log.removeHandler(handler)
+        log.setLevel(level)
 
 
 def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -53,6 +56,7 @@ def run(args: argparse.Namespace) -> int:
     from leg_env.terrain import load_terrain
     from planners import MiqcpPlanner, check_plan, load_planner_config
     from planners.miqcp import SolverUnavailable
+    from planners.miqcp.solvers import stdout_to_stderr
     from planners.plot import plot_plan
 
     overrides = {}
@@ -71,7 +75,7 @@ def run(args: argparse.Namespace) -> int:
         terrain = load_terrain(args.terrain)
         cfg = load_planner_config(overrides=overrides)
         print(f"planning {terrain.name} with {cfg.solver} ...", file=sys.stderr, flush=True)
-        with _stdout_to_stderr():
+        with stdout_to_stderr(), _progress():
             planner = MiqcpPlanner(robot, terrain, cfg)
             plan = planner.plan(n_jumps=args.jumps)
     except (ConfigError, SolverUnavailable, ValueError) as exc:

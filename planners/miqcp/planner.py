@@ -24,8 +24,11 @@ open sequences whose bound is within ``sequence_window`` of the lowest take turn
 rounds first, each solve with the incumbent's objective as the solver's cutoff; a sequence
 whose bound reaches the incumbent is pruned. Taking turns lets the sequence that is cheapest
 to finish set the cutoff: on paper-2 the flat-ground sequence's hard round takes 8.5 s alone
-and 0.9 s once the stone's plan is known. The result is the optimum over all sequences, each
-with the refinement its own plan needs; the search is deterministic (no time budgets).
+and 0.9 s once the stone's plan is known. ``workers`` rounds are solved at once on threads
+(each worker has its own copy of the model; HiGHS releases the GIL), in batches taken in the
+order chosen, so the search does not depend on which solve ends first. The result is the
+optimum over all sequences, each with the refinement its own plan needs. Progress (each
+round, each new incumbent) goes to the ``planners.miqcp.planner`` logger at INFO level.
 
 Models are built once per (N, start slope) and re-solved with a new θ (touchdown state,
 switches, torque scales, sequence): replanning from a moving state does not rebuild.
@@ -34,6 +37,7 @@ switches, torque scales, sequence): replanning from a moving state does not rebu
 from __future__ import annotations
 
 import itertools
+import logging
 import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
@@ -66,6 +70,7 @@ from planners.miqcp.solvers import check_solver, solve, stdout_to_stderr
 from planners.miqcp.torque import polygon_rows
 from planners.plan import Plan, PlanJump, TouchdownState, check_plan, stance_profile
 
+_log = logging.getLogger(__name__)
 _STATUS = {
     cp.OPTIMAL: "optimal",
     cp.OPTIMAL_INACCURATE: "feasible",
@@ -262,6 +267,7 @@ class MiqcpPlanner:
                 if any(q.rounds >= cfg.max_rounds for q in batch):
                     return stop("error", f"no torque-feasible plan after {cfg.max_rounds} rounds")
                 cutoff = None if best is None else best.objective
+                t_batch = time.perf_counter()
                 futures = []
                 for seq, worker in zip(batch, models, strict=False):
                     self._set_theta(worker, theta, seq)
@@ -270,6 +276,13 @@ class MiqcpPlanner:
                     rounds += 1
                     seq.rounds += 1
                     status = _STATUS.get(fut.result(), "error")
+                    value = worker.problem.value if status in ("optimal", "feasible") else None
+                    _log.info(
+                        "%d jump(s), segments %s, round %d: %s%s (%.2f s)",
+                        n, [mdl.segment_ids[i] for i in seq.segments], seq.rounds, status,
+                        "" if value is None else f" {value:.4f} N s",
+                        time.perf_counter() - t_batch,
+                    )  # fmt: skip
                     if status == "infeasible":  # (or nothing better than the incumbent)
                         open_.remove(seq)
                         closed.append(seq)
@@ -289,6 +302,7 @@ class MiqcpPlanner:
                     stats = dict(plan.stats, worst_torque_ratio=chk.worst_torque_ratio)
                     best = Plan(**{**plan.__dict__, "stats": stats})
                     open_.remove(seq)
+                    _log.info("%d jump(s): incumbent %.4f N s", n, best.objective)
         if best is None:
             why = self._why_infeasible(mdl, theta, hull, closed)
             return stop("infeasible", f"{n} jump(s) infeasible: {why}")
