@@ -276,11 +276,15 @@ class MiqcpPlanner:
                     rounds += 1
                     seq.rounds += 1
                     status = _STATUS.get(fut.result(), "error")
-                    value = worker.problem.value if status in ("optimal", "feasible") else None
+                    if status in ("optimal", "feasible"):
+                        outcome = f"{status} {worker.problem.value:.4f} N s"
+                    elif status == "infeasible" and cutoff is not None:
+                        outcome = "nothing below the incumbent"
+                    else:
+                        outcome = status
                     _log.info(
-                        "%d jump(s), segments %s, round %d: %s%s (%.2f s)",
-                        n, [mdl.segment_ids[i] for i in seq.segments], seq.rounds, status,
-                        "" if value is None else f" {value:.4f} N s",
+                        "%d jump(s), segments %s, round %d: %s (%.2f s)",
+                        n, [mdl.segment_ids[i] for i in seq.segments], seq.rounds, outcome,
                         time.perf_counter() - t_batch,
                     )  # fmt: skip
                     if status == "infeasible":  # (or nothing better than the incumbent)
