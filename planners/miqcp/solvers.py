@@ -65,18 +65,14 @@ _REDIRECT = {"lock": threading.Lock(), "depth": 0, "saved": -1}
 @contextlib.contextmanager
 def stdout_to_stderr():
     """C-level solver banners (HiGHS prints one on its first run) go to stderr, so planner
-    users' stdout (``legjump plan --json``) stays clean. Nestable and thread-safe: the
-    outermost entry redirects file descriptor 1, the last exit restores it."""
-    try:
-        fd = sys.stdout.fileno()
-    except (AttributeError, OSError, ValueError):  # captured / replaced stdout: nothing to do
-        yield
-        return
+    users' stdout (``legjump plan --json``) stays clean: file descriptor 1, which C code
+    writes to whatever Python's ``sys.stdout`` is. Nestable and thread-safe: the outermost
+    entry redirects it, the last exit restores it."""
     with _REDIRECT["lock"]:
         if _REDIRECT["depth"] == 0:
-            sys.stdout.flush()
-            _REDIRECT["saved"] = os.dup(fd)
-            os.dup2(2, fd)
+            _flush()
+            _REDIRECT["saved"] = os.dup(1)
+            os.dup2(2, 1)
         _REDIRECT["depth"] += 1
     try:
         yield
@@ -84,8 +80,14 @@ def stdout_to_stderr():
         with _REDIRECT["lock"]:
             _REDIRECT["depth"] -= 1
             if _REDIRECT["depth"] == 0:
-                os.dup2(_REDIRECT["saved"], fd)
+                _flush()
+                os.dup2(_REDIRECT["saved"], 1)
                 os.close(_REDIRECT["saved"])
+
+
+def _flush() -> None:
+    with contextlib.suppress(AttributeError, OSError, ValueError):
+        sys.stdout.flush()
 
 
 CUTOFF_OPTIONS = {"HIGHS": "objective_bound", "GUROBI": "Cutoff"}
