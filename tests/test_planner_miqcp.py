@@ -196,3 +196,19 @@ def test_config_errors_name_the_key():
     with pytest.raises(ConfigError, match="flight_time_step"):
         load_planner_config(overrides={"flight_time_step": 0})
     assert np.isclose(load_planner_config().mip_gap, 1e-4)
+
+
+def test_one_jump_models_take_their_own_refinement_grid(robot):
+    """1-jump models (the replans after each landing) get ``refine_factor_one_jump``
+    candidate samples per interval, longer ones ``refine_factor``; both plan feasibly."""
+    cfg = load_planner_config(overrides={"refine_factor": 2, "refine_factor_one_jump": 5})
+    terrain = load_terrain("flat")
+    planner = MiqcpPlanner(robot, terrain, cfg)
+    for n, r in ((1, 5), (2, 2)):
+        first_stance = {p.candidate for p in planner.model(n, 0).points if p.jump == 0}
+        assert first_stance == set(range((cfg.n_t - 1) * r + 1))
+        plan = planner.plan(n_jumps=n)
+        assert plan.feasible, plan.message
+        assert check_plan(plan, robot, terrain).ok
+    with pytest.raises(ValueError, match="refine_factor_one_jump must be >= 1, found 0"):
+        load_planner_config(overrides={"refine_factor_one_jump": 0})

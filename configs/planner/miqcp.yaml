@@ -4,8 +4,10 @@ n_r: 3                    # radial cells of the workspace
 n_theta: 5                # angular cells of the workspace
 sdp_points: 0             # sample points per cell for X_d; 0 = the cell's vertices (paper)
 n_t: 3                    # CoM/GRF samples per stance (paper's N_t), at equal phases incl. ends
-refine_factor: 8          # candidate samples per interval between two N_t samples (refinement;
-                          # 4 left paper-2's CoM path outside Ω between two exact samples)
+refine_factor: 4          # candidate samples per interval between two N_t samples (refinement;
+                          # 8 made every round slower: paper-2 2.4 vs 1.7 s, τ=6 N m 3.2 vs 1.4 s)
+refine_factor_one_jump: 8 # the same for 1-jump plans (replans after each landing), whose model is
+                          # small: paper-2's last-jump replans 0.07 s (8) vs 0.10 s (4), median
 dense_check: 201          # instants per stance where true torques and workspace are checked
                           # (as many as check_plan uses, so a refined plan always passes it)
 flight_time_step: 0.02    # s, flight-time grid (exact flight: McCormick of v*T at grid points;

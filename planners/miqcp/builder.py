@@ -286,7 +286,7 @@ def build_model(
     n = n_jumps
     m, w, g = robot.mass, robot.weight, GRAVITY
     ts = robot.stance_time
-    st = stance_matrices(ts, np.linspace(0, 1, cfg.n_candidates))
+    st = stance_matrices(ts, np.linspace(0, 1, cfg.n_candidates(n)))
     seg_key = slope_groups(robot, terrain, cfg)
     segs = [
         i

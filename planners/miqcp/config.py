@@ -29,6 +29,8 @@ class PlannerConfig:
         n_t: CoM/GRF samples per stance at equal phases including touchdown and take-off.
         refine_factor: candidate samples per interval between two ``n_t`` samples; the torque
             refinement switches them on only where the dense check fails.
+        refine_factor_one_jump: the same for 1-jump plans (the replans after each landing):
+            their model is small, and a finer grid puts a refined sample next to the violation.
         dense_check: instants per stance where true torques and Ω are re-checked.
         flight_time_step: spacing (s) of the flight-time grid (one binary per grid point and
             jump, exact flight; see :mod:`planners.miqcp.flight`). Finer: closer to the
@@ -80,6 +82,7 @@ class PlannerConfig:
     sdp_points: int
     n_t: int
     refine_factor: int
+    refine_factor_one_jump: int
     dense_check: int
     flight_time_step: float
     flight_time: tuple[float, float]
@@ -122,8 +125,9 @@ class PlannerConfig:
                 raise ValueError(f"{name} must be >= 1, found {getattr(self, name)}")
         if self.n_t < 2:
             raise ValueError(f"n_t must be >= 2 (touchdown and take-off), found {self.n_t}")
-        if self.refine_factor < 1:
-            raise ValueError(f"refine_factor must be >= 1, found {self.refine_factor}")
+        for name in ("refine_factor", "refine_factor_one_jump"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"{name} must be >= 1, found {getattr(self, name)}")
         if self.sdp_points < 0:
             raise ValueError(f"sdp_points must be >= 0, found {self.sdp_points}")
         if self.dense_check < 3:
@@ -164,10 +168,14 @@ class PlannerConfig:
                 f"{self.step_margin}"
             )
 
-    @property
-    def n_candidates(self) -> int:
-        """Candidate samples per stance: the ``n_t`` samples and the refinement ones between."""
-        return (self.n_t - 1) * self.refine_factor + 1
+    def refinement(self, n_jumps: int) -> int:
+        """Candidate samples per interval between two ``n_t`` samples, for ``n_jumps`` jumps."""
+        return self.refine_factor_one_jump if n_jumps == 1 else self.refine_factor
+
+    def n_candidates(self, n_jumps: int) -> int:
+        """Candidate samples per stance for ``n_jumps`` jumps: the ``n_t`` samples and the
+        refinement ones between."""
+        return (self.n_t - 1) * self.refinement(n_jumps) + 1
 
 
 def _parse_override(value: Any) -> Any:

@@ -225,7 +225,7 @@ class MiqcpPlanner:
         t_build = time.perf_counter()
         built = (n, g0) in self._models
         mdl = self.model(n, g0)
-        r = cfg.refine_factor
+        r = cfg.refinement(n)
         n_pts = len(mdl.points)
         hull = np.array([1.0 if p.candidate % r == 0 else 0.0 for p in mdl.points])
         exact = np.zeros(n_pts) if n >= cfg.relax_cells_min_jumps else hull.copy()
@@ -409,7 +409,7 @@ class MiqcpPlanner:
 
         Returns whether anything changed (then the model is re-solved)."""
         cfg = self.config
-        nc = cfg.n_candidates
+        nc = cfg.n_candidates(mdl.n_jumps)
         index = {(pt.jump, pt.candidate): i for i, pt in enumerate(mdl.points)}
         changed = False
         hull0, exact0 = seq.hull.copy(), seq.exact.copy()
