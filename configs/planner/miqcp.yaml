@@ -29,8 +29,8 @@ clearance_fractions: [0.5, 0.75]  # these shares of each flight; not in the pape
 min_normal_force: 2.0     # N, inner GRF coefficients 1-3 press at least this hard (ours): a GRF
                           # that dips to 0 mid-stance lets the foot lift and slide (seen on paper-2)
 solver: HIGHS             # HIGHS (polygon MILP) | SCIP | GUROBI | CPLEX | MOSEK. Default HIGHS +
-                          # polygon: the same optima (within the gap), paper-2 26 s vs SCIP polygon
-                          # 270 s, SCIP quadratic 384 s; paper-1 0.6 / 4.7 / 21 s (one run of
+                          # polygon: the same optima (within the gap), paper-2 1.7 s vs SCIP polygon
+                          # 67 s, SCIP quadratic 74 s; paper-1 0.21 / 14 / 28 s (one run of
                           # benchmarks/planner_speed.py, 2 cores)
 torque_model: polygon     # polygon (MILP, inscribed n-gon) | quadratic (paper's MIQCP)
 polygon_sides: 16         # sides of the n-gon inscribed in each torque ellipse
@@ -44,8 +44,9 @@ cell_shrink: 0.001        # m, beyond the violation depth, cells shrink where Ω
                           # two exact samples
 workers: 2                # threads solving foothold-segment sequences in parallel
 sequence_window: 0.05     # foothold-segment sequences within this share of the lowest bound take
-                          # turns (paper-2: 4.0 s; best bound first: 11 s, as the flat-ground
-                          # sequence's hard round then runs before the stone's plan cuts it off)
+                          # turns (paper-2: 1.7 s; best bound first, 0: 5.1 s, as the flat-ground
+                          # sequence's hard round then runs before the stone's plan cuts it off;
+                          # all take turns, 1: paper-2 1.7 s, τ=6 N m 1.65 vs 1.4 s)
 mip_gap: 1.0e-4           # relative MIP gap accepted as optimal
 time_limit_s: 120.0       # per solver call
 highs_options:            # HiGHS: sub-MIP heuristics and restarts took half the root time

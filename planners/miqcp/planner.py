@@ -23,8 +23,8 @@ round's optimum bounds that sequence's final optimum from below (rounds only add
 open sequences whose bound is within ``sequence_window`` of the lowest take turns, fewest
 rounds first, each solve with the incumbent's objective as the solver's cutoff; a sequence
 whose bound reaches the incumbent is pruned. Taking turns lets the sequence that is cheapest
-to finish set the cutoff: on paper-2 the flat-ground sequence's hard round takes 8.5 s alone
-and 0.9 s once the stone's plan is known. ``workers`` rounds are solved at once on threads
+to finish set the cutoff: on paper-2 the flat-ground sequence's hard round takes 3.1 s alone
+and 0.5 s once the stone's plan is known. ``workers`` rounds are solved at once on threads
 (each worker has its own copy of the model; HiGHS releases the GIL), in batches taken in the
 order chosen, so the search does not depend on which solve ends first. The result is the
 optimum over all sequences, each with the refinement its own plan needs. Progress (each
