@@ -212,3 +212,19 @@ def test_one_jump_models_take_their_own_refinement_grid(robot):
         assert check_plan(plan, robot, terrain).ok
     with pytest.raises(ValueError, match="refine_factor_one_jump must be >= 1, found 0"):
         load_planner_config(overrides={"refine_factor_one_jump": 0})
+
+
+def test_repairs_at_fixed_flight_times_keep_the_optimum(robot, paper2):
+    """Rounds re-solved first at their flight times (repairs) reach the optimum of full
+    rounds on paper-2, with fewer full rounds, and the plan passes check_plan."""
+    planner, repaired = paper2
+    full = MiqcpPlanner(
+        robot, planner.terrain, load_planner_config(overrides={"repair": False})
+    ).plan(n_jumps=2)
+    assert repaired.feasible and full.feasible
+    assert repaired.stats["repairs"] > 0 and full.stats["repairs"] == 0
+    assert repaired.stats["rounds"] - repaired.stats["repairs"] < full.stats["rounds"]
+    assert abs(repaired.objective - full.objective) <= 1e-4 * full.objective
+    assert check_plan(repaired, robot, planner.terrain).ok
+    with pytest.raises(ValueError, match="repair_window must be >= 0, found -0.5"):
+        load_planner_config(overrides={"repair_window": -0.5})

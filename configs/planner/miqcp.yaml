@@ -47,6 +47,11 @@ sequence_window: 0.05     # foothold-segment sequences within this share of the 
                           # turns (paper-2: 1.7 s; best bound first, 0: 5.1 s, as the flat-ground
                           # sequence's hard round then runs before the stone's plan cuts it off;
                           # all take turns, 1: paper-2 1.7 s, τ=6 N m 1.65 vs 1.4 s)
+repair: true              # a round whose checks add rows is first re-solved at its flight times
+                          # (only the cell binaries free): paper-2 1.1 vs 1.7 s, τ=6 N m 0.7 vs 1.4 s
+repair_window: 0.01       # ... looking for a plan within this share above the round's optimum
+                          # (within the MIP gap it is the next round's optimum; above it, a plan
+                          # that can be the incumbent)
 mip_gap: 1.0e-4           # relative MIP gap accepted as optimal
 time_limit_s: 120.0       # per solver call
 highs_options:            # HiGHS: sub-MIP heuristics and restarts took half the root time

@@ -21,7 +21,9 @@ compile time grows with the number of parameters), and θ enters only right-hand
   unit normals), set only by the dense refinement where Ω is left between two exact samples;
 * ``start_segment`` (one-hot per terrain segment): the segment of the start's foothold;
 * ``segment_off`` (per intermediate foothold and candidate segment): 1 forbids that segment
-  (Ξ fixed at 0), so the planner can solve one foothold-segment sequence at a time.
+  (Ξ fixed at 0), so the planner can solve one foothold-segment sequence at a time;
+* ``flight_off`` (per jump and flight-time grid point): 1 forbids that flight time (λ fixed at
+  0), so the planner can re-solve a round at the flight times it chose (a cheap repair).
 
 Flight (the paper's (12), Sec. II-C): the flight time is chosen from a grid t_1 < … < t_K with
 binaries λ_k (Σλ = 1, T = Σλ_k t_k), and the take-off velocity is disaggregated, v = Σ v_k with
@@ -321,6 +323,9 @@ def build_model(
     n_off = (n - 1) * len(segs)
     th_sl["segment_off"] = slice(n_theta, n_theta + n_off)  # 1 forbids Ξ[j, s]
     n_theta += n_off
+    th_sl["flight_off"] = slice(n_theta, n_theta + n * n_k)  # 1 forbids λ[j, k]
+    flight_off = np.arange(n_theta, n_theta + n * n_k).reshape(n, n_k)
+    n_theta += n * n_k
     hull_off = np.arange(n_theta)[th_sl["hull_off"]]
     exact_off = np.arange(n_theta)[th_sl["exact_off"]]
     kappa = np.arange(n_theta)[th_sl["kappa"]]
@@ -363,6 +368,7 @@ def build_model(
     )
     for j in range(n):
         asm.add([(lam[j][None, :], 1.0)], one, eq=True)
+        asm.add([(lam[j], 1.0)], np.ones(n_k), [(flight_off[j], -1.0)])
         for a in range(2):
             asm.add([(vk[j, a][None, :], 1.0), (vel_to[j, a : a + 1], -1.0)], [0.0], eq=True)
             asm.add([(vk[j, a], -1.0), (lam[j], v_lo[a])], np.zeros(n_k))

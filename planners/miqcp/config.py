@@ -72,6 +72,10 @@ class PlannerConfig:
         sequence_window: the open foothold-segment sequences whose lower bound is within this
             share of the lowest take turns, fewest rounds first, so the one that is cheapest
             to finish gives the incumbent that cuts the others off.
+        repair: re-solve a round whose checks add rows at its flight times first (cheap; the
+            full round follows only when that repair is not within ``mip_gap``).
+        repair_window: share above a sequence's bound within which a repair at the last
+            flight times is looked for before a full round (see ``MiqcpPlanner._repair``).
         mip_gap: relative MIP gap accepted as optimal.
         time_limit_s: limit (s) per solver call.
         highs_options: options passed verbatim to HiGHS.
@@ -106,6 +110,8 @@ class PlannerConfig:
     cell_shrink: float
     sequence_window: float
     workers: int
+    repair: bool
+    repair_window: float
     mip_gap: float
     time_limit_s: float
     highs_options: dict[str, Any]
@@ -156,6 +162,8 @@ class PlannerConfig:
             )
         if self.cell_shrink < 0:
             raise ValueError(f"cell_shrink must be >= 0 m, found {self.cell_shrink}")
+        if self.repair_window < 0:
+            raise ValueError(f"repair_window must be >= 0, found {self.repair_window}")
         if self.sequence_window < 0:
             raise ValueError(f"sequence_window must be >= 0, found {self.sequence_window}")
         if self.polygon_sides < 3:

@@ -16,6 +16,11 @@ sequence (the segments of the N - 1 intermediate footholds, fixed through θ) at
    only) and a CoM path that bulges out of Ω between the two cells shrinks them by the depth
    and ``cell_shrink``. So a returned plan never exceeds τ_max nor leaves Ω; when the tightened
    model becomes infeasible the status is ``infeasible`` with a message naming the torque limit.
+   Where a check adds rows, the next round is first solved as a **repair**: at the flight
+   times of the last solution (fixed through θ), a small MILP in the cell binaries. Rows only
+   raise the optimum, so a repair within ``mip_gap`` of the last optimum is the next round's
+   optimum (paper-2: 3 of its 7 rounds); one within ``repair_window`` is a plan that can become
+   the incumbent early; otherwise the full round follows.
 3. the plan is rebuilt by forward integration and must pass :func:`planners.plan.check_plan`.
 
 **Search over sequences** (issue 3, lesson d): each sequence refines its own samples, and a
@@ -26,9 +31,10 @@ whose bound reaches the incumbent is pruned. Taking turns lets the sequence that
 to finish set the cutoff: on paper-2 the flat-ground sequence's hard round takes 3.1 s alone
 and 0.5 s once the stone's plan is known. ``workers`` rounds are solved at once on threads
 (each worker has its own copy of the model; HiGHS releases the GIL), in batches taken in the
-order chosen, so the search does not depend on which solve ends first. The result is the
-optimum over all sequences, each with the refinement its own plan needs. Progress (each
-round, each new incumbent) goes to the ``planners.miqcp.planner`` logger at INFO level.
+order chosen, each round with its repairs on its worker, so the search does not depend on
+which solve ends first. The result is the optimum over all sequences, each with the
+refinement its own plan needs. Progress (each round and repair, each new incumbent) goes to
+the ``planners.miqcp.planner`` logger at INFO level.
 
 Models are built once per (N, start slope) and re-solved with a new θ (touchdown state,
 switches, torque scales, sequence): replanning from a moving state does not rebuild.
@@ -102,17 +108,16 @@ class _Sequence:
 def _next_sequence(
     open_: list[_Sequence], taken: list[_Sequence], window: float
 ) -> _Sequence | None:
-    """Of the open sequences not ``taken`` whose bound is within ``window`` (a share) of the
-    lowest open bound, the one with the fewest rounds (then the lowest bound); unsolved ones
-    (bound -inf) first. None when there is none."""
-    if not open_:
-        return None
-    lowest = min(q.bound for q in open_)
+    """Of the open sequences not ``taken`` that are unsolved or whose bound is within
+    ``window`` (a share) of the lowest bound, the one with the fewest rounds (so unsolved ones
+    first), then the lowest bound. None when there is none."""
+    bounds = [q.bound for q in open_ if q.rounds > 0]
+    lowest = min(bounds, default=np.inf)
     near = [
         q
         for q in open_
         if all(q is not b for b in taken)
-        and (q.bound == lowest or q.bound <= lowest + abs(lowest) * window)
+        and (q.rounds == 0 or q.bound == lowest or q.bound <= lowest + abs(lowest) * window)
     ]
     return min(near, key=lambda q: (q.rounds, q.bound), default=None)
 
@@ -246,7 +251,7 @@ class MiqcpPlanner:
         t0 = time.perf_counter()
         best: Plan | None = None
         closed: list[_Sequence] = []  # infeasible, or nothing below the cutoff
-        pruned = rounds = 0  # sequences bounded below by the incumbent; solves
+        pruned = rounds = repairs = 0  # sequences bounded below by the incumbent; solves
 
         def stop(status: str, message: str) -> Plan:
             return self._base(status, build, time.perf_counter() - t0, rounds, mdl, message)
@@ -267,50 +272,37 @@ class MiqcpPlanner:
                 if any(q.rounds >= cfg.max_rounds for q in batch):
                     return stop("error", f"no torque-feasible plan after {cfg.max_rounds} rounds")
                 cutoff = None if best is None else best.objective
-                t_batch = time.perf_counter()
-                futures = []
-                for seq, worker in zip(batch, models, strict=False):
-                    self._set_theta(worker, theta, seq)
-                    futures.append(pool.submit(solve, worker.problem, cfg, cutoff))
-                for seq, worker, fut in zip(batch, models, futures, strict=False):
-                    rounds += 1
-                    seq.rounds += 1
-                    status = _STATUS.get(fut.result(), "error")
-                    if status in ("optimal", "feasible"):
-                        outcome = f"{status} {worker.problem.value:.4f} N s"
-                    elif status == "infeasible" and cutoff is not None:
-                        outcome = "nothing below the incumbent"
-                    else:
-                        outcome = status
-                    _log.info(
-                        "%d jump(s), segments %s, round %d: %s (%.2f s)",
-                        n, [mdl.segment_ids[i] for i in seq.segments], seq.rounds, outcome,
-                        time.perf_counter() - t_batch,
-                    )  # fmt: skip
+                futures = [
+                    pool.submit(self._round, worker, theta.copy(), seq, start, cutoff)
+                    for seq, worker in zip(batch, models, strict=False)
+                ]
+                for seq, fut in zip(batch, futures, strict=True):
+                    status, plan, final, solves = fut.result()
+                    rounds += 1 + solves
+                    repairs += solves
                     if status == "infeasible":  # (or nothing better than the incumbent)
                         open_.remove(seq)
                         closed.append(seq)
                         continue
                     if status not in ("optimal", "feasible"):
                         return stop(status, f"{n} jump(s): solver returned {status}")
-                    seq.bound = float(worker.problem.value)
-                    if best is not None and seq.bound >= best.objective * (1 - cfg.mip_gap):
-                        continue  # no better than the incumbent: pruned above
-                    plan = self._round_plan(worker, seq, start)
                     if plan is None:
-                        continue  # the sequence's next round has more rows
+                        continue  # pruned below, or the sequence's next round has more rows
                     chk = check_plan(plan, self.robot, self.terrain, self.bounds, start)
                     if not chk.ok:
                         msg = "plan failed check_plan: " + "; ".join(chk.violations)
                         return stop("error", msg)
-                    stats = dict(plan.stats, worst_torque_ratio=chk.worst_torque_ratio)
-                    best = Plan(**{**plan.__dict__, "stats": stats})
-                    open_.remove(seq)
-                    _log.info("%d jump(s): incumbent %.4f N s", n, best.objective)
+                    if final:  # the sequence's optimum: it is done
+                        open_.remove(seq)
+                    if best is None or plan.objective < best.objective:
+                        stats = dict(plan.stats, worst_torque_ratio=chk.worst_torque_ratio)
+                        best = Plan(**{**plan.__dict__, "stats": stats})
+                        _log.info("%d jump(s): incumbent %.4f N s", n, best.objective)
         if best is None:
             why = self._why_infeasible(mdl, theta, hull, closed)
             return stop("infeasible", f"{n} jump(s) infeasible: {why}")
-        stats = dict(best.stats, rounds=rounds, sequences=n_seg ** (n - 1), pruned=pruned)
+        stats = dict(best.stats, rounds=rounds, repairs=repairs, sequences=n_seg ** (n - 1))
+        stats["pruned"] = pruned
         stats["workers"] = workers
         solve_s = time.perf_counter() - t0
         return Plan(
@@ -328,8 +320,106 @@ class MiqcpPlanner:
         plan = self._extract(mdl, values, start, 0.0, 0.0, seq.rounds)
         return None if self._refine(mdl, plan, seq) else plan
 
-    def _set_theta(self, mdl: BuiltModel, theta: np.ndarray, seq: _Sequence) -> None:
-        """θ of one round of ``seq``: its sample levels, torque scales, shrinks and segments."""
+    def _round(
+        self,
+        mdl: BuiltModel,
+        theta: np.ndarray,
+        seq: _Sequence,
+        start: TouchdownState,
+        cutoff: float | None,
+    ) -> tuple[str, Plan | None, bool, int]:
+        """One round of ``seq`` on a worker's model (a worker thread), and its repairs while
+        it is below the ``cutoff``. Returns the round's status and what :meth:`_advance`
+        returns (no plan when the round is not below the cutoff)."""
+        t0 = time.perf_counter()
+        seq.rounds += 1
+        self._set_theta(mdl, theta, seq)
+        status = _STATUS.get(solve(mdl.problem, self.config, cutoff), "error")
+        if status in ("optimal", "feasible"):
+            outcome = f"{status} {mdl.problem.value:.4f} N s"
+        else:
+            cut = status == "infeasible" and cutoff is not None
+            outcome = "nothing below the incumbent" if cut else status
+        _log.info(
+            "%d jump(s), segments %s, round %d: %s (%.2f s)", mdl.n_jumps, self._label(mdl, seq),
+            seq.rounds, outcome, time.perf_counter() - t0,
+        )  # fmt: skip
+        if status not in ("optimal", "feasible"):
+            return status, None, False, 0
+        seq.bound = float(mdl.problem.value)
+        if cutoff is not None and seq.bound >= cutoff * (1 - self.config.mip_gap):
+            return status, None, False, 0  # no better than the incumbent
+        return status, *self._advance(mdl, theta, seq, start, cutoff)
+
+    def _advance(
+        self,
+        mdl: BuiltModel,
+        theta: np.ndarray,
+        seq: _Sequence,
+        start: TouchdownState,
+        incumbent: float | None,
+    ) -> tuple[Plan | None, bool, int]:
+        """After a solved round of ``seq``: its plan, or (where the checks add rows) the next
+        rounds tried as repairs at the same flight times while they stay exact.
+
+        Returns the plan (None: a full round is needed), whether it is the sequence's optimum
+        (else a plan of a repair above the bound: an incumbent, the sequence stays open) and
+        the number of repair solves."""
+        plan = self._round_plan(mdl, seq, start)
+        solves = 0
+        while plan is None and self.config.repair and seq.rounds < self.config.max_rounds:
+            t0 = time.perf_counter()
+            outcome = self._repair(mdl, theta, seq, incumbent)
+            if outcome is None:
+                break
+            solves += 1
+            exact = outcome == "exact"
+            seq.rounds += exact
+            _log.info(
+                "%d jump(s), segments %s, %s: %.4f N s at the same flight times (%.2f s)",
+                mdl.n_jumps, self._label(mdl, seq),
+                f"round {seq.rounds}" if exact else "repair", mdl.problem.value,
+                time.perf_counter() - t0,
+            )  # fmt: skip
+            plan = self._round_plan(mdl, seq, start)
+            if not exact:
+                return plan, False, solves
+        return plan, plan is not None, solves
+
+    def _repair(
+        self, mdl: BuiltModel, theta: np.ndarray, seq: _Sequence, incumbent: float | None
+    ) -> str | None:
+        """Solve the next round of ``seq`` with the flight times of its last solution fixed
+        (only the cell binaries of the exact samples stay free: a small MILP). The rows added
+        since only raise the optimum, so a repair within ``mip_gap`` of the last optimum (the
+        sequence's bound) is that round's optimum: ``"exact"``; one above it, within
+        ``repair_window`` of the bound and below the ``incumbent``, is a feasible point of that
+        round: ``"feasible"`` (the window is the repair's cutoff: a repair that cannot reach
+        it ends fast). None when there is no such repair; then the model keeps the last
+        solution, the full round's warm start."""
+        cfg = self.config
+        flights = np.argmax(mdl.values()[mdl.cols["lambda"]], axis=1)
+        saved = mdl.x_bin.value.copy(), mdl.x_cont.value.copy()
+        self._set_theta(mdl, theta, seq, flights)
+        window = seq.bound + max(cfg.repair_window, cfg.mip_gap) * abs(seq.bound)
+        limit = window if incumbent is None else min(window, incumbent)
+        status = _STATUS.get(solve(mdl.problem, cfg, limit), "error")
+        value = mdl.problem.value
+        if status == "optimal" and value < limit:
+            return "exact" if value <= seq.bound + cfg.mip_gap * abs(seq.bound) else "feasible"
+        mdl.x_bin.value, mdl.x_cont.value = saved
+        return None
+
+    @staticmethod
+    def _label(mdl: BuiltModel, seq: _Sequence) -> list[int]:
+        """The segment indices of ``seq``'s intermediate footholds, for the log."""
+        return [mdl.segment_ids[i] for i in seq.segments]
+
+    def _set_theta(
+        self, mdl: BuiltModel, theta: np.ndarray, seq: _Sequence, flights: np.ndarray | None = None
+    ) -> None:
+        """θ of one round of ``seq``: its sample levels, torque scales, shrinks and segments,
+        and, for a repair, the flight-time grid index of each jump."""
         sl = mdl.theta_slices
         theta[sl["hull_off"]] = 1.0 - seq.hull
         theta[sl["exact_off"]] = 1.0 - seq.exact
@@ -339,6 +429,11 @@ class MiqcpPlanner:
         off = np.ones((mdl.n_jumps - 1, len(mdl.segment_ids)))
         off[np.arange(mdl.n_jumps - 1), list(seq.segments)] = 0.0
         theta[sl["segment_off"]] = off.ravel()
+        lam_off = np.zeros((mdl.n_jumps, len(mdl.flight_times)))
+        if flights is not None:
+            lam_off[:] = 1.0
+            lam_off[np.arange(mdl.n_jumps), flights] = 0.0
+        theta[sl["flight_off"]] = lam_off.ravel()
         mdl.theta.value = theta.copy()  # cvxpy keeps the array: no sharing between workers
 
     def _why_infeasible(self, mdl: BuiltModel, theta, hull, closed: list[_Sequence]) -> str:
@@ -354,6 +449,7 @@ class MiqcpPlanner:
                 f"{kappa:.2f} τ_max at some samples)"
             )
         relaxed = theta.copy()
+        relaxed[mdl.theta_slices["kappa"]] = 1.0
         relaxed[mdl.theta_slices["segment_off"]] = 0.0
         relaxed[mdl.theta_slices["shrink"]] = 0.0
         relaxed[mdl.theta_slices["hull_off"]] = 1.0 - hull
