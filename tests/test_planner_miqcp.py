@@ -226,5 +226,5 @@ def test_repairs_at_fixed_flight_times_keep_the_optimum(robot, paper2):
     assert repaired.stats["rounds"] - repaired.stats["repairs"] < full.stats["rounds"]
     assert abs(repaired.objective - full.objective) <= 1e-4 * full.objective
     assert check_plan(repaired, robot, planner.terrain).ok
-    with pytest.raises(ValueError, match="repair_window must be >= 0, found -0.5"):
+    with pytest.raises(ValueError, match=r"repair_window must be >= 0, found -0\.5"):
         load_planner_config(overrides={"repair_window": -0.5})
