@@ -125,15 +125,18 @@ class Plan:
     Attributes:
         status: one of :data:`STATUSES`; ``infeasible`` plans have no jumps.
         solver: solver name (``HIGHS``, ``SCIP``, ...).
-        solve_time_s: wall time (s) in solver calls, all rounds.
+        solve_time_s: wall time (s) of the search: all solver rounds and their checks.
         build_time_s: wall time (s) building and compiling models (0 when reused).
         objective: GRF impulse Σ (T/6)(|a_x| + a_z) (N s), or None.
         robot: the robot parameters as a dict (file-edge form).
         terrain: the terrain as a dict.
         jumps: the jumps in order.
         final: ``{"segment": i, "foothold": [x, z]}`` of the last landing, or None.
-        stats: solve statistics: ``mip_gap``, ``n_variables``, ``n_binaries``,
-            ``n_constraints``, ``rounds``, ``message`` (why infeasible, when known).
+        stats: solve statistics: ``mip_gap_tol``, ``n_variables``, ``n_binaries``,
+            ``n_constraints``, ``rounds`` (solver calls), ``repairs`` (of them, solves at
+            fixed flight times), ``sequences`` (foothold-segment sequences), ``pruned`` (of
+            them, cut off by a bound), ``workers``, ``worst_torque_ratio``, ``message`` (why
+            infeasible, when known).
     """
 
     status: str
