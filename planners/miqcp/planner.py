@@ -117,7 +117,7 @@ def _next_sequence(
         q
         for q in open_
         if all(q is not b for b in taken)
-        and (q.rounds == 0 or q.bound == lowest or q.bound <= lowest + abs(lowest) * window)
+        and (q.rounds == 0 or q.bound <= lowest + abs(lowest) * window)
     ]
     return min(near, key=lambda q: (q.rounds, q.bound), default=None)
 
@@ -259,7 +259,7 @@ class MiqcpPlanner:
         with ThreadPoolExecutor(workers) as pool, stdout_to_stderr():
             while open_:
                 if best is not None:  # bounded below by the incumbent (within the MIP gap)
-                    kept = [q for q in open_ if q.bound < best.objective * (1 - cfg.mip_gap)]
+                    kept = [q for q in open_ if self._below(q.bound, best.objective)]
                     pruned += len(open_) - len(kept)
                     open_ = kept
                 # a batch of up to `workers` rounds, all started with the same cutoff and
@@ -347,7 +347,7 @@ class MiqcpPlanner:
         if status not in ("optimal", "feasible"):
             return status, None, False, 0
         seq.bound = float(mdl.problem.value)
-        if cutoff is not None and seq.bound >= cutoff * (1 - self.config.mip_gap):
+        if not self._below(seq.bound, cutoff):
             return status, None, False, 0  # no better than the incumbent
         return status, *self._advance(mdl, theta, seq, start, cutoff)
 
@@ -409,6 +409,11 @@ class MiqcpPlanner:
             return "exact" if value <= seq.bound + cfg.mip_gap * abs(seq.bound) else "feasible"
         mdl.x_bin.value, mdl.x_cont.value = saved
         return None
+
+    def _below(self, bound: float, incumbent: float | None) -> bool:
+        """Whether a sequence with this lower ``bound`` can still beat the ``incumbent`` (by
+        more than the MIP gap); always with no incumbent."""
+        return incumbent is None or bound < incumbent * (1 - self.config.mip_gap)
 
     @staticmethod
     def _label(mdl: BuiltModel, seq: _Sequence) -> list[int]:
