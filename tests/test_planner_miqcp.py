@@ -175,6 +175,15 @@ def test_torque_too_weak_is_infeasible_with_reason(robot):
     assert "torque limits" in plan.message
 
 
+def test_fewest_jumps_says_why_each_count_failed(robot):
+    # the diagnosis runs only once no count has a plan, and names each count's reason
+    cfg = load_planner_config(overrides={"max_jumps": 2})
+    plan = MiqcpPlanner(_weak(robot, 1.0), load_terrain("flat"), cfg).plan()
+    assert plan.status == "infeasible" and not plan.jumps
+    assert plan.message.startswith("no plan with 1 to 2 jumps: 1 jump(s) infeasible: torque")
+    assert "; 2 jump(s) infeasible: torque limits" in plan.message
+
+
 @pytest.mark.slow
 def test_quadratic_model_on_scip(robot):
     terrain = LOW_OBSTACLE

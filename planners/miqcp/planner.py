@@ -42,9 +42,11 @@ switches, torque scales, sequence): replanning from a moving state does not rebu
 
 from __future__ import annotations
 
+import functools
 import itertools
 import logging
 import time
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
@@ -197,20 +199,29 @@ class MiqcpPlanner:
             raise ValueError(f"n_jumps must be >= 1, found {n_jumps}")
         counts = [n_jumps] if n_jumps is not None else list(range(1, cfg.max_jumps + 1))
         total_build = total_solve = 0.0
-        messages = []
+        failed: list[tuple[Plan, Callable[[], str] | None]] = []
         result: Plan | None = None
         for n in counts:
-            result = self._plan_n(start, n)
+            result, why = self._plan_n(start, n)
             total_build += result.build_time_s
             total_solve += result.solve_time_s
             if result.feasible:
                 break
-            messages.append(result.message)
+            failed.append((result, why))
         if result is None:  # counts is never empty
             raise RuntimeError("no jump count to try")
         stats = dict(result.stats)
-        if not result.feasible and len(counts) > 1:
-            stats["message"] = f"no plan with 1 to {cfg.max_jumps} jumps: " + "; ".join(messages)
+        if not result.feasible:
+            # diagnosed only now: fewest-jumps mode skips the diagnosis of the counts that a
+            # larger one beats (paper-2: 0.1 s of re-solves for the 1-jump message)
+            t0 = time.perf_counter()
+            messages = [f"{r.message}: {why()}" if why else r.message for r, why in failed]
+            total_solve += time.perf_counter() - t0
+            stats["message"] = (
+                f"no plan with 1 to {cfg.max_jumps} jumps: " + "; ".join(messages)
+                if len(counts) > 1
+                else messages[0]
+            )
         return Plan(
             result.status,
             result.solver,
@@ -224,7 +235,9 @@ class MiqcpPlanner:
             stats,
         )
 
-    def _plan_n(self, start: TouchdownState, n: int) -> Plan:
+    def _plan_n(self, start: TouchdownState, n: int) -> tuple[Plan, Callable[[], str] | None]:
+        """The optimal plan of ``n`` jumps, and, when there is none because every sequence is
+        infeasible, the diagnosis saying why (to call only if that message is wanted)."""
         cfg = self.config
         g0 = self._group_of[round(self.terrain.slope_angle(start.segment), SLOPE_DECIMALS)]
         t_build = time.perf_counter()
@@ -253,8 +266,8 @@ class MiqcpPlanner:
         closed: list[_Sequence] = []  # infeasible, or nothing below the cutoff
         pruned = rounds = repairs = 0  # sequences bounded below by the incumbent; solves
 
-        def stop(status: str, message: str) -> Plan:
-            return self._base(status, build, time.perf_counter() - t0, rounds, mdl, message)
+        def stop(status: str, message: str) -> tuple[Plan, None]:
+            return self._base(status, build, time.perf_counter() - t0, rounds, mdl, message), None
 
         with ThreadPoolExecutor(workers) as pool, stdout_to_stderr():
             while open_:
@@ -299,15 +312,15 @@ class MiqcpPlanner:
                         best = Plan(**{**plan.__dict__, "stats": stats})
                         _log.info("%d jump(s): incumbent %.4f N s", n, best.objective)
         if best is None:
-            why = self._why_infeasible(mdl, theta, hull, closed)
-            return stop("infeasible", f"{n} jump(s) infeasible: {why}")
+            plan, _ = stop("infeasible", f"{n} jump(s) infeasible")
+            return plan, functools.partial(self._why_infeasible, mdl, theta, hull, closed)
         stats = dict(best.stats, rounds=rounds, repairs=repairs, sequences=n_seg ** (n - 1))
         stats["pruned"] = pruned
         stats["workers"] = workers
         solve_s = time.perf_counter() - t0
         return Plan(
             **{**best.__dict__, "solve_time_s": solve_s, "build_time_s": build, "stats": stats}
-        )
+        ), None
 
     def _round_plan(self, mdl: BuiltModel, seq: _Sequence, start: TouchdownState) -> Plan | None:
         """The plan of a solved round of ``seq``, or None when the check or the dense
