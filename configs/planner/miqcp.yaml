@@ -29,8 +29,8 @@ clearance_fractions: [0.5, 0.75]  # these shares of each flight; not in the pape
 min_normal_force: 2.0     # N, inner GRF coefficients 1-3 press at least this hard (ours): a GRF
                           # that dips to 0 mid-stance lets the foot lift and slide (seen on paper-2)
 solver: HIGHS             # HIGHS (polygon MILP) | SCIP | GUROBI | CPLEX | MOSEK. Default HIGHS +
-                          # polygon: the same optima (within the gap), paper-2 0.95 s vs SCIP polygon
-                          # 52 s, SCIP quadratic 87 s; paper-1 0.25 / 31 / 33 s (one run of
+                          # polygon: the same optima (within the gap), paper-2 1.3 s vs SCIP polygon
+                          # 56 s, SCIP quadratic 91 s; paper-1 0.31 / 35 / 36 s (one run of
                           # benchmarks/planner_speed.py, 2 cores)
 torque_model: polygon     # polygon (MILP, inscribed n-gon) | quadratic (paper's MIQCP)
 polygon_sides: 16         # sides of the n-gon inscribed in each torque ellipse

@@ -33,8 +33,13 @@ and 0.5 s once the stone's plan is known. ``workers`` rounds are solved at once 
 (each worker has its own copy of the model; HiGHS releases the GIL), in batches taken in the
 order chosen, each round with its repairs on its worker, so the search does not depend on
 which solve ends first. The result is the optimum over all sequences, each with the
-refinement its own plan needs. Progress (each round and repair, each new incumbent) goes to
-the ``planners.miqcp.planner`` logger at INFO level.
+refinement its own plan needs. That refinement depends on the solutions met on the way (which of
+equal optima the solver returns decides where the dense check adds samples), so the result is
+optimal for the program its refinement ended with, not a lower bound over every refinement:
+on paper-2, an encoding of the flight-time choice with the same optima per round (binaries for
+T > t_m) refines the flat-ground sequence elsewhere and ends with a 7.196 N s plan on it, against
+7.320 N s on the stone here; both pass the dense check. Progress (each round and repair, each
+new incumbent) goes to the ``planners.miqcp.planner`` logger at INFO level.
 
 Models are built once per (N, start slope) and re-solved with a new θ (touchdown state,
 switches, torque scales, sequence): replanning from a moving state does not rebuild.
