@@ -46,6 +46,7 @@ lie in Ω of the foothold's slope; F is the GRF there.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import cvxpy as cp
@@ -90,6 +91,48 @@ class Point:
     groups: tuple[int, ...]
 
 
+@dataclass(frozen=True)
+class ProgramData:
+    """The assembled program ``min c·x`` s.t. ``A x <= r + B θ``, ``A_eq x == r_eq + B_eq θ``
+    (and, for the quadratic torque model, ``Σ (L x)² + H x <= m + K θ`` per torque row) over
+    ``x = [binaries, continuous]``: what each copy of a structure's cvxpy problem is made of.
+
+    Attributes:
+        n_binaries: leading binary columns of x.
+        lb, ub: bounds of the continuous columns.
+        c: objective (N s per unit of each column).
+        ineq, eq: (A, B, r) of the inequality and equality rows.
+        quad: (L, H, m, K) of the quadratic torque rows, or None.
+        n_theta: length of θ.
+    """
+
+    n_binaries: int
+    lb: np.ndarray
+    ub: np.ndarray
+    c: np.ndarray
+    ineq: tuple[sp.csr_matrix, sp.csr_matrix, np.ndarray]
+    eq: tuple[sp.csr_matrix, sp.csr_matrix, np.ndarray]
+    quad: tuple[sp.csr_matrix, sp.csr_matrix, np.ndarray, sp.csr_matrix] | None
+    n_theta: int
+
+    def problem(self) -> tuple[cp.Problem, cp.Parameter, cp.Variable, cp.Variable]:
+        """A new cvxpy problem of this program (uncompiled), its θ and its x blocks."""
+        x_bin = cp.Variable(self.n_binaries, boolean=True, name="binaries")
+        x_cont = cp.Variable(len(self.lb), name="continuous", bounds=[self.lb, self.ub])
+        x = cp.hstack([x_bin, x_cont])
+        theta = cp.Parameter(self.n_theta, name="theta")
+        (a_in, b_in, r_in), (a_eq, b_eq, r_eq) = self.ineq, self.eq
+        cons = [a_in @ x <= r_in + b_in @ theta, a_eq @ x == r_eq + b_eq @ theta]
+        if self.quad is not None:
+            lmap, hm, m_q, km = self.quad
+            u = cp.reshape(lmap @ x, (len(m_q), 2), order="C")
+            cons.append(cp.sum(cp.square(u), axis=1) + hm @ x <= m_q + km @ theta)
+        prob = cp.Problem(cp.Minimize(self.c @ x), cons)
+        if not prob.is_dcp(dpp=True):
+            raise RuntimeError("planner model is not DPP; it would be recompiled on every solve")
+        return prob, theta, x_bin, x_cont
+
+
 @dataclass
 class BuiltModel:
     """A compiled structure: the cvxpy problem, θ, and column indices of the named variables.
@@ -110,8 +153,15 @@ class BuiltModel:
     segment_ids: list[int]
     flight_times: np.ndarray
     n_binaries: int
+    data: ProgramData
     build_time_s: float = 0.0
     stats: dict[str, int] = field(default_factory=dict)
+
+    def copy(self) -> BuiltModel:
+        """Another problem of the same program (for a parallel worker: a cvxpy problem holds
+        one θ and one solution), without assembling it again."""
+        prob, theta, x_bin, x_cont = self.data.problem()
+        return dataclasses.replace(self, problem=prob, theta=theta, x_bin=x_bin, x_cont=x_cont)
 
     def values(self) -> np.ndarray:
         """The stacked solution vector."""
@@ -616,21 +666,17 @@ def build_model(
                     m_q = float(max(c @ xd @ c for c in fbox))
                     quad.append((force, np.linalg.cholesky(xd).T, h[d], m_q, kappa[idx]))
 
-    # cvxpy: x = [binaries, continuous]
+    # x = [binaries, continuous]
     binary = np.concatenate(asm.binary)
     lb, ub = np.concatenate(asm.lb), np.concatenate(asm.ub)
     order = np.concatenate([np.flatnonzero(binary), np.flatnonzero(~binary)])
     perm = np.empty(asm.n, dtype=int)
     perm[order] = np.arange(asm.n)
     nb = int(binary.sum())
-    x_bin = cp.Variable(nb, boolean=True, name="binaries")
     cont = order[nb:]
-    x_cont = cp.Variable(asm.n - nb, name="continuous", bounds=[lb[cont], ub[cont]])
-    x = cp.hstack([x_bin, x_cont])
-    theta = cp.Parameter(n_theta, name="theta")
     a_in, b_in, r_in = asm.matrices(False, n_theta, perm)
     a_eq, b_eq, r_eq = asm.matrices(True, n_theta, perm)
-    cons = [a_in @ x <= r_in + b_in @ theta, a_eq @ x == r_eq + b_eq @ theta]
+    quad_rows = None
     if quad:
         n_q = len(quad)
         rows_f = np.array([perm[q[0]] for q in quad])  # (n_q, 2)
@@ -638,22 +684,20 @@ def build_model(
         # U[q] = Lᵀ F_q as one sparse map
         ri = np.repeat(np.arange(2 * n_q), 2)
         ci = np.repeat(rows_f, 2, axis=0).ravel()
-        vals = lt.reshape(-1)
-        lmap = sp.csr_matrix((vals, (ri, ci)), shape=(2 * n_q, asm.n))
-        u = cp.reshape(lmap @ x, (n_q, 2), order="C")
+        lmap = sp.csr_matrix((lt.reshape(-1), (ri, ci)), shape=(2 * n_q, asm.n))
         hm = sp.csr_matrix(
             ([q[3] for q in quad], (np.arange(n_q), [perm[q[2]] for q in quad])),
             shape=(n_q, asm.n),
         )
         km = sp.csr_matrix((np.ones(n_q), (np.arange(n_q), [q[4] for q in quad])), (n_q, n_theta))
-        m_q = np.array([q[3] for q in quad])
-        cons.append(cp.sum(cp.square(u), axis=1) + hm @ x <= m_q + km @ theta)
+        quad_rows = (lmap, hm, np.array([q[3] for q in quad]), km)
     c = np.zeros(asm.n)
     c[perm[ux.ravel()]] = ts / 6
     c[perm[az.ravel()]] = ts / 6
-    prob = cp.Problem(cp.Minimize(c @ x), cons)
-    if not prob.is_dcp(dpp=True):
-        raise RuntimeError("planner model is not DPP; it would be recompiled on every solve")
+    data = ProgramData(
+        nb, lb[cont], ub[cont], c, (a_in, b_in, r_in), (a_eq, b_eq, r_eq), quad_rows, n_theta
+    )
+    prob, theta, x_bin, x_cont = data.problem()
     cols = {
         "grf_x": ax, "grf_z": az, "feet": feet, "com_takeoff": com_to, "vel_takeoff": vel_to,
         "lambda": lam, "p": pts, "F": frc, "xi": xi,
@@ -672,6 +716,7 @@ def build_model(
         segment_ids=segs,
         flight_times=t_grid,
         n_binaries=n_bin,
+        data=data,
         stats={
             "n_variables": asm.n,
             "n_binaries": nb,

@@ -167,15 +167,18 @@ class MiqcpPlanner:
         copies = self._models.setdefault((n_jumps, start_group), [])
         while len(copies) <= copy:
             t0 = time.perf_counter()
-            mdl = build_model(
-                self.robot,
-                self.terrain,
-                self.config,
-                self.bounds,
-                self.groups,
-                n_jumps,
-                start_group,
-            )
+            if copies:  # the same program: only the cvxpy problem is new
+                mdl = copies[0].copy()
+            else:
+                mdl = build_model(
+                    self.robot,
+                    self.terrain,
+                    self.config,
+                    self.bounds,
+                    self.groups,
+                    n_jumps,
+                    start_group,
+                )
             mdl.theta.value = np.zeros(mdl.theta.shape)
             mdl.problem.get_problem_data(self.config.solver, enforce_dpp=True)
             mdl.build_time_s = time.perf_counter() - t0
