@@ -6,7 +6,7 @@ import pytest
 from leg_env.config import ConfigError
 from leg_env.terrain import Segment, Terrain, load_terrain
 from planners import MiqcpPlanner, TouchdownState, check_plan, load_planner_config
-from planners.miqcp.solvers import solve
+from planners.miqcp.solvers import solve, solver_options
 
 # a low obstacle and a near goal: one or two jumps, small enough for the slow solver checks
 LOW_OBSTACLE = Terrain(
@@ -102,6 +102,35 @@ def test_parallel_workers_are_deterministic(robot):
         load_planner_config(overrides={"workers": 0})
 
 
+def test_highs_api_solves_the_program_cvxpy_states(robot):
+    """The program handed to HiGHS directly (planners.miqcp.highs) is the cvxpy problem: same
+    optimum and a solution that meets every row; an infeasible θ gives no solution."""
+    terrain = load_terrain("paper-1")
+    planner = MiqcpPlanner(robot, terrain)
+    assert planner.plan(n_jumps=2).feasible
+    mdl, cfg = planner.model(2, 0), planner.config
+    theta = mdl.theta.value.copy()
+    theta[mdl.theta_slices["segment_off"]] = 0.0  # every sequence: the Ξ binaries free
+    mdl.theta.value = theta
+    assert solve(mdl, cfg) == "optimal"
+    mdl.problem.solve(solver="HIGHS", **solver_options(cfg))
+    assert mdl.objective == pytest.approx(mdl.problem.value, rel=2e-4)
+    (a_in, b_in, r_in), (a_eq, b_eq, r_eq) = mdl.data.ineq, mdl.data.eq
+    x = mdl.values()
+    assert np.all(a_in @ x <= r_in + b_in @ theta + 1e-5)
+    assert np.allclose(a_eq @ x, r_eq + b_eq @ theta, atol=1e-5)
+    assert mdl.data.c @ x == pytest.approx(mdl.objective)
+    theta[mdl.theta_slices["flight_off"]] = 1.0  # no flight time allowed
+    mdl.theta.value = theta
+    assert solve(mdl, cfg) == "infeasible" and mdl.solution is None
+
+
+def test_bad_highs_option_is_named(robot):
+    cfg = load_planner_config(overrides={"highs_options.mip_no_such_option": 1})
+    with pytest.raises(ValueError, match="highs_options: HiGHS rejects mip_no_such_option = 1"):
+        MiqcpPlanner(robot, load_terrain("paper-1"), cfg)
+
+
 def test_cutoff_keeps_the_optimum_and_cell_shrink_holds(robot):
     """A cutoff above the optimum keeps it (the search prunes with the incumbent's objective);
     θ's shrink keeps the sample that far inside its cell."""
@@ -113,17 +142,17 @@ def test_cutoff_keeps_the_optimum_and_cell_shrink_holds(robot):
     theta[mdl.theta_slices["segment_off"]] = 0.0
     mdl.theta.value = theta
     cfg = planner.config
-    assert solve(mdl.problem, cfg) == "optimal"
-    best = mdl.problem.value
-    assert solve(mdl.problem, cfg, cutoff=best * 1.001) == "optimal"
-    assert mdl.problem.value == pytest.approx(best, rel=2e-4)
+    assert solve(mdl, cfg) == "optimal"
+    best = mdl.objective
+    assert solve(mdl, cfg, cutoff=best * 1.001) == "optimal"
+    assert mdl.objective == pytest.approx(best, rel=2e-4)
     theta[mdl.theta_slices["shrink"].stop - 1] = 0.01  # the final touchdown: exact cells
     mdl.theta.value = theta
-    assert solve(mdl.problem, cfg) == "optimal"
+    assert solve(mdl, cfg) == "optimal"
     p = mdl.values()[mdl.cols["p"]][-1]
     depth = max(-np.max(c.a @ p - c.b) for c in planner.groups[0].workspace.cells)
     assert depth >= 0.01 - 1e-6
-    assert mdl.problem.value >= best * (1 - 2e-4)
+    assert mdl.objective >= best * (1 - 2e-4)
 
 
 def test_paper1_solves(robot):

@@ -4,7 +4,8 @@ Structure = (number of jumps, slope group of the start segment). The rows are as
 numpy (sparse COO blocks, no per-row cvxpy expressions) and handed to cvxpy as a handful of
 vectorised constraints, ``A x <= b0 + B θ`` and ``A_eq x == b0_eq + B_eq θ`` (plus, for the
 quadratic torque model, one vectorised ``Σ (L_d F)² <= ...`` block), so the cvxpy compile takes
-tens of milliseconds and a new touchdown state or a relax-and-check round only re-solves.
+tens of milliseconds and a new touchdown state or a relax-and-check round only re-solves. The
+same matrices (:class:`ProgramData`) go to HiGHS directly (:mod:`planners.miqcp.highs`).
 
 Everything that changes between solves of one structure is in ONE parameter vector θ (DPP
 compile time grows with the number of parameters), and θ enters only right-hand sides:
@@ -48,6 +49,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import cvxpy as cp
 import numpy as np
@@ -62,6 +64,9 @@ from planners.miqcp.footholds import friction_rows, standable
 from planners.miqcp.stance import stance_matrices
 from planners.miqcp.torque import bounding_matrices, polygon_rows
 from planners.miqcp.workspace import Workspace, build_workspace
+
+if TYPE_CHECKING:
+    from planners.miqcp.highs import HighsProgram
 
 SLOPE_DECIMALS = 9
 """Slopes equal to this many decimals (rad) share cells and torque matrices."""
@@ -156,18 +161,24 @@ class BuiltModel:
     data: ProgramData
     build_time_s: float = 0.0
     stats: dict[str, int] = field(default_factory=dict)
+    highs: HighsProgram | None = None
+    objective: float | None = None
+    solution: np.ndarray | None = None
 
     def copy(self) -> BuiltModel:
-        """Another problem of the same program (for a parallel worker: a cvxpy problem holds
-        one θ and one solution), without assembling it again."""
+        """Another problem of the same program (for a parallel worker: a model holds one θ
+        and one solution), without assembling it again."""
         prob, theta, x_bin, x_cont = self.data.problem()
-        return dataclasses.replace(self, problem=prob, theta=theta, x_bin=x_bin, x_cont=x_cont)
+        return dataclasses.replace(
+            self, problem=prob, theta=theta, x_bin=x_bin, x_cont=x_cont, highs=None,
+            objective=None, solution=None,
+        )  # fmt: skip
 
     def values(self) -> np.ndarray:
-        """The stacked solution vector."""
-        return np.concatenate(
-            [np.asarray(self.x_bin.value).ravel(), np.asarray(self.x_cont.value).ravel()]
-        )
+        """The stacked solution vector of the last solve (see :func:`solvers.solve`)."""
+        if self.solution is None:
+            raise RuntimeError("the model has no solution")
+        return self.solution
 
 
 def slope_groups(robot: RobotParams, terrain: Terrain, cfg: PlannerConfig) -> dict[float, int]:

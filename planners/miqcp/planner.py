@@ -55,7 +55,6 @@ from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
-import cvxpy as cp
 import numpy as np
 
 from leg_env.action import ActionBounds, load_action_bounds
@@ -79,18 +78,17 @@ from planners.miqcp.builder import (
     slope_groups,
 )
 from planners.miqcp.config import PlannerConfig, load_planner_config
-from planners.miqcp.solvers import check_solver, solve, stdout_to_stderr
+from planners.miqcp.solvers import (
+    check_highs_options,
+    check_solver,
+    prepare,
+    solve,
+    stdout_to_stderr,
+)
 from planners.miqcp.torque import polygon_rows
 from planners.plan import Plan, PlanJump, TouchdownState, check_plan, stance_profile
 
 _log = logging.getLogger(__name__)
-_STATUS = {
-    cp.OPTIMAL: "optimal",
-    cp.OPTIMAL_INACCURATE: "feasible",
-    cp.INFEASIBLE: "infeasible",
-    cp.INFEASIBLE_INACCURATE: "infeasible",
-    cp.USER_LIMIT: "time_limit",
-}
 TOL_CHECK = 1e-7
 """Slack (m, or normalised torque) accepted when testing a sample against a cell."""
 TOL_REFINE = 1e-9
@@ -153,6 +151,7 @@ class MiqcpPlanner:
         self._stand_height = load_env_config().stand_height
         self.bounds = bounds or load_action_bounds()
         check_solver(self.config.solver)
+        check_highs_options(self.config)
         t0 = time.perf_counter()
         self.groups = make_groups(robot, terrain, self.config)
         self._setup_time_s = time.perf_counter() - t0
@@ -179,8 +178,7 @@ class MiqcpPlanner:
                     n_jumps,
                     start_group,
                 )
-            mdl.theta.value = np.zeros(mdl.theta.shape)
-            mdl.problem.get_problem_data(self.config.solver, enforce_dpp=True)
+            prepare(mdl, self.config)
             mdl.build_time_s = time.perf_counter() - t0
             copies.append(mdl)
         return copies[copy]
@@ -355,9 +353,9 @@ class MiqcpPlanner:
         t0 = time.perf_counter()
         seq.rounds += 1
         self._set_theta(mdl, theta, seq)
-        status = _STATUS.get(solve(mdl.problem, self.config, cutoff), "error")
+        status = solve(mdl, self.config, cutoff)
         if status in ("optimal", "feasible"):
-            outcome = f"{status} {mdl.problem.value:.4f} N s"
+            outcome = f"{status} {mdl.objective:.4f} N s"
         else:
             cut = status == "infeasible" and cutoff is not None
             outcome = "nothing below the incumbent" if cut else status
@@ -367,7 +365,7 @@ class MiqcpPlanner:
         )  # fmt: skip
         if status not in ("optimal", "feasible"):
             return status, None, False, 0
-        seq.bound = float(mdl.problem.value)
+        seq.bound = mdl.objective
         if not self._below(seq.bound, cutoff):
             return status, None, False, 0  # no better than the incumbent
         return status, *self._advance(mdl, theta, seq, start, cutoff)
@@ -399,7 +397,7 @@ class MiqcpPlanner:
             _log.info(
                 "%d jump(s), segments %s, %s: %.4f N s at the same flight times (%.2f s)",
                 mdl.n_jumps, self._label(mdl, seq),
-                f"round {seq.rounds}" if exact else "repair", mdl.problem.value,
+                f"round {seq.rounds}" if exact else "repair", mdl.objective,
                 time.perf_counter() - t0,
             )  # fmt: skip
             plan = self._round_plan(mdl, seq, start)
@@ -420,15 +418,15 @@ class MiqcpPlanner:
         solution, the full round's warm start."""
         cfg = self.config
         flights = np.argmax(mdl.values()[mdl.cols["lambda"]], axis=1)
-        saved = mdl.x_bin.value.copy(), mdl.x_cont.value.copy()
+        saved = mdl.objective, mdl.solution
         self._set_theta(mdl, theta, seq, flights)
         window = seq.bound + max(cfg.repair_window, cfg.mip_gap) * abs(seq.bound)
         limit = window if incumbent is None else min(window, incumbent)
-        status = _STATUS.get(solve(mdl.problem, cfg, limit), "error")
-        value = mdl.problem.value
+        status = solve(mdl, cfg, limit)
+        value = mdl.objective
         if status == "optimal" and value < limit:
             return "exact" if value <= seq.bound + cfg.mip_gap * abs(seq.bound) else "feasible"
-        mdl.x_bin.value, mdl.x_cont.value = saved
+        mdl.objective, mdl.solution = saved
         return None
 
     def _below(self, bound: float, incumbent: float | None) -> bool:
@@ -491,7 +489,7 @@ class MiqcpPlanner:
     def _feasible(self, mdl: BuiltModel, theta: np.ndarray) -> bool:
         """Diagnosis only: is the model feasible with this θ?"""
         mdl.theta.value = theta
-        status = _STATUS.get(solve(mdl.problem, self.config), "error")
+        status = solve(mdl, self.config)
         return status in ("optimal", "feasible")
 
     def _point_group(self, mdl: BuiltModel, values: np.ndarray, idx: int) -> int:
@@ -648,7 +646,7 @@ class MiqcpPlanner:
             com, vel = land, v[0] - np.array([0.0, GRAVITY * tf])
         final = {"segment": segs[-1], "foothold": [float(v) for v in footholds[-1]]}
         status = "optimal"
-        objective = float(mdl.problem.value)
+        objective = mdl.objective
         return self._base(
             status, build, solve_s, rounds, mdl, objective=objective, jumps=tuple(jumps),
             final=final,

@@ -13,8 +13,11 @@ import sys
 import threading
 
 import cvxpy as cp
+import numpy as np
 
+from planners.miqcp.builder import BuiltModel
 from planners.miqcp.config import PlannerConfig
+from planners.miqcp.highs import HighsProgram
 
 PACKAGES = {
     "HIGHS": "highspy",
@@ -37,6 +40,19 @@ def check_solver(name: str) -> None:
             f"solver {name} is not installed: pip install {PACKAGES.get(name, name.lower())} "
             f"(installed: {', '.join(cp.installed_solvers())})"
         )
+
+
+def check_highs_options(cfg: PlannerConfig) -> None:
+    """Raise ValueError naming the first of ``highs_options`` that HiGHS rejects (an unknown
+    name or a value of the wrong type or range)."""
+    import highspy
+
+    with stdout_to_stderr():  # HiGHS prints its banner on stdout with its first instance
+        h = highspy.Highs()
+    h.setOptionValue("output_flag", False)
+    for name, value in cfg.highs_options.items():
+        if h.setOptionValue(name, value) == highspy.HighsStatus.kError:
+            raise ValueError(f"highs_options: HiGHS rejects {name} = {value!r}")
 
 
 def solver_options(cfg: PlannerConfig) -> dict:
@@ -94,22 +110,51 @@ CUTOFF_OPTIONS = {"HIGHS": "objective_bound", "GUROBI": "Cutoff"}
 """Solver options that prune every node whose bound is not below a given objective."""
 
 
-def solve(problem: cp.Problem, cfg: PlannerConfig, cutoff: float | None = None) -> str:
-    """Solve with the config's options; returns cvxpy's status. Raises with the model size
-    when a solver fails.
+_STATUS = {
+    cp.OPTIMAL: "optimal",
+    cp.OPTIMAL_INACCURATE: "feasible",
+    cp.INFEASIBLE: "infeasible",
+    cp.INFEASIBLE_INACCURATE: "infeasible",
+    cp.USER_LIMIT: "time_limit",
+}
+"""cvxpy status → the planner's status; anything else is ``error``."""
+
+
+def prepare(mdl: BuiltModel, cfg: PlannerConfig) -> None:
+    """Ready a built model for the configured solver, once: HiGHS takes the program directly
+    (:mod:`planners.miqcp.highs`); the others get cvxpy's compile, so a re-solve only applies
+    the new θ."""
+    mdl.theta.value = np.zeros(mdl.theta.shape)
+    if cfg.solver == "HIGHS":
+        mdl.highs = HighsProgram(mdl.data)
+    else:
+        mdl.problem.get_problem_data(cfg.solver, enforce_dpp=True)
+
+
+def solve(mdl: BuiltModel, cfg: PlannerConfig, cutoff: float | None = None) -> str:
+    """Solve at the model's θ with the config's options; returns ``optimal``, ``feasible``
+    (inaccurate), ``infeasible``, ``time_limit`` or ``error`` and leaves the objective (N s)
+    and column values in ``mdl.objective`` and ``mdl.solution`` (None without a solution).
+    Raises with the model size when a solver fails.
 
     ``cutoff`` (where the solver takes one) prunes every node whose bound is not below it:
     when no solution beats it, the status is ``infeasible`` or the solution returned is not
     below it (HiGHS keeps a worse one its heuristics found), so callers compare the objective.
-    Warm-started from the problem's previous solution (cvxpy's default; HiGHS repairs an
-    infeasible start with a small sub-MIP, which on paper-2's rounds pays: the same model
-    from its own optimum 2.9 s, cold 9 s).
+    Warm-started from ``mdl.solution`` (HiGHS; cvxpy's other solvers from their last result):
+    HiGHS repairs an infeasible start with a small sub-MIP, which on paper-2's rounds pays
+    (the same model from its own optimum 2.9 s, cold 9 s).
     """
     opts = solver_options(cfg)
     if cutoff is not None and cfg.solver in CUTOFF_OPTIONS:
         opts[CUTOFF_OPTIONS[cfg.solver]] = cutoff
+    problem = mdl.problem
     try:
         with stdout_to_stderr():
+            if mdl.highs is not None:
+                status, mdl.objective, mdl.solution = mdl.highs.solve(
+                    mdl.theta.value, opts, mdl.solution
+                )
+                return status
             problem.solve(solver=cfg.solver, warm_start=True, **opts)
     except cp.SolverError as exc:
         rows = n_rows(problem)
@@ -121,4 +166,11 @@ def solve(problem: cp.Problem, cfg: PlannerConfig, cutoff: float | None = None) 
             else ""
         )
         raise RuntimeError(f"solver {cfg.solver} failed: {exc}{hint}") from exc
-    return problem.status
+    if problem.status in cp.settings.SOLUTION_PRESENT:
+        mdl.objective = float(problem.value)
+        mdl.solution = np.concatenate(
+            [np.asarray(mdl.x_bin.value).ravel(), np.asarray(mdl.x_cont.value).ravel()]
+        )
+    else:
+        mdl.objective = mdl.solution = None
+    return _STATUS.get(problem.status, "error")

@@ -1,0 +1,88 @@
+"""HiGHS through its own API (highspy) for the planner's MILP (the polygon torque model).
+
+The program is already in matrix form (:class:`planners.miqcp.builder.ProgramData`, θ only in
+right-hand sides), so it goes to HiGHS as it is: the rows in cvxpy's order (equalities, then
+inequalities), the binaries first, the same options. cvxpy's HiGHS interface costs two things
+this does not: a compile per model copy, and a dual-ray solve after every infeasible MIP, which
+most of the search's cut-off rounds are (15–76 ms each on paper-2's models, 0.16 s of a 1.1 s
+plan). The other solvers, and the quadratic torque model, go through cvxpy.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import highspy
+import numpy as np
+import scipy.sparse as sp
+
+if TYPE_CHECKING:
+    from planners.miqcp.builder import ProgramData
+
+STATUS = {
+    "kOptimal": "optimal",
+    "kInfeasible": "infeasible",
+    # the model is bounded (every column has finite bounds), so this is infeasible
+    "kUnboundedOrInfeasible": "infeasible",
+    # nothing below the objective_bound cutoff: for the search, the same as infeasible
+    "kObjectiveBound": "infeasible",
+    "kTimeLimit": "time_limit",
+    "kIterationLimit": "time_limit",
+    "kSolutionLimit": "time_limit",
+}
+"""HiGHS model status → the planner's status; anything else is ``error``."""
+
+
+class HighsProgram:
+    """One model copy's program, ready for HiGHS: a solve sets the row bounds from θ.
+
+    Each solve uses a new ``highspy.Highs`` (no state carried between solves, so a worker's
+    results do not depend on what it solved before), warm-started from ``start``.
+    """
+
+    def __init__(self, data: ProgramData) -> None:
+        a_eq, b_eq, r_eq = data.eq
+        a_in, b_in, r_in = data.ineq
+        a = sp.vstack([a_eq, a_in]).tocsc()
+        self._b = sp.vstack([b_eq, b_in]).tocsr()
+        self._r = np.concatenate([r_eq, r_in])
+        self._n_eq = a_eq.shape[0]
+        n, nb = a.shape[1], data.n_binaries
+        lp = highspy.HighsLp()
+        lp.num_col_, lp.num_row_ = n, a.shape[0]
+        lp.col_cost_ = data.c
+        lp.col_lower_ = np.concatenate([np.zeros(nb), data.lb])
+        lp.col_upper_ = np.concatenate([np.ones(nb), data.ub])
+        lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
+        lp.a_matrix_.start_ = a.indptr
+        lp.a_matrix_.index_ = a.indices
+        lp.a_matrix_.value_ = a.data
+        lp.integrality_ = [highspy.HighsVarType.kInteger] * nb + [
+            highspy.HighsVarType.kContinuous
+        ] * (n - nb)
+        self._lp = lp
+
+    def solve(
+        self, theta: np.ndarray, options: dict, start: np.ndarray | None
+    ) -> tuple[str, float | None, np.ndarray | None]:
+        """Status, objective and column values (None without a feasible solution) at θ."""
+        rhs = self._r + self._b @ theta
+        lower = rhs.copy()
+        lower[self._n_eq :] = -highspy.kHighsInf
+        self._lp.row_lower_ = lower
+        self._lp.row_upper_ = rhs
+        h = highspy.Highs()
+        for name, value in options.items():  # highs_options are checked by the config
+            h.setOptionValue(name, value)
+        h.passModel(self._lp)
+        if start is not None:
+            sol = highspy.HighsSolution()
+            sol.col_value = start
+            sol.value_valid = True
+            h.setSolution(sol)
+        h.run()
+        status = STATUS.get(h.getModelStatus().name, "error")
+        info = h.getInfo()
+        if status in ("infeasible", "error") or info.primal_solution_status != 2:  # 2: feasible
+            return status, None, None
+        return status, float(info.objective_function_value), np.array(h.getSolution().col_value)
