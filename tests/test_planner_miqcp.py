@@ -4,8 +4,10 @@ import numpy as np
 import pytest
 
 from leg_env.config import ConfigError
+from leg_env.robot import inverse_kinematics, joint_torques, torque_ratio
 from leg_env.terrain import Segment, Terrain, load_terrain
 from planners import MiqcpPlanner, TouchdownState, check_plan, load_planner_config
+from planners.miqcp.planner import _Sequence
 from planners.miqcp.solvers import solve, solver_options
 
 # a low obstacle and a near goal: one or two jumps, small enough for the slow solver checks
@@ -123,6 +125,42 @@ def test_highs_api_solves_the_program_cvxpy_states(robot):
     theta[mdl.theta_slices["flight_off"]] = 1.0  # no flight time allowed
     mdl.theta.value = theta
     assert solve(mdl, cfg) == "infeasible" and mdl.solution is None
+
+
+def test_refinement_candidates_are_checked_by_true_torque(robot):
+    """Relax-and-check sends a sample to its exact cells when its (p, F) fails the cells' X_d
+    bound; a refinement candidate only when its true torque fails (X_d is conservative)."""
+    planner = MiqcpPlanner(robot, load_terrain("paper-1"))
+    assert planner.plan(n_jumps=2).feasible
+    mdl, cfg = planner.model(2, 0), planner.config
+    grp = mdl.groups[mdl.points[0].groups[0]]
+    rng = np.random.default_rng(0)
+    found = None
+    for cell in grp.workspace.cells:
+        p = cell.vertices.mean(axis=0)
+        q = inverse_kinematics(robot, -p)
+        for u in rng.normal(size=(20, 2)):
+            u /= np.linalg.norm(u)
+            ratio = torque_ratio(robot, joint_torques(robot, q, u, grp.slope_rad))
+            force = u * 0.99 / ratio  # true torque at 99 % of the limit
+            if not any(planner._torque_ok(grp.x[d], force, 1.0) for d in grp.workspace.cell_of(p)):
+                found = p, force
+                break
+        if found:
+            break
+    assert found is not None, "X_d should be conservative somewhere"
+    r = cfg.refinement(2)
+    index = {(pt.jump, pt.candidate): i for i, pt in enumerate(mdl.points)}
+    sample, candidate = index[(0, r)], index[(0, 1)]
+    values = np.zeros(mdl.data.n_binaries + len(mdl.data.lb))
+    for i in (sample, candidate):
+        values[mdl.cols["p"][i]] = found[0]
+        values[mdl.cols["F"][i]] = found[1]
+    n_pts = len(mdl.points)
+    hull = np.zeros(n_pts)
+    hull[[sample, candidate]] = 1.0
+    seq = _Sequence((0,), hull, np.zeros(n_pts), np.ones(n_pts), np.zeros(n_pts))
+    assert planner._failing_points(mdl, values, seq) == [sample]
 
 
 def test_bad_highs_option_is_named(robot):

@@ -8,7 +8,10 @@ sequence (the segments of the N - 1 intermediate footholds, fixed through θ) at
    the convex hull of the cells; after each solve every sample is checked to lie in a cell whose
    torque constraint it meets, and the exact disjunction is switched on for those that fail —
    exact, since the reduced model relaxes the full one (issue 3, lesson a). An infeasible
-   relaxation proves the sequence infeasible.
+   relaxation proves the sequence infeasible. The refinement candidates of step 2 are checked
+   against the true torque (IK, Jᵀ F) and Ω instead: the cells' X_d bound is the paper's model
+   at its samples, and between them the constraint is the true torque, so a candidate gets the
+   (conservative) exact cells only where its own true torque fails.
 2. **dense refinement**: true torques (IK) and Ω are checked at ``dense_check`` instants per
    stance; a violation switches on the neighbouring candidate samples (first their hull rows,
    then their exact cells). Where both are exact already, a torque violation lowers those
@@ -504,19 +507,32 @@ class MiqcpPlanner:
         hull, exact, kappa = seq.hull, seq.exact, seq.kappa
         p_all = values[mdl.cols["p"]]
         f_all = values[mdl.cols["F"]]
+        r = self.config.refinement(mdl.n_jumps)
         fails = []
-        for idx in range(len(mdl.points)):
+        for idx, pt in enumerate(mdl.points):
             if hull[idx] == 0 or exact[idx] == 1:
                 continue
             grp = mdl.groups[self._point_group(mdl, values, idx)]
-            ok = False
-            for d in grp.workspace.cell_of(p_all[idx], TOL_CHECK):
-                ok = self._torque_ok(grp.x[d], f_all[idx], kappa[idx])
-                if ok:
-                    break
+            if pt.jump < mdl.n_jumps and pt.candidate % r:  # a refinement candidate
+                ok = self._true_ok(p_all[idx], f_all[idx], grp.slope_rad, kappa[idx])
+            else:
+                ok = False
+                for d in grp.workspace.cell_of(p_all[idx], TOL_CHECK):
+                    ok = self._torque_ok(grp.x[d], f_all[idx], kappa[idx])
+                    if ok:
+                        break
             if not ok:
                 fails.append(idx)
         return fails
+
+    def _true_ok(self, p: np.ndarray, force: np.ndarray, slope: float, kappa: float) -> bool:
+        """Whether CoM offset ``p`` (m) lies in Ω and GRF ``force`` (N) needs at most κ τ_max
+        there (IK and Jᵀ F: what the dense check tests)."""
+        if workspace_margin(self.robot, p, slope) < TOL_REFINE:
+            return False
+        q = inverse_kinematics(self.robot, -p)
+        tau = joint_torques(self.robot, q, force, slope)
+        return float(torque_ratio(self.robot, tau)) <= kappa - TOL_REFINE
 
     def _torque_ok(self, x: np.ndarray, force: np.ndarray, kappa: float) -> bool:
         if self.config.torque_model == "polygon":
