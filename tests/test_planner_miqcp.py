@@ -104,6 +104,18 @@ def test_parallel_workers_are_deterministic(robot):
         load_planner_config(overrides={"workers": 0})
 
 
+def test_plan_does_not_depend_on_earlier_calls(robot):
+    # on "gap", a warm start from the first call's last solve gave another plan (same optimum)
+    terrain = load_terrain("gap")
+    used = MiqcpPlanner(robot, terrain)
+    j0 = used.plan(n_jumps=2).jumps[0]
+    com = (j0.com_touchdown[0] + 0.01, j0.com_touchdown[1])
+    start = TouchdownState(j0.foothold, j0.segment, com, (0.05, 0.0))
+    again = used.plan(start, n_jumps=2)
+    fresh = MiqcpPlanner(robot, terrain).plan(start, n_jumps=2)
+    assert again.feasible and again.jumps == fresh.jumps and again.objective == fresh.objective
+
+
 def test_highs_api_solves_the_program_cvxpy_states(robot):
     """The program handed to HiGHS directly (planners.miqcp.highs) is the cvxpy problem: same
     optimum and a solution that meets every row; an infeasible θ gives no solution."""

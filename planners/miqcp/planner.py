@@ -269,6 +269,8 @@ class MiqcpPlanner:
         ]
         workers = min(cfg.workers, len(open_))
         models = [self.model(n, g0, k) for k in range(workers)]
+        for worker in models:  # no warm start from an earlier call: a plan depends on its
+            worker.solution = None  # inputs only (same-run paper-1/2 and replans: neutral)
         build = 0.0 if built else time.perf_counter() - t_build
         t0 = time.perf_counter()
         best: Plan | None = None
