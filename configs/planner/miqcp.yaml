@@ -29,9 +29,10 @@ clearance_fractions: [0.5, 0.75]  # these shares of each flight; not in the pape
 min_normal_force: 2.0     # N, inner GRF coefficients 1-3 press at least this hard (ours): a GRF
                           # that dips to 0 mid-stance lets the foot lift and slide (seen on paper-2)
 solver: HIGHS             # HIGHS (polygon MILP) | SCIP | GUROBI | CPLEX | MOSEK. Default HIGHS +
-                          # polygon: the same optima (within the gap), paper-2 1.3 s vs SCIP polygon
-                          # 56 s, SCIP quadratic 91 s; paper-1 0.31 / 35 / 36 s (one run of
-                          # benchmarks/planner_speed.py, 2 cores)
+                          # polygon: paper-2 0.70 s vs SCIP polygon 43 s, SCIP quadratic 70 s;
+                          # paper-1 0.25 / 30 / 34 s (one run of benchmarks/planner_speed.py, 2
+                          # cores). Same optima, but for SCIP polygon on paper-2: its refinement
+                          # path ends with the flat-ground plan, 7.196 vs 7.320 N s
 torque_model: polygon     # polygon (MILP, inscribed n-gon) | quadratic (paper's MIQCP)
 polygon_sides: 16         # sides of the n-gon inscribed in each torque ellipse
 relax_cells_min_jumps: 2  # relax-and-check of the cell disjunction (issue 3, lesson a) for plans
