@@ -3,6 +3,7 @@ import dataclasses
 import numpy as np
 import pytest
 
+from agents.suites import load_suite
 from leg_env.config import ConfigError
 from leg_env.robot import inverse_kinematics, joint_torques, torque_ratio
 from leg_env.terrain import Segment, Terrain, load_terrain
@@ -211,6 +212,17 @@ def test_paper1_solves(robot):
     assert plan.status == "optimal"
     assert check_plan(plan, robot, terrain).ok
     assert terrain.in_goal(plan.final["foothold"][0])
+
+
+def test_landing_after_a_step_down_passes_its_edge(robot):
+    terrain = load_suite("mixed").terrain(30)  # the goal segment starts 0.1 m below, x = 0.59
+    edge = terrain.segments[terrain.goal_segment].x0
+    margin = load_planner_config().step_down_com_margin
+    plan = MiqcpPlanner(robot, terrain).plan(n_jumps=2)
+    assert plan.feasible and plan.jumps[-1].com_landing[0] >= edge + margin - 1e-6
+    free = load_planner_config(overrides={"step_down_com_margin": -1000.0})
+    short = MiqcpPlanner(robot, terrain, free).plan(n_jumps=2)
+    assert short.feasible and short.jumps[-1].com_landing[0] < edge + margin - 1e-3
 
 
 def test_out_of_reach_goal_is_infeasible(robot):

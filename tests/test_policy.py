@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 import leg_env  # noqa: F401
+from agents.suites import load_suite
 from leg_env.robot import com_offset, inverse_kinematics, load_robot
 from planners.policy import PlannerPolicy, compensated_foot_target
 from planners.rollout import plot_rollout, rollout, summary_lines
@@ -25,6 +26,14 @@ def test_planner_policy_reaches_goal_with_replanning(terrain, tmp_path):
         assert 1 in [j.segment for j in result.jumps], "paper-2 uses the sloped stone"
     png = plot_rollout(result, env.unwrapped.robot, tmp_path / "r.png")
     assert png.stat().st_size > 10_000
+
+
+def test_step_down_landing_keeps_the_knee_off_the_edge():
+    # mixed-030 steps down 0.1 m at x = 0.59; landing short of that edge put the knee on it
+    terrain = load_suite("mixed").terrain(30)
+    env = gym.make("LegJump-v0", terrain=terrain)
+    result = rollout(env.unwrapped, PlannerPolicy(env, mode="replan"))
+    assert result.success, "\n".join(summary_lines(result))
 
 
 def test_predict_follows_sb3_convention_and_records_decision_time():

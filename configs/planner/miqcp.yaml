@@ -23,6 +23,11 @@ swing_speed: 2.5          # m/s per axis the flight leg moves the foot relative 
                           # the paper's massless leg would teleport the foot in a 50 ms hop)
 step_margin: 0.2          # m, ... and this far past a step down (ours: the trailing knee clears it)
 step_up_margin: 0.08      # m, ... and this far past a step up (ours: the swinging foot clears its corner)
+step_down_com_margin: 0.15  # m, the CoM lands at least this far past a step-down edge (ours:
+                          # landing short of it puts the knee, ahead of the hip, on the edge. Planner
+                          # policy success, off vs 0.15: mixed 0.97 vs 1.0, steps 0.82 vs 0.90,
+                          # easy 0.92 vs 0.98, gaps and slopes unchanged; 0.05 / 0.1 / 0.2 left
+                          # knee contacts or other failures on mixed and steps)
 flight_clearance: [0.15, 0.2]  # m the CoM keeps above the ground it flies over (steps, edges) at
 clearance_fractions: [0.5, 0.75]  # these shares of each flight; not in the paper (it models
                           # the CoM only), but without it plans skim edges the leg then hits

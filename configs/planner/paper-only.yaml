@@ -1,5 +1,5 @@
 # Overrides of miqcp.yaml that switch off what legjump adds to the paper's program (flight
-# clearance, swing speed, least normal force, final landing speed, step-down margin), for
+# clearance, swing speed, least normal force, final landing speed, step-down margins), for
 # benchmarks that compare with the paper's formulation: load_planner_config(overrides=...).
 flight_clearance: []
 clearance_fractions: []
@@ -8,3 +8,4 @@ min_normal_force: 0.0
 final_landing_speed: [1000.0, 1000.0]
 step_margin: 0.03                # = edge_margin
 step_up_margin: 0.03
+step_down_com_margin: -1000.0    # m: no bound in practice

@@ -265,14 +265,20 @@ class _Assembly:
         return a, b, rhs
 
 
+def _step_down(terrain: Terrain, index: int, cfg: PlannerConfig) -> bool:
+    """Whether higher ground lies within ``step_margin`` behind segment ``index``'s start."""
+    seg = terrain.segments[index]
+    near = [s for s in terrain.segments[:index] if s.x1 > seg.x0 - cfg.step_margin]
+    return any(max(s.z0, s.z1) > seg.z0 + STEP_HEIGHT for s in near)
+
+
 def _landing_lower_x(terrain: Terrain, index: int, cfg: PlannerConfig) -> float:
     """Smallest foothold x on segment ``index``: ``edge_margin`` past its start, or
     ``step_margin`` where higher ground lies just behind it (a step down: the knee, which
     trails the foot, lands clear of the edge), or ``step_up_margin`` where it starts with a
     wall up from the segment it touches (the swinging foot clears the corner)."""
     seg = terrain.segments[index]
-    near = [s for s in terrain.segments[:index] if s.x1 > seg.x0 - cfg.step_margin]
-    if any(max(s.z0, s.z1) > seg.z0 + STEP_HEIGHT for s in near):
+    if _step_down(terrain, index, cfg):
         return seg.x0 + cfg.step_margin
     before = terrain.segments[index - 1] if index > 0 else None
     if before is not None and before.x1 == seg.x0 and before.z1 < seg.z0 - STEP_HEIGHT:
@@ -505,6 +511,20 @@ def build_model(
     )
     asm.add([(feet[n - 1, 0:1], 1.0)], [terrain.goal[1]])
     asm.add([(feet[n - 1, 1:2], 1.0), (feet[n - 1, 0:1], -goal.slope)], [goal.offset], eq=True)
+    # touchdown onto a step-down segment: the CoM lands past the edge (big-M free: Ξ picks
+    # one bound per intermediate landing; the lowest landing any state reaches elsewhere)
+    lowest = x_lo - r
+
+    def com_bound(i: int) -> float:
+        seg = terrain.segments[i]
+        return seg.x0 + cfg.step_down_com_margin if _step_down(terrain, i, cfg) else lowest
+
+    for j in range(n - 1):
+        b_s = np.array([com_bound(i) for i in segs])
+        if (b_s > lowest).any():
+            asm.add([(land[j, 0:1], -1.0), (xi[j][None, :], b_s[None, :])], [0.0])
+    if com_bound(goal_seg) > lowest:
+        asm.add([(land[n - 1, 0:1], -1.0)], [-com_bound(goal_seg)])
     # the final landing must be one the robot can stand up from: bounded speed
     vx_max, vz_max = cfg.final_landing_speed
     asm.add([(vland[n - 1, 0:1], 1.0)], [vx_max])

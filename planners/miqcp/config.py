@@ -48,6 +48,9 @@ class PlannerConfig:
             the settle on the goal can stop the robot within its torque limits.
         step_margin: distance (m) footholds keep from the start of a segment that lies below
             the ground behind it (a step down): the trailing knee clears the edge.
+        step_down_com_margin: distance (m) past such a step-down edge that the CoM lands at
+            (the touchdown onto that segment): the knee, ahead of the hip, then clears the
+            edge too.
         flight_clearance: heights (m) the CoM keeps above the ground it flies over (the
             segments between take-off and landing, and the landing segment's near edge) at
             the matching ``clearance_fractions`` of each flight: room for the tucked, then
@@ -96,6 +99,7 @@ class PlannerConfig:
     edge_margin: float
     step_margin: float
     step_up_margin: float
+    step_down_com_margin: float
     final_landing_speed: tuple[float, float]
     swing_speed: float
     flight_clearance: tuple[float, ...]

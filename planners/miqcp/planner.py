@@ -631,7 +631,12 @@ class MiqcpPlanner:
         footholds = [np.array(start.foothold)]
         for j in range(mdl.n_jumps):
             seg = terrain.segments[segs[j + 1]]
-            x = float(np.clip(feet[j, 0], seg.x0, seg.x1))
+            lo, hi = seg.x0, seg.x1
+            if j == mdl.n_jumps - 1:
+                lo, hi = max(lo, terrain.goal[0]), min(hi, terrain.goal[1])
+            # the rows hold the foothold there; this takes off the solver's tolerance (a final
+            # foothold 2e-16 m short of the goal's start was not "in the goal")
+            x = float(np.clip(feet[j, 0], lo, hi))
             footholds.append(np.array([x, seg.height_at(x)]))
         com, vel = np.array(start.com), np.array(start.com_vel)
         jumps = []
