@@ -199,6 +199,12 @@ class MiqcpPlanner:
         Returns:
             A :class:`Plan`; ``status == "infeasible"`` (no jumps, ``stats["message"]`` saying
             why) when no plan exists. A feasible plan has passed :func:`check_plan`.
+
+        Each worker's first solve is warm-started from its last solution of the previous call
+        (a replan from a nearby state: paper-2's last-jump replans with the paper's rows only
+        0.19 s against 0.40 s cold). The optimum does not depend on it, but where several
+        plans share it, which one is returned can depend on the calls before; the same calls
+        in the same order give the same plans.
         """
         cfg = self.config
         start = start or TouchdownState.at_rest(self.terrain, self._stand_height)
@@ -269,8 +275,6 @@ class MiqcpPlanner:
         ]
         workers = min(cfg.workers, len(open_))
         models = [self.model(n, g0, k) for k in range(workers)]
-        for worker in models:  # no warm start from an earlier call: a plan depends on its
-            worker.solution = None  # inputs only (same-run paper-1/2 and replans: neutral)
         build = 0.0 if built else time.perf_counter() - t_build
         t0 = time.perf_counter()
         best: Plan | None = None
