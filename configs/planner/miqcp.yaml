@@ -34,8 +34,8 @@ clearance_fractions: [0.5, 0.75]  # these shares of each flight; not in the pape
 min_normal_force: 2.0     # N, inner GRF coefficients 1-3 press at least this hard (ours): a GRF
                           # that dips to 0 mid-stance lets the foot lift and slide (seen on paper-2)
 solver: HIGHS             # HIGHS (polygon MILP) | SCIP | GUROBI | CPLEX | MOSEK. Default HIGHS +
-                          # polygon: paper-2 0.70 s vs SCIP polygon 43 s, SCIP quadratic 70 s;
-                          # paper-1 0.25 / 30 / 34 s (one run of benchmarks/planner_speed.py, 2
+                          # polygon: paper-2 0.67 s vs SCIP polygon 44 s, SCIP quadratic 70 s;
+                          # paper-1 0.28 / 11 / 19 s (one run of benchmarks/planner_speed.py, 2
                           # cores). Same optima, but for SCIP polygon on paper-2: its refinement
                           # path ends with the flat-ground plan, 7.196 vs 7.320 N s
 torque_model: polygon     # polygon (MILP, inscribed n-gon) | quadratic (paper's MIQCP)
