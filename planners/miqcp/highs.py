@@ -36,8 +36,8 @@ STATUS = {
 class HighsProgram:
     """One model copy's program, ready for HiGHS: a solve sets the row bounds from θ.
 
-    Each solve uses a new ``highspy.Highs`` (no state carried between solves, so a worker's
-    results do not depend on what it solved before), warm-started from ``start``.
+    Each solve uses a new ``highspy.Highs``: no solver state passes from one solve to the next,
+    only the ``start`` solution the caller hands in (the model's last one).
     """
 
     def __init__(self, data: ProgramData) -> None:

@@ -80,7 +80,7 @@ _REDIRECT = {"lock": threading.Lock(), "depth": 0, "saved": -1}
 
 @contextlib.contextmanager
 def stdout_to_stderr():
-    """C-level solver banners (HiGHS prints one on its first run) go to stderr, so planner
+    """C-level solver banners (HiGHS prints one with its first instance) go to stderr, so planner
     users' stdout (``legjump plan --json``) stays clean: file descriptor 1, which C code
     writes to whatever Python's ``sys.stdout`` is. Nestable and thread-safe: the outermost
     entry redirects it, the last exit restores it."""
