@@ -6,7 +6,8 @@ quadratic); on paper-2, replans on the already-built model from a perturbed movi
 (all jumps) and from the last touchdown of the plan, perturbed (the remaining jump: what the
 closed-loop policy solves after each landing; target 0.1 s); and a
 torque-binding case (τ_max lowered to 6 N m on paper-1) so the cost of the true-torque
-guarantee shows. Build = numpy assembly + cvxpy compile of a new structure (once per worker);
+guarantee shows. Build = numpy assembly of a new structure, and its copy for the second worker
+(plus the cvxpy compile for solvers other than HiGHS);
 solve = the wall time of one ``plan`` call's search (all rounds of all foothold-segment
 sequences, on ``workers`` threads; one row with a single worker), median of ``--repeats``
 calls on the built model. Ratios are

@@ -140,7 +140,8 @@ class ProgramData:
 
 @dataclass
 class BuiltModel:
-    """A compiled structure: the cvxpy problem, θ, and column indices of the named variables.
+    """A built structure: its program, the cvxpy problem, θ, and column indices of the named
+    variables.
 
     ``cols[name]`` are indices into the stacked vector ``x = [binaries, continuous]`` whose
     value after a solve is :meth:`values`.
@@ -350,7 +351,7 @@ def build_model(
     n_jumps: int,
     start_group: int,
 ) -> BuiltModel:
-    """Build (and compile once) the problem for ``n_jumps`` jumps from a segment of
+    """Build the program (and its cvxpy problem) for ``n_jumps`` jumps from a segment of
     ``start_group``'s slope."""
     n = n_jumps
     m, w, g = robot.mass, robot.weight, GRAVITY

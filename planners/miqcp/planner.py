@@ -164,8 +164,9 @@ class MiqcpPlanner:
     # -- models -------------------------------------------------------------------------------
 
     def model(self, n_jumps: int, start_group: int, copy: int = 0) -> BuiltModel:
-        """The built (and compiled) model of this structure, built on first use; ``copy`` > 0
-        are the parallel workers' own copies (a cvxpy problem holds one θ and solution)."""
+        """The built model of this structure, ready for the solver (:func:`solvers.prepare`),
+        built on first use; ``copy`` > 0 are the parallel workers' own copies (a model holds
+        one θ and one solution)."""
         copies = self._models.setdefault((n_jumps, start_group), [])
         while len(copies) <= copy:
             t0 = time.perf_counter()
