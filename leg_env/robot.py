@@ -338,6 +338,16 @@ def torque_ratio(robot: RobotParams, tau: np.ndarray) -> np.ndarray:
     return np.max(np.abs(np.asarray(tau)) / robot.tau_max, axis=-1)
 
 
+def stance_torque_ratio(
+    robot: RobotParams, p: np.ndarray, grf: np.ndarray, slope_rad: float
+) -> np.ndarray:
+    """:func:`torque_ratio` of a stance with the CoM at ``p`` (m, relative to the foot) and
+    the ground pushing ``grf`` (N, world frame) on a surface inclined by ``slope_rad``: IK for
+    the joint angles, then Jᵀ F. Raises like :func:`inverse_kinematics` when out of reach."""
+    q = inverse_kinematics(robot, -np.asarray(p, dtype=float))
+    return torque_ratio(robot, joint_torques(robot, q, grf, slope_rad))
+
+
 def workspace_margin(robot: RobotParams, p: np.ndarray, slope_rad: float) -> np.ndarray:
     """Smallest slack (m, or rad·m for the angle rows) of the paper's (3a)–(3d) at ``p``.
 

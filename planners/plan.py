@@ -20,9 +20,7 @@ from leg_env.action import ActionBounds, JumpAction, load_action_bounds
 from leg_env.robot import (
     GRAVITY,
     RobotParams,
-    inverse_kinematics,
-    joint_torques,
-    torque_ratio,
+    stance_torque_ratio,
     workspace_margin,
 )
 from leg_env.terrain import Terrain
@@ -344,8 +342,7 @@ def check_plan(
             )
             ratio = np.full(len(times), np.nan)
         else:
-            q = inverse_kinematics(robot, -rel)
-            ratio = torque_ratio(robot, joint_torques(robot, q, f, slope))
+            ratio = stance_torque_ratio(robot, rel, f, slope)
             w = float(np.max(ratio))
             worst = max(worst, w)
             if w > 1 + TOL_TORQUE:

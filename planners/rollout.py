@@ -24,9 +24,7 @@ from leg_env.plot import draw_terrain
 from leg_env.robot import (
     RobotParams,
     com_offset,
-    inverse_kinematics,
-    joint_torques,
-    torque_ratio,
+    stance_torque_ratio,
 )
 from leg_env.terrain import Terrain
 from planners.plan import Plan, PlanJump, flight_arc, stance_profile
@@ -179,8 +177,7 @@ def _planned_jump_samples(robot: RobotParams, terrain: Terrain, jump: PlanJump, 
     times = np.arange(0.0, jump.stance_time + 1e-12, dt)
     p, _, f = stance_profile(robot, jump, times)
     rel = p - np.asarray(jump.foothold)
-    q = inverse_kinematics(robot, -rel)
-    ratio = torque_ratio(robot, joint_torques(robot, q, f, terrain.slope_angle(jump.segment)))
+    ratio = stance_torque_ratio(robot, rel, f, terrain.slope_angle(jump.segment))
     arc = flight_arc(jump, np.arange(FLIGHT_DT, jump.flight_time + 1e-12, FLIGHT_DT))
     return times, p, f, ratio, arc
 

@@ -66,9 +66,7 @@ from leg_env.env_config import load_env_config
 from leg_env.robot import (
     GRAVITY,
     RobotParams,
-    inverse_kinematics,
-    joint_torques,
-    torque_ratio,
+    stance_torque_ratio,
     workspace_margin,
 )
 from leg_env.terrain import Terrain
@@ -537,9 +535,7 @@ class MiqcpPlanner:
         there (IK and Jᵀ F: what the dense check tests)."""
         if workspace_margin(self.robot, p, slope) < TOL_REFINE:
             return False
-        q = inverse_kinematics(self.robot, -p)
-        tau = joint_torques(self.robot, q, force, slope)
-        return float(torque_ratio(self.robot, tau)) <= kappa - TOL_REFINE
+        return float(stance_torque_ratio(self.robot, p, force, slope)) <= kappa - TOL_REFINE
 
     def _torque_ok(self, x: np.ndarray, force: np.ndarray, kappa: float) -> bool:
         if self.config.torque_model == "polygon":
@@ -566,11 +562,8 @@ class MiqcpPlanner:
             outside = margin < TOL_REFINE
             ratio = np.zeros(len(times))
             if (~outside).any():
-                q = inverse_kinematics(self.robot, -rel[~outside])
                 slope = self.terrain.slope_angle(jump.segment)
-                ratio[~outside] = torque_ratio(
-                    self.robot, joint_torques(self.robot, q, f[~outside], slope)
-                )
+                ratio[~outside] = stance_torque_ratio(self.robot, rel[~outside], f[~outside], slope)
             over = ratio > 1.0 - TOL_REFINE
             for k in np.flatnonzero(outside | over):
                 phase = times[k] / jump.stance_time * (nc - 1)
