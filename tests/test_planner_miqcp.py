@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from agents.suites import load_suite
-from leg_env.config import ConfigError
+from leg_env.config import ConfigError, config_dir, load_yaml
 from leg_env.robot import inverse_kinematics, joint_torques, torque_ratio
 from leg_env.terrain import Segment, Terrain, load_terrain
 from planners import MiqcpPlanner, TouchdownState, check_plan, load_planner_config
@@ -27,7 +27,7 @@ def paper2(robot):
     return planner, planner.plan()
 
 
-def test_paper2_uses_sloped_stone_and_passes_check(robot, paper2):
+def test_paper2_solves_and_passes_check(robot, paper2):
     planner, plan = paper2
     assert plan.status == "optimal"
     assert plan.final["segment"] == 2
@@ -36,12 +36,44 @@ def test_paper2_uses_sloped_stone_and_passes_check(robot, paper2):
     assert chk.worst_torque_ratio <= 1.0
 
 
-def test_paper2_uses_the_stone(paper2):
-    planner, plan = paper2
+def test_paper2_uses_the_stone_with_the_papers_rows(robot, paper2):
+    """The paper's program (configs/planner/paper-only.yaml) lands on the sloped stone, as in
+    the paper. legjump's rows (swing speed, final landing speed, clearance, steps) make both
+    sequences dearer, the stone's more: by default the leg hops on the flat ground first."""
+    terrain = paper2[0].terrain
+    overrides = load_yaml(config_dir() / "planner" / "paper-only.yaml")
+    plan = MiqcpPlanner(robot, terrain, load_planner_config(overrides=overrides)).plan()
+    assert plan.status == "optimal" and check_plan(plan, robot, terrain).ok
     assert [j.segment for j in plan.jumps] == [0, 1]
-    stone = planner.terrain.segments[1]
+    stone = terrain.segments[1]
     x, z = plan.jumps[1].foothold
     assert stone.x0 < x < stone.x1 and z == pytest.approx(stone.height_at(x))
+    default = paper2[1]
+    assert {j.segment for j in default.jumps} <= {0, 1}  # the start ground or the stone
+
+
+def test_replans_from_perturbed_touchdowns_on_the_stone(robot, paper2):
+    """Touchdowns on the stone ~1 cm and ~5 cm/s off the paper-program plan's: the torque
+    limit binds early in the stance. Refinement candidates get rows of the true torque at
+    their configuration, so these replan; with the cells' X_d bound there (1.5× the true
+    torque at the first one) they were infeasible."""
+    planner = paper2[0]
+    for com, vel in [((0.323, 0.3643), (1.166, -0.718)), ((0.3067, 0.3748), (1.135, -0.757))]:
+        start = TouchdownState((0.58, 0.2225), 1, com, vel)
+        plan = planner.plan(start, n_jumps=1)
+        assert plan.feasible, plan.message
+        assert check_plan(plan, robot, planner.terrain, start=start).ok
+
+
+def test_start_outside_the_workspace_is_infeasible(robot):
+    planner = MiqcpPlanner(robot, load_terrain("flat"))
+    start = TouchdownState((0.0, 0.0), 0, (0.0, 0.45), (0.0, 0.0))  # beyond r_max = 0.36 m
+    plan = planner.plan(start)
+    assert plan.status == "infeasible" and not plan.jumps
+    assert plan.message == (
+        "start: CoM offset (0.0000, 0.4500) m from the foothold is outside the workspace Ω "
+        "(by 0.0900 m)"
+    )
 
 
 def test_replan_from_moving_state_reuses_model(robot, paper2):
@@ -142,9 +174,11 @@ def test_highs_api_solves_the_program_cvxpy_states(robot):
     assert solve(mdl, cfg) == "infeasible" and mdl.solution is None
 
 
-def test_refinement_candidates_are_checked_by_true_torque(robot):
-    """Relax-and-check sends a sample to its exact cells when its (p, F) fails the cells' X_d
-    bound; a refinement candidate only when its true torque fails (X_d is conservative)."""
+def test_refinement_candidates_get_rows_of_the_true_model(robot):
+    """Relax-and-check sends one of the paper's samples to its exact cells when its (p, F)
+    fails the cells' X_d bound; a refinement candidate gets no cells: rows of the true torque
+    at its configuration when that torque exceeds the limit, rows of Ω's boundary when it is
+    outside Ω, and nothing when it meets both (X_d is conservative)."""
     planner = MiqcpPlanner(robot, load_terrain("paper-1"))
     assert planner.plan(n_jumps=2).feasible
     mdl, cfg = planner.model(2, 0), planner.config
@@ -167,15 +201,30 @@ def test_refinement_candidates_are_checked_by_true_torque(robot):
     r = cfg.refinement(2)
     index = {(pt.jump, pt.candidate): i for i, pt in enumerate(mdl.points)}
     sample, candidate = index[(0, r)], index[(0, 1)]
-    values = np.zeros(mdl.data.n_binaries + len(mdl.data.lb))
-    for i in (sample, candidate):
-        values[mdl.cols["p"][i]] = found[0]
-        values[mdl.cols["F"][i]] = found[1]
     n_pts = len(mdl.points)
-    hull = np.zeros(n_pts)
-    hull[[sample, candidate]] = 1.0
-    seq = _Sequence((0,), hull, np.zeros(n_pts), np.ones(n_pts), np.zeros(n_pts))
-    assert planner._failing_points(mdl, values, seq) == [sample]
+
+    def check(p, force):
+        values = np.zeros(mdl.data.n_binaries + len(mdl.data.lb))
+        for i in (sample, candidate):
+            values[mdl.cols["p"][i]] = p
+            values[mdl.cols["F"][i]] = force
+        hull = np.zeros(n_pts)
+        hull[[sample, candidate]] = 1.0
+        seq = _Sequence((0,), hull, np.zeros(n_pts), np.ones(n_pts), np.zeros(n_pts))
+        return planner._check_samples(mdl, values, seq), seq
+
+    p, force = found
+    changed, seq = check(p, force)
+    assert changed and np.flatnonzero(seq.exact).tolist() == [sample] and not seq.cuts
+    changed, seq = check(p, force * 1.02 / 0.99)  # true torque 2 % over the limit
+    (cut,) = seq.cuts
+    assert cut.sample == candidate and cut.column == "F"
+    assert np.max(cut.a @ (force * 1.02 / 0.99)) == pytest.approx(1.02)  # G F = τ / τ_max
+    assert np.max(cut.a @ force) == pytest.approx(0.99)
+    knee = np.array([-0.2, 0.2])  # 4 cm inside the knee-clearance disc (3b), r = 0.24 m
+    changed, seq = check(knee, force * 0.0)
+    (cut,) = [c for c in seq.cuts if c.sample == candidate]
+    assert cut.column == "p" and np.all(cut.a @ knee > cut.b)  # cuts the point off
 
 
 def test_bad_highs_option_is_named(robot):
@@ -265,13 +314,16 @@ def test_torque_binding_refinement_converges_at_low_torque(robot):
 def test_torque_too_weak_is_infeasible_with_reason(robot):
     plan = MiqcpPlanner(_weak(robot, 1.0), load_terrain("flat")).plan(n_jumps=1)
     assert plan.status == "infeasible" and not plan.jumps
-    assert "torque limits" in plan.message
+    assert plan.message.startswith("torque limits: start: CoM offset (0.0000, 0.2500) m")
+    assert plan.message.endswith("needs 1.394 τ_max to carry the weight")
+    plan = MiqcpPlanner(_weak(robot, 1.5), load_terrain("flat")).plan(n_jumps=1)
+    assert plan.status == "infeasible" and "torque limits" in plan.message  # it stands, no jump
 
 
 def test_fewest_jumps_says_why_each_count_failed(robot):
     # the diagnosis runs only once no count has a plan, and names each count's reason
     cfg = load_planner_config(overrides={"max_jumps": 2})
-    plan = MiqcpPlanner(_weak(robot, 1.0), load_terrain("flat"), cfg).plan()
+    plan = MiqcpPlanner(_weak(robot, 1.5), load_terrain("flat"), cfg).plan()
     assert plan.status == "infeasible" and not plan.jumps
     assert plan.message.startswith("no plan with 1 to 2 jumps: 1 jump(s) infeasible: torque")
     assert "; 2 jump(s) infeasible: torque limits" in plan.message

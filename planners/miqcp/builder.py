@@ -15,7 +15,8 @@ compile time grows with the number of parameters), and θ enters only right-hand
   candidates that are not yet used);
 * ``exact_off`` (per sample point): 1 fixes the sample's cell binaries H at 0, leaving only the
   convex hull of the cells (relax-and-check, issue 3 lesson a); 0 restores the exact cell
-  disjunction with its torque rows;
+  disjunction with its torque rows (the paper's ``n_t`` samples and the final touchdown; the
+  refinement candidates have no cells: the planner adds rows of the true Ω and torque there);
 * ``kappa`` (per sample point): torque bound scale κ (1 = τ_max; the quadratic model reads it
   as κ²), lowered only by the dense refinement;
 * ``shrink`` (per sample point, m): the sample's cells shrink by this much (their rows have
@@ -71,9 +72,12 @@ if TYPE_CHECKING:
 SLOPE_DECIMALS = 9
 """Slopes equal to this many decimals (rad) share cells and torque matrices."""
 N_START = 6
+"""θ[0:6] = start_com, start_vel, start_foot."""
+START_SAMPLE = 0
+"""Index of the first stance's touchdown among the sample points: its CoM offset and GRF
+(m g up, the fixed first coefficient) are the start's, so it has no cell rows."""
 STEP_HEIGHT = 0.02
 """m: ground behind a segment this much higher than its start makes a step down."""
-"""θ[0:6] = start_com, start_vel, start_foot."""
 
 
 @dataclass(frozen=True)
@@ -644,8 +648,12 @@ def build_model(
     union = np.concatenate([gr.workspace.vertices for gr in groups])
     box = _box_corners(np.array([-r, -r]), np.array([r, r]))
     fbox = _box_corners(f_lo, f_hi)
+    refinement = cfg.refinement(n)
     for idx, pt in enumerate(points):
+        if idx == START_SAMPLE:
+            continue  # p and F are θ's start state: the planner checks them (Ω, true torque)
         p, force = pts[idx], frc[idx]
+        candidate = pt.jump < n and pt.candidate % refinement != 0
         for grp in pt.groups:
             sel = sel_terms(pt.jump, grp) if pt.jump < n else None
             ws = groups[grp].workspace
@@ -659,6 +667,8 @@ def build_model(
                 terms.append((np.repeat(sel[None, :], nh, 0), m_u[:, None]))
                 rhs = rhs + m_u
             asm.add(terms, rhs, [(np.full(nh, hull_off[idx]), m_box)])
+            if candidate:
+                continue  # Ω and torque: the planner's rows of the true model, added per solve
             # exact disjunction: H fixed at 0 while exact_off = 1
             nd = len(ws.cells)
             h = asm.var(nd, 0.0, 1.0, binary=True)

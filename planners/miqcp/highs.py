@@ -63,9 +63,14 @@ class HighsProgram:
         self._lp = lp
 
     def solve(
-        self, theta: np.ndarray, options: dict, start: np.ndarray | None
+        self,
+        theta: np.ndarray,
+        options: dict,
+        start: np.ndarray | None,
+        cuts: tuple[sp.csr_matrix, np.ndarray] | None = None,
     ) -> tuple[str, float | None, np.ndarray | None]:
-        """Status, objective and column values (None without a feasible solution) at θ."""
+        """Status, objective and column values (None without a feasible solution) at θ, with
+        the extra rows ``cuts`` = (A, u), ``A x <= u``, for this solve only."""
         rhs = self._r + self._b @ theta
         lower = rhs.copy()
         lower[self._n_eq :] = -highspy.kHighsInf
@@ -75,6 +80,13 @@ class HighsProgram:
         for name, value in options.items():  # highs_options are checked by the config
             h.setOptionValue(name, value)
         h.passModel(self._lp)
+        if cuts is not None and cuts[0].shape[0]:
+            a, upper = cuts
+            a = sp.csr_matrix(a)
+            h.addRows(
+                a.shape[0], np.full(a.shape[0], -highspy.kHighsInf), upper, a.nnz,
+                a.indptr.astype(np.int32), a.indices.astype(np.int32), a.data,
+            )  # fmt: skip
         if start is not None:
             sol = highspy.HighsSolution()
             sol.col_value = start

@@ -56,9 +56,10 @@ import logging
 import time
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.sparse as sp
 
 from leg_env.action import ActionBounds, load_action_bounds
 from leg_env.config import to_dict
@@ -66,6 +67,7 @@ from leg_env.env_config import load_env_config
 from leg_env.robot import (
     GRAVITY,
     RobotParams,
+    com_jacobian,
     stance_torque_ratio,
     workspace_margin,
 )
@@ -73,6 +75,7 @@ from leg_env.terrain import Terrain
 from planners.miqcp.builder import (
     N_START,
     SLOPE_DECIMALS,
+    START_SAMPLE,
     BuiltModel,
     build_model,
     make_groups,
@@ -87,6 +90,7 @@ from planners.miqcp.solvers import (
     stdout_to_stderr,
 )
 from planners.miqcp.torque import polygon_rows
+from planners.miqcp.workspace import boundary_rows
 from planners.plan import Plan, PlanJump, TouchdownState, check_plan, stance_profile
 
 _log = logging.getLogger(__name__)
@@ -94,19 +98,38 @@ TOL_CHECK = 1e-7
 """Slack (m, or normalised torque) accepted when testing a sample against a cell."""
 TOL_REFINE = 1e-9
 """Torque-ratio / workspace-margin slack of the dense refinement (stricter than check_plan)."""
+CUT_SLACK = 1e-6
+"""Normalised torque a true-torque row keeps below κ (above the solver's row tolerance, so the
+solution it returns passes the refinement's check at the row's configuration)."""
+
+
+@dataclass(frozen=True)
+class _Cut:
+    """Rows ``a x <= b`` (κ b - CUT_SLACK for torque rows) on one sample's CoM offset p (m)
+    or GRF F (N), added to every solve of the sequence that found them: the refinement's rows
+    of the true model at that sample (torque by IK and Jᵀ F, Ω by its boundary)."""
+
+    sample: int
+    column: str  # "p" or "F"
+    a: np.ndarray
+    b: np.ndarray
 
 
 @dataclass
 class _Sequence:
     """Search state of one foothold-segment sequence (indices into the model's segments):
-    its sample levels (hull, exact), torque scales κ, cell shrinks (m), rounds solved and a
-    lower bound on its final optimum (N s: the last round's optimum)."""
+    its sample levels (hull, exact), torque scales κ, cell shrinks (m), true-torque rows,
+    rounds solved and a lower bound on its final optimum (N s: the last round's optimum).
+
+    The sequence fixes the footholds' segments, so the slope of each sample, and with it
+    each of its cuts, is fixed too."""
 
     segments: tuple[int, ...]
     hull: np.ndarray
     exact: np.ndarray
     kappa: np.ndarray
     shrink: np.ndarray
+    cuts: list[_Cut] = field(default_factory=list)
     rounds: int = 0
     bound: float = -np.inf
 
@@ -212,6 +235,11 @@ class MiqcpPlanner:
         if n_jumps is not None and n_jumps < 1:
             raise ValueError(f"n_jumps must be >= 1, found {n_jumps}")
         counts = [n_jumps] if n_jumps is not None else list(range(1, cfg.max_jumps + 1))
+        if problem := self._start_problem(start):
+            return Plan(
+                "infeasible", cfg.solver, 0.0, 0.0, None, to_dict(self.robot),
+                self.terrain.to_dict(), stats={"mip_gap_tol": cfg.mip_gap, "message": problem},
+            )  # fmt: skip
         total_build = total_solve = 0.0
         failed: list[tuple[Plan, Callable[[], str] | None]] = []
         result: Plan | None = None
@@ -249,6 +277,20 @@ class MiqcpPlanner:
             stats,
         )
 
+    def _start_problem(self, start: TouchdownState) -> str | None:
+        """Why no plan can start at ``start``, or None: its CoM offset must lie in Ω and
+        carry the robot's weight within τ_max (the first GRF coefficient is m g up)."""
+        p = np.subtract(start.com, start.foothold)
+        slope = self.terrain.slope_angle(start.segment)
+        margin = float(workspace_margin(self.robot, p, slope))
+        where = f"start: CoM offset ({p[0]:.4f}, {p[1]:.4f}) m from the foothold"
+        if margin < -TOL_CHECK:
+            return f"{where} is outside the workspace Ω (by {-margin:.4f} m)"
+        ratio = float(stance_torque_ratio(self.robot, p, np.array([0.0, self.robot.weight]), slope))
+        if ratio > 1.0 + TOL_CHECK:
+            return f"torque limits: {where} needs {ratio:.3f} τ_max to carry the weight"
+        return None
+
     def _plan_n(self, start: TouchdownState, n: int) -> tuple[Plan, Callable[[], str] | None]:
         """The optimal plan of ``n`` jumps, and, when there is none because every sequence is
         infeasible, the diagnosis saying why (to call only if that message is wanted)."""
@@ -264,6 +306,7 @@ class MiqcpPlanner:
         # the final touchdown (F = m·g, so only its kinematic cells matter) was the sample
         # failing the first relax-and-check round on every bundled terrain: exact from the start
         exact[-1] = 1.0
+        hull[START_SAMPLE] = exact[START_SAMPLE] = 0.0  # the start's: checked by plan()
         theta = np.zeros(mdl.theta.shape)
         theta[:N_START] = [*start.com, *start.com_vel, *start.foothold]
         theta[mdl.theta_slices["start_segment"]] = np.eye(len(self.terrain.segments))[start.segment]
@@ -340,12 +383,10 @@ class MiqcpPlanner:
         """The plan of a solved round of ``seq``, or None when the check or the dense
         refinement switched on more of its rows (then it needs another round)."""
         values = mdl.values()
-        fails = self._failing_points(mdl, values, seq)
-        if fails:
-            seq.exact[fails] = 1.0
+        if self._check_samples(mdl, values, seq):
             return None
         plan = self._extract(mdl, values, start, 0.0, 0.0, seq.rounds)
-        return None if self._refine(mdl, plan, seq) else plan
+        return None if self._refine(mdl, plan, seq, values) else plan
 
     def _round(
         self,
@@ -361,7 +402,7 @@ class MiqcpPlanner:
         t0 = time.perf_counter()
         seq.rounds += 1
         self._set_theta(mdl, theta, seq)
-        status = solve(mdl, self.config, cutoff)
+        status = solve(mdl, self.config, cutoff, self._cut_rows(mdl, seq))
         if status in ("optimal", "feasible"):
             outcome = f"{status} {mdl.objective:.4f} N s"
         else:
@@ -430,7 +471,7 @@ class MiqcpPlanner:
         self._set_theta(mdl, theta, seq, flights)
         window = seq.bound + max(cfg.repair_window, cfg.mip_gap) * abs(seq.bound)
         limit = window if incumbent is None else min(window, incumbent)
-        status = solve(mdl, cfg, limit)
+        status = solve(mdl, cfg, limit, self._cut_rows(mdl, seq))
         value = mdl.objective
         if status == "optimal" and value < limit:
             return "exact" if value <= seq.bound + cfg.mip_gap * abs(seq.bound) else "feasible"
@@ -487,7 +528,7 @@ class MiqcpPlanner:
         relaxed[mdl.theta_slices["hull_off"]] = 1.0 - hull
         sl = mdl.theta_slices["exact_off"]
         relaxed[sl.start : sl.stop - 1] = 1.0
-        if any(q.exact[:-1].any() for q in closed) and self._feasible(mdl, relaxed):
+        if any(q.exact[:-1].any() or q.cuts for q in closed) and self._feasible(mdl, relaxed):
             return "torque limits or workspace cells"
         relaxed[mdl.theta_slices["kappa"]] = 1e6
         if self._feasible(mdl, relaxed):
@@ -500,6 +541,9 @@ class MiqcpPlanner:
         status = solve(mdl, self.config)
         return status in ("optimal", "feasible")
 
+    def _point_slope(self, mdl: BuiltModel, values: np.ndarray, idx: int) -> float:
+        return mdl.groups[self._point_group(mdl, values, idx)].slope_rad
+
     def _point_group(self, mdl: BuiltModel, values: np.ndarray, idx: int) -> int:
         pt = mdl.points[idx]
         if len(pt.groups) == 1:
@@ -508,34 +552,82 @@ class MiqcpPlanner:
         seg = mdl.segment_ids[int(np.argmax(xi))]
         return self._group_of[round(self.terrain.slope_angle(seg), SLOPE_DECIMALS)]
 
-    def _failing_points(self, mdl: BuiltModel, values, seq: _Sequence) -> list[int]:
+    def _check_samples(self, mdl: BuiltModel, values, seq: _Sequence) -> bool:
+        """Relax-and-check of a solved round. Each used sample of the paper's (the ``n_t``)
+        outside its cells' model (in no cell whose X_d bound it meets) gets its exact cells;
+        each used refinement candidate outside Ω gets rows of Ω's boundary, and one whose true
+        torque exceeds κ true-torque rows, both at its configuration. Returns whether anything
+        was added."""
         hull, exact, kappa = seq.hull, seq.exact, seq.kappa
         p_all = values[mdl.cols["p"]]
         f_all = values[mdl.cols["F"]]
         r = self.config.refinement(mdl.n_jumps)
-        fails = []
+        changed = False
         for idx, pt in enumerate(mdl.points):
-            if hull[idx] == 0 or exact[idx] == 1:
+            if hull[idx] == 0:
                 continue
             grp = mdl.groups[self._point_group(mdl, values, idx)]
+            p, force = p_all[idx], f_all[idx]
             if pt.jump < mdl.n_jumps and pt.candidate % r:  # a refinement candidate
-                ok = self._true_ok(p_all[idx], f_all[idx], grp.slope_rad, kappa[idx])
-            else:
-                ok = False
-                for d in grp.workspace.cell_of(p_all[idx], TOL_CHECK):
-                    ok = self._torque_ok(grp.x[d], f_all[idx], kappa[idx])
-                    if ok:
-                        break
-            if not ok:
-                fails.append(idx)
-        return fails
+                slope = grp.slope_rad
+                if workspace_margin(self.robot, p, slope) < TOL_REFINE:
+                    changed |= self._add_workspace_cut(seq, idx, p, slope, self.config.cell_shrink)
+                elif self._true_ratio(p, force, slope) > kappa[idx] - TOL_REFINE:
+                    changed |= self._add_torque_cut(seq, idx, p, slope)
+            elif exact[idx] == 0 and not any(
+                self._torque_ok(grp.x[d], force, kappa[idx])
+                for d in grp.workspace.cell_of(p, TOL_CHECK)
+            ):
+                exact[idx] = 1.0
+                changed = True
+        return changed
 
-    def _true_ok(self, p: np.ndarray, force: np.ndarray, slope: float, kappa: float) -> bool:
-        """Whether CoM offset ``p`` (m) lies in Ω and GRF ``force`` (N) needs at most κ τ_max
-        there (IK and Jᵀ F: what the dense check tests)."""
+    def _true_ratio(self, p: np.ndarray, force: np.ndarray, slope: float) -> float:
+        """True torque ratio (IK and Jᵀ F) of GRF ``force`` (N) at CoM offset ``p`` (m)."""
+        return float(stance_torque_ratio(self.robot, p, force, slope))
+
+    def _add_torque_cut(self, seq: _Sequence, idx: int, p: np.ndarray, slope: float) -> bool:
+        """True-torque rows ±G F ≤ κ for sample ``idx`` at CoM offset ``p`` (m), G = Jᵀ/τ_max
+        there (IK), unless it has them at that configuration; none outside Ω (the workspace
+        check adds its rows first). Returns whether rows were added."""
         if workspace_margin(self.robot, p, slope) < TOL_REFINE:
             return False
-        return float(stance_torque_ratio(self.robot, p, force, slope)) <= kappa - TOL_REFINE
+        g = com_jacobian(self.robot, p, slope).T / self.robot.tau_max[:, None]
+        a = np.vstack([g, -g])
+        if any(c.sample == idx and c.column == "F" and np.allclose(c.a, a) for c in seq.cuts):
+            return False
+        seq.cuts.append(_Cut(idx, "F", a, np.ones(len(a))))
+        return True
+
+    def _add_workspace_cut(
+        self, seq: _Sequence, idx: int, p: np.ndarray, slope: float, inset: float
+    ) -> bool:
+        """Rows keeping sample ``idx``'s CoM offset ``inset`` (m) inside each row of Ω that
+        ``p`` (m) violates (:func:`planners.miqcp.workspace.boundary_rows`). Returns whether
+        rows were added."""
+        a, b = boundary_rows(self.robot, slope, p, inset)
+        if not len(b):
+            return False
+        seq.cuts.append(_Cut(idx, "p", a, b))
+        return True
+
+    def _cut_rows(self, mdl: BuiltModel, seq: _Sequence) -> tuple[sp.csr_matrix, np.ndarray]:
+        """(A, u) of ``seq``'s cuts over the stacked x (torque rows scaled by κ)."""
+        n_x = mdl.data.n_binaries + len(mdl.data.lb)
+        if not seq.cuts:
+            return sp.csr_matrix((0, n_x)), np.zeros(0)
+        a = np.concatenate([c.a for c in seq.cuts])
+        cols = np.concatenate([np.tile(mdl.cols[c.column][c.sample], (len(c.b), 1)) for c in seq.cuts])
+        upper = np.concatenate(
+            [
+                seq.kappa[c.sample] * c.b - CUT_SLACK if c.column == "F" else c.b
+                for c in seq.cuts
+            ]
+        )
+        matrix = sp.csr_matrix(
+            (a.ravel(), (np.repeat(np.arange(len(a)), 2), cols.ravel())), shape=(len(a), n_x)
+        )
+        return matrix, upper
 
     def _torque_ok(self, x: np.ndarray, force: np.ndarray, kappa: float) -> bool:
         if self.config.torque_model == "polygon":
@@ -543,8 +635,9 @@ class MiqcpPlanner:
             return bool(np.all(c_mat @ force <= c0 * kappa + TOL_CHECK))
         return float(force @ x @ force) <= kappa**2 + TOL_CHECK
 
-    def _refine(self, mdl: BuiltModel, plan: Plan, seq: _Sequence) -> bool:
-        """Dense true-torque and Ω check; enforce or tighten the samples next to violations.
+    def _refine(self, mdl: BuiltModel, plan: Plan, seq: _Sequence, values) -> bool:
+        """Dense true-torque and Ω check of ``plan`` (the round's solution ``values``); enforce
+        or tighten the samples next to violations.
 
         Returns whether anything changed (then the model is re-solved)."""
         cfg = self.config
@@ -552,46 +645,61 @@ class MiqcpPlanner:
         index = {(pt.jump, pt.candidate): i for i, pt in enumerate(mdl.points)}
         changed = False
         hull0, exact0 = seq.hull.copy(), seq.exact.copy()
+        r = cfg.refinement(mdl.n_jumps)
+        candidate = [pt.jump < mdl.n_jumps and pt.candidate % r != 0 for pt in mdl.points]
         excess: dict[int, float] = {}
-        depth: dict[int, float] = {}
+        depth: dict[int, tuple[float, np.ndarray, float]] = {}  # worst (depth, p there, slope)
         for j, jump in enumerate(plan.jumps):
             times = np.linspace(0, jump.stance_time, cfg.dense_check)
             p, _, f = stance_profile(self.robot, jump, times)
             rel = p - np.array(jump.foothold)
-            margin = workspace_margin(self.robot, rel, self.terrain.slope_angle(jump.segment))
+            slope = self.terrain.slope_angle(jump.segment)
+            margin = workspace_margin(self.robot, rel, slope)
             outside = margin < TOL_REFINE
             ratio = np.zeros(len(times))
             if (~outside).any():
-                slope = self.terrain.slope_angle(jump.segment)
                 ratio[~outside] = stance_torque_ratio(self.robot, rel[~outside], f[~outside], slope)
             over = ratio > 1.0 - TOL_REFINE
             for k in np.flatnonzero(outside | over):
                 phase = times[k] / jump.stance_time * (nc - 1)
                 near = sorted({int(np.floor(phase)), int(np.ceil(phase))})
                 near = [index[(j, c)] for c in near if 0 <= c < nc]
-                # one level up per round: unused candidates get their workspace rows, used
-                # ones their exact cells (levels as they were when the round started)
+                near = [i for i in near if i != START_SAMPLE]  # fixed by the start
+                # one level up per round (levels as they were when the round started): unused
+                # candidates get their workspace rows; around a torque excess, used samples get
+                # true-torque rows; outside Ω, their exact cells
                 new_hull = [i for i in near if hull0[i] == 0]
-                new_exact = [i for i in near if exact0[i] == 0]
+                new_exact = [i for i in near if exact0[i] == 0 and not candidate[i]]
                 if new_hull:
                     seq.hull[new_hull] = 1.0
                     changed = True
+                elif over[k]:
+                    for i in near:
+                        excess[i] = max(excess.get(i, 0.0), float(ratio[k]))
                 elif new_exact:
                     seq.exact[new_exact] = 1.0
                     changed = True
                 else:
-                    worst = excess if over[k] else depth
-                    value = float(ratio[k]) if over[k] else TOL_REFINE - float(margin[k])
                     for i in near:
-                        worst[i] = max(worst.get(i, 0.0), value)
-        # exact samples on both sides and still over: X_d bounds the cell's sample points only,
-        # so lower these samples' bound once per round by the worst excess and a margin; still
-        # outside Ω: the path bulges out between the cells, so shrink them by the depth
+                        d = TOL_REFINE - float(margin[k])
+                        if d > depth.get(i, (0.0,))[0]:
+                            depth[i] = (d, rel[k], slope)
+        # used samples next to a torque excess: true-torque rows at each one's configuration
+        # (unless it has them there), with its bound lowered by the worst excess and a margin
+        # (the rows hold at the samples, the excess is between them); used samples still next
+        # to a point outside Ω, where the path bulges out between them: candidates get rows of
+        # the boundary crossed there, that far inside; the paper's samples' cells shrink
+        p_all = values[mdl.cols["p"]]
         for i, worst in excess.items():
+            self._add_torque_cut(seq, i, p_all[i], self._point_slope(mdl, values, i))
             seq.kappa[i] *= cfg.torque_tighten / max(worst, 1.0)
-        for i, worst in depth.items():
-            seq.shrink[i] += worst + cfg.cell_shrink
-        return changed or bool(excess) or bool(depth)
+        for i, (worst, at, slope) in depth.items():
+            if candidate[i]:  # rows of the boundary crossed there, that far inside
+                changed |= self._add_workspace_cut(seq, i, at, slope, worst + cfg.cell_shrink)
+            else:
+                seq.shrink[i] += worst + cfg.cell_shrink
+                changed = True
+        return changed or bool(excess)
 
     # -- results ------------------------------------------------------------------------------
 

@@ -14,6 +14,7 @@ import threading
 
 import cvxpy as cp
 import numpy as np
+import scipy.sparse as sp
 
 from planners.miqcp.builder import BuiltModel
 from planners.miqcp.config import PlannerConfig
@@ -131,8 +132,15 @@ def prepare(mdl: BuiltModel, cfg: PlannerConfig) -> None:
         mdl.problem.get_problem_data(cfg.solver, enforce_dpp=True)
 
 
-def solve(mdl: BuiltModel, cfg: PlannerConfig, cutoff: float | None = None) -> str:
-    """Solve at the model's θ with the config's options; returns ``optimal``, ``feasible``
+def solve(
+    mdl: BuiltModel,
+    cfg: PlannerConfig,
+    cutoff: float | None = None,
+    cuts: tuple[sp.csr_matrix, np.ndarray] | None = None,
+) -> str:
+    """Solve at the model's θ with the config's options and the extra rows ``cuts`` = (A, u),
+    ``A x <= u`` over the stacked x (this solve only; cvxpy's solvers compile the problem
+    again when there are any); returns ``optimal``, ``feasible``
     (inaccurate), ``infeasible``, ``time_limit`` or ``error`` and leaves the objective (N s)
     and column values in ``mdl.objective`` and ``mdl.solution`` (None without a solution).
     Raises with the model size when a solver fails.
@@ -148,11 +156,14 @@ def solve(mdl: BuiltModel, cfg: PlannerConfig, cutoff: float | None = None) -> s
     if cutoff is not None and cfg.solver in CUTOFF_OPTIONS:
         opts[CUTOFF_OPTIONS[cfg.solver]] = cutoff
     problem = mdl.problem
+    if cuts is not None and cuts[0].shape[0] and mdl.highs is None:
+        x = cp.hstack([mdl.x_bin, mdl.x_cont])
+        problem = cp.Problem(problem.objective, [*problem.constraints, cuts[0] @ x <= cuts[1]])
     try:
         with stdout_to_stderr():
             if mdl.highs is not None:
                 status, mdl.objective, mdl.solution = mdl.highs.solve(
-                    mdl.theta.value, opts, mdl.solution
+                    mdl.theta.value, opts, mdl.solution, cuts
                 )
                 return status
             problem.solve(solver=cfg.solver, warm_start=True, **opts)

@@ -101,9 +101,7 @@ def build_workspace(robot: RobotParams, slope_rad: float, n_r: int, n_theta: int
             f"{rho[0]:.3f} m < r_max = {ws.r_max} m"
         )
     angles = slope_rad + off + d_theta * np.arange(n_theta + 1)
-    c, s = math.cos(slope_rad), math.sin(slope_rad)
-    p_c = -robot.knee_sign * robot.links.shank * np.array([c, s])
-    radius = robot.links.thigh + robot.workspace.knee_clearance
+    p_c, radius = knee_disc(robot, slope_rad)
     cells = []
     for i in range(n_r):
         for j in range(n_theta):
@@ -129,6 +127,50 @@ def build_workspace(robot: RobotParams, slope_rad: float, n_r: int, n_theta: int
     hull_a = hull.equations[:, :2]
     hull_b = -hull.equations[:, 2]
     return Workspace(slope_rad, tuple(cells), hull_a, hull_b)
+
+
+def knee_disc(robot: RobotParams, slope_rad: float) -> tuple[np.ndarray, float]:
+    """Centre (m) and radius (m) of the disc (3b) keeps p out of: where the knee would touch
+    the surface, plus the knee clearance (as in :func:`leg_env.robot.workspace_margin`)."""
+    tangent = np.array([math.cos(slope_rad), math.sin(slope_rad)])
+    p_c = -robot.knee_sign * robot.links.shank * tangent
+    return p_c, robot.links.thigh + robot.workspace.knee_clearance
+
+
+def boundary_rows(
+    robot: RobotParams, slope_rad: float, p: np.ndarray, inset: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Rows ``A q <= b`` that keep q ``inset`` (m) inside each row of Ω that ``p`` violates
+    (its value below 0; the rows of :func:`leg_env.robot.workspace_margin`):
+    the half-plane through the row's boundary, tangent where the row is a circle, at the point
+    nearest to ``p``. Exact for the straight rows (3a) and (3d); inside Ω near that point for
+    the discs q must stay out of ((3b), (3c) lower); for the reach circle (3c) upper, the
+    tangent holds the chord within √(2 r_max inset) of the tangent point. Empty inside Ω."""
+    p = np.asarray(p, dtype=float)
+    ws = robot.workspace
+    off = math.radians(ws.theta_offset_deg)
+    p_c, radius = knee_disc(robot, slope_rad)
+
+    def unit(v: np.ndarray) -> np.ndarray:
+        return v / max(float(np.linalg.norm(v)), 1e-12)
+
+    def ray_normal(angle: float) -> np.ndarray:  # left of the ray at ``angle``
+        return np.array([-math.sin(angle), math.cos(angle)])
+
+    u, w = unit(p), unit(p - p_c)
+    # (inward normal n, offset c): the row is n·q >= c, its value n·p - c (m)
+    rows = [
+        (ray_normal(slope_rad), 0.0),  # (3a): above the surface
+        (w, w @ p_c + radius),  # (3b): outside the knee disc
+        (u, ws.r_min),  # (3c) lower
+        (-u, -ws.r_max),  # (3c) upper
+        (ray_normal(slope_rad + off), 0.0),  # (3d) lower
+        (-ray_normal(slope_rad + math.pi - off), 0.0),  # (3d) upper
+    ]
+    out = [(-n, -(c + inset)) for n, c in rows if n @ p - c < 0]
+    if not out:
+        return np.zeros((0, 2)), np.zeros(0)
+    return np.array([a for a, _ in out]), np.array([b for _, b in out])
 
 
 def _ccw(verts: np.ndarray) -> bool:
