@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from leg_env.robot import in_workspace
-from planners.miqcp.workspace import knee_disc, boundary_rows, build_workspace
+from planners.miqcp.workspace import boundary_rows, build_workspace, knee_disc
 
 
 @pytest.mark.parametrize("slope_deg", [0.0, 20.0, 36.87, -15.0])

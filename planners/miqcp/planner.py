@@ -617,12 +617,11 @@ class MiqcpPlanner:
         if not seq.cuts:
             return sp.csr_matrix((0, n_x)), np.zeros(0)
         a = np.concatenate([c.a for c in seq.cuts])
-        cols = np.concatenate([np.tile(mdl.cols[c.column][c.sample], (len(c.b), 1)) for c in seq.cuts])
+        cols = np.concatenate(
+            [np.tile(mdl.cols[c.column][c.sample], (len(c.b), 1)) for c in seq.cuts]
+        )
         upper = np.concatenate(
-            [
-                seq.kappa[c.sample] * c.b - CUT_SLACK if c.column == "F" else c.b
-                for c in seq.cuts
-            ]
+            [seq.kappa[c.sample] * c.b - CUT_SLACK if c.column == "F" else c.b for c in seq.cuts]
         )
         matrix = sp.csr_matrix(
             (a.ravel(), (np.repeat(np.arange(len(a)), 2), cols.ravel())), shape=(len(a), n_x)
