@@ -8,41 +8,46 @@ sequence (the segments of the N - 1 intermediate footholds, fixed through θ) at
    the convex hull of the cells; after each solve every sample is checked to lie in a cell whose
    torque constraint it meets, and the exact disjunction is switched on for those that fail —
    exact, since the reduced model relaxes the full one (issue 3, lesson a). An infeasible
-   relaxation proves the sequence infeasible. The refinement candidates of step 2 are checked
-   against the true torque (IK, Jᵀ F) and Ω instead: the cells' X_d bound is the paper's model
-   at its samples, and between them the constraint is the true torque, so a candidate gets the
-   (conservative) exact cells only where its own true torque fails.
+   relaxation proves the sequence infeasible. The first stance's touchdown sample is the start
+   state itself (CoM offset and the GRF's fixed first coefficient, m g up): it has no rows, and
+   :meth:`MiqcpPlanner.plan` checks it lies in Ω and carries the weight within τ_max.
 2. **dense refinement**: true torques (IK) and Ω are checked at ``dense_check`` instants per
-   stance; a violation switches on the neighbouring candidate samples (first their hull rows,
-   then their exact cells). Where both are exact already, a torque violation lowers those
-   samples' torque bound by ``torque_tighten`` (the X_d bound holds at the cell's sample points
-   only) and a CoM path that bulges out of Ω between the two cells shrinks them by the depth
-   and ``cell_shrink``. So a returned plan never exceeds τ_max nor leaves Ω; when the tightened
-   model becomes infeasible the status is ``infeasible`` with a message naming the torque limit.
+   stance. The samples between the ``n_t`` (refinement candidates, off at first) are not the
+   paper's model: a violation switches on the neighbouring candidates' hull rows, and a used
+   candidate that leaves Ω or exceeds the limit gets **rows of the true model at its
+   configuration** — the boundary of the Ω rows it crosses (a tangent of a circle, the line of
+   a straight row) and the true torque ±Jᵀ(p) F / τ_max ≤ κ with J by IK there. The cells' X_d
+   bound is far more conservative than the true torque between the cells' sample points (1.5×
+   it early in a paper-2 stance), and made perturbed replans infeasible; the rows hold where
+   they were made, and the next round's check adds rows where the solution moved. Where a
+   violation lies between used samples, their bound κ is lowered by ``torque_tighten`` (the
+   rows hold at the samples only) and, outside Ω, the boundary rows (candidates) or the cells
+   (the paper's samples) move in by the depth and ``cell_shrink``. So a returned plan never
+   exceeds τ_max nor leaves Ω; when the tightened model becomes infeasible the status is
+   ``infeasible`` with a message naming the torque limit or Ω.
    Where a check adds rows, the next round is first solved as a **repair**: at the flight
    times of the last solution (fixed through θ), a small MILP in the cell binaries. Rows only
    raise the optimum, so a repair within ``mip_gap`` of the last optimum is the next round's
-   optimum (paper-2: 3 of its 7 rounds); one within ``repair_window`` is a plan that can become
-   the incumbent early; otherwise the full round follows.
+   optimum; one within ``repair_window`` is a plan that can become the incumbent early;
+   otherwise the full round follows.
 3. the plan is rebuilt by forward integration and must pass :func:`planners.plan.check_plan`.
 
 **Search over sequences** (issue 3, lesson d): each sequence refines its own samples, and a
-round's optimum bounds that sequence's final optimum from below (rounds only add rows). The
-open sequences whose bound is within ``sequence_window`` of the lowest take turns, fewest
-rounds first, each solve with the incumbent's objective as the solver's cutoff; a sequence
-whose bound reaches the incumbent is pruned. Taking turns lets the sequence that is cheapest
-to finish set the cutoff: on paper-2 the flat-ground sequence's hard round takes 3.1 s alone
-and 0.5 s once the stone's plan is known. ``workers`` rounds are solved at once on threads
+round's optimum bounds that sequence's final optimum from below (rounds only add rows). The open
+sequences whose bound is within ``sequence_window`` of the lowest take turns, fewest rounds
+first, each solve with the incumbent's objective as the solver's cutoff; a sequence whose bound
+reaches the incumbent is pruned. Taking turns lets the sequence that is cheapest to finish set
+the cutoff for the harder rounds of the others. ``workers`` rounds are solved at once on threads
 (each worker has its own copy of the model; HiGHS releases the GIL), in batches taken in the
-order chosen, each round with its repairs on its worker, so the search does not depend on
-which solve ends first. The result is the optimum over all sequences, each with the
-refinement its own plan needs. That refinement depends on the solutions met on the way (which of
-equal optima the solver returns decides where the dense check adds samples), so the result is
-optimal for the program its refinement ended with, not a lower bound over every refinement:
-on paper-2, an encoding of the flight-time choice with the same optima per round (binaries for
-T > t_m) refines the flat-ground sequence elsewhere and ends with a 7.196 N s plan on it, against
-7.320 N s on the stone here; both pass the dense check. Progress (each round and repair, each
-new incumbent) goes to the ``planners.miqcp.planner`` logger at INFO level.
+order chosen, each round with its repairs on its worker, so the search does not depend on which
+solve ends first. The result is the optimum over all sequences, each with the refinement its own
+plan needs. That refinement depends on the solutions met on the way (which of equal optima the
+solver returns decides where the dense check adds rows), so the result is optimal for the
+program its refinement ended with, not a lower bound over every refinement: on paper-2 the flat-
+ground sequence ends with 7.300 N s here, and other refinement paths (an encoding of the flight-
+time choice with binaries for T > t_m, with the cells' X_d bound at the candidates) ended with
+7.196 N s on it; all pass the dense check. Progress (each round and repair, each new incumbent)
+goes to the ``planners.miqcp.planner`` logger at INFO level.
 
 Models are built once per (N, start slope) and re-solved with a new θ (touchdown state,
 switches, torque scales, sequence): replanning from a moving state does not rebuild.
@@ -370,7 +375,7 @@ class MiqcpPlanner:
                         _log.info("%d jump(s): incumbent %.4f N s", n, best.objective)
         if best is None:
             plan, _ = stop("infeasible", f"{n} jump(s) infeasible")
-            return plan, functools.partial(self._why_infeasible, mdl, theta, hull, closed)
+            return plan, functools.partial(self._why_infeasible, mdl, theta, hull, exact, closed)
         stats = dict(best.stats, rounds=rounds, repairs=repairs, sequences=n_seg ** (n - 1))
         stats["pruned"] = pruned
         stats["workers"] = workers
@@ -509,11 +514,13 @@ class MiqcpPlanner:
         theta[sl["flight_off"]] = lam_off.ravel()
         mdl.theta.value = theta.copy()  # cvxpy keeps the array: no sharing between workers
 
-    def _why_infeasible(self, mdl: BuiltModel, theta, hull, closed: list[_Sequence]) -> str:
+    def _why_infeasible(self, mdl: BuiltModel, theta, hull, exact, closed: list[_Sequence]) -> str:
         """Diagnosis when every foothold-segment sequence came out infeasible, by re-solving
-        relaxed versions of the model with every sequence allowed: with every cell disjunction
-        but the final touchdown's relaxed to the hull (feasible: the cells or their torque rows
-        are the reason), then also with the torque bound lifted (κ = 10⁶; feasible: the torque
+        relaxed versions of the model with every sequence allowed (``hull`` and ``exact``: the
+        sample levels each sequence started with): with every cell disjunction but the final
+        touchdown's relaxed to the hull and without the refinement's rows
+        (feasible: the cells with their torque rows, or the rows of the true torque and Ω, are
+        the reason), then also with the torque bound lifted (κ = 10⁶; feasible: the torque
         limit, not the kinematics, is the reason)."""
         kappa = min(float(q.kappa.min()) for q in closed)
         if kappa < 1.0:
@@ -528,8 +535,15 @@ class MiqcpPlanner:
         relaxed[mdl.theta_slices["hull_off"]] = 1.0 - hull
         sl = mdl.theta_slices["exact_off"]
         relaxed[sl.start : sl.stop - 1] = 1.0
-        if any(q.exact[:-1].any() or q.cuts for q in closed) and self._feasible(mdl, relaxed):
-            return "torque limits or workspace cells"
+        cells = any((q.exact > exact).any() for q in closed)  # exact cells the search added
+        added = {c.column for q in closed for c in q.cuts}
+        reasons = [
+            name
+            for name, found in (("torque limits", "F" in added), ("the workspace Ω", "p" in added))
+            if found or cells
+        ]
+        if reasons and self._feasible(mdl, relaxed):
+            return " or ".join(reasons)
         relaxed[mdl.theta_slices["kappa"]] = 1e6
         if self._feasible(mdl, relaxed):
             return "torque limits (even standing at the landing needs more than τ_max)"
