@@ -5,9 +5,10 @@ n_theta: 5                # angular cells of the workspace
 sdp_points: 0             # sample points per cell for X_d; 0 = the cell's vertices (paper)
 n_t: 3                    # CoM/GRF samples per stance (paper's N_t), at equal phases incl. ends
 refine_factor: 4          # candidate samples per interval between two N_t samples (refinement;
-                          # 8 made every round slower: paper-2 2.4 vs 1.7 s, τ=6 N m 3.2 vs 1.4 s)
+                          # 8: paper-2 0.62 vs 0.56-0.60 s, τ=6 N m 0.24 vs 0.26 s, one run)
 refine_factor_one_jump: 8 # the same for 1-jump plans (replans after each landing), whose model is
-                          # small: paper-2's last-jump replans 0.07 s (8) vs 0.10 s (4), median
+                          # small: 21 perturbed last-jump replans on paper-2's stone, median
+                          # 0.042 s (8) vs 0.058 s (4) vs 0.045 s (16)
 dense_check: 201          # instants per stance where true torques and workspace are checked
                           # (as many as check_plan uses, so a refined plan always passes it)
 flight_time_step: 0.02    # s, flight-time grid (exact flight: McCormick of v*T at grid points;
@@ -42,19 +43,19 @@ torque_model: polygon     # polygon (MILP, inscribed n-gon) | quadratic (paper's
 polygon_sides: 16         # sides of the n-gon inscribed in each torque ellipse
 relax_cells_min_jumps: 2  # relax-and-check of the cell disjunction (issue 3, lesson a) for plans
                           # of at least this many jumps; shorter ones use the exact cells from the
-                          # start (1-jump replans on paper-2: median 0.088 vs 0.101 s, max 0.15
-                          # vs 0.32 s, same optima)
+                          # start (21 perturbed 1-jump replans on paper-2's stone: median 0.042
+                          # vs 0.055 s, max 0.18 vs 0.20 s, same optima)
 max_rounds: 30            # relax-and-check / refinement rounds before giving up
 torque_tighten: 0.97      # factor on a sample's torque bound when its true torque is violated
 cell_shrink: 0.001        # m, beyond the violation depth, cells shrink where Ω is left between
                           # two exact samples
 workers: 2                # threads solving foothold-segment sequences in parallel
 sequence_window: 0.05     # foothold-segment sequences within this share of the lowest bound take
-                          # turns (paper-2: 1.7 s; best bound first, 0: 5.1 s, as the flat-ground
-                          # sequence's hard round then runs before the stone's plan cuts it off;
-                          # all take turns, 1: paper-2 1.7 s, τ=6 N m 1.65 vs 1.4 s)
+                          # turns (one run: best bound first, 0: paper-2 0.54 vs 0.56 s, τ=6 N m
+                          # 0.36 vs 0.26 s; all take turns, 1: 0.60 s and 0.28 s)
 repair: true              # a round whose checks add rows is first re-solved at its flight times
-                          # (only the cell binaries free): paper-2 1.1 vs 1.7 s, τ=6 N m 0.7 vs 1.4 s
+                          # (only the cell binaries free): paper-2 0.56 vs 1.61 s, τ=6 N m 0.26 vs
+                          # 1.29 s (one run)
 repair_window: 0.01       # ... looking for a plan within this share above the round's optimum
                           # (within the MIP gap it is the next round's optimum; above it, a plan
                           # that can be the incumbent)
