@@ -10,7 +10,7 @@ guarantee shows. Build = numpy assembly of a new structure, and its copy for the
 (plus the cvxpy compile for solvers other than HiGHS);
 solve = the wall time of one ``plan`` call's search (all rounds of all foothold-segment
 sequences, on ``workers`` threads; one row with a single worker), median of ``--repeats``
-calls on the built model. Ratios are
+calls on the built model (replans: over the feasible ones; "plans" counts them). Ratios are
 against the paper's 0.71 s (paper-1) and 0.9 s (paper-2) with CPLEX on a desktop, and the
 issue's 0.25 s target (0.1 s for replans). Prints a markdown table and writes
 ``benchmarks/results/planner_speed.json``.
@@ -82,67 +82,77 @@ def run_case(robot, terrain_name, overrides, repeats, label, n_jumps=2):
     return row, planner, first
 
 
-def midsequence_case(robot, planner, plan, repeats, label, seed=0):
+def _replans(robot, planner, starts, n_jumps):
+    """Plan from each start on the built model: solve times of the feasible plans, the count
+    of feasible plans, whether all of them pass check_plan, and every status."""
+    times, statuses, ok = [], [], True
+    for start in starts:
+        p = planner.plan(start, n_jumps=n_jumps)
+        statuses.append(p.status)
+        if p.feasible:
+            times.append(p.solve_time_s)
+            ok &= check_plan(p, robot, planner.terrain, start=start).ok
+    return times, statuses, ok
+
+
+def _replan_row(label, planner, times, statuses, ok, build_s):
+    median = statistics.median(times) if times else None
+    return {
+        "case": label,
+        "terrain": planner.terrain.name,
+        "solver": planner.config.solver,
+        "torque_model": planner.config.torque_model,
+        "build_s": build_s,
+        "solve_s_median": median,
+        "solve_s_all": times,
+        "solve_s_max": max(times, default=None),
+        "plans": f"{len(times)}/{len(statuses)}",
+        "statuses": statuses,
+        "check_ok": ok,
+        "ratio_vs_target": None if median is None else median / REPLAN_TARGET_S,
+    }
+
+
+def midsequence_case(robot, planner, plan, replans, label, seed=0):
     """Replan the remaining jumps from the last stance's touchdown, perturbed (seeded) by
     ~1 cm and ~5 cm/s as a measured touchdown would be: what the closed-loop policy does after
-    every landing. The first call builds the structure (fewer jumps, that segment's slope);
-    the median is over the re-solves on the built model."""
+    every landing. A first call builds the structure (fewer jumps, that segment's slope); the
+    median is over the feasible replans (some perturbed touchdowns leave Ω, or cannot be
+    caught inside it: infeasible, and fast)."""
     last = len(plan.jumps) - 1
     jump = plan.jumps[last]
     rng = np.random.default_rng(seed)
-    times, builds, ok, statuses = [], [], True, []
-    for _ in range(repeats + 1):
+    starts = []
+    for _ in range(replans + 1):
         d = rng.normal(size=4) * [0.01, 0.01, 0.05, 0.05]
         com = (jump.com_touchdown[0] + d[0], jump.com_touchdown[1] + d[1])
         vel = (jump.vel_touchdown[0] + d[2], jump.vel_touchdown[1] + d[3])
-        start = TouchdownState(jump.foothold, jump.segment, com, vel)
-        p = planner.plan(start, n_jumps=len(plan.jumps) - last)
-        statuses.append(p.status)
-        builds.append(p.build_time_s)
-        times.append(p.solve_time_s)
-        if p.feasible:
-            ok &= check_plan(p, robot, planner.terrain, start=start).ok
-    return {
-        "case": f"{label}: replan from touchdown {last} ({len(plan.jumps) - last} jump left)",
-        "terrain": planner.terrain.name,
-        "solver": planner.config.solver,
-        "torque_model": planner.config.torque_model,
-        "build_s": builds[0],
-        "solve_s_median": statistics.median(times[1:]),
-        "solve_s_all": times,
-        "statuses": statuses,
-        "check_ok": ok,
-        "ratio_vs_target": statistics.median(times[1:]) / REPLAN_TARGET_S,
-    }
+        starts.append(TouchdownState(jump.foothold, jump.segment, com, vel))
+    left = len(plan.jumps) - last
+    build = planner.plan(starts[0], n_jumps=left).build_time_s
+    times, statuses, ok = _replans(robot, planner, starts[1:], left)
+    label = f"{label}: replan from touchdown {last} ({left} jump left)"
+    return _replan_row(label, planner, times, statuses, ok, build)
 
 
-def replan_case(robot, planner, plan, repeats, label):
+def replan_case(robot, planner, plan, replans, label):
+    """Replan all jumps from the first touchdown moved by 1, 2, … cm forward, 1 cm down and
+    moving at 0, 5, … cm/s: replanning from a moving state on the built model."""
     j0 = plan.jumps[0]
-    times, builds, ok = [], [], True
-    for i in range(repeats):
-        dx = 0.01 * (i + 1)
-        start = TouchdownState(j0.foothold, j0.segment, (j0.com_touchdown[0] + dx,
-                               j0.com_touchdown[1] - 0.01), (0.05 * i, 0.0))  # fmt: skip
-        p = planner.plan(start, n_jumps=len(plan.jumps))
-        times.append(p.solve_time_s)
-        builds.append(p.build_time_s)
-        ok &= p.feasible and check_plan(p, robot, planner.terrain, start=start).ok
-    return {
-        "case": f"{label}: replan, perturbed moving start (all jumps)",
-        "terrain": planner.terrain.name,
-        "solver": planner.config.solver,
-        "torque_model": planner.config.torque_model,
-        "build_s": max(builds),
-        "solve_s_median": statistics.median(times),
-        "solve_s_all": times,
-        "check_ok": ok,
-        "ratio_vs_target": statistics.median(times) / REPLAN_TARGET_S,
-    }
+    starts = [
+        TouchdownState(j0.foothold, j0.segment, (j0.com_touchdown[0] + 0.01 * (i + 1),
+                       j0.com_touchdown[1] - 0.01), (0.05 * i, 0.0))
+        for i in range(replans)
+    ]  # fmt: skip
+    times, statuses, ok = _replans(robot, planner, starts, len(plan.jumps))
+    label = f"{label}: replan, perturbed moving start (all jumps)"
+    return _replan_row(label, planner, times, statuses, ok, 0.0)
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--replans", type=int, default=20, help="perturbed touchdowns per replan case")
     ap.add_argument("--no-scip-quadratic", action="store_true", help="skip the slow SCIP MIQCP")
     ap.add_argument("--no-scip", action="store_true", help="skip SCIP altogether")
     args = ap.parse_args()
@@ -166,7 +176,7 @@ def main() -> None:
             print(f"{label:24s} {name}: solve {row['solve_s_median']:.3f} s", flush=True)
             if name == "paper-2" and ov.get("solver", "HIGHS") == "HIGHS" and "workers" not in ov:
                 rows.append(replan_case(robot, planner, plan, args.repeats, label))
-                rows.append(midsequence_case(robot, planner, plan, args.repeats, label))
+                rows.append(midsequence_case(robot, planner, plan, args.replans, label))
     weak = dataclasses.replace(
         robot, torque_limit=dataclasses.replace(robot.torque_limit, hip=6.0, knee=6.0)
     )
@@ -174,8 +184,8 @@ def main() -> None:
     rows.append(row)
     lines = [
         "| case | terrain | build s | solve s (median) | ÷ paper | ÷ target | objective N s "
-        "| segments | rounds | workers | worst τ ratio |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        "| segments | rounds | workers | worst τ ratio | plans | max s |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for r in rows:
 
@@ -186,7 +196,8 @@ def main() -> None:
             f"| {r['case']} | {r['terrain']} | {f('build_s')} | {f('solve_s_median')} | "
             f"{f('ratio_vs_paper', '{:.2f}')} | {f('ratio_vs_target', '{:.2f}')} | "
             f"{f('objective', '{:.4f}')} | {r.get('segments', '–')} | {r.get('rounds', '–')} | "
-            f"{r.get('workers', '–')} | {f('worst_torque_ratio', '{:.3f}')} |"
+            f"{r.get('workers', '–')} | {f('worst_torque_ratio', '{:.3f}')} | "
+            f"{r.get('plans', '–')} | {f('solve_s_max')} |"
         )
     table = "\n".join(lines)
     print(table)
