@@ -35,10 +35,10 @@ clearance_fractions: [0.5, 0.75]  # these shares of each flight; not in the pape
 min_normal_force: 2.0     # N, inner GRF coefficients 1-3 press at least this hard (ours): a GRF
                           # that dips to 0 mid-stance lets the foot lift and slide (seen on paper-2)
 solver: HIGHS             # HIGHS (polygon MILP) | SCIP | GUROBI | CPLEX | MOSEK. Default HIGHS +
-                          # polygon: paper-2 0.67 s vs SCIP polygon 44 s, SCIP quadratic 70 s;
-                          # paper-1 0.28 / 11 / 19 s (one run of benchmarks/planner_speed.py, 2
-                          # cores). Same optima, but for SCIP polygon on paper-2: its refinement
-                          # path ends with the flat-ground plan, 7.196 vs 7.320 N s
+                          # polygon: paper-2 0.51 s vs SCIP polygon 31 s, SCIP quadratic 25 s;
+                          # paper-1 0.21 / 9.1 / 12.8 s (one run of benchmarks/planner_speed.py, 2
+                          # cores). paper-1: the same optima; paper-2: the refinement paths end
+                          # apart, all on flat ground: 7.300 (HiGHS), 7.192, 7.189 N s (SCIP)
 torque_model: polygon     # polygon (MILP, inscribed n-gon) | quadratic (paper's MIQCP)
 polygon_sides: 16         # sides of the n-gon inscribed in each torque ellipse
 relax_cells_min_jumps: 2  # relax-and-check of the cell disjunction (issue 3, lesson a) for plans
