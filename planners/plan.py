@@ -133,8 +133,9 @@ class Plan:
         stats: solve statistics: ``mip_gap_tol``, ``n_variables``, ``n_binaries``,
             ``n_constraints``, ``rounds`` (solver calls), ``repairs`` (of them, solves at
             fixed flight times), ``sequences`` (foothold-segment sequences), ``pruned`` (of
-            them, cut off by a bound), ``workers``, ``worst_torque_ratio``, ``message`` (why
-            infeasible, when known).
+            them, cut off by a bound), ``workers``, ``worst_torque_ratio``,
+            ``refinement_rows`` (rows of the true torque and Ω the refinement added to the
+            plan's sequence), ``message`` (why infeasible, when known).
     """
 
     status: str

@@ -62,7 +62,21 @@ def test_replans_from_perturbed_touchdowns_on_the_stone(robot, paper2):
         start = TouchdownState((0.58, 0.2225), 1, com, vel)
         plan = planner.plan(start, n_jumps=1)
         assert plan.feasible, plan.message
+        assert plan.stats["refinement_rows"] > 0
         assert check_plan(plan, robot, planner.terrain, start=start).ok
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("torque_model", ["polygon", "quadratic"])
+def test_true_model_rows_reach_scip_through_cvxpy(robot, paper2, torque_model):
+    """The refinement's rows go to cvxpy's solvers too: SCIP replans from a perturbed
+    touchdown on the stone (where the torque limit binds) with them, and its plan passes."""
+    cfg = load_planner_config(overrides={"solver": "SCIP", "torque_model": torque_model})
+    planner = MiqcpPlanner(robot, paper2[0].terrain, cfg)
+    start = TouchdownState((0.58, 0.2225), 1, (0.323, 0.3643), (1.166, -0.718))
+    plan = planner.plan(start, n_jumps=1)
+    assert plan.feasible and plan.stats["refinement_rows"] > 0
+    assert check_plan(plan, robot, planner.terrain, start=start).ok
 
 
 def test_start_outside_the_workspace_is_infeasible(robot):

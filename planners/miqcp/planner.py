@@ -370,7 +370,11 @@ class MiqcpPlanner:
                     if final:  # the sequence's optimum: it is done
                         open_.remove(seq)
                     if best is None or plan.objective < best.objective:
-                        stats = dict(plan.stats, worst_torque_ratio=chk.worst_torque_ratio)
+                        stats = dict(
+                            plan.stats,
+                            worst_torque_ratio=chk.worst_torque_ratio,
+                            refinement_rows=sum(len(c.b) for c in seq.cuts),
+                        )
                         best = Plan(**{**plan.__dict__, "stats": stats})
                         _log.info("%d jump(s): incumbent %.4f N s", n, best.objective)
         if best is None:
