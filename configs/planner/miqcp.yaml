@@ -46,9 +46,11 @@ relax_cells_min_jumps: 2  # relax-and-check of the cell disjunction (issue 3, le
                           # start (21 perturbed 1-jump replans on paper-2's stone: median 0.042
                           # vs 0.055 s, max 0.18 vs 0.20 s, same optima)
 max_rounds: 30            # relax-and-check / refinement rounds before giving up
-torque_tighten: 0.97      # factor on a sample's torque bound when its true torque is violated
-cell_shrink: 0.001        # m, beyond the violation depth, cells shrink where Ω is left between
-                          # two exact samples
+torque_tighten: 0.97      # factor on the torque bound of used samples next to an instant whose
+                          # true torque is violated
+cell_shrink: 0.001        # m inside Ω a refinement candidate's rows of Ω's boundary keep it, and
+                          # beyond the violation depth, where Ω is left between two used samples,
+                          # their cells shrink or boundary rows move in
 workers: 2                # threads solving foothold-segment sequences in parallel
 sequence_window: 0.05     # foothold-segment sequences within this share of the lowest bound take
                           # turns (one run: best bound first, 0: paper-2 0.54 vs 0.56 s, τ=6 N m

@@ -66,10 +66,12 @@ class PlannerConfig:
             cells first and restore the exact cell disjunction only where a sample fails the
             check (exact, faster there); shorter plans use the exact cells from the start.
         max_rounds: cap on relax-and-check and refinement rounds per foothold-segment sequence.
-        torque_tighten: factor on the torque bound when a dense violation is found at an
-            instant whose nearest candidate sample is already enforced.
-        cell_shrink: m added to the depth of a dense workspace violation between two exact
-            samples when their cells are shrunk by it.
+        torque_tighten: factor on the torque bound of the used samples next to an instant
+            whose true torque exceeds the limit.
+        cell_shrink: m inside Ω that a refinement candidate's rows of Ω's boundary keep it;
+            and m added to the depth of a dense workspace violation between used samples, by
+            which their cells shrink (the paper's samples) or their boundary rows move in
+            (candidates).
         workers: threads solving foothold-segment sequences in parallel, each with its own copy
             of the model (HiGHS releases the GIL while it solves).
         sequence_window: the open foothold-segment sequences whose lower bound is within this
