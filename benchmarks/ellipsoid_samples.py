@@ -7,8 +7,11 @@ N_n sample points (the vertices, then interior points of :func:`sample_cell`); t
 more points = safer between the points). Conservativeness: for the vertex-only X_d, the largest
 TRUE torque ratio max_i |τ_i|/τ_max,i over random points inside each cell and forces F on the
 ellipse boundary FᵀX_dF = 1 (> 1 means the bound is not safe everywhere in the cell, which is
-why the planner re-checks true torques densely). Prints a markdown table and writes
-``benchmarks/results/ellipsoid_samples.json`` and ``ellipsoid_samples.png``.
+why the planner re-checks true torques densely), and the median and least of that ratio: the
+share of the leg's true torque capacity that the bound lets a GRF use (the ellipse bounds the
+2-norm of the torques over the cell's vertices, the limit is per joint; the least share is why
+the planner's refinement uses true-torque rows between the paper's samples). Prints a markdown
+table and writes ``benchmarks/results/ellipsoid_samples.json`` and ``ellipsoid_samples.png``.
 
     python benchmarks/ellipsoid_samples.py
 """
@@ -62,12 +65,15 @@ def main() -> None:
     x0 = solve_bounding_matrices(robot, ws, 0)
     ang = np.linspace(0, 2 * np.pi, 181)[:-1]
     u = np.stack([np.cos(ang), np.sin(ang)], axis=1)
-    worst = []
+    worst, median, least = [], [], []
     for x, cell in zip(x0, ws.cells):
         forces = np.linalg.solve(np.linalg.cholesky(x).T, u.T).T  # FᵀXF = 1
         g = normalized_jacobians(robot, inside_points(cell, 400, rng), ws.slope_rad)  # (n, 2, 2)
         tau = np.einsum("nij,fi->nfj", g, forces)  # normalised torques
-        worst.append(float(np.abs(tau).max()))
+        ratio = np.abs(tau).max(axis=2)  # true torque ratio per (point, force)
+        worst.append(float(ratio.max()))
+        median.append(float(np.median(ratio)))
+        least.append(float(ratio.min()))
     lines = ["| N_n | mean area / vertex-only | min | max | SDP s (all cells) |",
              "| --- | --- | --- | --- | --- |"]  # fmt: skip
     for n in SAMPLES:
@@ -78,12 +84,16 @@ def main() -> None:
         )
     lines += [
         "",
-        "| cell | worst true torque ratio inside, F on the X_d boundary |",
-        "| --- | --- |",
+        "| cell | true torque ratio inside, F on the X_d boundary: worst | median | least |",
+        "| --- | --- | --- | --- |",
     ]
-    lines += [f"| {d} | {w:.3f} |" for d, w in enumerate(worst)]
+    lines += [
+        f"| {d} | {w:.3f} | {m:.3f} | {lo:.3f} |"
+        for d, (w, m, lo) in enumerate(zip(worst, median, least, strict=True))
+    ]
     lines.append(
-        f"\nworst over all cells: {max(worst):.3f} (1 = the bound is exact at the worst point)"
+        f"\nworst over all cells: {max(worst):.3f} (1 = the bound is exact at the worst point); "
+        f"least: {min(least):.3f} (the share of the true capacity the bound allows there)"
     )
     table = "\n".join(lines)
     print(table)
@@ -96,16 +106,19 @@ def main() -> None:
     a1.set_ylabel("ellipse area / vertex-only area")
     a1.set_title("bounding ellipse area (paper Fig. 4)")
     a1.legend()
-    a2.bar(range(len(worst)), worst)
+    a2.bar(range(len(worst)), worst, label="worst")
+    a2.bar(range(len(least)), least, label="least")
     a2.axhline(1.0, color="k", lw=0.8)
     a2.set_xlabel("cell d")
-    a2.set_ylabel("max true |τ|/τ_max inside the cell")
+    a2.set_ylabel("true |τ|/τ_max inside the cell")
+    a2.legend()
     a2.set_title("vertex-only X_d: F on FᵀX_dF = 1")
     fig.tight_layout()
     OUT.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(OUT.with_suffix(".png"), dpi=90)
     OUT.write_text(json.dumps({"samples": SAMPLES, "relative_area": rel, "sdp_s": times,
-                               "worst_inside_ratio": worst, "table": table}, indent=1))  # fmt: skip
+                               "worst_inside_ratio": worst, "median_inside_ratio": median,
+                               "least_inside_ratio": least, "table": table}, indent=1))  # fmt: skip
     print(f"wrote {OUT} and {OUT.with_suffix('.png')}")
 
 
