@@ -5,7 +5,7 @@ import pytest
 
 from agents.suites import load_suite
 from leg_env.config import ConfigError, config_dir, load_yaml
-from leg_env.robot import inverse_kinematics, joint_torques, torque_ratio
+from leg_env.robot import inverse_kinematics, joint_torques, torque_ratio, workspace_margin
 from leg_env.terrain import Segment, Terrain, load_terrain
 from planners import MiqcpPlanner, TouchdownState, check_plan, load_planner_config
 from planners.miqcp.planner import _Sequence
@@ -30,6 +30,7 @@ def paper2(robot):
 def test_paper2_solves_and_passes_check(robot, paper2):
     planner, plan = paper2
     assert plan.status == "optimal"
+    assert plan.stats["refinement_rows"] > 0  # the dense check added rows of the true model
     assert plan.final["segment"] == 2
     chk = check_plan(plan, robot, planner.terrain)
     assert chk.ok, chk.violations
@@ -76,6 +77,19 @@ def test_true_model_rows_reach_scip_through_cvxpy(robot, paper2, torque_model):
     start = TouchdownState((0.58, 0.2225), 1, (0.323, 0.3643), (1.166, -0.718))
     plan = planner.plan(start, n_jumps=1)
     assert plan.feasible and plan.stats["refinement_rows"] > 0
+    assert check_plan(plan, robot, planner.terrain, start=start).ok
+
+
+def test_start_between_the_cells_and_the_reach_circle_plans(robot):
+    """Standing with the CoM 0.355 m above the foot: inside Ω (r_max = 0.36 m), outside every
+    cell (their outer edges are chords). The start's sample has no cell rows, so it plans; it
+    had none ("goal out of reach") while it had them."""
+    planner = MiqcpPlanner(robot, load_terrain("flat"))
+    p0 = np.array([0.0, 0.355])
+    assert not planner.groups[0].workspace.cell_of(p0) and workspace_margin(robot, p0, 0.0) > 0
+    start = TouchdownState((0.0, 0.0), 0, tuple(p0), (0.0, 0.0))
+    plan = planner.plan(start)
+    assert plan.feasible, plan.message
     assert check_plan(plan, robot, planner.terrain, start=start).ok
 
 
