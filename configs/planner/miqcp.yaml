@@ -63,11 +63,13 @@ repair_window: 0.01       # ... looking for a plan within this share above the r
                           # that can be the incumbent)
 mip_gap: 1.0e-4           # relative MIP gap accepted as optimal
 time_limit_s: 120.0       # per solver call
-highs_options:            # HiGHS: sub-MIP heuristics and restarts took half the root time
+highs_options:            # HiGHS: sub-MIP heuristics and restarts took half the root time; the
+                          # four below back on: paper-2 3.9 vs 0.8 s, paper-1 1.0 vs 0.3 s (one run)
   output_flag: false      # no solver log
   threads: 1              # one thread per solve: the planner runs `workers` solves at once
   mip_heuristic_run_rins: false
   mip_heuristic_run_rens: false
   mip_heuristic_run_root_reduced_cost: false
   mip_allow_restart: false
-  mip_pscost_minreliable: 1  # less strong branching: paper-2 1.56 -> 1.07 s (one run, same optimum)
+  mip_pscost_minreliable: 1  # less strong branching: paper-2 1.56 -> 1.07 s on the model with
+                             # cells at the candidates; on today's, 8 is the same (0.52-0.54 s)
