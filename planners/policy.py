@@ -29,12 +29,23 @@ import numpy as np
 from leg_env.action import ActionBounds, JumpAction
 from leg_env.config import config_dir, from_dict, load_yaml
 from leg_env.env import LegJumpEnv
-from leg_env.robot import RobotParams, com_offset, com_state, inverse_kinematics
+from leg_env.robot import (
+    RobotParams,
+    com_offset,
+    com_state,
+    inverse_kinematics,
+    workspace_margin,
+)
 from leg_env.terrain import Terrain
 from planners.miqcp import MiqcpPlanner, load_planner_config
+from planners.miqcp.workspace import boundary_rows
 from planners.plan import Plan, PlanJump, TouchdownState
 
 MODES = ("replan", "open_loop")
+START_INSET = 1e-4
+"""m inside Ω that :meth:`PlannerPolicy.planning_start` puts a start it moves."""
+WORKSPACE_ROWS = 6
+"""Rows of Ω ((3a), (3b), (3c) twice, (3d) twice): the most a start can violate at once."""
 
 
 @dataclass(frozen=True)
@@ -44,12 +55,17 @@ class PolicyConfig:
     goal_margin: float
     foot_target_margin: float
     compensation_iterations: int
+    start_into_workspace: float
 
     def __post_init__(self) -> None:
         if self.goal_margin < 0 or self.foot_target_margin < 0:
             raise ValueError("goal_margin and foot_target_margin must be >= 0 m")
         if self.compensation_iterations < 0:
             raise ValueError("compensation_iterations must be >= 0")
+        if self.start_into_workspace < 0:
+            raise ValueError(
+                f"start_into_workspace must be >= 0 m, found {self.start_into_workspace}"
+            )
 
 
 def load_policy_config() -> PolicyConfig:
@@ -131,6 +147,28 @@ class PlannerPolicy:
             self._terrain = env.terrain
         return self._planner
 
+    def planning_start(self, start: TouchdownState) -> TouchdownState:
+        """``start`` with its CoM moved into Ω where a touchdown left it by at most
+        ``start_into_workspace`` (m): the planner starts only inside Ω, whose knee clearance
+        is a margin the leg may use at a touchdown, and a replan from a state millimetres off
+        beats playing on a plan made for a touchdown centimetres off. Farther out, or inside,
+        ``start`` as it is."""
+        robot, slope = self.env.robot, self.env.terrain.slope_angle(start.segment)
+        p = np.subtract(start.com, start.foothold)
+        depth = -float(workspace_margin(robot, p, slope))
+        if depth <= 0 or depth > self.policy_config.start_into_workspace:
+            return start
+        for _ in range(WORKSPACE_ROWS):  # one boundary row at a time
+            a, b = boundary_rows(robot, slope, p, START_INSET)
+            if not len(b):
+                break
+            i = int(np.argmax(a @ p - b))
+            p = p - (a[i] @ p - b[i]) * a[i]  # onto the row's line, START_INSET inside
+        if workspace_margin(robot, p, slope) < 0:
+            return start
+        com = np.add(start.foothold, p)
+        return dataclasses.replace(start, com=(float(com[0]), float(com[1])))
+
     def touchdown_state(self) -> TouchdownState:
         """The env's state at the current touchdown (whole-robot CoM), as the planner's start."""
         env = self.env
@@ -174,7 +212,7 @@ class PlannerPolicy:
         planner = self.planner()
         fresh = self.plan is None
         if fresh or self.mode == "replan":
-            start = self.touchdown_state()
+            start = self.planning_start(self.touchdown_state())
             left = None if fresh else max(1, len(self.plan.jumps) - self._step_in_plan)
             plan = planner.plan(start, left)
             if not plan.feasible and left is not None:
@@ -190,7 +228,7 @@ class PlannerPolicy:
                 return self._idle_action()
         if self._step_in_plan >= len(self.plan.jumps):
             # the last plan is played out but the episode goes on: plan anew (fewest jumps)
-            plan = planner.plan(self.touchdown_state())
+            plan = planner.plan(self.planning_start(self.touchdown_state()))
             if not plan.feasible:
                 self.planned_foothold = None
                 return self._idle_action()

@@ -93,6 +93,13 @@ def test_start_between_the_cells_and_the_reach_circle_plans(robot):
     assert check_plan(plan, robot, planner.terrain, start=start).ok
 
 
+def test_start_foothold_off_its_segment_is_named(robot):
+    planner = MiqcpPlanner(robot, load_terrain("flat"))
+    start = TouchdownState((0.0, 0.001), 0, (0.0, 0.25), (0.0, 0.0))
+    with pytest.raises(ValueError, match=r"start.foothold: \(0.0, 0.001\) m is not on segment 0"):
+        planner.plan(start)
+
+
 def test_start_outside_the_workspace_is_infeasible(robot):
     planner = MiqcpPlanner(robot, load_terrain("flat"))
     start = TouchdownState((0.0, 0.0), 0, (0.0, 0.45), (0.0, 0.0))  # beyond r_max = 0.36 m

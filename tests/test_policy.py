@@ -1,13 +1,16 @@
 """The planner as a policy: closed-loop success, plan-vs-simulation agreement, predict API."""
 
+import dataclasses
+
 import gymnasium as gym
 import numpy as np
 import pytest
 
 import leg_env  # noqa: F401
 from agents.suites import load_suite
-from leg_env.robot import com_offset, inverse_kinematics, load_robot
-from planners.policy import PlannerPolicy, compensated_foot_target
+from leg_env.robot import com_offset, inverse_kinematics, load_robot, workspace_margin
+from planners import TouchdownState, check_plan
+from planners.policy import START_INSET, PlannerPolicy, compensated_foot_target
 from planners.rollout import plot_rollout, rollout, summary_lines
 
 
@@ -77,3 +80,29 @@ def test_leg_mass_compensation_puts_foot_on_target():
     q = inverse_kinematics(robot, f)
     base = com - com_offset(robot, q)
     np.testing.assert_allclose(base + f, foothold, atol=1e-5)
+
+
+def test_touchdown_just_outside_the_workspace_is_moved_in_to_replan():
+    # steps-049's first touchdown in closed loop: the CoM 3.7 mm into the knee clearance (3b),
+    # which the planner keeps free; planned from as it is, there is no plan
+    env = gym.make("LegJump-v0", terrain=load_suite("steps").terrain(49))
+    env.reset(seed=0)
+    policy = PlannerPolicy(env)
+    base = env.unwrapped
+    foot = (0.32083, base.terrain.segments[1].height_at(0.32083))
+    start = TouchdownState(foot, 1, (0.24337, 0.35041), (1.136, -0.473))
+    slope = base.terrain.slope_angle(1)
+    depth = -workspace_margin(base.robot, np.subtract(start.com, start.foothold), slope)
+    assert 0.003 < depth < 0.004
+    assert "outside the workspace" in policy.planner().plan(start).message
+    moved = policy.planning_start(start)
+    p = np.subtract(moved.com, moved.foothold)
+    assert workspace_margin(base.robot, p, slope) == pytest.approx(START_INSET, abs=1e-9)
+    assert np.linalg.norm(np.subtract(moved.com, start.com)) == pytest.approx(depth + START_INSET)
+    assert moved.com_vel == start.com_vel and moved.foothold == start.foothold
+    plan = policy.planner().plan(moved)
+    assert plan.feasible and check_plan(plan, base.robot, policy.planner().terrain, start=moved).ok
+    far = dataclasses.replace(start, com=(start.com[0], start.com[1] - 0.02))  # 2 cm: as it is
+    assert policy.planning_start(far) is far
+    inside = dataclasses.replace(start, com=(start.com[0], start.com[1] + 0.02))
+    assert policy.planning_start(inside) is inside

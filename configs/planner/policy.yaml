@@ -4,3 +4,6 @@ goal_margin: 0.1           # m, the planner aims this far inside the goal interv
 foot_target_margin: 0.02   # m, the planned foot target stays this far inside the action box,
                            # leaving room for the leg-mass compensation of the target
 compensation_iterations: 3 # fixed-point steps of the leg-mass foot-target compensation
+start_into_workspace: 0.01 # m: a touchdown whose CoM is at most this far outside Ω (into the knee
+                           # clearance, mostly) is moved onto Ω before replanning; the planner
+                           # starts only inside Ω (steps suite: 9 of 92 replans started 1-7 mm out)

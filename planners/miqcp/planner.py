@@ -96,7 +96,14 @@ from planners.miqcp.solvers import (
 )
 from planners.miqcp.torque import polygon_rows
 from planners.miqcp.workspace import boundary_rows
-from planners.plan import Plan, PlanJump, TouchdownState, check_plan, stance_profile
+from planners.plan import (
+    TOL_SURFACE,
+    Plan,
+    PlanJump,
+    TouchdownState,
+    check_plan,
+    stance_profile,
+)
 
 _log = logging.getLogger(__name__)
 TOL_CHECK = 1e-7
@@ -237,6 +244,13 @@ class MiqcpPlanner:
         start = start or TouchdownState.at_rest(self.terrain, self._stand_height)
         if not 0 <= start.segment < len(self.terrain.segments):
             raise ValueError(f"start.segment: no segment {start.segment}")
+        seg = self.terrain.segments[start.segment]
+        x, z = start.foothold
+        if not seg.contains(x, TOL_SURFACE) or abs(seg.height_at(x) - z) > TOL_SURFACE:
+            raise ValueError(
+                f"start.foothold: ({x}, {z}) m is not on segment {start.segment} "
+                f"(x in [{seg.x0}, {seg.x1}], z = {seg.height_at(x)} m at that x)"
+            )
         if n_jumps is not None and n_jumps < 1:
             raise ValueError(f"n_jumps must be >= 1, found {n_jumps}")
         counts = [n_jumps] if n_jumps is not None else list(range(1, cfg.max_jumps + 1))
