@@ -348,6 +348,15 @@ def stance_torque_ratio(
     return torque_ratio(robot, joint_torques(robot, q, grf, slope_rad))
 
 
+def knee_disc(robot: RobotParams, slope_rad: float) -> tuple[np.ndarray, float]:
+    """Centre and radius (m) of the disc that (3b) keeps p out of: the knee would touch the
+    surface at the centre, l_shank behind (backward knee) the foot; the radius adds the knee
+    clearance, room for the leg to give at a touchdown."""
+    tangent = np.array([math.cos(slope_rad), math.sin(slope_rad)])
+    radius = robot.links.thigh + robot.workspace.knee_clearance
+    return -robot.knee_sign * robot.links.shank * tangent, radius
+
+
 def workspace_margin(robot: RobotParams, p: np.ndarray, slope_rad: float) -> np.ndarray:
     """Smallest slack (m, or rad·m for the angle rows) of the paper's (3a)–(3d) at ``p``.
 
@@ -361,10 +370,8 @@ def workspace_margin(robot: RobotParams, p: np.ndarray, slope_rad: float) -> np.
     tangent = np.array([c, s])
     normal = np.array([-s, c])
     r = np.linalg.norm(p, axis=-1)
-    # (3b): the knee would touch the surface at p_c, l_shank behind (backward knee) the foot;
-    # the clearance keeps it that much further off, room for the leg to give at a touchdown.
-    p_c = -robot.knee_sign * robot.links.shank * tangent
-    knee_clear = np.linalg.norm(p - p_c, axis=-1) - robot.links.thigh - ws.knee_clearance
+    p_c, radius = knee_disc(robot, slope_rad)
+    knee_clear = np.linalg.norm(p - p_c, axis=-1) - radius  # (3b)
     ang = np.arctan2(p @ normal, p @ tangent)  # arg p measured from the surface
     off = math.radians(ws.theta_offset_deg)
     rows = [

@@ -44,8 +44,6 @@ from planners.plan import Plan, PlanJump, TouchdownState
 MODES = ("replan", "open_loop")
 START_INSET = 1e-4
 """m inside Ω that :meth:`PlannerPolicy.planning_start` puts a start it moves."""
-WORKSPACE_ROWS = 6
-"""Rows of Ω ((3a), (3b), (3c) twice, (3d) twice): the most a start can violate at once."""
 
 
 @dataclass(frozen=True)
@@ -158,12 +156,9 @@ class PlannerPolicy:
         depth = -float(workspace_margin(robot, p, slope))
         if depth <= 0 or depth > self.policy_config.start_into_workspace:
             return start
-        for _ in range(WORKSPACE_ROWS):  # one boundary row at a time
-            a, b = boundary_rows(robot, slope, p, START_INSET)
-            if not len(b):
-                break
-            i = int(np.argmax(a @ p - b))
-            p = p - (a[i] @ p - b[i]) * a[i]  # onto the row's line, START_INSET inside
+        a, b = boundary_rows(robot, slope, p, START_INSET)
+        for a_i, b_i in zip(a, b, strict=True):  # onto each violated row's line (unit normals)
+            p = p - max(float(a_i @ p - b_i), 0.0) * a_i
         if workspace_margin(robot, p, slope) < 0:
             return start
         com = np.add(start.foothold, p)

@@ -3,8 +3,8 @@ import math
 import numpy as np
 import pytest
 
-from leg_env.robot import in_workspace
-from planners.miqcp.workspace import boundary_rows, build_workspace, knee_disc
+from leg_env.robot import in_workspace, knee_disc
+from planners.miqcp.workspace import boundary_rows, build_workspace
 
 
 @pytest.mark.parametrize("slope_deg", [0.0, 20.0, 36.87, -15.0])

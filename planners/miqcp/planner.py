@@ -604,7 +604,7 @@ class MiqcpPlanner:
                 slope = grp.slope_rad
                 if workspace_margin(self.robot, p, slope) < TOL_REFINE:
                     changed |= self._add_workspace_cut(seq, idx, p, slope, self.config.cell_shrink)
-                elif self._true_ratio(p, force, slope) > kappa[idx] - TOL_REFINE:
+                elif stance_torque_ratio(self.robot, p, force, slope) > kappa[idx] - TOL_REFINE:
                     changed |= self._add_torque_cut(seq, idx, p, slope)
             elif exact[idx] == 0 and not any(
                 self._torque_ok(grp.x[d], force, kappa[idx])
@@ -613,10 +613,6 @@ class MiqcpPlanner:
                 exact[idx] = 1.0
                 changed = True
         return changed
-
-    def _true_ratio(self, p: np.ndarray, force: np.ndarray, slope: float) -> float:
-        """True torque ratio (IK and Jᵀ F) of GRF ``force`` (N) at CoM offset ``p`` (m)."""
-        return float(stance_torque_ratio(self.robot, p, force, slope))
 
     def _add_torque_cut(self, seq: _Sequence, idx: int, p: np.ndarray, slope: float) -> bool:
         """True-torque rows ±G F ≤ κ for sample ``idx`` at CoM offset ``p`` (m), G = Jᵀ/τ_max

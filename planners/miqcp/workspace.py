@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import ConvexHull
 
-from leg_env.robot import RobotParams
+from leg_env.robot import RobotParams, knee_disc
 
 _MIN_CELL_AREA = 1e-5
 """m²; a clipped cell smaller than this (a sliver against the knee disc) is dropped."""
@@ -127,14 +127,6 @@ def build_workspace(robot: RobotParams, slope_rad: float, n_r: int, n_theta: int
     hull_a = hull.equations[:, :2]
     hull_b = -hull.equations[:, 2]
     return Workspace(slope_rad, tuple(cells), hull_a, hull_b)
-
-
-def knee_disc(robot: RobotParams, slope_rad: float) -> tuple[np.ndarray, float]:
-    """Centre (m) and radius (m) of the disc (3b) keeps p out of: where the knee would touch
-    the surface, plus the knee clearance (as in :func:`leg_env.robot.workspace_margin`)."""
-    tangent = np.array([math.cos(slope_rad), math.sin(slope_rad)])
-    p_c = -robot.knee_sign * robot.links.shank * tangent
-    return p_c, robot.links.thigh + robot.workspace.knee_clearance
 
 
 def boundary_rows(
