@@ -124,6 +124,21 @@ class ProgramData:
     quad: tuple[sp.csr_matrix, sp.csr_matrix, np.ndarray, sp.csr_matrix] | None
     n_theta: int
 
+    def satisfies(
+        self, x: np.ndarray, theta: np.ndarray, extra: tuple[sp.csr_matrix, np.ndarray], tol: float
+    ) -> bool:
+        """Whether ``x`` meets every row at ``θ`` and the ``extra`` rows (A, u), ``A x <= u``,
+        within ``tol`` (x's bounds and integrality are the solver's, unchanged by θ)."""
+        (a_in, b_in, r_in), (a_eq, b_eq, r_eq) = self.ineq, self.eq
+        ok = np.all(a_in @ x <= r_in + b_in @ theta + tol)
+        ok &= np.all(np.abs(a_eq @ x - r_eq - b_eq @ theta) <= tol)
+        ok &= np.all(extra[0] @ x <= extra[1] + tol)
+        if self.quad is not None:
+            lmap, hm, m_q, km = self.quad
+            u = (lmap @ x).reshape(len(m_q), 2)
+            ok &= np.all((u**2).sum(axis=1) + hm @ x <= m_q + km @ theta + tol)
+        return bool(ok)
+
     def problem(self) -> tuple[cp.Problem, cp.Parameter, cp.Variable, cp.Variable]:
         """A new cvxpy problem of this program (uncompiled), its θ and its x blocks."""
         x_bin = cp.Variable(self.n_binaries, boolean=True, name="binaries")

@@ -110,6 +110,9 @@ TOL_CHECK = 1e-7
 """Slack (m, or normalised torque) accepted when testing a sample against a cell."""
 TOL_REFINE = 1e-9
 """Torque-ratio / workspace-margin slack of the dense refinement (stricter than check_plan)."""
+TOL_SOLVER = 1e-7
+"""Row violation (the rows' units) up to which a solution still meets a row: HiGHS's primal
+feasibility tolerance."""
 CUT_SLACK = 1e-6
 """Normalised torque a true-torque row keeps below κ (above the solver's row tolerance, so the
 solution it returns passes the refinement's check at the row's configuration)."""
@@ -366,9 +369,9 @@ class MiqcpPlanner:
                     for seq, worker in zip(batch, models, strict=False)
                 ]
                 for seq, fut in zip(batch, futures, strict=True):
-                    status, plan, final, solves = fut.result()
+                    status, plan, final, solves, fixed = fut.result()
                     rounds += 1 + solves
-                    repairs += solves
+                    repairs += fixed
                     if status == "infeasible":  # (or nothing better than the incumbent)
                         open_.remove(seq)
                         closed.append(seq)
@@ -418,29 +421,38 @@ class MiqcpPlanner:
         seq: _Sequence,
         start: TouchdownState,
         cutoff: float | None,
-    ) -> tuple[str, Plan | None, bool, int]:
-        """One round of ``seq`` on a worker's model (a worker thread), and its repairs while
-        it is below the ``cutoff``. Returns the round's status and what :meth:`_advance`
-        returns (no plan when the round is not below the cutoff)."""
-        t0 = time.perf_counter()
-        seq.rounds += 1
-        self._set_theta(mdl, theta, seq)
-        status = solve(mdl, self.config, cutoff, self._cut_rows(mdl, seq))
-        if status in ("optimal", "feasible"):
-            outcome = f"{status} {mdl.objective:.4f} N s"
-        else:
-            cut = status == "infeasible" and cutoff is not None
-            outcome = "nothing below the incumbent" if cut else status
-        _log.info(
-            "%d jump(s), segments %s, round %d: %s (%.2f s)", mdl.n_jumps, self._label(mdl, seq),
-            seq.rounds, outcome, time.perf_counter() - t0,
-        )  # fmt: skip
-        if status not in ("optimal", "feasible"):
-            return status, None, False, 0
-        seq.bound = mdl.objective
-        if not self._below(seq.bound, cutoff):
-            return status, None, False, 0  # no better than the incumbent
-        return status, *self._advance(mdl, theta, seq, start, cutoff)
+    ) -> tuple[str, Plan | None, bool, int, int]:
+        """Rounds of ``seq`` on a worker's model (a worker thread) while they stay below the
+        ``cutoff``: a round and its repairs, and the next full round at once when a repair
+        failed but left a feasible point of it (its warm start: HiGHS then needs no outside
+        cutoff; paper-2's flat round 4 0.16 s from it against 0.59 s cold). Returns the last
+        round's status, what :meth:`_advance` returns (no plan when the round is not below the
+        cutoff), and the solver calls after the first and how many of them were repairs."""
+        solves = repairs = 0
+        while True:
+            t0 = time.perf_counter()
+            seq.rounds += 1
+            self._set_theta(mdl, theta, seq)
+            status = solve(mdl, self.config, cutoff, self._cut_rows(mdl, seq))
+            if status in ("optimal", "feasible"):
+                outcome = f"{status} {mdl.objective:.4f} N s"
+            else:
+                cut = status == "infeasible" and cutoff is not None
+                outcome = "nothing below the incumbent" if cut else status
+            _log.info(
+                "%d jump(s), segments %s, round %d: %s (%.2f s)", mdl.n_jumps,
+                self._label(mdl, seq), seq.rounds, outcome, time.perf_counter() - t0,
+            )  # fmt: skip
+            if status not in ("optimal", "feasible"):
+                return status, None, False, solves, repairs
+            seq.bound = mdl.objective
+            if not self._below(seq.bound, cutoff):
+                return status, None, False, solves, repairs  # no better than the incumbent
+            plan, final, n, warm = self._advance(mdl, theta, seq, start, cutoff)
+            solves, repairs = solves + n, repairs + n
+            if not warm or seq.rounds >= self.config.max_rounds:
+                return status, plan, final, solves, repairs
+            solves += 1
 
     def _advance(
         self,
@@ -449,57 +461,70 @@ class MiqcpPlanner:
         seq: _Sequence,
         start: TouchdownState,
         incumbent: float | None,
-    ) -> tuple[Plan | None, bool, int]:
+    ) -> tuple[Plan | None, bool, int, bool]:
         """After a solved round of ``seq``: its plan, or (where the checks add rows) the next
         rounds tried as repairs at the same flight times while they stay exact.
 
         Returns the plan (None: a full round is needed), whether it is the sequence's optimum
-        (else a plan of a repair above the bound: an incumbent, the sequence stays open) and
-        the number of repair solves."""
+        (else a plan of a repair above the bound: an incumbent, the sequence stays open), the
+        number of repair solves, and whether the model holds a feasible point of the next
+        full round (a failed repair's) to start it from."""
         plan = self._round_plan(mdl, seq, start)
         solves = 0
         while plan is None and self.config.repair and seq.rounds < self.config.max_rounds:
             t0 = time.perf_counter()
             outcome = self._repair(mdl, theta, seq, incumbent)
-            if outcome is None:
-                break
-            solves += 1
-            exact = outcome == "exact"
+            solves += outcome != "kept"
+            if outcome in ("none", "point"):
+                return None, False, solves, outcome == "point"
+            exact = outcome in ("exact", "kept")
             seq.rounds += exact
             _log.info(
-                "%d jump(s), segments %s, %s: %.4f N s at the same flight times (%.2f s)",
-                mdl.n_jumps, self._label(mdl, seq),
-                f"round {seq.rounds}" if exact else "repair", mdl.objective,
+                "%d jump(s), segments %s, %s: %.4f N s %s (%.2f s)", mdl.n_jumps,
+                self._label(mdl, seq), f"round {seq.rounds}" if exact else "repair",
+                mdl.objective,
+                "kept (it meets the new rows)" if outcome == "kept" else "at the same flight times",
                 time.perf_counter() - t0,
             )  # fmt: skip
             plan = self._round_plan(mdl, seq, start)
             if not exact:
-                return plan, False, solves
-        return plan, plan is not None, solves
+                return plan, False, solves, False
+        return plan, plan is not None, solves, False
 
     def _repair(
         self, mdl: BuiltModel, theta: np.ndarray, seq: _Sequence, incumbent: float | None
-    ) -> str | None:
+    ) -> str:
         """Solve the next round of ``seq`` with the flight times of its last solution fixed
         (only the cell binaries of the exact samples stay free: a small MILP). The rows added
         since only raise the optimum, so a repair within ``mip_gap`` of the last optimum (the
         sequence's bound) is that round's optimum: ``"exact"``; one above it, within
         ``repair_window`` of the bound and below the ``incumbent``, is a feasible point of that
         round: ``"feasible"`` (the window is the repair's cutoff: a repair that cannot reach
-        it ends fast). None when there is no such repair; then the model keeps the last
-        solution, the full round's warm start."""
+        it ends fast). ``"kept"`` without a solve when the last solution meets the rows added
+        (then it is that round's optimum: a check may switch on rows that do not cut it off,
+        such as a candidate's cell hull where Ω is left; the next level follows). Otherwise
+        ``"point"`` when the solver still returned a feasible point (above the window; the
+        model keeps it as the next full round's warm start), else ``"none"`` (the model keeps
+        the last solution)."""
         cfg = self.config
-        flights = np.argmax(mdl.values()[mdl.cols["lambda"]], axis=1)
+        values = mdl.values()
+        cuts = self._cut_rows(mdl, seq)
+        self._set_theta(mdl, theta, seq)
+        if mdl.data.satisfies(values, mdl.theta.value, cuts, TOL_SOLVER):
+            return "kept"
+        flights = np.argmax(values[mdl.cols["lambda"]], axis=1)
         saved = mdl.objective, mdl.solution
         self._set_theta(mdl, theta, seq, flights)
         window = seq.bound + max(cfg.repair_window, cfg.mip_gap) * abs(seq.bound)
         limit = window if incumbent is None else min(window, incumbent)
-        status = solve(mdl, cfg, limit, self._cut_rows(mdl, seq))
+        status = solve(mdl, cfg, limit, cuts)
         value = mdl.objective
         if status == "optimal" and value < limit:
             return "exact" if value <= seq.bound + cfg.mip_gap * abs(seq.bound) else "feasible"
+        if status in ("optimal", "feasible") and mdl.solution is not None:
+            return "point"
         mdl.objective, mdl.solution = saved
-        return None
+        return "none"
 
     def _below(self, bound: float, incumbent: float | None) -> bool:
         """Whether a sequence with this lower ``bound`` can still beat the ``incumbent`` (by
