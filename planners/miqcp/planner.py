@@ -28,8 +28,10 @@ sequence (the segments of the N - 1 intermediate footholds, fixed through θ) at
    Where a check adds rows, the next round is first solved as a **repair**: at the flight
    times of the last solution (fixed through θ), a small MILP in the cell binaries. Rows only
    raise the optimum, so a repair within ``mip_gap`` of the last optimum is the next round's
-   optimum; one within ``repair_window`` is a plan that can become the incumbent early;
-   otherwise the full round follows.
+   optimum (so is the last solution itself when it meets the new rows: then no solve);
+   one within ``repair_window`` is a plan that can become the incumbent early; otherwise the
+   full round follows — at once on the same worker when the repair left a feasible point of
+   it (above the window), which starts it: HiGHS then has a good cutoff of its own.
 3. the plan is rebuilt by forward integration and must pass :func:`planners.plan.check_plan`.
 
 **Search over sequences** (issue 3, lesson d): each sequence refines its own samples, and a
@@ -39,8 +41,8 @@ first, each solve with the incumbent's objective as the solver's cutoff; a seque
 reaches the incumbent is pruned. Taking turns lets the sequence that is cheapest to finish set
 the cutoff for the harder rounds of the others. ``workers`` rounds are solved at once on threads
 (each worker has its own copy of the model; HiGHS releases the GIL), in batches taken in the
-order chosen, each round with its repairs on its worker, so the search does not depend on which
-solve ends first. The result is the optimum over all sequences, each with the refinement its own
+order chosen, each round with its repairs (and the full rounds their points start) on its
+worker, so the search does not depend on which solve ends first. The result is the optimum over all sequences, each with the refinement its own
 plan needs. That refinement depends on the solutions met on the way (which of equal optima the
 solver returns decides where the dense check adds rows), so the result is optimal for the
 program its refinement ended with, not a lower bound over every refinement: on paper-2 the
