@@ -2,6 +2,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+import scipy.sparse as sp
 
 from agents.suites import load_suite
 from leg_env.config import ConfigError, config_dir, load_yaml
@@ -204,7 +205,13 @@ def test_highs_api_solves_the_program_cvxpy_states(robot):
     assert np.all(a_in @ x <= r_in + b_in @ theta + 1e-5)
     assert np.allclose(a_eq @ x, r_eq + b_eq @ theta, atol=1e-5)
     assert mdl.data.c @ x == pytest.approx(mdl.objective)
+    # ProgramData.satisfies (the planner's test whether new rows cut a solution off) agrees
+    none = (sp.csr_matrix((0, len(x))), np.zeros(0))
+    assert mdl.data.satisfies(x, theta, none, 1e-5)
+    row = sp.csr_matrix(mdl.data.c)  # c x <= 0.99 c x*: an extra row cutting x off
+    assert not mdl.data.satisfies(x, theta, (row, np.array([0.99 * mdl.objective])), 1e-5)
     theta[mdl.theta_slices["flight_off"]] = 1.0  # no flight time allowed
+    assert not mdl.data.satisfies(x, theta, none, 1e-5)
     mdl.theta.value = theta
     assert solve(mdl, cfg) == "infeasible" and mdl.solution is None
 
