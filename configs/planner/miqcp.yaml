@@ -35,10 +35,10 @@ clearance_fractions: [0.5, 0.75]  # these shares of each flight; not in the pape
 min_normal_force: 2.0     # N, inner GRF coefficients 1-3 press at least this hard (ours): a GRF
                           # that dips to 0 mid-stance lets the foot lift and slide (seen on paper-2)
 solver: HIGHS             # HIGHS (polygon MILP) | SCIP | GUROBI | CPLEX | MOSEK. Default HIGHS +
-                          # polygon: paper-2 0.51 s vs SCIP polygon 31 s, SCIP quadratic 25 s;
-                          # paper-1 0.21 / 9.1 / 12.8 s (one run of benchmarks/planner_speed.py, 2
-                          # cores). paper-1: the same optima; paper-2: the refinement paths end
-                          # apart, all on flat ground: 7.300 (HiGHS), 7.192, 7.189 N s (SCIP)
+                          # polygon: paper-2 0.42 s vs SCIP polygon 45 s, SCIP quadratic 26 s;
+                          # paper-1 0.27 / 9.2 / 12.9 s (one run of benchmarks/planner_speed.py, 2
+                          # cores). paper-1: the same optima; paper-2, all on flat ground: 7.300
+                          # N s (HiGHS and SCIP polygon), 7.189 N s (SCIP quadratic)
 torque_model: polygon     # polygon (MILP, inscribed n-gon) | quadratic (paper's MIQCP)
 polygon_sides: 16         # sides of the n-gon inscribed in each torque ellipse
 relax_cells_min_jumps: 2  # relax-and-check of the cell disjunction (issue 3, lesson a) for plans
@@ -56,8 +56,8 @@ sequence_window: 0.05     # foothold-segment sequences within this share of the 
                           # turns (one run: best bound first, 0: paper-2 0.54 vs 0.56 s, τ=6 N m
                           # 0.36 vs 0.26 s; all take turns, 1: 0.60 s and 0.28 s)
 repair: true              # a round whose checks add rows is first re-solved at its flight times
-                          # (only the cell binaries free): paper-2 0.56 vs 1.61 s, τ=6 N m 0.26 vs
-                          # 1.29 s (one run)
+                          # (only the cell binaries free): paper-2 0.44-0.47 vs 1.6-1.9 s, τ=6 N m
+                          # 0.26 vs 1.45-1.49 s (two runs of each)
 repair_window: 0.01       # ... looking for a plan within this share above the round's optimum
                           # (within the MIP gap it is the next round's optimum; above it, a plan
                           # that can be the incumbent)
