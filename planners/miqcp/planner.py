@@ -42,14 +42,15 @@ reaches the incumbent is pruned. Taking turns lets the sequence that is cheapest
 the cutoff for the harder rounds of the others. ``workers`` rounds are solved at once on threads
 (each worker has its own copy of the model; HiGHS releases the GIL), in batches taken in the
 order chosen, each round with its repairs (and the full rounds their points start) on its
-worker, so the search does not depend on which solve ends first. The result is the optimum over all sequences, each with the refinement its own
-plan needs. That refinement depends on the solutions met on the way (which of equal optima the
-solver returns decides where the dense check adds rows), so the result is optimal for the
-program its refinement ended with, not a lower bound over every refinement: on paper-2 the
-flat-ground sequence ends with 7.300 N s here, and other refinement paths (an encoding of the
-flight-time choice with binaries for T > t_m, with the cells' X_d bound at the candidates) ended
-with 7.196 N s on it; all pass the dense check. Progress (each round and repair, each new
-incumbent) goes to the ``planners.miqcp.planner`` logger at INFO level.
+worker, so the search does not depend on which solve ends first. The result is the optimum over
+all sequences, each with the refinement its own plan needs. That refinement depends on the
+solutions met on the way (which of equal optima the solver returns decides where the dense check
+adds rows), so the result is optimal for the program its refinement ended with, not a lower
+bound over every refinement: on paper-2 the flat-ground sequence ends with 7.300 N s here, and
+other refinement paths (an encoding of the flight-time choice with binaries for T > t_m, with
+the cells' X_d bound at the candidates) ended with 7.196 N s on it; all pass the dense check.
+Progress (each round and repair, each new incumbent) goes to the ``planners.miqcp.planner``
+logger at INFO level.
 
 Models are built once per (N, start slope) and re-solved with a new θ (touchdown state,
 switches, torque scales, sequence): replanning from a moving state does not rebuild.
