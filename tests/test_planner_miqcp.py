@@ -1,5 +1,6 @@
 import dataclasses
 
+import cvxpy as cp
 import numpy as np
 import pytest
 import scipy.sparse as sp
@@ -10,7 +11,7 @@ from leg_env.robot import inverse_kinematics, joint_torques, torque_ratio, works
 from leg_env.terrain import Segment, Terrain, load_terrain
 from planners import MiqcpPlanner, TouchdownState, check_plan, load_planner_config
 from planners.miqcp.planner import _Sequence
-from planners.miqcp.solvers import solve, solver_options
+from planners.miqcp.solvers import SIZE_LIMITS, SolverFailed, n_rows, solve, solver_options
 
 # a low obstacle and a near goal: one or two jumps, small enough for the slow solver checks
 LOW_OBSTACLE = Terrain(
@@ -273,6 +274,29 @@ def test_bad_highs_option_is_named(robot):
     cfg = load_planner_config(overrides={"highs_options.mip_no_such_option": 1})
     with pytest.raises(ValueError, match="highs_options: HiGHS rejects mip_no_such_option = 1"):
         MiqcpPlanner(robot, load_terrain("paper-1"), cfg)
+
+
+def test_solver_over_a_free_licence_limit_is_named(robot, monkeypatch):
+    """A cvxpy solver failing on a model over its free licence's row limit (Gurobi's pip
+    licence: 2000 rows) says so with the model's size; under the limit it says the size and
+    the solver's reason. (The solver's failure is simulated: gurobipy is not a dependency.)"""
+    planner = MiqcpPlanner(robot, load_terrain("paper-2"))
+    mdl = planner.model(2, 0).copy()  # a cvxpy problem (no HiGHS program)
+    mdl.theta.value = np.zeros(mdl.theta.shape)
+    rows = n_rows(mdl.problem)
+    assert rows > SIZE_LIMITS["GUROBI"]
+
+    def fail(self, *args, **kwargs):
+        raise cp.SolverError("Solver 'GUROBI' failed.")
+
+    monkeypatch.setattr(cp.Problem, "solve", fail)
+    cfg = dataclasses.replace(planner.config, solver="GUROBI")
+    limit = f"the model has {rows} rows, over the 2000-row limit of GUROBI's free"
+    with pytest.raises(SolverFailed, match=limit + r".*use HIGHS or SCIP"):
+        solve(mdl, cfg)
+    cfg = dataclasses.replace(planner.config, solver="MOSEK")  # no row limit
+    with pytest.raises(SolverFailed, match=f"MOSEK failed on a model of {rows} rows: Solver"):
+        solve(mdl, cfg)
 
 
 def test_cutoff_keeps_the_optimum_and_cell_shrink_holds(robot):

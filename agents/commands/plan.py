@@ -1,7 +1,8 @@
 """``legjump plan``: plan jumps over a terrain with the MIQCP planner.
 
 Exit status: 0 with a plan, 2 when the problem is infeasible (the message says why), 1 on a
-configuration error or a missing solver.
+configuration error, a missing solver or a solver failure (such as a model over a free licence's
+size limit).
 """
 
 from __future__ import annotations
@@ -55,7 +56,7 @@ def run(args: argparse.Namespace) -> int:
     from leg_env.robot import load_robot
     from leg_env.terrain import load_terrain
     from planners import MiqcpPlanner, check_plan, load_planner_config
-    from planners.miqcp import SolverUnavailable
+    from planners.miqcp import SolverFailed, SolverUnavailable
     from planners.miqcp.solvers import stdout_to_stderr
     from planners.plot import plot_plan
 
@@ -78,7 +79,7 @@ def run(args: argparse.Namespace) -> int:
         with stdout_to_stderr(), _progress():
             planner = MiqcpPlanner(robot, terrain, cfg)
             plan = planner.plan(n_jumps=args.jumps)
-    except (ConfigError, SolverUnavailable, ValueError) as exc:
+    except (ConfigError, SolverUnavailable, SolverFailed, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
     if args.json:

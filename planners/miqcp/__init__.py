@@ -7,6 +7,12 @@ polygons), ``stance`` (Bézier dynamics), ``flight`` (McCormick, piecewise T²),
 
 from planners.miqcp.config import PlannerConfig, load_planner_config
 from planners.miqcp.planner import MiqcpPlanner
-from planners.miqcp.solvers import SolverUnavailable
+from planners.miqcp.solvers import SolverFailed, SolverUnavailable
 
-__all__ = ["MiqcpPlanner", "PlannerConfig", "SolverUnavailable", "load_planner_config"]
+__all__ = [
+    "MiqcpPlanner",
+    "PlannerConfig",
+    "SolverFailed",
+    "SolverUnavailable",
+    "load_planner_config",
+]

@@ -1,8 +1,10 @@
 """Solver selection and options: HiGHS and SCIP (open source), Gurobi, CPLEX, MOSEK if installed.
 
 The size-limited pip licences of Gurobi (2000 rows) and CPLEX Community Edition (1000 rows) do
-not fit most of these models; when such a solver fails, the error says so with the model size
-instead of cvxpy's generic "solver failed".
+not fit most of these models; when such a solver fails on a model over its limit, the error
+(:class:`SolverFailed`) says so with the model size instead of cvxpy's generic "solver failed".
+Whether a licence is the size-limited one shows only when the solver runs, so a model over the
+limit is still handed to it (a full licence solves it).
 """
 
 from __future__ import annotations
@@ -33,6 +35,24 @@ SIZE_LIMITS = {"GUROBI": 2000, "CPLEX": 1000}
 
 class SolverUnavailable(RuntimeError):
     """The configured solver is not installed (the message names the package)."""
+
+
+class SolverFailed(RuntimeError):
+    """The configured solver failed on a model (the message says which, and, for a model over
+    a free licence's row limit, its size and the solvers to use instead)."""
+
+
+def failure_message(solver: str, rows: int, reason: str) -> str:
+    """What :class:`SolverFailed` says for ``solver`` failing with ``reason`` on a model of
+    ``rows`` rows."""
+    limit = SIZE_LIMITS.get(solver)
+    if limit is not None and rows > limit:
+        return (
+            f"solver {solver}: the model has {rows} rows, over the {limit}-row limit of "
+            f"{solver}'s free (size-limited) licence; use HIGHS or SCIP, or a full licence "
+            f"({solver} said: {reason})"
+        )
+    return f"solver {solver} failed on a model of {rows} rows: {reason}"
 
 
 def check_solver(name: str) -> None:
@@ -143,7 +163,7 @@ def solve(
     again when there are any); returns ``optimal``, ``feasible``
     (inaccurate), ``infeasible``, ``time_limit`` or ``error`` and leaves the objective (N s)
     and column values in ``mdl.objective`` and ``mdl.solution`` (None without a solution).
-    Raises with the model size when a solver fails.
+    Raises :class:`SolverFailed` (with the model size) when a solver fails.
 
     ``cutoff`` (where the solver takes one) prunes every node whose bound is not below it:
     when no solution beats it, the status is ``infeasible`` or the solution returned is not
@@ -168,15 +188,7 @@ def solve(
                 return status
             problem.solve(solver=cfg.solver, warm_start=True, **opts)
     except cp.SolverError as exc:
-        rows = n_rows(problem)
-        limit = SIZE_LIMITS.get(cfg.solver)
-        hint = (
-            f"; the model has {rows} rows, over the {limit}-row limit of {cfg.solver}'s free "
-            f"licence — use HIGHS or SCIP"
-            if limit is not None and rows > limit
-            else ""
-        )
-        raise RuntimeError(f"solver {cfg.solver} failed: {exc}{hint}") from exc
+        raise SolverFailed(failure_message(cfg.solver, n_rows(problem), str(exc))) from exc
     if problem.status in cp.settings.SOLUTION_PRESENT:
         mdl.objective = float(problem.value)
         mdl.solution = np.concatenate(
