@@ -7,7 +7,10 @@ plan's next :class:`leg_env.action.JumpAction` as the flat action. Two modes:
 * ``open_loop`` — plan the whole sequence at the episode start (fewest jumps), then play it;
 * ``replan`` — re-solve from every actual touchdown state with the number of jumps the last
   plan had left, on the already built problem (only its Parameters change); where that has no
-  solution it tries fewest-jumps again, and where nothing is found it plays on the last plan.
+  solution it tries one jump more (up to the planner's ``max_jumps``: a landing short of the
+  plan may need it), and where nothing is found it plays on the last plan. (A fewest-jumps
+  search from one jump found nothing in any of the 5 such replans of the 260 suite episodes,
+  and took up to 10 s: the first stance from that touchdown is the same for every count.)
 
 The planner's point mass is the whole robot, so the policy hands it the whole-robot CoM
 (:func:`leg_env.robot.com_offset`), not the base, and converts the planned landing back into a
@@ -210,8 +213,8 @@ class PlannerPolicy:
             start = self.planning_start(self.touchdown_state())
             left = None if fresh else max(1, len(self.plan.jumps) - self._step_in_plan)
             plan = planner.plan(start, left)
-            if not plan.feasible and left is not None:
-                plan = planner.plan(start)
+            if not plan.feasible and left is not None and left < planner.config.max_jumps:
+                plan = planner.plan(start, left + 1)
             if plan.feasible:
                 self.plan, self._step_in_plan = plan, 0
                 self.plans.append(plan)

@@ -39,6 +39,30 @@ def test_step_down_landing_keeps_the_knee_off_the_edge():
     assert result.success, "\n".join(summary_lines(result))
 
 
+def test_failed_replan_tries_one_jump_more_then_plays_on():
+    """mixed-029's first landing (4 cm off) leaves a touchdown from which no count of jumps has
+    a plan (its first stance cannot stay in Ω): the policy tries the 1 jump left, then 2, and
+    plays on its last plan, which lands where a 1-jump replan exists. (A fewest-jumps search
+    1..3 there took 8 s and found nothing.)"""
+    terrain = load_suite("mixed").terrain(29)
+    env = gym.make("LegJump-v0", terrain=terrain)
+    policy = PlannerPolicy(env, mode="replan")
+    env.reset(seed=29)
+    planner = policy.planner()  # the terrain's planner, kept across the rollout's reset
+    calls = []
+    plan = planner.plan
+
+    def spy(start=None, n_jumps=None):
+        result = plan(start, n_jumps)
+        calls.append((n_jumps, result.feasible))
+        return result
+
+    planner.plan = spy
+    result = rollout(env.unwrapped, policy, seed=29)
+    assert result.success, "\n".join(summary_lines(result))
+    assert calls == [(None, True), (1, False), (2, False), (1, True)]
+
+
 def test_predict_follows_sb3_convention_and_records_decision_time():
     env = gym.make("LegJump-v0", terrain="flat")
     obs, _ = env.reset(seed=0)
