@@ -135,9 +135,9 @@ def test_relax_and_check_is_exact(robot, paper2):
     planner, plan = paper2
     j = plan.jumps[1]
     start = TouchdownState(j.foothold, j.segment, j.com_touchdown, j.vel_touchdown)
-    exact = planner.plan(start, n_jumps=1)  # 1 jump < relax_cells_min_jumps: exact cells
-    relaxed = MiqcpPlanner(
-        robot, planner.terrain, load_planner_config(overrides={"relax_cells_min_jumps": 1})
+    relaxed = planner.plan(start, n_jumps=1)  # relax_cells_min_jumps 1: the hull, checked
+    exact = MiqcpPlanner(  # 1 jump < 2: the exact cells from the start
+        robot, planner.terrain, load_planner_config(overrides={"relax_cells_min_jumps": 2})
     ).plan(start, n_jumps=1)
     assert exact.feasible and relaxed.feasible
     assert relaxed.objective == pytest.approx(exact.objective, rel=2e-4)

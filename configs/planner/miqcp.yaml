@@ -41,10 +41,12 @@ solver: HIGHS             # HIGHS (polygon MILP) | SCIP | GUROBI | CPLEX | MOSEK
                           # N s (HiGHS and SCIP polygon), 7.189 N s (SCIP quadratic)
 torque_model: polygon     # polygon (MILP, inscribed n-gon) | quadratic (paper's MIQCP)
 polygon_sides: 16         # sides of the n-gon inscribed in each torque ellipse
-relax_cells_min_jumps: 2  # relax-and-check of the cell disjunction (issue 3, lesson a) for plans
+relax_cells_min_jumps: 1  # relax-and-check of the cell disjunction (issue 3, lesson a) for plans
                           # of at least this many jumps; shorter ones use the exact cells from the
-                          # start (21 perturbed 1-jump replans on paper-2's stone: median 0.042
-                          # vs 0.055 s, max 0.18 vs 0.20 s, same optima)
+                          # start. 1 vs 2, the planner policy on the 5 suites (260 episodes, the
+                          # same successes): 1-jump replans median 0.029-0.038 vs 0.065-0.082 s,
+                          # p90 0.045-0.059 vs 0.16-0.20 s (perturbed replans on paper-2's stone,
+                          # default rows: 0.06-0.08 vs 0.06 s)
 max_rounds: 30            # relax-and-check / refinement rounds before giving up
 torque_tighten: 0.97      # factor on the torque bound of used samples next to an instant whose
                           # true torque is violated
