@@ -41,6 +41,7 @@ from leg_env.robot import (
 )
 from leg_env.terrain import Terrain
 from planners.miqcp import MiqcpPlanner, load_planner_config
+from planners.miqcp.builder import goal_footholds
 from planners.miqcp.workspace import boundary_rows
 from planners.plan import Plan, PlanJump, TouchdownState
 
@@ -137,12 +138,16 @@ class PlannerPolicy:
 
     def planner(self) -> MiqcpPlanner:
         """The planner of the env's current terrain (built once per terrain), aiming
-        ``goal_margin`` inside the goal and ``foot_target_margin`` inside the action box."""
+        ``goal_margin`` inside the part of the goal open to a foothold (at most a quarter of
+        its width; past a step down the planner's ``step_margin`` closes the rest: a margin
+        off the whole goal left easy-009, slopes-015 and -035 without a plan) and
+        ``foot_target_margin`` inside the action box."""
         env = self.env
         if self._planner is None or self._terrain != env.terrain:
             t = env.terrain
-            gm = min(self.policy_config.goal_margin, 0.25 * (t.goal[1] - t.goal[0]))
-            aim = Terrain(t.name, t.segments, (t.goal[0] + gm, t.goal[1] - gm), t.start)
+            lo, hi = goal_footholds(t, self.config)  # the goal's part open to a foothold
+            gm = min(self.policy_config.goal_margin, 0.25 * max(hi - lo, 0.0))
+            aim = Terrain(t.name, t.segments, (max(t.goal[0], lo) + gm, t.goal[1] - gm), t.start)
             bounds = _shrunk(env.bounds, self.policy_config.foot_target_margin)
             self._planner = MiqcpPlanner(env.robot, aim, self.config, bounds)
             self._terrain = env.terrain

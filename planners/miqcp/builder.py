@@ -306,6 +306,16 @@ def _landing_lower_x(terrain: Terrain, index: int, cfg: PlannerConfig) -> float:
     return seg.x0 + cfg.edge_margin
 
 
+def goal_footholds(terrain: Terrain, cfg: PlannerConfig) -> tuple[float, float]:
+    """The x interval (m) of the goal where a plan's last foothold may go: the goal interval
+    from the smallest foothold x of its segment on (past a step down that is ``step_margin``,
+    so this part can be much shorter than the goal). Empty (lower > upper) when none may."""
+    return (
+        max(terrain.goal[0], _landing_lower_x(terrain, terrain.goal_segment, cfg)),
+        terrain.goal[1],
+    )
+
+
 def _between_height(terrain: Terrain, a: int, b: int) -> float | None:
     """Highest ground a flight from segment ``a`` to a later segment ``b`` passes over: the
     far end of ``a`` (the trailing knee leaves over it), the segments strictly between and
@@ -525,11 +535,9 @@ def build_model(
             )  # fmt: skip
     # last foothold: in the goal interval on the goal segment
     goal = terrain.segments[goal_seg]
-    asm.add(
-        [(feet[n - 1, 0:1], -1.0)],
-        [-max(terrain.goal[0], _landing_lower_x(terrain, goal_seg, cfg))],
-    )
-    asm.add([(feet[n - 1, 0:1], 1.0)], [terrain.goal[1]])
+    goal_lo, goal_hi = goal_footholds(terrain, cfg)
+    asm.add([(feet[n - 1, 0:1], -1.0)], [-goal_lo])
+    asm.add([(feet[n - 1, 0:1], 1.0)], [goal_hi])
     asm.add([(feet[n - 1, 1:2], 1.0), (feet[n - 1, 0:1], -goal.slope)], [goal.offset], eq=True)
     # touchdown onto a step-down segment: the CoM lands past the edge (big-M free: Ξ picks
     # one bound per intermediate landing; the lowest landing any state reaches elsewhere)
