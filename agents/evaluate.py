@@ -169,7 +169,8 @@ def wilson_interval(successes: int, n: int) -> tuple[float, float]:
     d = 1 + Z_95**2 / n
     centre = (p + Z_95**2 / (2 * n)) / d
     half = Z_95 * math.sqrt(p * (1 - p) / n + Z_95**2 / (4 * n * n)) / d
-    return (max(0.0, centre - half), min(1.0, centre + half))
+    # it contains p; at p = 0 or 1 the rounding of centre ± half can miss it by 1e-16
+    return (min(p, max(0.0, centre - half)), max(p, min(1.0, centre + half)))
 
 
 def _stats(values: list[float]) -> dict[str, float | None]:

@@ -55,6 +55,13 @@ def test_wilson_interval_and_table():
     lo, hi = wilson_interval(8, 10)
     assert 0.44 < lo < 0.5 and 0.94 < hi < 0.97
     assert wilson_interval(0, 0) == (0.0, 1.0)
+    # it contains the rate for every count (50/50 missed 1.0 by rounding: the plot's error bar
+    # went negative and matplotlib refused it)
+    for n in range(1, 101):
+        for s in range(n + 1):
+            lo, hi = wilson_interval(s, n)
+            assert 0.0 <= lo <= s / n <= hi <= 1.0
+    assert wilson_interval(50, 50)[1] == 1.0
     with pytest.raises(ValueError, match=r"episodes must be in \[1, 3\], found 9"):
         evaluate("random", _tiny(), episodes=9, progress=False)
 
