@@ -10,6 +10,7 @@ import leg_env  # noqa: F401
 from agents.suites import load_suite
 from leg_env.robot import com_offset, inverse_kinematics, load_robot, workspace_margin
 from planners import TouchdownState, check_plan
+from planners.miqcp.builder import goal_footholds
 from planners.policy import START_INSET, PlannerPolicy, compensated_foot_target
 from planners.rollout import plot_rollout, rollout, summary_lines
 
@@ -61,6 +62,24 @@ def test_failed_replan_tries_one_jump_more_then_plays_on():
     result = rollout(env.unwrapped, policy, seed=29)
     assert result.success, "\n".join(summary_lines(result))
     assert calls == [(None, True), (1, False), (2, False), (1, True)]
+
+
+def test_goal_margin_shrinks_the_part_of_the_goal_open_to_a_foothold():
+    """easy-009's goal segment follows a step down: step_margin leaves only its last 2.7 cm
+    to a foothold. The policy's goal margin shrinks that part (a quarter of it), so the first
+    plan exists and ends inside it; the margin off the whole goal left no plan."""
+    terrain = load_suite("easy").terrain(9)
+    env = gym.make("LegJump-v0", terrain=terrain)
+    env.reset(seed=9)
+    policy = PlannerPolicy(env, mode="replan")
+    planner = policy.planner()
+    lo, hi = goal_footholds(terrain, policy.config)
+    assert hi - lo == pytest.approx(0.027, abs=1e-3)
+    aim = planner.terrain.goal
+    assert aim == pytest.approx((lo + (hi - lo) / 4, hi - (hi - lo) / 4))
+    plan = planner.plan(policy.planning_start(policy.touchdown_state()))
+    assert plan.feasible, plan.message
+    assert aim[0] - 1e-9 <= plan.final["foothold"][0] <= aim[1] + 1e-9
 
 
 def test_predict_follows_sb3_convention_and_records_decision_time():

@@ -1,6 +1,8 @@
 # PlannerPolicy (planners.policy): margins that keep a plan away from the edges where a small
 # tracking error turns success into failure. Dataclass planners.policy.PolicyConfig.
-goal_margin: 0.1           # m, the planner aims this far inside the goal interval
+goal_margin: 0.1           # m, the planner aims this far inside the part of the goal open to a
+                           # last foothold (at most a quarter of its width; past a step down
+                           # step_margin closes the rest of the goal)
 foot_target_margin: 0.02   # m, the planned foot target stays this far inside the action box,
                            # leaving room for the leg-mass compensation of the target
 compensation_iterations: 3 # fixed-point steps of the leg-mass foot-target compensation
