@@ -205,6 +205,12 @@ def summarise(policy: str, suite: str, results: list[EpisodeResult]) -> dict[str
         "max_torque_ratio": _stats([r.max_torque_ratio for r in feasible]),
         "clamped_fraction": _stats([r.clamped_fraction for r in feasible]),
         "decision_time_s": _stats([t for r in feasible for t in r.decision_times_s]),
+        # the first decision of an episode (the planner's first plan) and the later ones (its
+        # replans after each landing): two clusters a pooled median falls between
+        "first_decision_time_s": _stats(
+            [r.decision_times_s[0] for r in feasible if r.decision_times_s]
+        ),
+        "later_decision_time_s": _stats([t for r in feasible for t in r.decision_times_s[1:]]),
         "failures": dict(Counter(r.failure for r in results if not r.success)),
         "per_episode": [asdict(r) for r in results],
     }
@@ -219,19 +225,23 @@ def markdown_table(summaries: list[dict[str, Any]]) -> str:
     lines = [
         "| policy | suite | episodes | success | 95 % CI | no plan | success (feasible) | "
         "jumps (median) | landing error median (m) | torque ratio max | clamped max | "
-        "decision median / p95 (s) |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "decision median / p95 (s) | first decision median (s) | "
+        "later decisions median / max (s) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for s in summaries:
         lo, hi = s["success_ci95"]
         dt = s["decision_time_s"]
+        first, later = s["first_decision_time_s"], s["later_decision_time_s"]
         lines.append(
             f"| {s['policy']} | {s['suite']} | {s['episodes']} | {s['success_rate']:.2f} | "
             f"[{lo:.2f}, {hi:.2f}] | {s['no_plan']} | {fmt(s['success_rate_feasible'], '.2f')} | "
             f"{fmt(s['jumps_used']['median'], '.0f')} | {fmt(s['landing_error_m']['median'])} | "
             f"{fmt(s['max_torque_ratio']['max'], '.2f')} | "
             f"{fmt(s['clamped_fraction']['max'], '.2f')} | "
-            f"{fmt(dt['median'], '.4f')} / {fmt(dt['p95'], '.4f')} |"
+            f"{fmt(dt['median'], '.4f')} / {fmt(dt['p95'], '.4f')} | "
+            f"{fmt(first['median'], '.4f')} | "
+            f"{fmt(later['median'], '.4f')} / {fmt(later['max'], '.4f')} |"
         )
     return "\n".join(lines)
 

@@ -35,6 +35,10 @@ def test_planner_beats_random_on_tiny_suite(tiny, tmp_path):
         assert summary["episodes"] == 3 and len(summary["per_episode"]) == 3
     assert planner["success_rate"] > rand["success_rate"]
     assert planner["decision_time_s"]["median"] > 0
+    times = [e["decision_times_s"] for e in planner["per_episode"]]
+    assert planner["first_decision_time_s"]["max"] == max(t[0] for t in times)
+    later = [x for t in times for x in t[1:]]
+    assert planner["later_decision_time_s"]["max"] == (max(later) if later else None)
     paths = write_results(planner, tmp_path)
     data = json.loads(paths["json"].read_text())
     assert KEYS <= set(data)
