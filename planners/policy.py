@@ -146,8 +146,10 @@ class PlannerPolicy:
         if self._planner is None or self._terrain != env.terrain:
             t = env.terrain
             lo, hi = goal_footholds(t, self.config)  # the goal's part open to a foothold
-            gm = min(self.policy_config.goal_margin, 0.25 * max(hi - lo, 0.0))
-            aim = Terrain(t.name, t.segments, (max(t.goal[0], lo) + gm, t.goal[1] - gm), t.start)
+            if hi <= lo:  # none of it is: the whole goal, and the planner says why not
+                lo, hi = t.goal
+            gm = min(self.policy_config.goal_margin, 0.25 * (hi - lo))
+            aim = Terrain(t.name, t.segments, (lo + gm, hi - gm), t.start)
             bounds = _shrunk(env.bounds, self.policy_config.foot_target_margin)
             self._planner = MiqcpPlanner(env.robot, aim, self.config, bounds)
             self._terrain = env.terrain

@@ -82,6 +82,23 @@ def test_goal_margin_shrinks_the_part_of_the_goal_open_to_a_foothold():
     assert aim[0] - 1e-9 <= plan.final["foothold"][0] <= aim[1] + 1e-9
 
 
+def test_goal_closed_to_footholds_gives_no_plan():
+    """A goal lying within step_margin past a step down has no part open to a foothold: the
+    policy falls back to the whole goal (less a quarter of it each side) and reports no plan
+    (the margin must not build an empty goal interval, which the Terrain refuses)."""
+    from leg_env.terrain import Segment, Terrain
+
+    closed = Terrain(
+        "closed", (Segment(-0.5, 0.0, 0.3, 0.0), Segment(0.3, -0.05, 1.2, -0.05)), (0.35, 0.45), 0.0
+    )
+    env = gym.make("LegJump-v0", terrain=closed)
+    policy = PlannerPolicy(env, mode="replan")
+    result = rollout(env.unwrapped, policy)
+    lo, hi = goal_footholds(closed, policy.config)
+    assert lo > hi and policy.planner().terrain.goal == pytest.approx((0.375, 0.425))
+    assert result.no_plan and not result.success
+
+
 def test_predict_follows_sb3_convention_and_records_decision_time():
     env = gym.make("LegJump-v0", terrain="flat")
     obs, _ = env.reset(seed=0)
