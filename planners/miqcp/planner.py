@@ -86,6 +86,7 @@ from planners.miqcp.builder import (
     START_SAMPLE,
     BuiltModel,
     build_model,
+    goal_footholds,
     make_groups,
     slope_groups,
 )
@@ -476,8 +477,12 @@ class MiqcpPlanner:
         solves = 0
         while plan is None and self.config.repair and seq.rounds < self.config.max_rounds:
             t0 = time.perf_counter()
-            outcome = self._repair(mdl, theta, seq, incumbent)
-            solves += outcome != "kept"
+            # the last solution is the next round's optimum when it meets the rows the check
+            # added (it may switch on rows that do not cut it off, such as a candidate's cell
+            # hull where Ω is left): no solve, the next level follows
+            kept = self._meets_rows(mdl, theta, seq)
+            outcome = "kept" if kept else self._repair(mdl, theta, seq, incumbent)
+            solves += not kept
             if outcome in ("none", "point"):
                 return None, False, solves, outcome == "point"
             exact = outcome in ("exact", "kept")
@@ -503,24 +508,16 @@ class MiqcpPlanner:
         sequence's bound) is that round's optimum: ``"exact"``; one above it, within
         ``repair_window`` of the bound and below the ``incumbent``, is a feasible point of that
         round: ``"feasible"`` (the window is the repair's cutoff: a repair that cannot reach
-        it ends fast). ``"kept"`` without a solve when the last solution meets the rows added
-        (then it is that round's optimum: a check may switch on rows that do not cut it off,
-        such as a candidate's cell hull where Ω is left; the next level follows). Otherwise
-        ``"point"`` when the solver still returned a feasible point (above the window; the
-        model keeps it as the next full round's warm start), else ``"none"`` (the model keeps
-        the last solution)."""
+        it ends fast). Otherwise ``"point"`` when the solver still returned a feasible point
+        (above the window; the model keeps it as the next full round's warm start), else
+        ``"none"`` (the model keeps the last solution)."""
         cfg = self.config
-        values = mdl.values()
-        cuts = self._cut_rows(mdl, seq)
-        self._set_theta(mdl, theta, seq)
-        if mdl.data.satisfies(values, mdl.theta.value, cuts, TOL_SOLVER):
-            return "kept"
-        flights = np.argmax(values[mdl.cols["lambda"]], axis=1)
+        flights = np.argmax(mdl.values()[mdl.cols["lambda"]], axis=1)
         saved = mdl.objective, mdl.solution
         self._set_theta(mdl, theta, seq, flights)
         window = seq.bound + max(cfg.repair_window, cfg.mip_gap) * abs(seq.bound)
         limit = window if incumbent is None else min(window, incumbent)
-        status = solve(mdl, cfg, limit, cuts)
+        status = solve(mdl, cfg, limit, self._cut_rows(mdl, seq))
         value = mdl.objective
         if status == "optimal" and value < limit:
             return "exact" if value <= seq.bound + cfg.mip_gap * abs(seq.bound) else "feasible"
@@ -528,6 +525,12 @@ class MiqcpPlanner:
             return "point"
         mdl.objective, mdl.solution = saved
         return "none"
+
+    def _meets_rows(self, mdl: BuiltModel, theta: np.ndarray, seq: _Sequence) -> bool:
+        """Whether the model's last solution meets every row of ``seq``'s next round."""
+        self._set_theta(mdl, theta, seq)
+        rows = self._cut_rows(mdl, seq)
+        return mdl.data.satisfies(mdl.values(), mdl.theta.value, rows, TOL_SOLVER)
 
     def _below(self, bound: float, incumbent: float | None) -> bool:
         """Whether a sequence with this lower ``bound`` can still beat the ``incumbent`` (by
@@ -793,8 +796,9 @@ class MiqcpPlanner:
         for j in range(mdl.n_jumps):
             seg = terrain.segments[segs[j + 1]]
             lo, hi = seg.x0, seg.x1
-            if j == mdl.n_jumps - 1:
-                lo, hi = max(lo, terrain.goal[0]), min(hi, terrain.goal[1])
+            if j == mdl.n_jumps - 1:  # the goal's part the builder's rows allow
+                goal_lo, goal_hi = goal_footholds(terrain, self.config)
+                lo, hi = max(lo, goal_lo), min(hi, goal_hi)
             # the rows hold the foothold there; this takes off the solver's tolerance (a final
             # foothold 2e-16 m short of the goal's start was not "in the goal")
             x = float(np.clip(feet[j, 0], lo, hi))
