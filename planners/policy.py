@@ -8,7 +8,9 @@ plan's next :class:`leg_env.action.JumpAction` as the flat action. Two modes:
 * ``replan`` — re-solve from every actual touchdown state with the number of jumps the last
   plan had left, on the already built problem (only its Parameters change); where that has no
   solution it tries one jump more (up to the planner's ``max_jumps``: a landing short of the
-  plan may need it), and where nothing is found it plays on the last plan. (A fewest-jumps
+  plan may need it) unless no take-off from that touchdown is feasible at all
+  (:meth:`planners.miqcp.MiqcpPlanner.takes_off`), and where nothing is found it plays on the
+  last plan. (A fewest-jumps
   search from one jump found nothing in any of the 5 such replans of the 260 suite episodes,
   and took up to 10 s: the first stance from that touchdown is the same for every count.)
 
@@ -220,7 +222,8 @@ class PlannerPolicy:
             start = self.planning_start(self.touchdown_state())
             left = None if fresh else max(1, len(self.plan.jumps) - self._step_in_plan)
             plan = planner.plan(start, left)
-            if not plan.feasible and left is not None and left < planner.config.max_jumps:
+            retry = not plan.feasible and left is not None and left < planner.config.max_jumps
+            if retry and planner.takes_off(start):
                 plan = planner.plan(start, left + 1)
             if plan.feasible:
                 self.plan, self._step_in_plan = plan, 0

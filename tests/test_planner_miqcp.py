@@ -395,6 +395,29 @@ def test_fewest_jumps_says_why_each_count_failed(robot):
     assert "; 2 jump(s) infeasible: torque limits" in plan.message
 
 
+def test_touchdown_without_a_take_off_ends_the_fewest_jumps_search(robot):
+    """An open-loop landing on mixed-040 (CoM 21 cm behind the foot, falling at 0.84 m/s): no
+    first stance from it stays within τ_max and Ω, whatever the landing. The take-off model
+    (the first jump of any plan, no landing rows) says so, and fewest-jumps mode stops after
+    one jump instead of proving 2 and 3 jumps infeasible (4.3 s); 2 jumps are infeasible too."""
+    terrain = load_suite("mixed").terrain(40)
+    planner = MiqcpPlanner(robot, terrain)
+    start = TouchdownState((0.60676, 0.0), 1, (0.39383, 0.23975), (0.77917, -0.84356))
+    assert not planner.takes_off(start)
+    plan = planner.plan(start)
+    assert plan.status == "infeasible" and not plan.jumps
+    assert plan.message.startswith("no plan with 1 to 3 jumps: 1 jump(s) infeasible: torque")
+    assert plan.message.endswith(
+        "no take-off from this start (to a landing anywhere) meets the torque limits and Ω, "
+        "so more jumps cannot help"
+    )
+    assert planner.plan(start, 2).status == "infeasible"
+    slower = dataclasses.replace(start, com=(0.58, 0.26), com_vel=(0.3, -0.3))
+    assert planner.takes_off(slower) and planner.plan(slower).feasible
+    with pytest.raises(ValueError, match="n_jumps: a take-off model has 1 jump, found 2"):
+        planner.model(2, 0, to_goal=False)
+
+
 @pytest.mark.slow
 def test_quadratic_model_on_scip(robot):
     terrain = LOW_OBSTACLE

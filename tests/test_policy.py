@@ -40,11 +40,12 @@ def test_step_down_landing_keeps_the_knee_off_the_edge():
     assert result.success, "\n".join(summary_lines(result))
 
 
-def test_failed_replan_tries_one_jump_more_then_plays_on():
+def test_failed_replan_without_a_take_off_plays_on():
     """mixed-029's first landing (4 cm off) leaves a touchdown from which no count of jumps has
-    a plan (its first stance cannot stay in Ω): the policy tries the 1 jump left, then 2, and
-    plays on its last plan, which lands where a 1-jump replan exists. (A fewest-jumps search
-    1..3 there took 8 s and found nothing.)"""
+    a plan (its first stance cannot stay in Ω): the policy tries the 1 jump left, finds that no
+    take-off exists (so one jump more cannot help; trying 2 took 0.7 s there) and plays on its
+    last plan, which lands where a 1-jump replan exists. (A fewest-jumps search 1..3 there
+    took 8 s and found nothing.)"""
     terrain = load_suite("mixed").terrain(29)
     env = gym.make("LegJump-v0", terrain=terrain)
     policy = PlannerPolicy(env, mode="replan")
@@ -58,10 +59,17 @@ def test_failed_replan_tries_one_jump_more_then_plays_on():
         calls.append((n_jumps, result.feasible))
         return result
 
-    planner.plan = spy
+    takes_off = planner.takes_off
+
+    def spy_takes_off(start):
+        result = takes_off(start)
+        calls.append(("take-off", result))
+        return result
+
+    planner.plan, planner.takes_off = spy, spy_takes_off
     result = rollout(env.unwrapped, policy, seed=29)
     assert result.success, "\n".join(summary_lines(result))
-    assert calls == [(None, True), (1, False), (2, False), (1, True)]
+    assert calls == [(None, True), (1, False), ("take-off", False), (1, True)]
 
 
 def test_goal_margin_shrinks_the_part_of_the_goal_open_to_a_foothold():

@@ -168,6 +168,7 @@ class BuiltModel:
 
     problem: cp.Problem
     n_jumps: int
+    to_goal: bool
     points: list[Point]
     groups: list[SlopeGroup]
     theta: cp.Parameter
@@ -327,13 +328,14 @@ def _between_height(terrain: Terrain, a: int, b: int) -> float | None:
     return max(zs)
 
 
-def _flight_clearance(asm, terrain, cfg, segs, goal_seg, n, xi, lam, vk, com_to, t_grid, start_th):
+def _flight_clearance(asm, terrain, cfg, segs, last, n, xi, lam, vk, com_to, t_grid, start_th):
     """CoM height at the clearance fractions α of flight j ≥ (ground flown over) + clearance.
 
     z(αT) = z_to + α Σ t_k v_z,k − (g α²/2) Σ t_k² λ_k is linear in the disaggregated flight
     variables, so each (take-off segment a, landing segment b) pair is one big-M row per α,
     active when Ξ (or, for the first jump, the start segment in θ) picks a and b. M is the
-    largest violation any state in the variable boxes can have.
+    largest violation any state in the variable boxes can have. ``last``: the segments the last
+    flight may land on (the goal's; none for a take-off model).
     """
     if not cfg.flight_clearance:
         return
@@ -343,7 +345,7 @@ def _flight_clearance(asm, terrain, cfg, segs, goal_seg, n, xi, lam, vk, com_to,
     z_floor = z_lo - 2 * (abs(cfg.takeoff_vz[0]) * t_max + g * t_max**2 / 2)
     n_all = len(terrain.segments)
     for j in range(n):
-        lands = [goal_seg] if j == n - 1 else list(segs)
+        lands = list(last) if j == n - 1 else list(segs)
         takes = list(range(n_all)) if j == 0 else list(segs)
         for a in takes:
             for b in lands:
@@ -379,9 +381,17 @@ def build_model(
     groups: list[SlopeGroup],
     n_jumps: int,
     start_group: int,
+    to_goal: bool = True,
 ) -> BuiltModel:
     """Build the program (and its cvxpy problem) for ``n_jumps`` jumps from a segment of
-    ``start_group``'s slope."""
+    ``start_group``'s slope.
+
+    ``to_goal=False`` builds the **take-off model** (one jump only): the first stance and its
+    flight with every row of the landing left out (goal, landing speed, clearance, the final
+    touchdown's Ω), so the first jump of any plan from the same start is a point of it. When
+    it has none, no number of jumps has a plan from that start."""
+    if not to_goal and n_jumps != 1:
+        raise ValueError(f"n_jumps: a take-off model has 1 jump, found {n_jumps}")
     n = n_jumps
     m, w, g = robot.mass, robot.weight, GRAVITY
     ts = robot.stance_time
@@ -533,12 +543,12 @@ def build_model(
                 [0.0],
                 eq=True,
             )  # fmt: skip
-    # last foothold: in the goal interval on the goal segment
-    goal = terrain.segments[goal_seg]
-    goal_lo, goal_hi = goal_footholds(terrain, cfg)
-    asm.add([(feet[n - 1, 0:1], -1.0)], [-goal_lo])
-    asm.add([(feet[n - 1, 0:1], 1.0)], [goal_hi])
-    asm.add([(feet[n - 1, 1:2], 1.0), (feet[n - 1, 0:1], -goal.slope)], [goal.offset], eq=True)
+    if to_goal:  # last foothold: in the goal interval on the goal segment
+        goal = terrain.segments[goal_seg]
+        goal_lo, goal_hi = goal_footholds(terrain, cfg)
+        asm.add([(feet[n - 1, 0:1], -1.0)], [-goal_lo])
+        asm.add([(feet[n - 1, 0:1], 1.0)], [goal_hi])
+        asm.add([(feet[n - 1, 1:2], 1.0), (feet[n - 1, 0:1], -goal.slope)], [goal.offset], eq=True)
     # touchdown onto a step-down segment: the CoM lands past the edge (big-M free: Ξ picks
     # one bound per intermediate landing; the lowest landing any state reaches elsewhere)
     lowest = x_lo - r
@@ -551,20 +561,21 @@ def build_model(
         b_s = np.array([com_bound(i) for i in segs])
         if (b_s > lowest).any():
             asm.add([(land[j, 0:1], -1.0), (xi[j][None, :], b_s[None, :])], [0.0])
-    if com_bound(goal_seg) > lowest:
-        asm.add([(land[n - 1, 0:1], -1.0)], [-com_bound(goal_seg)])
-    # the final landing must be one the robot can stand up from: bounded speed
-    vx_max, vz_max = cfg.final_landing_speed
-    asm.add([(vland[n - 1, 0:1], 1.0)], [vx_max])
-    asm.add([(vland[n - 1, 0:1], -1.0)], [vx_max])
-    asm.add([(vland[n - 1, 1:2], -1.0)], [vz_max])
+    if to_goal:
+        if com_bound(goal_seg) > lowest:
+            asm.add([(land[n - 1, 0:1], -1.0)], [-com_bound(goal_seg)])
+        # the final landing must be one the robot can stand up from: bounded speed
+        vx_max, vz_max = cfg.final_landing_speed
+        asm.add([(vland[n - 1, 0:1], 1.0)], [vx_max])
+        asm.add([(vland[n - 1, 0:1], -1.0)], [vx_max])
+        asm.add([(vland[n - 1, 1:2], -1.0)], [vz_max])
 
     _flight_clearance(
         asm,
         terrain,
         cfg,
         segs,
-        goal_seg,
+        [goal_seg] if to_goal else [],
         n,
         xi,
         lam,
@@ -675,6 +686,8 @@ def build_model(
     for idx, pt in enumerate(points):
         if idx == START_SAMPLE:
             continue  # p and F are θ's start state: the planner checks them (Ω, true torque)
+        if idx == fin and not to_goal:
+            continue  # a take-off model's landing: no rows
         p, force = pts[idx], frc[idx]
         candidate = pt.jump < n and pt.candidate % refinement != 0
         for grp in pt.groups:
@@ -771,6 +784,7 @@ def build_model(
     return BuiltModel(
         problem=prob,
         n_jumps=n,
+        to_goal=to_goal,
         points=points,
         groups=groups,
         theta=theta,

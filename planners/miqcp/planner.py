@@ -198,16 +198,19 @@ class MiqcpPlanner:
         t0 = time.perf_counter()
         self.groups = make_groups(robot, terrain, self.config)
         self._setup_time_s = time.perf_counter() - t0
-        self._models: dict[tuple[int, int], list[BuiltModel]] = {}
+        self._models: dict[tuple[int, int, bool], list[BuiltModel]] = {}
         self._group_of = slope_groups(robot, terrain, self.config)
 
     # -- models -------------------------------------------------------------------------------
 
-    def model(self, n_jumps: int, start_group: int, copy: int = 0) -> BuiltModel:
+    def model(
+        self, n_jumps: int, start_group: int, copy: int = 0, to_goal: bool = True
+    ) -> BuiltModel:
         """The built model of this structure, ready for the solver (:func:`solvers.prepare`),
         built on first use; ``copy`` > 0 are the parallel workers' own copies (a model holds
-        one θ and one solution)."""
-        copies = self._models.setdefault((n_jumps, start_group), [])
+        one θ and one solution); ``to_goal=False``: the take-off model (see
+        :func:`planners.miqcp.builder.build_model`)."""
+        copies = self._models.setdefault((n_jumps, start_group, to_goal), [])
         while len(copies) <= copy:
             t0 = time.perf_counter()
             if copies:  # the same program: only the cvxpy problem is new
@@ -221,6 +224,7 @@ class MiqcpPlanner:
                     self.groups,
                     n_jumps,
                     start_group,
+                    to_goal,
                 )
             prepare(mdl, self.config)
             mdl.build_time_s = time.perf_counter() - t0
@@ -249,15 +253,7 @@ class MiqcpPlanner:
         """
         cfg = self.config
         start = start or TouchdownState.at_rest(self.terrain, self._stand_height)
-        if not 0 <= start.segment < len(self.terrain.segments):
-            raise ValueError(f"start.segment: no segment {start.segment}")
-        seg = self.terrain.segments[start.segment]
-        x, z = start.foothold
-        if not seg.contains(x, TOL_SURFACE) or abs(seg.height_at(x) - z) > TOL_SURFACE:
-            raise ValueError(
-                f"start.foothold: ({x}, {z}) m is not on segment {start.segment} "
-                f"(x in [{seg.x0}, {seg.x1}], z = {seg.height_at(x)} m at that x)"
-            )
+        self._validate_start(start)
         if n_jumps is not None and n_jumps < 1:
             raise ValueError(f"n_jumps must be >= 1, found {n_jumps}")
         counts = [n_jumps] if n_jumps is not None else list(range(1, cfg.max_jumps + 1))
@@ -269,6 +265,7 @@ class MiqcpPlanner:
         total_build = total_solve = 0.0
         failed: list[tuple[Plan, Callable[[], str] | None]] = []
         result: Plan | None = None
+        no_takeoff = False
         for n in counts:
             result, why = self._plan_n(start, n)
             total_build += result.build_time_s
@@ -276,6 +273,12 @@ class MiqcpPlanner:
             if result.feasible:
                 break
             failed.append((result, why))
+            if n == 1 and len(counts) > 1:  # before proving more jumps infeasible one by one
+                takeoff, _ = self._plan_n(start, 1, to_goal=False)
+                total_build += takeoff.build_time_s
+                total_solve += takeoff.solve_time_s
+                if no_takeoff := not takeoff.feasible:
+                    break
         if result is None:  # counts is never empty
             raise RuntimeError("no jump count to try")
         stats = dict(result.stats)
@@ -284,6 +287,11 @@ class MiqcpPlanner:
             # larger one beats (paper-2: 0.1 s of re-solves for the 1-jump message)
             t0 = time.perf_counter()
             messages = [f"{r.message}: {why()}" if why else r.message for r, why in failed]
+            if no_takeoff:
+                messages.append(
+                    "no take-off from this start (to a landing anywhere) meets the torque limits"
+                    " and Ω, so more jumps cannot help"
+                )
             total_solve += time.perf_counter() - t0
             stats["message"] = (
                 f"no plan with 1 to {cfg.max_jumps} jumps: " + "; ".join(messages)
@@ -303,6 +311,31 @@ class MiqcpPlanner:
             stats,
         )
 
+    def takes_off(self, start: TouchdownState) -> bool:
+        """Whether some first stance from ``start`` takes off within the torque limits and Ω,
+        to a landing anywhere: the take-off model (one jump, no row of the landing; the first
+        jump of every plan from ``start`` is a point of it), with the relax-and-check and dense
+        refinement of :meth:`plan`. Without one no number of jumps has a plan: fewest-jumps
+        mode stops after one jump then (a hopeless touchdown on mixed-040 took 4.3 s to prove
+        2 and 3 jumps infeasible), and :class:`planners.policy.PlannerPolicy` does not retry
+        with one jump more."""
+        self._validate_start(start)
+        if self._start_problem(start):
+            return False
+        return self._plan_n(start, 1, to_goal=False)[0].feasible
+
+    def _validate_start(self, start: TouchdownState) -> None:
+        """Raise ValueError unless ``start``'s foothold lies on its segment."""
+        if not 0 <= start.segment < len(self.terrain.segments):
+            raise ValueError(f"start.segment: no segment {start.segment}")
+        seg = self.terrain.segments[start.segment]
+        x, z = start.foothold
+        if not seg.contains(x, TOL_SURFACE) or abs(seg.height_at(x) - z) > TOL_SURFACE:
+            raise ValueError(
+                f"start.foothold: ({x}, {z}) m is not on segment {start.segment} "
+                f"(x in [{seg.x0}, {seg.x1}], z = {seg.height_at(x)} m at that x)"
+            )
+
     def _start_problem(self, start: TouchdownState) -> str | None:
         """Why no plan can start at ``start``, or None: its CoM offset must lie in Ω and
         carry the robot's weight within τ_max (the first GRF coefficient is m g up)."""
@@ -317,14 +350,20 @@ class MiqcpPlanner:
             return f"torque limits: {where} needs {ratio:.3f} τ_max to carry the weight"
         return None
 
-    def _plan_n(self, start: TouchdownState, n: int) -> tuple[Plan, Callable[[], str] | None]:
+    def _plan_n(
+        self, start: TouchdownState, n: int, to_goal: bool = True
+    ) -> tuple[Plan, Callable[[], str] | None]:
         """The optimal plan of ``n`` jumps, and, when there is none because every sequence is
-        infeasible, the diagnosis saying why (to call only if that message is wanted)."""
+        infeasible, the diagnosis saying why (to call only if that message is wanted).
+
+        ``to_goal=False`` solves the take-off model instead (:meth:`takes_off`): its "plan"
+        lands anywhere, is not checked by :func:`check_plan` (it has no goal) and is never
+        returned; its first stance passed the dense refinement."""
         cfg = self.config
         g0 = self._group_of[round(self.terrain.slope_angle(start.segment), SLOPE_DECIMALS)]
         t_build = time.perf_counter()
-        built = (n, g0) in self._models
-        mdl = self.model(n, g0)
+        built = (n, g0, to_goal) in self._models
+        mdl = self.model(n, g0, to_goal=to_goal)
         r = cfg.refinement(n)
         n_pts = len(mdl.points)
         hull = np.array([1.0 if p.candidate % r == 0 else 0.0 for p in mdl.points])
@@ -332,6 +371,8 @@ class MiqcpPlanner:
         # the final touchdown (F = m·g, so only its kinematic cells matter) was the sample
         # failing the first relax-and-check round on every bundled terrain: exact from the start
         exact[-1] = 1.0
+        if not to_goal:  # the take-off model's landing has no rows
+            hull[-1] = exact[-1] = 0.0
         hull[START_SAMPLE] = exact[START_SAMPLE] = 0.0  # the start's: checked by plan()
         theta = np.zeros(mdl.theta.shape)
         theta[:N_START] = [*start.com, *start.com_vel, *start.foothold]
@@ -342,7 +383,7 @@ class MiqcpPlanner:
             for seq in itertools.product(range(n_seg), repeat=n - 1)
         ]
         workers = min(cfg.workers, len(open_))
-        models = [self.model(n, g0, k) for k in range(workers)]
+        models = [self.model(n, g0, k, to_goal) for k in range(workers)]
         build = 0.0 if built else time.perf_counter() - t_build
         t0 = time.perf_counter()
         best: Plan | None = None
@@ -384,16 +425,19 @@ class MiqcpPlanner:
                         return stop(status, f"{n} jump(s): solver returned {status}")
                     if plan is None:
                         continue  # pruned below, or the sequence's next round has more rows
-                    chk = check_plan(plan, self.robot, self.terrain, self.bounds, start)
-                    if not chk.ok:
-                        msg = "plan failed check_plan: " + "; ".join(chk.violations)
-                        return stop("error", msg)
+                    worst = None
+                    if to_goal:
+                        chk = check_plan(plan, self.robot, self.terrain, self.bounds, start)
+                        if not chk.ok:
+                            msg = "plan failed check_plan: " + "; ".join(chk.violations)
+                            return stop("error", msg)
+                        worst = chk.worst_torque_ratio
                     if final:  # the sequence's optimum: it is done
                         open_.remove(seq)
                     if best is None or plan.objective < best.objective:
                         stats = dict(
                             plan.stats,
-                            worst_torque_ratio=chk.worst_torque_ratio,
+                            worst_torque_ratio=worst,
                             refinement_rows=sum(len(c.b) for c in seq.cuts),
                         )
                         best = Plan(**{**plan.__dict__, "stats": stats})
@@ -794,6 +838,9 @@ class MiqcpPlanner:
         segs.append(terrain.goal_segment)
         footholds = [np.array(start.foothold)]
         for j in range(mdl.n_jumps):
+            if not mdl.to_goal:  # a take-off model lands anywhere (its plan is never returned)
+                footholds.append(feet[j])
+                continue
             seg = terrain.segments[segs[j + 1]]
             lo, hi = seg.x0, seg.x1
             if j == mdl.n_jumps - 1:  # the goal's part the builder's rows allow
