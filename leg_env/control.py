@@ -315,6 +315,12 @@ class JumpController:
                 edge = x if edge is None else max(edge, x)
         return edge
 
+    def _through_riser(self, x_prev: float, z_prev: float, x: float) -> bool:
+        """Whether a point moving from (x_prev, z_prev) to x (m) enters the segment under x
+        through its start, below its top: into the wall of a step up, not down onto it."""
+        i = bisect.bisect_right(self._x0, x) - 1
+        return i >= 0 and x_prev < self._x0[i] and z_prev < self._seg[i][2]
+
     def rolling(self, foothold: tuple[float, float]) -> tuple[float, float]:
         """r·t (m) of the surface under ``foothold``: see :func:`stance_torques`."""
         i = self.terrain.segment_at(foothold[0])
@@ -441,15 +447,19 @@ class JumpController:
         dt = FLIGHT_PREDICTION_STEP
         t = dt
         above = False  # the target point starts inside an obstacle ahead: wait till it is out
+        x_prev, z_prev = s.x + target[0], s.z + target[1]
         while t < cfg.max_flight_time:
             x = s.x + s.vx * t + target[0]
             z = s.z + s.vz * t - 0.5 * GRAVITY * t * t + target[1]
             g = self.ground(x)
             if g is not None and z <= g:
-                if above:
+                if self._through_riser(x_prev, z_prev, x):
+                    above = False  # into a step's wall, not onto its top: wait till it is out
+                elif above:
                     break
             else:
                 above = True
+            x_prev, z_prev = x, z
             t += dt
         t_end = cfg.swing_end * t
         t_extend = t_end - cfg.swing_extend * t

@@ -6,7 +6,9 @@ import numpy as np
 import pytest
 
 from leg_env.action import JumpAction
+from leg_env.backend import Sensors
 from leg_env.control import (
+    FLIGHT_PREDICTION_STEP,
     Failure,
     JumpController,
     clamp_torques,
@@ -17,7 +19,7 @@ from leg_env.control import (
 from leg_env.env_config import load_env_config
 from leg_env.robot import GRAVITY, com_state, foot_jacobian, joint_torques, load_robot
 from leg_env.sim import MujocoIO, standing_qpos
-from leg_env.terrain import load_terrain
+from leg_env.terrain import Segment, Terrain, load_terrain
 
 CFG = load_env_config()
 
@@ -69,6 +71,29 @@ def test_swing_target_path():
     assert swing_target(start, tuck, target, 0.04, times) == tuck
     assert swing_target(start, tuck, target, 0.07, times) == pytest.approx((0.1, -0.195))
     assert swing_target(start, tuck, target, 0.2, times) == target
+
+
+def test_swing_is_timed_by_the_landing_on_a_step_not_its_wall():
+    """A hop onto a 13.3 cm step (steps-018's first jump): the target point, carried by the
+    ballistic base, runs into the step's wall at t = 0.016 s, below its top, and comes down on
+    the top at t = 0.101 s. The swing ends ``swing_end`` of the way to the latter; timed by
+    the wall, it ended at 0.017 s and the foot hit the wall."""
+    robot = load_robot()
+    terrain = Terrain(
+        "step-up",
+        (Segment(-0.5, 0.0, 0.243, 0.0), Segment(0.243, 0.133, 1.0, 0.133)),
+        (0.5, 0.9),
+        0.0,
+    )
+    ctrl = JumpController(robot, terrain, CFG.controller, CFG.timestep)
+    s = Sensors(0.0, 0.0, 0.0, 0.0, 0.117, 0.345, 1.26, 0.674, False, 0.0)
+    start, target = (-0.115, -0.345), (0.106, -0.230)
+    _, (_, _, t_end) = ctrl.swing_plan(s, start, target)
+    # z of the point: 0.115 + 0.674 t - g t²/2 = 0.133 on the way down
+    c = s.z + target[1] - 0.133
+    t_land = (s.vz + math.sqrt(s.vz**2 + 2 * GRAVITY * c)) / GRAVITY
+    assert t_land == pytest.approx(0.101, abs=1e-3)
+    assert t_end == pytest.approx(CFG.controller.swing_end * t_land, abs=FLIGHT_PREDICTION_STEP)
 
 
 def test_vertical_impulse_sets_takeoff_velocity_and_flight_time():

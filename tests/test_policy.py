@@ -40,6 +40,16 @@ def test_step_down_landing_keeps_the_knee_off_the_edge():
     assert result.success, "\n".join(summary_lines(result))
 
 
+def test_hop_onto_a_step_clears_its_wall():
+    """steps-016's first flight lands on a 14 cm step past a lower one: the foot target, carried
+    along the flight, meets the lower step's wall before any top. The swing is timed by the
+    landing on the top (it was timed by the wall, and the foot hit it)."""
+    terrain = load_suite("steps").terrain(16)
+    env = gym.make("LegJump-v0", terrain=terrain)
+    result = rollout(env.unwrapped, PlannerPolicy(env, mode="replan"), seed=16)
+    assert result.success, "\n".join(summary_lines(result))
+
+
 def test_failed_replan_without_a_take_off_plays_on():
     """mixed-029's first landing (4 cm off) leaves a touchdown from which no count of jumps has
     a plan (its first stance cannot stay in Ω): the policy tries the 1 jump left, finds that no
