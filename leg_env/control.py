@@ -120,13 +120,15 @@ def swing_target(
     target: tuple[float, float],
     t: float,
     times: tuple[float, float, float],
+    vx: float,
 ) -> tuple[float, float]:
     """Foot set-point relative to the base, ``t`` s after take-off.
 
     The foot retracts from ``start`` to ``tuck`` (under the hip, leg folded) until
-    ``times[0]`` — first straight up, then forward, so it lifts off an edge before moving
-    towards it — stays tucked, clear of steps and edges the body flies over, until
-    ``times[1]``, then extends to ``target``, arriving at ``times[2]`` before touchdown.
+    ``times[0]`` — first straight up in the world (back against the base's ``vx``, m/s),
+    then forward, so it lifts off before moving towards the wall of a step just ahead —
+    stays tucked, clear of steps and edges the body flies over, until ``times[1]``, then
+    extends to ``target``, arriving at ``times[2]`` before touchdown.
     """
     t_tucked, t_extend, t_end = times
     if t >= t_end:
@@ -136,9 +138,10 @@ def swing_target(
     if t >= t_tucked:
         return tuck
     half = 0.5 * t_tucked
+    lifted = (start[0] - vx * half, tuck[1])
     if t < half:
-        return _ease(start, (start[0], tuck[1]), t / half)
-    return _ease((start[0], tuck[1]), tuck, (t - half) / half)
+        return start[0] - vx * t, _ease(start, lifted, t / half)[1]
+    return _ease(lifted, tuck, (t - half) / half)
 
 
 @dataclass(frozen=True)
@@ -402,7 +405,7 @@ class JumpController:
         target = action.foot_target
         t_end = s.time + cfg.max_flight_time
         t_swing0 = s.time
-        tuck, times = self.swing_plan(s, start, target)
+        tuck, times, lift_vx = self.swing_plan(s, start, target)
         takeoff: Sensors | None = None
         while True:
             if takeoff is None and not s.contact:
@@ -412,7 +415,7 @@ class JumpController:
             if s.time > t_end:
                 foot = self.foot_position(s)
                 return self._result(Failure.NO_TOUCHDOWN, s, foot, takeoff, 0.0, peak, clamped, rec)
-            tx, tz = swing_target(start, tuck, target, s.time - t_swing0, times)
+            tx, tz = swing_target(start, tuck, target, s.time - t_swing0, times, lift_vx)
             fx, fz, j11, j12, j21, j22 = foot_state_scalar(l1, l2, s.q_hip, s.q_knee)
             vx = j11 * s.dq_hip + j12 * s.dq_knee
             vz = j21 * s.dq_hip + j22 * s.dq_knee
@@ -433,15 +436,18 @@ class JumpController:
 
     def swing_plan(
         self, s: Sensors, start: tuple[float, float], target: tuple[float, float]
-    ) -> tuple[tuple[float, float], tuple[float, float, float]]:
-        """Via point and phase times (s after take-off) of :func:`swing_target` for a flight
-        from ``s`` with the foot at ``start`` (relative to the base).
+    ) -> tuple[tuple[float, float], tuple[float, float, float], float]:
+        """Via point, phase times (s after take-off) and lift drift (m/s) of
+        :func:`swing_target` for a flight from ``s`` with the foot at ``start`` (relative to
+        the base).
 
         The times are shares of the predicted flight time: the base flies ballistically and the
         foot, held at ``target``, meets the ground when it first comes down onto it. Over ground
-        higher than the landing (a step or an edge) the via point is the tuck under the hip and
-        the leg stays tucked until the hip is past it; otherwise it is the midpoint of start
-        and target lifted by ``swing_lift``, so a short hop is not delayed by a deep tuck.
+        higher than the landing (a step or an edge) the via point is the tuck under the hip,
+        reached by lifting the foot straight up in the world first (the drift is the base's
+        vx: a step's wall may stand just ahead of the foot), and the leg stays tucked until
+        the hip is past it; otherwise it is the midpoint of start and target lifted by
+        ``swing_lift``, so a short hop is not delayed by a deep tuck (no drift).
         """
         cfg = self.cfg
         dt = FLIGHT_PREDICTION_STEP
@@ -470,16 +476,17 @@ class JumpController:
         z_here = self.ground(s.x + start[0])
         z_ref = z_land if z_here is None or z_land is None else min(z_here, z_land)
         edge = self.last_edge_above(s.x + start[0], x_land, z_ref)
+        drift = 0.0
         if edge is None:
             via = (0.5 * (start[0] + target[0]), max(start[1], target[1]) + cfg.swing_lift)
         else:
-            via = (0.0, -cfg.swing_tuck_depth)
+            via, drift = (0.0, -cfg.swing_tuck_depth), s.vx
             if s.vx > 0:
                 t_past = (edge + self.robot.links.thigh - s.x) / s.vx  # knee ≤ a thigh behind
                 if t_past > t_extend:
                     t_extend = min(t_past, t_end - cfg.min_extend_time)
         t_tucked = min(cfg.swing_retract * t, 0.5 * t_extend)
-        return via, (t_tucked, max(t_extend, t_tucked), t_end)
+        return via, (t_tucked, max(t_extend, t_tucked), t_end), drift
 
     def _touchdown(self, s, takeoff, peak, clamped, rec) -> JumpResult:
         foot = self.foot_position(s)

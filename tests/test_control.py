@@ -64,13 +64,20 @@ def test_stance_torques_match_vectorised_kinematics(robot, rng):
 
 
 def test_swing_target_path():
+    """Straight up in the world first (back at the base's 1 m/s), then to the tuck, held, then
+    out to the target."""
     start, tuck, target = (-0.1, -0.3), (0.0, -0.14), (0.2, -0.25)
     times = (0.03, 0.05, 0.09)
-    assert swing_target(start, tuck, target, 0.0, times) == pytest.approx(start)
-    assert swing_target(start, tuck, target, 0.015, times) == pytest.approx((-0.1, -0.14))
-    assert swing_target(start, tuck, target, 0.04, times) == tuck
-    assert swing_target(start, tuck, target, 0.07, times) == pytest.approx((0.1, -0.195))
-    assert swing_target(start, tuck, target, 0.2, times) == target
+
+    def at(t):
+        return swing_target(start, tuck, target, t, times, 1.0)
+
+    assert at(0.0) == pytest.approx(start)
+    assert at(0.0075) == pytest.approx((-0.1075, -0.22))
+    assert at(0.015) == pytest.approx((-0.115, -0.14))
+    assert at(0.04) == tuck
+    assert at(0.07) == pytest.approx((0.1, -0.195))
+    assert at(0.2) == target
 
 
 def test_swing_is_timed_by_the_landing_on_a_step_not_its_wall():
@@ -88,7 +95,8 @@ def test_swing_is_timed_by_the_landing_on_a_step_not_its_wall():
     ctrl = JumpController(robot, terrain, CFG.controller, CFG.timestep)
     s = Sensors(0.0, 0.0, 0.0, 0.0, 0.117, 0.345, 1.26, 0.674, False, 0.0)
     start, target = (-0.115, -0.345), (0.106, -0.230)
-    _, (_, _, t_end) = ctrl.swing_plan(s, start, target)
+    via, (_, _, t_end), drift = ctrl.swing_plan(s, start, target)
+    assert via == (0.0, -CFG.controller.swing_tuck_depth) and drift == s.vx  # a step: the tuck
     # z of the point: 0.115 + 0.674 t - g t²/2 = 0.133 on the way down
     c = s.z + target[1] - 0.133
     t_land = (s.vz + math.sqrt(s.vz**2 + 2 * GRAVITY * c)) / GRAVITY

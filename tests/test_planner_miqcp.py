@@ -342,6 +342,23 @@ def test_landing_after_a_step_down_passes_its_edge(robot):
     assert short.feasible and short.jumps[-1].com_landing[0] < edge + margin - 1e-3
 
 
+def test_footholds_keep_the_riser_margin_before_a_step_up(robot):
+    """steps-014: the intermediate foothold on the 16 cm step stays ``riser_margin`` before the
+    8.7 cm step up that ends it; with the plain ``edge_margin`` there the optimum goes closer."""
+    terrain = load_suite("steps").terrain(14)
+    riser = terrain.segments[2].x0
+    for margin in (0.08, 0.03):
+        cfg = load_planner_config(overrides={"riser_margin": margin})
+        plan = MiqcpPlanner(robot, terrain, cfg).plan(n_jumps=2)
+        assert plan.feasible and check_plan(plan, robot, terrain).ok
+        assert plan.jumps[1].segment == 1
+        x = plan.jumps[1].foothold[0]
+        assert x <= riser - margin + 1e-9
+        assert (x > riser - 0.08) == (margin == 0.03)
+    with pytest.raises(ValueError, match=r"need riser_margin >= edge_margin, found 0\.01, 0\.03"):
+        load_planner_config(overrides={"riser_margin": 0.01})
+
+
 def test_out_of_reach_goal_is_infeasible(robot):
     terrain = dataclasses.replace(load_terrain("flat"), goal=(1.8, 1.95))
     plan = MiqcpPlanner(robot, terrain).plan(n_jumps=1)

@@ -50,6 +50,16 @@ def test_hop_onto_a_step_clears_its_wall():
     assert result.success, "\n".join(summary_lines(result))
 
 
+def test_take_off_before_a_step_up_lifts_the_foot_clear_of_its_wall():
+    """steps-014's second jump takes off before an 8.7 cm step up. The foothold keeps
+    ``riser_margin`` from its wall and the foot lifts straight up in the world before it swings
+    forward (lifted straight up from the base moving at 1.2 m/s, it hit the wall)."""
+    terrain = load_suite("steps").terrain(14)
+    env = gym.make("LegJump-v0", terrain=terrain)
+    result = rollout(env.unwrapped, PlannerPolicy(env, mode="replan"), seed=14)
+    assert result.success, "\n".join(summary_lines(result))
+
+
 def test_failed_replan_without_a_take_off_plays_on():
     """mixed-029's first landing (4 cm off) leaves a touchdown from which no count of jumps has
     a plan (its first stance cannot stay in Ω): the policy tries the 1 jump left, finds that no

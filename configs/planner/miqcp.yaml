@@ -24,6 +24,9 @@ swing_speed: 2.5          # m/s per axis the flight leg moves the foot relative 
                           # the paper's massless leg would teleport the foot in a 50 ms hop)
 step_margin: 0.2          # m, ... and this far past a step down (ours: the trailing knee clears it)
 step_up_margin: 0.08      # m, ... and this far past a step up (ours: the swinging foot clears its corner)
+riser_margin: 0.08        # m, intermediate footholds keep this far before a step up (ours: the foot
+                          # lifts clear of its wall before it swings forward). Planner policy on
+                          # steps: 0.03 (= edge_margin) or 0.05: 0.92; 0.08 or 0.12: 0.98
 step_down_com_margin: 0.15  # m, the CoM lands at least this far past a step-down edge (ours:
                           # landing short of it puts the knee, ahead of the hip, on the edge. Planner
                           # policy success, off vs 0.15: mixed 0.97 vs 1.0, steps 0.82 vs 0.90,

@@ -8,4 +8,5 @@ min_normal_force: 0.0
 final_landing_speed: [1000.0, 1000.0]
 step_margin: 0.03                # = edge_margin
 step_up_margin: 0.03
+riser_margin: 0.03
 step_down_com_margin: -1000.0    # m: no bound in practice

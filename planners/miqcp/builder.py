@@ -307,6 +307,17 @@ def _landing_lower_x(terrain: Terrain, index: int, cfg: PlannerConfig) -> float:
     return seg.x0 + cfg.edge_margin
 
 
+def _landing_upper_x(terrain: Terrain, index: int, cfg: PlannerConfig) -> float:
+    """Largest intermediate foothold x on segment ``index``: ``edge_margin`` before its end,
+    or ``riser_margin`` where a step up starts there (the next jump's foot lifts clear of its
+    wall before swinging forward)."""
+    seg = terrain.segments[index]
+    after = terrain.segments[index + 1] if index + 1 < len(terrain.segments) else None
+    if after is not None and after.x0 == seg.x1 and after.z0 > seg.z1 + STEP_HEIGHT:
+        return seg.x1 - cfg.riser_margin
+    return seg.x1 - cfg.edge_margin
+
+
 def goal_footholds(terrain: Terrain, cfg: PlannerConfig) -> tuple[float, float]:
     """The x interval (m) of the goal where a plan's last foothold may go: the goal interval
     from the smallest foothold x of its segment on (past a step down that is ``step_margin``,
@@ -527,7 +538,7 @@ def build_model(
         n_bin += xi.size
         fx = asm.var((n - 1, len(segs)), min(x_lo, 0.0), max(x_hi, 0.0))
         lo_s = np.array([_landing_lower_x(terrain, i, cfg) for i in segs])
-        hi_s = np.array([terrain.segments[i].x1 - cfg.edge_margin for i in segs])
+        hi_s = np.array([_landing_upper_x(terrain, i, cfg) for i in segs])
         slope_s = np.array([terrain.segments[i].slope for i in segs])
         off_s = np.array([terrain.segments[i].offset for i in segs])
         seg_off = np.arange(n_theta)[th_sl["segment_off"]].reshape(n - 1, len(segs))

@@ -44,6 +44,9 @@ class PlannerConfig:
             CoM: the foot's move from take-off to landing must fit in swing_speed·T_flt.
         step_up_margin: distance (m) footholds keep from the start of a segment that rises
             above the segment it touches (a step up).
+        riser_margin: distance (m) intermediate footholds keep from the end of a segment
+            where a step up follows: the foot lifts clear of the step's wall before it swings
+            forward.
         final_landing_speed: largest |v_x| and downward v_z (m/s) of the final touchdown, so
             the settle on the goal can stop the robot within its torque limits.
         step_margin: distance (m) footholds keep from the start of a segment that lies below
@@ -101,6 +104,7 @@ class PlannerConfig:
     edge_margin: float
     step_margin: float
     step_up_margin: float
+    riser_margin: float
     step_down_com_margin: float
     final_landing_speed: tuple[float, float]
     swing_speed: float
@@ -180,6 +184,10 @@ class PlannerConfig:
             raise ValueError(
                 f"need 0 <= edge_margin <= step_margin, found {self.edge_margin}, "
                 f"{self.step_margin}"
+            )
+        if self.riser_margin < self.edge_margin:
+            raise ValueError(
+                f"need riser_margin >= edge_margin, found {self.riser_margin}, {self.edge_margin}"
             )
 
     def refinement(self, n_jumps: int) -> int:
