@@ -7,7 +7,7 @@ import scipy.sparse as sp
 
 from agents.suites import load_suite
 from leg_env.config import ConfigError, config_dir, load_yaml
-from leg_env.robot import inverse_kinematics, joint_torques, torque_ratio, workspace_margin
+from leg_env.robot import GRAVITY, inverse_kinematics, joint_torques, torque_ratio, workspace_margin
 from leg_env.terrain import Segment, Terrain, load_terrain
 from planners import MiqcpPlanner, TouchdownState, check_plan, load_planner_config
 from planners.miqcp.planner import _Sequence
@@ -357,6 +357,19 @@ def test_footholds_keep_the_riser_margin_before_a_step_up(robot):
         assert (x > riser - 0.08) == (margin == 0.03)
     with pytest.raises(ValueError, match=r"need riser_margin >= edge_margin, found 0\.01, 0\.03"):
         load_planner_config(overrides={"riser_margin": 0.01})
+
+
+def test_every_touchdown_comes_down(robot):
+    """steps-015: without ``landing_descent`` the cheapest plan lands on the step while still
+    rising (the env's swing then carries the foot up and lands 9 cm long); with it every
+    touchdown, the final one included, comes down."""
+    terrain = load_suite("steps").terrain(15)
+    for descent in (-1000.0, 0.0):
+        cfg = load_planner_config(overrides={"landing_descent": descent})
+        plan = MiqcpPlanner(robot, terrain, cfg).plan(n_jumps=2)
+        assert plan.feasible and check_plan(plan, robot, terrain).ok
+        vz = [j.vel_takeoff[1] - GRAVITY * j.flight_time for j in plan.jumps]
+        assert (max(vz) <= 1e-9) == (descent == 0.0), vz
 
 
 def test_out_of_reach_goal_is_infeasible(robot):

@@ -60,6 +60,17 @@ def test_take_off_before_a_step_up_lifts_the_foot_clear_of_its_wall():
     assert result.success, "\n".join(summary_lines(result))
 
 
+def test_hop_onto_a_step_lands_where_planned():
+    """steps-015: the plan's hop onto the 13 cm step comes down onto it (``landing_descent``);
+    the plan landing while still rising made the held foot land 9 cm long (now 4.3 cm), then
+    22 cm."""
+    terrain = load_suite("steps").terrain(15)
+    env = gym.make("LegJump-v0", terrain=terrain)
+    result = rollout(env.unwrapped, PlannerPolicy(env, mode="replan"), seed=15)
+    assert result.success, "\n".join(summary_lines(result))
+    assert result.landing_errors and max(result.landing_errors) < 0.05
+
+
 def test_failed_replan_without_a_take_off_plays_on():
     """mixed-029's first landing (4 cm off) leaves a touchdown from which no count of jumps has
     a plan (its first stance cannot stay in Ω): the policy tries the 1 jump left, finds that no

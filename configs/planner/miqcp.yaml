@@ -18,6 +18,11 @@ takeoff_vx: [-1.5, 3.5]   # m/s, range of the take-off velocity x
 takeoff_vz: [-1.0, 4.5]   # m/s, range of the take-off velocity z
 max_jumps: 3              # fewest-jumps mode tries 1..max_jumps
 edge_margin: 0.03         # m, footholds keep this far from segment ends
+landing_descent: 0.0      # m/s, every touchdown comes down at least this fast (ours: the swing
+                          # holds the foot relative to the base, so a touchdown while rising
+                          # comes later and farther: steps-015 landed 9 cm long). Planner policy,
+                          # off vs 0 vs 0.2: steps 0.98 / 1.00 / 0.96, mixed 1.00 / 1.00 / 0.98,
+                          # easy 0.98 / 1.00, gaps and slopes 1.00 both
 final_landing_speed: [1.2, 1.0]  # m/s, |v_x| and downward v_z of the final touchdown (ours:
                           # a 2 m/s drop onto the goal cannot be caught within 10 N m)
 swing_speed: 2.5          # m/s per axis the flight leg moves the foot relative to the CoM (ours:

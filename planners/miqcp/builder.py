@@ -573,6 +573,9 @@ def build_model(
         if (b_s > lowest).any():
             asm.add([(land[j, 0:1], -1.0), (xi[j][None, :], b_s[None, :])], [0.0])
     if to_goal:
+        # every touchdown comes down onto the ground (see PlannerConfig.landing_descent)
+        for j in range(n):
+            asm.add([(vland[j, 1:2], 1.0)], [-cfg.landing_descent])
         if com_bound(goal_seg) > lowest:
             asm.add([(land[n - 1, 0:1], -1.0)], [-com_bound(goal_seg)])
         # the final landing must be one the robot can stand up from: bounded speed

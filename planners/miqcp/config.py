@@ -47,6 +47,9 @@ class PlannerConfig:
         riser_margin: distance (m) intermediate footholds keep from the end of a segment
             where a step up follows: the foot lifts clear of the step's wall before it swings
             forward.
+        landing_descent: least downward speed (m/s) of every touchdown: the env's swing holds
+            the foot target relative to the base until touchdown, so a body still rising
+            carries the foot up with it and lands later and farther than planned.
         final_landing_speed: largest |v_x| and downward v_z (m/s) of the final touchdown, so
             the settle on the goal can stop the robot within its torque limits.
         step_margin: distance (m) footholds keep from the start of a segment that lies below
@@ -106,6 +109,7 @@ class PlannerConfig:
     step_up_margin: float
     riser_margin: float
     step_down_com_margin: float
+    landing_descent: float
     final_landing_speed: tuple[float, float]
     swing_speed: float
     flight_clearance: tuple[float, ...]
