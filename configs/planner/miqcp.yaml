@@ -22,7 +22,10 @@ landing_descent: 0.0      # m/s, every touchdown comes down at least this fast (
                           # holds the foot relative to the base, so a touchdown while rising
                           # comes later and farther: steps-015 landed 9 cm long). Planner policy,
                           # off vs 0 vs 0.2: steps 0.98 / 1.00 / 0.96, mixed 1.00 / 1.00 / 0.98,
-                          # easy 0.98 / 1.00, gaps and slopes 1.00 both
+                          # easy 0.98 / 1.00, gaps and slopes 1.00 both; on the intermediate
+                          # touchdowns only, easy 0.98 (easy-009's final touchdown). It slows
+                          # paper-1 (0.24 -> 0.40 s, the search path), speeds up paper-2
+                          # (0.58 -> 0.46 s): same-run A/B, 4 x 3 runs
 final_landing_speed: [1.2, 1.0]  # m/s, |v_x| and downward v_z of the final touchdown (ours:
                           # a 2 m/s drop onto the goal cannot be caught within 10 N m)
 swing_speed: 2.5          # m/s per axis the flight leg moves the foot relative to the CoM (ours:
@@ -31,7 +34,9 @@ step_margin: 0.2          # m, ... and this far past a step down (ours: the trai
 step_up_margin: 0.08      # m, ... and this far past a step up (ours: the swinging foot clears its corner)
 riser_margin: 0.08        # m, intermediate footholds keep this far before a step up (ours: the foot
                           # lifts clear of its wall before it swings forward). Planner policy on
-                          # steps: 0.03 (= edge_margin) or 0.05: 0.92; 0.08 or 0.12: 0.98
+                          # steps: 0.03 (= edge_margin) or 0.05: 0.92; 0.08 or 0.12: 0.98. On
+                          # paper-1 (a 10 cm obstacle) it moves the search path: τ=6 N m 9
+                          # rounds vs 6, 0.52 vs 0.32 s (same-run A/B, 4 x 3 runs)
 step_down_com_margin: 0.15  # m, the CoM lands at least this far past a step-down edge (ours:
                           # landing short of it puts the knee, ahead of the hip, on the edge. Planner
                           # policy success, off vs 0.15: mixed 0.97 vs 1.0, steps 0.82 vs 0.90,

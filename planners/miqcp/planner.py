@@ -54,6 +54,10 @@ logger at INFO level.
 
 Models are built once per (N, start slope) and re-solved with a new θ (touchdown state,
 switches, torque scales, sequence): replanning from a moving state does not rebuild.
+
+**Fewest-jumps mode** tries 1, 2, … jumps. When 1 jump fails it first solves the take-off
+model (the first stance and a flight to a landing anywhere, :meth:`MiqcpPlanner.takes_off`):
+without a take-off no count has a plan, and the search ends there.
 """
 
 from __future__ import annotations
