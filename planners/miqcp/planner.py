@@ -445,7 +445,7 @@ class MiqcpPlanner:
                             refinement_rows=sum(len(c.b) for c in seq.cuts),
                         )
                         best = Plan(**{**plan.__dict__, "stats": stats})
-                        _log.info("%d jump(s): incumbent %.4f N s", n, best.objective)
+                        _log.info("%s: incumbent %.4f N s", self._what(mdl), best.objective)
         if best is None:
             plan, _ = stop("infeasible", f"{n} jump(s) infeasible")
             return plan, functools.partial(self._why_infeasible, mdl, theta, hull, exact, closed)
@@ -492,7 +492,7 @@ class MiqcpPlanner:
                 cut = status == "infeasible" and cutoff is not None
                 outcome = "nothing below the incumbent" if cut else status
             _log.info(
-                "%d jump(s), segments %s, round %d: %s (%.2f s)", mdl.n_jumps,
+                "%s, segments %s, round %d: %s (%.2f s)", self._what(mdl),
                 self._label(mdl, seq), seq.rounds, outcome, time.perf_counter() - t0,
             )  # fmt: skip
             if status not in ("optimal", "feasible"):
@@ -536,7 +536,7 @@ class MiqcpPlanner:
             exact = outcome in ("exact", "kept")
             seq.rounds += exact
             _log.info(
-                "%d jump(s), segments %s, %s: %.4f N s %s (%.2f s)", mdl.n_jumps,
+                "%s, segments %s, %s: %.4f N s %s (%.2f s)", self._what(mdl),
                 self._label(mdl, seq), f"round {seq.rounds}" if exact else "repair",
                 mdl.objective,
                 "kept (it meets the new rows)" if outcome == "kept" else "at the same flight times",
@@ -584,6 +584,11 @@ class MiqcpPlanner:
         """Whether a sequence with this lower ``bound`` can still beat the ``incumbent`` (by
         more than the MIP gap); always with no incumbent."""
         return incumbent is None or bound < incumbent * (1 - self.config.mip_gap)
+
+    @staticmethod
+    def _what(mdl: BuiltModel) -> str:
+        """The model, for the log: "2 jump(s)", or "take-off" (:meth:`takes_off`)."""
+        return f"{mdl.n_jumps} jump(s)" if mdl.to_goal else "take-off"
 
     @staticmethod
     def _label(mdl: BuiltModel, seq: _Sequence) -> list[int]:
