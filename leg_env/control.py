@@ -125,10 +125,11 @@ def swing_target(
     """Foot set-point relative to the base, ``t`` s after take-off.
 
     The foot retracts from ``start`` to ``tuck`` (under the hip, leg folded) until
-    ``times[0]`` — first straight up in the world (back against the base's ``vx``, m/s),
-    then forward, so it lifts off before moving towards the wall of a step just ahead —
-    stays tucked, clear of steps and edges the body flies over, until ``times[1]``, then
-    extends to ``target``, arriving at ``times[2]`` before touchdown.
+    ``times[0]`` — first straight up, then forward, so it lifts off before moving towards an
+    edge or the wall of a step just ahead; with ``vx`` (m/s, the base's) the lift moves back
+    against the base, straight up in the world (0: straight up from the base) — stays
+    tucked, clear of steps and edges the body flies over, until ``times[1]``, then extends to
+    ``target``, arriving at ``times[2]`` before touchdown.
     """
     t_tucked, t_extend, t_end = times
     if t >= t_end:
