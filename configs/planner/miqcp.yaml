@@ -22,7 +22,8 @@ landing_descent: 0.0      # m/s, every touchdown comes down at least this fast (
                           # holds the foot relative to the base, so a touchdown while rising
                           # comes later and farther: steps-015 landed 9 cm long). Planner policy,
                           # off vs 0 vs 0.2: steps 0.98 / 1.00 / 0.96, mixed 1.00 / 1.00 / 0.98,
-                          # easy 0.98 / 1.00, gaps and slopes 1.00 both; on the intermediate
+                          # easy 0.98 / 1.00, gaps and slopes 1.00 both (0.1: steps 0.96, the
+                          # other four 1.00); on the intermediate
                           # touchdowns only, easy 0.98 (easy-009's final touchdown). It slows
                           # paper-1 (0.24 -> 0.40 s, the search path), speeds up paper-2
                           # (0.58 -> 0.46 s): same-run A/B, 4 x 3 runs
