@@ -10,9 +10,9 @@ plan's next :class:`leg_env.action.JumpAction` as the flat action. Two modes:
   solution it tries one jump more (up to the planner's ``max_jumps``: a landing short of the
   plan may need it) unless no take-off from that touchdown is feasible at all
   (:meth:`planners.miqcp.MiqcpPlanner.takes_off`), and where nothing is found it plays on the
-  last plan. (A fewest-jumps
-  search from one jump found nothing in any of the 5 such replans of the 260 suite episodes,
-  and took up to 10 s: the first stance from that touchdown is the same for every count.)
+  last plan. (A fewest-jumps search from one jump found nothing in any of the 5 such replans
+  of the 260 suite episodes, and took up to 10 s: the first stance from that touchdown is the
+  same for every count.)
 
 The planner's point mass is the whole robot, so the policy hands it the whole-robot CoM
 (:func:`leg_env.robot.com_offset`), not the base, and converts the planned landing back into a
