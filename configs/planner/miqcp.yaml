@@ -80,12 +80,15 @@ repair_window: 0.01       # ... looking for a plan within this share above the r
 mip_gap: 1.0e-4           # relative MIP gap accepted as optimal
 time_limit_s: 120.0       # per solver call
 highs_options:            # HiGHS: sub-MIP heuristics and restarts took half the root time; the
-                          # four below back on: paper-2 3.9 vs 0.8 s, paper-1 1.0 vs 0.3 s (one run)
+                          # next four back on: paper-2 3.9 vs 0.8 s, paper-1 1.0 vs 0.3 s (one run)
   output_flag: false      # no solver log
   threads: 1              # one thread per solve: the planner runs `workers` solves at once
   mip_heuristic_run_rins: false
   mip_heuristic_run_rens: false
   mip_heuristic_run_root_reduced_cost: false
   mip_allow_restart: false
+  mip_heuristic_run_feasibility_jump: false  # these two off: same plans on the 50 suite terrains
+  mip_allow_cut_separation_at_nodes: false   # and paper-1/2; paper-2 0.41 -> 0.37 s; fresh
+                             # plans on 50 suite terrains 0.194 -> 0.183 s mean (A/B, 4 x 3 runs)
   mip_pscost_minreliable: 1  # less strong branching: paper-2 1.56 -> 1.07 s on the model with
                              # cells at the candidates; on today's, 8 is the same (0.52-0.54 s)
