@@ -488,16 +488,57 @@ def test_one_jump_models_take_their_own_refinement_grid(robot):
 
 
 def test_repairs_at_fixed_flight_times_keep_the_optimum(robot, paper2):
-    """Rounds re-solved first at their flight times (repairs) reach the optimum of full
-    rounds on paper-2, with fewer full rounds, and the plan passes check_plan."""
-    planner, repaired = paper2
-    full = MiqcpPlanner(
-        robot, planner.terrain, load_planner_config(overrides={"repair": False})
-    ).plan(n_jumps=2)
+    """Rounds re-solved first at their flight times as MILPs in the cell binaries (repairs,
+    without their LPs) reach the optimum of full rounds on paper-2, with fewer full rounds,
+    and the plan passes check_plan."""
+    terrain = paper2[0].terrain
+    repaired, full = (
+        MiqcpPlanner(robot, terrain, load_planner_config(overrides=o)).plan(n_jumps=2)
+        for o in ({"repair_lp_tries": 0}, {"repair": False})
+    )
     assert repaired.feasible and full.feasible
     assert repaired.stats["repairs"] > 0 and full.stats["repairs"] == 0
     assert repaired.stats["rounds"] - repaired.stats["repairs"] < full.stats["rounds"]
     assert abs(repaired.objective - full.objective) <= 1e-4 * full.objective
-    assert check_plan(repaired, robot, planner.terrain).ok
+    assert check_plan(repaired, robot, terrain).ok
     with pytest.raises(ValueError, match=r"repair_window must be >= 0, found -0\.5"):
         load_planner_config(overrides={"repair_window": -0.5})
+
+
+def test_repair_lps_give_points_of_the_repair_milp(robot, paper2, monkeypatch):
+    """Each repair is solved both ways on paper-2: its LPs (every binary fixed near the last
+    solution) and the MILP in the cell binaries. An LP's point is a point of the MILP, so it
+    is never below the MILP's optimum, and it is "exact" only where the MILP is; the LPs do
+    repair some rounds, and the plan passes check_plan."""
+    planner = MiqcpPlanner(robot, paper2[0].terrain, load_planner_config(overrides={"workers": 1}))
+    lp_cfg = planner.config
+    milp_cfg = dataclasses.replace(lp_cfg, repair_lp_tries=0)
+    repair = MiqcpPlanner._repair
+    seen = []
+
+    def both(self, mdl, theta, seq, incumbent):
+        saved = mdl.objective, mdl.solution
+        self.config = milp_cfg
+        milp = repair(self, mdl, theta, seq, incumbent)[0], mdl.objective
+        self.config = lp_cfg
+        mdl.objective, mdl.solution = saved
+        outcome, how = repair(self, mdl, theta, seq, incumbent)
+        seen.append((milp, outcome, how, mdl.objective))
+        return outcome, how
+
+    monkeypatch.setattr(MiqcpPlanner, "_repair", both)
+    plan = planner.plan(n_jumps=2)
+    assert plan.feasible and check_plan(plan, robot, planner.terrain).ok
+    by_lp = [s for s in seen if s[2] == "LP"]
+    assert by_lp and any(outcome == "exact" for _, outcome, _, _ in by_lp)
+    for (milp, milp_value), outcome, _, value in by_lp:
+        if milp in ("exact", "feasible"):  # the MILP's optimum below its cutoff
+            assert value >= milp_value * (1 - lp_cfg.mip_gap)
+        if outcome == "exact":
+            assert milp == "exact"
+        if milp == "none":  # nothing below the cutoff
+            assert outcome == "point"
+    with pytest.raises(ValueError, match=r"repair_lp_cells must be >= 1, found 0"):
+        load_planner_config(overrides={"repair_lp_cells": 0})
+    with pytest.raises(ValueError, match=r"repair_lp_tries must be >= 0, found -1"):
+        load_planner_config(overrides={"repair_lp_tries": -1})

@@ -163,7 +163,8 @@ class BuiltModel:
     variables.
 
     ``cols[name]`` are indices into the stacked vector ``x = [binaries, continuous]`` whose
-    value after a solve is :meth:`values`.
+    value after a solve is :meth:`values`; ``cells[sample, group]`` those of the sample's cell
+    binaries H for the cells of that slope group (in the group's cell order).
     """
 
     problem: cp.Problem
@@ -174,6 +175,7 @@ class BuiltModel:
     theta: cp.Parameter
     theta_slices: dict[str, slice]
     cols: dict[str, np.ndarray]
+    cells: dict[tuple[int, int], np.ndarray]
     x_bin: cp.Variable
     x_cont: cp.Variable
     segment_ids: list[int]
@@ -693,6 +695,7 @@ def build_model(
 
     # workspace cells and torque
     quad = []
+    cells: dict[tuple[int, int], np.ndarray] = {}  # (sample, slope group) -> its binaries H
     union = np.concatenate([gr.workspace.vertices for gr in groups])
     box = _box_corners(np.array([-r, -r]), np.array([r, r]))
     fbox = _box_corners(f_lo, f_hi)
@@ -722,6 +725,7 @@ def build_model(
             # exact disjunction: H fixed at 0 while exact_off = 1
             nd = len(ws.cells)
             h = asm.var(nd, 0.0, 1.0, binary=True)
+            cells[idx, grp] = h
             n_bin += nd
             asm.add([(h, 1.0)], np.ones(nd), [(np.full(nd, exact_off[idx]), -1.0)])
             s_terms = [(h[None, :], 1.0)]
@@ -795,6 +799,7 @@ def build_model(
         "lambda": lam, "p": pts, "F": frc, "xi": xi,
     }  # fmt: skip
     cols = {k: (perm[v] if v is not None else None) for k, v in cols.items()}
+    cells = {k: perm[v] for k, v in cells.items()}
     return BuiltModel(
         problem=prob,
         n_jumps=n,
@@ -804,6 +809,7 @@ def build_model(
         theta=theta,
         theta_slices=th_sl,
         cols=cols,
+        cells=cells,
         x_bin=x_bin,
         x_cont=x_cont,
         segment_ids=segs,

@@ -87,6 +87,9 @@ class PlannerConfig:
             full round follows only when that repair is not within ``mip_gap``).
         repair_window: share above a sequence's bound within which a repair at the last
             flight times is looked for before a full round (see ``MiqcpPlanner._repair``).
+        repair_lp_cells: cells tried per exact sample in a repair's LPs (its nearest ones to
+            the last solution; a sample that lies in a cell meeting its bound keeps that one).
+        repair_lp_tries: LPs (every binary fixed) a repair solves before its MILP; 0: none.
         mip_gap: relative MIP gap accepted as optimal.
         time_limit_s: limit (s) per solver call.
         highs_options: options passed verbatim to HiGHS.
@@ -126,6 +129,8 @@ class PlannerConfig:
     workers: int
     repair: bool
     repair_window: float
+    repair_lp_cells: int
+    repair_lp_tries: int
     mip_gap: float
     time_limit_s: float
     highs_options: dict[str, Any]
@@ -178,6 +183,10 @@ class PlannerConfig:
             raise ValueError(f"cell_shrink must be >= 0 m, found {self.cell_shrink}")
         if self.repair_window < 0:
             raise ValueError(f"repair_window must be >= 0, found {self.repair_window}")
+        if self.repair_lp_cells < 1:
+            raise ValueError(f"repair_lp_cells must be >= 1, found {self.repair_lp_cells}")
+        if self.repair_lp_tries < 0:
+            raise ValueError(f"repair_lp_tries must be >= 0, found {self.repair_lp_tries}")
         if self.sequence_window < 0:
             raise ValueError(f"sequence_window must be >= 0, found {self.sequence_window}")
         if self.polygon_sides < 3:

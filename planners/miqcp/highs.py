@@ -68,9 +68,12 @@ class HighsProgram:
         options: dict,
         start: np.ndarray | None,
         cuts: tuple[sp.csr_matrix, np.ndarray] | None = None,
+        fixed: np.ndarray | None = None,
     ) -> tuple[str, float | None, np.ndarray | None]:
         """Status, objective and column values (None without a feasible solution) at θ, with
-        the extra rows ``cuts`` = (A, u), ``A x <= u``, for this solve only."""
+        the extra rows ``cuts`` = (A, u), ``A x <= u``, for this solve only. ``fixed``: a value
+        for every binary column, which then is a continuous column fixed there: an LP (no
+        ``start``)."""
         rhs = self._r + self._b @ theta
         lower = rhs.copy()
         lower[self._n_eq :] = -highspy.kHighsInf
@@ -80,6 +83,12 @@ class HighsProgram:
         for name, value in options.items():  # highs_options are checked by the config
             h.setOptionValue(name, value)
         h.passModel(self._lp)
+        if fixed is not None:
+            nb = len(fixed)
+            cols = np.arange(nb, dtype=np.int32)
+            h.changeColsBounds(nb, cols, fixed, fixed)
+            h.changeColsIntegrality(nb, cols, np.full(nb, highspy.HighsVarType.kContinuous))
+            start = None
         if cuts is not None and cuts[0].shape[0]:
             a, upper = cuts
             a = sp.csr_matrix(a)

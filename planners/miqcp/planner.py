@@ -100,6 +100,7 @@ from planners.miqcp.solvers import (
     check_solver,
     prepare,
     solve,
+    solver_options,
     stdout_to_stderr,
 )
 from planners.miqcp.torque import polygon_rows
@@ -529,7 +530,7 @@ class MiqcpPlanner:
             # added (it may switch on rows that do not cut it off, such as a candidate's cell
             # hull where Ω is left): no solve, the next level follows
             kept = self._meets_rows(mdl, theta, seq)
-            outcome = "kept" if kept else self._repair(mdl, theta, seq, incumbent)
+            outcome, how = ("kept", "") if kept else self._repair(mdl, theta, seq, incumbent)
             solves += not kept
             if outcome in ("none", "point"):
                 return None, False, solves, outcome == "point"
@@ -539,7 +540,7 @@ class MiqcpPlanner:
                 "%s, segments %s, %s: %.4f N s %s (%.2f s)", self._what(mdl),
                 self._label(mdl, seq), f"round {seq.rounds}" if exact else "repair",
                 mdl.objective,
-                "kept (it meets the new rows)" if outcome == "kept" else "at the same flight times",
+                "kept (it meets the new rows)" if kept else f"at the same flight times ({how})",
                 time.perf_counter() - t0,
             )  # fmt: skip
             plan = self._round_plan(mdl, seq, start)
@@ -549,7 +550,7 @@ class MiqcpPlanner:
 
     def _repair(
         self, mdl: BuiltModel, theta: np.ndarray, seq: _Sequence, incumbent: float | None
-    ) -> str:
+    ) -> tuple[str, str]:
         """Solve the next round of ``seq`` with the flight times of its last solution fixed
         (only the cell binaries of the exact samples stay free: a small MILP). The rows added
         since only raise the optimum, so a repair within ``mip_gap`` of the last optimum (the
@@ -558,21 +559,79 @@ class MiqcpPlanner:
         round: ``"feasible"`` (the window is the repair's cutoff: a repair that cannot reach
         it ends fast). Otherwise ``"point"`` when the solver still returned a feasible point
         (above the window; the model keeps it as the next full round's warm start), else
-        ``"none"`` (the model keeps the last solution)."""
+        ``"none"`` (the model keeps the last solution).
+
+        The LPs of :meth:`_cell_fixings` come first (HiGHS): the best feasible one is taken
+        by the same rules, and the MILP is solved only when none is feasible (its presolve and
+        root take 0.04-0.06 s on paper-2's rounds, an LP 5-10 ms). Returns the outcome and
+        how it was found ("LP" or "MILP")."""
         cfg = self.config
         flights = np.argmax(mdl.values()[mdl.cols["lambda"]], axis=1)
         saved = mdl.objective, mdl.solution
         self._set_theta(mdl, theta, seq, flights)
         window = seq.bound + max(cfg.repair_window, cfg.mip_gap) * abs(seq.bound)
         limit = window if incumbent is None else min(window, incumbent)
-        status = solve(mdl, cfg, limit, self._cut_rows(mdl, seq))
+        exact = seq.bound + cfg.mip_gap * abs(seq.bound)
+        rows = self._cut_rows(mdl, seq)
+        if mdl.highs is not None and cfg.repair_lp_tries:
+            best = None
+            for fixed in self._cell_fixings(mdl, seq, flights):
+                status, value, x = mdl.highs.solve(
+                    mdl.theta.value, solver_options(cfg), None, rows, fixed
+                )
+                if status == "optimal" and (best is None or value < best[0]):
+                    best = value, x
+                    if value <= exact:
+                        break
+            if best is not None:
+                mdl.objective, mdl.solution = best
+                outcome = "point" if best[0] >= limit else "feasible"
+                return ("exact" if best[0] <= exact else outcome), "LP"
+        status = solve(mdl, cfg, limit, rows)
         value = mdl.objective
         if status == "optimal" and value < limit:
-            return "exact" if value <= seq.bound + cfg.mip_gap * abs(seq.bound) else "feasible"
+            return ("exact" if value <= exact else "feasible"), "MILP"
         if status in ("optimal", "feasible") and mdl.solution is not None:
-            return "point"
+            return "point", "MILP"
         mdl.objective, mdl.solution = saved
-        return "none"
+        return "none", "MILP"
+
+    def _cell_fixings(
+        self, mdl: BuiltModel, seq: _Sequence, flights: np.ndarray
+    ) -> list[np.ndarray]:
+        """Values of every binary for a repair's LPs, near the model's last solution: the
+        grid indices ``flights`` of the flight times, the segments of ``seq``, and for each
+        exact sample one cell — the one it lies in and whose torque bound its F meets, else
+        one of its ``repair_lp_cells`` nearest (by the depth outside the cell, m, plus the
+        excess over the cell's torque polygon, normalised). At most ``repair_lp_tries``
+        combinations, the nearest (least summed distance) first."""
+        cfg = self.config
+        values = mdl.values()
+        base = np.zeros(mdl.data.n_binaries)
+        base[mdl.cols["lambda"][np.arange(mdl.n_jumps), flights]] = 1.0
+        if mdl.cols["xi"] is not None:
+            base[mdl.cols["xi"][np.arange(mdl.n_jumps - 1), list(seq.segments)]] = 1.0
+        p_all, f_all = values[mdl.cols["p"]], values[mdl.cols["F"]]
+        choices = []
+        for (idx, grp), columns in mdl.cells.items():
+            if seq.exact[idx] == 0 or grp != self._point_group(mdl, values, idx):
+                continue
+            g = mdl.groups[grp]
+            ranked = []
+            for d, cell in enumerate(g.workspace.cells):
+                outside = np.max(cell.a @ p_all[idx] - cell.b + seq.shrink[idx])
+                c_mat, c0 = polygon_rows(g.x[d], cfg.polygon_sides)
+                excess = np.max(c_mat @ f_all[idx] - c0 * seq.kappa[idx])
+                ranked.append((max(float(outside), 0.0) + max(float(excess), 0.0), columns[d]))
+            ranked.sort()
+            choices.append(ranked[: 1 if ranked[0][0] <= TOL_CHECK else cfg.repair_lp_cells])
+        combos = sorted(itertools.product(*choices), key=lambda c: sum(d for d, _ in c))
+        fixings = []
+        for combo in combos[: cfg.repair_lp_tries]:
+            fixed = base.copy()
+            fixed[[col for _, col in combo]] = 1.0
+            fixings.append(fixed)
+        return fixings
 
     def _meets_rows(self, mdl: BuiltModel, theta: np.ndarray, seq: _Sequence) -> bool:
         """Whether the model's last solution meets every row of ``seq``'s next round."""
