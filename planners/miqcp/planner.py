@@ -561,9 +561,10 @@ class MiqcpPlanner:
         (above the window; the model keeps it as the next full round's warm start), else
         ``"none"`` (the model keeps the last solution).
 
-        The LPs of :meth:`_cell_fixings` come first (HiGHS): the best feasible one is taken
-        by the same rules, and the MILP is solved only when none is feasible (its presolve and
-        root take 0.04-0.06 s on paper-2's rounds, an LP 5-10 ms). Returns the outcome and
+        The LPs of :meth:`_cell_fixings` come first (HiGHS): one within ``mip_gap`` of the
+        bound is ``"exact"`` without the MILP (whose presolve and root take 0.04-0.06 s on
+        paper-2's rounds, an LP 5-10 ms); otherwise the best of them starts the MILP, and is
+        the ``"point"`` when the MILP finds nothing below its cutoff. Returns the outcome and
         how it was found ("LP" or "MILP")."""
         cfg = self.config
         flights = np.argmax(mdl.values()[mdl.cols["lambda"]], axis=1)
@@ -573,8 +574,8 @@ class MiqcpPlanner:
         limit = window if incumbent is None else min(window, incumbent)
         exact = seq.bound + cfg.mip_gap * abs(seq.bound)
         rows = self._cut_rows(mdl, seq)
+        best = None  # the LPs' best (objective, solution)
         if mdl.highs is not None and cfg.repair_lp_tries:
-            best = None
             for fixed in self._cell_fixings(mdl, seq, flights):
                 status, value, x = mdl.highs.solve(
                     mdl.theta.value, solver_options(cfg), None, rows, fixed
@@ -582,17 +583,19 @@ class MiqcpPlanner:
                 if status == "optimal" and (best is None or value < best[0]):
                     best = value, x
                     if value <= exact:
-                        break
+                        mdl.objective, mdl.solution = best
+                        return "exact", "LP"
             if best is not None:
-                mdl.objective, mdl.solution = best
-                outcome = "point" if best[0] >= limit else "feasible"
-                return ("exact" if best[0] <= exact else outcome), "LP"
+                mdl.objective, mdl.solution = best  # the MILP's start
         status = solve(mdl, cfg, limit, rows)
         value = mdl.objective
         if status == "optimal" and value < limit:
             return ("exact" if value <= exact else "feasible"), "MILP"
         if status in ("optimal", "feasible") and mdl.solution is not None:
             return "point", "MILP"
+        if best is not None:  # above the cutoff: still a point of the next round
+            mdl.objective, mdl.solution = best
+            return "point", "LP"
         mdl.objective, mdl.solution = saved
         return "none", "MILP"
 
