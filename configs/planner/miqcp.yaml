@@ -83,8 +83,9 @@ repair_lp_cells: 2        # exact sample one of its 2 nearest cells (4 LPs at mo
                           # MIP gap. Against MILP repairs only (A/B, 4 x 3 runs): paper-2 0.39
                           # -> 0.35 s (and a 7.192 N s plan, not 7.300), paper-1 0.31 -> 0.28 s,
                           # τ=6 N m 0.41 / 0.45 s (least 0.39 both); moving-start replans and the
-                          # 50 suite terrains: the same plans and times. (1 cell x 1 try or
-                          # 2 x 2: paper-2 0.40-0.51 s, another path; 3 x 8: the same as 2 x 4)
+                          # 50 suite terrains: the same plans and times. 1 cell x 1 try:
+                          # paper-2 0.40 vs 0.34 s (the 7.300 N s path); 3 x 8: 0.31 vs 0.34 s,
+                          # paper-1 and τ=6 the same as 2 x 4 (A/B, 3 x 3 runs)
 mip_gap: 1.0e-4           # relative MIP gap accepted as optimal
 time_limit_s: 120.0       # per solver call
 highs_options:            # HiGHS: sub-MIP heuristics and restarts took half the root time; the
