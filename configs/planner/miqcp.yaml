@@ -49,10 +49,10 @@ clearance_fractions: [0.5, 0.75]  # these shares of each flight; not in the pape
 min_normal_force: 2.0     # N, inner GRF coefficients 1-3 press at least this hard (ours): a GRF
                           # that dips to 0 mid-stance lets the foot lift and slide (seen on paper-2)
 solver: HIGHS             # HIGHS (polygon MILP) | SCIP | GUROBI | CPLEX | MOSEK. Default HIGHS +
-                          # polygon: paper-2 0.39 s vs SCIP polygon 48 s, SCIP quadratic 33 s;
-                          # paper-1 0.31 / 11.9 / 16.7 s (one run of benchmarks/planner_speed.py, 2
-                          # cores). paper-1: the same optima; paper-2, all on flat ground: 7.300
-                          # N s (HiGHS), 7.192 (SCIP polygon), 7.189 N s (SCIP quadratic)
+                          # polygon: paper-2 0.31 s vs SCIP polygon 47 s, SCIP quadratic 32 s;
+                          # paper-1 0.26 / 11.7 / 17.2 s (one run of benchmarks/planner_speed.py, 2
+                          # cores). paper-1: the same optima; paper-2, all on flat ground: 7.192
+                          # N s (HiGHS, SCIP polygon), 7.189 N s (SCIP quadratic)
 torque_model: polygon     # polygon (MILP, inscribed n-gon) | quadratic (paper's MIQCP)
 polygon_sides: 16         # sides of the n-gon inscribed in each torque ellipse
 relax_cells_min_jumps: 1  # relax-and-check of the cell disjunction (issue 3, lesson a) for plans
