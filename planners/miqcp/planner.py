@@ -26,12 +26,14 @@ sequence (the segments of the N - 1 intermediate footholds, fixed through θ) at
    exceeds τ_max nor leaves Ω; when the tightened model becomes infeasible the status is
    ``infeasible`` with a message naming the torque limit or Ω.
    Where a check adds rows, the next round is first solved as a **repair**: at the flight
-   times of the last solution (fixed through θ), a small MILP in the cell binaries. Rows only
-   raise the optimum, so a repair within ``mip_gap`` of the last optimum is the next round's
-   optimum (so is the last solution itself when it meets the new rows: then no solve);
-   one within ``repair_window`` is a plan that can become the incumbent early; otherwise the
-   full round follows — at once on the same worker when the repair left a feasible point of
-   it (above the window), which starts it: HiGHS then has a good cutoff of its own.
+   times of the last solution (fixed through θ), a small MILP in the cell binaries, tried
+   first as a few LPs with the cells fixed too (at the exact samples' nearest cells; HiGHS
+   only). Rows only raise the optimum, so a repair within ``mip_gap`` of the last optimum is
+   the next round's optimum (so is the last solution itself when it meets the new rows: then
+   no solve); one within ``repair_window`` is a plan that can become the incumbent early;
+   otherwise the full round follows — at once on the same worker when the repair left a
+   feasible point of it (above the window), which starts it: HiGHS then has a good cutoff of
+   its own.
 3. the plan is rebuilt by forward integration and must pass :func:`planners.plan.check_plan`.
 
 **Search over sequences** (issue 3, lesson d): each sequence refines its own samples, and a
