@@ -2,7 +2,8 @@
 
 Exit status: 0 with a plan, 2 when the problem is infeasible (the message says why), 1 on a
 configuration error, a missing solver or a solver failure (such as a model over a free licence's
-size limit).
+size limit), and when the search ended without a proof either way (status ``error`` or
+``time_limit``, for example a refinement that ran out of ``max_rounds``).
 """
 
 from __future__ import annotations
@@ -85,8 +86,8 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(plan.to_json())
     if not plan.feasible:
-        print(f"infeasible: {plan.message}", file=sys.stderr)
-        return EXIT_INFEASIBLE
+        print(f"{plan.status}: {plan.message}", file=sys.stderr)
+        return EXIT_INFEASIBLE if plan.status == "infeasible" else 1
     chk = check_plan(plan, robot, terrain)
     if not args.json:
         segs = [j.segment for j in plan.jumps] + [plan.final["segment"]]  # type: ignore[index]
