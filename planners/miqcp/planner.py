@@ -48,9 +48,10 @@ worker, so the search does not depend on which solve ends first. The result is t
 all sequences, each with the refinement its own plan needs. That refinement depends on the
 solutions met on the way (which of equal optima the solver returns decides where the dense check
 adds rows), so the result is optimal for the program its refinement ended with, not a lower
-bound over every refinement: on paper-2 the flat-ground sequence ends with 7.300 N s here, and
-other refinement paths (an encoding of the flight-time choice with binaries for T > t_m, with
-the cells' X_d bound at the candidates) ended with 7.196 N s on it; all pass the dense check.
+bound over every refinement: on paper-2 the flat-ground sequence ends with 7.192 N s here,
+with 7.300 N s when repairs skip their LPs, and other refinement paths (an encoding of the
+flight-time choice with binaries for T > t_m, with the cells' X_d bound at the candidates)
+ended with 7.196 N s on it; all pass the dense check.
 Progress (each round and repair, each new incumbent) goes to the ``planners.miqcp.planner``
 logger at INFO level.
 
