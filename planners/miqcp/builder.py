@@ -295,6 +295,15 @@ def _step_down(terrain: Terrain, index: int, cfg: PlannerConfig) -> bool:
     return any(max(s.z0, s.z1) > seg.z0 + STEP_HEIGHT for s in near)
 
 
+def _step_up(terrain: Terrain, index: int) -> bool:
+    """Whether segment ``index + 1`` starts where segment ``index`` ends, with a wall up."""
+    segs = terrain.segments
+    if not 0 <= index < len(segs) - 1:
+        return False
+    low, high = segs[index], segs[index + 1]
+    return low.x1 == high.x0 and high.z0 > low.z1 + STEP_HEIGHT
+
+
 def _landing_lower_x(terrain: Terrain, index: int, cfg: PlannerConfig) -> float:
     """Smallest foothold x on segment ``index``: ``edge_margin`` past its start, or
     ``step_margin`` where higher ground lies just behind it (a step down: the knee, which
@@ -303,8 +312,7 @@ def _landing_lower_x(terrain: Terrain, index: int, cfg: PlannerConfig) -> float:
     seg = terrain.segments[index]
     if _step_down(terrain, index, cfg):
         return seg.x0 + cfg.step_margin
-    before = terrain.segments[index - 1] if index > 0 else None
-    if before is not None and before.x1 == seg.x0 and before.z1 < seg.z0 - STEP_HEIGHT:
+    if _step_up(terrain, index - 1):
         return seg.x0 + cfg.step_up_margin
     return seg.x0 + cfg.edge_margin
 
@@ -314,10 +322,7 @@ def _landing_upper_x(terrain: Terrain, index: int, cfg: PlannerConfig) -> float:
     or ``riser_margin`` where a step up starts there (the next jump's foot lifts clear of its
     wall before swinging forward)."""
     seg = terrain.segments[index]
-    after = terrain.segments[index + 1] if index + 1 < len(terrain.segments) else None
-    if after is not None and after.x0 == seg.x1 and after.z0 > seg.z1 + STEP_HEIGHT:
-        return seg.x1 - cfg.riser_margin
-    return seg.x1 - cfg.edge_margin
+    return seg.x1 - (cfg.riser_margin if _step_up(terrain, index) else cfg.edge_margin)
 
 
 def goal_footholds(terrain: Terrain, cfg: PlannerConfig) -> tuple[float, float]:
