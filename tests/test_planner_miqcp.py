@@ -1,4 +1,5 @@
 import dataclasses
+from concurrent.futures import ThreadPoolExecutor
 
 import cvxpy as cp
 import numpy as np
@@ -10,7 +11,7 @@ from leg_env.config import ConfigError, config_dir, load_yaml
 from leg_env.robot import GRAVITY, inverse_kinematics, joint_torques, torque_ratio, workspace_margin
 from leg_env.terrain import Segment, Terrain, load_terrain
 from planners import MiqcpPlanner, TouchdownState, check_plan, load_planner_config
-from planners.miqcp.planner import _Sequence
+from planners.miqcp.planner import _Bar, _Sequence
 from planners.miqcp.solvers import SIZE_LIMITS, SolverFailed, n_rows, solve, solver_options
 
 # a low obstacle and a near goal: one or two jumps, small enough for the slow solver checks
@@ -159,19 +160,75 @@ def test_sequence_search_order_does_not_change_the_optimum(robot, paper2):
         load_planner_config(overrides={"sequence_window": -0.1})
 
 
-def test_parallel_workers_are_deterministic(robot):
-    """Two workers solve batches of sequences; the search does not depend on which solve
-    ends first (the same plan twice), and one worker reaches the same optimum."""
+def test_parallel_workers_are_deterministic(robot, monkeypatch):
+    """Two workers solve batches of sequences; the plan does not depend on which solve ends
+    first (the same plan twice, and again when free workers close no sequence beside a
+    batch), and one worker reaches the same optimum."""
     terrain = load_terrain("paper-1")
-    plans = [
-        MiqcpPlanner(robot, terrain, load_planner_config(overrides={"workers": w})).plan(n_jumps=2)
-        for w in (2, 2, 1)
-    ]
-    assert [p.stats["workers"] for p in plans] == [2, 2, 1]
-    assert plans[0].jumps == plans[1].jumps and plans[0].stats["rounds"] == plans[1].stats["rounds"]
-    assert plans[2].objective == pytest.approx(plans[0].objective, rel=2e-4)
+
+    def plans(*workers):
+        cfgs = [load_planner_config(overrides={"workers": w}) for w in workers]
+        return [MiqcpPlanner(robot, terrain, c).plan(n_jumps=2) for c in cfgs]
+
+    first, again, one = plans(2, 2, 1)
+    monkeypatch.setattr(MiqcpPlanner, "_dominated", lambda *args: False)
+    (no_beside,) = plans(2)
+    assert [p.stats["workers"] for p in (first, again, one)] == [2, 2, 1]
+    assert first.jumps == again.jumps == no_beside.jumps
+    assert no_beside.stats["closed_beside"] == 0
+    assert one.objective == pytest.approx(first.objective, rel=2e-4)
     with pytest.raises(ValueError, match="workers"):
         load_planner_config(overrides={"workers": 0})
+
+
+def _flat_search(planner):
+    """paper-2's models (one per worker) at rest, θ, and its three unsolved sequences (the
+    intermediate foothold on the flat ground, the stone, the platform)."""
+    start = TouchdownState.at_rest(planner.terrain, planner._stand_height)
+    models = [planner.model(2, 0, k) for k in range(2)]
+    theta, hull, exact = planner._search_start(models[0], start)
+    n_pts = len(hull)
+    seqs = [
+        _Sequence((k,), hull.copy(), exact.copy(), np.ones(n_pts), np.zeros(n_pts))
+        for k in range(3)
+    ]
+    return start, models, theta, seqs
+
+
+def test_free_workers_close_sequences_the_bar_beats(robot, paper2):
+    """A batch of paper-2's flat-ground sequence alone leaves the second worker free. With a
+    bar (a plan's objective) below every sequence's first round (flat 7.19, stone 7.32,
+    platform 8.26 N s), the flat round stops there without a plan or repair, and the free
+    worker closes the other two (their first rounds with the bar as cutoff), leaving them
+    unsolved and its model's warm start as it was. With no bar at first, the flat sequence
+    reaches the optimum, and its own repair's plan (7.192 N s, before its proof round) is the
+    bar the free worker may close the others with meanwhile. A first round above the bar is
+    dominated, one below it is not."""
+    planner, plan = paper2
+    start, models, theta, seqs = _flat_search(planner)
+    warm = models[1].solution.copy()
+    bar = _Bar()
+    bar.lower(7.0)
+    with ThreadPoolExecutor(2) as pool:
+        results, dominated = planner._run_batch(
+            pool, models, seqs[:1], theta, start, None, bar, seqs
+        )
+    assert results == [("optimal", None, False, 0, 0)] and seqs[0].rounds == 1
+    assert seqs[0].bound == pytest.approx(7.1887, abs=1e-3)
+    assert dominated == seqs[1:] and [q.rounds for q in seqs[1:]] == [0, 0]
+    assert np.array_equal(models[1].solution, warm)
+    start, models, theta, seqs = _flat_search(planner)
+    with ThreadPoolExecutor(2) as pool:
+        results, dominated = planner._run_batch(
+            pool, models, seqs[:1], theta, start, None, _Bar(), seqs
+        )
+    ((status, found, final, _, _),) = results
+    assert all(q in seqs[1:] for q in dominated) and status == "optimal" and final
+    assert found.objective == pytest.approx(plan.objective, rel=2e-4)
+    stone = seqs[1]
+    assert planner._dominated(models[1], theta, stone, 7.30)
+    assert not planner._dominated(models[1], theta, stone, 7.35)
+    assert np.array_equal(models[1].solution, warm)
 
 
 def test_earlier_calls_change_no_optimum(robot):
@@ -538,6 +595,8 @@ def test_repair_lps_give_points_of_the_repair_milp(robot, paper2, monkeypatch):
             assert milp == "exact"
         if milp == "none":  # nothing below the cutoff
             assert outcome == "point"
+        if outcome == "feasible":  # a plan below the window: the MILP has one too
+            assert milp in ("exact", "feasible")
     with pytest.raises(ValueError, match=r"repair_lp_cells must be >= 1, found 0"):
         load_planner_config(overrides={"repair_lp_cells": 0})
     with pytest.raises(ValueError, match=r"repair_lp_tries must be >= 0, found -1"):

@@ -30,10 +30,11 @@ sequence (the segments of the N - 1 intermediate footholds, fixed through θ) at
    first as a few LPs with the cells fixed too (at the exact samples' nearest cells; HiGHS
    only). Rows only raise the optimum, so a repair within ``mip_gap`` of the last optimum is
    the next round's optimum (so is the last solution itself when it meets the new rows: then
-   no solve); one within ``repair_window`` is a plan that can become the incumbent early;
-   otherwise the full round follows — at once on the same worker when the repair left a
-   feasible point of it (above the window), which starts it: HiGHS then has a good cutoff of
-   its own.
+   no solve); one within ``repair_window`` is a plan that becomes the incumbent early, and
+   the full round follows at once on the same worker with it as the cutoff (nothing below it:
+   it is the sequence's optimum); otherwise the full round follows too — at once on the same
+   worker when the repair left a feasible point of it (above the window), which starts it:
+   HiGHS then has a good cutoff of its own.
 3. the plan is rebuilt by forward integration and must pass :func:`planners.plan.check_plan`.
 
 **Search over sequences** (issue 3, lesson d): each sequence refines its own samples, and a
@@ -43,8 +44,12 @@ first, each solve with the incumbent's objective as the solver's cutoff; a seque
 reaches the incumbent is pruned. Taking turns lets the sequence that is cheapest to finish set
 the cutoff for the harder rounds of the others. ``workers`` rounds are solved at once on threads
 (each worker has its own copy of the model; HiGHS releases the GIL), in batches taken in the
-order chosen, each round with its repairs (and the full rounds their points start) on its
-worker, so the search does not depend on which solve ends first. The result is the optimum over
+order chosen, each round with its repairs (and the full rounds their points and plans start)
+on its worker. What a worker sees of the others is only the **bar**, the least objective of
+the plans found so far: a sequence whose bound reaches it stops, and a worker whose round ends
+first solves never-solved sequences' first rounds with the bar as cutoff, closing those with
+nothing below it. Both only stop work whose plans would lose, so the plan returned does not
+depend on which solve ends first (the rounds solved can). The result is the optimum over
 all sequences, each with the refinement its own plan needs. That refinement depends on the
 solutions met on the way (which of equal optima the solver returns decides where the dense check
 adds rows), so the result is optimal for the program its refinement ended with, not a lower
@@ -68,9 +73,10 @@ from __future__ import annotations
 import functools
 import itertools
 import logging
+import threading
 import time
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -159,6 +165,21 @@ class _Sequence:
     cuts: list[_Cut] = field(default_factory=list)
     rounds: int = 0
     bound: float = -np.inf
+
+
+class _Bar:
+    """The least objective (N s) of the plans the workers of one search have found so far,
+    shared between their threads: a sequence whose bound reaches it cannot give the plan,
+    so its worker stops there. It only stops work whose plans would lose, so the plan a search
+    returns does not depend on when each worker sees it; the rounds solved can."""
+
+    def __init__(self) -> None:
+        self.value = np.inf
+        self._lock = threading.Lock()
+
+    def lower(self, objective: float) -> None:
+        with self._lock:
+            self.value = min(self.value, objective)
 
 
 def _next_sequence(
@@ -372,20 +393,8 @@ class MiqcpPlanner:
         t_build = time.perf_counter()
         built = (n, g0, to_goal) in self._models
         mdl = self.model(n, g0, to_goal=to_goal)
-        r = cfg.refinement(n)
-        n_pts = len(mdl.points)
-        hull = np.array([1.0 if p.candidate % r == 0 else 0.0 for p in mdl.points])
-        exact = np.zeros(n_pts) if n >= cfg.relax_cells_min_jumps else hull.copy()
-        # the final touchdown (F = m·g, so only its kinematic cells matter) was the sample
-        # failing the first relax-and-check round on every bundled terrain: exact from the start
-        exact[-1] = 1.0
-        if not to_goal:  # the take-off model's landing has no rows
-            hull[-1] = exact[-1] = 0.0
-        hull[START_SAMPLE] = exact[START_SAMPLE] = 0.0  # the start's: checked by plan()
-        theta = np.zeros(mdl.theta.shape)
-        theta[:N_START] = [*start.com, *start.com_vel, *start.foothold]
-        theta[mdl.theta_slices["start_segment"]] = np.eye(len(self.terrain.segments))[start.segment]
-        n_seg = len(mdl.segment_ids)
+        theta, hull, exact = self._search_start(mdl, start)
+        n_pts, n_seg = len(mdl.points), len(mdl.segment_ids)
         open_ = [
             _Sequence(seq, hull.copy(), exact.copy(), np.ones(n_pts), np.zeros(n_pts))
             for seq in itertools.product(range(n_seg), repeat=n - 1)
@@ -395,8 +404,11 @@ class MiqcpPlanner:
         build = 0.0 if built else time.perf_counter() - t_build
         t0 = time.perf_counter()
         best: Plan | None = None
+        bar = _Bar()
         closed: list[_Sequence] = []  # infeasible, or nothing below the cutoff
-        pruned = rounds = repairs = 0  # sequences bounded below by the incumbent; solves
+        # sequences bounded below by the incumbent; solves; repairs; sequences closed by a free
+        # worker beside a batch
+        pruned = rounds = repairs = beside = 0
 
         def stop(status: str, message: str) -> tuple[Plan, None]:
             return self._base(status, build, time.perf_counter() - t0, rounds, mdl, message), None
@@ -417,12 +429,15 @@ class MiqcpPlanner:
                 if any(q.rounds >= cfg.max_rounds for q in batch):
                     return stop("error", f"no torque-feasible plan after {cfg.max_rounds} rounds")
                 cutoff = None if best is None else best.objective
-                futures = [
-                    pool.submit(self._round, worker, theta.copy(), seq, start, cutoff)
-                    for seq, worker in zip(batch, models, strict=False)
-                ]
-                for seq, fut in zip(batch, futures, strict=True):
-                    status, plan, final, solves, fixed = fut.result()
+                results, dominated = self._run_batch(
+                    pool, models, batch, theta, start, cutoff, bar, open_
+                )
+                rounds += len(dominated)
+                beside += len(dominated)
+                for seq in dominated:
+                    open_.remove(seq)
+                    closed.append(seq)
+                for seq, (status, plan, final, solves, fixed) in zip(batch, results, strict=True):
                     rounds += 1 + solves
                     repairs += fixed
                     if status == "infeasible":  # (or nothing better than the incumbent)
@@ -455,11 +470,96 @@ class MiqcpPlanner:
             return plan, functools.partial(self._why_infeasible, mdl, theta, hull, exact, closed)
         stats = dict(best.stats, rounds=rounds, repairs=repairs, sequences=n_seg ** (n - 1))
         stats["pruned"] = pruned
+        stats["closed_beside"] = beside
         stats["workers"] = workers
         solve_s = time.perf_counter() - t0
         return Plan(
             **{**best.__dict__, "solve_time_s": solve_s, "build_time_s": build, "stats": stats}
         ), None
+
+    def _search_start(
+        self, mdl: BuiltModel, start: TouchdownState
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """θ of ``start`` on ``mdl`` and the sample levels every sequence starts from: the
+        cell hull at the ``n_t`` samples, the exact cells at the final touchdown."""
+        r = self.config.refinement(mdl.n_jumps)
+        hull = np.array([1.0 if p.candidate % r == 0 else 0.0 for p in mdl.points])
+        relaxed = mdl.n_jumps >= self.config.relax_cells_min_jumps
+        exact = np.zeros(len(mdl.points)) if relaxed else hull.copy()
+        # the final touchdown (F = m·g, so only its kinematic cells matter) was the sample
+        # failing the first relax-and-check round on every bundled terrain: exact from the start
+        exact[-1] = 1.0
+        if not mdl.to_goal:  # the take-off model's landing has no rows
+            hull[-1] = exact[-1] = 0.0
+        hull[START_SAMPLE] = exact[START_SAMPLE] = 0.0  # the start's: checked by plan()
+        theta = np.zeros(mdl.theta.shape)
+        theta[:N_START] = [*start.com, *start.com_vel, *start.foothold]
+        theta[mdl.theta_slices["start_segment"]] = np.eye(len(self.terrain.segments))[start.segment]
+        return theta, hull, exact
+
+    def _run_batch(
+        self,
+        pool: ThreadPoolExecutor,
+        models: list[BuiltModel],
+        batch: list[_Sequence],
+        theta: np.ndarray,
+        start: TouchdownState,
+        cutoff: float | None,
+        bar: _Bar,
+        open_: list[_Sequence],
+    ) -> tuple[list[tuple], list[_Sequence]]:
+        """Solve a batch: :meth:`_round` of each sequence on its worker's model (the i-th
+        sequence on the i-th model), returning their results in batch order, and the open
+        sequences not in the batch and never solved that a free worker meanwhile showed to be
+        no better than the ``bar`` (:meth:`_dominated`).
+
+        A worker whose round ends first takes such a sequence while the others still run:
+        on paper-2 the last sequence's first round then runs beside the flat sequence's
+        proof instead of after it. Neither the models' states nor the sequences' change, and a
+        sequence it does not close stays for the batches to come, so the plan found is the one
+        without it."""
+        jobs = {
+            pool.submit(self._round, mdl, theta.copy(), seq, start, cutoff, bar): mdl
+            for seq, mdl in zip(batch, models, strict=False)
+        }
+        idle = models[len(batch) :]
+        spare = [q for q in open_ if q.rounds == 0 and all(q is not b for b in batch)]
+        tries: dict = {}  # future -> (sequence, model)
+        waiting, running = set(jobs), set(jobs)
+        while waiting:
+            poll = 0.005 if idle and spare else None  # the bar may fall while all run
+            done, _ = wait(running, timeout=poll, return_when=FIRST_COMPLETED)
+            for fut in done:
+                running.discard(fut)
+                waiting.discard(fut)
+                idle.append(jobs[fut] if fut in jobs else tries[fut][1])
+            while waiting and idle and spare and bar.value < np.inf:
+                seq, mdl = spare.pop(0), idle.pop()
+                fut = pool.submit(self._dominated, mdl, theta.copy(), seq, bar.value)
+                tries[fut] = seq, mdl
+                running.add(fut)
+        wait(tries)
+        return [fut.result() for fut in jobs], [q for fut, (q, _) in tries.items() if fut.result()]
+
+    def _dominated(self, mdl: BuiltModel, theta: np.ndarray, seq: _Sequence, bar: float) -> bool:
+        """Whether the first round of the never-solved ``seq`` has nothing below ``bar`` (an
+        objective a worker's plan has reached): then the sequence cannot give the plan. The
+        model's last solution (the warm start of its next round) is kept as it was."""
+        t0 = time.perf_counter()
+        saved = mdl.objective, mdl.solution
+        mdl.solution = None
+        self._set_theta(mdl, theta, seq)
+        status = solve(mdl, self.config, bar, self._cut_rows(mdl, seq))
+        dominated = status == "infeasible" or (
+            status in ("optimal", "feasible") and mdl.objective >= bar
+        )
+        mdl.objective, mdl.solution = saved
+        _log.info(
+            "%s, segments %s, beside the batch: %s (%.2f s)", self._what(mdl),
+            self._label(mdl, seq), "nothing below the incumbent" if dominated else "left open",
+            time.perf_counter() - t0,
+        )  # fmt: skip
+        return dominated
 
     def _round_plan(self, mdl: BuiltModel, seq: _Sequence, start: TouchdownState) -> Plan | None:
         """The plan of a solved round of ``seq``, or None when the check or the dense
@@ -477,14 +577,19 @@ class MiqcpPlanner:
         seq: _Sequence,
         start: TouchdownState,
         cutoff: float | None,
+        bar: _Bar,
     ) -> tuple[str, Plan | None, bool, int, int]:
         """Rounds of ``seq`` on a worker's model (a worker thread) while they stay below the
-        ``cutoff``: a round and its repairs, and the next full round at once when a repair
-        failed but left a feasible point of it (its warm start: HiGHS then needs no outside
-        cutoff; paper-2's flat round 4 0.16 s from it against 0.59 s cold). Returns the last
-        round's status, what :meth:`_advance` returns (no plan when the round is not below the
-        cutoff), and the solver calls after the first and how many of them were repairs."""
+        ``cutoff`` and the ``bar``: a round and its repairs, and the next full round at once
+        when a repair failed but left a feasible point of it (its warm start: HiGHS then needs
+        no outside cutoff; paper-2's flat round 4 0.16 s from it against 0.59 s cold), or found
+        a plan above the round's bound (an incumbent: the full round follows with it as the
+        cutoff, so "nothing below" proves it the sequence's optimum; paper-2 0.32 -> 0.28 s
+        against waiting for the next batch, A/B 4 x 3 runs). Returns the last round's status,
+        the best plan of the call (None when no round was below the cutoff), whether it is the
+        sequence's optimum, and the solver calls after the first and how many were repairs."""
         solves = repairs = 0
+        kept: Plan | None = None  # a repair's plan above the bound: the cutoff from then on
         while True:
             t0 = time.perf_counter()
             seq.rounds += 1
@@ -500,14 +605,23 @@ class MiqcpPlanner:
                 self._label(mdl, seq), seq.rounds, outcome, time.perf_counter() - t0,
             )  # fmt: skip
             if status not in ("optimal", "feasible"):
+                if status == "infeasible" and kept is not None:  # nothing below its own plan
+                    return "optimal", kept, True, solves, repairs
                 return status, None, False, solves, repairs
             seq.bound = mdl.objective
-            if not self._below(seq.bound, cutoff):
-                return status, None, False, solves, repairs  # no better than the incumbent
-            plan, final, n, warm = self._advance(mdl, theta, seq, start, cutoff)
+            if not self._below(seq.bound, cutoff) or seq.bound >= bar.value:
+                # no better than the incumbent; `kept`, when the cutoff, is within the gap
+                final = kept is not None and not self._below(seq.bound, cutoff)
+                return status, kept, final, solves, repairs
+            plan, final, n, warm = self._advance(mdl, theta, seq, start, cutoff, bar)
             solves, repairs = solves + n, repairs + n
-            if not warm or seq.rounds >= self.config.max_rounds:
-                return status, plan, final, solves, repairs
+            if plan is not None:
+                bar.lower(plan.objective)
+                if final or seq.rounds >= self.config.max_rounds:
+                    return status, plan, final, solves, repairs
+                kept, cutoff = plan, plan.objective
+            elif not warm or seq.rounds >= self.config.max_rounds:
+                return status, kept, False, solves, repairs
             solves += 1
 
     def _advance(
@@ -517,6 +631,7 @@ class MiqcpPlanner:
         seq: _Sequence,
         start: TouchdownState,
         incumbent: float | None,
+        bar: _Bar,
     ) -> tuple[Plan | None, bool, int, bool]:
         """After a solved round of ``seq``: its plan, or (where the checks add rows) the next
         rounds tried as repairs at the same flight times while they stay exact.
@@ -524,10 +639,13 @@ class MiqcpPlanner:
         Returns the plan (None: a full round is needed), whether it is the sequence's optimum
         (else a plan of a repair above the bound: an incumbent, the sequence stays open), the
         number of repair solves, and whether the model holds a feasible point of the next
-        full round (a failed repair's) to start it from."""
+        full round (a failed repair's) to start it from. No repair once the sequence's bound
+        reaches the ``bar`` (another sequence's plan is as good)."""
         plan = self._round_plan(mdl, seq, start)
         solves = 0
         while plan is None and self.config.repair and seq.rounds < self.config.max_rounds:
+            if seq.bound >= bar.value:
+                return None, False, solves, False
             t0 = time.perf_counter()
             # the last solution is the next round's optimum when it meets the rows the check
             # added (it may switch on rows that do not cut it off, such as a candidate's cell
@@ -566,9 +684,12 @@ class MiqcpPlanner:
 
         The LPs of :meth:`_cell_fixings` come first (HiGHS): one within ``mip_gap`` of the
         bound is ``"exact"`` without the MILP (whose presolve and root take 0.04-0.06 s on
-        paper-2's rounds, an LP 5-10 ms); otherwise the best of them starts the MILP, and is
-        the ``"point"`` when the MILP finds nothing below its cutoff. Returns the outcome and
-        how it was found ("LP" or "MILP")."""
+        paper-2's rounds, an LP 5-10 ms), and the best of them below the window and the
+        incumbent is ``"feasible"`` without it too (the full round follows either way: on the
+        benchmark terrains and 50 suite terrains, 16 such MILPs all ended at the LP's value).
+        Otherwise the best LP starts the MILP, and is the ``"point"`` when the MILP finds
+        nothing below its cutoff. Returns the outcome and how it was found ("LP" or
+        "MILP")."""
         cfg = self.config
         flights = np.argmax(mdl.values()[mdl.cols["lambda"]], axis=1)
         saved = mdl.objective, mdl.solution
@@ -589,7 +710,9 @@ class MiqcpPlanner:
                         mdl.objective, mdl.solution = best
                         return "exact", "LP"
             if best is not None:
-                mdl.objective, mdl.solution = best  # the MILP's start
+                mdl.objective, mdl.solution = best  # the MILP's start, or a feasible point
+                if best[0] < limit:
+                    return "feasible", "LP"
         status = solve(mdl, cfg, limit, rows)
         value = mdl.objective
         if status == "optimal" and value < limit:
