@@ -1,4 +1,5 @@
 import dataclasses
+import threading
 from concurrent.futures import ThreadPoolExecutor
 
 import cvxpy as cp
@@ -195,20 +196,35 @@ def _flat_search(planner):
     return start, models, theta, seqs
 
 
-def test_free_workers_close_sequences_the_bar_beats(robot, paper2):
+def test_free_workers_close_sequences_the_bar_beats(robot, paper2, monkeypatch):
     """A batch of paper-2's flat-ground sequence alone leaves the second worker free. With a
     bar (a plan's objective) below every sequence's first round (flat 7.19, stone 7.32,
     platform 8.26 N s), the flat round stops there without a plan or repair, and the free
-    worker closes the other two (their first rounds with the bar as cutoff), leaving them
-    unsolved and its model's warm start as it was. With no bar at first, the flat sequence
-    reaches the optimum, and its own repair's plan (7.192 N s, before its proof round) is the
-    bar the free worker may close the others with meanwhile. A first round above the bar is
-    dominated, one below it is not."""
+    worker, while the batch runs (held here until it is done), closes the other two (their
+    first rounds with the bar as cutoff), leaving them unsolved and its model's warm start as
+    it was. With no bar at first, the flat sequence reaches the optimum, and its own repair's
+    plan (7.192 N s, before its proof round) is the bar the free worker may close the others
+    with meanwhile. A first round above the bar is dominated, one below it is not."""
     planner, plan = paper2
     start, models, theta, seqs = _flat_search(planner)
     warm = models[1].solution.copy()
     bar = _Bar()
     bar.lower(7.0)
+    tried, both_tried = [], threading.Event()
+    dominated_of, round_of = MiqcpPlanner._dominated, MiqcpPlanner._round
+
+    def counted(self, *args):
+        tried.append(dominated_of(self, *args))
+        if len(tried) == 2:
+            both_tried.set()
+        return tried[-1]
+
+    def held(self, *args):
+        assert both_tried.wait(60)
+        return round_of(self, *args)
+
+    monkeypatch.setattr(MiqcpPlanner, "_dominated", counted)
+    monkeypatch.setattr(MiqcpPlanner, "_round", held)
     with ThreadPoolExecutor(2) as pool:
         results, dominated = planner._run_batch(
             pool, models, seqs[:1], theta, start, None, bar, seqs
@@ -217,6 +233,7 @@ def test_free_workers_close_sequences_the_bar_beats(robot, paper2):
     assert seqs[0].bound == pytest.approx(7.1887, abs=1e-3)
     assert dominated == seqs[1:] and [q.rounds for q in seqs[1:]] == [0, 0]
     assert np.array_equal(models[1].solution, warm)
+    monkeypatch.undo()
     start, models, theta, seqs = _flat_search(planner)
     with ThreadPoolExecutor(2) as pool:
         results, dominated = planner._run_batch(
@@ -292,7 +309,7 @@ def test_refinement_candidates_get_rows_of_the_true_model(robot):
             u /= np.linalg.norm(u)
             ratio = torque_ratio(robot, joint_torques(robot, q, u, grp.slope_rad))
             force = u * 0.99 / ratio  # true torque at 99 % of the limit
-            if not any(planner._torque_ok(grp.x[d], force, 1.0) for d in grp.workspace.cell_of(p)):
+            if not any(planner._torque_ok(grp, d, force, 1.0) for d in grp.workspace.cell_of(p)):
                 found = p, force
                 break
         if found:

@@ -82,12 +82,14 @@ STEP_HEIGHT = 0.02
 
 @dataclass(frozen=True)
 class SlopeGroup:
-    """Cells, torque matrices and friction rows of one distinct terrain slope."""
+    """Cells, torque matrices and friction rows of one distinct terrain slope; ``polygons[d]``
+    = (C, c) of the n-gon ``C F <= c`` inscribed in cell d's torque ellipse (polygon model)."""
 
     slope_rad: float
     workspace: Workspace
     x: np.ndarray
     friction: np.ndarray
+    polygons: tuple[tuple[np.ndarray, float], ...]
 
 
 @dataclass(frozen=True)
@@ -218,7 +220,8 @@ def make_groups(robot: RobotParams, terrain: Terrain, cfg: PlannerConfig) -> lis
     for slope in slope_groups(robot, terrain, cfg):
         ws = build_workspace(robot, slope, cfg.n_r, cfg.n_theta)
         x = bounding_matrices(robot, ws, cfg.n_r, cfg.n_theta, cfg.sdp_points)
-        groups.append(SlopeGroup(slope, ws, x, friction_rows(slope, robot.friction)))
+        polygons = tuple(polygon_rows(xd, cfg.polygon_sides) for xd in x)
+        groups.append(SlopeGroup(slope, ws, x, friction_rows(slope, robot.friction), polygons))
     return groups
 
 
@@ -755,7 +758,7 @@ def build_model(
                 )
                 xd = groups[grp].x[d]
                 if cfg.torque_model == "polygon":
-                    c_mat, c0 = polygon_rows(xd, cfg.polygon_sides)
+                    c_mat, c0 = groups[grp].polygons[d]
                     m_f = np.maximum((fbox @ c_mat.T).max(axis=0), 0.0)
                     ns = len(c_mat)
                     asm.add(

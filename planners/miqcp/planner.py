@@ -98,6 +98,7 @@ from planners.miqcp.builder import (
     SLOPE_DECIMALS,
     START_SAMPLE,
     BuiltModel,
+    SlopeGroup,
     build_model,
     goal_footholds,
     make_groups,
@@ -112,7 +113,6 @@ from planners.miqcp.solvers import (
     solver_options,
     stdout_to_stderr,
 )
-from planners.miqcp.torque import polygon_rows
 from planners.miqcp.workspace import boundary_rows
 from planners.plan import (
     TOL_SURFACE,
@@ -749,7 +749,7 @@ class MiqcpPlanner:
             ranked = []
             for d, cell in enumerate(g.workspace.cells):
                 outside = np.max(cell.a @ p_all[idx] - cell.b + seq.shrink[idx])
-                c_mat, c0 = polygon_rows(g.x[d], cfg.polygon_sides)
+                c_mat, c0 = g.polygons[d]
                 excess = np.max(c_mat @ f_all[idx] - c0 * seq.kappa[idx])
                 ranked.append((max(float(outside), 0.0) + max(float(excess), 0.0), columns[d]))
             ranked.sort()
@@ -879,7 +879,7 @@ class MiqcpPlanner:
                 elif stance_torque_ratio(self.robot, p, force, slope) > kappa[idx] - TOL_REFINE:
                     changed |= self._add_torque_cut(seq, idx, p, slope)
             elif exact[idx] == 0 and not any(
-                self._torque_ok(grp.x[d], force, kappa[idx])
+                self._torque_ok(grp, d, force, kappa[idx])
                 for d in grp.workspace.cell_of(p, TOL_CHECK)
             ):
                 exact[idx] = 1.0
@@ -928,11 +928,12 @@ class MiqcpPlanner:
         )
         return matrix, upper
 
-    def _torque_ok(self, x: np.ndarray, force: np.ndarray, kappa: float) -> bool:
+    def _torque_ok(self, grp: SlopeGroup, d: int, force: np.ndarray, kappa: float) -> bool:
+        """Whether ``force`` meets cell ``d``'s torque bound (polygon or ellipse) scaled by κ."""
         if self.config.torque_model == "polygon":
-            c_mat, c0 = polygon_rows(x, self.config.polygon_sides)
+            c_mat, c0 = grp.polygons[d]
             return bool(np.all(c_mat @ force <= c0 * kappa + TOL_CHECK))
-        return float(force @ x @ force) <= kappa**2 + TOL_CHECK
+        return float(force @ grp.x[d] @ force) <= kappa**2 + TOL_CHECK
 
     def _refine(self, mdl: BuiltModel, plan: Plan, seq: _Sequence, values) -> bool:
         """Dense true-torque and Ω check of ``plan`` (the round's solution ``values``); enforce
