@@ -202,9 +202,12 @@ def test_free_workers_close_sequences_the_bar_beats(robot, paper2, monkeypatch):
     platform 8.26 N s), the flat round stops there without a plan or repair, and the free
     worker, while the batch runs (held here until it is done), closes the other two (their
     first rounds with the bar as cutoff), leaving them unsolved and its model's warm start as
-    it was. With no bar at first, the flat sequence reaches the optimum, and its own repair's
-    plan (7.192 N s, before its proof round) is the bar the free worker may close the others
-    with meanwhile. A first round above the bar is dominated, one below it is not."""
+    it was. With no bar at first, the flat round's repair finds the optimum's plan (7.192 N s),
+    the bar the free worker may close the others with meanwhile. That plan's proof round
+    follows at once when the free worker can try every never-solved sequence beside it (one
+    here), and waits for a later batch when two never-solved sequences are to take turns. A
+    first round above the bar is dominated, one below it is not; a try still running when
+    the batch ends is stopped."""
     planner, plan = paper2
     start, models, theta, seqs = _flat_search(planner)
     warm = models[1].solution.copy()
@@ -234,18 +237,26 @@ def test_free_workers_close_sequences_the_bar_beats(robot, paper2, monkeypatch):
     assert dominated == seqs[1:] and [q.rounds for q in seqs[1:]] == [0, 0]
     assert np.array_equal(models[1].solution, warm)
     monkeypatch.undo()
-    start, models, theta, seqs = _flat_search(planner)
-    with ThreadPoolExecutor(2) as pool:
-        results, dominated = planner._run_batch(
-            pool, models, seqs[:1], theta, start, None, _Bar(), seqs
-        )
-    ((status, found, final, _, _),) = results
-    assert all(q in seqs[1:] for q in dominated) and status == "optimal" and final
-    assert found.objective == pytest.approx(plan.objective, rel=2e-4)
+    for others, proved in ((1, True), (2, False)):
+        start, models, theta, seqs = _flat_search(planner)
+        with ThreadPoolExecutor(2) as pool:
+            results, dominated = planner._run_batch(
+                pool, models, seqs[:1], theta, start, None, _Bar(), seqs[: 1 + others]
+            )
+        ((status, found, final, _, _),) = results
+        assert status == "optimal" and final == proved
+        assert all(q in seqs[1:] for q in dominated)
+        assert found.objective == pytest.approx(plan.objective, rel=2e-4)
     stone = seqs[1]
     assert planner._dominated(models[1], theta, stone, 7.30)
     assert not planner._dominated(models[1], theta, stone, 7.35)
     assert np.array_equal(models[1].solution, warm)
+    halt = threading.Event()  # set when the batch ends: a try still running stops
+    halt.set()
+    planner._set_theta(models[1], theta, stone)
+    assert solve(models[1], planner.config, None, planner._cut_rows(models[1], stone), halt) == (
+        "interrupted"
+    )
 
 
 def test_earlier_calls_change_no_optimum(robot):

@@ -10,6 +10,7 @@ plan). The other solvers, and the quadratic torque model, go through cvxpy.
 
 from __future__ import annotations
 
+import threading
 from typing import TYPE_CHECKING
 
 import highspy
@@ -69,11 +70,14 @@ class HighsProgram:
         start: np.ndarray | None,
         cuts: tuple[sp.csr_matrix, np.ndarray] | None = None,
         fixed: np.ndarray | None = None,
+        halt: threading.Event | None = None,
     ) -> tuple[str, float | None, np.ndarray | None]:
         """Status, objective and column values (None without a feasible solution) at θ, with
         the extra rows ``cuts`` = (A, u), ``A x <= u``, for this solve only. ``fixed``: a value
         for every binary column, which then is a continuous column fixed there: an LP (no
-        ``start``)."""
+        ``start``). ``halt``: once set, the MILP stops at its next node (HiGHS's interrupt
+        callback, which takes the GIL at every node, so only where it is wanted): status
+        ``interrupted``."""
         rhs = self._r + self._b @ theta
         lower = rhs.copy()
         lower[self._n_eq :] = -highspy.kHighsInf
@@ -101,7 +105,11 @@ class HighsProgram:
             sol.col_value = start
             sol.value_valid = True
             h.setSolution(sol)
+        if halt is not None:
+            h.cbMipInterrupt.subscribe(lambda event: halt.is_set() and event.interrupt())
         h.run()
+        if halt is not None and halt.is_set() and h.getModelStatus().name == "kInterrupt":
+            return "interrupted", None, None
         status = STATUS.get(h.getModelStatus().name, "error")
         info = h.getInfo()
         if status in ("infeasible", "error") or info.primal_solution_status != 2:  # 2: feasible

@@ -518,12 +518,19 @@ class MiqcpPlanner:
         proof instead of after it. Neither the models' states nor the sequences' change, and a
         sequence it does not close stays for the batches to come, so the plan found is the one
         without it."""
+        spare = [q for q in open_ if q.rounds == 0 and all(q is not b for b in batch)]
+        # a round whose repair found a plan goes on to its proof at once only while the other
+        # workers can try every never-solved sequence beside it: otherwise those take turns
+        # first (stairs, 3 jumps: 2.0 s against 1.5 s when every such round went on)
+        go_on = len(spare) < len(models)
         jobs = {
-            pool.submit(self._round, mdl, theta.copy(), seq, start, cutoff, bar): mdl
+            pool.submit(self._round, mdl, theta.copy(), seq, start, cutoff, bar, go_on): mdl
             for seq, mdl in zip(batch, models, strict=False)
         }
         idle = models[len(batch) :]
-        spare = [q for q in open_ if q.rounds == 0 and all(q is not b for b in batch)]
+        if models[0].highs is None:  # only HiGHS's solves can be stopped when the batch ends
+            spare = []
+        halt = threading.Event()
         tries: dict = {}  # future -> (sequence, model)
         waiting, running = set(jobs), set(jobs)
         while waiting:
@@ -535,21 +542,30 @@ class MiqcpPlanner:
                 idle.append(jobs[fut] if fut in jobs else tries[fut][1])
             while waiting and idle and spare and bar.value < np.inf:
                 seq, mdl = spare.pop(0), idle.pop()
-                fut = pool.submit(self._dominated, mdl, theta.copy(), seq, bar.value)
+                fut = pool.submit(self._dominated, mdl, theta.copy(), seq, bar.value, halt)
                 tries[fut] = seq, mdl
                 running.add(fut)
+        halt.set()  # a try still running when the batch ends stops there, leaving its sequence
         wait(tries)
         return [fut.result() for fut in jobs], [q for fut, (q, _) in tries.items() if fut.result()]
 
-    def _dominated(self, mdl: BuiltModel, theta: np.ndarray, seq: _Sequence, bar: float) -> bool:
+    def _dominated(
+        self,
+        mdl: BuiltModel,
+        theta: np.ndarray,
+        seq: _Sequence,
+        bar: float,
+        halt: threading.Event | None = None,
+    ) -> bool:
         """Whether the first round of the never-solved ``seq`` has nothing below ``bar`` (an
-        objective a worker's plan has reached): then the sequence cannot give the plan. The
-        model's last solution (the warm start of its next round) is kept as it was."""
+        objective a worker's plan has reached): then the sequence cannot give the plan. False
+        when ``halt`` stops it first. The model's last solution (the warm start of its next
+        round) is kept as it was."""
         t0 = time.perf_counter()
         saved = mdl.objective, mdl.solution
         mdl.solution = None
         self._set_theta(mdl, theta, seq)
-        status = solve(mdl, self.config, bar, self._cut_rows(mdl, seq))
+        status = solve(mdl, self.config, bar, self._cut_rows(mdl, seq), halt)
         dominated = status == "infeasible" or (
             status in ("optimal", "feasible") and mdl.objective >= bar
         )
@@ -578,16 +594,18 @@ class MiqcpPlanner:
         start: TouchdownState,
         cutoff: float | None,
         bar: _Bar,
+        go_on: bool,
     ) -> tuple[str, Plan | None, bool, int, int]:
         """Rounds of ``seq`` on a worker's model (a worker thread) while they stay below the
         ``cutoff`` and the ``bar``: a round and its repairs, and the next full round at once
         when a repair failed but left a feasible point of it (its warm start: HiGHS then needs
-        no outside cutoff; paper-2's flat round 4 0.16 s from it against 0.59 s cold), or found
-        a plan above the round's bound (an incumbent: the full round follows with it as the
-        cutoff, so "nothing below" proves it the sequence's optimum; paper-2 0.32 -> 0.28 s
-        against waiting for the next batch, A/B 4 x 3 runs). Returns the last round's status,
-        the best plan of the call (None when no round was below the cutoff), whether it is the
-        sequence's optimum, and the solver calls after the first and how many were repairs."""
+        no outside cutoff; paper-2's flat round 4 0.16 s from it against 0.59 s cold), or, with
+        ``go_on``, found a plan above the round's bound (an incumbent: the full round follows
+        with it as the cutoff, so "nothing below" proves it the sequence's optimum; paper-2
+        0.32 -> 0.28 s against waiting for the next batch, A/B 4 x 3 runs). Returns the last
+        round's status, the best plan of the call (None when no round was below the cutoff),
+        whether it is the sequence's optimum, and the solver calls after the first and how many
+        were repairs."""
         solves = repairs = 0
         kept: Plan | None = None  # a repair's plan above the bound: the cutoff from then on
         while True:
@@ -617,7 +635,7 @@ class MiqcpPlanner:
             solves, repairs = solves + n, repairs + n
             if plan is not None:
                 bar.lower(plan.objective)
-                if final or seq.rounds >= self.config.max_rounds:
+                if final or not go_on or seq.rounds >= self.config.max_rounds:
                     return status, plan, final, solves, repairs
                 kept, cutoff = plan, plan.objective
             elif not warm or seq.rounds >= self.config.max_rounds:

@@ -157,6 +157,7 @@ def solve(
     cfg: PlannerConfig,
     cutoff: float | None = None,
     cuts: tuple[sp.csr_matrix, np.ndarray] | None = None,
+    halt: threading.Event | None = None,
 ) -> str:
     """Solve at the model's θ with the config's options and the extra rows ``cuts`` = (A, u),
     ``A x <= u`` over the stacked x (this solve only; cvxpy's solvers compile the problem
@@ -171,6 +172,8 @@ def solve(
     Warm-started from ``mdl.solution`` (HiGHS; cvxpy's other solvers from their last result):
     HiGHS repairs an infeasible start with a small sub-MIP, which on paper-2's rounds pays
     (the same model from its own optimum 2.9 s, cold 9 s).
+
+    ``halt`` (HiGHS only): an event that stops the solve once set (status ``interrupted``).
     """
     opts = solver_options(cfg)
     if cutoff is not None and cfg.solver in CUTOFF_OPTIONS:
@@ -183,7 +186,7 @@ def solve(
         with stdout_to_stderr():
             if mdl.highs is not None:
                 status, mdl.objective, mdl.solution = mdl.highs.solve(
-                    mdl.theta.value, opts, mdl.solution, cuts
+                    mdl.theta.value, opts, mdl.solution, cuts, halt=halt
                 )
                 return status
             problem.solve(solver=cfg.solver, warm_start=True, **opts)
