@@ -10,7 +10,8 @@ guarantee shows. Build = numpy assembly of a new structure, and its copy for the
 (plus the cvxpy compile for solvers other than HiGHS);
 solve = the wall time of one ``plan`` call's search (all rounds of all foothold-segment
 sequences, on ``workers`` threads; one row with a single worker), median of ``--repeats``
-calls on the built model (replans: over the feasible ones; "plans" counts them). Ratios are
+calls on the built model (replans: over the feasible ones; "plans" counts them, "answers max"
+is the slowest of all replans, infeasible ones included). Ratios are
 against the paper's 0.71 s (paper-1) and 0.9 s (paper-2) with CPLEX on a desktop, and the
 issue's 0.25 s target (0.1 s for replans). Prints a markdown table and writes
 ``benchmarks/results/planner_speed.json``.
@@ -83,19 +84,21 @@ def run_case(robot, terrain_name, overrides, repeats, label, n_jumps=2):
 
 
 def _replans(robot, planner, starts, n_jumps):
-    """Plan from each start on the built model: solve times of the feasible plans, the count
-    of feasible plans, whether all of them pass check_plan, and every status."""
-    times, statuses, ok = [], [], True
+    """Plan from each start on the built model: solve times of the feasible plans, every
+    status, whether all feasible plans pass check_plan, and the solve time of every call
+    (infeasible ones too: the time to an answer)."""
+    times, statuses, ok, answers = [], [], True, []
     for start in starts:
         p = planner.plan(start, n_jumps=n_jumps)
         statuses.append(p.status)
+        answers.append(p.solve_time_s)
         if p.feasible:
             times.append(p.solve_time_s)
             ok &= check_plan(p, robot, planner.terrain, start=start).ok
-    return times, statuses, ok
+    return times, statuses, ok, answers
 
 
-def _replan_row(label, planner, times, statuses, ok, build_s):
+def _replan_row(label, planner, times, statuses, ok, answers, build_s):
     median = statistics.median(times) if times else None
     return {
         "case": label,
@@ -107,6 +110,7 @@ def _replan_row(label, planner, times, statuses, ok, build_s):
         "solve_s_all": times,
         "solve_s_max": max(times, default=None),
         "plans": f"{len(times)}/{len(statuses)}",
+        "answer_s_max": max(answers, default=None),
         "statuses": statuses,
         "check_ok": ok,
         "ratio_vs_target": None if median is None else median / REPLAN_TARGET_S,
@@ -130,9 +134,9 @@ def midsequence_case(robot, planner, plan, replans, label, seed=0):
         starts.append(TouchdownState(jump.foothold, jump.segment, com, vel))
     left = len(plan.jumps) - last
     build = planner.plan(starts[0], n_jumps=left).build_time_s
-    times, statuses, ok = _replans(robot, planner, starts[1:], left)
+    times, statuses, ok, answers = _replans(robot, planner, starts[1:], left)
     label = f"{label}: replan from touchdown {last} ({left} jump left)"
-    return _replan_row(label, planner, times, statuses, ok, build)
+    return _replan_row(label, planner, times, statuses, ok, answers, build)
 
 
 def replan_case(robot, planner, plan, replans, label):
@@ -144,9 +148,9 @@ def replan_case(robot, planner, plan, replans, label):
                        j0.com_touchdown[1] - 0.01), (0.05 * i, 0.0))
         for i in range(replans)
     ]  # fmt: skip
-    times, statuses, ok = _replans(robot, planner, starts, len(plan.jumps))
+    times, statuses, ok, answers = _replans(robot, planner, starts, len(plan.jumps))
     label = f"{label}: replan, perturbed moving start (all jumps)"
-    return _replan_row(label, planner, times, statuses, ok, 0.0)
+    return _replan_row(label, planner, times, statuses, ok, answers, 0.0)
 
 
 def main() -> None:
@@ -184,8 +188,8 @@ def main() -> None:
     rows.append(row)
     lines = [
         "| case | terrain | build s | solve s (median) | ÷ paper | ÷ target | objective N s "
-        "| segments | rounds | workers | worst τ ratio | plans | max s |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        "| segments | rounds | workers | worst τ ratio | plans | max s | answers max s |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for r in rows:
 
@@ -197,7 +201,7 @@ def main() -> None:
             f"{f('ratio_vs_paper', '{:.2f}')} | {f('ratio_vs_target', '{:.2f}')} | "
             f"{f('objective', '{:.4f}')} | {r.get('segments', '–')} | {r.get('rounds', '–')} | "
             f"{r.get('workers', '–')} | {f('worst_torque_ratio', '{:.3f}')} | "
-            f"{r.get('plans', '–')} | {f('solve_s_max')} |"
+            f"{r.get('plans', '–')} | {f('solve_s_max')} | {f('answer_s_max')} |"
         )
     table = "\n".join(lines)
     print(table)

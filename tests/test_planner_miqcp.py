@@ -1,5 +1,6 @@
 import dataclasses
 import threading
+import time
 from concurrent.futures import ThreadPoolExecutor
 
 import cvxpy as cp
@@ -12,7 +13,7 @@ from leg_env.config import ConfigError, config_dir, load_yaml
 from leg_env.robot import GRAVITY, inverse_kinematics, joint_torques, torque_ratio, workspace_margin
 from leg_env.terrain import Segment, Terrain, load_terrain
 from planners import MiqcpPlanner, TouchdownState, check_plan, load_planner_config
-from planners.miqcp.planner import _Bar, _Sequence
+from planners.miqcp.planner import _Bar, _Batch, _Sequence
 from planners.miqcp.solvers import SIZE_LIMITS, SolverFailed, n_rows, solve, solver_options
 
 # a low obstacle and a near goal: one or two jumps, small enough for the slow solver checks
@@ -257,6 +258,51 @@ def test_free_workers_close_sequences_the_bar_beats(robot, paper2, monkeypatch):
     assert solve(models[1], planner.config, None, planner._cut_rows(models[1], stone), halt) == (
         "interrupted"
     )
+
+
+def test_split_proof_rounds_do_not_depend_on_where_halves_run(robot, paper2):
+    """paper-2's flat-ground sequence up to its repair's plan (7.192 N s, not yet proved),
+    then its proof round three ways: whole, in two halves both on its own worker, and with
+    the upper half taken by a free worker's model. The halves give the same status,
+    objective and solution wherever they ran, the whole round's optimum within the MIP gap,
+    and the free worker's model keeps its warm start."""
+    planner, plan = paper2
+    start, models, theta, seqs = _flat_search(planner)
+    flat, cfg = seqs[0], planner.config
+    status, kept, final, _, _ = planner._round(
+        models[0], theta, flat, start, None, _Batch(_Bar(), go_on=False, split=False)
+    )
+    assert status == "optimal" and not final
+    assert kept.objective == pytest.approx(plan.objective, rel=2e-4)
+    mdl, warm = models[0], models[0].solution.copy()
+    models[1].solution = helper_warm = warm.copy()
+    planner._set_theta(mdl, theta, flat)
+    rows = planner._cut_rows(mdl, flat)
+
+    def proof(how):
+        mdl.solution = warm.copy()
+        if how == "whole":
+            return solve(mdl, cfg, kept.objective, rows), mdl.objective, mdl.solution.copy()
+        batch = _Batch(_Bar(), go_on=True, split=True)
+        if how == "helper":
+
+            def take():
+                while (half := batch.claim()) is None:
+                    time.sleep(0.001)
+                planner._solve_half(models[1], half)
+
+            helper = threading.Thread(target=take)
+            helper.start()
+        status = planner._split_solve(mdl, kept.objective, rows, batch)
+        if how == "helper":
+            helper.join()
+        return status, mdl.objective, mdl.solution.copy()
+
+    whole, here, helped = proof("whole"), proof("here"), proof("helper")
+    assert here[0] == helped[0] == whole[0] == "optimal"
+    assert here[1] == helped[1] and np.array_equal(here[2], helped[2])
+    assert here[1] == pytest.approx(whole[1], rel=cfg.mip_gap)
+    assert np.array_equal(models[1].solution, helper_warm)
 
 
 def test_earlier_calls_change_no_optimum(robot):

@@ -67,7 +67,9 @@ torque_tighten: 0.97      # factor on the torque bound of used samples next to a
 cell_shrink: 0.001        # m inside Ω a refinement candidate's rows of Ω's boundary keep it, and
                           # beyond the violation depth, where Ω is left between two used samples,
                           # their cells shrink or boundary rows move in
-workers: 2                # threads solving foothold-segment sequences in parallel
+workers: 2                # threads solving foothold-segment sequences in parallel; a free one
+                          # closes never-solved sequences beside a batch and takes the upper
+                          # half of a proof round (paper-2 0.27 -> 0.25 s, A/B 4 x 3 runs)
 sequence_window: 0.05     # foothold-segment sequences within this share of the lowest bound take
                           # turns (one run: best bound first, 0: paper-2 0.54 vs 0.56 s, τ=6 N m
                           # 0.36 vs 0.26 s; all take turns, 1: 0.60 s and 0.28 s)
@@ -80,7 +82,10 @@ repair_window: 0.01       # ... looking for a plan within this share above the r
 repair_lp_tries: 4        # ... first as LPs with every binary fixed: the flight times, and at each
 repair_lp_cells: 2        # exact sample one of its 2 nearest cells (4 LPs at most, nearest
                           # first); the MILP of the cell binaries only when no LP is within the
-                          # MIP gap. Against MILP repairs only (A/B, 4 x 3 runs): paper-2 0.39
+                          # MIP gap or, as a plan, within the window (16 such MILPs on paper-1/2,
+                          # τ=6 N m, replans and 50 suite terrains all ended at the LP's value;
+                          # paper-2 0.30 -> 0.27 s with the proof round at once after it).
+                          # Against MILP repairs only (A/B, 4 x 3 runs): paper-2 0.39
                           # -> 0.35 s (and a 7.192 N s plan, not 7.300), paper-1 0.31 -> 0.28 s,
                           # τ=6 N m 0.41 / 0.45 s (least 0.39 both); moving-start replans and the
                           # 50 suite terrains: the same plans and times. 1 cell x 1 try:

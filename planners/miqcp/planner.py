@@ -49,7 +49,9 @@ on its worker. What a worker sees of the others is only the **bar**, the least o
 the plans found so far: a sequence whose bound reaches it stops, and a worker whose round ends
 first solves never-solved sequences' first rounds with the bar as cutoff, closing those with
 nothing below it. Both only stop work whose plans would lose, so the plan returned does not
-depend on which solve ends first (the rounds solved can). The result is the optimum over
+depend on which solve ends first (the rounds solved can). A proof round (after a repair's plan)
+is solved in two halves split at the plan's first flight time, the upper one by a free worker
+when there is one: each half's result depends only on its own inputs. The result is the optimum over
 all sequences, each with the refinement its own plan needs. That refinement depends on the
 solutions met on the way (which of equal optima the solver returns decides where the dense check
 adds rows), so the result is optimal for the program its refinement ended with, not a lower
@@ -180,6 +182,54 @@ class _Bar:
     def lower(self, objective: float) -> None:
         with self._lock:
             self.value = min(self.value, objective)
+
+
+@dataclass
+class _Half:
+    """The upper half of a split proof round (first flight times above the kept plan's):
+    θ, extra rows and cutoff, solved by whichever worker takes it first; ``result`` = (status,
+    objective, column values)."""
+
+    theta: np.ndarray
+    cuts: tuple[sp.csr_matrix, np.ndarray]
+    cutoff: float
+    taken: bool = False
+    result: tuple | None = None
+    done: threading.Event = field(default_factory=threading.Event)
+
+
+class _Batch:
+    """What the workers of one batch share: the search's ``bar``; ``go_on``, whether a
+    repair's plan goes on to its proof round at once; ``split``, whether that proof round is
+    solved as two halves (:meth:`MiqcpPlanner._split_solve`); and the halves waiting for a
+    free worker."""
+
+    def __init__(self, bar: _Bar, go_on: bool, split: bool) -> None:
+        self.bar, self.go_on, self.split = bar, go_on, split
+        self._halves: list[_Half] = []
+        self._lock = threading.Lock()
+
+    def offer(self, half: _Half) -> None:
+        with self._lock:
+            self._halves.append(half)
+
+    def claim(self) -> _Half | None:
+        """The oldest half no worker has taken, now taken; None when there is none."""
+        with self._lock:
+            if not self._halves:
+                return None
+            half = self._halves.pop(0)
+            half.taken = True
+            return half
+
+    def take_back(self, half: _Half) -> bool:
+        """Take ``half`` for its own round's worker; False when a free worker has it."""
+        with self._lock:
+            if half.taken:
+                return False
+            half.taken = True
+            self._halves.remove(half)
+            return True
 
 
 def _next_sequence(
@@ -420,7 +470,7 @@ class MiqcpPlanner:
                     pruned += len(open_) - len(kept)
                     open_ = kept
                 # a batch of up to `workers` rounds, all started with the same cutoff and
-                # taken in the order chosen: the search does not depend on timing
+                # taken in the order chosen: the plan does not depend on timing
                 batch: list[_Sequence] = []
                 while len(batch) < workers and (
                     seq := _next_sequence(open_, batch, cfg.sequence_window)
@@ -522,9 +572,9 @@ class MiqcpPlanner:
         # a round whose repair found a plan goes on to its proof at once only while the other
         # workers can try every never-solved sequence beside it: otherwise those take turns
         # first (stairs, 3 jumps: 2.0 s against 1.5 s when every such round went on)
-        go_on = len(spare) < len(models)
+        shared = _Batch(bar, go_on=len(spare) < len(models), split=len(models) > 1)
         jobs = {
-            pool.submit(self._round, mdl, theta.copy(), seq, start, cutoff, bar, go_on): mdl
+            pool.submit(self._round, mdl, theta.copy(), seq, start, cutoff, shared): mdl
             for seq, mdl in zip(batch, models, strict=False)
         }
         idle = models[len(batch) :]
@@ -532,21 +582,29 @@ class MiqcpPlanner:
             spare = []
         halt = threading.Event()
         tries: dict = {}  # future -> (sequence, model)
+        helps: dict = {}  # future -> model, for the halves of proof rounds
         waiting, running = set(jobs), set(jobs)
         while waiting:
-            poll = 0.005 if idle and spare else None  # the bar may fall while all run
+            poll = 0.005 if idle else None  # a half, or a lower bar, may come while all run
             done, _ = wait(running, timeout=poll, return_when=FIRST_COMPLETED)
             for fut in done:
                 running.discard(fut)
                 waiting.discard(fut)
-                idle.append(jobs[fut] if fut in jobs else tries[fut][1])
+                idle.append(jobs.get(fut) or helps.get(fut) or tries[fut][1])
+            # tries first (short, and what they close needs no batch of its own); a half no
+            # free worker takes is solved by its own round's worker after its first half
             while waiting and idle and spare and bar.value < np.inf:
                 seq, mdl = spare.pop(0), idle.pop()
                 fut = pool.submit(self._dominated, mdl, theta.copy(), seq, bar.value, halt)
                 tries[fut] = seq, mdl
                 running.add(fut)
+            while idle and (half := shared.claim()):
+                mdl = idle.pop()
+                fut = pool.submit(self._solve_half, mdl, half)
+                helps[fut] = mdl
+                running.add(fut)
         halt.set()  # a try still running when the batch ends stops there, leaving its sequence
-        wait(tries)
+        wait([*tries, *helps])
         return [fut.result() for fut in jobs], [q for fut, (q, _) in tries.items() if fut.result()]
 
     def _dominated(
@@ -593,26 +651,32 @@ class MiqcpPlanner:
         seq: _Sequence,
         start: TouchdownState,
         cutoff: float | None,
-        bar: _Bar,
-        go_on: bool,
+        batch: _Batch,
     ) -> tuple[str, Plan | None, bool, int, int]:
         """Rounds of ``seq`` on a worker's model (a worker thread) while they stay below the
         ``cutoff`` and the ``bar``: a round and its repairs, and the next full round at once
         when a repair failed but left a feasible point of it (its warm start: HiGHS then needs
         no outside cutoff; paper-2's flat round 4 0.16 s from it against 0.59 s cold), or, with
-        ``go_on``, found a plan above the round's bound (an incumbent: the full round follows
-        with it as the cutoff, so "nothing below" proves it the sequence's optimum; paper-2
-        0.32 -> 0.28 s against waiting for the next batch, A/B 4 x 3 runs). Returns the last
+        the batch's ``go_on``, found a plan above the round's bound (an incumbent: the full
+        round follows with it as the cutoff, so "nothing below" proves it the sequence's
+        optimum; paper-2 0.32 -> 0.28 s against waiting for the next batch, A/B 4 x 3 runs;
+        solved in two halves where the batch has ``split`` on). Returns the last
         round's status, the best plan of the call (None when no round was below the cutoff),
         whether it is the sequence's optimum, and the solver calls after the first and how many
         were repairs."""
         solves = repairs = 0
         kept: Plan | None = None  # a repair's plan above the bound: the cutoff from then on
+        bar = batch.bar
+        proof = False  # this round proves `kept` (or finds a better plan)
         while True:
             t0 = time.perf_counter()
             seq.rounds += 1
             self._set_theta(mdl, theta, seq)
-            status = solve(mdl, self.config, cutoff, self._cut_rows(mdl, seq))
+            if proof and batch.split:
+                status = self._split_solve(mdl, cutoff, self._cut_rows(mdl, seq), batch)
+            else:
+                status = solve(mdl, self.config, cutoff, self._cut_rows(mdl, seq))
+            proof = False
             if status in ("optimal", "feasible"):
                 outcome = f"{status} {mdl.objective:.4f} N s"
             else:
@@ -635,12 +699,57 @@ class MiqcpPlanner:
             solves, repairs = solves + n, repairs + n
             if plan is not None:
                 bar.lower(plan.objective)
-                if final or not go_on or seq.rounds >= self.config.max_rounds:
+                if final or not batch.go_on or seq.rounds >= self.config.max_rounds:
                     return status, plan, final, solves, repairs
-                kept, cutoff = plan, plan.objective
+                kept, cutoff, proof = plan, plan.objective, True
             elif not warm or seq.rounds >= self.config.max_rounds:
                 return status, kept, False, solves, repairs
             solves += 1
+
+    def _split_solve(self, mdl: BuiltModel, cutoff: float, cuts: tuple, batch: _Batch) -> str:
+        """The proof round of a kept plan (the model's last solution) in two halves: first
+        flight times up to the plan's, from the plan, on this worker, and above it, cold, on
+        the first worker free or else here after the first half. Each half's result depends on
+        its θ, rows, cutoff and start only, so the round's (the better half, the lower one on a
+        tie) does not depend on where they ran. paper-2's flat proof round 0.12 s whole, 0.07 s
+        and 0.06 s in halves. Returns the status as :func:`solve` does."""
+        lam = mdl.cols["lambda"]
+        k0 = int(np.argmax(mdl.values()[lam[0]]))
+        n_k = lam.shape[1]
+        if k0 == n_k - 1:  # nothing above it
+            return solve(mdl, self.config, cutoff, cuts)
+        full = mdl.theta.value
+        sl = mdl.theta_slices["flight_off"]
+        low, high = full.copy(), full.copy()
+        low[sl.start + k0 + 1 : sl.start + n_k] = 1.0  # λ[0, k] off above the plan's k0
+        high[sl.start : sl.start + k0 + 1] = 1.0  # ... and up to it
+        half = _Half(high, cuts, cutoff)
+        batch.offer(half)
+        mdl.theta.value = low
+        status = solve(mdl, self.config, cutoff, cuts)
+        if batch.take_back(half):
+            self._solve_half(mdl, half)
+        half.done.wait()
+        mdl.theta.value = full
+        b_status, b_objective, b_solution = half.result
+        found = ("optimal", "feasible")
+        if b_status in found and (status not in found or b_objective < mdl.objective):
+            mdl.objective, mdl.solution = b_objective, b_solution
+            return b_status
+        if status in found or b_status == "infeasible":
+            return status
+        return b_status if status == "infeasible" else status
+
+    def _solve_half(self, mdl: BuiltModel, half: _Half) -> None:
+        """Solve ``half`` on ``mdl`` (cold), keeping the model's last solution and θ."""
+        saved = mdl.objective, mdl.solution, mdl.theta.value
+        mdl.solution = None
+        mdl.theta.value = half.theta
+        status = solve(mdl, self.config, half.cutoff, half.cuts)
+        half.result = status, mdl.objective, mdl.solution
+        mdl.objective, mdl.solution = saved[:2]
+        mdl.theta.value = saved[2]
+        half.done.set()
 
     def _advance(
         self,
