@@ -49,16 +49,16 @@ on its worker. What a worker sees of the others is only the **bar**, the least o
 the plans found so far: a sequence whose bound reaches it stops, and a worker whose round ends
 first solves never-solved sequences' first rounds with the bar as cutoff, closing those with
 nothing below it. Both only stop work whose plans would lose, so the plan returned does not
-depend on which solve ends first (the rounds solved can). A proof round (after a repair's plan)
-is solved in two halves split at the plan's first flight time, the upper one by a free worker
-when there is one: each half's result depends only on its own inputs. The result is the optimum over
-all sequences, each with the refinement its own plan needs. That refinement depends on the
-solutions met on the way (which of equal optima the solver returns decides where the dense check
-adds rows), so the result is optimal for the program its refinement ended with, not a lower
-bound over every refinement: on paper-2 the flat-ground sequence ends with 7.192 N s here,
-with 7.300 N s when repairs skip their LPs, and other refinement paths (an encoding of the
-flight-time choice with binaries for T > t_m, with the cells' X_d bound at the candidates)
-ended with 7.196 N s on it; all pass the dense check.
+depend on which solve ends first (the rounds solved can). A proof round (after a repair's
+plan) is solved in two halves split at the plan's first flight time, the upper one by a free
+worker when there is one: each half's result depends only on its own inputs. The result is the
+optimum over all sequences, each with the refinement its own plan needs. That refinement
+depends on the solutions met on the way (which of equal optima the solver returns decides
+where the dense check adds rows), so the result is optimal for the program its refinement
+ended with, not a lower bound over every refinement: on paper-2 the flat-ground sequence ends
+with 7.192 N s here, with 7.300 N s when repairs skip their LPs, and other refinement paths
+(an encoding of the flight-time choice with binaries for T > t_m, with the cells' X_d bound at
+the candidates) ended with 7.196 N s on it; all pass the dense check.
 Progress (each round and repair, each new incumbent) goes to the ``planners.miqcp.planner``
 logger at INFO level.
 
