@@ -129,7 +129,7 @@ def main() -> None:
     a1.set_xlabel("number of cells N_d")
     a1.set_ylabel("solve time (s)")
     a1.set_title("HiGHS polygon MILP")
-    a1.legend(fontsize=7)
+    a1.legend(fontsize=7, loc="best", framealpha=0.4)  # see-through: points may lie under it
     a2.bar([str(r["n_jumps"]) for r in by_jumps], [r["solve_s"] for r in by_jumps])
     for i, r in enumerate(by_jumps):
         a2.text(i, r["solve_s"], r["status"], ha="center", va="bottom", fontsize=8)
