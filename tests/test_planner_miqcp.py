@@ -13,7 +13,8 @@ from leg_env.config import ConfigError, config_dir, load_yaml
 from leg_env.robot import GRAVITY, inverse_kinematics, joint_torques, torque_ratio, workspace_margin
 from leg_env.terrain import Segment, Terrain, load_terrain
 from planners import MiqcpPlanner, TouchdownState, check_plan, load_planner_config
-from planners.miqcp.planner import _Bar, _Batch, _Sequence
+from planners.miqcp import planner as planner_module
+from planners.miqcp.planner import _Bar, _Batch, _Half, _Sequence
 from planners.miqcp.solvers import SIZE_LIMITS, SolverFailed, n_rows, solve, solver_options
 
 # a low obstacle and a near goal: one or two jumps, small enough for the slow solver checks
@@ -260,12 +261,13 @@ def test_free_workers_close_sequences_the_bar_beats(robot, paper2, monkeypatch):
     )
 
 
-def test_split_proof_rounds_do_not_depend_on_where_halves_run(robot, paper2):
+def test_split_proof_rounds_do_not_depend_on_where_halves_run(robot, paper2, monkeypatch):
     """paper-2's flat-ground sequence up to its repair's plan (7.192 N s, not yet proved),
     then its proof round three ways: whole, in two halves both on its own worker, and with
     the upper half taken by a free worker's model. The halves give the same status,
     objective and solution wherever they ran, the whole round's optimum within the MIP gap,
-    and the free worker's model keeps its warm start."""
+    and the free worker's model keeps its warm start. A half whose solver fails hands the
+    error to its round, which raises it."""
     planner, plan = paper2
     start, models, theta, seqs = _flat_search(planner)
     flat, cfg = seqs[0], planner.config
@@ -303,6 +305,27 @@ def test_split_proof_rounds_do_not_depend_on_where_halves_run(robot, paper2):
     assert here[1] == helped[1] and np.array_equal(here[2], helped[2])
     assert here[1] == pytest.approx(whole[1], rel=cfg.mip_gap)
     assert np.array_equal(models[1].solution, helper_warm)
+    # a solver failure in a half reaches its round (no worker waits for it forever)
+    failed = SolverFailed("solver HIGHS failed on a model of 3242 rows: test")
+    real, calls = planner_module.solve, []
+
+    def second_fails(*args):
+        calls.append(args)
+        if len(calls) == 2:
+            raise failed
+        return real(*args)
+
+    monkeypatch.setattr(planner_module, "solve", second_fails)
+    half = _Half(mdl.theta.value.copy(), rows, kept.objective)
+    calls.append(None)  # this half's solve is the second call
+    planner._solve_half(models[1], half)
+    assert half.done.is_set() and half.error is failed
+    assert np.array_equal(models[1].solution, helper_warm)
+    calls.clear()  # the lower half solves, the upper (here, on this worker) fails
+    mdl.solution = warm.copy()
+    with pytest.raises(SolverFailed, match="test"):
+        planner._split_solve(mdl, kept.objective, rows, _Batch(_Bar(), go_on=True, split=True))
+    assert len(calls) == 2
 
 
 def test_earlier_calls_change_no_optimum(robot):

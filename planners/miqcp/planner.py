@@ -188,13 +188,15 @@ class _Bar:
 class _Half:
     """The upper half of a split proof round (first flight times above the kept plan's):
     θ, extra rows and cutoff, solved by whichever worker takes it first; ``result`` = (status,
-    objective, column values)."""
+    objective, column values), or ``error``, what the solve raised (raised again by the round
+    that waits for it)."""
 
     theta: np.ndarray
     cuts: tuple[sp.csr_matrix, np.ndarray]
     cutoff: float
     taken: bool = False
     result: tuple | None = None
+    error: BaseException | None = None
     done: threading.Event = field(default_factory=threading.Event)
 
 
@@ -731,6 +733,8 @@ class MiqcpPlanner:
             self._solve_half(mdl, half)
         half.done.wait()
         mdl.theta.value = full
+        if half.error is not None:
+            raise half.error
         b_status, b_objective, b_solution = half.result
         found = ("optimal", "feasible")
         if b_status in found and (status not in found or b_objective < mdl.objective):
@@ -741,15 +745,20 @@ class MiqcpPlanner:
         return b_status if status == "infeasible" else status
 
     def _solve_half(self, mdl: BuiltModel, half: _Half) -> None:
-        """Solve ``half`` on ``mdl`` (cold), keeping the model's last solution and θ."""
+        """Solve ``half`` on ``mdl`` (cold), keeping the model's last solution and θ. Whatever
+        happens, ``half.done`` is set: its round waits for it."""
         saved = mdl.objective, mdl.solution, mdl.theta.value
-        mdl.solution = None
-        mdl.theta.value = half.theta
-        status = solve(mdl, self.config, half.cutoff, half.cuts)
-        half.result = status, mdl.objective, mdl.solution
-        mdl.objective, mdl.solution = saved[:2]
-        mdl.theta.value = saved[2]
-        half.done.set()
+        try:
+            mdl.solution = None
+            mdl.theta.value = half.theta
+            status = solve(mdl, self.config, half.cutoff, half.cuts)
+            half.result = status, mdl.objective, mdl.solution
+        except BaseException as exc:  # handed to the round waiting for it
+            half.error = exc
+        finally:
+            mdl.objective, mdl.solution = saved[:2]
+            mdl.theta.value = saved[2]
+            half.done.set()
 
     def _advance(
         self,
