@@ -586,26 +586,28 @@ class MiqcpPlanner:
         tries: dict = {}  # future -> (sequence, model)
         helps: dict = {}  # future -> model, for the halves of proof rounds
         waiting, running = set(jobs), set(jobs)
-        while waiting:
-            poll = 0.005 if idle else None  # a half, or a lower bar, may come while all run
-            done, _ = wait(running, timeout=poll, return_when=FIRST_COMPLETED)
-            for fut in done:
-                running.discard(fut)
-                waiting.discard(fut)
-                idle.append(jobs.get(fut) or helps.get(fut) or tries[fut][1])
-            # tries first (short, and what they close needs no batch of its own); a half no
-            # free worker takes is solved by its own round's worker after its first half
-            while waiting and idle and spare and bar.value < np.inf:
-                seq, mdl = spare.pop(0), idle.pop()
-                fut = pool.submit(self._dominated, mdl, theta.copy(), seq, bar.value, halt)
-                tries[fut] = seq, mdl
-                running.add(fut)
-            while idle and (half := shared.claim()):
-                mdl = idle.pop()
-                fut = pool.submit(self._solve_half, mdl, half)
-                helps[fut] = mdl
-                running.add(fut)
-        halt.set()  # a try still running when the batch ends stops there, leaving its sequence
+        try:
+            while waiting:
+                poll = 0.005 if idle else None  # a half, or a lower bar, may come while all run
+                done, _ = wait(running, timeout=poll, return_when=FIRST_COMPLETED)
+                for fut in done:
+                    running.discard(fut)
+                    waiting.discard(fut)
+                    idle.append(jobs.get(fut) or helps.get(fut) or tries[fut][1])
+                # tries first (short, and what they close needs no batch of its own); a half no
+                # free worker takes is solved by its own round's worker after its first half
+                while waiting and idle and spare and bar.value < np.inf:
+                    seq, mdl = spare.pop(0), idle.pop()
+                    fut = pool.submit(self._dominated, mdl, theta.copy(), seq, bar.value, halt)
+                    tries[fut] = seq, mdl
+                    running.add(fut)
+                while idle and (half := shared.claim()):
+                    mdl = idle.pop()
+                    fut = pool.submit(self._solve_half, mdl, half)
+                    helps[fut] = mdl
+                    running.add(fut)
+        finally:  # a try still running when the batch ends (or fails) stops, leaving its sequence
+            halt.set()
         wait([*tries, *helps])
         return [fut.result() for fut in jobs], [q for fut, (q, _) in tries.items() if fut.result()]
 
