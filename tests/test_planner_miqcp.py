@@ -261,6 +261,19 @@ def test_free_workers_close_sequences_the_bar_beats(robot, paper2, monkeypatch):
     )
 
 
+def test_batch_hands_out_each_half_once():
+    """Halves offered by two rounds at once: a free worker claims the oldest, a round takes
+    back only its own untaken one, and none is handed out twice."""
+    batch = _Batch(_Bar(), go_on=True, split=True)
+    rows = (sp.csr_matrix((0, 3)), np.zeros(0))
+    first, second = (_Half(np.zeros(3), rows, 7.0) for _ in range(2))
+    batch.offer(first)
+    batch.offer(second)
+    assert batch.take_back(second) and not batch.take_back(second)
+    assert batch.claim() is first and batch.claim() is None
+    assert not batch.take_back(first)
+
+
 def test_split_proof_rounds_do_not_depend_on_where_halves_run(robot, paper2, monkeypatch):
     """paper-2's flat-ground sequence up to its repair's plan (7.192 N s, not yet proved),
     then its proof round three ways: whole, in two halves both on its own worker, and with

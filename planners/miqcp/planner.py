@@ -184,7 +184,7 @@ class _Bar:
             self.value = min(self.value, objective)
 
 
-@dataclass
+@dataclass(eq=False)  # compared by identity: two rounds may offer halves at once
 class _Half:
     """The upper half of a split proof round (first flight times above the kept plan's):
     θ, extra rows and cutoff, solved by whichever worker takes it first; ``result`` = (status,
