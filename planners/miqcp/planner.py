@@ -72,6 +72,7 @@ without a take-off no count has a plan, and the search ends there.
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import itertools
 import logging
@@ -194,7 +195,6 @@ class _Half:
     theta: np.ndarray
     cuts: tuple[sp.csr_matrix, np.ndarray]
     cutoff: float
-    taken: bool = False
     result: tuple | None = None
     error: BaseException | None = None
     done: threading.Event = field(default_factory=threading.Event)
@@ -218,20 +218,27 @@ class _Batch:
     def claim(self) -> _Half | None:
         """The oldest half no worker has taken, now taken; None when there is none."""
         with self._lock:
-            if not self._halves:
-                return None
-            half = self._halves.pop(0)
-            half.taken = True
-            return half
+            return self._halves.pop(0) if self._halves else None
 
     def take_back(self, half: _Half) -> bool:
         """Take ``half`` for its own round's worker; False when a free worker has it."""
         with self._lock:
-            if half.taken:
+            if half not in self._halves:
                 return False
-            half.taken = True
             self._halves.remove(half)
             return True
+
+
+@contextlib.contextmanager
+def _aside(mdl: BuiltModel):
+    """A cold solve on ``mdl`` (no start) that leaves the model as it was: its last solution
+    (the warm start of its next round), objective and θ."""
+    saved = mdl.objective, mdl.solution, mdl.theta.value
+    mdl.solution = None
+    try:
+        yield
+    finally:
+        mdl.objective, mdl.solution, mdl.theta.value = saved
 
 
 def _next_sequence(
@@ -624,14 +631,12 @@ class MiqcpPlanner:
         when ``halt`` stops it first. The model's last solution (the warm start of its next
         round) is kept as it was."""
         t0 = time.perf_counter()
-        saved = mdl.objective, mdl.solution
-        mdl.solution = None
-        self._set_theta(mdl, theta, seq)
-        status = solve(mdl, self.config, bar, self._cut_rows(mdl, seq), halt)
-        dominated = status == "infeasible" or (
-            status in ("optimal", "feasible") and mdl.objective >= bar
-        )
-        mdl.objective, mdl.solution = saved
+        with _aside(mdl):
+            self._set_theta(mdl, theta, seq)
+            status = solve(mdl, self.config, bar, self._cut_rows(mdl, seq), halt)
+            dominated = status == "infeasible" or (
+                status in ("optimal", "feasible") and mdl.objective >= bar
+            )
         _log.info(
             "%s, segments %s, beside the batch: %s (%.2f s)", self._what(mdl),
             self._label(mdl, seq), "nothing below the incumbent" if dominated else "left open",
@@ -742,24 +747,20 @@ class MiqcpPlanner:
         if b_status in found and (status not in found or b_objective < mdl.objective):
             mdl.objective, mdl.solution = b_objective, b_solution
             return b_status
-        if status in found or b_status == "infeasible":
-            return status
+        # a plan or a failure of the lower half's own, else (infeasible) the upper half's
         return b_status if status == "infeasible" else status
 
     def _solve_half(self, mdl: BuiltModel, half: _Half) -> None:
         """Solve ``half`` on ``mdl`` (cold), keeping the model's last solution and θ. Whatever
         happens, ``half.done`` is set: its round waits for it."""
-        saved = mdl.objective, mdl.solution, mdl.theta.value
         try:
-            mdl.solution = None
-            mdl.theta.value = half.theta
-            status = solve(mdl, self.config, half.cutoff, half.cuts)
-            half.result = status, mdl.objective, mdl.solution
+            with _aside(mdl):
+                mdl.theta.value = half.theta
+                status = solve(mdl, self.config, half.cutoff, half.cuts)
+                half.result = status, mdl.objective, mdl.solution
         except BaseException as exc:  # handed to the round waiting for it
             half.error = exc
         finally:
-            mdl.objective, mdl.solution = saved[:2]
-            mdl.theta.value = saved[2]
             half.done.set()
 
     def _advance(
