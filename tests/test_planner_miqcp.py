@@ -14,6 +14,8 @@ from leg_env.robot import GRAVITY, inverse_kinematics, joint_torques, torque_rat
 from leg_env.terrain import Segment, Terrain, load_terrain
 from planners import MiqcpPlanner, TouchdownState, check_plan, load_planner_config
 from planners.miqcp import planner as planner_module
+from planners.miqcp.builder import ProgramData
+from planners.miqcp.highs import HighsProgram
 from planners.miqcp.planner import _Bar, _Batch, _Half, _Sequence
 from planners.miqcp.solvers import SIZE_LIMITS, SolverFailed, n_rows, solve, solver_options
 
@@ -382,6 +384,33 @@ def test_highs_api_solves_the_program_cvxpy_states(robot):
     assert not mdl.data.satisfies(x, theta, none, 1e-5)
     mdl.theta.value = theta
     assert solve(mdl, cfg) == "infeasible" and mdl.solution is None
+
+
+def test_highs_default_cutoff_keeps_a_solution_at_the_objectives_largest_value():
+    """Without a cutoff, HighsProgram sets its own (it keeps HiGHS's root feasibility pump
+    off): the objective's largest value over the column bounds, plus 1, so it cuts off
+    nothing. A program whose one solution sits at that largest value still solves to it, and
+    a column without cost may be unbounded."""
+    # x = [binary b, x1 in [-1, 2], x2 in [-3, 0.5], x3 >= 0 without cost]; rows -b <= θ0,
+    # x1 <= θ1, x2 <= θ2
+    a = sp.csr_matrix(np.array([[-1.0, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]]))
+    data = ProgramData(
+        n_binaries=1,
+        lb=np.array([-1.0, -3.0, 0.0]),
+        ub=np.array([2.0, 0.5, np.inf]),
+        c=np.array([1.0, -2.0, -1.0, 0.0]),
+        ineq=(a, sp.csr_matrix(np.eye(3)), np.zeros(3)),
+        eq=(sp.csr_matrix((0, 4)), sp.csr_matrix((0, 3)), np.zeros(0)),
+        quad=None,
+        n_theta=3,
+    )
+    program, options = HighsProgram(data), {"output_flag": False, "mip_rel_gap": 0.0}
+    # b = 1, x1 = -1, x2 = -3: every column where its cost is largest, 1 + 2 + 3
+    status, objective, x = program.solve(np.array([-1.0, -1.0, -3.0]), options, None)
+    assert status == "optimal" and objective == pytest.approx(6.0)
+    assert x[:3] == pytest.approx([1.0, -1.0, -3.0])
+    status, objective, x = program.solve(np.array([-1.0, -1.0, -4.0]), options, None)
+    assert status == "infeasible" and x is None  # x2 <= -4 < its lower bound
 
 
 def test_refinement_candidates_get_rows_of_the_true_model(robot):

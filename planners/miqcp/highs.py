@@ -52,8 +52,9 @@ class HighsProgram:
         lp = highspy.HighsLp()
         lp.num_col_, lp.num_row_ = n, a.shape[0]
         lp.col_cost_ = data.c
-        lp.col_lower_ = np.concatenate([np.zeros(nb), data.lb])
-        lp.col_upper_ = np.concatenate([np.ones(nb), data.ub])
+        lower = np.concatenate([np.zeros(nb), data.lb])
+        upper = np.concatenate([np.ones(nb), data.ub])
+        lp.col_lower_, lp.col_upper_ = lower, upper
         lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
         lp.a_matrix_.start_ = a.indptr
         lp.a_matrix_.index_ = a.indices
@@ -62,6 +63,9 @@ class HighsProgram:
             highspy.HighsVarType.kContinuous
         ] * (n - nb)
         self._lp = lp
+        cost = data.c != 0
+        c = data.c[cost]
+        self._ceiling = float(np.maximum(c * lower[cost], c * upper[cost]).sum()) + 1.0
 
     def solve(
         self,
@@ -77,7 +81,14 @@ class HighsProgram:
         for every binary column, which then is a continuous column fixed there: an LP (no
         ``start``). ``halt``: once set, the MILP stops at its next node (HiGHS's interrupt
         callback, which takes the GIL at every node, so only where it is wanted): status
-        ``interrupted``."""
+        ``interrupted``.
+
+        Without a cutoff in ``options`` (``objective_bound``), the objective's largest value over
+        the column bounds, plus 1, is the cutoff: it cuts off no solution, and HiGHS runs its
+        root feasibility pump only while its cutoff is infinite. The pump found nothing the
+        search did not; on touchdowns with no plan it took 0.09–0.13 s of a 0.10–0.15 s
+        infeasibility proof (the proof itself: 0.01 s)."""
+        options = {"objective_bound": self._ceiling, **options}
         rhs = self._r + self._b @ theta
         lower = rhs.copy()
         lower[self._n_eq :] = -highspy.kHighsInf
