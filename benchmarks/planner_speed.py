@@ -86,10 +86,11 @@ def run_case(robot, terrain_name, overrides, repeats, label, n_jumps=2):
 def _replans(robot, planner, starts, n_jumps):
     """Plan from each start on the built model: solve times of the feasible plans, every
     status, whether all feasible plans pass check_plan, and the solve time of every call
-    (infeasible ones too: the time to an answer)."""
+    (infeasible ones too: the time to an answer, without the diagnosis of why, as the
+    closed-loop policy asks)."""
     times, statuses, ok, answers = [], [], True, []
     for start in starts:
-        p = planner.plan(start, n_jumps=n_jumps)
+        p = planner.plan(start, n_jumps=n_jumps, explain=False)
         statuses.append(p.status)
         answers.append(p.solve_time_s)
         if p.feasible:

@@ -221,10 +221,10 @@ class PlannerPolicy:
         if fresh or self.mode == "replan":
             start = self.planning_start(self.touchdown_state())
             left = None if fresh else max(1, len(self.plan.jumps) - self._step_in_plan)
-            plan = planner.plan(start, left)
+            plan = planner.plan(start, left, explain=fresh)  # a failed replan's "why" goes unread
             retry = not plan.feasible and left is not None and left < planner.config.max_jumps
             if retry and planner.takes_off(start):
-                plan = planner.plan(start, left + 1)
+                plan = planner.plan(start, left + 1, explain=False)
             if plan.feasible:
                 self.plan, self._step_in_plan = plan, 0
                 self.plans.append(plan)
@@ -236,7 +236,7 @@ class PlannerPolicy:
                 return self._idle_action()
         if self._step_in_plan >= len(self.plan.jumps):
             # the last plan is played out but the episode goes on: plan anew (fewest jumps)
-            plan = planner.plan(self.planning_start(self.touchdown_state()))
+            plan = planner.plan(self.planning_start(self.touchdown_state()), explain=False)
             if not plan.feasible:
                 self.planned_foothold = None
                 return self._idle_action()

@@ -570,9 +570,26 @@ def test_every_touchdown_comes_down(robot):
 
 def test_out_of_reach_goal_is_infeasible(robot):
     terrain = dataclasses.replace(load_terrain("flat"), goal=(1.8, 1.95))
-    plan = MiqcpPlanner(robot, terrain).plan(n_jumps=1)
+    planner = MiqcpPlanner(robot, terrain)
+    plan = planner.plan(n_jumps=1)
     assert plan.status == "infeasible"
-    assert "out of reach" in plan.message and not plan.jumps
+    assert plan.message == "1 jump(s) infeasible: goal out of reach (kinematics, friction)"
+    assert not plan.jumps
+
+
+def test_infeasible_without_explain_solves_no_diagnosis(robot, monkeypatch):
+    """explain=False (the closed-loop policy's replans): the same answer, without the
+    diagnosis's re-solves, and a message without the reason."""
+    terrain = dataclasses.replace(load_terrain("flat"), goal=(1.8, 1.95))
+    planner = MiqcpPlanner(robot, terrain)
+
+    def no_diagnosis(*args):
+        raise AssertionError("diagnosed with explain=False")
+
+    monkeypatch.setattr(planner, "_why_infeasible", no_diagnosis)
+    plan = planner.plan(n_jumps=1, explain=False)
+    assert plan.status == "infeasible" and plan.message == "1 jump(s) infeasible"
+    assert not plan.jumps
 
 
 def _weak(robot, tau):

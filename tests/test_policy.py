@@ -75,7 +75,8 @@ def test_failed_replan_without_a_take_off_plays_on():
     """mixed-029's first landing (4 cm off) leaves a touchdown from which no count of jumps has
     a plan (its first stance cannot stay in Ω): the policy tries the 1 jump left, finds that no
     take-off exists (so one jump more cannot help; trying 2 took 0.7 s there) and plays on its
-    last plan, which lands where a 1-jump replan exists. (A fewest-jumps search 1..3 there
+    last plan, which lands where a 1-jump replan exists. Replans do not ask why there is no
+    plan (the diagnosis took 0.05–0.07 s more there). (A fewest-jumps search 1..3 there
     took 8 s and found nothing.)"""
     terrain = load_suite("mixed").terrain(29)
     env = gym.make("LegJump-v0", terrain=terrain)
@@ -85,9 +86,9 @@ def test_failed_replan_without_a_take_off_plays_on():
     calls = []
     plan = planner.plan
 
-    def spy(start=None, n_jumps=None):
-        result = plan(start, n_jumps)
-        calls.append((n_jumps, result.feasible))
+    def spy(start=None, n_jumps=None, explain=True):
+        result = plan(start, n_jumps, explain)
+        calls.append((n_jumps, explain, result.feasible))
         return result
 
     takes_off = planner.takes_off
@@ -100,7 +101,8 @@ def test_failed_replan_without_a_take_off_plays_on():
     planner.plan, planner.takes_off = spy, spy_takes_off
     result = rollout(env.unwrapped, policy, seed=29)
     assert result.success, "\n".join(summary_lines(result))
-    assert calls == [(None, True), (1, False), ("take-off", False), (1, True)]
+    # only the first plan's message is ever read: replans skip the diagnosis
+    assert calls == [(None, True, True), (1, False, False), ("take-off", False), (1, False, True)]
 
 
 def test_goal_margin_shrinks_the_part_of_the_goal_open_to_a_foothold():

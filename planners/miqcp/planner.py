@@ -321,17 +321,25 @@ class MiqcpPlanner:
 
     # -- planning -----------------------------------------------------------------------------
 
-    def plan(self, start: TouchdownState | None = None, n_jumps: int | None = None) -> Plan:
+    def plan(
+        self, start: TouchdownState | None = None, n_jumps: int | None = None, explain: bool = True
+    ) -> Plan:
         """Optimal plan from ``start`` (default: at rest on ``terrain.start``).
 
         Args:
             start: touchdown state of the first stance.
             n_jumps: number of jumps; None tries 1, 2, … ``max_jumps`` (fewest-jumps mode) and
                 returns the first feasible plan.
+            explain: when there is no plan, say why in the message: relaxed models are solved
+                again for it, one or two MILPs more (0.05–0.07 s on the touchdowns of mixed-029
+                with no plan, where proving that took 0.03 s). The closed-loop policy, which
+                only needs to know, turns it off; the message then says which jump counts
+                failed, not why.
 
         Returns:
             A :class:`Plan`; ``status == "infeasible"`` (no jumps, ``stats["message"]`` saying
-            why) when no plan exists. A feasible plan has passed :func:`check_plan`.
+            so, and why with ``explain``) when no plan exists. A feasible plan has passed
+            :func:`check_plan`.
 
         Each worker's first solve is warm-started from its last solution of the previous call
         (a replan from a nearby state: paper-2's last-jump replans with the paper's rows only
@@ -374,7 +382,9 @@ class MiqcpPlanner:
             # diagnosed only now: fewest-jumps mode skips the diagnosis of the counts that a
             # larger one beats (paper-2: 0.1 s of re-solves for the 1-jump message)
             t0 = time.perf_counter()
-            messages = [f"{r.message}: {why()}" if why else r.message for r, why in failed]
+            messages = [
+                f"{r.message}: {why()}" if why and explain else r.message for r, why in failed
+            ]
             if no_takeoff:
                 messages.append(
                     "no take-off from this start (to a landing anywhere) meets the torque limits"
