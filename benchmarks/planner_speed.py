@@ -4,7 +4,8 @@ paper-1 and paper-2 at the paper's resolution (N_r = 3, N_θ = 5, N_t = 3), for 
 available solver / torque model (HiGHS polygon MILP — the default —, SCIP polygon, SCIP
 quadratic); on paper-2, replans on the already-built model from a perturbed moving start
 (all jumps) and from the last touchdown of the plan, perturbed (the remaining jump: what the
-closed-loop policy solves after each landing; target 0.1 s); and a
+closed-loop policy solves after each landing; target 0.1 s), and, for the default, from the
+first touchdown of a 3-jump plan (two jumps left); and a
 torque-binding case (τ_max lowered to 6 N m on paper-1) so the cost of the true-torque
 guarantee shows. Build = numpy assembly of a new structure, and its copy for the second worker
 (plus the cvxpy compile for solvers other than HiGHS);
@@ -118,13 +119,13 @@ def _replan_row(label, planner, times, statuses, ok, answers, build_s):
     }
 
 
-def midsequence_case(robot, planner, plan, replans, label, seed=0):
-    """Replan the remaining jumps from the last stance's touchdown, perturbed (seeded) by
-    ~1 cm and ~5 cm/s as a measured touchdown would be: what the closed-loop policy does after
-    every landing. A first call builds the structure (fewer jumps, that segment's slope); the
-    median is over the feasible replans (some perturbed touchdowns leave Ω, or cannot be
-    caught inside it: infeasible, and fast)."""
-    last = len(plan.jumps) - 1
+def midsequence_case(robot, planner, plan, replans, label, touchdown=None, seed=0):
+    """Replan the remaining jumps from a stance's touchdown (default: the last one),
+    perturbed (seeded) by ~1 cm and ~5 cm/s as a measured touchdown would be: what the
+    closed-loop policy does after every landing. A first call builds the structure (fewer
+    jumps, that segment's slope); the median is over the feasible replans (some perturbed
+    touchdowns leave Ω, or cannot be caught inside it: infeasible, and fast)."""
+    last = len(plan.jumps) - 1 if touchdown is None else touchdown
     jump = plan.jumps[last]
     rng = np.random.default_rng(seed)
     starts = []
@@ -136,7 +137,7 @@ def midsequence_case(robot, planner, plan, replans, label, seed=0):
     left = len(plan.jumps) - last
     build = planner.plan(starts[0], n_jumps=left).build_time_s
     times, statuses, ok, answers = _replans(robot, planner, starts[1:], left)
-    label = f"{label}: replan from touchdown {last} ({left} jump left)"
+    label = f"{label}: replan from touchdown {last} ({left} jump{'s' if left > 1 else ''} left)"
     return _replan_row(label, planner, times, statuses, ok, answers, build)
 
 
@@ -182,6 +183,13 @@ def main() -> None:
             if name == "paper-2" and ov.get("solver", "HIGHS") == "HIGHS" and "workers" not in ov:
                 rows.append(replan_case(robot, planner, plan, args.repeats, label))
                 rows.append(midsequence_case(robot, planner, plan, args.replans, label))
+                if not ov:  # a replan over two jumps: the first touchdown of a 3-jump plan
+                    three = planner.plan(n_jumps=3)
+                    rows.append(
+                        midsequence_case(
+                            robot, planner, three, args.replans, f"{label}, 3 jumps", touchdown=1
+                        )
+                    )
     weak = dataclasses.replace(
         robot, torque_limit=dataclasses.replace(robot.torque_limit, hip=6.0, knee=6.0)
     )
