@@ -718,6 +718,27 @@ def test_repairs_at_fixed_flight_times_keep_the_optimum(robot, paper2):
         load_planner_config(overrides={"repair_window": -0.5})
 
 
+def test_repair_retries_keep_the_optimum_with_fewer_full_rounds(robot, paper2):
+    """From a moving start on paper-2 a repair's plan fails the check; retried with the rows
+    the check added, at the same flight times, it is repaired without one of the full rounds,
+    and the plan is the one of full rounds (within the MIP gap), passing check_plan."""
+    planner, plan = paper2
+    j0 = plan.jumps[0]
+    com = (j0.com_touchdown[0] + 0.02, j0.com_touchdown[1] - 0.01)
+    start = TouchdownState(j0.foothold, j0.segment, com, (0.05, 0.0))
+    retried, once = (
+        MiqcpPlanner(robot, planner.terrain, load_planner_config(overrides=o)).plan(start, 2)
+        for o in ({"workers": 1}, {"workers": 1, "repair_retries": 0})
+    )
+    assert retried.feasible and once.feasible
+    full_rounds = [p.stats["rounds"] - p.stats["repairs"] for p in (retried, once)]
+    assert full_rounds[0] < full_rounds[1]
+    assert abs(retried.objective - once.objective) <= 1e-4 * once.objective
+    assert check_plan(retried, robot, planner.terrain, start=start).ok
+    with pytest.raises(ValueError, match=r"repair_retries must be >= 0, found -1"):
+        load_planner_config(overrides={"repair_retries": -1})
+
+
 def test_repair_lps_give_points_of_the_repair_milp(robot, paper2, monkeypatch):
     """Each repair is solved both ways on paper-2: its LPs (every binary fixed near the last
     solution) and the MILP in the cell binaries. An LP's point is a point of the MILP, so it

@@ -91,6 +91,11 @@ repair_lp_cells: 2        # exact sample one of its 2 nearest cells (4 LPs at mo
                           # 50 suite terrains: the same plans and times. 1 cell x 1 try:
                           # paper-2 0.40 vs 0.34 s (the 7.300 N s path); 3 x 8: 0.31 vs 0.34 s,
                           # paper-1 and τ=6 the same as 2 x 4 (A/B, 3 x 3 runs)
+repair_retries: 3         # a repair whose plan fails the check (rows added) is tried again at
+                          # the same flight times, this many times, before the full round: 20
+                          # moving-start replans on paper-2, median 0.27 -> 0.20 s, slowest
+                          # 0.61 -> 0.34 s (two runs each); paper-1/2, τ=6 N m, 3 jumps and 50
+                          # suite terrains: the same plans and times
 mip_gap: 1.0e-4           # relative MIP gap accepted as optimal
 time_limit_s: 120.0       # per solver call
 highs_options:            # HiGHS: sub-MIP heuristics and restarts took half the root time; the

@@ -90,6 +90,8 @@ class PlannerConfig:
         repair_lp_cells: cells tried per exact sample in a repair's LPs (its nearest ones to
             the last solution; a sample that lies in a cell meeting its bound keeps that one).
         repair_lp_tries: LPs (every binary fixed) a repair solves before its MILP; 0: none.
+        repair_retries: repairs tried again, with the rows the check then added, at the same
+            flight times when a repair's plan fails the check (0: the full round follows).
         mip_gap: relative MIP gap accepted as optimal.
         time_limit_s: limit (s) per solver call.
         highs_options: options passed verbatim to HiGHS.
@@ -131,6 +133,7 @@ class PlannerConfig:
     repair_window: float
     repair_lp_cells: int
     repair_lp_tries: int
+    repair_retries: int
     mip_gap: float
     time_limit_s: float
     highs_options: dict[str, Any]
@@ -187,6 +190,8 @@ class PlannerConfig:
             raise ValueError(f"repair_lp_cells must be >= 1, found {self.repair_lp_cells}")
         if self.repair_lp_tries < 0:
             raise ValueError(f"repair_lp_tries must be >= 0, found {self.repair_lp_tries}")
+        if self.repair_retries < 0:
+            raise ValueError(f"repair_retries must be >= 0, found {self.repair_retries}")
         if self.sequence_window < 0:
             raise ValueError(f"sequence_window must be >= 0, found {self.sequence_window}")
         if self.polygon_sides < 3:

@@ -789,17 +789,20 @@ class MiqcpPlanner:
         (else a plan of a repair above the bound: an incumbent, the sequence stays open), the
         number of repair solves, and whether the model holds a feasible point of the next
         full round (a failed repair's) to start it from. No repair once the sequence's bound
-        reaches the ``bar`` (another sequence's plan is as good)."""
+        reaches the ``bar`` (another sequence's plan is as good). A repair above the bound
+        whose plan the check rejects is tried again with the rows it added, up to
+        ``repair_retries`` times (an LP or a few each, against a full round)."""
         plan = self._round_plan(mdl, seq, start)
-        solves = 0
+        solves = retries = 0
+        optimum = True  # the model's last solution is the optimum of seq's last round
         while plan is None and self.config.repair and seq.rounds < self.config.max_rounds:
             if seq.bound >= bar.value:
                 return None, False, solves, False
             t0 = time.perf_counter()
-            # the last solution is the next round's optimum when it meets the rows the check
-            # added (it may switch on rows that do not cut it off, such as a candidate's cell
-            # hull where Ω is left): no solve, the next level follows
-            kept = self._meets_rows(mdl, theta, seq)
+            # the last solution, a round's optimum, is the next round's optimum when it meets
+            # the rows the check added (it may switch on rows that do not cut it off, such as a
+            # candidate's cell hull where Ω is left): no solve, the next level follows
+            kept = optimum and self._meets_rows(mdl, theta, seq)
             outcome, how = ("kept", "") if kept else self._repair(mdl, theta, seq, incumbent)
             solves += not kept
             if outcome in ("none", "point"):
@@ -815,7 +818,10 @@ class MiqcpPlanner:
             )  # fmt: skip
             plan = self._round_plan(mdl, seq, start)
             if not exact:
-                return plan, False, solves, False
+                if plan is not None or retries == self.config.repair_retries:
+                    return plan, False, solves, False
+                retries += 1
+            optimum = exact
         return plan, plan is not None, solves, False
 
     def _repair(
