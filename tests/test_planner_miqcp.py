@@ -258,9 +258,31 @@ def test_free_workers_close_sequences_the_bar_beats(robot, paper2, monkeypatch):
     halt = threading.Event()  # set when the batch ends: a try still running stops
     halt.set()
     planner._set_theta(models[1], theta, stone)
-    assert solve(models[1], planner.config, None, planner._cut_rows(models[1], stone), halt) == (
-        "interrupted"
-    )
+    rows = planner._cut_rows(models[1], stone)
+    assert solve(models[1], planner.config, None, rows, halt.is_set) == "interrupted"
+
+
+def test_proof_round_stops_once_another_plan_beats_the_sequence(robot, paper2):
+    """paper-2's flat-ground sequence finds its repair's plan (7.192 N s) and goes on to its
+    proof round at once. Where another worker's plan reaches the flat sequence's bound
+    (7.1887 N s) meanwhile (a bar that drops to 7.0 when the plan is reported, here), the
+    proof stops, whole or in halves: the plan stays an incumbent, not the sequence's
+    optimum, and the model keeps it as its last solution (the next round's warm start)."""
+
+    class Beaten(_Bar):
+        def lower(self, objective):
+            super().lower(min(objective, 7.0))
+
+    planner, plan = paper2
+    for split in (False, True):
+        start, models, theta, seqs = _flat_search(planner)
+        batch = _Batch(Beaten(), go_on=True, split=split)
+        status, kept, final, _, _ = planner._round(models[0], theta, seqs[0], start, None, batch)
+        assert status == "feasible" and not final
+        assert kept.objective == pytest.approx(plan.objective, rel=2e-4)
+        assert models[0].objective == pytest.approx(kept.objective)
+        assert models[0].solution is not None
+        assert seqs[0].bound == pytest.approx(7.1887, abs=1e-3)
 
 
 def test_batch_hands_out_each_half_once():

@@ -10,7 +10,7 @@ plan). The other solvers, and the quadratic torque model, go through cvxpy.
 
 from __future__ import annotations
 
-import threading
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 import highspy
@@ -74,14 +74,14 @@ class HighsProgram:
         start: np.ndarray | None,
         cuts: tuple[sp.csr_matrix, np.ndarray] | None = None,
         fixed: np.ndarray | None = None,
-        halt: threading.Event | None = None,
+        halt: Callable[[], bool] | None = None,
     ) -> tuple[str, float | None, np.ndarray | None]:
         """Status, objective and column values (None without a feasible solution) at θ, with
         the extra rows ``cuts`` = (A, u), ``A x <= u``, for this solve only. ``fixed``: a value
         for every binary column, which then is a continuous column fixed there: an LP (no
-        ``start``). ``halt``: once set, the MILP stops at its next node (HiGHS's interrupt
-        callback, which takes the GIL at every node, so only where it is wanted): status
-        ``interrupted``.
+        ``start``). ``halt``: once it returns True, the MILP stops at its next node (HiGHS's
+        interrupt callback, which takes the GIL at every node, so only where it is wanted):
+        status ``interrupted``.
 
         Without a cutoff in ``options`` (``objective_bound``), the objective's largest value over
         the column bounds, plus 1, is the cutoff: it cuts off no solution, and HiGHS runs its
@@ -117,9 +117,9 @@ class HighsProgram:
             sol.value_valid = True
             h.setSolution(sol)
         if halt is not None:
-            h.cbMipInterrupt.subscribe(lambda event: halt.is_set() and event.interrupt())
+            h.cbMipInterrupt.subscribe(lambda event: halt() and event.interrupt())
         h.run()
-        if halt is not None and halt.is_set() and h.getModelStatus().name == "kInterrupt":
+        if halt is not None and h.getModelStatus().name == "kInterrupt":
             return "interrupted", None, None
         status = STATUS.get(h.getModelStatus().name, "error")
         info = h.getInfo()

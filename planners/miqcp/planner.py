@@ -188,13 +188,14 @@ class _Bar:
 @dataclass(eq=False)  # compared by identity: two rounds may offer halves at once
 class _Half:
     """The upper half of a split proof round (first flight times above the kept plan's):
-    θ, extra rows and cutoff, solved by whichever worker takes it first; ``result`` = (status,
-    objective, column values), or ``error``, what the solve raised (raised again by the round
-    that waits for it)."""
+    θ, extra rows, cutoff and its round's ``halt``, solved by whichever worker takes it
+    first; ``result`` = (status, objective, column values), or ``error``, what the solve
+    raised (raised again by the round that waits for it)."""
 
     theta: np.ndarray
     cuts: tuple[sp.csr_matrix, np.ndarray]
     cutoff: float
+    halt: Callable[[], bool] | None = None
     result: tuple | None = None
     error: BaseException | None = None
     done: threading.Event = field(default_factory=threading.Event)
@@ -227,6 +228,12 @@ class _Batch:
                 return False
             self._halves.remove(half)
             return True
+
+
+def _beaten(bar: _Bar, bound: float) -> bool:
+    """Whether some plan (the ``bar``) is as good as a sequence's ``bound``: that sequence's
+    proof round can stop, as it cannot give the plan."""
+    return bar.value <= bound
 
 
 @contextlib.contextmanager
@@ -615,7 +622,9 @@ class MiqcpPlanner:
                 # free worker takes is solved by its own round's worker after its first half
                 while waiting and idle and spare and bar.value < np.inf:
                     seq, mdl = spare.pop(0), idle.pop()
-                    fut = pool.submit(self._dominated, mdl, theta.copy(), seq, bar.value, halt)
+                    fut = pool.submit(
+                        self._dominated, mdl, theta.copy(), seq, bar.value, halt.is_set
+                    )
                     tries[fut] = seq, mdl
                     running.add(fut)
                 while idle and (half := shared.claim()):
@@ -634,7 +643,7 @@ class MiqcpPlanner:
         theta: np.ndarray,
         seq: _Sequence,
         bar: float,
-        halt: threading.Event | None = None,
+        halt: Callable[[], bool] | None = None,
     ) -> bool:
         """Whether the first round of the never-solved ``seq`` has nothing below ``bar`` (an
         objective a worker's plan has reached): then the sequence cannot give the plan. False
@@ -679,7 +688,9 @@ class MiqcpPlanner:
         the batch's ``go_on``, found a plan above the round's bound (an incumbent: the full
         round follows with it as the cutoff, so "nothing below" proves it the sequence's
         optimum; paper-2 0.32 -> 0.28 s against waiting for the next batch, A/B 4 x 3 runs;
-        solved in two halves where the batch has ``split`` on). Returns the last
+        solved in two halves where the batch has ``split`` on, and stopped (HiGHS) once the
+        bar reaches the sequence's bound: then ``kept`` stays an incumbent that cannot win,
+        and the model keeps it as its last solution). Returns the last
         round's status, the best plan of the call (None when no round was below the cutoff),
         whether it is the sequence's optimum, and the solver calls after the first and how many
         were repairs."""
@@ -691,10 +702,19 @@ class MiqcpPlanner:
             t0 = time.perf_counter()
             seq.rounds += 1
             self._set_theta(mdl, theta, seq)
-            if proof and batch.split:
-                status = self._split_solve(mdl, cutoff, self._cut_rows(mdl, seq), batch)
+            rows = self._cut_rows(mdl, seq)
+            if proof:  # another sequence's plan at or below this one's bound ends it
+                beaten = None if mdl.highs is None else functools.partial(_beaten, bar, seq.bound)
+                saved = mdl.objective, mdl.solution
+                if batch.split:
+                    status = self._split_solve(mdl, cutoff, rows, batch, beaten)
+                else:
+                    status = solve(mdl, self.config, cutoff, rows, beaten)
+                if status == "interrupted":
+                    mdl.objective, mdl.solution = saved
+                    return "feasible", kept, False, solves, repairs
             else:
-                status = solve(mdl, self.config, cutoff, self._cut_rows(mdl, seq))
+                status = solve(mdl, self.config, cutoff, rows)
             proof = False
             if status in ("optimal", "feasible"):
                 outcome = f"{status} {mdl.objective:.4f} N s"
@@ -725,13 +745,21 @@ class MiqcpPlanner:
                 return status, kept, False, solves, repairs
             solves += 1
 
-    def _split_solve(self, mdl: BuiltModel, cutoff: float, cuts: tuple, batch: _Batch) -> str:
+    def _split_solve(
+        self,
+        mdl: BuiltModel,
+        cutoff: float,
+        cuts: tuple,
+        batch: _Batch,
+        halt: Callable[[], bool] | None = None,
+    ) -> str:
         """The proof round of a kept plan (the model's last solution) in two halves: first
         flight times up to the plan's, from the plan, on this worker, and above it, cold, on
         the first worker free or else here after the first half. Each half's result depends on
         its θ, rows, cutoff and start only, so the round's (the better half, the lower one on a
         tie) does not depend on where they ran. paper-2's flat proof round 0.12 s whole, 0.07 s
-        and 0.06 s in halves. Returns the status as :func:`solve` does."""
+        and 0.06 s in halves. Returns the status as :func:`solve` does (``interrupted`` when
+        ``halt`` stopped either half)."""
         lam = mdl.cols["lambda"]
         k0 = int(np.argmax(mdl.values()[lam[0]]))
         n_k = lam.shape[1]
@@ -742,10 +770,10 @@ class MiqcpPlanner:
         low, high = full.copy(), full.copy()
         low[sl.start + k0 + 1 : sl.start + n_k] = 1.0  # λ[0, k] off above the plan's k0
         high[sl.start : sl.start + k0 + 1] = 1.0  # ... and up to it
-        half = _Half(high, cuts, cutoff)
+        half = _Half(high, cuts, cutoff, halt)
         batch.offer(half)
         mdl.theta.value = low
-        status = solve(mdl, self.config, cutoff, cuts)
+        status = solve(mdl, self.config, cutoff, cuts, halt)
         if batch.take_back(half):
             self._solve_half(mdl, half)
         half.done.wait()
@@ -753,6 +781,8 @@ class MiqcpPlanner:
         if half.error is not None:
             raise half.error
         b_status, b_objective, b_solution = half.result
+        if "interrupted" in (status, b_status):
+            return "interrupted"
         found = ("optimal", "feasible")
         if b_status in found and (status not in found or b_objective < mdl.objective):
             mdl.objective, mdl.solution = b_objective, b_solution
@@ -766,7 +796,7 @@ class MiqcpPlanner:
         try:
             with _aside(mdl):
                 mdl.theta.value = half.theta
-                status = solve(mdl, self.config, half.cutoff, half.cuts)
+                status = solve(mdl, self.config, half.cutoff, half.cuts, half.halt)
                 half.result = status, mdl.objective, mdl.solution
         except BaseException as exc:  # handed to the round waiting for it
             half.error = exc

@@ -13,6 +13,7 @@ import contextlib
 import os
 import sys
 import threading
+from collections.abc import Callable
 
 import cvxpy as cp
 import numpy as np
@@ -157,7 +158,7 @@ def solve(
     cfg: PlannerConfig,
     cutoff: float | None = None,
     cuts: tuple[sp.csr_matrix, np.ndarray] | None = None,
-    halt: threading.Event | None = None,
+    halt: Callable[[], bool] | None = None,
 ) -> str:
     """Solve at the model's θ with the config's options and the extra rows ``cuts`` = (A, u),
     ``A x <= u`` over the stacked x (this solve only; cvxpy's solvers compile the problem
@@ -173,7 +174,7 @@ def solve(
     HiGHS repairs an infeasible start with a small sub-MIP, which on paper-2's rounds pays
     (the same model from its own optimum 2.9 s, cold 9 s).
 
-    ``halt`` (HiGHS only): an event that stops the solve once set (status ``interrupted``).
+    ``halt`` (HiGHS only): stops the solve once it returns True (status ``interrupted``).
     """
     opts = solver_options(cfg)
     if cutoff is not None and cfg.solver in CUTOFF_OPTIONS:
