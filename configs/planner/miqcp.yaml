@@ -49,8 +49,8 @@ clearance_fractions: [0.5, 0.75]  # these shares of each flight; not in the pape
 min_normal_force: 2.0     # N, inner GRF coefficients 1-3 press at least this hard (ours): a GRF
                           # that dips to 0 mid-stance lets the foot lift and slide (seen on paper-2)
 solver: HIGHS             # HIGHS (polygon MILP) | SCIP | GUROBI | CPLEX | MOSEK. Default HIGHS +
-                          # polygon: paper-2 0.25 s vs SCIP polygon 51 s, SCIP quadratic 32 s;
-                          # paper-1 0.20 / 11.7 / 16.9 s (one run of benchmarks/planner_speed.py, 2
+                          # polygon: paper-2 0.24 s vs SCIP polygon 53 s, SCIP quadratic 33 s;
+                          # paper-1 0.20 / 11.9 / 17.2 s (one run of benchmarks/planner_speed.py, 2
                           # cores). paper-1: the same optima; paper-2, all on flat ground: 7.192
                           # N s (HiGHS, SCIP polygon), 7.189 N s (SCIP quadratic)
 torque_model: polygon     # polygon (MILP, inscribed n-gon) | quadratic (paper's MIQCP)
