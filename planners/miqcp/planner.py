@@ -703,18 +703,16 @@ class MiqcpPlanner:
             seq.rounds += 1
             self._set_theta(mdl, theta, seq)
             rows = self._cut_rows(mdl, seq)
-            if proof:  # another sequence's plan at or below this one's bound ends it
-                beaten = None if mdl.highs is None else functools.partial(_beaten, bar, seq.bound)
-                saved = mdl.objective, mdl.solution
-                if batch.split:
-                    status = self._split_solve(mdl, cutoff, rows, batch, beaten)
-                else:
-                    status = solve(mdl, self.config, cutoff, rows, beaten)
-                if status == "interrupted":
-                    mdl.objective, mdl.solution = saved
-                    return "feasible", kept, False, solves, repairs
+            # another sequence's plan at or below this one's bound ends a proof (HiGHS)
+            halt = functools.partial(_beaten, bar, seq.bound) if proof else None
+            saved = mdl.objective, mdl.solution
+            if proof and batch.split:
+                status = self._split_solve(mdl, cutoff, rows, batch, halt)
             else:
-                status = solve(mdl, self.config, cutoff, rows)
+                status = solve(mdl, self.config, cutoff, rows, halt)
+            if status == "interrupted":
+                mdl.objective, mdl.solution = saved
+                return "feasible", kept, False, solves, repairs
             proof = False
             if status in ("optimal", "feasible"):
                 outcome = f"{status} {mdl.objective:.4f} N s"
@@ -764,7 +762,7 @@ class MiqcpPlanner:
         k0 = int(np.argmax(mdl.values()[lam[0]]))
         n_k = lam.shape[1]
         if k0 == n_k - 1:  # nothing above it
-            return solve(mdl, self.config, cutoff, cuts)
+            return solve(mdl, self.config, cutoff, cuts, halt)
         full = mdl.theta.value
         sl = mdl.theta_slices["flight_off"]
         low, high = full.copy(), full.copy()
