@@ -1,9 +1,24 @@
 """The IO backend contract between the jump controller and a robot, simulated or real.
 
 A backend gives one reading per control tick and takes one torque command per tick
-(DESIGN.md "IO backends"). :class:`leg_env.sim.MujocoIO` is the simulator; the hardware
-backend and the emulated rig implement the same three methods, so the controller and the env
-are written once.
+(DESIGN.md "IO backends"). :class:`leg_env.sim.MujocoIO` is the simulator;
+:class:`leg_env.hardware.rig_io.RigIO` talks to the rig (or its emulator) over UDP. Both
+implement the same methods, so the controller and the env are written once.
+
+The contract (pinned by ``tests/test_backend_contract.py`` over both backends):
+
+* ``reset(qpos)`` returns reading 0, the robot at rest at ``qpos``, ``time`` 0;
+* the reading after the k-th ``advance()`` reflects the state k control periods after the
+  reset (``time == k * timestep`` up to the backend's clock), under the torques of the
+  ``actuate`` call made before that ``advance()``;
+* ``actuate`` returns the torques the backend applies in the coming period, after its own
+  clamp (and, on the rig, its safety rules).
+
+A backend that must stop the robot (a lost link, a rig fault, a joint or boom limit) turns the
+torques off itself and raises :class:`BackendStop`; the env ends the episode with the
+failure it names. Optional methods the env uses where a backend has them: ``set_terrain``
+(a backend that serves any terrain, told the env's at reset), ``step_info`` (extra ``info``
+keys, e.g. link statistics) and ``close``.
 """
 
 from __future__ import annotations
@@ -37,6 +52,19 @@ class Sensors(NamedTuple):
     vz: float
     contact: bool
     time: float
+
+
+class BackendStop(RuntimeError):
+    """The backend stopped the robot and the episode cannot go on.
+
+    Attributes:
+        failure: the :class:`leg_env.control.Failure` value it maps to (``"link_lost"``,
+            ``"rig_fault"``, ``"joint_limit"``, ``"boom_limit"``).
+    """
+
+    def __init__(self, failure: str, message: str) -> None:
+        super().__init__(message)
+        self.failure = failure
 
 
 class IOBackend(Protocol):

@@ -52,6 +52,11 @@ class Failure(enum.Enum):
     OVEREXTENDED = "overextended"
     SLIP = "slip"
     FELL = "fell"
+    # raised by a backend (leg_env.backend.BackendStop), the robot already stopped:
+    LINK_LOST = "link_lost"
+    RIG_FAULT = "rig_fault"
+    JOINT_LIMIT = "joint_limit"
+    BOOM_LIMIT = "boom_limit"
 
 
 class Phase(enum.IntEnum):

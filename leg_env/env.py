@@ -13,7 +13,7 @@ import mujoco
 import numpy as np
 
 from leg_env.action import ACTION_SIZE, ActionBounds, JumpAction, load_action_bounds
-from leg_env.backend import Sensors
+from leg_env.backend import BackendStop, IOBackend, Sensors
 from leg_env.control import Failure, JumpController, JumpResult, Trajectory
 from leg_env.env_config import EnvConfig, load_env_config
 from leg_env.robot import RobotParams, load_robot
@@ -70,13 +70,16 @@ class LegJumpEnv(gym.Env):
     stance ticks whose torque was clamped).
 
     **Episode end**: terminated on success or failure (``info["failure"]`` names it: one of
-    :class:`leg_env.control.Failure`); truncated after ``max_jumps`` jumps.
+    :class:`leg_env.control.Failure`; a backend that stops the robot, e.g. the rig's watchdog,
+    gives ``link_lost``, ``rig_fault``, ``joint_limit`` or ``boom_limit``); truncated after
+    ``max_jumps`` jumps.
 
     **info** keys: ``is_success``, ``failure``, ``foothold`` [x, z], ``segment`` (index or
     None), ``com`` and ``com_vel`` (base at touchdown), ``flight_time`` (s),
     ``max_torque_ratio``, ``clamped_fraction``, ``jump`` (1-based), the reward terms, and with
     ``record_trajectory=True`` a :class:`leg_env.control.Trajectory` under ``trajectory``.
-    No wall-clock values (the same seed gives the same info).
+    No wall-clock values (the same seed gives the same info) from ``MujocoIO``; a backend with
+    ``step_info()`` adds its keys (the rig: ``link_*`` statistics).
 
     Args:
         terrain: None for a random terrain per reset (seeded), a bundled name, a YAML path, or
@@ -85,6 +88,11 @@ class LegJumpEnv(gym.Env):
         config: env YAML path (default ``configs/env/legjump.yaml``) or an EnvConfig.
         render_mode: ``"rgb_array"`` (headless, ``MUJOCO_GL=egl``) or ``"human"``.
         record_trajectory: put the per-tick trajectory of each jump in ``info``.
+        io: the IO backend (:class:`leg_env.backend.IOBackend`); None builds a
+            :class:`leg_env.sim.MujocoIO` per terrain. A given backend is told each new terrain
+            through its ``set_terrain`` (if it has one), must have the config's ``timestep``,
+            and is closed by :meth:`close`. Rendering a backend without a MuJoCo model shows
+            its readings on a display model.
         **overrides: any :class:`EnvConfig` field (``difficulty``, ``max_jumps``,
             ``timestep``, ``settle_time``, ``reward={...}``, ``controller={...}``,
             ``render_width``, ...).
@@ -99,6 +107,7 @@ class LegJumpEnv(gym.Env):
         config: EnvConfig | str | os.PathLike | None = None,
         render_mode: str | None = None,
         record_trajectory: bool = False,
+        io: IOBackend | None = None,
         **overrides: Any,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -123,8 +132,15 @@ class LegJumpEnv(gym.Env):
         )
         k = self.config.n_obs_segments
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (5 + 5 * k + 4,), np.float32)
+        if io is not None and abs(io.timestep - self.config.timestep) > 1e-12:
+            raise ValueError(
+                f"io: the backend's timestep {io.timestep} s differs from the config's "
+                f"{self.config.timestep} s"
+            )
+        self._backend: IOBackend | None = io
         self.terrain: Terrain | None = None
-        self.io: MujocoIO | None = None
+        self.io: IOBackend | None = None
+        self._display: MujocoIO | None = None
         self.controller: JumpController | None = None
         self._renderer: mujoco.Renderer | None = None
         self._viewer = None
@@ -164,7 +180,10 @@ class LegJumpEnv(gym.Env):
         if self._done:
             raise RuntimeError("step() called on a finished episode: call reset() first")
         jump = JumpAction.from_array(action, self.bounds)
-        result = self.controller.jump(self.io, jump, self.foothold, self.record_trajectory)
+        try:
+            result = self.controller.jump(self.io, jump, self.foothold, self.record_trajectory)
+        except BackendStop as stop:
+            result = self._stopped(stop)
         self.jumps += 1
         d_before = self._goal_distance(self.foothold[0])
         failure = result.failure
@@ -174,13 +193,16 @@ class LegJumpEnv(gym.Env):
             self.foothold = result.foothold
             self.segment = self.terrain.segment_at(result.foothold[0])
             if self.terrain.in_goal(result.foothold[0]):
-                failure, _, settle = self.controller.stand(
-                    self.io,
-                    self.foothold,
-                    self.config.stand_height,
-                    self.config.settle_time,
-                    self.record_trajectory,
-                )
+                try:
+                    failure, _, settle = self.controller.stand(
+                        self.io,
+                        self.foothold,
+                        self.config.stand_height,
+                        self.config.settle_time,
+                        self.record_trajectory,
+                    )
+                except BackendStop as stop:
+                    failure, settle = Failure(stop.failure), None
                 if settle is not None:
                     trajectories.append(settle)
                 success = failure is None
@@ -193,6 +215,11 @@ class LegJumpEnv(gym.Env):
         if self.render_mode == "human":
             self.render()
         return self._get_obs(), reward, terminated, truncated, info
+
+    def _stopped(self, stop: BackendStop) -> JumpResult:
+        """The result of a jump the backend stopped (the robot is already stopped)."""
+        s = self.io.sense()
+        return JumpResult(Failure(stop.failure), s, self.foothold, None, 0.0, 0.0, 0.0, None)
 
     def render(self):
         if self.io is None:
@@ -208,11 +235,21 @@ class LegJumpEnv(gym.Env):
                     )
                 import mujoco.viewer
 
-                self._viewer = mujoco.viewer.launch_passive(self.io.model, self.io.data)
+                io = self._render_io()
+                self._viewer = mujoco.viewer.launch_passive(io.model, io.data)
+            self._render_io()
             self._viewer.sync()
         return None
 
     def close(self) -> None:
+        """Close the renderer and viewer, and the backend if it was given (the rig's sends
+        torque-off)."""
+        self._close_render()
+        closer = getattr(self._backend, "close", None)
+        if closer is not None:
+            closer()
+
+    def _close_render(self) -> None:
         if self._renderer is not None:
             self._renderer.close()
             self._renderer = None
@@ -226,11 +263,18 @@ class LegJumpEnv(gym.Env):
         if self.io is not None and terrain == self.terrain:
             return
         self.terrain = terrain
-        self.io = MujocoIO(self.robot, terrain, self.config.timestep)
+        if self._backend is None:
+            self.io = MujocoIO(self.robot, terrain, self.config.timestep)
+        else:
+            set_terrain = getattr(self._backend, "set_terrain", None)
+            if set_terrain is not None:
+                set_terrain(terrain)
+            self.io = self._backend
+        self._display = None
         self.controller = JumpController(
             self.robot, terrain, self.config.controller, self.config.timestep
         )
-        self.close()  # renderer and viewer belong to the old model
+        self._close_render()  # renderer and viewer belong to the old model
 
     def _goal_distance(self, x: float) -> float:
         lo, hi = self.terrain.goal
@@ -264,6 +308,9 @@ class LegJumpEnv(gym.Env):
             "jump": self.jumps,
         }
         info.update({f"reward_{k}": v for k, v in reward_info.items()})
+        step_info = getattr(self.io, "step_info", None)
+        if step_info is not None:
+            info.update(step_info())
         if trajectories:
             info["trajectory"] = Trajectory.concatenate(trajectories)
         return info
@@ -298,21 +345,33 @@ class LegJumpEnv(gym.Env):
 
     # -- rendering -------------------------------------------------------------------------
 
+    def _render_io(self) -> MujocoIO:
+        """The backend if it is a MuJoCo one, else a display model posed at its reading."""
+        if hasattr(self.io, "model"):
+            return self.io
+        if self._display is None:
+            self._display = MujocoIO(self.robot, self.terrain, self.config.timestep)
+        s = self.io.sense()
+        self._display.data.qpos[:] = [s.x, s.z, s.q_hip, s.q_knee]
+        mujoco.mj_forward(self._display.model, self._display.data)
+        return self._display
+
     def _get_renderer(self) -> mujoco.Renderer:
         if self._renderer is None:
             self._renderer = mujoco.Renderer(
-                self.io.model, self.config.render_height, self.config.render_width
+                self._render_io().model, self.config.render_height, self.config.render_width
             )
         return self._renderer
 
     def render_frame(self, qpos: np.ndarray | None = None) -> np.ndarray:
         """RGB frame (H, W, 3) of the current state, or of ``qpos`` [x, z, hip, knee]."""
         renderer = self._get_renderer()
-        data = self.io.data
+        io = self._render_io()
+        data = io.data
         if qpos is not None:
-            data = mujoco.MjData(self.io.model)
+            data = mujoco.MjData(io.model)
             data.qpos[:] = qpos
-            mujoco.mj_forward(self.io.model, data)
+            mujoco.mj_forward(io.model, data)
         renderer.update_scene(data, camera="side")
         return renderer.render().copy()
 
@@ -322,12 +381,13 @@ class LegJumpEnv(gym.Env):
             return []
         times = np.arange(trajectory.t[0], trajectory.t[-1], 1.0 / fps)
         idx = np.searchsorted(trajectory.t, times)
-        data = mujoco.MjData(self.io.model)
+        model = self._render_io().model
+        data = mujoco.MjData(model)
         renderer = self._get_renderer()
         frames = []
         for i in idx:
             data.qpos[:] = [*trajectory.base[i], *trajectory.q[i]]
-            mujoco.mj_forward(self.io.model, data)
+            mujoco.mj_forward(model, data)
             renderer.update_scene(data, camera="side")
             frames.append(renderer.render().copy())
         return frames

@@ -189,3 +189,71 @@ def test_settle_failure_is_not_success():
     _, _, terminated, _, info = env.step(action)
     assert terminated and not info["is_success"]
     assert info["failure"] in {"fell", "base_contact", "knee_contact", "slip"}
+
+
+def test_given_backend_runs_the_same_as_the_default():
+    from leg_env.robot import load_robot
+    from leg_env.sim import MujocoIO
+    from leg_env.terrain import load_terrain
+
+    robot, flat = load_robot(), load_terrain("flat")
+    default = LegJumpEnv(terrain=flat)
+    given = LegJumpEnv(terrain=flat, io=MujocoIO(robot, flat, default.config.timestep))
+    for env in (default, given):
+        env.reset(seed=0)
+    _, r1, *_, i1 = default.step(HOP)
+    _, r2, *_, i2 = given.step(HOP)
+    assert r1 == r2 and i1 == i2
+    with pytest.raises(ValueError, match=r"timestep 0.002 s differs from the config's 0.001 s"):
+        LegJumpEnv(terrain=flat, io=MujocoIO(robot, flat, 0.002))
+
+
+class _StoppingIO:
+    """A MujocoIO that stops the robot after ``after`` ticks, as the rig's watchdog does."""
+
+    def __init__(self, inner, after):
+        self.inner, self.after, self.timestep = inner, after, inner.timestep
+        self.ticks, self.closed = 0, False
+
+    def reset(self, qpos):
+        return self.inner.reset(qpos)
+
+    def sense(self):
+        return self.inner.sense()
+
+    def actuate(self, th, tk):
+        return self.inner.actuate(th, tk)
+
+    def advance(self):
+        from leg_env.backend import BackendStop
+
+        self.ticks += 1
+        if self.ticks > self.after:
+            raise BackendStop("link_lost", "no reading for 20 ms")
+        self.inner.advance()
+
+    def step_info(self):
+        return {"link_dropped": 0}
+
+    def close(self):
+        self.closed = True
+
+
+def test_backend_stop_ends_the_episode_with_its_failure():
+    from leg_env.robot import load_robot
+    from leg_env.sim import MujocoIO
+    from leg_env.terrain import load_terrain
+
+    robot, flat = load_robot(), load_terrain("flat")
+    io = _StoppingIO(MujocoIO(robot, flat, 0.001), after=300)
+    env = LegJumpEnv(terrain=flat, io=io)
+    env.reset(seed=0)
+    _, reward, terminated, truncated, info = env.step(HOP)
+    assert terminated and not truncated
+    assert info["failure"] == "link_lost" and not info["is_success"]
+    assert info["reward_failure"] == reward == -10.0
+    assert info["link_dropped"] == 0
+    with pytest.raises(RuntimeError, match="finished episode"):
+        env.step(HOP)
+    env.close()
+    assert io.closed
