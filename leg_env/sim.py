@@ -46,6 +46,14 @@ class ModelIds:
 
 def build_spec(robot: RobotParams, terrain: Terrain, timestep: float) -> mujoco.MjSpec:
     """MjSpec of the leg standing on ``terrain`` (see the module docstring)."""
+    spec = new_spec(robot, terrain, timestep)
+    add_terrain(spec, terrain, robot.foot_radius)
+    add_leg(spec, robot)
+    return spec
+
+
+def new_spec(robot: RobotParams, terrain: Terrain, timestep: float) -> mujoco.MjSpec:
+    """An empty MjSpec with the options every legjump model shares (the emulated rig's too)."""
     spec = mujoco.MjSpec()
     spec.modelname = f"legjump-{terrain.name}"
     spec.compiler.degree = False  # all angles below are radians
@@ -56,12 +64,26 @@ def build_spec(robot: RobotParams, terrain: Terrain, timestep: float) -> mujoco.
     spec.option.impratio = 10.0
     spec.visual.global_.offwidth = 1920
     spec.visual.global_.offheight = 1080
-    _add_terrain(spec, terrain, robot.foot_radius)
-    _add_leg(spec, robot)
     return spec
 
 
-def _add_terrain(spec: mujoco.MjSpec, terrain: Terrain, lower: float) -> None:
+@dataclass(frozen=True)
+class Arc:
+    """Lays the terrain along a horizontal arc around the z axis (the emulated boom rig):
+    terrain x becomes the angle x / ``radius`` (0 on the -y axis, growing towards +x), each
+    segment cut into pieces of at most ``piece`` m of arc; y spans ``radius`` ± ``half_width``."""
+
+    radius: float
+    half_width: float
+    piece: float
+
+    def point(self, x: float, r: float, z: float) -> tuple[float, float, float]:
+        a = x / self.radius
+        return (r * math.sin(a), -r * math.cos(a), z)
+
+
+def add_terrain(spec: mujoco.MjSpec, terrain: Terrain, lower: float, arc: Arc | None = None) -> None:
+    """Terrain prisms (straight, or along ``arc``) and the pit floor (see the module docstring)."""
     world = spec.worldbody
     sky = spec.add_texture()
     sky.name = "sky"
@@ -83,10 +105,13 @@ def _add_terrain(spec: mujoco.MjSpec, terrain: Terrain, lower: float) -> None:
     z_bottom = terrain.z_range[0] - PIT_DEPTH - lower
     w = TERRAIN_WIDTH / 2
     for i, s in enumerate(terrain.segments):
-        geom = world.add_geom()
-        geom.name = f"segment{i}"
         drop = lower / math.cos(s.angle)  # the normal offset r, measured vertically
         top0, top1 = s.z0 - drop, s.z1 - drop
+        if arc is not None:
+            _add_arc_segment(spec, i, s, top0, top1, z_bottom, arc)
+            continue
+        geom = world.add_geom()
+        geom.name = f"segment{i}"
         if top0 == top1:  # flat: a box (analytic collisions, the fast path)
             geom.type = mujoco.mjtGeom.mjGEOM_BOX
             geom.size = [(s.x1 - s.x0) / 2, w, (top0 - z_bottom) / 2]
@@ -113,23 +138,61 @@ def _add_terrain(spec: mujoco.MjSpec, terrain: Terrain, lower: float) -> None:
     floor = world.add_geom()
     floor.name = "pit_floor"
     floor.type = mujoco.mjtGeom.mjGEOM_PLANE
-    floor.pos = [(x0 + x1) / 2, 0.0, z_bottom]
-    floor.size = [(x1 - x0) / 2 + 1.0, 1.0, 0.1]
+    if arc is None:
+        floor.pos = [(x0 + x1) / 2, 0.0, z_bottom]
+        floor.size = [(x1 - x0) / 2 + 1.0, 1.0, 0.1]
+    else:
+        floor.pos = [0.0, 0.0, z_bottom]
+        floor.size = [arc.radius + arc.half_width + 1.0] * 2 + [0.1]
     floor.material = "pit"
     floor.contype, floor.conaffinity = 1, 2
     floor.solref = list(CONTACT_SOLREF)
 
 
-def _add_leg(spec: mujoco.MjSpec, robot: RobotParams) -> None:
+def _add_arc_segment(spec, i, s, top0, top1, z_bottom, arc: Arc) -> None:
+    """Segment ``i`` as convex pieces along the arc, their ends on radial lines."""
+    n = max(1, math.ceil((s.x1 - s.x0) / arc.piece))
+    r_in, r_out = arc.radius - arc.half_width, arc.radius + arc.half_width
+    for k in range(n):
+        xa = s.x0 + (s.x1 - s.x0) * k / n
+        xb = s.x0 + (s.x1 - s.x0) * (k + 1) / n
+        za = top0 + (top1 - top0) * k / n
+        zb = top0 + (top1 - top0) * (k + 1) / n
+        mesh = spec.add_mesh()
+        mesh.name = f"segment{i}_{k}"
+        verts = []
+        for x, z in ((xa, za), (xb, zb)):
+            for r in (r_in, r_out):
+                verts += [*arc.point(x, r, z), *arc.point(x, r, z_bottom)]
+        mesh.uservert = verts
+        geom = spec.worldbody.add_geom()
+        geom.name = f"segment{i}_{k}"
+        geom.type = mujoco.mjtGeom.mjGEOM_MESH
+        geom.meshname = mesh.name
+        geom.material = "ground"
+        geom.contype, geom.conaffinity = 1, 2
+        geom.solref = list(CONTACT_SOLREF)
+
+
+def add_leg(
+    spec: mujoco.MjSpec,
+    robot: RobotParams,
+    parent: mujoco.MjsBody | None = None,
+    pos: tuple[float, float, float] = (0.0, 0.0, 0.0),
+) -> None:
+    """The leg: a base box that slides in x and z in the world, or (``parent`` given) is rigid
+    on ``parent`` at ``pos``; thigh, shank, foot, touch sensor and the two motors."""
     l1, l2 = robot.links.thigh, robot.links.shank
     lm = robot.link_masses
-    base = spec.worldbody.add_body()
+    base = (spec.worldbody if parent is None else parent).add_body()
     base.name = "base"
-    for name, axis in (("slide_x", [1, 0, 0]), ("slide_z", [0, 0, 1])):
-        j = base.add_joint()
-        j.name = name
-        j.type = mujoco.mjtJoint.mjJNT_SLIDE
-        j.axis = axis
+    base.pos = list(pos)
+    if parent is None:
+        for name, axis in (("slide_x", [1, 0, 0]), ("slide_z", [0, 0, 1])):
+            j = base.add_joint()
+            j.name = name
+            j.type = mujoco.mjtJoint.mjJNT_SLIDE
+            j.axis = axis
     box = base.add_geom()
     box.name = "base"
     box.type = mujoco.mjtGeom.mjGEOM_BOX

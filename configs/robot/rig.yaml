@@ -1,0 +1,52 @@
+# The boom rig around the leg (paper, III-A): geometry and dynamics of the boom, the sensors and
+# motors the emulator models, the firmware's own rules, the controller-side safety limits and
+# the link. Dataclass leg_env.hardware.config.RigConfig; docs/hardware.md explains each group.
+# Not in the paper: everything but the 1.25 m radius and the four encoders; these are the values
+# of a light carbon boom with a counterweight, chosen for the 0.91 kg leg.
+boom:
+  radius: 1.25              # m, pitch axis to the leg's base; must equal leg.yaml's boom_radius
+  pivot_height: 0.35        # m, height of the pitch axis above z = 0 (the boom is level there)
+  tube_mass: 0.25           # kg, carbon tube from the pivot to the leg (a uniform rod)
+  counterweight_mass: 0.4   # kg, behind the pivot
+  counterweight_arm: 0.25   # m, pivot to the counterweight
+  hub_mass: 0.3             # kg, yaw hub and bearings (a 3 cm sphere on the axis)
+  yaw_damping: 0.02         # N m s/rad, bearing viscous friction
+  pitch_damping: 0.02       # N m s/rad
+  yaw_friction: 0.02        # N m, bearing Coulomb friction (MuJoCo frictionloss)
+  pitch_friction: 0.02      # N m
+  yaw_stops_deg: [-40.0, 110.0]    # mechanical stops (terrain x in [-0.87, 2.4] m at the radius)
+  pitch_stops_deg: [-30.0, 40.0]
+sensors:
+  joint_encoder_bits: 14    # counts per turn of the hip and knee encoders (0.022 deg)
+  boom_encoder_bits: 17     # counts per turn of the boom encoders (0.06 mm at the radius)
+  velocity_noise: 0.05      # rad/s std of the joint velocity estimates
+  boom_velocity_noise: 0.002  # rad/s std of the boom velocity estimates (2.5 mm/s)
+  torque_noise: 0.05        # N m std of the measured joint torques (motor current × k_t)
+  contact_threshold: 0.5    # N, foot force that closes the contact switch
+motor:
+  bandwidth_hz: 300.0       # first-order torque response of the drives
+  damping_gain: 0.3         # N m s/rad of the DAMPING mode, τ = -k q̇ (the firmware's)
+firmware:
+  rate_hz: 1000             # sensor packets per second (the control loop)
+  watchdog_ms: 20.0         # no valid command this long: DAMPING
+  off_after_ms: 200.0       # DAMPING this long without a valid command: OFF
+  command_stale_ms: 5.0     # a command answering a reading older than this is dropped
+  session_timeout_ms: 2000.0  # no packet from the controller this long: the session ends
+link:
+  host: 127.0.0.1           # the rig's address when none is given
+  port: 9870                # its UDP port
+  watchdog_ms: 20.0         # RigIO: no valid reading this long is link_lost
+  handshake_timeout_ms: 300.0  # per HELLO try
+  handshake_tries: 5
+  ack_timeout_ms: 300.0     # per TERRAIN / PLACE try (the emulator rebuilds its model)
+  ack_tries: 8
+  torque_off_repeats: 3     # OFF commands sent on a stop, close() and exit (UDP may drop one)
+  idle_after_ms: 3.0        # real-time rig: controller silent this long, RigIO holds the pose
+  hold_kp: 20.0             # N m/rad, the hold's joint stiffness (plus the last torque)
+  hold_kd: 0.3              # N m s/rad
+  hold_max_s: 10.0          # after this long holding: DAMPING
+safety:
+  joint_soft_deg: {hip: [-135.0, 135.0], knee: [8.0, 168.0]}   # beyond: DAMPING
+  joint_hard_deg: {hip: [-145.0, 145.0], knee: [4.0, 173.0]}   # beyond: OFF and joint_limit
+  boom_yaw_deg: [-35.0, 105.0]    # beyond: OFF and boom_limit (inside the stops)
+  boom_pitch_deg: [-25.0, 35.0]

@@ -1,0 +1,87 @@
+"""Boom geometry: the rig's encoder angles ↔ the planar base position the controller uses.
+
+The leg's base is rigid at the end of a boom of radius R whose pivot, at height h0, has a yaw
+hinge ψ (about the vertical) and a pitch hinge φ (about the horizontal tangent). The leg's
+plane is spanned by the tangent t̂ and the boom's normal ẑ' = -sin φ r̂ + cos φ ẑ: it tilts by
+φ as the boom pitches. The terrain is laid along the arc: terrain x is R × the yaw angle of a
+point, z is its height.
+
+The paper's planar approximation is base = R·[q_x, q_z]. :func:`boom_to_planar` does better:
+it reports the base (x, z) for which the planar kinematics, base + FK(q), put the foot exactly
+where the tilted leg has it (its terrain x and height). Foot-based checks of the controller
+(touchdown on a segment, walls, slip) are then exact; what remains is in the base:
+
+* height: the reported z exceeds the true base height by |f_z|·(1 - cos φ), f = FK(q);
+* arc: the reported x differs from R·ψ by R·atan2(f_x, ρ) - f_x, ρ the foot's distance from
+  the yaw axis (about f_x·(R/ρ - 1)); and the base moves R·cos φ·ψ̇ along its own circle while
+  x changes at R·ψ̇;
+* in the leg's plane gravity is g·cos φ, and its out-of-plane part is carried by the boom.
+
+``docs/hardware.md`` gives their sizes over the rig's range (``residuals``).
+"""
+
+from __future__ import annotations
+
+import math
+
+from leg_env.robot import RobotParams, foot_state_scalar
+
+
+def boom_to_planar(
+    robot: RobotParams,
+    radius: float,
+    pivot_height: float,
+    yaw: float,
+    pitch: float,
+    q_hip: float,
+    q_knee: float,
+    d_yaw: float,
+    d_pitch: float,
+    dq_hip: float,
+    dq_knee: float,
+) -> tuple[float, float, float, float]:
+    """Planar base (x, z) (m) and its velocity (vx, vz) (m/s) from boom and joint encoders."""
+    fx, fz, j11, j12, j21, j22 = foot_state_scalar(
+        robot.links.thigh, robot.links.shank, q_hip, q_knee
+    )
+    dfx = j11 * dq_hip + j12 * dq_knee
+    dfz = j21 * dq_hip + j22 * dq_knee
+    s, c = math.sin(pitch), math.cos(pitch)
+    rho = radius * c - fz * s  # foot's horizontal component along r̂ (its distance: with f_x)
+    drho = -radius * s * d_pitch - dfz * s - fz * c * d_pitch
+    den = fx * fx + rho * rho
+    x = radius * yaw + radius * math.atan2(fx, rho) - fx
+    vx = radius * d_yaw + radius * (rho * dfx - fx * drho) / den - dfx
+    z = pivot_height + radius * s + fz * (c - 1.0)
+    vz = radius * c * d_pitch + dfz * (c - 1.0) - fz * s * d_pitch
+    return x, z, vx, vz
+
+
+def planar_to_boom(
+    robot: RobotParams,
+    radius: float,
+    pivot_height: float,
+    x: float,
+    z: float,
+    q_hip: float,
+    q_knee: float,
+) -> tuple[float, float]:
+    """Boom (yaw, pitch) (rad) at which :func:`boom_to_planar` gives (x, z) for these joints."""
+    fx, fz = foot_state_scalar(robot.links.thigh, robot.links.shank, q_hip, q_knee)[:2]
+    pitch = math.asin(max(-1.0, min(1.0, (z - pivot_height) / radius)))
+    for _ in range(50):  # Newton on z(φ) = h0 + R sin φ + f_z (cos φ - 1), monotone here
+        g = pivot_height + radius * math.sin(pitch) + fz * (math.cos(pitch) - 1.0) - z
+        dg = radius * math.cos(pitch) - fz * math.sin(pitch)
+        step = g / dg
+        pitch -= step
+        if abs(step) < 1e-15:
+            break
+    rho = radius * math.cos(pitch) - fz * math.sin(pitch)
+    yaw = (x + fx) / radius - math.atan2(fx, rho)
+    return yaw, pitch
+
+
+def true_base(radius: float, pivot_height: float, yaw: float, pitch: float) -> tuple[float, float]:
+    """The base's terrain coordinates (R·ψ, its height) (m): what the paper's approximation
+    estimates by R·[ψ, φ] (+ h0)."""
+    return radius * yaw, pivot_height + radius * math.sin(pitch)

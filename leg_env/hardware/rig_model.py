@@ -1,0 +1,126 @@
+"""The MuJoCo model of the rig for the emulator: the leg of :mod:`leg_env.sim` rigid at the end
+of a boom with yaw and pitch hinges, the terrain laid along the boom's arc.
+
+The leg, the terrain prisms and the options are :mod:`leg_env.sim`'s own builders
+(:func:`leg_env.sim.new_spec`, :func:`leg_env.sim.add_terrain` with an
+:class:`leg_env.sim.Arc`, :func:`leg_env.sim.add_leg` on the boom); this module adds the boom.
+Without the boom (``boom=False``) the model is :func:`leg_env.sim.build_spec`'s, the planar
+model ``MujocoIO`` runs, so the emulator reproduces it exactly.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+
+from leg_env.hardware.boom import planar_to_boom
+from leg_env.hardware.config import RigConfig
+from leg_env.robot import RobotParams
+from leg_env.sim import CONTACT_SOLREF, Arc, add_leg, add_terrain, build_spec, new_spec
+from leg_env.terrain import Terrain
+
+ARC_HALF_WIDTH = 0.25
+"""m either side of the boom radius the terrain spans (the foot strays ±0.1 m with the tilt)."""
+ARC_PIECE = 0.05
+"""m of arc per terrain piece (a chord's sag at 1.5 m radius: 0.2 mm)."""
+TUBE_RADIUS = 0.01
+"""m, drawing size of the boom tube (its mass is the config's, spread along the tube)."""
+assert CONTACT_SOLREF  # the leg and the terrain keep sim's contact settings
+
+
+def build_rig_spec(
+    robot: RobotParams, rig: RigConfig, terrain: Terrain, timestep: float
+) -> mujoco.MjSpec:
+    """MjSpec of the leg on the boom over ``terrain`` laid along the arc."""
+    b = rig.boom
+    spec = new_spec(robot, terrain, timestep)
+    spec.modelname = f"legjump-rig-{terrain.name}"
+    add_terrain(spec, terrain, robot.foot_radius, Arc(b.radius, ARC_HALF_WIDTH, ARC_PIECE))
+    hub = spec.worldbody.add_body()
+    hub.name = "boom_hub"
+    hub.pos = [0.0, 0.0, b.pivot_height]
+    boom = hub.add_body()
+    boom.name = "boom"
+    for body, name, axis, stops, damping, friction in (
+        (hub, "boom_yaw", [0, 0, 1], b.yaw_stops_deg, b.yaw_damping, b.yaw_friction),
+        # about -x: a positive pitch lifts the end at (0, -R, 0)
+        (boom, "boom_pitch", [-1, 0, 0], b.pitch_stops_deg, b.pitch_damping, b.pitch_friction),
+    ):
+        j = body.add_joint()
+        j.name = name
+        j.type = mujoco.mjtJoint.mjJNT_HINGE
+        j.axis = axis
+        j.range = [math.radians(stops[0]), math.radians(stops[1])]
+        j.limited = mujoco.mjtLimited.mjLIMITED_TRUE
+        j.damping = [damping, 0.0, 0.0]
+        j.frictionloss = friction
+    for body, name, kind, size, pos, mass in (
+        (hub, "hub", mujoco.mjtGeom.mjGEOM_SPHERE, 0.03, [0, 0, 0], b.hub_mass),
+        (boom, "counterweight", mujoco.mjtGeom.mjGEOM_SPHERE, 0.04,
+         [0, b.counterweight_arm, 0], b.counterweight_mass),
+    ):  # fmt: skip
+        g = body.add_geom()
+        g.name, g.type, g.size, g.pos = name, kind, [size, 0, 0], pos
+        g.mass = max(mass, 1e-6)
+        g.contype, g.conaffinity = 0, 0
+        g.rgba = [0.3, 0.3, 0.3, 1.0]
+    tube = boom.add_geom()
+    tube.name = "boom_tube"
+    tube.type = mujoco.mjtGeom.mjGEOM_CAPSULE
+    tube.fromto = [0, 0, 0, 0, -b.radius, 0]
+    tube.size = [TUBE_RADIUS, 0, 0]
+    tube.mass = max(b.tube_mass, 1e-6)
+    tube.contype, tube.conaffinity = 0, 0
+    tube.rgba = [0.1, 0.1, 0.1, 1.0]
+    add_leg(spec, robot, parent=boom, pos=(0.0, -b.radius, 0.0))
+    return spec
+
+
+class RigPhysics:
+    """The emulator's physics: place the leg, step with torques, read the true state.
+
+    ``state()`` gives the two base encoders (boom yaw and pitch in rad, or x and z in m for the
+    planar model), the joints, their velocities, the drives' torques and the foot's touch force.
+    """
+
+    def __init__(
+        self, robot: RobotParams, rig: RigConfig, terrain: Terrain, timestep: float, boom: bool
+    ) -> None:
+        self.robot, self.rig, self.terrain, self.boom = robot, rig, terrain, boom
+        spec = build_rig_spec(robot, rig, terrain, timestep) if boom else build_spec(
+            robot, terrain, timestep
+        )
+        self.model = spec.compile()
+        self.data = mujoco.MjData(self.model)
+        m = self.model
+        names = ("boom_yaw", "boom_pitch") if boom else ("slide_x", "slide_z")
+        joints = [m.joint(n) for n in (*names, "hip", "knee")]
+        self._qadr = [int(j.qposadr[0]) for j in joints]
+        self._vadr = [int(j.dofadr[0]) for j in joints]
+        self._touch = int(m.sensor("foot_touch").adr[0])
+
+    def place(self, x: float, z: float, q_hip: float, q_knee: float) -> None:
+        """The leg at rest at the planar pose (x, z, hip, knee); physics time 0."""
+        mujoco.mj_resetData(self.model, self.data)
+        if self.boom:
+            b = self.rig.boom
+            a, c = planar_to_boom(self.robot, b.radius, b.pivot_height, x, z, q_hip, q_knee)
+        else:
+            a, c = x, z
+        for adr, v in zip(self._qadr, (a, c, q_hip, q_knee)):
+            self.data.qpos[adr] = v
+        mujoco.mj_forward(self.model, self.data)
+
+    def step(self, tau_hip: float, tau_knee: float) -> None:
+        self.data.ctrl[0] = tau_hip
+        self.data.ctrl[1] = tau_knee
+        mujoco.mj_step(self.model, self.data)
+
+    def state(self) -> tuple[list[float], list[float], tuple[float, float], float]:
+        """(positions [base0, base1, hip, knee], velocities, drive torques, touch force N)."""
+        d = self.data
+        q = [d.qpos[a] for a in self._qadr]
+        v = [d.qvel[a] for a in self._vadr]
+        tau = (float(d.actuator_force[0]), float(d.actuator_force[1]))
+        return q, v, tau, float(d.sensordata[self._touch])
