@@ -15,7 +15,7 @@ import sys
 import threading
 import traceback
 
-COMMANDS = ("terrain", "rollout", "plan", "demo", "evaluate")
+COMMANDS = ("terrain", "rollout", "plan", "demo", "evaluate", "rig", "log")
 """Subcommand modules in ``agents/commands``; each has ``register(subparsers)``."""
 
 EXIT_USAGE = 2

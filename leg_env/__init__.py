@@ -1,6 +1,7 @@
 """legjump's environment layer: robot, terrain, Bézier GRF, jump controller, IO backends, env.
 
-Importing it registers ``LegJump-v0`` with Gymnasium::
+Importing it registers ``LegJump-v0`` (and ``LegJumpHardware-v0``, the same env on the rig:
+:mod:`leg_env.hardware`) with Gymnasium::
 
     import gymnasium as gym
     import leg_env  # noqa: F401
@@ -23,12 +24,20 @@ from leg_env.robot import RobotParams, load_robot
 from leg_env.terrain import Segment, Terrain, generate_terrain, load_terrain
 
 ENV_ID = "LegJump-v0"
+HARDWARE_ENV_ID = "LegJumpHardware-v0"
 
 if ENV_ID not in gym.registry:
     gym.register(id=ENV_ID, entry_point="leg_env.env:LegJumpEnv")
+if HARDWARE_ENV_ID not in gym.registry:
+    gym.register(
+        id=HARDWARE_ENV_ID,
+        entry_point="leg_env.hardware.env:LegJumpHardwareEnv",
+        nondeterministic=True,
+    )
 
 __all__ = [
     "ENV_ID",
+    "HARDWARE_ENV_ID",
     "ActionBounds",
     "JumpAction",
     "RobotParams",

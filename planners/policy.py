@@ -60,8 +60,11 @@ class PolicyConfig:
     foot_target_margin: float
     compensation_iterations: int
     start_into_workspace: float
+    effective_mass: float | None = None
 
     def __post_init__(self) -> None:
+        if self.effective_mass is not None and self.effective_mass <= 0:
+            raise ValueError(f"effective_mass must be > 0 kg or null, found {self.effective_mass}")
         if self.goal_margin < 0 or self.foot_target_margin < 0:
             raise ValueError("goal_margin and foot_target_margin must be >= 0 m")
         if self.compensation_iterations < 0:
@@ -102,6 +105,12 @@ class PlannerPolicy:
         env: the env made by ``gym.make("LegJump-v0", ...)`` (wrappers allowed; the planner
             acts in physical units, so give it the env without ``normalize_action``).
         mode: ``replan`` or ``open_loop``.
+        effective_mass: the mass (kg) the planner lumps at the base: None takes
+            ``effective_mass`` of ``configs/planner/policy.yaml`` (null: the robot's mass),
+            a number is that mass, ``"backend"`` the backend's ``effective_mass`` (on the boom
+            rig the leg's mass plus the boom's inertia over its radius squared; the robot's
+            mass on a backend without one). The env keeps the robot's mass (the controller's
+            weight feedforward, the leg-mass compensation).
         **planner_options: overrides of ``configs/planner/miqcp.yaml`` (e.g. ``solver="SCIP"``).
 
     Attributes:
@@ -114,7 +123,13 @@ class PlannerPolicy:
         executed: the planned jump behind each action of the episode, in order.
     """
 
-    def __init__(self, env: gym.Env, mode: str = "replan", **planner_options: Any) -> None:
+    def __init__(
+        self,
+        env: gym.Env,
+        mode: str = "replan",
+        effective_mass: float | str | None = None,
+        **planner_options: Any,
+    ) -> None:
         if mode not in MODES:
             raise ValueError(f"mode: expected one of {list(MODES)}, found {mode!r}")
         base = env.unwrapped
@@ -124,6 +139,14 @@ class PlannerPolicy:
         self.mode = mode
         self.config = load_planner_config(overrides=planner_options or None)
         self.policy_config = load_policy_config()
+        if effective_mass is None:
+            effective_mass = self.policy_config.effective_mass
+        if isinstance(effective_mass, str) and effective_mass != "backend":
+            raise ValueError(
+                f"effective_mass: expected a mass in kg, 'backend' or None, found "
+                f"{effective_mass!r}"
+            )
+        self.effective_mass = effective_mass
         self._planner: MiqcpPlanner | None = None
         self._terrain: Terrain | None = None
         self._reset_episode()
@@ -153,9 +176,18 @@ class PlannerPolicy:
             gm = min(self.policy_config.goal_margin, 0.25 * (hi - lo))
             aim = Terrain(t.name, t.segments, (lo + gm, hi - gm), t.start)
             bounds = _shrunk(env.bounds, self.policy_config.foot_target_margin)
-            self._planner = MiqcpPlanner(env.robot, aim, self.config, bounds)
+            self._planner = MiqcpPlanner(self.planning_robot(), aim, self.config, bounds)
             self._terrain = env.terrain
         return self._planner
+
+    def planning_robot(self) -> RobotParams:
+        """The env's robot with the planner's lumped mass (see ``effective_mass``)."""
+        robot, mass = self.env.robot, self.effective_mass
+        if mass == "backend":
+            mass = getattr(self.env.io, "effective_mass", None)
+        if mass is None or mass == robot.mass:
+            return robot
+        return dataclasses.replace(robot, mass=float(mass))
 
     def planning_start(self, start: TouchdownState) -> TouchdownState:
         """``start`` with its CoM moved into Ω where a touchdown left it by at most

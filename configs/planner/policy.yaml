@@ -9,3 +9,6 @@ compensation_iterations: 3 # fixed-point steps of the leg-mass foot-target compe
 start_into_workspace: 0.01 # m: a touchdown whose CoM is at most this far outside Ω (into the knee
                            # clearance, mostly) is moved onto Ω before replanning; the planner
                            # starts only inside Ω (steps suite: 9 of 92 replans started 1-7 mm out)
+effective_mass: null       # kg the planner lumps at the base; null: the robot's mass. On the boom
+                           # rig PlannerPolicy(effective_mass="backend") takes the leg plus the
+                           # boom's I/R² (docs/hardware.md, benchmarks/rig_link.py measures both)

@@ -1,0 +1,102 @@
+"""``legjump rig``: the emulated rig (``emulate``) and policy episodes on a rig (``run``).
+
+``legjump rig emulate --port P [--lockstep] [--no-boom] [--ideal] [--faults ...]`` serves the
+rig protocol on 127.0.0.1 until Ctrl-C. ``legjump rig run --address HOST:PORT --terrain T``
+runs a policy through ``LegJumpHardware-v0``, prints each jump with the link statistics,
+writes every tick to ``--log-dir`` and, with ``--png``, plots the last episode's log.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+
+import numpy as np
+
+from leg_env.hardware import emulator
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("rig", help="the emulated rig, and policy episodes on a rig")
+    rig_sub = p.add_subparsers(dest="rig_command", required=True)
+    e = rig_sub.add_parser("emulate", help="serve the rig protocol with a MuJoCo boom rig")
+    emulator.add_arguments(e)
+    e.set_defaults(func=emulator.run)
+    r = rig_sub.add_parser("run", help="run a policy on a rig through LegJumpHardware-v0")
+    r.add_argument("--address", default=None, help="the rig, HOST:PORT (default from rig.yaml)")
+    r.add_argument("--terrain", required=True, help="terrain YAML path or bundled name")
+    r.add_argument("--policy", default="planner",
+                   help="planner | planner:open_loop | random | ALGO:PATH.zip")  # fmt: skip
+    r.add_argument("--episodes", type=int, default=1)
+    r.add_argument("--operator", default="auto", choices=["auto", "prompt", "emulator"],
+                   help="who places the leg at a reset (auto: the emulator, else a prompt)")  # fmt: skip
+    r.add_argument("--effective-mass", default=None,
+                   help="planner only: the mass it lumps at the base, kg or 'backend' (the leg "
+                        "plus the boom's I/R^2)")  # fmt: skip
+    r.add_argument("--log-dir", default="rig-logs", help="per-tick logs (.npz) go here")
+    r.add_argument("--png", default=None, help="plot the last episode's log to this PNG")
+    r.add_argument("--seed", type=int, default=0)
+    r.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    import gymnasium as gym
+
+    import leg_env  # noqa: F401  (registers LegJumpHardware-v0)
+    from agents.policies import make_policy
+    from leg_env.hardware.log import plot_log
+
+    env = gym.make("LegJumpHardware-v0", terrain=args.terrain, address=args.address,
+                   operator=args.operator, log_dir=args.log_dir)  # fmt: skip
+    successes = 0
+    try:
+        options = {}
+        if args.effective_mass is not None:
+            if not args.policy.startswith("planner"):
+                raise ValueError("--effective-mass is for the planner policy only")
+            m = args.effective_mass
+            options["effective_mass"] = m if m == "backend" else float(m)
+        policy = make_policy(args.policy, env, **options)
+        base = env.unwrapped
+        for episode in range(args.episodes):
+            obs, _ = env.reset(seed=args.seed + episode)
+            info: dict = {}
+            jumps = 0
+            while True:
+                action, _ = policy.predict(obs, None, np.array([jumps == 0]), deterministic=True)
+                if getattr(policy, "no_plan", False):
+                    print(f"episode {episode}: the planner found no plan")
+                    break
+                obs, _, terminated, truncated, info = env.step(action)
+                jumps += 1
+                fx, fz = info["foothold"]
+                print(
+                    f"jump {jumps}: foothold ({fx:.3f}, {fz:.3f}) failure {info['failure']} "
+                    f"link: {info['link_readings']} readings, {info['link_lost']} lost, "
+                    f"{info['link_rejected']} rejected, latency median "
+                    f"{_ms(info['link_latency_median_ms'])} p99 {_ms(info['link_latency_p99_ms'])}"
+                    f", {info['link_clamped_ticks']} clamped ticks",
+                    flush=True,
+                )
+                if terminated or truncated:
+                    break
+            ok = bool(info.get("is_success"))
+            successes += ok
+            outcome = "success" if ok else f"no success ({info.get('failure') or 'no plan'})"
+            print(f"episode {episode} on {base.terrain.name}: {outcome} after {jumps} jump(s)")
+            if info:
+                rejects = {k: v for k, v in info["link_rejects"].items() if v}
+                print("link rejects:", json.dumps(rejects) if rejects else "none")
+    finally:
+        env.close()
+    last = getattr(base.io, "last_log", None)
+    if last is not None:
+        print(f"log -> {last}")
+        if args.png:
+            print(f"plot -> {plot_log(last, args.png)}")
+    return 0 if successes == args.episodes else 1
+
+
+def _ms(v: float) -> str:
+    return "n/a" if math.isnan(v) else f"{v:.3f} ms"
