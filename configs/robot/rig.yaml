@@ -7,8 +7,8 @@ boom:
   radius: 1.25              # m, pitch axis to the leg's base; must equal leg.yaml's boom_radius
   pivot_height: 0.35        # m, height of the pitch axis above z = 0 (the boom is level there)
   tube_mass: 0.25           # kg, carbon tube from the pivot to the leg (a uniform rod)
-  counterweight_mass: 0.4   # kg, behind the pivot
-  counterweight_arm: 0.25   # m, pivot to the counterweight
+  counterweight_mass: 0.4   # kg, behind the pivot, set so that the boom's weight at the leg
+  counterweight_arm: 0.12   # m   equals its inertia there (0.087 kg both): a point mass at the leg
   hub_mass: 0.3             # kg, yaw hub and bearings (a 3 cm sphere on the axis)
   yaw_damping: 0.02         # N m s/rad, bearing viscous friction
   pitch_damping: 0.02       # N m s/rad
@@ -36,6 +36,7 @@ link:
   host: 127.0.0.1           # the rig's address when none is given
   port: 9870                # its UDP port
   watchdog_ms: 20.0         # RigIO: no valid reading this long is link_lost
+  lockstep_watchdog_ms: 1000.0  # the same against a lockstep emulator (a test's busy process)
   handshake_timeout_ms: 300.0  # per HELLO try
   handshake_tries: 5
   ack_timeout_ms: 300.0     # per TERRAIN / PLACE try (the emulator rebuilds its model)

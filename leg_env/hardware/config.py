@@ -121,6 +121,7 @@ class LinkConfig:
     host: str
     port: int
     watchdog_ms: float
+    lockstep_watchdog_ms: float
     handshake_timeout_ms: float
     handshake_tries: int
     ack_timeout_ms: float
@@ -134,7 +135,8 @@ class LinkConfig:
     def __post_init__(self) -> None:
         if not 0 <= self.port < 65536:
             raise ValueError(f"link.port must be in [0, 65535], found {self.port}")
-        for f in ("watchdog_ms", "handshake_timeout_ms", "ack_timeout_ms", "idle_after_ms"):
+        for f in ("watchdog_ms", "lockstep_watchdog_ms", "handshake_timeout_ms", "ack_timeout_ms",
+                  "idle_after_ms"):  # fmt: skip
             if getattr(self, f) <= 0:
                 raise ValueError(f"link.{f} must be > 0 ms, found {getattr(self, f)}")
         for f in ("handshake_tries", "ack_tries", "torque_off_repeats"):

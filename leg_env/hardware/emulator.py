@@ -45,6 +45,8 @@ from leg_env.terrain import Segment, Terrain, load_terrain
 SPIN_S = 0.0003
 """s before a tick the real-time loop stops sleeping and spins (select's wake-up is ~0.1 ms
 late; spinning the rest keeps the period jitter far under the 0.5 ms aim)."""
+LATE_TICKS = 5
+"""Ticks a real-time emulator may fall behind before it skips them rather than catch up."""
 LOCKSTEP_POLL_S = 0.05
 """s a lockstep emulator waits for a packet before looking at its stop flag."""
 LOOPBACK = "127.0.0.1"
@@ -221,8 +223,12 @@ class RigEmulator:
                 self._flush_delayed(time.perf_counter())
                 continue
             self._tick(now)
+            self._flush_delayed(time.perf_counter())
             next_tick += self.dt
-            if now - next_tick > 0.05:  # fell far behind (a stopped process): start again
+            if now - next_tick > LATE_TICKS * self.dt:
+                # fell behind (a model rebuild, a busy machine): go on from now, as firmware
+                # would, instead of a burst of catch-up ticks
+                self.stats["late_ticks"] += 1
                 next_tick = now + self.dt
             self._housekeeping(now)
 
@@ -561,17 +567,18 @@ def spawn_emulator(*args: str, timeout: float = 30.0) -> tuple[subprocess.Popen,
 
 
 def stop_process(proc: subprocess.Popen, timeout: float = 5.0) -> int:
-    """Terminate ``proc`` (SIGKILL after ``timeout`` s) and reap it."""
+    """Terminate ``proc`` (SIGKILL after ``timeout`` s), reap it, and keep what it printed in
+    ``proc.output`` (stdout) and ``proc.errors`` (stderr). Idempotent."""
+    if getattr(proc, "output", None) is not None:
+        return proc.returncode
     if proc.poll() is None:
         proc.terminate()
-        try:
-            proc.wait(timeout)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait(timeout)
-    for f in (proc.stdout, proc.stderr):
-        if f is not None:
-            f.close()
+    try:
+        out, err = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        out, err = proc.communicate(timeout=timeout)
+    proc.output, proc.errors = out or "", err or ""
     return proc.returncode
 
 
@@ -623,7 +630,8 @@ def run(args) -> int:
         s = emulator.stats
         print(
             f"rig emulator: {s['sessions']} session(s), {s['refused']} refused, {s['ticks']} "
-            f"ticks, drops {dict((k.value, v) for k, v in s['drops'].items())}",
+            f"ticks, commands {s['commands']}, drops "
+            f"{ {k.value: v for k, v in s['drops'].items()} }",
             flush=True,
         )
         emulator.stop()

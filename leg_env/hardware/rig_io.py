@@ -177,6 +177,8 @@ class RigIO:
         self._cmd_seq = 0
         self._last_cmd = (p.Mode.OFF, 0.0, 0.0)
         self._last_actuate = 0.0
+        self._next_cmd: tuple | None = None
+        self._resumed = False
         self._stopped: tuple[str, str] | None = None
         self._resetting = False
         self.episode = -1
@@ -282,8 +284,12 @@ class RigIO:
                                        m.dq_knee, yaw, pitch, m.faults, self.limits)  # fmt: skip
                 if cmd.stop is not None:
                     self._stop(cmd.stop, cmd.reason)
-                self._last_actuate = time.monotonic()
-                self._send_command(cmd.mode, cmd.tau_hip, cmd.tau_knee)
+                now = time.monotonic()
+                self._resumed = (now - self._last_actuate) * 1e3 > self.link.idle_after_ms
+                self._last_actuate = now
+                self._next_cmd = (cmd.mode, cmd.tau_hip, cmd.tau_knee)
+                if not self.lockstep:  # real time: the rig applies it at its next tick
+                    self._flush_command()
                 self._ticks += 1
                 self._clamped += cmd.clamped
                 self._damping += cmd.mode is p.Mode.DAMPING
@@ -305,6 +311,8 @@ class RigIO:
             try:
                 self._raise_if_stopped()
                 if self.lockstep:
+                    # lockstep: one command a tick, the last actuate's (or the one before)
+                    self._flush_command(self._next_cmd or self._last_cmd)
                     want = self._cmd_seq
                     self._wait_reading(lambda msg, seq: msg.cmd_seq >= want, "")
                 else:
@@ -344,11 +352,11 @@ class RigIO:
         try:
             if self._closed:
                 return
-            self._closed = True
             if self._peer is not None:
                 self._torque_off()
                 for _ in range(self.link.torque_off_repeats):
                     self._send(p.MsgType.BYE, p.Bye())
+            self._closed = True
             self._finish_log()
             self._sock.close()
         finally:
@@ -514,7 +522,7 @@ class RigIO:
         self._msg_seq = pkt.seq
         self._last_valid = time.monotonic()
         self._readings += 1
-        if m.latency_us != 0xFFFFFFFF and m.cmd_seq != self._lat_cmd:
+        if m.latency_us != 0xFFFFFFFF and m.cmd_seq not in (self._lat_cmd, self._skip_latency):
             self._lat_cmd = m.cmd_seq
             self._latencies.append(m.latency_us * 1e-6)
         return True
@@ -522,7 +530,7 @@ class RigIO:
     def _wait_reading(self, want: Callable[[p.SensorMsg, int], bool], what: str) -> None:
         """Take readings until one satisfies ``want``; the watchdog runs from the last valid
         reading."""
-        wd = self.link.watchdog_ms / 1e3
+        wd = (self.link.lockstep_watchdog_ms if self.lockstep else self.link.watchdog_ms) / 1e3
         if self._resetting:
             wd = max(wd, self.link.ack_timeout_ms / 1e3)
         # lockstep: the rig waits for us between env steps, so the watchdog runs from the
@@ -586,7 +594,16 @@ class RigIO:
         self.modes_sent[mode.name] += 1
         self._last_cmd = (mode, th, tk)
 
+    def _flush_command(self, cmd: tuple | None = None) -> None:
+        mode, th, tk = cmd or self._next_cmd
+        self._next_cmd = None
+        self._send_command(mode, th, tk)
+        if self._resumed:  # answers a reading from before a pause: not a link latency
+            self._skip_latency = self._cmd_seq
+            self._resumed = False
+
     def _torque_off(self) -> None:
+        self._next_cmd = None
         if self._closed or self._peer is None:
             return
         for _ in range(self.link.torque_off_repeats):
@@ -597,6 +614,7 @@ class RigIO:
         """Torques off, remember why, raise :class:`BackendStop`."""
         self._torque_off()
         self._stopped = (failure, reason)
+        self.stop_delay_s = time.monotonic() - self._last_valid
         if self._log is not None:
             self._log.meta["stop"] = {"failure": failure, "reason": reason}
         raise BackendStop(failure, reason)
@@ -690,6 +708,7 @@ class RigIO:
         self._gap_ref = getattr(self, "_gap_ref", 0)
         self._latencies: list[float] = []
         self._lat_cmd = -1
+        self._skip_latency = -1
         self._drops0 = self.drops.total
         self._drops0_by = self.drops.as_dict()
         self._clamped = 0
@@ -724,7 +743,8 @@ class RigIO:
         m, s = self._msg, self._sensors
         pend = self._pending or (math.nan, math.nan, math.nan, math.nan, -1, 0)
         self._pending = None
-        lat = m.latency_us * 1e-3 if m.latency_us != 0xFFFFFFFF else math.nan
+        known = m.latency_us != 0xFFFFFFFF and m.cmd_seq != self._skip_latency
+        lat = m.latency_us * 1e-3 if known else math.nan
         self._log.add((
             s.time, time.monotonic() - self._wall0, self._msg_seq,
             m.q_hip, m.q_knee, m.dq_hip, m.dq_knee, m.boom_yaw, m.boom_pitch,

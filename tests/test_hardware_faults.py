@@ -1,0 +1,153 @@
+"""Faults, each with its documented outcome, nothing hanging, no process left behind."""
+
+import os
+import re
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from leg_env.env import LegJumpEnv
+from leg_env.hardware.config import load_rig_config
+from leg_env.hardware.emulator import FaultSpec, RigEmulator, spawn_emulator, stop_process
+from leg_env.hardware.rig_io import RigIO
+
+HOP = np.array([4, 4, 4, 4, 20, 20, 20, 20, 0.08, -0.27], np.float32)
+SLACK_S = 0.03
+"""s beyond the watchdog that the stop may take on a busy machine (scheduling, one select)."""
+
+
+def _off_commands(proc: subprocess.Popen) -> int:
+    """OFF commands the emulator process took, from its end-of-run line."""
+    stop_process(proc)
+    m = re.search(r"'OFF': (\d+)", proc.output)
+    return int(m.group(1)) if m else -1
+
+
+@pytest.fixture
+def spawned():
+    procs = []
+
+    def start(*args):
+        proc, addr = spawn_emulator(*args)
+        procs.append(proc)
+        return proc, addr
+
+    yield start
+    for proc in procs:
+        stop_process(proc)
+        assert proc.poll() is not None  # reaped: no orphan
+
+
+@pytest.mark.slow
+def test_loss_and_delay_the_episode_goes_on_with_statistics(spawned):
+    proc, addr = spawned("--faults", "loss=0.05,delay_ms=3", "--seed", "3")
+    # a 40 ms watchdog: on a shared 2-core CI machine a process can be off the CPU for 20 ms
+    rig = load_rig_config(None, link={"watchdog_ms": 40.0})
+    env = LegJumpEnv(terrain="flat", io=RigIO(addr, rig=rig))
+    env.reset(seed=0)
+    infos = []
+    for _ in range(2):
+        _, _, terminated, truncated, info = env.step(HOP)
+        infos.append(info)
+        if terminated or truncated:
+            break
+    env.close()
+    assert all(i["failure"] != "link_lost" for i in infos)
+    info = infos[-1]
+    assert info["link_lost"] > 0  # 5 % of the readings never came
+    assert info["link_readings"] > 200
+    assert info["link_latency_median_ms"] >= 3.0  # the readings leave 3 ms late
+
+
+def test_sensor_freeze_is_link_lost_within_the_watchdog_with_torque_off(spawned):
+    proc, addr = spawned("--faults", "freeze_ms=50,freeze_at=0.3")
+    io = RigIO(addr)
+    env = LegJumpEnv(terrain="flat", io=io)
+    env.reset(seed=0)  # 0.2 s of standing: the freeze comes 0.1 s into the jump
+    _, reward, terminated, truncated, info = env.step(HOP)
+    assert terminated and not truncated and info["failure"] == "link_lost"
+    assert info["link_rejects"]["stale"] > 0  # the frozen readings were dropped
+    assert io.stop_delay_s <= io.link.watchdog_ms / 1e3 + SLACK_S
+    assert io.torque_off_sent >= 1
+    env.close()
+    stop_process(proc)
+    assert _off_commands(proc) >= io.link.torque_off_repeats  # the rig got them
+
+
+def test_emulator_killed_mid_jump_is_link_lost_with_torque_off(spawned):
+    proc, addr = spawned()
+    io = RigIO(addr)
+    env = LegJumpEnv(terrain="flat", io=io)
+    env.reset(seed=0)
+    killer = threading.Timer(0.1, proc.kill)  # SIGKILL during the stance
+    killer.start()
+    t0 = time.monotonic()
+    _, _, terminated, _, info = env.step(HOP)
+    killer.join()
+    assert terminated and info["failure"] == "link_lost"
+    assert time.monotonic() - t0 < 1.0
+    assert io.stop_delay_s <= io.link.watchdog_ms / 1e3 + SLACK_S
+    assert io.torque_off_sent >= 1 and io.modes_sent["OFF"] >= io.link.torque_off_repeats
+    env.close()  # no hang on a dead peer
+    assert proc.wait(5) == -signal.SIGKILL
+
+
+def test_motor_fault_bit_stops_the_robot():
+    faults = FaultSpec(motor_fault_at=0.3)
+    with RigEmulator(lockstep=True, boom=False, ideal=True, faults=faults) as emu:
+        env = LegJumpEnv(terrain="flat", io=RigIO(emu.address))
+        env.reset(seed=0)
+        _, _, terminated, _, info = env.step(HOP)
+        assert terminated and info["failure"] == "rig_fault"
+        assert "driver" in env.io._stopped[1]
+        assert emu.mode.name == "OFF"
+        env.close()
+
+
+def test_second_controller_refused_while_an_episode_runs():
+    with RigEmulator(lockstep=True, boom=False, ideal=True) as emu:
+        env = LegJumpEnv(terrain="flat", io=RigIO(emu.address))
+        env.reset(seed=0)
+        with pytest.raises(ConnectionError, match="busy"):
+            RigIO(emu.address)
+        _, _, _, _, info = env.step(HOP)  # the first goes on undisturbed
+        assert info["failure"] is None
+        env.close()
+
+
+@pytest.mark.slow
+def test_ctrl_c_during_a_hardware_episode_turns_torques_off_and_exits_cleanly(tmp_path):
+    with RigEmulator(lockstep=True, boom=False, ideal=True) as emu:
+        host, port = emu.address
+        cmd = [sys.executable, "-m", "agents.cli", "rig", "run", "--address", f"{host}:{port}",
+               "--terrain", "flat", "--policy", "random", "--episodes", "100000",
+               "--log-dir", str(tmp_path)]  # fmt: skip
+        child = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                 env={**os.environ, "PYTHONUNBUFFERED": "1"})  # fmt: skip
+        try:
+            deadline = time.monotonic() + 60
+            line = ""
+            while time.monotonic() < deadline and not line.startswith("jump"):
+                line = child.stdout.readline()
+                if not line and child.poll() is not None:
+                    break
+            assert line.startswith("jump"), child.stderr.read()
+            off_before = emu.stats["commands"]["OFF"]
+            child.send_signal(signal.SIGINT)
+            rc = child.wait(30)
+            err = child.stderr.read()
+        finally:
+            if child.poll() is None:
+                child.kill()
+                child.wait(5)
+            child.stdout.close()
+            child.stderr.close()
+        assert rc == 130, err
+        assert "legjump rig: interrupted" in err and "Traceback" not in err
+        assert emu.stats["commands"]["OFF"] >= off_before + 3  # torque-off sent on the way out
+        assert emu.session is None  # and BYE: the rig is free
