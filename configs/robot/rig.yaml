@@ -16,6 +16,11 @@ boom:
   pitch_friction: 0.02      # N m
   yaw_stops_deg: [-40.0, 110.0]    # mechanical stops (terrain x in [-0.87, 2.4] m at the radius)
   pitch_stops_deg: [-30.0, 40.0]
+  mount: rigid              # the leg on the boom's end: rigid (the paper's: its plane tilts with
+                            # the pitch, so a planted foot must slide radially as the leg
+                            # extends), or roll (a passive hinge about the tangent keeps the plane
+                            # vertical; no encoder). docs/hardware.md, "The boom's cost"
+  roll_damping: 0.01        # N m s/rad of that hinge
 sensors:
   joint_encoder_bits: 14    # counts per turn of the hip and knee encoders (0.022 deg)
   boom_encoder_bits: 17     # counts per turn of the boom encoders (0.06 mm at the radius)

@@ -15,7 +15,11 @@ where the tilted leg has it (its terrain x and height). Foot-based checks of the
 * arc: the reported x differs from R·ψ by R·atan2(f_x, ρ) - f_x, ρ the foot's distance from
   the yaw axis (about f_x·(R/ρ - 1)); and the base moves R·cos φ·ψ̇ along its own circle while
   x changes at R·ψ̇;
-* in the leg's plane gravity is g·cos φ, and its out-of-plane part is carried by the boom.
+* in the leg's plane gravity is g·cos φ, and its out-of-plane part is carried by the boom;
+* with the foot on the ground the tilting plane cannot follow the leg's extension: the foot
+  must slide radially by about |f_z|·Δz/R (3 cm in a 13 cm push-off at R = 1.25 m), against
+  friction. ``boom.mount: roll`` (a passive roll hinge at the boom's end, no encoder) keeps
+  the plane vertical instead; then ``tilt=False`` and only the arc terms remain.
 
 ``docs/hardware.md`` gives their sizes over the rig's range (``residuals``).
 """
@@ -39,21 +43,26 @@ def boom_to_planar(
     d_pitch: float,
     dq_hip: float,
     dq_knee: float,
+    tilt: bool = True,
 ) -> tuple[float, float, float, float]:
-    """Planar base (x, z) (m) and its velocity (vx, vz) (m/s) from boom and joint encoders."""
+    """Planar base (x, z) (m) and its velocity (vx, vz) (m/s) from boom and joint encoders.
+
+    ``tilt``: the leg's plane tilts with the pitch (a rigid mount); False for a mount with a
+    passive roll hinge that keeps the plane vertical (``boom.mount: roll``)."""
     fx, fz, j11, j12, j21, j22 = foot_state_scalar(
         robot.links.thigh, robot.links.shank, q_hip, q_knee
     )
     dfx = j11 * dq_hip + j12 * dq_knee
     dfz = j21 * dq_hip + j22 * dq_knee
     s, c = math.sin(pitch), math.cos(pitch)
-    rho = radius * c - fz * s  # foot's horizontal component along r̂ (its distance: with f_x)
-    drho = -radius * s * d_pitch - dfz * s - fz * c * d_pitch
+    st, ct, dt = (s, c, d_pitch) if tilt else (0.0, 1.0, 0.0)  # the leg plane's tilt
+    rho = radius * c - fz * st  # foot's horizontal component along r̂ (its distance: with f_x)
+    drho = -radius * s * d_pitch - dfz * st - fz * ct * dt
     den = fx * fx + rho * rho
     x = radius * yaw + radius * math.atan2(fx, rho) - fx
     vx = radius * d_yaw + radius * (rho * dfx - fx * drho) / den - dfx
-    z = pivot_height + radius * s + fz * (c - 1.0)
-    vz = radius * c * d_pitch + dfz * (c - 1.0) - fz * s * d_pitch
+    z = pivot_height + radius * s + fz * (ct - 1.0)
+    vz = radius * c * d_pitch + dfz * (ct - 1.0) - fz * st * dt
     return x, z, vx, vz
 
 
@@ -65,9 +74,14 @@ def planar_to_boom(
     z: float,
     q_hip: float,
     q_knee: float,
+    tilt: bool = True,
 ) -> tuple[float, float]:
     """Boom (yaw, pitch) (rad) at which :func:`boom_to_planar` gives (x, z) for these joints."""
     fx, fz = foot_state_scalar(robot.links.thigh, robot.links.shank, q_hip, q_knee)[:2]
+    if not tilt:
+        pitch = math.asin(max(-1.0, min(1.0, (z - pivot_height) / radius)))
+        rho = radius * math.cos(pitch)
+        return (x + fx) / radius - math.atan2(fx, rho), pitch
     pitch = math.asin(max(-1.0, min(1.0, (z - pivot_height) / radius)))
     for _ in range(50):  # Newton on z(φ) = h0 + R sin φ + f_z (cos φ - 1), monotone here
         g = pivot_height + radius * math.sin(pitch) + fz * (math.cos(pitch) - 1.0) - z

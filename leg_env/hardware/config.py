@@ -7,7 +7,7 @@ import math
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 from leg_env.config import config_dir, from_dict, load_yaml, to_dict
 from leg_env.robot import RobotParams
@@ -36,8 +36,12 @@ class BoomConfig:
     pitch_friction: float
     yaw_stops_deg: tuple[float, float]
     pitch_stops_deg: tuple[float, float]
+    mount: Literal["rigid", "roll"] = "rigid"
+    roll_damping: float = 0.01
 
     def __post_init__(self) -> None:
+        if self.mount not in ("rigid", "roll"):
+            raise ValueError(f"boom.mount must be 'rigid' or 'roll', found {self.mount!r}")
         if self.radius <= 0:
             raise ValueError(f"boom.radius must be > 0 m, found {self.radius}")
         for f in ("tube_mass", "counterweight_mass", "counterweight_arm", "hub_mass",

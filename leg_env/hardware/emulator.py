@@ -459,6 +459,8 @@ class RigEmulator:
             flags |= p.RigFlag.LOCKSTEP
         if not self.boom:
             flags |= p.RigFlag.PLANAR
+        elif self.rig.boom.mount == "roll":
+            flags |= p.RigFlag.ROLL_MOUNT
         b = self.rig.boom
         msg = p.Welcome(hello.nonce, s.id, self.rig.firmware.rate_hz, int(flags), b.radius,
                         b.pivot_height)  # fmt: skip
@@ -607,11 +609,16 @@ def add_arguments(parser) -> None:
                              "motor_fault_at=0.5,kill_at=0.4 (times: s after a PLACE)")  # fmt: skip
     parser.add_argument("--seed", type=int, default=0, help="noise and fault draws")
     parser.add_argument("--rig", default=None, help="rig YAML (default configs/robot/rig.yaml)")
+    parser.add_argument("--mount", choices=["rigid", "roll"], default=None,
+                        help="the leg's mount on the boom (default: the rig YAML's)")  # fmt: skip
 
 
 def run(args) -> int:
+    rig = load_rig_config(args.rig)
+    if args.mount is not None:
+        rig = load_rig_config(rig, boom={"mount": args.mount})
     emulator = RigEmulator(
-        rig=load_rig_config(args.rig),
+        rig=rig,
         port=args.port,
         lockstep=args.lockstep,
         boom=not args.no_boom,
@@ -622,7 +629,7 @@ def run(args) -> int:
     )
     host, port = emulator.address
     mode = "lockstep" if args.lockstep else "real time"
-    model = "planar, no boom" if args.no_boom else "boom"
+    model = "planar, no boom" if args.no_boom else f"boom, {rig.boom.mount} mount"
     print(f"{READY} {host}:{port} ({mode}, {model}{', ideal' if args.ideal else ''})", flush=True)
     try:
         emulator.serve()

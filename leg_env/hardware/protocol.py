@@ -83,6 +83,7 @@ class RigFlag(enum.IntFlag):
     EMULATED = 1  # an emulator: TERRAIN and PLACE work
     LOCKSTEP = 2  # one physics tick per command (emulator only)
     PLANAR = 4  # no boom: the two base encoders are linear x, z (m), not angles (rad)
+    ROLL_MOUNT = 8  # the leg hangs on a passive roll hinge: its plane stays vertical
 
 
 class RefuseReason(enum.IntEnum):

@@ -698,6 +698,7 @@ class RigIO:
             x, z, vx, vz = boom_to_planar(
                 self.robot, self.boom_radius, self.pivot_height, m.boom_yaw, m.boom_pitch,
                 m.q_hip, m.q_knee, m.d_boom_yaw, m.d_boom_pitch, m.dq_hip, m.dq_knee,
+                not self.flags & p.RigFlag.ROLL_MOUNT,
             )  # fmt: skip
         return Sensors(m.q_hip, m.q_knee, m.dq_hip, m.dq_knee, x, z, vx, vz, bool(m.contact),
                        m.rig_time - self._t0)  # fmt: skip

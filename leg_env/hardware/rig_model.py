@@ -73,7 +73,19 @@ def build_rig_spec(
     tube.mass = max(b.tube_mass, 1e-6)
     tube.contype, tube.conaffinity = 0, 0
     tube.rgba = [0.1, 0.1, 0.1, 1.0]
-    add_leg(spec, robot, parent=boom, pos=(0.0, -b.radius, 0.0))
+    parent = boom
+    if b.mount == "roll":  # a passive hinge about the tangent at the boom's end
+        parent = boom.add_body()
+        parent.name = "roll_mount"
+        parent.pos = [0.0, -b.radius, 0.0]
+        j = parent.add_joint()
+        j.name = "boom_roll"
+        j.type = mujoco.mjtJoint.mjJNT_HINGE
+        j.axis = [-1, 0, 0]
+        j.damping = [b.roll_damping, 0.0, 0.0]
+        add_leg(spec, robot, parent=parent)
+    else:
+        add_leg(spec, robot, parent=boom, pos=(0.0, -b.radius, 0.0))
     return spec
 
 
@@ -99,17 +111,22 @@ class RigPhysics:
         self._qadr = [int(j.qposadr[0]) for j in joints]
         self._vadr = [int(j.dofadr[0]) for j in joints]
         self._touch = int(m.sensor("foot_touch").adr[0])
+        roll = boom and rig.boom.mount == "roll"
+        self._roll = int(m.joint("boom_roll").qposadr[0]) if roll else None
 
     def place(self, x: float, z: float, q_hip: float, q_knee: float) -> None:
         """The leg at rest at the planar pose (x, z, hip, knee); physics time 0."""
         mujoco.mj_resetData(self.model, self.data)
         if self.boom:
             b = self.rig.boom
-            a, c = planar_to_boom(self.robot, b.radius, b.pivot_height, x, z, q_hip, q_knee)
+            tilt = b.mount == "rigid"
+            a, c = planar_to_boom(self.robot, b.radius, b.pivot_height, x, z, q_hip, q_knee, tilt)
         else:
             a, c = x, z
         for adr, v in zip(self._qadr, (a, c, q_hip, q_knee)):
             self.data.qpos[adr] = v
+        if self._roll is not None:
+            self.data.qpos[self._roll] = -c  # the leg's plane vertical
         mujoco.mj_forward(self.model, self.data)
 
     def step(self, tau_hip: float, tau_knee: float) -> None:

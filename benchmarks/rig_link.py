@@ -1,0 +1,266 @@
+"""Rig link benchmark: loopback latency, real-time control rate, lockstep speed, and the planner
+policy through the emulated boom rig next to the plain simulation.
+
+Every emulator is a ``legjump rig emulate`` process on 127.0.0.1 (a free port), stopped at the
+end of its part. Prints tables and writes ``benchmarks/results/rig_link.json``.
+
+    python benchmarks/rig_link.py [--episodes N] [--seconds S] [--skip-policy]
+
+Parts:
+
+* **latency**: PING → PONG round trips (lockstep emulator: it answers at once; real-time: it
+  answers between ticks), and the rig-measured loop latency (reading sent → its command
+  arrived) while the controller stands the leg in real time;
+* **rate**: the controller's period in real time (1 kHz target), from the per-tick log of a
+  3 s stand: median, p99 of |period - 1 ms|, the aim being < 0.5 ms;
+* **speed**: jumps/s of random valid hops on ``flat``, ``MujocoIO`` against ``RigIO`` → a
+  lockstep emulator (no boom, ideal: the contract setting; and with the boom), one after the
+  other in this run;
+* **policy**: the planner policy (replan) on paper-1, paper-2 and the ``mixed`` suite, in the
+  plain simulation and through the lockstep emulator with the boom (noise on; the rigid mount
+  of ``rig.yaml`` and the roll mount), with the planner's mass as the robot's and as the rig's
+  effective mass (leg + boom I/R²).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import platform
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+import leg_env  # noqa: E402,F401
+from leg_env.env import LegJumpEnv  # noqa: E402
+from leg_env.hardware.emulator import spawn_emulator, stop_process  # noqa: E402
+from leg_env.hardware.log import load_log  # noqa: E402
+from leg_env.hardware.rig_io import RigIO  # noqa: E402
+
+OUT = Path(__file__).parent / "results" / "rig_link.json"
+
+
+def _stats_ms(values_s) -> dict:
+    a = np.asarray(values_s, float) * 1e3
+    return {"median_ms": float(np.median(a)), "p99_ms": float(np.percentile(a, 99)),
+            "max_ms": float(a.max()), "n": int(a.size)}  # fmt: skip
+
+
+def bench_ping(lockstep: bool, n: int) -> dict:
+    proc, addr = spawn_emulator(*(["--lockstep"] if lockstep else []), "--no-boom")
+    try:
+        with RigIO(addr) as io:
+            for i in range(50):  # warm up
+                io.ping(i + 1)
+            rtt = [io.ping(100 + i) for i in range(n)]
+    finally:
+        stop_process(proc)
+    return _stats_ms(rtt)
+
+
+def bench_real_time(seconds: float, tmp: Path) -> dict:
+    """Stand the leg for ``seconds`` in real time (the boom model), per-tick log."""
+    proc, addr = spawn_emulator()
+    try:
+        env = LegJumpEnv(terrain="flat", io=RigIO(addr, log_dir=tmp))
+        env.reset(seed=0)
+        c = env.config
+        env.controller.stand(env.io, env.foothold, c.stand_height, seconds)
+        info = env.io.step_info()
+        env.close()
+    finally:
+        stop_process(proc)
+    cols, _ = load_log(env.io.last_log)
+    wall = cols["wall"]
+    period = np.diff(wall)
+    jitter = np.abs(period - 1e-3)
+    return {
+        "ticks": int(len(wall)),
+        "rate_hz": float((len(wall) - 1) / (wall[-1] - wall[0])),
+        "period": _stats_ms(period),
+        "jitter_p99_ms": float(np.percentile(jitter, 99) * 1e3),
+        "jitter_median_ms": float(np.median(jitter) * 1e3),
+        "rig_latency_median_ms": info["link_latency_median_ms"],
+        "rig_latency_p99_ms": info["link_latency_p99_ms"],
+        "lost": info["link_lost"],
+        "skipped_readings": int(np.sum(np.diff(cols["seq"]) > 1)),
+    }
+
+
+def _random_hops(env: LegJumpEnv, seconds: float, seed: int) -> dict:
+    rng = np.random.default_rng(seed)
+    low, high = env.action_space.low, env.action_space.high
+    env.reset(seed=seed)
+    jumps, wall, t0 = 0, 0.0, time.perf_counter()
+    while wall < seconds:
+        a = (low + (high - low) * rng.random(10) * 0.35).astype(np.float32)
+        a[0:4] = rng.uniform(-0.15, 0.15, 4) * high[0:4]
+        a[8:10] = rng.uniform([-0.1, -0.3], [0.15, -0.22])
+        t = time.perf_counter()
+        _, _, terminated, truncated, _ = env.step(a)
+        wall += time.perf_counter() - t
+        jumps += 1
+        if terminated or truncated:
+            env.reset(seed=int(rng.integers(1 << 31)))
+    return {"jumps_per_s": jumps / wall, "jumps": jumps, "wall_s": time.perf_counter() - t0}
+
+
+def bench_speed(seconds: float) -> dict:
+    out = {"mujoco_io": _random_hops(LegJumpEnv(terrain="flat"), seconds, 0)}
+    for name, args in (("rig_lockstep_no_boom", ["--lockstep", "--no-boom", "--ideal"]),
+                       ("rig_lockstep_boom", ["--lockstep"])):  # fmt: skip
+        proc, addr = spawn_emulator(*args)
+        try:
+            env = LegJumpEnv(terrain="flat", io=RigIO(addr))
+            out[name] = _random_hops(env, seconds, 0)
+            env.close()
+        finally:
+            stop_process(proc)
+    return out
+
+
+def _policy_episode(env, terrain, mass, seed=0) -> dict:
+    from planners.policy import PlannerPolicy
+
+    policy = PlannerPolicy(env, effective_mass=mass)
+    obs, _ = env.reset(seed=seed, options={"terrain": terrain})
+    errors, jumps, info = [], 0, {}
+    while True:
+        action, _ = policy.predict(obs)
+        if policy.no_plan:
+            return {"terrain": terrain if isinstance(terrain, str) else terrain.name,
+                    "success": False, "failure": "no_plan", "jumps": 0, "landing_error": []}  # fmt: skip
+        planned = policy.planned_foothold
+        obs, _, terminated, truncated, info = env.step(action)
+        jumps += 1
+        if planned is not None and info["failure"] is None:
+            errors.append(math.dist(planned, info["foothold"]))
+        if terminated or truncated:
+            break
+    return {"terrain": env.terrain.name, "success": bool(info["is_success"]),
+            "failure": info["failure"] or (None if info["is_success"] else "out_of_jumps"),
+            "jumps": jumps, "landing_error": errors}  # fmt: skip
+
+
+def bench_policy(n_mixed: int | None) -> dict:
+    from agents.suites import load_suite
+
+    suite = load_suite("mixed")
+    n = suite.n_terrains if n_mixed is None else min(n_mixed, suite.n_terrains)
+    cases = [("paper-1", "paper-1"), ("paper-2", "paper-2")]
+    cases += [(f"mixed-{i:03d}", suite.terrain(i)) for i in range(n)]
+    setups = {
+        "sim": None,
+        "boom": (["--lockstep"], None),
+        "boom_effective_mass": (["--lockstep"], "backend"),
+        "boom_roll_mount": (["--lockstep", "--mount", "roll"], None),
+        "boom_roll_mount_effective_mass": (["--lockstep", "--mount", "roll"], "backend"),
+    }
+    out: dict = {"mixed_episodes": n}
+    for name, setup in setups.items():
+        t0 = time.perf_counter()
+        proc = None
+        if setup is None:
+            env, mass = LegJumpEnv(), None
+        else:
+            proc, addr = spawn_emulator(*setup[0])
+            env, mass = LegJumpEnv(io=RigIO(addr)), setup[1]
+        rows = []
+        try:
+            for label, terrain in cases:
+                rows.append(_policy_episode(env, terrain, mass))
+                r = rows[-1]
+                print(f"  {name:>20} {label:>10}: {'ok' if r['success'] else r['failure']}",
+                      flush=True)  # fmt: skip
+        finally:
+            env.close()
+            if proc is not None:
+                stop_process(proc)
+        mixed = rows[2:]
+        errs = [e for r in rows for e in r["landing_error"]]
+        out[name] = {
+            "paper-1": rows[0]["success"],
+            "paper-2": rows[1]["success"],
+            "mixed_success": sum(r["success"] for r in mixed),
+            "mixed_rate": sum(r["success"] for r in mixed) / max(1, len(mixed)),
+            "failures": dict(sorted(_count(r["failure"] for r in rows if not r["success"]).items())),
+            "landing_error_median_m": float(np.median(errs)) if errs else math.nan,
+            "wall_s": time.perf_counter() - t0,
+            "episodes": rows,
+        }
+    return out
+
+
+def _count(items) -> dict:
+    d: dict = {}
+    for i in items:
+        d[i] = d.get(i, 0) + 1
+    return d
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--episodes", type=int, default=None, help="mixed terrains (default all)")
+    parser.add_argument("--seconds", type=float, default=5.0, help="per speed measurement")
+    parser.add_argument("--pings", type=int, default=2000)
+    parser.add_argument("--skip-policy", action="store_true")
+    parser.add_argument("--tmp", default="/tmp/legjump-rig-bench")
+    args = parser.parse_args()
+    tmp = Path(args.tmp)
+    result: dict = {"python": platform.python_version(), "machine": platform.machine(),
+                    "cpus": os.cpu_count()}  # fmt: skip
+    print("latency ...", flush=True)
+    result["ping_lockstep"] = bench_ping(True, args.pings)
+    result["ping_real_time"] = bench_ping(False, args.pings)
+    print("real-time rate ...", flush=True)
+    result["real_time"] = bench_real_time(3.0, tmp)
+    print("speed ...", flush=True)
+    result["speed"] = bench_speed(args.seconds)
+    if not args.skip_policy:
+        print("policy ...", flush=True)
+        result["policy"] = bench_policy(args.episodes)
+    OUT.parent.mkdir(parents=True, exist_ok=True)
+    OUT.write_text(json.dumps(result, indent=2))
+    print_tables(result)
+    print(f"-> {OUT}")
+
+
+def print_tables(r: dict) -> None:
+    pl, pr, rt, sp = r["ping_lockstep"], r["ping_real_time"], r["real_time"], r["speed"]
+    print("\n| link (loopback, 127.0.0.1) | median | p99 |")
+    print("| --- | --- | --- |")
+    print(f"| PING round trip, lockstep emulator | {pl['median_ms']:.3f} ms | {pl['p99_ms']:.3f} ms |")
+    print(f"| PING round trip, real-time emulator | {pr['median_ms']:.3f} ms | {pr['p99_ms']:.3f} ms |")
+    print(f"| reading → command at the rig (real time) | {rt['rig_latency_median_ms']:.3f} ms | "
+          f"{rt['rig_latency_p99_ms']:.3f} ms |")  # fmt: skip
+    print(f"| control period (real time, target 1 ms) | {rt['period']['median_ms']:.3f} ms | "
+          f"{rt['period']['p99_ms']:.3f} ms |")  # fmt: skip
+    print(f"| period jitter, abs(period - 1 ms) (aim p99 < 0.5 ms) | {rt['jitter_median_ms']:.3f} ms | "
+          f"{rt['jitter_p99_ms']:.3f} ms |")  # fmt: skip
+    print(f"\nreal-time rate achieved: {rt['rate_hz']:.1f} Hz over {rt['ticks']} ticks, "
+          f"{rt['skipped_readings']} ticks that skipped a reading, {rt['lost']} lost")  # fmt: skip
+    print("\n| backend (random hops on flat) | jumps/s |")
+    print("| --- | --- |")
+    for k, v in sp.items():
+        print(f"| {k} | {v['jumps_per_s']:.1f} |")
+    if "policy" in r:
+        p = r["policy"]
+        print(f"\n| planner policy (replan) | paper-1 | paper-2 | mixed ({p['mixed_episodes']}) | "
+              "landing error median | failures |")  # fmt: skip
+        print("| --- | --- | --- | --- | --- | --- |")
+        for k in ("sim", "boom", "boom_effective_mass", "boom_roll_mount",
+                  "boom_roll_mount_effective_mass"):  # fmt: skip
+            v = p[k]
+            print(f"| {k} | {'ok' if v['paper-1'] else 'fail'} | {'ok' if v['paper-2'] else 'fail'} "
+                  f"| {v['mixed_success']}/{p['mixed_episodes']} | "
+                  f"{1e3 * v['landing_error_median_m']:.1f} mm | {v['failures'] or '-'} |")  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
