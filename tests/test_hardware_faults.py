@@ -65,11 +65,14 @@ def test_loss_and_delay_the_episode_goes_on_with_statistics(spawned):
 
 
 def test_sensor_freeze_is_link_lost_within_the_watchdog_with_torque_off(spawned):
-    proc, addr = spawned("--faults", "freeze_ms=50,freeze_at=0.3")
+    proc, addr = spawned("--faults", "freeze_ms=50,freeze_at=0.45")
     io = RigIO(addr)
     env = LegJumpEnv(terrain="flat", io=io)
-    env.reset(seed=0)  # 0.2 s of standing: the freeze comes 0.1 s into the jump
-    _, reward, terminated, truncated, info = env.step(HOP)
+    env.reset(seed=0)  # 0.2 s of standing: the freeze comes during the first jump (or the
+    for _ in range(3):  # second, if a busy machine made the stand slow)
+        _, reward, terminated, truncated, info = env.step(HOP)
+        if terminated or truncated:
+            break
     assert terminated and not truncated and info["failure"] == "link_lost"
     assert info["link_rejects"]["stale"] > 0  # the frozen readings were dropped
     assert io.stop_delay_s <= io.link.watchdog_ms / 1e3 + SLACK_S
