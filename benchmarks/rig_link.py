@@ -37,19 +37,23 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-import leg_env  # noqa: E402,F401
-from leg_env.env import LegJumpEnv  # noqa: E402
-from leg_env.hardware.emulator import spawn_emulator, stop_process  # noqa: E402
-from leg_env.hardware.log import load_log  # noqa: E402
-from leg_env.hardware.rig_io import RigIO  # noqa: E402
+import leg_env  # noqa: F401
+from leg_env.env import LegJumpEnv
+from leg_env.hardware.emulator import spawn_emulator, stop_process
+from leg_env.hardware.log import load_log
+from leg_env.hardware.rig_io import RigIO
 
 OUT = Path(__file__).parent / "results" / "rig_link.json"
 
 
 def _stats_ms(values_s) -> dict:
     a = np.asarray(values_s, float) * 1e3
-    return {"median_ms": float(np.median(a)), "p99_ms": float(np.percentile(a, 99)),
-            "max_ms": float(a.max()), "n": int(a.size)}  # fmt: skip
+    return {
+        "median_ms": float(np.median(a)),
+        "p99_ms": float(np.percentile(a, 99)),
+        "max_ms": float(a.max()),
+        "n": int(a.size),
+    }
 
 
 def bench_ping(lockstep: bool, n: int) -> dict:
@@ -81,7 +85,7 @@ def bench_real_time(seconds: float, tmp: Path) -> dict:
     period = np.diff(wall)
     jitter = np.abs(period - 1e-3)
     return {
-        "ticks": int(len(wall)),
+        "ticks": len(wall),
         "rate_hz": float((len(wall) - 1) / (wall[-1] - wall[0])),
         "period": _stats_ms(period),
         "jitter_p99_ms": float(np.percentile(jitter, 99) * 1e3),
@@ -113,8 +117,10 @@ def _random_hops(env: LegJumpEnv, seconds: float, seed: int) -> dict:
 
 def bench_speed(seconds: float) -> dict:
     out = {"mujoco_io": _random_hops(LegJumpEnv(terrain="flat"), seconds, 0)}
-    for name, args in (("rig_lockstep_no_boom", ["--lockstep", "--no-boom", "--ideal"]),
-                       ("rig_lockstep_boom", ["--lockstep"])):  # fmt: skip
+    for name, args in (
+        ("rig_lockstep_no_boom", ["--lockstep", "--no-boom", "--ideal"]),
+        ("rig_lockstep_boom", ["--lockstep"]),
+    ):
         proc, addr = spawn_emulator(*args)
         try:
             env = LegJumpEnv(terrain="flat", io=RigIO(addr))
@@ -134,8 +140,13 @@ def _policy_episode(env, terrain, mass, seed=0) -> dict:
     while True:
         action, _ = policy.predict(obs)
         if policy.no_plan:
-            return {"terrain": terrain if isinstance(terrain, str) else terrain.name,
-                    "success": False, "failure": "no_plan", "jumps": 0, "landing_error": []}  # fmt: skip
+            return {
+                "terrain": terrain if isinstance(terrain, str) else terrain.name,
+                "success": False,
+                "failure": "no_plan",
+                "jumps": 0,
+                "landing_error": [],
+            }
         planned = policy.planned_foothold
         obs, _, terminated, truncated, info = env.step(action)
         jumps += 1
@@ -143,9 +154,13 @@ def _policy_episode(env, terrain, mass, seed=0) -> dict:
             errors.append(math.dist(planned, info["foothold"]))
         if terminated or truncated:
             break
-    return {"terrain": env.terrain.name, "success": bool(info["is_success"]),
-            "failure": info["failure"] or (None if info["is_success"] else "out_of_jumps"),
-            "jumps": jumps, "landing_error": errors}  # fmt: skip
+    return {
+        "terrain": env.terrain.name,
+        "success": bool(info["is_success"]),
+        "failure": info["failure"] or (None if info["is_success"] else "out_of_jumps"),
+        "jumps": jumps,
+        "landing_error": errors,
+    }
 
 
 def bench_policy(n_mixed: int | None) -> dict:
@@ -176,8 +191,10 @@ def bench_policy(n_mixed: int | None) -> dict:
             for label, terrain in cases:
                 rows.append(_policy_episode(env, terrain, mass))
                 r = rows[-1]
-                print(f"  {name:>20} {label:>10}: {'ok' if r['success'] else r['failure']}",
-                      flush=True)  # fmt: skip
+                print(
+                    f"  {name:>20} {label:>10}: {'ok' if r['success'] else r['failure']}",
+                    flush=True,
+                )
         finally:
             env.close()
             if proc is not None:
@@ -189,7 +206,9 @@ def bench_policy(n_mixed: int | None) -> dict:
             "paper-2": rows[1]["success"],
             "mixed_success": sum(r["success"] for r in mixed),
             "mixed_rate": sum(r["success"] for r in mixed) / max(1, len(mixed)),
-            "failures": dict(sorted(_count(r["failure"] for r in rows if not r["success"]).items())),
+            "failures": dict(
+                sorted(_count(r["failure"] for r in rows if not r["success"]).items())
+            ),
             "landing_error_median_m": float(np.median(errs)) if errs else math.nan,
             "wall_s": time.perf_counter() - t0,
             "episodes": rows,
@@ -213,8 +232,11 @@ def main() -> None:
     parser.add_argument("--tmp", default="/tmp/legjump-rig-bench")
     args = parser.parse_args()
     tmp = Path(args.tmp)
-    result: dict = {"python": platform.python_version(), "machine": platform.machine(),
-                    "cpus": os.cpu_count()}  # fmt: skip
+    result: dict = {
+        "python": platform.python_version(),
+        "machine": platform.machine(),
+        "cpus": os.cpu_count(),
+    }
     print("latency ...", flush=True)
     result["ping_lockstep"] = bench_ping(True, args.pings)
     result["ping_real_time"] = bench_ping(False, args.pings)
@@ -235,31 +257,54 @@ def print_tables(r: dict) -> None:
     pl, pr, rt, sp = r["ping_lockstep"], r["ping_real_time"], r["real_time"], r["speed"]
     print("\n| link (loopback, 127.0.0.1) | median | p99 |")
     print("| --- | --- | --- |")
-    print(f"| PING round trip, lockstep emulator | {pl['median_ms']:.3f} ms | {pl['p99_ms']:.3f} ms |")
-    print(f"| PING round trip, real-time emulator | {pr['median_ms']:.3f} ms | {pr['p99_ms']:.3f} ms |")
-    print(f"| reading → command at the rig (real time) | {rt['rig_latency_median_ms']:.3f} ms | "
-          f"{rt['rig_latency_p99_ms']:.3f} ms |")  # fmt: skip
-    print(f"| control period (real time, target 1 ms) | {rt['period']['median_ms']:.3f} ms | "
-          f"{rt['period']['p99_ms']:.3f} ms |")  # fmt: skip
-    print(f"| period jitter, abs(period - 1 ms) (aim p99 < 0.5 ms) | {rt['jitter_median_ms']:.3f} ms | "
-          f"{rt['jitter_p99_ms']:.3f} ms |")  # fmt: skip
-    print(f"\nreal-time rate achieved: {rt['rate_hz']:.1f} Hz over {rt['ticks']} ticks, "
-          f"{rt['skipped_readings']} ticks that skipped a reading, {rt['lost']} lost")  # fmt: skip
+    print(
+        f"| PING round trip, lockstep emulator | {pl['median_ms']:.3f} ms | {pl['p99_ms']:.3f} ms |"
+    )
+    print(
+        f"| PING round trip, real-time emulator | {pr['median_ms']:.3f} ms | "
+        f"{pr['p99_ms']:.3f} ms |"
+    )
+    print(
+        f"| reading → command at the rig (real time) | {rt['rig_latency_median_ms']:.3f} ms | "
+        f"{rt['rig_latency_p99_ms']:.3f} ms |"
+    )
+    print(
+        f"| control period (real time, target 1 ms) | {rt['period']['median_ms']:.3f} ms | "
+        f"{rt['period']['p99_ms']:.3f} ms |"
+    )
+    print(
+        f"| period jitter, abs(period - 1 ms) (aim p99 < 0.5 ms) | "
+        f"{rt['jitter_median_ms']:.3f} ms | "
+        f"{rt['jitter_p99_ms']:.3f} ms |"
+    )
+    print(
+        f"\nreal-time rate achieved: {rt['rate_hz']:.1f} Hz over {rt['ticks']} ticks, "
+        f"{rt['skipped_readings']} ticks that skipped a reading, {rt['lost']} lost"
+    )
     print("\n| backend (random hops on flat) | jumps/s |")
     print("| --- | --- |")
     for k, v in sp.items():
         print(f"| {k} | {v['jumps_per_s']:.1f} |")
     if "policy" in r:
         p = r["policy"]
-        print(f"\n| planner policy (replan) | paper-1 | paper-2 | mixed ({p['mixed_episodes']}) | "
-              "landing error median | failures |")  # fmt: skip
+        print(
+            f"\n| planner policy (replan) | paper-1 | paper-2 | mixed ({p['mixed_episodes']}) | "
+            "landing error median | failures |"
+        )
         print("| --- | --- | --- | --- | --- | --- |")
-        for k in ("sim", "boom", "boom_effective_mass", "boom_roll_mount",
-                  "boom_roll_mount_effective_mass"):  # fmt: skip
+        for k in (
+            "sim",
+            "boom",
+            "boom_effective_mass",
+            "boom_roll_mount",
+            "boom_roll_mount_effective_mass",
+        ):
             v = p[k]
-            print(f"| {k} | {'ok' if v['paper-1'] else 'fail'} | {'ok' if v['paper-2'] else 'fail'} "
-                  f"| {v['mixed_success']}/{p['mixed_episodes']} | "
-                  f"{1e3 * v['landing_error_median_m']:.1f} mm | {v['failures'] or '-'} |")  # fmt: skip
+            print(
+                f"| {k} | {'ok' if v['paper-1'] else 'fail'} | {'ok' if v['paper-2'] else 'fail'} "
+                f"| {v['mixed_success']}/{p['mixed_episodes']} | "
+                f"{1e3 * v['landing_error_median_m']:.1f} mm | {v['failures'] or '-'} |"
+            )
 
 
 if __name__ == "__main__":

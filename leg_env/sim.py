@@ -82,7 +82,9 @@ class Arc:
         return (r * math.sin(a), -r * math.cos(a), z)
 
 
-def add_terrain(spec: mujoco.MjSpec, terrain: Terrain, lower: float, arc: Arc | None = None) -> None:
+def add_terrain(
+    spec: mujoco.MjSpec, terrain: Terrain, lower: float, arc: Arc | None = None
+) -> None:
     """Terrain prisms (straight, or along ``arc``) and the pit floor (see the module docstring)."""
     world = spec.worldbody
     sky = spec.add_texture()

@@ -45,7 +45,7 @@ def spawned():
 
 @pytest.mark.slow
 def test_loss_and_delay_the_episode_goes_on_with_statistics(spawned):
-    proc, addr = spawned("--faults", "loss=0.05,delay_ms=3", "--seed", "3")
+    _, addr = spawned("--faults", "loss=0.05,delay_ms=3", "--seed", "3")
     # a 40 ms watchdog: on a shared 2-core CI machine a process can be off the CPU for 20 ms
     rig = load_rig_config(None, link={"watchdog_ms": 40.0})
     env = LegJumpEnv(terrain="flat", io=RigIO(addr, rig=rig))
@@ -70,7 +70,7 @@ def test_sensor_freeze_is_link_lost_within_the_watchdog_with_torque_off(spawned)
     env = LegJumpEnv(terrain="flat", io=io)
     env.reset(seed=0)  # 0.2 s of standing: the freeze comes during the first jump (or the
     for _ in range(3):  # second, if a busy machine made the stand slow)
-        _, reward, terminated, truncated, info = env.step(HOP)
+        _, _, terminated, truncated, info = env.step(HOP)
         if terminated or truncated:
             break
     assert terminated and not truncated and info["failure"] == "link_lost"
@@ -127,11 +127,30 @@ def test_second_controller_refused_while_an_episode_runs():
 def test_ctrl_c_during_a_hardware_episode_turns_torques_off_and_exits_cleanly(tmp_path):
     with RigEmulator(lockstep=True, boom=False, ideal=True) as emu:
         host, port = emu.address
-        cmd = [sys.executable, "-m", "agents.cli", "rig", "run", "--address", f"{host}:{port}",
-               "--terrain", "flat", "--policy", "random", "--episodes", "100000",
-               "--log-dir", str(tmp_path)]  # fmt: skip
-        child = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                                 env={**os.environ, "PYTHONUNBUFFERED": "1"})  # fmt: skip
+        cmd = [
+            sys.executable,
+            "-m",
+            "agents.cli",
+            "rig",
+            "run",
+            "--address",
+            f"{host}:{port}",
+            "--terrain",
+            "flat",
+            "--policy",
+            "random",
+            "--episodes",
+            "100000",
+            "--log-dir",
+            str(tmp_path),
+        ]
+        child = subprocess.Popen(
+            cmd,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            env={**os.environ, "PYTHONUNBUFFERED": "1"},
+        )
         try:
             deadline = time.monotonic() + 60
             line = ""
@@ -150,6 +169,9 @@ def test_ctrl_c_during_a_hardware_episode_turns_torques_off_and_exits_cleanly(tm
                 child.wait(5)
             child.stdout.close()
             child.stderr.close()
+        deadline = time.monotonic() + 2.0  # the emulator thread takes the last packets
+        while emu.session is not None and time.monotonic() < deadline:
+            time.sleep(0.005)
         assert rc == 130, err
         assert "legjump rig: interrupted" in err and "Traceback" not in err
         assert emu.stats["commands"]["OFF"] >= off_before + 3  # torque-off sent on the way out

@@ -17,13 +17,20 @@ SAMPLES = {
     p.MsgType.WELCOME: p.Welcome(7, 0xDEADBEEF, 1000, 3, 1.25, 0.35),
     p.MsgType.REFUSE: p.Refuse(7, 1, p.text("busy").ljust(p.TEXT_BYTES, b"\0")),
     p.MsgType.BYE: p.Bye(),
-    p.MsgType.SENSOR: p.SensorMsg(1.5, 9, 8, 250, 0.1, -0.2, 0.3, 1.7, 0.01, 0.02, -1.0, 2.0,
-                                  3.5, -4.5, 1, 4, 2, 0),  # fmt: skip
+    p.MsgType.SENSOR: p.SensorMsg(
+        1.5, 9, 8, 250, 0.1, -0.2, 0.3, 1.7, 0.01, 0.02, -1.0, 2.0, 3.5, -4.5, 1, 4, 2, 0
+    ),
     p.MsgType.COMMAND: p.CommandMsg(2, 9.5, -3.25, 41),
     p.MsgType.PING: p.Ping(3, 12.5),
     p.MsgType.PONG: p.Pong(3, 12.5),
-    p.MsgType.TERRAIN: p.TerrainMsg(b"paper-2".ljust(p.NAME_BYTES, b"\0"), 2, 1.1, 1.5, 0.0,
-                                    tuple(float(i) for i in range(4 * p.MAX_SEGMENTS))),  # fmt: skip
+    p.MsgType.TERRAIN: p.TerrainMsg(
+        b"paper-2".ljust(p.NAME_BYTES, b"\0"),
+        2,
+        1.1,
+        1.5,
+        0.0,
+        tuple(float(i) for i in range(4 * p.MAX_SEGMENTS)),
+    ),
     p.MsgType.PLACE: p.Place(0.0, 0.25, -0.9, 1.8),
     p.MsgType.ACK: p.Ack(16, 0, 12),
 }
@@ -49,8 +56,9 @@ def test_sensor_layout_is_little_endian_and_fixed():
 
 
 def _framed(msg_type, payload: bytes, version=p.VERSION, length=None) -> bytes:
-    head = p.HEADER.pack(p.MAGIC, version, msg_type, len(payload) if length is None else length,
-                         1, 1)  # fmt: skip
+    head = p.HEADER.pack(
+        p.MAGIC, version, msg_type, len(payload) if length is None else length, 1, 1
+    )
     return head + payload + p.CRC.pack(zlib.crc32(head + payload))
 
 
@@ -162,8 +170,15 @@ def test_every_rule_is_counted_at_the_rig_and_not_acted_on(emulator):
         io._sock.sendto(p.encode(p.MsgType.COMMAND, sid, seq, stale), addr)
         drops = emulator.stats["drops"]
         assert _wait(lambda: drops[p.Drop.STALE] == 1)
-        for rule in (p.Drop.CRC, p.Drop.VERSION, p.Drop.SESSION, p.Drop.MALFORMED,
-                     p.Drop.FOREIGN, p.Drop.DUPLICATE, p.Drop.OUT_OF_ORDER):  # fmt: skip
+        for rule in (
+            p.Drop.CRC,
+            p.Drop.VERSION,
+            p.Drop.SESSION,
+            p.Drop.MALFORMED,
+            p.Drop.FOREIGN,
+            p.Drop.DUPLICATE,
+            p.Drop.OUT_OF_ORDER,
+        ):
             assert drops[rule] == 1, rule
         # not acted on: one TORQUE command and 60 OFF ones were the only ones applied
         assert emulator.stats["commands"]["TORQUE"] == cmds0["TORQUE"] + 1
@@ -195,9 +210,16 @@ def test_every_rule_is_counted_at_the_controller_and_not_acted_on(emulator):
         time.sleep(0.05)
         io._drain()
         assert io.drops.as_dict() | {"unexpected": 0} == {
-            "malformed": 1, "crc": 1, "version": 1, "session": 1, "stale": 1, "duplicate": 1,
-            "out_of_order": 1, "foreign": 1, "unexpected": 0,
-        }  # fmt: skip
+            "malformed": 1,
+            "crc": 1,
+            "version": 1,
+            "session": 1,
+            "stale": 1,
+            "duplicate": 1,
+            "out_of_order": 1,
+            "foreign": 1,
+            "unexpected": 0,
+        }
         assert io.sense() == s0  # none of them was taken as a reading
         rogue.close()
 
@@ -225,8 +247,11 @@ def test_fuzz_both_ends_keep_working(emulator):
 
 def test_second_client_refused_with_a_reason(emulator):
     with RigIO(emulator.address):
-        with pytest.raises(ConnectionError, match=r"refused the session: busy: controller "
-                                                  r"127\.0\.0\.1:\d+ holds session"):  # fmt: skip
+        with pytest.raises(
+            ConnectionError,
+            match=r"refused the session: busy: controller "
+            r"127\.0\.0\.1:\d+ holds session",
+        ):
             RigIO(emulator.address)
     # the first one said BYE: the rig is free again
     with RigIO(emulator.address) as again:

@@ -1,6 +1,7 @@
 """RigIO's safety rules: the pure function alone, then live against the emulator."""
 
 import math
+import time
 
 import numpy as np
 import pytest
@@ -22,8 +23,18 @@ OK = dict(q_hip=D(-50), q_knee=D(100), dq_hip=1.0, dq_knee=-2.0, yaw=0.0, pitch=
 
 def cmd(th, tk, **kw):
     a = {**OK, **kw}
-    return sanitise_command(th, tk, a["q_hip"], a["q_knee"], a["dq_hip"], a["dq_knee"], a["yaw"],
-                            a["pitch"], a["faults"], LIMITS)  # fmt: skip
+    return sanitise_command(
+        th,
+        tk,
+        a["q_hip"],
+        a["q_knee"],
+        a["dq_hip"],
+        a["dq_knee"],
+        a["yaw"],
+        a["pitch"],
+        a["faults"],
+        LIMITS,
+    )
 
 
 def test_within_limits_passes_unchanged():
@@ -32,7 +43,13 @@ def test_within_limits_passes_unchanged():
 
 def test_torque_clamped_and_reported():
     c = cmd(12.0, -30.0)
-    assert (c.mode, c.tau_hip, c.tau_knee, c.clamped, c.stop) == (Mode.TORQUE, 10.0, -10.0, True, None)
+    assert (c.mode, c.tau_hip, c.tau_knee, c.clamped, c.stop) == (
+        Mode.TORQUE,
+        10.0,
+        -10.0,
+        True,
+        None,
+    )
 
 
 def test_soft_limit_brings_damping():
@@ -94,14 +111,18 @@ def test_approaching_a_joint_limit_damps_then_turns_off(emulator):
     qpos = standing_qpos(robot, flat, 0.25)
     hip = math.degrees(qpos[2])  # about -51 deg standing
     rig = load_rig_config(
-        None, safety={"joint_soft_deg": {"hip": [hip - 4, 135.0]},
-                      "joint_hard_deg": {"hip": [hip - 8, 145.0]}},
-    )  # fmt: skip
+        None,
+        safety={
+            "joint_soft_deg": {"hip": [hip - 4, 135.0]},
+            "joint_hard_deg": {"hip": [hip - 8, 145.0]},
+        },
+    )
     with RigIO(emulator.address, robot, rig) as io:
         io.set_terrain(flat)
         io.reset(qpos)
+        off0 = emulator.stats["commands"]["OFF"]
         modes = []
-        with pytest.raises(BackendStop, match="hip at .* beyond its hard limits") as stop:
+        with pytest.raises(BackendStop, match=r"hip at .* beyond its hard limits") as stop:
             for _ in range(2000):  # swing the thigh back until the backend stops it
                 io.actuate(-4.0, 0.0)
                 modes.append(io._next_cmd[0] if io._next_cmd else None)
@@ -110,7 +131,10 @@ def test_approaching_a_joint_limit_damps_then_turns_off(emulator):
         first_damping = modes.index(Mode.DAMPING)
         assert all(m is Mode.TORQUE for m in modes[:first_damping])
         assert all(m is Mode.DAMPING for m in modes[first_damping:-1])
-        assert emulator.stats["commands"]["OFF"] >= io.link.torque_off_repeats
+        deadline = time.monotonic() + 2.0  # the emulator thread takes the OFFs in its time
+        while emulator.stats["commands"]["OFF"] < off0 + 3 and time.monotonic() < deadline:
+            time.sleep(0.005)
+        assert emulator.stats["commands"]["OFF"] >= off0 + io.link.torque_off_repeats
         assert emulator.mode is Mode.OFF
         assert io.step_info()["link_damping_ticks"] >= 1
         assert np.isfinite(io.sense().q_hip)

@@ -21,12 +21,16 @@ def run(args: argparse.Namespace) -> int:
     t = cols["t"]
     lat = cols["latency_ms"][np.isfinite(cols["latency_ms"])]
     terrain = (meta.get("terrain") or {}).get("name", "?")
-    print(f"{args.file}: {len(t)} ticks, {t[-1] if len(t) else 0:.3f} s on {terrain}, "
-          f"outcome {meta.get('outcome') or '?'}")  # fmt: skip
+    print(
+        f"{args.file}: {len(t)} ticks, {t[-1] if len(t) else 0:.3f} s on {terrain}, "
+        f"outcome {meta.get('outcome') or '?'}"
+    )
     if len(t):
-        print(f"lost {int(cols['lost'][-1])}, rejected {int(cols['rejected'][-1])}, clamped ticks "
-              f"{int(np.nansum(cols['clamped']))}, latency median "
-              f"{np.median(lat) if len(lat) else float('nan'):.3f} ms")  # fmt: skip
+        print(
+            f"lost {int(cols['lost'][-1])}, rejected {int(cols['rejected'][-1])}, clamped ticks "
+            f"{int(np.nansum(cols['clamped']))}, latency median "
+            f"{np.median(lat) if len(lat) else float('nan'):.3f} ms"
+        )
     if args.png:
         print(f"plot -> {plot_log(args.file, args.png)}")
     return 0

@@ -26,14 +26,22 @@ def register(sub: argparse._SubParsersAction) -> None:
     r = rig_sub.add_parser("run", help="run a policy on a rig through LegJumpHardware-v0")
     r.add_argument("--address", default=None, help="the rig, HOST:PORT (default from rig.yaml)")
     r.add_argument("--terrain", required=True, help="terrain YAML path or bundled name")
-    r.add_argument("--policy", default="planner",
-                   help="planner | planner:open_loop | random | ALGO:PATH.zip")  # fmt: skip
+    r.add_argument(
+        "--policy", default="planner", help="planner | planner:open_loop | random | ALGO:PATH.zip"
+    )
     r.add_argument("--episodes", type=int, default=1)
-    r.add_argument("--operator", default="auto", choices=["auto", "prompt", "emulator"],
-                   help="who places the leg at a reset (auto: the emulator, else a prompt)")  # fmt: skip
-    r.add_argument("--effective-mass", default=None,
-                   help="planner only: the mass it lumps at the base, kg or 'backend' (the leg "
-                        "plus the boom's I/R^2)")  # fmt: skip
+    r.add_argument(
+        "--operator",
+        default="auto",
+        choices=["auto", "prompt", "emulator"],
+        help="who places the leg at a reset (auto: the emulator, else a prompt)",
+    )
+    r.add_argument(
+        "--effective-mass",
+        default=None,
+        help="planner only: the mass it lumps at the base, kg or 'backend' (the leg "
+        "plus the boom's I/R^2)",
+    )
     r.add_argument("--log-dir", default="rig-logs", help="per-tick logs (.npz) go here")
     r.add_argument("--png", default=None, help="plot the last episode's log to this PNG")
     r.add_argument("--seed", type=int, default=0)
@@ -47,8 +55,13 @@ def run(args: argparse.Namespace) -> int:
     from agents.policies import make_policy
     from leg_env.hardware.log import plot_log
 
-    env = gym.make("LegJumpHardware-v0", terrain=args.terrain, address=args.address,
-                   operator=args.operator, log_dir=args.log_dir)  # fmt: skip
+    env = gym.make(
+        "LegJumpHardware-v0",
+        terrain=args.terrain,
+        address=args.address,
+        operator=args.operator,
+        log_dir=args.log_dir,
+    )
     successes = 0
     try:
         options = {}

@@ -44,8 +44,16 @@ class BoomConfig:
             raise ValueError(f"boom.mount must be 'rigid' or 'roll', found {self.mount!r}")
         if self.radius <= 0:
             raise ValueError(f"boom.radius must be > 0 m, found {self.radius}")
-        for f in ("tube_mass", "counterweight_mass", "counterweight_arm", "hub_mass",
-                  "yaw_damping", "pitch_damping", "yaw_friction", "pitch_friction"):  # fmt: skip
+        for f in (
+            "tube_mass",
+            "counterweight_mass",
+            "counterweight_arm",
+            "hub_mass",
+            "yaw_damping",
+            "pitch_damping",
+            "yaw_friction",
+            "pitch_friction",
+        ):
             if getattr(self, f) < 0:
                 raise ValueError(f"boom.{f} must be >= 0, found {getattr(self, f)}")
         _range("boom.yaw_stops_deg", self.yaw_stops_deg)
@@ -54,7 +62,10 @@ class BoomConfig:
     @property
     def yaw_inertia(self) -> float:
         """kg m² about the yaw axis (tube as a rod from the pivot, point counterweight)."""
-        return self.tube_mass * self.radius**2 / 3 + self.counterweight_mass * self.counterweight_arm**2
+        return (
+            self.tube_mass * self.radius**2 / 3
+            + self.counterweight_mass * self.counterweight_arm**2
+        )
 
     @property
     def added_mass(self) -> float:
@@ -139,8 +150,13 @@ class LinkConfig:
     def __post_init__(self) -> None:
         if not 0 <= self.port < 65536:
             raise ValueError(f"link.port must be in [0, 65535], found {self.port}")
-        for f in ("watchdog_ms", "lockstep_watchdog_ms", "handshake_timeout_ms", "ack_timeout_ms",
-                  "idle_after_ms"):  # fmt: skip
+        for f in (
+            "watchdog_ms",
+            "lockstep_watchdog_ms",
+            "handshake_timeout_ms",
+            "ack_timeout_ms",
+            "idle_after_ms",
+        ):
             if getattr(self, f) <= 0:
                 raise ValueError(f"link.{f} must be > 0 ms, found {getattr(self, f)}")
         for f in ("handshake_tries", "ack_tries", "torque_off_repeats"):
@@ -172,7 +188,10 @@ class SafetyConfig:
 
     def __post_init__(self) -> None:
         for j in ("hip", "knee"):
-            (slo, shi), (hlo, hhi) = getattr(self.joint_soft_deg, j), getattr(self.joint_hard_deg, j)
+            (slo, shi), (hlo, hhi) = (
+                getattr(self.joint_soft_deg, j),
+                getattr(self.joint_hard_deg, j),
+            )
             if not hlo < slo < shi < hhi:
                 raise ValueError(
                     f"safety: the {j}'s soft range [{slo}, {shi}] must lie inside its hard "

@@ -279,7 +279,7 @@ class RigEmulator:
         self._send_reading(now)
 
     def _drive_torques(self) -> tuple[float, float]:
-        q, v, _, _ = self.physics.state()
+        _, v, _, _ = self.physics.state()
         lim = (self.robot.torque_limit.hip, self.robot.torque_limit.knee)
         if self.mode is p.Mode.TORQUE and self._command is not None:
             want = [self._command.tau_hip, self._command.tau_knee]
@@ -308,18 +308,29 @@ class RigEmulator:
                 q[0], q[1] = round(q[0] / bq) * bq, round(q[1] / bq) * bq
             q[2], q[3] = round(q[2] / jq) * jq, round(q[3] / jq) * jq
             bn = s.boom_velocity_noise * (1.0 if self.boom else self.rig.boom.radius)
-            v = [v[0] + rng.gauss(0, bn), v[1] + rng.gauss(0, bn),
-                 v[2] + rng.gauss(0, s.velocity_noise), v[3] + rng.gauss(0, s.velocity_noise)]  # fmt: skip
+            v = [
+                v[0] + rng.gauss(0, bn),
+                v[1] + rng.gauss(0, bn),
+                v[2] + rng.gauss(0, s.velocity_noise),
+                v[3] + rng.gauss(0, s.velocity_noise),
+            ]
             tau = (tau[0] + rng.gauss(0, s.torque_noise), tau[1] + rng.gauss(0, s.torque_noise))
             contact = touch > s.contact_threshold
         else:
             contact = touch > 0.0
         return p.SensorMsg(
-            self.rig_time, self._command_seq,
+            self.rig_time,
+            self._command_seq,
             self._command.answer if self._command is not None else 0,
-            self._command_latency, *q, *v, *tau, int(contact), int(self.faults_on),
-            int(self.mode), 0,
-        )  # fmt: skip
+            self._command_latency,
+            *q,
+            *v,
+            *tau,
+            int(contact),
+            int(self.faults_on),
+            int(self.mode),
+            0,
+        )
 
     def _send_reading(self, now: float) -> None:
         if self.session is None:
@@ -446,8 +457,12 @@ class RigEmulator:
         s = self.session
         if s is not None and (s.addr != addr or s.nonce != hello.nonce):
             who = f"{s.addr[0]}:{s.addr[1]}"
-            self._refuse(addr, hello.nonce, p.RefuseReason.BUSY,
-                         f"busy: controller {who} holds session {s.id:08x}")  # fmt: skip
+            self._refuse(
+                addr,
+                hello.nonce,
+                p.RefuseReason.BUSY,
+                f"busy: controller {who} holds session {s.id:08x}",
+            )
             return
         if s is None:
             s = self.session = _Session(self._rng.getrandbits(32) | 1, addr, hello.nonce, now)
@@ -462,8 +477,9 @@ class RigEmulator:
         elif self.rig.boom.mount == "roll":
             flags |= p.RigFlag.ROLL_MOUNT
         b = self.rig.boom
-        msg = p.Welcome(hello.nonce, s.id, self.rig.firmware.rate_hz, int(flags), b.radius,
-                        b.pivot_height)  # fmt: skip
+        msg = p.Welcome(
+            hello.nonce, s.id, self.rig.firmware.rate_hz, int(flags), b.radius, b.pivot_height
+        )
         self._reply(p.MsgType.WELCOME, msg)
         if self.lockstep:
             self._send_reading(now)
@@ -595,22 +611,39 @@ def main(argv: list[str] | None = None) -> int:
 
 def add_arguments(parser) -> None:
     rig = load_rig_config()
-    parser.add_argument("--port", type=int, default=rig.link.port,
-                        help=f"UDP port on 127.0.0.1 (default {rig.link.port}; 0: a free one)")  # fmt: skip
-    parser.add_argument("--lockstep", action="store_true",
-                        help="one physics tick per command (deterministic; for tests)")  # fmt: skip
-    parser.add_argument("--no-boom", action="store_true",
-                        help="the planar model of MujocoIO instead of the boom")  # fmt: skip
-    parser.add_argument("--ideal", action="store_true",
-                        help="noise off: no quantisation, sensor noise, contact threshold, "
-                             "drive lag")  # fmt: skip
-    parser.add_argument("--faults", default=None,
-                        help="e.g. loss=0.05,delay_ms=3,corrupt=0.01,freeze_ms=20,freeze_at=0.3,"
-                             "motor_fault_at=0.5,kill_at=0.4 (times: s after a PLACE)")  # fmt: skip
+    parser.add_argument(
+        "--port",
+        type=int,
+        default=rig.link.port,
+        help=f"UDP port on 127.0.0.1 (default {rig.link.port}; 0: a free one)",
+    )
+    parser.add_argument(
+        "--lockstep",
+        action="store_true",
+        help="one physics tick per command (deterministic; for tests)",
+    )
+    parser.add_argument(
+        "--no-boom", action="store_true", help="the planar model of MujocoIO instead of the boom"
+    )
+    parser.add_argument(
+        "--ideal",
+        action="store_true",
+        help="noise off: no quantisation, sensor noise, contact threshold, drive lag",
+    )
+    parser.add_argument(
+        "--faults",
+        default=None,
+        help="e.g. loss=0.05,delay_ms=3,corrupt=0.01,freeze_ms=20,freeze_at=0.3,"
+        "motor_fault_at=0.5,kill_at=0.4 (times: s after a PLACE)",
+    )
     parser.add_argument("--seed", type=int, default=0, help="noise and fault draws")
     parser.add_argument("--rig", default=None, help="rig YAML (default configs/robot/rig.yaml)")
-    parser.add_argument("--mount", choices=["rigid", "roll"], default=None,
-                        help="the leg's mount on the boom (default: the rig YAML's)")  # fmt: skip
+    parser.add_argument(
+        "--mount",
+        choices=["rigid", "roll"],
+        default=None,
+        help="the leg's mount on the boom (default: the rig YAML's)",
+    )
 
 
 def run(args) -> int:

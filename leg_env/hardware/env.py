@@ -53,8 +53,14 @@ class LegJumpHardwareEnv(LegJumpEnv):
         robot = robot if isinstance(robot, RobotParams) else load_robot(robot)
         if not isinstance(config, EnvConfig) or overrides:
             config = load_env_config(None if isinstance(config, EnvConfig) else config, **overrides)
-        io = RigIO(address, robot, rig, config.timestep, operator,
-                   Path(log_dir) if log_dir is not None else None)  # fmt: skip
+        io = RigIO(
+            address,
+            robot,
+            rig,
+            config.timestep,
+            operator,
+            Path(log_dir) if log_dir is not None else None,
+        )
         try:
             super().__init__(terrain, robot, config, render_mode, record_trajectory, io=io)
         except BaseException:

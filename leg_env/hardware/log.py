@@ -20,21 +20,31 @@ COLUMNS = (
     "t",  # s since reset (the reading's rig time minus the reset's)
     "wall",  # s since reset, the controller's monotonic clock
     "seq",  # the reading's sequence number
-    "q_hip", "q_knee", "dq_hip", "dq_knee",  # rad, rad/s
-    "boom_yaw", "boom_pitch",  # rad (m for a planar rig: x, z)
-    "x", "z", "vx", "vz",  # base, planar (m, m/s)
+    "q_hip",
+    "q_knee",
+    "dq_hip",
+    "dq_knee",  # rad, rad/s
+    "boom_yaw",
+    "boom_pitch",  # rad (m for a planar rig: x, z)
+    "x",
+    "z",
+    "vx",
+    "vz",  # base, planar (m, m/s)
     "contact",  # 0/1
     "faults",  # fault bits of the reading
     "rig_mode",  # the rig's mode in the reading (0 off, 1 damping, 2 torque)
-    "tau_meas_hip", "tau_meas_knee",  # N m measured by the rig
-    "tau_des_hip", "tau_des_knee",  # N m the controller asked for (NaN: no request this tick)
-    "tau_app_hip", "tau_app_knee",  # N m RigIO sent after its safety rules
+    "tau_meas_hip",
+    "tau_meas_knee",  # N m measured by the rig
+    "tau_des_hip",
+    "tau_des_knee",  # N m the controller asked for (NaN: no request this tick)
+    "tau_app_hip",
+    "tau_app_knee",  # N m RigIO sent after its safety rules
     "mode",  # the mode RigIO sent (0 off, 1 damping, 2 torque)
     "clamped",  # 0/1: a torque was clamped
     "latency_ms",  # rig clock, reading sent → its command arrived (NaN: unknown)
     "lost",  # cumulative rig packets that never arrived (sequence gaps)
     "rejected",  # cumulative datagrams dropped by a protocol rule
-)  # fmt: skip
+)
 
 
 class TickLog:
@@ -91,8 +101,9 @@ def plot_log(path: str | Path, png: str | Path) -> Path:
     _shade_contact(ax, t, c["contact"])
     ax.set_ylabel("joint angle (deg)")
     ax.legend(loc="upper right")
-    ax.set_title(f"{Path(path).name}: {meta.get('terrain', {}).get('name', '?')}, "
-                 f"{meta.get('outcome', '')}")  # fmt: skip
+    ax.set_title(
+        f"{Path(path).name}: {meta.get('terrain', {}).get('name', '?')}, {meta.get('outcome', '')}"
+    )
     ax = axes[1]
     for j, color in (("hip", "C0"), ("knee", "C1")):
         ax.plot(t, c[f"tau_des_{j}"], color=color, lw=2.5, alpha=0.35, label=f"{j} desired")
@@ -104,8 +115,16 @@ def plot_log(path: str | Path, png: str | Path) -> Path:
             ax.axhline(v, color="k", lw=0.5, ls="--")
     off = c["mode"] < 2
     if off.any():
-        ax.fill_between(t, 0, 1, where=off, transform=ax.get_xaxis_transform(), color="r",
-                        alpha=0.12, label="damping/off sent")  # fmt: skip
+        ax.fill_between(
+            t,
+            0,
+            1,
+            where=off,
+            transform=ax.get_xaxis_transform(),
+            color="r",
+            alpha=0.12,
+            label="damping/off sent",
+        )
     ax.set_ylabel("torque (N m)")
     ax.legend(loc="upper right", ncol=4, fontsize=7)
     ax = axes[2]
@@ -116,12 +135,17 @@ def plot_log(path: str | Path, png: str | Path) -> Path:
             ax.plot([s.x0, s.x1], [s.z0, s.z1], color="0.3")
         lo, hi = terrain.goal
         ax.axvspan(lo, hi, color="g", alpha=0.1, label="goal")
-    robot = (from_dict(RobotParams, meta["robot_params"], f"{path} meta")
-             if meta.get("robot_params") else load_robot())  # fmt: skip
-    foot = np.array([
-        foot_state_scalar(robot.links.thigh, robot.links.shank, a, b)[:2]
-        for a, b in zip(c["q_hip"], c["q_knee"])
-    ]).reshape(-1, 2)  # fmt: skip
+    robot = (
+        from_dict(RobotParams, meta["robot_params"], f"{path} meta")
+        if meta.get("robot_params")
+        else load_robot()
+    )
+    foot = np.array(
+        [
+            foot_state_scalar(robot.links.thigh, robot.links.shank, a, b)[:2]
+            for a, b in zip(c["q_hip"], c["q_knee"])
+        ]
+    ).reshape(-1, 2)
     ax.plot(c["x"], c["z"], label="base")
     if len(foot):
         ax.plot(c["x"] + foot[:, 0], c["z"] + foot[:, 1], lw=0.7, color="0.4", label="foot")
@@ -154,8 +178,16 @@ def plot_log(path: str | Path, png: str | Path) -> Path:
 
 def _shade_contact(ax, t: np.ndarray, contact: np.ndarray) -> None:
     if len(t) and np.any(contact > 0):
-        ax.fill_between(t, 0, 1, where=contact > 0, transform=ax.get_xaxis_transform(),
-                        color="0.5", alpha=0.15, label="contact")  # fmt: skip
+        ax.fill_between(
+            t,
+            0,
+            1,
+            where=contact > 0,
+            transform=ax.get_xaxis_transform(),
+            color="0.5",
+            alpha=0.15,
+            label="contact",
+        )
 
 
 def percentile_ms(values: list[float], q: float) -> float:

@@ -233,8 +233,14 @@ class RigIO:
                     f"TERRAIN message holds {p.MAX_SEGMENTS}"
                 )
             segs += [0.0] * (4 * p.MAX_SEGMENTS - len(segs))
-            msg = p.TerrainMsg(p.text(terrain.name, p.NAME_BYTES), len(terrain.segments),
-                               terrain.goal[0], terrain.goal[1], terrain.start, tuple(segs))  # fmt: skip
+            msg = p.TerrainMsg(
+                p.text(terrain.name, p.NAME_BYTES),
+                len(terrain.segments),
+                terrain.goal[0],
+                terrain.goal[1],
+                terrain.start,
+                tuple(segs),
+            )
             self._request(p.MsgType.TERRAIN, msg)
 
     def reset(self, qpos: np.ndarray) -> Sensors:
@@ -280,8 +286,18 @@ class RigIO:
                 self._raise_if_stopped()
                 m = self._msg
                 yaw, pitch = (None, None) if self.planar else (m.boom_yaw, m.boom_pitch)
-                cmd = sanitise_command(tau_hip, tau_knee, m.q_hip, m.q_knee, m.dq_hip,
-                                       m.dq_knee, yaw, pitch, m.faults, self.limits)  # fmt: skip
+                cmd = sanitise_command(
+                    tau_hip,
+                    tau_knee,
+                    m.q_hip,
+                    m.q_knee,
+                    m.dq_hip,
+                    m.dq_knee,
+                    yaw,
+                    pitch,
+                    m.faults,
+                    self.limits,
+                )
                 if cmd.stop is not None:
                     self._stop(cmd.stop, cmd.reason)
                 now = time.monotonic()
@@ -295,8 +311,14 @@ class RigIO:
                 self._damping += cmd.mode is p.Mode.DAMPING
                 if cmd.reason and cmd.mode is not p.Mode.TORQUE:
                     self.last_safety = cmd.reason
-                self._pending = (tau_hip, tau_knee, cmd.tau_hip, cmd.tau_knee, int(cmd.mode),
-                                 int(cmd.clamped))  # fmt: skip
+                self._pending = (
+                    tau_hip,
+                    tau_knee,
+                    cmd.tau_hip,
+                    cmd.tau_knee,
+                    int(cmd.mode),
+                    int(cmd.clamped),
+                )
                 return cmd.tau_hip, cmd.tau_knee
             except BackendStop:
                 raise
@@ -335,8 +357,9 @@ class RigIO:
             "link_readings": self._readings,
             "link_lost": self._lost,
             "link_rejected": self.drops.total - self._drops0,
-            "link_rejects": {k: v - self._drops0_by.get(k, 0)
-                             for k, v in self.drops.as_dict().items()},  # fmt: skip
+            "link_rejects": {
+                k: v - self._drops0_by.get(k, 0) for k, v in self.drops.as_dict().items()
+            },
             "link_latency_median_ms": percentile_ms(lat, 50),
             "link_latency_p99_ms": percentile_ms(lat, 99),
             "link_clamped_ticks": self._clamped,
@@ -469,7 +492,8 @@ class RigIO:
         if not self.planar and abs(w.boom_radius - self.robot.boom_radius) > 1e-6:
             self.close()
             raise ValueError(
-                f"the rig's boom radius is {w.boom_radius} m, the robot's {self.robot.boom_radius} m"
+                f"the rig's boom radius is {w.boom_radius} m, the robot's "
+                f"{self.robot.boom_radius} m"
             )
         self.boom_radius, self.pivot_height = w.boom_radius, w.pivot_height
 
@@ -539,8 +563,11 @@ class RigIO:
         while True:
             left = since + wd - time.monotonic()
             if left <= 0:
-                self._stop("link_lost", f"no valid reading from {self._addr_text()} for "
-                                        f"{1e3 * wd:.0f} ms{' ' + what if what else ''}")  # fmt: skip
+                self._stop(
+                    "link_lost",
+                    f"no valid reading from {self._addr_text()} for "
+                    f"{1e3 * wd:.0f} ms{' ' + what if what else ''}",
+                )
             pkt = self._recv(left)
             if pkt is None or pkt.type is not p.MsgType.SENSOR:
                 continue
@@ -576,8 +603,10 @@ class RigIO:
                         )
                     self._last_valid = time.monotonic()
                     return
-        self._stop("link_lost", f"no ACK from {self._addr_text()} to {msg_type.name} after "
-                                f"{self.link.ack_tries} tries")  # fmt: skip
+        self._stop(
+            "link_lost",
+            f"no ACK from {self._addr_text()} to {msg_type.name} after {self.link.ack_tries} tries",
+        )
 
     def _send(self, msg_type: p.MsgType, msg) -> int:
         self._seq_out += 1
@@ -651,8 +680,11 @@ class RigIO:
                 self._drain()
                 if (time.monotonic() - self._last_valid) * 1e3 > self.link.watchdog_ms:
                     self._torque_off()
-                    self._stopped = ("link_lost", f"no valid reading from {self._addr_text()}"
-                                     f" for {self.link.watchdog_ms:.0f} ms (idle)")  # fmt: skip
+                    self._stopped = (
+                        "link_lost",
+                        f"no valid reading from {self._addr_text()}"
+                        f" for {self.link.watchdog_ms:.0f} ms (idle)",
+                    )
                     continue
                 if self._resetting:
                     self._send_command(p.Mode.OFF, 0.0, 0.0)
@@ -675,10 +707,15 @@ class RigIO:
         cmd = sanitise_command(
             th + kp * (qh - m.q_hip) - kd * m.dq_hip,
             tk + kp * (qk - m.q_knee) - kd * m.dq_knee,
-            m.q_hip, m.q_knee, m.dq_hip, m.dq_knee,
-            None if self.planar else m.boom_yaw, None if self.planar else m.boom_pitch,
-            m.faults, self.limits,
-        )  # fmt: skip
+            m.q_hip,
+            m.q_knee,
+            m.dq_hip,
+            m.dq_knee,
+            None if self.planar else m.boom_yaw,
+            None if self.planar else m.boom_pitch,
+            m.faults,
+            self.limits,
+        )
         if cmd.stop is not None:
             self._torque_off()
             self._stopped = (cmd.stop, cmd.reason)
@@ -696,12 +733,31 @@ class RigIO:
             x, z, vx, vz = m.boom_yaw, m.boom_pitch, m.d_boom_yaw, m.d_boom_pitch
         else:
             x, z, vx, vz = boom_to_planar(
-                self.robot, self.boom_radius, self.pivot_height, m.boom_yaw, m.boom_pitch,
-                m.q_hip, m.q_knee, m.d_boom_yaw, m.d_boom_pitch, m.dq_hip, m.dq_knee,
+                self.robot,
+                self.boom_radius,
+                self.pivot_height,
+                m.boom_yaw,
+                m.boom_pitch,
+                m.q_hip,
+                m.q_knee,
+                m.d_boom_yaw,
+                m.d_boom_pitch,
+                m.dq_hip,
+                m.dq_knee,
                 not self.flags & p.RigFlag.ROLL_MOUNT,
-            )  # fmt: skip
-        return Sensors(m.q_hip, m.q_knee, m.dq_hip, m.dq_knee, x, z, vx, vz, bool(m.contact),
-                       m.rig_time - self._t0)  # fmt: skip
+            )
+        return Sensors(
+            m.q_hip,
+            m.q_knee,
+            m.dq_hip,
+            m.dq_knee,
+            x,
+            z,
+            vx,
+            vz,
+            bool(m.contact),
+            m.rig_time - self._t0,
+        )
 
     def _reset_stats(self) -> None:
         self._readings = 0
@@ -727,14 +783,16 @@ class RigIO:
         from leg_env.config import to_dict
 
         t = self.terrain
-        self._log = TickLog({
-            "terrain": t.to_dict() if t is not None else None,
-            "episode": self.episode,
-            "rig": self._addr_text(),
-            "flags": [f.name for f in p.RigFlag if f and self.flags & f],
-            "torque_limit": self.robot.torque_limit.hip,
-            "robot_params": to_dict(self.robot),
-        })  # fmt: skip
+        self._log = TickLog(
+            {
+                "terrain": t.to_dict() if t is not None else None,
+                "episode": self.episode,
+                "rig": self._addr_text(),
+                "flags": [f.name for f in p.RigFlag if f and self.flags & f],
+                "torque_limit": self.robot.torque_limit.hip,
+                "robot_params": to_dict(self.robot),
+            }
+        )
         self._pending = None
         self._add_row()
 
@@ -746,13 +804,34 @@ class RigIO:
         self._pending = None
         known = m.latency_us != 0xFFFFFFFF and m.cmd_seq != self._skip_latency
         lat = m.latency_us * 1e-3 if known else math.nan
-        self._log.add((
-            s.time, time.monotonic() - self._wall0, self._msg_seq,
-            m.q_hip, m.q_knee, m.dq_hip, m.dq_knee, m.boom_yaw, m.boom_pitch,
-            s.x, s.z, s.vx, s.vz, float(m.contact), float(m.faults), float(m.mode),
-            m.tau_hip, m.tau_knee, *pend[:4], float(pend[4]), float(pend[5]), lat,
-            float(self._lost), float(self.drops.total - self._drops0),
-        ))  # fmt: skip
+        self._log.add(
+            (
+                s.time,
+                time.monotonic() - self._wall0,
+                self._msg_seq,
+                m.q_hip,
+                m.q_knee,
+                m.dq_hip,
+                m.dq_knee,
+                m.boom_yaw,
+                m.boom_pitch,
+                s.x,
+                s.z,
+                s.vx,
+                s.vz,
+                float(m.contact),
+                float(m.faults),
+                float(m.mode),
+                m.tau_hip,
+                m.tau_knee,
+                *pend[:4],
+                float(pend[4]),
+                float(pend[5]),
+                lat,
+                float(self._lost),
+                float(self.drops.total - self._drops0),
+            )
+        )
 
     def _finish_log(self) -> None:
         log, self._log = self._log, None
@@ -761,7 +840,7 @@ class RigIO:
         log.meta.setdefault("outcome", "stopped: " + self._stopped[0] if self._stopped else "")
         log.meta["link"] = {k: v for k, v in self.step_info().items() if k != "link_rejects"}
         log.meta["rejects"] = self.step_info()["link_rejects"]
-        name = (self.terrain.name if self.terrain is not None else "rig")
+        name = self.terrain.name if self.terrain is not None else "rig"
         self.last_log = log.save(self.log_dir / f"{name}-episode-{self.episode:03d}.npz")
 
     def mark_outcome(self, outcome: str) -> None:

@@ -57,9 +57,15 @@ def build_rig_spec(
         j.frictionloss = friction
     for body, name, kind, size, pos, mass in (
         (hub, "hub", mujoco.mjtGeom.mjGEOM_SPHERE, 0.03, [0, 0, 0], b.hub_mass),
-        (boom, "counterweight", mujoco.mjtGeom.mjGEOM_SPHERE, 0.04,
-         [0, b.counterweight_arm, 0], b.counterweight_mass),
-    ):  # fmt: skip
+        (
+            boom,
+            "counterweight",
+            mujoco.mjtGeom.mjGEOM_SPHERE,
+            0.04,
+            [0, b.counterweight_arm, 0],
+            b.counterweight_mass,
+        ),
+    ):
         g = body.add_geom()
         g.name, g.type, g.size, g.pos = name, kind, [size, 0, 0], pos
         g.mass = max(mass, 1e-6)
@@ -100,8 +106,10 @@ class RigPhysics:
         self, robot: RobotParams, rig: RigConfig, terrain: Terrain, timestep: float, boom: bool
     ) -> None:
         self.robot, self.rig, self.terrain, self.boom = robot, rig, terrain, boom
-        spec = build_rig_spec(robot, rig, terrain, timestep) if boom else build_spec(
-            robot, terrain, timestep
+        spec = (
+            build_rig_spec(robot, rig, terrain, timestep)
+            if boom
+            else build_spec(robot, terrain, timestep)
         )
         self.model = spec.compile()
         self.data = mujoco.MjData(self.model)

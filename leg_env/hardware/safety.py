@@ -88,32 +88,48 @@ def sanitise_command(
         return SafeCommand(Mode.OFF, 0.0, 0.0, False, "rig_fault", f"rig fault: {', '.join(names)}")
     if yaw is not None and (_outside(yaw, limits.yaw) or _outside(pitch, limits.pitch)):
         return SafeCommand(
-            Mode.OFF, 0.0, 0.0, False, "boom_limit",
+            Mode.OFF,
+            0.0,
+            0.0,
+            False,
+            "boom_limit",
             f"boom at yaw {math.degrees(yaw):.1f} deg, pitch {math.degrees(pitch):.1f} deg: "
             f"outside yaw [{math.degrees(limits.yaw[0]):.0f}, {math.degrees(limits.yaw[1]):.0f}]"
             f", pitch [{math.degrees(limits.pitch[0]):.0f}, {math.degrees(limits.pitch[1]):.0f}]",
-        )  # fmt: skip
+        )
     for name, q, hard in (("hip", q_hip, limits.hard_hip), ("knee", q_knee, limits.hard_knee)):
         if _outside(q, hard):
             return SafeCommand(
-                Mode.OFF, 0.0, 0.0, False, "joint_limit",
+                Mode.OFF,
+                0.0,
+                0.0,
+                False,
+                "joint_limit",
                 f"{name} at {math.degrees(q):.1f} deg beyond its hard limits "
                 f"[{math.degrees(hard[0]):.1f}, {math.degrees(hard[1]):.1f}]",
-            )  # fmt: skip
+            )
     for name, q, soft in (("hip", q_hip, limits.soft_hip), ("knee", q_knee, limits.soft_knee)):
         if _outside(q, soft):
             k = limits.damping_gain
             return SafeCommand(
-                Mode.DAMPING, -k * dq_hip, -k * dq_knee, False, None,
+                Mode.DAMPING,
+                -k * dq_hip,
+                -k * dq_knee,
+                False,
+                None,
                 f"{name} at {math.degrees(q):.1f} deg beyond its soft limits "
                 f"[{math.degrees(soft[0]):.1f}, {math.degrees(soft[1]):.1f}]: damping",
-            )  # fmt: skip
+            )
     if not (math.isfinite(tau_hip) and math.isfinite(tau_knee)):
         k = limits.damping_gain
         return SafeCommand(
-            Mode.DAMPING, -k * dq_hip, -k * dq_knee, False, None,
+            Mode.DAMPING,
+            -k * dq_hip,
+            -k * dq_knee,
+            False,
+            None,
             f"torque request ({tau_hip}, {tau_knee}) is not finite: damping",
-        )  # fmt: skip
+        )
     lh, lk = limits.tau_hip, limits.tau_knee
     th = lh if tau_hip > lh else (-lh if tau_hip < -lh else tau_hip)
     tk = lk if tau_knee > lk else (-lk if tau_knee < -lk else tau_knee)
