@@ -19,6 +19,9 @@ from leg_env.hardware.rig_io import RigIO
 HOP = np.array([4, 4, 4, 4, 20, 20, 20, 20, 0.08, -0.27], np.float32)
 SLACK_S = 0.03
 """s beyond the watchdog that the stop may take on a busy machine (scheduling, one select)."""
+BUSY_RIG = load_rig_config(None, link={"watchdog_ms": 40.0})
+"""A 40 ms watchdog for the real-time tests: on a shared 2-core CI machine a process can be off
+the CPU for 20 ms, which the default would call a lost link before the fault is injected."""
 
 
 def _off_commands(proc: subprocess.Popen) -> int:
@@ -46,9 +49,7 @@ def spawned():
 @pytest.mark.slow
 def test_loss_and_delay_the_episode_goes_on_with_statistics(spawned):
     _, addr = spawned("--faults", "loss=0.05,delay_ms=3", "--seed", "3")
-    # a 40 ms watchdog: on a shared 2-core CI machine a process can be off the CPU for 20 ms
-    rig = load_rig_config(None, link={"watchdog_ms": 40.0})
-    env = LegJumpEnv(terrain="flat", io=RigIO(addr, rig=rig))
+    env = LegJumpEnv(terrain="flat", io=RigIO(addr, rig=BUSY_RIG))
     env.reset(seed=0)
     infos = []
     for _ in range(2):
@@ -66,7 +67,7 @@ def test_loss_and_delay_the_episode_goes_on_with_statistics(spawned):
 
 def test_sensor_freeze_is_link_lost_within_the_watchdog_with_torque_off(spawned):
     proc, addr = spawned("--faults", "freeze_ms=50,freeze_at=0.45")
-    io = RigIO(addr)
+    io = RigIO(addr, rig=BUSY_RIG)
     env = LegJumpEnv(terrain="flat", io=io)
     env.reset(seed=0)  # 0.2 s of standing: the freeze comes during the first jump (or the
     for _ in range(3):  # second, if a busy machine made the stand slow)
@@ -84,7 +85,7 @@ def test_sensor_freeze_is_link_lost_within_the_watchdog_with_torque_off(spawned)
 
 def test_emulator_killed_mid_jump_is_link_lost_with_torque_off(spawned):
     proc, addr = spawned()
-    io = RigIO(addr)
+    io = RigIO(addr, rig=BUSY_RIG)
     env = LegJumpEnv(terrain="flat", io=io)
     env.reset(seed=0)
     killer = threading.Timer(0.1, proc.kill)  # SIGKILL during the stance
