@@ -163,7 +163,7 @@ def _policy_episode(env, terrain, mass, seed=0) -> dict:
     }
 
 
-def bench_policy(n_mixed: int | None) -> dict:
+def bench_policy(n_mixed: int | None, only: list[str] | None = None) -> dict:
     from agents.suites import load_suite
 
     suite = load_suite("mixed")
@@ -172,17 +172,19 @@ def bench_policy(n_mixed: int | None) -> dict:
     cases += [(f"mixed-{i:03d}", suite.terrain(i)) for i in range(n)]
     setups = {
         "sim": None,
-        "boom": (["--lockstep"], None),
+        "boom": (["--lockstep"], "robot"),
         "boom_effective_mass": (["--lockstep"], "backend"),
-        "boom_roll_mount": (["--lockstep", "--mount", "roll"], None),
+        "boom_roll_mount": (["--lockstep", "--mount", "roll"], "robot"),
         "boom_roll_mount_effective_mass": (["--lockstep", "--mount", "roll"], "backend"),
     }
+    if only:
+        setups = {k: v for k, v in setups.items() if k in only}
     out: dict = {"mixed_episodes": n}
     for name, setup in setups.items():
         t0 = time.perf_counter()
         proc = None
         if setup is None:
-            env, mass = LegJumpEnv(), None
+            env, mass = LegJumpEnv(), "robot"
         else:
             proc, addr = spawn_emulator(*setup[0])
             env, mass = LegJumpEnv(io=RigIO(addr)), setup[1]
@@ -229,6 +231,12 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=5.0, help="per speed measurement")
     parser.add_argument("--pings", type=int, default=2000)
     parser.add_argument("--skip-policy", action="store_true")
+    parser.add_argument(
+        "--setups",
+        default=None,
+        help="comma-separated policy setups to (re)run; the others are kept "
+        "from the last results file",
+    )
     parser.add_argument("--tmp", default="/tmp/legjump-rig-bench")
     args = parser.parse_args()
     tmp = Path(args.tmp)
@@ -246,7 +254,12 @@ def main() -> None:
     result["speed"] = bench_speed(args.seconds)
     if not args.skip_policy:
         print("policy ...", flush=True)
-        result["policy"] = bench_policy(args.episodes)
+        only = args.setups.split(",") if args.setups else None
+        policy = bench_policy(args.episodes, only)
+        if only and OUT.is_file():
+            kept = json.loads(OUT.read_text()).get("policy", {})
+            policy = {**kept, **policy}
+        result["policy"] = policy
     OUT.parent.mkdir(parents=True, exist_ok=True)
     OUT.write_text(json.dumps(result, indent=2))
     print_tables(result)

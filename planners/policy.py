@@ -61,6 +61,7 @@ class PolicyConfig:
     compensation_iterations: int
     start_into_workspace: float
     effective_mass: float | None = None
+    backend_effective_mass: bool = True
 
     def __post_init__(self) -> None:
         if self.effective_mass is not None and self.effective_mass <= 0:
@@ -105,11 +106,12 @@ class PlannerPolicy:
         env: the env made by ``gym.make("LegJump-v0", ...)`` (wrappers allowed; the planner
             acts in physical units, so give it the env without ``normalize_action``).
         mode: ``replan`` or ``open_loop``.
-        effective_mass: the mass (kg) the planner lumps at the base: None takes
-            ``effective_mass`` of ``configs/planner/policy.yaml`` (null: the robot's mass),
-            a number is that mass, ``"backend"`` the backend's ``effective_mass`` (on the boom
-            rig the leg's mass plus the boom's inertia over its radius squared; the robot's
-            mass on a backend without one). The env keeps the robot's mass (the controller's
+        effective_mass: the mass (kg) the planner lumps at the base: a number is that mass,
+            ``"backend"`` the backend's ``effective_mass`` (on the boom rig the leg's mass plus
+            the boom's inertia over its radius squared; the robot's mass on a backend without
+            one, e.g. ``MujocoIO``), ``"robot"`` the robot's mass; None takes
+            ``configs/planner/policy.yaml`` (``effective_mass``, else ``"backend"`` if
+            ``backend_effective_mass``). The env keeps the robot's mass (the controller's
             weight feedforward, the leg-mass compensation).
         **planner_options: overrides of ``configs/planner/miqcp.yaml`` (e.g. ``solver="SCIP"``).
 
@@ -141,9 +143,11 @@ class PlannerPolicy:
         self.policy_config = load_policy_config()
         if effective_mass is None:
             effective_mass = self.policy_config.effective_mass
-        if isinstance(effective_mass, str) and effective_mass != "backend":
+            if effective_mass is None and self.policy_config.backend_effective_mass:
+                effective_mass = "backend"
+        if isinstance(effective_mass, str) and effective_mass not in ("backend", "robot"):
             raise ValueError(
-                f"effective_mass: expected a mass in kg, 'backend' or None, found "
+                f"effective_mass: expected a mass in kg, 'backend', 'robot' or None, found "
                 f"{effective_mass!r}"
             )
         self.effective_mass = effective_mass
@@ -183,6 +187,8 @@ class PlannerPolicy:
     def planning_robot(self) -> RobotParams:
         """The env's robot with the planner's lumped mass (see ``effective_mass``)."""
         robot, mass = self.env.robot, self.effective_mass
+        if mass == "robot":
+            return robot
         if mass == "backend":
             mass = getattr(self.env.io, "effective_mass", None)
         if mass is None or mass == robot.mass:

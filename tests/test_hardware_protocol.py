@@ -18,7 +18,26 @@ SAMPLES = {
     p.MsgType.REFUSE: p.Refuse(7, 1, p.text("busy").ljust(p.TEXT_BYTES, b"\0")),
     p.MsgType.BYE: p.Bye(),
     p.MsgType.SENSOR: p.SensorMsg(
-        1.5, 9, 8, 250, 0.1, -0.2, 0.3, 1.7, 0.01, 0.02, -1.0, 2.0, 3.5, -4.5, 1, 4, 2, 0
+        1.5,
+        9,
+        8,
+        250,
+        0.1,
+        -0.2,
+        0.3,
+        1.7,
+        0.01,
+        0.02,
+        -1.0,
+        2.0,
+        3.5,
+        -4.5,
+        0.05,
+        -0.5,
+        1,
+        4,
+        2,
+        0,
     ),
     p.MsgType.COMMAND: p.CommandMsg(2, 9.5, -3.25, 41),
     p.MsgType.PING: p.Ping(3, 12.5),
@@ -50,9 +69,9 @@ def test_encode_decode_round_trip(msg_type):
 
 def test_sensor_layout_is_little_endian_and_fixed():
     data = p.encode(p.MsgType.SENSOR, 1, 2, SAMPLES[p.MsgType.SENSOR])
-    assert len(data) == 16 + 104 + 4
+    assert len(data) == 16 + 120 + 4
     assert struct.unpack_from("<d", data, 16)[0] == 1.5  # rig time first
-    assert data[16 + 100 : 16 + 104] == bytes([1, 4, 2, 0])  # contact, faults, mode, flags
+    assert data[16 + 116 : 16 + 120] == bytes([1, 4, 2, 0])  # contact, faults, mode, flags
 
 
 def _framed(msg_type, payload: bytes, version=p.VERSION, length=None) -> bytes:
@@ -190,7 +209,7 @@ def test_every_rule_is_counted_at_the_controller_and_not_acted_on(emulator):
     with RigIO(emulator.address) as io:
         s0 = io.reset([0.0, 0.25, -0.9, 1.8])
         sid, last = io.session, io._seq_in.last
-        fake = p.SensorMsg(9.0, 0, 0, 0, 5.0, 5.0, 0.5, 0.5, 0, 0, 0, 0, 0, 0, 1, 0, 2, 0)
+        fake = p.SensorMsg(9.0, 0, 0, 0, 5.0, 5.0, 0.5, 0.5, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 2, 0)
         here = io.local_address
         # sent from the rig's own socket, so only the rule under test applies
         rig = emulator._sock

@@ -39,8 +39,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     r.add_argument(
         "--effective-mass",
         default=None,
-        help="planner only: the mass it lumps at the base, kg or 'backend' (the leg "
-        "plus the boom's I/R^2)",
+        help="planner only: the mass it lumps at the base, kg, 'robot', or 'backend' (the "
+        "leg plus the boom's I/R^2; the default, configs/planner/policy.yaml)",
     )
     r.add_argument("--log-dir", default="rig-logs", help="per-tick logs (.npz) go here")
     r.add_argument("--png", default=None, help="plot the last episode's log to this PNG")
@@ -69,7 +69,7 @@ def run(args: argparse.Namespace) -> int:
             if not args.policy.startswith("planner"):
                 raise ValueError("--effective-mass is for the planner policy only")
             m = args.effective_mass
-            options["effective_mass"] = m if m == "backend" else float(m)
+            options["effective_mass"] = m if m in ("backend", "robot") else float(m)
         policy = make_policy(args.policy, env, **options)
         base = env.unwrapped
         for episode in range(args.episodes):

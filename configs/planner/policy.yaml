@@ -9,6 +9,8 @@ compensation_iterations: 3 # fixed-point steps of the leg-mass foot-target compe
 start_into_workspace: 0.01 # m: a touchdown whose CoM is at most this far outside Ω (into the knee
                            # clearance, mostly) is moved onto Ω before replanning; the planner
                            # starts only inside Ω (steps suite: 9 of 92 replans started 1-7 mm out)
-effective_mass: null       # kg the planner lumps at the base; null: the robot's mass. On the boom
-                           # rig PlannerPolicy(effective_mass="backend") takes the leg plus the
-                           # boom's I/R² (docs/hardware.md, benchmarks/rig_link.py measures both)
+effective_mass: null       # kg the planner lumps at the base; null: as below
+backend_effective_mass: true  # with effective_mass null: the backend's effective mass where it
+                           # has one (RigIO on the boom: the leg plus the boom's I/R², 0.997 kg;
+                           # mixed suite on the roll-mount boom 25/60 -> 59/60, benchmarks/
+                           # rig_link.py), else (MujocoIO) the robot's

@@ -18,8 +18,8 @@ where the tilted leg has it (its terrain x and height). Foot-based checks of the
 * in the leg's plane gravity is g·cos φ, and its out-of-plane part is carried by the boom;
 * with the foot on the ground the tilting plane cannot follow the leg's extension: the foot
   must slide radially by about |f_z|·Δz/R (3 cm in a 13 cm push-off at R = 1.25 m), against
-  friction. ``boom.mount: roll`` (a passive roll hinge at the boom's end, no encoder) keeps
-  the plane vertical instead; then ``tilt=False`` and only the arc terms remain.
+  friction. ``boom.mount: roll`` (a passive roll hinge at the boom's end, with a fifth
+  encoder) lets the plane hang vertical instead; its lean (pitch + roll) is then ``tilt``.
 
 ``docs/hardware.md`` gives their sizes over the rig's range (``residuals``).
 """
@@ -43,19 +43,22 @@ def boom_to_planar(
     d_pitch: float,
     dq_hip: float,
     dq_knee: float,
-    tilt: bool = True,
+    tilt: float | None = None,
+    d_tilt: float = 0.0,
 ) -> tuple[float, float, float, float]:
     """Planar base (x, z) (m) and its velocity (vx, vz) (m/s) from boom and joint encoders.
 
-    ``tilt``: the leg's plane tilts with the pitch (a rigid mount); False for a mount with a
-    passive roll hinge that keeps the plane vertical (``boom.mount: roll``)."""
+    ``tilt`` (rad, rate ``d_tilt``): how far the leg's plane leans from the vertical, about the
+    tangent; None is the rigid mount's, the pitch. A roll mount's is pitch + roll hinge."""
     fx, fz, j11, j12, j21, j22 = foot_state_scalar(
         robot.links.thigh, robot.links.shank, q_hip, q_knee
     )
     dfx = j11 * dq_hip + j12 * dq_knee
     dfz = j21 * dq_hip + j22 * dq_knee
     s, c = math.sin(pitch), math.cos(pitch)
-    st, ct, dt = (s, c, d_pitch) if tilt else (0.0, 1.0, 0.0)  # the leg plane's tilt
+    if tilt is None:
+        tilt, d_tilt = pitch, d_pitch
+    st, ct, dt = math.sin(tilt), math.cos(tilt), d_tilt  # the leg plane's lean
     rho = radius * c - fz * st  # foot's horizontal component along r̂ (its distance: with f_x)
     drho = -radius * s * d_pitch - dfz * st - fz * ct * dt
     den = fx * fx + rho * rho

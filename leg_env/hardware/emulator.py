@@ -305,7 +305,7 @@ class RigEmulator:
             jq = 2 * math.pi / (1 << s.joint_encoder_bits)
             bq = 2 * math.pi / (1 << s.boom_encoder_bits)
             if self.boom:
-                q[0], q[1] = round(q[0] / bq) * bq, round(q[1] / bq) * bq
+                q[0], q[1], q[4] = (round(q[i] / bq) * bq for i in (0, 1, 4))
             q[2], q[3] = round(q[2] / jq) * jq, round(q[3] / jq) * jq
             bn = s.boom_velocity_noise * (1.0 if self.boom else self.rig.boom.radius)
             v = [
@@ -313,6 +313,7 @@ class RigEmulator:
                 v[1] + rng.gauss(0, bn),
                 v[2] + rng.gauss(0, s.velocity_noise),
                 v[3] + rng.gauss(0, s.velocity_noise),
+                v[4] + (rng.gauss(0, bn) if q[4] or v[4] else 0.0),
             ]
             tau = (tau[0] + rng.gauss(0, s.torque_noise), tau[1] + rng.gauss(0, s.torque_noise))
             contact = touch > s.contact_threshold
@@ -323,9 +324,11 @@ class RigEmulator:
             self._command_seq,
             self._command.answer if self._command is not None else 0,
             self._command_latency,
-            *q,
-            *v,
+            *q[:4],
+            *v[:4],
             *tau,
+            q[4],
+            v[4],
             int(contact),
             int(self.faults_on),
             int(self.mode),

@@ -20,26 +20,27 @@ COLUMNS = (
     "t",  # s since reset (the reading's rig time minus the reset's)
     "wall",  # s since reset, the controller's monotonic clock
     "seq",  # the reading's sequence number
-    "q_hip",
-    "q_knee",
-    "dq_hip",
-    "dq_knee",  # rad, rad/s
-    "boom_yaw",
-    "boom_pitch",  # rad (m for a planar rig: x, z)
-    "x",
-    "z",
-    "vx",
-    "vz",  # base, planar (m, m/s)
+    "q_hip",  # rad
+    "q_knee",  # rad
+    "dq_hip",  # rad/s
+    "dq_knee",  # rad/s
+    "boom_yaw",  # rad (m for a planar rig: base x)
+    "boom_pitch",  # rad (m for a planar rig: base z)
+    "boom_roll",  # rad, the roll mount's hinge (0 on a rigid mount)
+    "x",  # m, base, planar (boom_to_planar)
+    "z",  # m
+    "vx",  # m/s
+    "vz",  # m/s
     "contact",  # 0/1
     "faults",  # fault bits of the reading
     "rig_mode",  # the rig's mode in the reading (0 off, 1 damping, 2 torque)
-    "tau_meas_hip",
-    "tau_meas_knee",  # N m measured by the rig
-    "tau_des_hip",
-    "tau_des_knee",  # N m the controller asked for (NaN: no request this tick)
-    "tau_app_hip",
-    "tau_app_knee",  # N m RigIO sent after its safety rules
-    "mode",  # the mode RigIO sent (0 off, 1 damping, 2 torque)
+    "tau_meas_hip",  # N m measured by the rig
+    "tau_meas_knee",  # N m
+    "tau_des_hip",  # N m the controller asked for (NaN: no request this tick)
+    "tau_des_knee",  # N m
+    "tau_app_hip",  # N m RigIO sent after its safety rules
+    "tau_app_knee",  # N m
+    "mode",  # the mode RigIO sent (0 off, 1 damping, 2 torque; -1 none)
     "clamped",  # 0/1: a torque was clamped
     "latency_ms",  # rig clock, reading sent → its command arrived (NaN: unknown)
     "lost",  # cumulative rig packets that never arrived (sequence gaps)

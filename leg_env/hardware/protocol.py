@@ -133,9 +133,10 @@ class Bye(NamedTuple):
 
 class SensorMsg(NamedTuple):
     """One reading. Angles rad, velocities rad/s (m, m/s for PLANAR base encoders), torques
-    N m, time s. ``cmd_seq``: the command applied in the tick that ended with this reading (0:
-    none); ``cmd_answer``: the reading that command answered; ``latency_us``: rig clock from
-    sending that reading to the command's arrival (0xFFFFFFFF: none)."""
+    N m, time s; ``boom_roll``: the roll hinge of a ROLL_MOUNT rig (0 on others). ``cmd_seq``:
+    the command applied in the tick that ended with this reading (0: none); ``cmd_answer``:
+    the reading that command answered; ``latency_us``: rig clock from sending that reading to
+    the command's arrival (0xFFFFFFFF: none)."""
 
     rig_time: float
     cmd_seq: int
@@ -151,6 +152,8 @@ class SensorMsg(NamedTuple):
     dq_knee: float
     tau_hip: float
     tau_knee: float
+    boom_roll: float
+    d_boom_roll: float
     contact: int
     faults: int
     mode: int
@@ -201,7 +204,7 @@ PAYLOADS: dict[MsgType, tuple[struct.Struct, type]] = {
     MsgType.WELCOME: (struct.Struct("<IIHHdd"), Welcome),
     MsgType.REFUSE: (struct.Struct(f"<IH{TEXT_BYTES}s"), Refuse),
     MsgType.BYE: (struct.Struct("<"), Bye),
-    MsgType.SENSOR: (struct.Struct("<dIII10dBBBB"), SensorMsg),
+    MsgType.SENSOR: (struct.Struct("<dIII12dBBBB"), SensorMsg),
     MsgType.COMMAND: (struct.Struct("<B3xddI"), CommandMsg),
     MsgType.PING: (struct.Struct("<Qd"), Ping),
     MsgType.PONG: (struct.Struct("<Qd"), Pong),

@@ -744,7 +744,7 @@ class RigIO:
                 m.d_boom_pitch,
                 m.dq_hip,
                 m.dq_knee,
-                not self.flags & p.RigFlag.ROLL_MOUNT,
+                *self._tilt(m),
             )
         return Sensors(
             m.q_hip,
@@ -758,6 +758,13 @@ class RigIO:
             bool(m.contact),
             m.rig_time - self._t0,
         )
+
+    def _tilt(self, m: p.SensorMsg) -> tuple[float | None, float]:
+        """The leg plane's lean (rad) and its rate: the roll mount's pitch + roll, or None
+        (the rigid mount's: the pitch)."""
+        if self.flags & p.RigFlag.ROLL_MOUNT:
+            return m.boom_pitch + m.boom_roll, m.d_boom_pitch + m.d_boom_roll
+        return None, 0.0
 
     def _reset_stats(self) -> None:
         self._readings = 0
@@ -815,6 +822,7 @@ class RigIO:
                 m.dq_knee,
                 m.boom_yaw,
                 m.boom_pitch,
+                m.boom_roll,
                 s.x,
                 s.z,
                 s.vx,

@@ -121,6 +121,7 @@ class RigPhysics:
         self._touch = int(m.sensor("foot_touch").adr[0])
         roll = boom and rig.boom.mount == "roll"
         self._roll = int(m.joint("boom_roll").qposadr[0]) if roll else None
+        self._roll_dof = int(m.joint("boom_roll").dofadr[0]) if roll else None
 
     def place(self, x: float, z: float, q_hip: float, q_knee: float) -> None:
         """The leg at rest at the planar pose (x, z, hip, knee); physics time 0."""
@@ -143,9 +144,16 @@ class RigPhysics:
         mujoco.mj_step(self.model, self.data)
 
     def state(self) -> tuple[list[float], list[float], tuple[float, float], float]:
-        """(positions [base0, base1, hip, knee], velocities, drive torques, touch force N)."""
+        """(positions [base0, base1, hip, knee, roll], velocities, drive torques, touch force
+        N); roll is the roll mount's hinge, 0 without one."""
         d = self.data
         q = [d.qpos[a] for a in self._qadr]
         v = [d.qvel[a] for a in self._vadr]
+        if self._roll is not None:
+            q.append(d.qpos[self._roll])
+            v.append(d.qvel[self._roll_dof])
+        else:
+            q.append(0.0)
+            v.append(0.0)
         tau = (float(d.actuator_force[0]), float(d.actuator_force[1]))
         return q, v, tau, float(d.sensordata[self._touch])
