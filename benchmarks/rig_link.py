@@ -197,6 +197,11 @@ def bench_policy(n_mixed: int | None, only: list[str] | None = None) -> dict:
                     f"  {name:>20} {label:>10}: {'ok' if r['success'] else r['failure']}",
                     flush=True,
                 )
+        except BaseException:
+            if proc is not None:
+                stop_process(proc)
+                print(f"emulator ({proc.returncode}): {proc.output[-500:]} {proc.errors[-2000:]}")
+            raise
         finally:
             env.close()
             if proc is not None:
@@ -231,6 +236,7 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=5.0, help="per speed measurement")
     parser.add_argument("--pings", type=int, default=2000)
     parser.add_argument("--skip-policy", action="store_true")
+    parser.add_argument("--policy-only", action="store_true", help="keep the link results")
     parser.add_argument(
         "--setups",
         default=None,
@@ -245,13 +251,19 @@ def main() -> None:
         "machine": platform.machine(),
         "cpus": os.cpu_count(),
     }
-    print("latency ...", flush=True)
-    result["ping_lockstep"] = bench_ping(True, args.pings)
-    result["ping_real_time"] = bench_ping(False, args.pings)
-    print("real-time rate ...", flush=True)
-    result["real_time"] = bench_real_time(3.0, tmp)
-    print("speed ...", flush=True)
-    result["speed"] = bench_speed(args.seconds)
+    if args.policy_only and OUT.is_file():
+        kept = json.loads(OUT.read_text())
+        result.update(
+            {k: kept[k] for k in ("ping_lockstep", "ping_real_time", "real_time", "speed")}
+        )
+    else:
+        print("latency ...", flush=True)
+        result["ping_lockstep"] = bench_ping(True, args.pings)
+        result["ping_real_time"] = bench_ping(False, args.pings)
+        print("real-time rate ...", flush=True)
+        result["real_time"] = bench_real_time(3.0, tmp)
+        print("speed ...", flush=True)
+        result["speed"] = bench_speed(args.seconds)
     if not args.skip_policy:
         print("policy ...", flush=True)
         only = args.setups.split(",") if args.setups else None

@@ -126,3 +126,18 @@ def test_planner_policy_runs_unchanged_on_the_rig():
                 break
         env.close()
     assert info["is_success"]  # the planar emulator is the simulator: the plan works
+
+
+@pytest.mark.parametrize("lockstep", [True, False])
+def test_session_stays_alive_before_the_first_reset(lockstep):
+    """A policy that takes longer to build than the rig's session timeout (2 s) must not lose
+    the session between gym.make and reset: RigIO's idle thread keeps it alive."""
+    from leg_env.hardware.config import load_rig_config
+
+    rig = load_rig_config(None, firmware={"session_timeout_ms": 300.0})
+    with RigEmulator(rig=rig, lockstep=lockstep, boom=False, ideal=True) as emu:
+        env = gym.make("LegJumpHardware-v0", terrain="flat", address=_address(emu), rig=rig)
+        time.sleep(1.0)
+        assert emu.session is not None
+        env.reset(seed=0)
+        env.close()

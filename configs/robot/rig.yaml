@@ -44,8 +44,8 @@ link:
   lockstep_watchdog_ms: 1000.0  # the same against a lockstep emulator (a test's busy process)
   handshake_timeout_ms: 300.0  # per HELLO try
   handshake_tries: 5
-  ack_timeout_ms: 300.0     # per TERRAIN / PLACE try (the emulator rebuilds its model)
-  ack_tries: 8
+  ack_timeout_ms: 500.0     # per TERRAIN / PLACE try (the emulator rebuilds its model)
+  ack_tries: 10
   torque_off_repeats: 3     # OFF commands sent on a stop, close() and exit (UDP may drop one)
   idle_after_ms: 3.0        # real-time rig: controller silent this long, RigIO holds the pose
   hold_kp: 20.0             # N m/rad, the hold's joint stiffness (plus the last torque)

@@ -8,8 +8,17 @@ and an emulated boom rig (``legjump rig emulate``). ``docs/hardware.md`` is the 
 """
 
 from leg_env.hardware.config import RigConfig, load_rig_config
-from leg_env.hardware.emulator import FaultSpec, RigEmulator
 from leg_env.hardware.rig_io import PlaceRequest, RigIO, RigRefused, RigUnreachable
+
+
+def __getattr__(name: str):
+    # the emulator is imported on use, so that ``python -m leg_env.hardware.emulator`` runs it
+    # as __main__ without a second copy in sys.modules
+    if name in ("FaultSpec", "RigEmulator"):
+        from leg_env.hardware import emulator
+
+        return getattr(emulator, name)
+    raise AttributeError(f"module 'leg_env.hardware' has no attribute {name!r}")
 
 __all__ = [
     "FaultSpec",

@@ -114,7 +114,7 @@ def plot_log(path: str | Path, png: str | Path) -> Path:
     if lim:
         for v in (-lim, lim):
             ax.axhline(v, color="k", lw=0.5, ls="--")
-    off = c["mode"] < 2
+    off = (c["mode"] >= 0) & (c["mode"] < 2)  # -1: no request (the reset's reading)
     if off.any():
         ax.fill_between(
             t,
@@ -158,6 +158,8 @@ def plot_log(path: str | Path, png: str | Path) -> Path:
     ax.plot(t, c["lost"], label="lost (sequence gaps)")
     ax.plot(t, c["rejected"], label="rejected (protocol rules)")
     ax.set_ylabel("packets (cumulative)")
+    top = max(float(np.nanmax(c["lost"], initial=0)), float(np.nanmax(c["rejected"], initial=0)))
+    ax.set_ylim(0, max(1.0, 1.1 * top))
     ax.legend(loc="upper left")
     ax = axes[4]
     lat = c["latency_ms"]

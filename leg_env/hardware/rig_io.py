@@ -660,7 +660,7 @@ class RigIO:
         neither watchdog fires while the policy thinks; lockstep, PING now and then."""
         while not self._closed:
             time.sleep(IDLE_PERIOD_S)
-            if self._closed or self._msg is None or self._stopped is not None:
+            if self._closed or self._stopped is not None:
                 continue
             silent = time.monotonic() - self._last_actuate
             if silent * 1e3 < self.link.idle_after_ms:
@@ -686,7 +686,7 @@ class RigIO:
                         f" for {self.link.watchdog_ms:.0f} ms (idle)",
                     )
                     continue
-                if self._resetting:
+                if self._resetting or self._msg is None:  # (before the first reset: OFF too)
                     self._send_command(p.Mode.OFF, 0.0, 0.0)
                     continue
                 self._hold(silent)
