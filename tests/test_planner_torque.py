@@ -28,8 +28,8 @@ def test_cache_key_changes_with_inputs(robot, tmp_path, monkeypatch):
     monkeypatch.setenv("LEGJUMP_CACHE", str(tmp_path))
     ws = build_workspace(robot, 0.0, 3, 5)
     x1 = torque.bounding_matrices(robot, ws, 3, 5)
-    assert len(list(tmp_path.glob("torque-*.npy"))) == 1
+    assert len(list(tmp_path.glob("torque-*.npz"))) == 1
     np.testing.assert_array_equal(torque.bounding_matrices(robot, ws, 3, 5), x1)
     ws2 = build_workspace(robot, 0.2, 3, 5)
     torque.bounding_matrices(robot, ws2, 3, 5)
-    assert len(list(tmp_path.glob("torque-*.npy"))) == 2
+    assert len(list(tmp_path.glob("torque-*.npz"))) == 2

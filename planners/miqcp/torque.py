@@ -7,8 +7,8 @@ paper's F X F ≤ τ_max² scaled by τ_max². X_d minimises tr X_d (W = I) in o
 cells (one cvxpy compile; faster than one SDP per cell, see ``benchmarks/ellipsoid_samples.py``).
 Between sample points the bound is not guaranteed — the planner re-checks true torques densely.
 
-Results are cached on disk under ``$LEGJUMP_CACHE`` (default ``~/.cache/legjump``), keyed by the
-robot parameters, resolution, sample count and slope.
+Results are cached on disk by :mod:`planners.miqcp.sdp_cache`, keyed by the robot parameters,
+resolution, sample count and slope.
 """
 
 from __future__ import annotations
@@ -16,23 +16,14 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import os
-from pathlib import Path
 
 import cvxpy as cp
 import numpy as np
 
 from leg_env.config import to_dict
 from leg_env.robot import RobotParams, com_jacobian
+from planners.miqcp.sdp_cache import FORMAT_VERSION, cached_matrices
 from planners.miqcp.workspace import Workspace, sample_cell
-
-CACHE_VERSION = 2  # 2: contact-point Jacobian of the rolling foot
-"""Bumped whenever the cell or SDP construction changes, so old cache files are not reused."""
-
-
-def cache_dir() -> Path:
-    """``$LEGJUMP_CACHE`` or ``~/.cache/legjump``."""
-    return Path(os.environ.get("LEGJUMP_CACHE", Path.home() / ".cache" / "legjump"))
 
 
 def normalized_jacobians(robot: RobotParams, points: np.ndarray, slope_rad: float) -> np.ndarray:
@@ -46,10 +37,8 @@ def solve_bounding_matrices(
 ) -> np.ndarray:
     """Minimum-trace X_d ⪰ G_n G_nᵀ for every cell, from one stacked SDP; shape (N_d, 2, 2)."""
     xs = [cp.Variable((2, 2), PSD=True) for _ in workspace.cells]
-    cons = []
-    for x, cell in zip(xs, workspace.cells):
-        for g in normalized_jacobians(robot, sample_cell(cell, sdp_points), workspace.slope_rad):
-            cons.append(x >> g @ g.T)
+    grams = sample_grams(robot, workspace, sdp_points)
+    cons = [x >> gg for x, cell_grams in zip(xs, grams) for gg in cell_grams]
     prob = cp.Problem(cp.Minimize(sum(cp.trace(x) for x in xs)), cons)
     prob.solve(solver=cp.CLARABEL)
     if prob.status != cp.OPTIMAL:
@@ -57,18 +46,26 @@ def solve_bounding_matrices(
     out = np.array([x.value for x in xs])
     out = 0.5 * (out + np.transpose(out, (0, 2, 1)))
     # the interior-point solution meets the LMIs to ~1e-8; lift it so they hold exactly
-    for d, cell in enumerate(workspace.cells):
-        gs = normalized_jacobians(robot, sample_cell(cell, sdp_points), workspace.slope_rad)
-        worst = max(float(np.linalg.eigvalsh(g @ g.T - out[d]).max()) for g in gs)
+    for d, cell_grams in enumerate(grams):
+        worst = float(np.linalg.eigvalsh(cell_grams - out[d]).max())
         if worst > 0:
             out[d] += (worst + 1e-12) * np.eye(2)
+    return out
+
+
+def sample_grams(robot: RobotParams, workspace: Workspace, sdp_points: int) -> list[np.ndarray]:
+    """Per cell, G Gᵀ at its SDP sample points, shape (n, 2, 2): X_d must dominate each."""
+    out = []
+    for cell in workspace.cells:
+        g = normalized_jacobians(robot, sample_cell(cell, sdp_points), workspace.slope_rad)
+        out.append(g @ np.transpose(g, (0, 2, 1)))
     return out
 
 
 def _key(robot: RobotParams, slope_rad: float, n_r: int, n_theta: int, sdp_points: int) -> str:
     data = json.dumps(
         {
-            "v": CACHE_VERSION,
+            "v": FORMAT_VERSION,
             "robot": to_dict(robot),
             "slope": round(slope_rad, 12),
             "n_r": n_r,
@@ -83,18 +80,13 @@ def _key(robot: RobotParams, slope_rad: float, n_r: int, n_theta: int, sdp_point
 def bounding_matrices(
     robot: RobotParams, workspace: Workspace, n_r: int, n_theta: int, sdp_points: int = 0
 ) -> np.ndarray:
-    """X_d for ``workspace``, read from the disk cache or computed and stored there."""
-    path = cache_dir() / f"torque-{_key(robot, workspace.slope_rad, n_r, n_theta, sdp_points)}.npy"
-    if path.is_file():
-        x = np.load(path)
-        if x.shape == (len(workspace.cells), 2, 2):
-            return x
-    x = solve_bounding_matrices(robot, workspace, sdp_points)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(f".{os.getpid()}.tmp.npy")
-    np.save(tmp, x)
-    tmp.replace(path)
-    return x
+    """X_d for ``workspace``, read from the checked disk cache or computed and stored there."""
+    return cached_matrices(
+        _key(robot, workspace.slope_rad, n_r, n_theta, sdp_points),
+        (len(workspace.cells), 2, 2),
+        sample_grams(robot, workspace, sdp_points),
+        lambda: solve_bounding_matrices(robot, workspace, sdp_points),
+    )
 
 
 def polygon_rows(x: np.ndarray, sides: int) -> tuple[np.ndarray, float]:
