@@ -46,7 +46,9 @@ def _shrink_with_checksum(path):
 
 
 @pytest.mark.parametrize("corrupt", [_truncate, _randomise, _scale, _shrink_with_checksum])
-def test_corrupted_entry_is_recomputed_with_a_warning(robot, tmp_path, monkeypatch, caplog, corrupt):
+def test_corrupted_entry_is_recomputed_with_a_warning(
+    robot, tmp_path, monkeypatch, caplog, corrupt
+):
     ws, clean, path = _entry(robot, tmp_path, monkeypatch)
     corrupt(path)
     with caplog.at_level(logging.WARNING, logger="planners.miqcp.sdp_cache"):
