@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
+import re
 import types
 import typing
 from pathlib import Path
@@ -22,6 +23,37 @@ T = TypeVar("T")
 
 class ConfigError(ValueError):
     """A config file or dict is malformed; the message names the source, key and value."""
+
+
+class YamlLoader(yaml.SafeLoader):
+    """PyYAML's safe loader reading floats as YAML 1.2 does: ``1e9`` and ``1E-3`` are numbers
+    (YAML 1.1, PyYAML's default, wants a dot and makes them strings)."""
+
+
+YamlLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
+    list("-+0123456789"),
+)
+
+
+def parse_yaml(text: str) -> Any:
+    """Parse YAML text with :class:`YamlLoader`."""
+    return yaml.load(text, Loader=YamlLoader)
+
+
+def as_number(value: Any, where: str) -> float:
+    """``value`` as a finite float; booleans and strings are refused, not coerced.
+
+    Raises:
+        ConfigError: naming ``where`` and the value.
+    """
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(f"{where}: expected a number, found {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ConfigError(f"{where}: must be finite, found {value!r}")
+    return value
 
 
 def config_dir() -> Path:
@@ -46,7 +78,13 @@ def resolve_config_file(name_or_path: str | os.PathLike, kind: str) -> Path:
     path = Path(name_or_path)
     if path.is_file():
         return path
-    bundled = config_dir() / kind / f"{name_or_path}.yaml"
+    name = str(name_or_path)
+    if not re.fullmatch(r"[A-Za-z0-9_][A-Za-z0-9_.-]*", name) or ".." in name:
+        raise ConfigError(
+            f"unknown {kind.rstrip('s')} {name!r}: not a file, and a bundled name is a plain "
+            f"name (one of {bundled_names(kind)})"
+        )
+    bundled = config_dir() / kind / f"{name}.yaml"
     if not bundled.is_file():
         raise ConfigError(
             f"unknown {kind.rstrip('s')} {str(name_or_path)!r}: not a file, and not one of the "
@@ -61,7 +99,7 @@ def load_yaml(path: str | os.PathLike) -> dict[str, Any]:
     if not path.is_file():
         raise ConfigError(f"{path}: no such file")
     try:
-        data = yaml.safe_load(path.read_text())
+        data = parse_yaml(path.read_text())
     except yaml.YAMLError as exc:
         raise ConfigError(f"{path}: not valid YAML: {exc}") from exc
     if not isinstance(data, dict):
@@ -82,12 +120,7 @@ def _coerce(value: Any, hint: Any, where: str) -> Any:
         inner = [a for a in args if a is not type(None)]
         return _coerce(value, inner[0], where)
     if hint is float:
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ConfigError(f"{where}: expected a number, found {value!r}")
-        value = float(value)
-        if not math.isfinite(value):
-            raise ConfigError(f"{where}: must be finite, found {value!r}")
-        return value
+        return as_number(value, where)
     if hint is int:
         if isinstance(value, bool) or not isinstance(value, int):
             raise ConfigError(f"{where}: expected an integer, found {value!r}")

@@ -15,10 +15,17 @@ from typing import Any
 import numpy as np
 import yaml
 
-from leg_env.config import ConfigError, bundled_names, load_yaml, resolve_config_file
+from leg_env.config import ConfigError, as_number, bundled_names, load_yaml, resolve_config_file
 
 MAX_SLOPE_DEG = 60.0
 """Steepest segment accepted (deg); the friction cone of μ = 0.8 holds no stance beyond ~39°."""
+MAX_SEGMENTS = 64
+"""Most segments a terrain may have: each is a foothold choice of every jump in the planner."""
+MAX_ABS_X_M = 50.0
+"""Largest |x| (m) of any segment end: the leg covers about 0.4 m a jump, and the env's
+per-terrain tables grow with the x-range."""
+MAX_ABS_Z_M = 10.0
+"""Largest |z| (m) of any segment end."""
 
 _TERRAIN_KEYS = ("name", "segments", "goal", "start")
 
@@ -76,10 +83,19 @@ class Terrain:
     def __post_init__(self) -> None:
         if not self.segments:
             raise ValueError("segments: at least one segment is needed")
+        if len(self.segments) > MAX_SEGMENTS:
+            raise ValueError(
+                f"segments: {len(self.segments)} segments, more than the limit {MAX_SEGMENTS}"
+            )
         for i, s in enumerate(self.segments):
             values = (s.x0, s.z0, s.x1, s.z1)
             if not all(math.isfinite(v) for v in values):
                 raise ValueError(f"segments[{i}]: non-finite number in {s.to_list()}")
+            if max(abs(s.x0), abs(s.x1)) > MAX_ABS_X_M or max(abs(s.z0), abs(s.z1)) > MAX_ABS_Z_M:
+                raise ValueError(
+                    f"segments[{i}]: {s.to_list()} reaches beyond the limits |x| <= "
+                    f"{MAX_ABS_X_M} m, |z| <= {MAX_ABS_Z_M} m"
+                )
             if not s.x0 < s.x1:
                 raise ValueError(f"segments[{i}]: x not ascending, x0={s.x0} >= x1={s.x1}")
             if abs(math.degrees(s.angle)) > MAX_SLOPE_DEG:
@@ -93,6 +109,8 @@ class Terrain:
                     f"segments[{i + 1}]: overlaps segments[{i}] (starts at x={b.x0} before "
                     f"x={a.x1})"
                 )
+        # a straight ground given in pieces is one segment: its joins are no edges or steps
+        object.__setattr__(self, "segments", tuple(_merge_collinear(self.segments)))
         lo, hi = self.goal
         if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
             raise ValueError(f"goal: expected [lo, hi] with lo < hi, found [{lo}, {hi}]")
@@ -174,23 +192,19 @@ class Terrain:
         for i, seg in enumerate(raw):
             try:
                 (x0, z0), (x1, z1) = seg
-                values = [float(v) for v in (x0, z0, x1, z1)]
             except (TypeError, ValueError) as exc:
                 raise ConfigError(
                     f"{source}.segments[{i}]: expected [[x0, z0], [x1, z1]], found {seg!r}"
                 ) from exc
-            segments.append(Segment(*values))
-        try:
-            goal = data["goal"]
-            lo, hi = (float(v) for v in goal)
-        except (TypeError, ValueError) as exc:
-            raise ConfigError(f"{source}.goal: expected [lo, hi], found {data['goal']!r}") from exc
-        try:
-            start = float(data["start"])
-        except (TypeError, ValueError) as exc:
-            raise ConfigError(
-                f"{source}.start: expected a number, found {data['start']!r}"
-            ) from exc
+            where = f"{source}.segments[{i}]"
+            segments.append(Segment(*(as_number(v, where) for v in (x0, z0, x1, z1))))
+        goal = data["goal"]
+        if not isinstance(goal, (list, tuple)) or len(goal) != 2:
+            raise ConfigError(f"{source}.goal: expected [lo, hi], found {goal!r}")
+        lo, hi = (as_number(v, f"{source}.goal") for v in goal)
+        start = as_number(data["start"], f"{source}.start")
+        if not isinstance(data.get("name", ""), str):
+            raise ConfigError(f"{source}.name: expected a string, found {data['name']!r}")
         try:
             return cls(str(data.get("name", Path(source).stem)), tuple(segments), (lo, hi), start)
         except ValueError as exc:
@@ -280,12 +294,12 @@ def generate_terrain(
     goal_lo = max(x + 0.05, float(rng.uniform(0.25, 0.4 + 0.8 * d)))
     goal_hi = goal_lo + float(rng.uniform(0.15, 0.3))
     segments.append(Segment(x, z, goal_hi + 0.3, z))
-    merged = _merge_flush(segments)
-    return Terrain(f"generated-d{d:.2f}", tuple(merged), (goal_lo, goal_hi), 0.0)
+    return Terrain(f"generated-d{d:.2f}", tuple(segments), (goal_lo, goal_hi), 0.0)
 
 
-def _merge_flush(segments: list[Segment]) -> list[Segment]:
-    """Join touching collinear segments (a flat feature after flat ground)."""
+def _merge_collinear(segments: tuple[Segment, ...]) -> list[Segment]:
+    """Join touching collinear segments (a flat feature after flat ground, or a straight
+    ground written in pieces)."""
     out = [segments[0]]
     for s in segments[1:]:
         last = out[-1]

@@ -110,6 +110,14 @@ def write_robot(tmp_path, **changes):
     return path
 
 
+def test_robot_yaml_reads_exponent_numbers(tmp_path):
+    """YAML 1.2 floats: ``1e9`` is a number (PyYAML alone reads it as a string)."""
+    path = tmp_path / "robot.yaml"
+    text = (config_dir() / "robot" / "leg.yaml").read_text()
+    path.write_text(text.replace("mass: 0.91", "mass: 91e-2"))
+    assert load_robot(path).mass == 0.91
+
+
 @pytest.mark.parametrize(
     ("changes", "message"),
     [

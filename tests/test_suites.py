@@ -1,3 +1,4 @@
+import hashlib
 import json
 import subprocess
 import sys
@@ -50,3 +51,19 @@ def test_unknown_suite_and_bad_field(tmp_path):
     path.write_text("name: x\nseed: 1\nn_terrains: 0\ndifficulty: 0.5\nfeatures: [gap]\n")
     with pytest.raises(ConfigError, match=r"n_terrains must be >= 1, found 0"):
         load_suite(path)
+
+
+SUITE_SHA256 = {
+    "easy": "ae22397a8857d15503022a4a516ecaab69aea1af619e3e02319db0cb718e2528",
+    "gaps": "c8a6835848a932823ca5d969af902ed97bdc13e30be527633bc7e6f258a2e831",
+    "steps": "620a07ecf0e9a65a0935283b6d73fb930b94d44da9c8ea4ca702e4b57767097f",
+    "slopes": "a85dd797e752ffa8e3bbcb6b26edff9ae0e961ecc138ecd53ec7b2610f10aee4",
+    "mixed": "00082ba9ce5d53ca8d53e02113af10a2faad218ee841641ad14a6cf6f6dd8c61",
+}
+"""SHA-256 of each published suite's terrains (their JSON, keys sorted): results refer to them."""
+
+
+@pytest.mark.parametrize("name", sorted(SUITE_SHA256))
+def test_published_suites_keep_exactly_their_terrains(name):
+    blob = json.dumps([t.to_dict() for t in load_suite(name).terrains()], sort_keys=True)
+    assert hashlib.sha256(blob.encode()).hexdigest() == SUITE_SHA256[name]

@@ -70,7 +70,10 @@ def test_yaml_round_trip(tmp_path):
             {"segments": [[[-0.5, 0.0], [0.4, 0.0]], [[0.3, 0.1], [1.6, 0.1]]]},
             r"segments\[1\]: overlaps segments\[0\]",
         ),
-        ({"segments": [[[-0.5, 0.0], [float("nan"), 0.0]]]}, r"segments\[0\]: non-finite"),
+        (
+            {"segments": [[[-0.5, 0.0], [float("nan"), 0.0]]]},
+            r"segments\[0\]: must be finite, found nan",
+        ),
         ({"segments": [[[-0.5, 0.0], [0.0, 1.0]], [[0.0, 1.0], [2.0, 1.0]]]}, r"slope 63\.4 deg"),
         ({"goal": [1.7, 1.9]}, r"goal: \[1\.7, 1\.9\] does not lie on one segment"),
         ({"goal": [0.2, 1.2]}, r"does not lie on one segment"),
@@ -79,6 +82,20 @@ def test_yaml_round_trip(tmp_path):
         ({"colour": "red"}, r"unknown key\(s\) \['colour'\]"),
         ({"segments": [[0.0, 1.0]]}, r"segments\[0\]: expected \[\[x0, z0\], \[x1, z1\]\]"),
         ({"start": None}, r"start: expected a number"),
+        ({"start": "0.0"}, r"start: expected a number, found '0\.0'"),
+        ({"goal": [1.1, True]}, r"goal: expected a number, found True"),
+        (
+            {"segments": [[[-0.5, "0.0"], [1.6, 0.0]]]},
+            r"segments\[0\]: expected a number, found '0\.0'",
+        ),
+        (
+            {"segments": [[[-0.5, 0.0], [1e9, 0.0]]]},
+            r"segments\[0\]: .* reaches beyond the limits \|x\| <= 50\.0 m",
+        ),
+        (
+            {"segments": [[[0.02 * i, 0.0], [0.02 * i + 0.01, 0.0]] for i in range(65)]},
+            r"segments: 65 segments, more than the limit 64",
+        ),
     ],
 )
 def test_malformed_terrain_yaml(tmp_path, change, message):
@@ -93,6 +110,34 @@ def test_missing_key(tmp_path):
     del data["goal"]
     with pytest.raises(ConfigError, match=r"missing key 'goal'"):
         load_terrain(write(tmp_path, data))
+
+
+def test_numbers_in_exponent_form_are_numbers(tmp_path):
+    path = tmp_path / "t.yaml"
+    path.write_text("segments: [[[-5e-1, 0], [1.6e0, 0]]]\ngoal: [1.1, 1.5]\nstart: 0\n")
+    assert load_terrain(path).segments == (Segment(-0.5, 0.0, 1.6, 0.0),)
+
+
+def test_straight_ground_in_pieces_is_one_segment(tmp_path):
+    """Collinear touching segments are merged: their join is no edge for planner or env."""
+    flat = load_terrain("flat")
+    (seg,) = flat.segments
+    mid = 0.5 * (seg.x0 + seg.x1)
+    pieces = {
+        **flat.to_dict(),
+        "segments": [[[seg.x0, seg.z0], [mid, seg.z0]], [[mid, seg.z0], [seg.x1, seg.z1]]],
+    }
+    assert load_terrain(write(tmp_path, pieces)) == flat
+    tilted = Terrain("t", (Segment(0, 0, 1, 0.1), Segment(1, 0.1, 2, 0.2)), (1.5, 1.8), 0.2)
+    assert tilted.segments == (Segment(0, 0, 2, 0.2),)
+    kinked = Terrain("k", (Segment(0, 0, 1, 0.1), Segment(1, 0.1, 2, 0.1)), (1.5, 1.8), 0.2)
+    assert len(kinked.segments) == 2
+
+
+@pytest.mark.parametrize("name", ["../robot/leg", "../terrains/flat", "robot/leg", ".hidden"])
+def test_bundled_name_cannot_leave_its_folder(name):
+    with pytest.raises(ConfigError, match="a bundled name is a plain name"):
+        load_terrain(name)
 
 
 def test_unknown_terrain_name_lists_bundled():

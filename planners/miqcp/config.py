@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from leg_env.config import ConfigError, config_dir, from_dict, load_yaml
+from leg_env.config import ConfigError, config_dir, from_dict, load_yaml, parse_yaml
 
 SOLVERS = ("HIGHS", "SCIP", "GUROBI", "CPLEX", "MOSEK")
 TORQUE_MODELS = ("polygon", "quadratic")
@@ -220,9 +220,7 @@ class PlannerConfig:
 
 def _parse_override(value: Any) -> Any:
     """``--set key=value`` strings are YAML scalars or lists (``[0.1, 0.5]``)."""
-    import yaml
-
-    return yaml.safe_load(value) if isinstance(value, str) else value
+    return parse_yaml(value) if isinstance(value, str) else value
 
 
 def load_planner_config(
