@@ -2,7 +2,8 @@
 
 Every command shares one error style: an input error (a bad value, a missing file, a config
 that does not load) prints ``legjump <command>: error: <what and which value>`` on stderr and
-exits 2, argparse's convention, without a traceback (``--debug`` shows it). Ctrl-C exits 130
+exits 2, argparse's convention (1 for ``plan``, whose 2 means infeasible), without a traceback
+(``--debug`` shows it). Ctrl-C exits 130
 and SIGTERM 143, after the command has stopped its workers.
 """
 
@@ -46,9 +47,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="legjump",
         description="A boom-mounted leg jumping over terrain: env, MIQCP planner, agents.",
     )
-    parser.add_argument(
-        "--debug", action="store_true", help="show the traceback of an input error"
-    )
+    parser.add_argument("--debug", action="store_true", help="show the traceback of an input error")
     sub = parser.add_subparsers(dest="command", required=True)
     for name in COMMANDS:
         importlib.import_module(f"agents.commands.{name}").register(sub)
@@ -75,7 +74,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.debug:
             traceback.print_exc()
         print(f"legjump {args.command}: error: {exc}", file=sys.stderr)
-        return EXIT_USAGE
+        return getattr(args, "input_error_exit", EXIT_USAGE)
     finally:
         if in_main:
             signal.signal(signal.SIGTERM, previous)

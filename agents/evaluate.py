@@ -10,9 +10,10 @@ from __future__ import annotations
 import json
 import math
 import multiprocessing as mp
+import signal
 import time
 from collections import Counter
-from concurrent.futures import ProcessPoolExecutor
+from collections.abc import Iterator
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -106,9 +107,59 @@ def _init_worker(policy_spec: str, env_kwargs: dict[str, Any], policy_options: d
     _WORKER["policy"] = make_policy(policy_spec, env, **policy_options)
 
 
+def _init_pool_worker(*args: Any) -> None:
+    """A pool worker leaves Ctrl-C to the main process, which stops the pool."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _init_worker(*args)
+
+
 def _run_index(args: tuple[Suite, int, int]) -> EpisodeResult:
     suite, index, seed = args
     return run_episode(_WORKER["env"], _WORKER["policy"], suite.terrain(index), index, seed)
+
+
+def iter_episodes(
+    policy_spec: str,
+    suite: Suite,
+    episodes: int | None = None,
+    jobs: int = 1,
+    seed: int = 0,
+    progress: bool = True,
+    env_kwargs: dict[str, Any] | None = None,
+    policy_options: dict[str, Any] | None = None,
+) -> Iterator[EpisodeResult]:
+    """The episodes of :func:`evaluate`, in suite order, as they finish.
+
+    Closing the iterator (or an exception while it waits: Ctrl-C, SIGTERM) terminates the
+    worker processes at once, so a caller can summarise what it has so far.
+    """
+    n = suite.n_terrains if episodes is None else episodes
+    if not 1 <= n <= suite.n_terrains:
+        raise ValueError(f"episodes must be in [1, {suite.n_terrains}], found {n}")
+    if jobs < 1:
+        raise ValueError(f"jobs must be >= 1, found {jobs}")
+    env_kwargs = dict(env_kwargs or {})
+    policy_options = dict(policy_options or {})
+    tasks = [(suite, i, seed + i) for i in range(n)]
+    init = (policy_spec, env_kwargs, policy_options)
+    with tqdm(
+        total=n, desc=f"{policy_spec} on {suite.name}", disable=not progress, unit="ep"
+    ) as bar:
+        if jobs == 1:
+            _init_worker(*init)
+            for task in tasks:
+                yield _run_index(task)
+                bar.update()
+            return
+        pool = mp.get_context("spawn").Pool(jobs, _init_pool_worker, init)
+        try:
+            for result in pool.imap(_run_index, tasks):
+                yield result
+                bar.update()
+            pool.close()
+        finally:
+            pool.terminate()
+            pool.join()
 
 
 def evaluate(
@@ -127,7 +178,7 @@ def evaluate(
         policy_spec: see :func:`agents.policies.make_policy`.
         suite: the terrains.
         episodes: how many (default: all of the suite).
-        jobs: worker processes (episodes are independent; results do not depend on it).
+        jobs: worker processes, >= 1 (episodes are independent; results do not depend on it).
         seed: base seed of the env and policy per episode (episode i uses ``seed + i``).
         progress: show a progress bar.
         env_kwargs: extra :class:`LegJumpEnv` arguments.
@@ -136,28 +187,11 @@ def evaluate(
     Returns:
         The summary of :func:`summarise` with the per-episode results.
     """
-    n = suite.n_terrains if episodes is None else episodes
-    if not 1 <= n <= suite.n_terrains:
-        raise ValueError(f"episodes must be in [1, {suite.n_terrains}], found {n}")
-    env_kwargs = dict(env_kwargs or {})
-    policy_options = dict(policy_options or {})
-    tasks = [(suite, i, seed + i) for i in range(n)]
-    bar = tqdm(total=n, desc=f"{policy_spec} on {suite.name}", disable=not progress, unit="ep")
-    results: list[EpisodeResult] = []
-    if jobs <= 1:
-        _init_worker(policy_spec, env_kwargs, policy_options)
-        for task in tasks:
-            results.append(_run_index(task))
-            bar.update()
-    else:
-        ctx = mp.get_context("spawn")
-        with ProcessPoolExecutor(
-            jobs, ctx, _init_worker, (policy_spec, env_kwargs, policy_options)
-        ) as pool:
-            for r in pool.map(_run_index, tasks):
-                results.append(r)
-                bar.update()
-    bar.close()
+    results = list(
+        iter_episodes(
+            policy_spec, suite, episodes, jobs, seed, progress, env_kwargs, policy_options
+        )
+    )
     return summarise(policy_spec, suite.name, results)
 
 
@@ -184,8 +218,11 @@ def _stats(values: list[float]) -> dict[str, float | None]:
     }
 
 
-def summarise(policy: str, suite: str, results: list[EpisodeResult]) -> dict[str, Any]:
-    """Aggregate episode results into the ``results.json`` structure."""
+def summarise(
+    policy: str, suite: str, results: list[EpisodeResult], partial: bool = False
+) -> dict[str, Any]:
+    """Aggregate episode results into the ``results.json`` structure; ``partial`` marks a run
+    that was stopped before its last episode."""
     n = len(results)
     successes = sum(r.success for r in results)
     feasible = [r for r in results if not r.no_plan]
@@ -193,6 +230,7 @@ def summarise(policy: str, suite: str, results: list[EpisodeResult]) -> dict[str
     return {
         "policy": policy,
         "suite": suite,
+        "partial": partial,
         "episodes": n,
         "successes": successes,
         "success_rate": successes / n if n else 0.0,

@@ -11,6 +11,7 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any, Protocol
 
 import gymnasium as gym
@@ -50,10 +51,7 @@ class SB3Policy:
     def __init__(self, env: gym.Env, algo: str, path: str) -> None:
         import stable_baselines3 as sb3
 
-        name = algo.upper()
-        if not hasattr(sb3, name):
-            raise ValueError(f"policy: unknown SB3 algorithm {algo!r}; e.g. ppo, sac, td3")
-        self.model = getattr(sb3, name).load(path, device="cpu")
+        self.model = getattr(sb3, algo.upper()).load(path, device="cpu")
         space = env.unwrapped.action_space
         self.low, self.high = space.low, space.high
 
@@ -63,8 +61,42 @@ class SB3Policy:
         return (self.low + (a + 1.0) * 0.5 * (self.high - self.low)).astype(np.float32), state
 
 
+SB3_ALGOS = ("a2c", "ddpg", "dqn", "ppo", "sac", "td3")
+"""Stable-Baselines3 algorithms whose checkpoints ``ALGO:PATH.zip`` loads."""
+
+
+def check_policy_spec(spec: str) -> None:
+    """Check ``spec`` without building anything (see the module docstring).
+
+    Raises:
+        ValueError: naming the spec and what is wrong: an unknown kind or planner mode, a
+            suffix on ``random``, an unknown algorithm, or a checkpoint that is not a file.
+    """
+    from planners.policy import MODES
+
+    kind, sep, arg = spec.partition(":")
+    if kind == "random":
+        if sep:
+            raise ValueError(f"policy {spec!r}: random takes no argument")
+        return
+    if kind == "planner":
+        if sep and arg not in MODES:
+            raise ValueError(f"policy {spec!r}: unknown planner mode {arg!r}; use {list(MODES)}")
+        return
+    if not sep or not arg:
+        raise ValueError(
+            f"policy: unknown spec {spec!r}; use random, planner[:replan|:open_loop] or "
+            f"ALGO:PATH.zip (e.g. ppo:models/ppo.zip)"
+        )
+    if kind.lower() not in SB3_ALGOS:
+        raise ValueError(f"policy {spec!r}: unknown SB3 algorithm {kind!r}; use {list(SB3_ALGOS)}")
+    if not (Path(arg).is_file() or Path(f"{arg}.zip").is_file()):  # SB3 adds a missing .zip
+        raise ValueError(f"policy {spec!r}: no checkpoint file {arg!r}")
+
+
 def make_policy(spec: str, env: gym.Env, **options: Any) -> PolicyPredictor:
     """Build the policy named by ``spec`` for ``env`` (see the module docstring)."""
+    check_policy_spec(spec)
     kind, _, arg = spec.partition(":")
     if kind == "random":
         return RandomPolicy(env, **options)
@@ -72,9 +104,4 @@ def make_policy(spec: str, env: gym.Env, **options: Any) -> PolicyPredictor:
         from planners.policy import PlannerPolicy
 
         return PlannerPolicy(env, mode=arg or "replan", **options)
-    if arg.endswith(".zip") or arg:
-        return SB3Policy(env, kind, arg)
-    raise ValueError(
-        f"policy: unknown spec {spec!r}; use random, planner[:replan|:open_loop] or "
-        f"ALGO:PATH.zip (e.g. ppo:models/ppo.zip)"
-    )
+    return SB3Policy(env, kind, arg)

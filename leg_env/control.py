@@ -38,6 +38,8 @@ FLIGHT_PREDICTION_STEP = 0.005
 """s, time step of the touchdown prediction that times the swing."""
 BEZIER_ORDER = 5
 """Order of the GRF Bézier curves (DESIGN.md: 6 coefficients per axis)."""
+MIN_STANCE_TICKS = 10
+"""Fewest control ticks a stance may last: fewer cannot follow a 5th-order GRF profile."""
 
 
 class Failure(enum.Enum):
@@ -254,23 +256,19 @@ class JumpController:
 
     def _clearance_bins(self) -> tuple[float, float, list[float]]:
         """Highest ground within base half-width + thigh of each 2 cm bin of x: above it, the
-        base and knee cannot touch the ground, so the per-tick check is one comparison."""
+        base and knee cannot touch the ground, so the per-tick check is one comparison. A
+        segment reaching into a bin's reach counts with its highest end."""
         width = 0.02
         reach = self.robot.base_size[0] + self.robot.links.thigh
         x_lo, x_hi = self.terrain.x_range
         lo = x_lo - reach - width
         n = int((x_hi + reach - lo) / width) + 2
-        top = []
-        for i in range(n):
-            a, b = lo + i * width - reach, lo + (i + 1) * width + reach
-            zs = [
-                seg.height_at(min(max(x, seg.x0), seg.x1))
-                for seg in self.terrain.segments
-                if seg.x1 >= a and seg.x0 <= b
-                for x in (a, b, seg.x0, seg.x1)
-            ]
-            top.append(max(zs, default=-math.inf))
-        return lo, 1.0 / width, top
+        seg = np.array([(s.x0, s.x1, max(s.z0, s.z1)) for s in self.terrain.segments])
+        i = np.arange(n)
+        a, b = lo + i * width - reach, lo + (i + 1) * width + reach
+        near = (seg[None, :, 1] >= a[:, None]) & (seg[None, :, 0] <= b[:, None])
+        top = np.where(near, seg[None, :, 2], -math.inf).max(axis=1)
+        return lo, 1.0 / width, top.tolist()
 
     # -- geometry -------------------------------------------------------------------------
 

@@ -14,7 +14,7 @@ import numpy as np
 
 from leg_env.action import ACTION_SIZE, ActionBounds, JumpAction, load_action_bounds
 from leg_env.backend import Sensors
-from leg_env.control import Failure, JumpController, JumpResult, Trajectory
+from leg_env.control import MIN_STANCE_TICKS, Failure, JumpController, JumpResult, Trajectory
 from leg_env.env_config import EnvConfig, load_env_config
 from leg_env.robot import RobotParams, load_robot
 from leg_env.sim import MujocoIO, standing_qpos
@@ -111,6 +111,12 @@ class LegJumpEnv(gym.Env):
             self.config = load_env_config(None, **overrides) if overrides else config
         else:
             self.config = load_env_config(config, **overrides)
+        ticks = self.robot.stance_time / self.config.timestep
+        if round(ticks) < MIN_STANCE_TICKS:
+            raise ValueError(
+                f"stance_time: {self.robot.stance_time} s is {ticks:.3g} ticks of timestep "
+                f"{self.config.timestep} s; a stance needs at least {MIN_STANCE_TICKS}"
+            )
         self.bounds: ActionBounds = load_action_bounds()
         self.fixed_terrain = resolve_terrain(terrain)
         self.render_mode = render_mode

@@ -180,22 +180,34 @@ class Plan:
 
     @classmethod
     def from_json(cls, text: str) -> Plan:
+        """Parse the plan JSON of DESIGN.md.
+
+        Raises:
+            ValueError: on invalid JSON, a missing key or a value of the wrong kind, naming it.
+        """
         d = json.loads(text)
-        final = d.get("final")
-        if final is not None:
-            final = {"segment": int(final["segment"]), "foothold": list(final["foothold"])}
-        return cls(
-            status=d["status"],
-            solver=d["solver"],
-            solve_time_s=float(d["solve_time_s"]),
-            build_time_s=float(d["build_time_s"]),
-            objective=None if d["objective"] is None else float(d["objective"]),
-            robot=d["robot"],
-            terrain=d["terrain"],
-            jumps=tuple(PlanJump.from_dict(j) for j in d["jumps"]),
-            final=final,
-            stats=dict(d.get("stats", {})),
-        )
+        if not isinstance(d, dict):
+            raise ValueError(f"plan JSON: expected an object, found {type(d).__name__}")
+        try:
+            final = d.get("final")
+            if final is not None:
+                final = {"segment": int(final["segment"]), "foothold": list(final["foothold"])}
+            return cls(
+                status=d["status"],
+                solver=d["solver"],
+                solve_time_s=float(d["solve_time_s"]),
+                build_time_s=float(d["build_time_s"]),
+                objective=None if d["objective"] is None else float(d["objective"]),
+                robot=d["robot"],
+                terrain=d["terrain"],
+                jumps=tuple(PlanJump.from_dict(j) for j in d["jumps"]),
+                final=final,
+                stats=dict(d.get("stats", {})),
+            )
+        except KeyError as exc:
+            raise ValueError(f"plan JSON: missing key {exc.args[0]!r}") from exc
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"plan JSON: malformed value ({exc})") from exc
 
     def actions(self) -> list[JumpAction]:
         """Per-jump env actions; foot_target = next foothold - planned landing CoM."""

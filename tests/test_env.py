@@ -149,6 +149,17 @@ def test_unknown_terrain_and_override_errors():
         gym.make("LegJump-v0", difficulty=3.0)
 
 
+def test_stance_shorter_than_ten_ticks_is_refused_at_construction(tmp_path):
+    text = (leg_env.config.config_dir() / "robot" / "leg.yaml").read_text()
+    robot = tmp_path / "robot.yaml"
+    robot.write_text(text.replace("stance_time: 0.15", "stance_time: 0.0005"))
+    with pytest.raises(ValueError, match=r"stance_time: 0.0005 s is 0.5 ticks of timestep 0.001"):
+        LegJumpEnv(terrain="flat", robot=robot)
+    robot.write_text(text.replace("stance_time: 0.15", "stance_time: 0.05"))
+    with pytest.raises(ValueError, match=r"is 5 ticks of timestep 0.01 s; a stance needs at least"):
+        LegJumpEnv(terrain="flat", timestep=0.01, robot=robot)
+
+
 def test_overrides_reach_config():
     env = LegJumpEnv(terrain="flat", max_jumps=1, reward={"failure": -3.0})
     assert env.config.max_jumps == 1 and env.config.reward.failure == -3.0

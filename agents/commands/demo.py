@@ -9,9 +9,10 @@ from __future__ import annotations
 
 import argparse
 import time
-from pathlib import Path
 
 import numpy as np
+
+from agents.outputs import output_dir
 
 from leg_env.env import LegJumpEnv
 from leg_env.terrain import generate_terrain
@@ -43,8 +44,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     t_start = time.perf_counter()
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_dir(args.out, "--out")
     terrain = args.terrain
     if args.seed is not None:
         terrain = generate_terrain(np.random.default_rng(args.seed), args.difficulty)

@@ -1,11 +1,18 @@
-"""``legjump evaluate``: run a policy over an evaluation suite, write results and a plot."""
+"""``legjump evaluate``: run a policy over an evaluation suite, write results and a plot.
+
+Stopped by Ctrl-C or SIGTERM, it stops its workers and writes the episodes finished so far,
+marked ``"partial": true``, before it exits (130 or 143).
+"""
 
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
+import contextlib
 
-from agents.evaluate import evaluate, markdown_table, write_results
+from agents.cli import CommandError
+from agents.evaluate import iter_episodes, markdown_table, summarise, write_results
+from agents.outputs import output_dir
+from agents.policies import check_policy_spec
 from agents.suites import bundled_suites, load_suite
 
 
@@ -26,9 +33,24 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     suite = load_suite(args.suite)
-    summary = evaluate(args.policy, suite, args.episodes, args.jobs, args.seed)
+    check_policy_spec(args.policy)
+    if args.episodes is not None and not 1 <= args.episodes <= suite.n_terrains:
+        raise CommandError(f"--episodes must be in [1, {suite.n_terrains}], found {args.episodes}")
+    if args.jobs < 1:
+        raise CommandError(f"--jobs must be >= 1, found {args.jobs}")
     tag = args.policy.replace(":", "-").replace("/", "_")
-    out = Path(args.out or f"results/{suite.name}-{tag}")
+    out = output_dir(args.out or f"results/{suite.name}-{tag}", "--out")
+    results = []
+    episodes = iter_episodes(args.policy, suite, args.episodes, args.jobs, args.seed)
+    try:
+        with contextlib.closing(episodes):
+            results.extend(episodes)
+    except BaseException:
+        if results:  # what finished is kept, marked partial
+            paths = write_results(summarise(args.policy, suite.name, results, True), out)
+            print(f"partial results ({len(results)} episodes) -> {paths['json']}")
+        raise
+    summary = summarise(args.policy, suite.name, results)
     paths = write_results(summary, out)
     print(markdown_table([summary]))
     print("failures:", summary["failures"] or "none")

@@ -13,6 +13,9 @@ import contextlib
 import logging
 import sys
 
+from agents.cli import CommandError
+from agents.outputs import png_path
+
 EXIT_INFEASIBLE = 2
 
 
@@ -48,12 +51,11 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
         "--set", action="append", default=[], metavar="KEY=VALUE",
         help="override a key of configs/planner/miqcp.yaml (repeatable)",
     )  # fmt: skip
-    p.set_defaults(func=run)
+    p.set_defaults(func=run, input_error_exit=1)
     return p
 
 
 def run(args: argparse.Namespace) -> int:
-    from leg_env.config import ConfigError
     from leg_env.robot import load_robot
     from leg_env.terrain import load_terrain
     from planners import MiqcpPlanner, check_plan, load_planner_config
@@ -64,25 +66,24 @@ def run(args: argparse.Namespace) -> int:
     overrides = {}
     for item in args.set:
         if "=" not in item:
-            print(f"--set {item!r}: expected KEY=VALUE", file=sys.stderr)
-            return 1
+            raise CommandError(f"--set {item!r}: expected KEY=VALUE")
         k, v = item.split("=", 1)
         overrides[k.strip()] = v
     if args.solver:
         overrides["solver"] = args.solver.upper()
     if args.max_jumps is not None:
         overrides["max_jumps"] = args.max_jumps
+    png = png_path(args.png) if args.png else None
+    robot = load_robot(args.robot)
+    terrain = load_terrain(args.terrain)
+    cfg = load_planner_config(overrides=overrides)
+    print(f"planning {terrain.name} with {cfg.solver} ...", file=sys.stderr, flush=True)
     try:
-        robot = load_robot(args.robot)
-        terrain = load_terrain(args.terrain)
-        cfg = load_planner_config(overrides=overrides)
-        print(f"planning {terrain.name} with {cfg.solver} ...", file=sys.stderr, flush=True)
         with stdout_to_stderr(), _progress():
             planner = MiqcpPlanner(robot, terrain, cfg)
             plan = planner.plan(n_jumps=args.jumps)
-    except (ConfigError, SolverUnavailable, SolverFailed, ValueError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 1
+    except (SolverUnavailable, SolverFailed) as exc:
+        raise CommandError(str(exc)) from exc
     if args.json:
         print(plan.to_json())
     if not plan.feasible:
@@ -96,7 +97,6 @@ def run(args: argparse.Namespace) -> int:
             f"{plan.solve_time_s:.3f} s, build {plan.build_time_s:.3f} s, objective "
             f"{plan.objective:.4f} N s, worst torque ratio {chk.worst_torque_ratio:.3f}"
         )
-    if args.png:
-        plot_plan(plan, robot, terrain, args.png)
-        print(f"wrote {args.png}", file=sys.stderr)
+    if png is not None:
+        print(f"wrote {plot_plan(plan, robot, terrain, png)}", file=sys.stderr)
     return 0

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from agents.outputs import output_dir, png_path
 from leg_env.action import JumpAction
 from leg_env.control import Trajectory
 from leg_env.env import LegJumpEnv
@@ -31,31 +32,44 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def load_actions(path: str | Path) -> list[np.ndarray]:
     """Parse an actions file (see the module docstring) into flat arrays."""
-    data = json.loads(Path(path).read_text())
+    text = Path(path).read_text()
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{path}: not valid JSON ({exc})") from exc
     if isinstance(data, dict) and "jumps" in data:
         from planners.plan import Plan  # the planner layer is optional here
 
-        return [a.to_array() for a in Plan.from_json(Path(path).read_text()).actions()]
+        try:
+            plan = Plan.from_json(text)
+        except ValueError as exc:
+            raise ValueError(f"{path}: {exc}") from exc
+        if not plan.jumps:
+            raise ValueError(f"{path}: the plan has no jumps (status {plan.status!r})")
+        return [a.to_array() for a in plan.actions()]
     if not isinstance(data, list) or not data:
         raise ValueError(
             f"{path}: expected a non-empty list of actions, found {type(data).__name__}"
         )
     out = []
     for i, item in enumerate(data):
-        if isinstance(item, dict):
-            missing = {"grf_x", "grf_z", "foot_target"} - set(item)
-            if missing:
-                raise ValueError(f"{path}: action {i} lacks {sorted(missing)}")
-            item = [*item["grf_x"], *item["grf_z"], *item["foot_target"]]
         try:
+            if isinstance(item, dict):
+                missing = {"grf_x", "grf_z", "foot_target"} - set(item)
+                if missing:
+                    raise ValueError(f"lacks {sorted(missing)}")
+                item = [*item["grf_x"], *item["grf_z"], *item["foot_target"]]
             out.append(JumpAction.from_array(np.asarray(item, dtype=float)).to_array())
-        except ValueError as exc:
+        except (TypeError, ValueError) as exc:
             raise ValueError(f"{path}: action {i}: {exc}") from exc
     return out
 
 
 def run(args: argparse.Namespace) -> int:
     actions = load_actions(args.actions)
+    png = png_path(args.png) if args.png else None
+    if args.video:
+        output_dir(Path(args.video).parent, "--video")
     env = LegJumpEnv(
         terrain=args.terrain,
         record_trajectory=True,
@@ -80,16 +94,16 @@ def run(args: argparse.Namespace) -> int:
     outcome = "success" if info.get("is_success") else f"no success ({info.get('failure')})"
     print(f"{env.terrain.name}: {outcome} after {len(parts)} jump(s)")
     trajectory = Trajectory.concatenate(parts)
-    if args.png:
+    if png is not None:
         save_rollout_png(
             env.terrain,
             trajectory,
             footholds,
-            args.png,
+            png,
             env.robot.tau_max,
             title=f"{env.terrain.name}: {outcome}",
         )
-        print(f"plot -> {args.png}")
+        print(f"plot -> {png}")
     if args.video:
         path = write_video(env.render_trajectory(trajectory), args.video, fps=30)
         print(f"video -> {path}")

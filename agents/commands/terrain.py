@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from agents.outputs import png_path
 from leg_env.plot import save_terrain_png
 from leg_env.terrain import load_terrain
 
@@ -17,7 +18,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     terrain = load_terrain(args.terrain)
-    path = save_terrain_png(terrain, args.png or f"{terrain.name}.png")
+    path = save_terrain_png(terrain, png_path(args.png or f"{terrain.name}.png"))
     lo, hi = terrain.goal
     print(
         f"{terrain.name}: {len(terrain.segments)} segments, goal x in [{lo}, {hi}], "

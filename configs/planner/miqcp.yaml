@@ -17,6 +17,8 @@ flight_time: [0.05, 0.8]  # s, range of T_flt
 takeoff_vx: [-1.5, 3.5]   # m/s, range of the take-off velocity x
 takeoff_vz: [-1.0, 4.5]   # m/s, range of the take-off velocity z
 max_jumps: 3              # fewest-jumps mode tries 1..max_jumps
+jump_limit: 8             # most jumps a plan may be asked for
+max_sequences: 3000       # most foothold-segment sequences (segments^(jumps-1)) one search opens
 edge_margin: 0.03         # m, footholds keep this far from segment ends
 landing_descent: 0.0      # m/s, every touchdown comes down at least this fast (ours: the swing
                           # holds the foot relative to the base, so a touchdown while rising

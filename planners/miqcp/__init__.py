@@ -6,12 +6,13 @@ polygons), ``stance`` (Bézier dynamics), ``flight`` (McCormick, piecewise T²),
 """
 
 from planners.miqcp.config import PlannerConfig, load_planner_config
-from planners.miqcp.planner import MiqcpPlanner
+from planners.miqcp.planner import MiqcpPlanner, ProblemTooLarge
 from planners.miqcp.solvers import SolverFailed, SolverUnavailable
 
 __all__ = [
     "MiqcpPlanner",
     "PlannerConfig",
+    "ProblemTooLarge",
     "SolverFailed",
     "SolverUnavailable",
     "load_planner_config",

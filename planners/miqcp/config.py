@@ -16,6 +16,25 @@ from leg_env.config import ConfigError, config_dir, from_dict, load_yaml, parse_
 SOLVERS = ("HIGHS", "SCIP", "GUROBI", "CPLEX", "MOSEK")
 TORQUE_MODELS = ("polygon", "quadratic")
 
+SIZE_LIMITS = {
+    "n_r": 16,
+    "n_theta": 32,
+    "sdp_points": 64,
+    "n_t": 32,
+    "refine_factor": 32,
+    "refine_factor_one_jump": 32,
+    "dense_check": 10001,
+    "polygon_sides": 256,
+    "workers": 64,
+    "jump_limit": 12,
+    "max_sequences": 100000,
+}
+"""Largest value each resolution may take: the model's rows and binaries grow with them (cells
+n_r·n_theta, samples n_t·refine per stance, and so on), and beyond these a model no longer fits
+a workstation's memory and time. ``flight_time`` / ``flight_time_step`` may give at most
+:data:`MAX_FLIGHT_GRID` grid points."""
+MAX_FLIGHT_GRID = 200
+
 
 @dataclass(frozen=True)
 class PlannerConfig:
@@ -39,6 +58,11 @@ class PlannerConfig:
         takeoff_vx: range (m/s) of the take-off velocity, x (the disaggregation's box).
         takeoff_vz: range (m/s) of the take-off velocity, z.
         max_jumps: largest number of jumps the fewest-jumps mode tries.
+        jump_limit: most jumps a plan may be asked for (explicitly or by ``max_jumps``): the
+            model grows with every jump.
+        max_sequences: most foothold-segment sequences one search may open (the standable
+            segments to the power jumps − 1); a bigger problem is refused as beyond the
+            configured size instead of exhausting time and memory.
         edge_margin: distance (m) footholds keep from segment ends.
         swing_speed: how fast (m/s, per axis) the flight leg can move the foot relative to the
             CoM: the foot's move from take-off to landing must fit in swing_speed·T_flt.
@@ -92,8 +116,8 @@ class PlannerConfig:
         repair_lp_tries: LPs (every binary fixed) a repair solves before its MILP; 0: none.
         repair_retries: repairs tried again, with the rows the check then added, at the same
             flight times when a repair's plan fails the check (0: the full round follows).
-        mip_gap: relative MIP gap accepted as optimal.
-        time_limit_s: limit (s) per solver call.
+        mip_gap: relative MIP gap accepted as optimal, in [0, 1).
+        time_limit_s: limit (s) per solver call, > 0.
         highs_options: options passed verbatim to HiGHS.
     """
 
@@ -109,6 +133,8 @@ class PlannerConfig:
     takeoff_vx: tuple[float, float]
     takeoff_vz: tuple[float, float]
     max_jumps: int
+    jump_limit: int
+    max_sequences: int
     edge_margin: float
     step_margin: float
     step_up_margin: float
@@ -151,6 +177,20 @@ class PlannerConfig:
         for name in ("n_r", "n_theta", "max_jumps", "relax_cells_min_jumps", "workers"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1, found {getattr(self, name)}")
+        for name in ("jump_limit", "max_sequences"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"{name} must be >= 1, found {getattr(self, name)}")
+        for name, limit in SIZE_LIMITS.items():
+            if getattr(self, name) > limit:
+                raise ValueError(f"{name} must be <= {limit}, found {getattr(self, name)}")
+        if self.max_jumps > self.jump_limit:
+            raise ValueError(
+                f"max_jumps must be <= jump_limit = {self.jump_limit}, found {self.max_jumps}"
+            )
+        if not 0 <= self.mip_gap < 1:
+            raise ValueError(f"mip_gap must be in [0, 1), found {self.mip_gap}")
+        if not self.time_limit_s > 0:
+            raise ValueError(f"time_limit_s must be > 0 s, found {self.time_limit_s}")
         if self.n_t < 2:
             raise ValueError(f"n_t must be >= 2 (touchdown and take-off), found {self.n_t}")
         for name in ("refine_factor", "refine_factor_one_jump"):
@@ -171,6 +211,12 @@ class PlannerConfig:
             )
         if self.flight_time[0] <= 0:
             raise ValueError(f"flight_time must be > 0 s, found {list(self.flight_time)}")
+        grid = (self.flight_time[1] - self.flight_time[0]) / self.flight_time_step + 1
+        if grid > MAX_FLIGHT_GRID:
+            raise ValueError(
+                f"flight_time_step {self.flight_time_step} s gives {int(grid)} grid points over "
+                f"{list(self.flight_time)} s, more than the limit {MAX_FLIGHT_GRID}"
+            )
         if self.solver.upper() not in SOLVERS:
             raise ValueError(f"solver must be one of {list(SOLVERS)}, found {self.solver!r}")
         if self.torque_model not in TORQUE_MODELS:

@@ -74,6 +74,7 @@ from __future__ import annotations
 
 import contextlib
 import functools
+import heapq
 import itertools
 import logging
 import threading
@@ -137,6 +138,10 @@ feasibility tolerance."""
 CUT_SLACK = 1e-6
 """Normalised torque a true-torque row keeps below κ (above the solver's row tolerance, so the
 solution it returns passes the refinement's check at the row's configuration)."""
+
+
+class ProblemTooLarge(ValueError):
+    """The problem is beyond the configured size (``jump_limit``, ``max_sequences``)."""
 
 
 @dataclass(frozen=True)
@@ -246,6 +251,37 @@ def _aside(mdl: BuiltModel):
         yield
     finally:
         mdl.objective, mdl.solution, mdl.theta.value = saved
+
+
+def cheapest_combinations(
+    choices: list[list[tuple[float, int]]], k: int
+) -> list[tuple[tuple[float, int], ...]]:
+    """The ``k`` combinations of one entry per list with the least summed distance, in the
+    order of ``sorted(itertools.product(*choices), key=summed distance)`` (ties by position).
+
+    Each list must be sorted by distance. A best-first walk over index tuples from a heap: it
+    visits O(k · len(choices)) tuples, where the product has exponentially many.
+    """
+    if k <= 0 or any(not c for c in choices):
+        return []
+
+    def cost(idx: tuple[int, ...]) -> float:
+        return sum(choices[i][j][0] for i, j in enumerate(idx))
+
+    first = (0,) * len(choices)
+    heap = [(cost(first), first)]
+    seen = {first}
+    out = []
+    while heap and len(out) < k:
+        _, idx = heapq.heappop(heap)
+        out.append(tuple(choices[i][j] for i, j in enumerate(idx)))
+        for i in range(len(idx)):
+            if idx[i] + 1 < len(choices[i]):
+                nxt = (*idx[:i], idx[i] + 1, *idx[i + 1 :])
+                if nxt not in seen:
+                    seen.add(nxt)
+                    heapq.heappush(heap, (cost(nxt), nxt))
+    return out
 
 
 def _next_sequence(
@@ -359,6 +395,10 @@ class MiqcpPlanner:
         self._validate_start(start)
         if n_jumps is not None and n_jumps < 1:
             raise ValueError(f"n_jumps must be >= 1, found {n_jumps}")
+        if n_jumps is not None and n_jumps > cfg.jump_limit:
+            raise ProblemTooLarge(
+                f"n_jumps {n_jumps} is beyond the configured size: jump_limit is {cfg.jump_limit}"
+            )
         counts = [n_jumps] if n_jumps is not None else list(range(1, cfg.max_jumps + 1))
         if problem := self._start_problem(start):
             return Plan(
@@ -469,8 +509,13 @@ class MiqcpPlanner:
         t_build = time.perf_counter()
         built = (n, g0, to_goal) in self._models
         mdl = self.model(n, g0, to_goal=to_goal)
-        theta, hull, exact = self._search_start(mdl, start)
         n_pts, n_seg = len(mdl.points), len(mdl.segment_ids)
+        if n_seg ** (n - 1) > cfg.max_sequences:
+            raise ProblemTooLarge(
+                f"{n} jumps over {n_seg} standable segments open {n_seg} ** {n - 1} foothold "
+                f"sequences, beyond the configured size: max_sequences is {cfg.max_sequences}"
+            )
+        theta, hull, exact = self._search_start(mdl, start)
         open_ = [
             _Sequence(seq, hull.copy(), exact.copy(), np.ones(n_pts), np.zeros(n_pts))
             for seq in itertools.product(range(n_seg), repeat=n - 1)
@@ -937,9 +982,8 @@ class MiqcpPlanner:
                 ranked.append((max(float(outside), 0.0) + max(float(excess), 0.0), columns[d]))
             ranked.sort()
             choices.append(ranked[: 1 if ranked[0][0] <= TOL_CHECK else cfg.repair_lp_cells])
-        combos = sorted(itertools.product(*choices), key=lambda c: sum(d for d, _ in c))
         fixings = []
-        for combo in combos[: cfg.repair_lp_tries]:
+        for combo in cheapest_combinations(choices, cfg.repair_lp_tries):
             fixed = base.copy()
             fixed[[col for _, col in combo]] = 1.0
             fixings.append(fixed)

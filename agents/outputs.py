@@ -1,0 +1,40 @@
+"""Output locations of the commands, checked before any work starts, so that a run is never
+lost to an output path that cannot be written at its end."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+from agents.cli import CommandError
+
+
+def output_dir(path: str | os.PathLike, flag: str) -> Path:
+    """``path`` as a folder the command can write into, created if missing.
+
+    Raises:
+        CommandError: naming ``flag`` and the path when it is a file or cannot be written.
+    """
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise CommandError(f"{flag} {str(path)!r}: is a file, not a folder")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=path):
+            pass
+    except OSError as exc:
+        raise CommandError(f"{flag} {str(path)!r}: cannot write there ({exc.strerror})") from exc
+    return path
+
+
+def png_path(path: str | os.PathLike, flag: str = "--png") -> Path:
+    """``path`` with ``.png`` added where it has no extension (as matplotlib saves it), in a
+    folder the command can write into."""
+    path = Path(path)
+    if not path.suffix:
+        path = path.with_name(path.name + ".png")
+    if path.is_dir():
+        raise CommandError(f"{flag} {str(path)!r}: is a folder, not a file")
+    output_dir(path.parent, flag)
+    return path

@@ -1,0 +1,153 @@
+"""One error style for every command: ``legjump CMD: error: ...``, no traceback, exit 2 (1 for
+plan), and output locations checked before the work starts; signals stop workers."""
+
+import json
+import re
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from agents.cli import main
+
+
+def _fails(argv, capfd, message, code=2):
+    rc = main(argv)
+    err = capfd.readouterr().err
+    assert rc == code, err
+    assert f"legjump {argv[0]}: error: " in err
+    assert message in err
+    assert "Traceback" not in err
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["evaluate", "--policy", "random", "--suite", "nosuch"], "unknown suite 'nosuch'"),
+        (
+            ["evaluate", "--policy", "ppo:missing.zip", "--suite", "easy"],
+            "policy 'ppo:missing.zip': no checkpoint file 'missing.zip'",
+        ),
+        (
+            ["evaluate", "--policy", "random", "--suite", "easy", "--episodes", "0"],
+            "--episodes must be in [1, 50], found 0",
+        ),
+        (["evaluate", "--policy", "random", "--suite", "easy", "--jobs", "0"], "--jobs must be"),
+        (["evaluate", "--policy", "random", "--suite", "easy", "--jobs", "-3"], "found -3"),
+        (
+            ["evaluate", "--policy", "random:whatever", "--suite", "easy"],
+            "policy 'random:whatever': random takes no argument",
+        ),
+        (
+            ["evaluate", "--policy", "planner:fast", "--suite", "easy"],
+            "unknown planner mode 'fast'",
+        ),
+        (["terrain", "nowhere"], "unknown terrain 'nowhere'"),
+    ],
+)
+def test_input_errors_name_the_value_without_a_traceback(argv, message, capfd):
+    _fails(argv, capfd, message)
+
+
+def test_malformed_actions_json_names_the_missing_key(tmp_path, capfd):
+    acts = tmp_path / "acts.json"
+    acts.write_text(json.dumps({"jumps": 5}))
+    _fails(["rollout", "--terrain", "flat", "--actions", str(acts)], capfd, "missing key 'status'")
+    acts.write_text("[1, 2")
+    _fails(["rollout", "--terrain", "flat", "--actions", str(acts)], capfd, "not valid JSON")
+    acts.write_text(json.dumps([{"grf_x": 3, "grf_z": [1], "foot_target": [0, 0]}]))
+    _fails(["rollout", "--terrain", "flat", "--actions", str(acts)], capfd, "action 0")
+
+
+def test_output_locations_are_checked_before_the_run(tmp_path, capfd):
+    afile = tmp_path / "taken"
+    afile.write_text("")
+    t0 = time.perf_counter()
+    _fails(["demo", "--out", str(afile)], capfd, "is a file, not a folder")
+    _fails(
+        ["evaluate", "--policy", "planner", "--suite", "mixed", "--out", str(afile / "sub")],
+        capfd,
+        "cannot write there",
+    )
+    _fails(
+        ["plan", "--terrain", "paper-2", "--png", str(afile / "p.png")],
+        capfd,
+        f"--png '{afile}': is a file, not a folder",
+        code=1,
+    )
+    assert time.perf_counter() - t0 < 10  # refused up front: no planning, no rollout
+
+
+def test_plan_png_without_extension_reports_the_file_written(tmp_path, capfd):
+    rc = main(["plan", "--terrain", "flat", "--jumps", "1", "--png", str(tmp_path / "plan")])
+    err = capfd.readouterr().err
+    assert rc == 0
+    assert (tmp_path / "plan.png").stat().st_size > 1000
+    assert f"wrote {tmp_path / 'plan.png'}" in err
+
+
+def test_plan_beyond_the_configured_size_is_an_error(capfd):
+    _fails(["plan", "--terrain", "flat", "--jumps", "20"], capfd, "jump_limit is 8", code=1)
+    _fails(["plan", "--terrain", "flat", "--set", "mip_gap=-1"], capfd, "mip_gap must be", code=1)
+
+
+def test_debug_shows_the_traceback(capfd):
+    assert main(["--debug", "terrain", "nowhere"]) == 2
+    assert "Traceback" in capfd.readouterr().err
+
+
+def _children(pid):
+    """PIDs whose parent is ``pid``, from /proc."""
+    out = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            out.append(int(stat.parent.name))
+    return out
+
+
+def _alive(pid):
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state != "Z"
+
+
+@pytest.mark.parametrize(
+    ("sig", "code"),
+    [(signal.SIGTERM, 143), pytest.param(signal.SIGINT, 130, marks=pytest.mark.slow)],
+)
+def test_signal_stops_evaluate_workers_and_writes_partial_results(tmp_path, sig, code):
+    out = tmp_path / "res"
+    cmd = [sys.executable, "-m", "agents.cli", "evaluate", "--policy", "random", "--suite",
+           "mixed", "--jobs", "2", "--out", str(out)]  # fmt: skip
+    log = tmp_path / "stderr.txt"
+    with open(log, "wb") as err:
+        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err)
+    deadline = time.monotonic() + 120
+    children = set()
+    while time.monotonic() < deadline and not re.search(r"\| *[1-9][0-9]*/60", log.read_text()):
+        time.sleep(0.2)  # until the progress bar shows an episode done
+        children |= set(_children(proc.pid))
+    assert len(children) >= 2, "workers never started"
+    everyone = children | set(_children(proc.pid))
+    proc.send_signal(sig)
+    try:
+        proc.wait(timeout=15)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        raise
+    assert proc.returncode == code, log.read_text()
+    deadline = time.monotonic() + 5
+    while time.monotonic() < deadline and any(_alive(p) for p in everyone):
+        time.sleep(0.1)
+    assert not [p for p in everyone if _alive(p)], "a worker outlived the command"
+    summary = json.loads((out / "results.json").read_text())
+    assert summary["partial"] is True and 1 <= summary["episodes"] < 60
