@@ -13,7 +13,6 @@ import time
 import numpy as np
 
 from agents.outputs import output_dir
-
 from leg_env.env import LegJumpEnv
 from leg_env.terrain import generate_terrain
 from leg_env.video import write_video
