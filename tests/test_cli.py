@@ -151,3 +151,28 @@ def test_signal_stops_evaluate_workers_and_writes_partial_results(tmp_path, sig,
     assert not [p for p in everyone if _alive(p)], "a worker outlived the command"
     summary = json.loads((out / "results.json").read_text())
     assert summary["partial"] is True and 1 <= summary["episodes"] < 60
+
+
+@pytest.mark.slow
+def test_ctrl_c_stops_a_scip_plan_within_seconds(tmp_path):
+    """SCIP solves in worker threads release the GIL and are stopped by SCIP's own interrupt:
+    Ctrl-C ends the command with 130, not a 'solver SCIP failed' after the whole search."""
+    log = tmp_path / "stderr.txt"
+    cmd = [sys.executable, "-m", "agents.cli", "plan", "--terrain", "paper-2", "--solver", "SCIP"]
+    with open(log, "wb") as err:
+        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and "take-off: incumbent" not in log.read_text():
+        time.sleep(0.1)
+    time.sleep(2.0)  # into the 2-jump search, SCIP's long part
+    t0 = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    try:
+        proc.wait(timeout=30)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        raise
+    assert proc.returncode == 130, log.read_text()
+    assert time.monotonic() - t0 < 5
+    assert "legjump plan: interrupted" in log.read_text()
+    assert "failed" not in log.read_text()

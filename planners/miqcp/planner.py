@@ -115,6 +115,7 @@ from planners.miqcp.solvers import (
     prepare,
     solve,
     solver_options,
+    solver_pool,
     stdout_to_stderr,
 )
 from planners.miqcp.workspace import boundary_rows
@@ -534,7 +535,7 @@ class MiqcpPlanner:
         def stop(status: str, message: str) -> tuple[Plan, None]:
             return self._base(status, build, time.perf_counter() - t0, rounds, mdl, message), None
 
-        with ThreadPoolExecutor(workers) as pool, stdout_to_stderr():
+        with solver_pool(workers) as pool, stdout_to_stderr():
             while open_:
                 if best is not None:  # bounded below by the incumbent (within the MIP gap)
                     kept = [q for q in open_ if self._below(q.bound, best.objective)]

@@ -13,11 +13,13 @@ import contextlib
 import os
 import sys
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from concurrent.futures import ThreadPoolExecutor
 
 import cvxpy as cp
 import numpy as np
 import scipy.sparse as sp
+from cvxpy.reductions.solvers.conic_solvers.scip_conif import SCIP as CvxpyScip
 
 from planners.miqcp.builder import BuiltModel
 from planners.miqcp.config import PlannerConfig
@@ -41,6 +43,89 @@ class SolverUnavailable(RuntimeError):
 class SolverFailed(RuntimeError):
     """The configured solver failed on a model (the message says which, and, for a model over
     a free licence's row limit, its size and the solvers to use instead)."""
+
+
+class SolveInterrupted(BaseException):
+    """A solve stopped because the main thread was interrupted (Ctrl-C, SIGTERM). A
+    BaseException, like KeyboardInterrupt, so that no ``except Exception`` takes it for a
+    solver failure."""
+
+
+_STOP = threading.Event()
+_SCIP_SOLVING: set = set()  # pyscipopt models in SCIPsolve now
+_SCIP_LOCK = threading.Lock()
+
+
+def interrupt_solves() -> None:
+    """Stop every solve in flight (SCIP through its own interrupt, ``SCIPinterruptSolve``) and
+    refuse new ones until :func:`solver_pool` has ended."""
+    _STOP.set()
+    with _SCIP_LOCK:
+        for model in _SCIP_SOLVING:
+            model.interruptSolve()
+
+
+@contextlib.contextmanager
+def solver_pool(workers: int) -> Iterator[ThreadPoolExecutor]:
+    """Threads for solves. An exception in the thread that opened it (KeyboardInterrupt,
+    SIGTERM's exception, an error) stops the solves in flight before the pool waits for its
+    threads, so interrupting a plan takes about one HiGHS node or SCIP check, not the rest of
+    the search."""
+    pool = ThreadPoolExecutor(workers)
+    try:
+        yield pool
+    except BaseException:
+        interrupt_solves()
+        raise
+    finally:
+        pool.shutdown(wait=True)
+        _STOP.clear()
+
+
+class _NoGil:
+    """A pyscipopt model whose ``optimize`` releases the GIL (``optimizeNogil``)."""
+
+    def __init__(self, model) -> None:
+        self._model = model
+
+    def optimize(self) -> None:
+        self._model.optimizeNogil()
+
+    def __getattr__(self, name: str):
+        return getattr(self._model, name)
+
+
+class InterruptibleScip(CvxpyScip):
+    """cvxpy's SCIP interface, solving without the GIL (the main thread keeps handling
+    signals, and two workers solve at once) and stoppable by :func:`interrupt_solves`. SCIP's
+    own Ctrl-C handler is off: it would take the signal from Python, and two solves installing
+    and restoring it from two threads can leave it installed."""
+
+    def name(self) -> str:
+        return "LEGJUMP_SCIP"
+
+    def _solve(self, model, variables, constraints, data, dims):
+        model.setParam("misc/catchctrlc", False)
+        with _SCIP_LOCK:
+            if _STOP.is_set():
+                raise SolveInterrupted
+            _SCIP_SOLVING.add(model)
+        try:
+            solution = super()._solve(_NoGil(model), variables, constraints, data, dims)
+        finally:
+            with _SCIP_LOCK:
+                _SCIP_SOLVING.discard(model)
+        if model.getStatus() == "userinterrupt":
+            raise SolveInterrupted
+        return solution
+
+
+_SCIP = InterruptibleScip()
+
+
+def cvxpy_solver(name: str) -> str | CvxpyScip:
+    """What cvxpy's ``solve`` and ``get_problem_data`` take for solver ``name``."""
+    return _SCIP if name == "SCIP" else name
 
 
 def failure_message(solver: str, rows: int, reason: str) -> str:
@@ -150,7 +235,7 @@ def prepare(mdl: BuiltModel, cfg: PlannerConfig) -> None:
     if cfg.solver == "HIGHS":
         mdl.highs = HighsProgram(mdl.data)
     else:
-        mdl.problem.get_problem_data(cfg.solver, enforce_dpp=True)
+        mdl.problem.get_problem_data(cvxpy_solver(cfg.solver), enforce_dpp=True)
 
 
 def solve(
@@ -175,7 +260,15 @@ def solve(
     (the same model from its own optimum 2.9 s, cold 9 s).
 
     ``halt`` (HiGHS only): stops the solve once it returns True (status ``interrupted``).
+
+    Raises :class:`SolveInterrupted` once :func:`interrupt_solves` was called. A SCIP solve
+    of the main thread runs in a thread of its own, so that a signal stops it at once.
     """
+    if _STOP.is_set():
+        raise SolveInterrupted
+    if cfg.solver == "SCIP" and threading.current_thread() is threading.main_thread():
+        with solver_pool(1) as pool:
+            return pool.submit(solve, mdl, cfg, cutoff, cuts, halt).result()
     opts = solver_options(cfg)
     if cutoff is not None and cfg.solver in CUTOFF_OPTIONS:
         opts[CUTOFF_OPTIONS[cfg.solver]] = cutoff
@@ -190,7 +283,7 @@ def solve(
                     mdl.theta.value, opts, mdl.solution, cuts, halt=halt
                 )
                 return status
-            problem.solve(solver=cfg.solver, warm_start=True, **opts)
+            problem.solve(solver=cvxpy_solver(cfg.solver), warm_start=True, **opts)
     except cp.SolverError as exc:
         raise SolverFailed(failure_message(cfg.solver, n_rows(problem), str(exc))) from exc
     if problem.status in cp.settings.SOLUTION_PRESENT:
