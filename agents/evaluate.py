@@ -284,14 +284,17 @@ def markdown_table(summaries: list[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
-def write_results(summary: dict[str, Any], out_dir: str | Path) -> dict[str, Path]:
-    """``results.json``, ``results.md`` and ``results.png`` in ``out_dir``."""
-    from agents.plot import plot_results
-
+def write_results(
+    summary: dict[str, Any], out_dir: str | Path, plot: bool = True
+) -> dict[str, Path]:
+    """``results.json``, ``results.md`` and (with ``plot``) ``results.png`` in ``out_dir``."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    paths = {"json": out / "results.json", "md": out / "results.md", "png": out / "results.png"}
+    paths = {"json": out / "results.json", "md": out / "results.md"}
     paths["json"].write_text(json.dumps(summary, indent=2))
     paths["md"].write_text(markdown_table([summary]) + "\n")
-    plot_results(summary, paths["png"])
+    if plot:
+        from agents.plot import plot_results
+
+        paths["png"] = plot_results(summary, out / "results.png")
     return paths

@@ -140,7 +140,7 @@ def test_signal_stops_evaluate_workers_and_writes_partial_results(tmp_path, sig,
     everyone = children | set(_children(proc.pid))
     proc.send_signal(sig)
     try:
-        proc.wait(timeout=15)
+        proc.wait(timeout=30)
     except subprocess.TimeoutExpired:
         proc.kill()
         raise

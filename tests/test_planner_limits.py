@@ -59,3 +59,29 @@ def test_more_foothold_sequences_than_configured_are_refused(robot):
 def test_bad_planner_settings_are_refused(key, value, message):
     with pytest.raises(ConfigError, match=message):
         load_planner_config(overrides={key: value})
+
+
+def test_a_time_limit_is_not_diagnosed_as_no_take_off(robot):
+    cfg = load_planner_config(overrides={"time_limit_s": 1e-6})
+    plan = MiqcpPlanner(robot, load_terrain("paper-2"), cfg).plan()
+    assert plan.status == "time_limit"
+    assert "solver returned time_limit" in plan.message
+    assert "no take-off" not in plan.message
+
+
+def test_workers_change_neither_the_optimum_nor_its_validity(robot):
+    """README's determinism claim: another ``workers`` gives the same objective (within the
+    MIP gap), each plan passes the checks; the coefficients may differ among equal optima."""
+    from planners import check_plan
+
+    terrain = load_terrain("slope")
+    plans = {
+        w: MiqcpPlanner(robot, terrain, load_planner_config(overrides={"workers": w})).plan()
+        for w in (1, 2)
+    }
+    gap = load_planner_config().mip_gap
+    assert plans[1].objective == pytest.approx(plans[2].objective, rel=gap)
+    for plan in plans.values():
+        assert check_plan(plan, robot, terrain).ok
+    again = MiqcpPlanner(robot, terrain, load_planner_config(overrides={"workers": 2})).plan()
+    assert again.jumps == plans[2].jumps  # same calls, same workers: the same plan

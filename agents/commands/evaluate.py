@@ -47,7 +47,8 @@ def run(args: argparse.Namespace) -> int:
             results.extend(episodes)
     except BaseException:
         if results:  # what finished is kept, marked partial
-            paths = write_results(summarise(args.policy, suite.name, results, True), out)
+            partial = summarise(args.policy, suite.name, results, True)
+            paths = write_results(partial, out, plot=False)  # no plot: exit promptly
             print(f"partial results ({len(results)} episodes) -> {paths['json']}")
         raise
     summary = summarise(args.policy, suite.name, results)

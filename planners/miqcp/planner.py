@@ -421,7 +421,7 @@ class MiqcpPlanner:
                 takeoff, _ = self._plan_n(start, 1, to_goal=False)
                 total_build += takeoff.build_time_s
                 total_solve += takeoff.solve_time_s
-                if no_takeoff := not takeoff.feasible:
+                if no_takeoff := takeoff.status == "infeasible":  # proved, not timed out
                     break
         if result is None:  # counts is never empty
             raise RuntimeError("no jump count to try")
