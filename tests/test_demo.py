@@ -32,7 +32,7 @@ def test_rollout_command_with_actions_file(tmp_path, capsys):
     assert "flat: success after 1 jump(s)" in capsys.readouterr().out
     bad = tmp_path / "b.json"
     bad.write_text("[[1, 2, 3]]")
-    import pytest
-
-    with pytest.raises(ValueError, match=r"action 0: action: expected shape \(10,\), found \(3,\)"):
-        main(["rollout", "--terrain", "flat", "--actions", str(bad)])
+    assert main(["rollout", "--terrain", "flat", "--actions", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert "legjump rollout: error: " in err
+    assert "action 0: action: expected shape (10,), found (3,)" in err
