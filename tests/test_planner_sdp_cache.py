@@ -102,3 +102,16 @@ def test_empty_cache_variable_is_unset(monkeypatch, tmp_path):
     monkeypatch.chdir(tmp_path)
     monkeypatch.setenv("LEGJUMP_CACHE", "")
     assert sdp_cache.cache_dir() == sdp_cache.Path.home() / ".cache" / "legjump"
+
+
+def test_concurrent_writers_leave_one_valid_entry(robot, tmp_path, monkeypatch):
+    """Writers rename a finished file into place: readers never see half an entry."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    monkeypatch.setenv("LEGJUMP_CACHE", str(tmp_path))
+    ws = build_workspace(robot, 0.15, 3, 5)
+    with ThreadPoolExecutor(4) as pool:
+        results = list(pool.map(lambda _: torque.bounding_matrices(robot, ws, 3, 5), range(8)))
+    for x in results[1:]:
+        np.testing.assert_array_equal(x, results[0])
+    assert [p.name for p in tmp_path.iterdir()] == [next(tmp_path.glob("torque-*.npz")).name]
