@@ -37,8 +37,12 @@ def measure(terrain: str, jumps: int) -> dict:
         wall = time.perf_counter() - t0
         out.seek(0)
         err.seek(0)
-        text = (out.read() + err.read()).strip().splitlines()
-    verdict = next((line for line in reversed(text) if not line.startswith("  ")), "")
+        lines = out.read().strip().splitlines() or [
+            line
+            for line in err.read().splitlines()
+            if line.startswith(("legjump", "infeasible", "time_limit", "error"))
+        ]
+    verdict = lines[-1] if lines else ""
     return {
         "jumps": jumps,
         "rc": proc.returncode,

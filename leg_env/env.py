@@ -154,8 +154,8 @@ class LegJumpEnv(gym.Env):
         failure, sensors, _ = self.controller.stand(
             self.io, self.foothold, cfg.stand_height, cfg.reset_settle_time
         )
-        if failure is not None:
-            raise RuntimeError(
+        if failure is not None:  # the terrain's start is no place to stand: bad input
+            raise ValueError(
                 f"the robot cannot stand at the start of terrain {terrain.name!r} "
                 f"({failure.value}); check the start point and stand_height"
             )

@@ -62,7 +62,11 @@ def _case(rng, tmp_path, planner_cfg, robot):
         assert str(path) in str(exc)
         return "refused"
     env = LegJumpEnv(terrain=terrain)
-    env.reset(seed=0)
+    try:
+        env.reset(seed=0)
+    except ValueError as exc:  # a start the robot cannot stand on (too steep: it slips)
+        assert f"cannot stand at the start of terrain {terrain.name!r}" in str(exc)
+        return "no stand"
     plan = MiqcpPlanner(robot, terrain, planner_cfg).plan()
     assert plan.status in STATUSES
     return plan.status
