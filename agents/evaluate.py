@@ -128,7 +128,18 @@ def iter_episodes(
     env_kwargs: dict[str, Any] | None = None,
     policy_options: dict[str, Any] | None = None,
 ) -> Iterator[EpisodeResult]:
-    """The episodes of :func:`evaluate`, in suite order, as they finish.
+    """Run ``policy_spec`` on the first ``episodes`` terrains of ``suite``; yield the episodes
+    in suite order as they finish.
+
+    Args:
+        policy_spec: see :func:`agents.policies.make_policy`.
+        suite: the terrains.
+        episodes: how many (default: all of the suite).
+        jobs: worker processes, >= 1 (episodes are independent; results do not depend on it).
+        seed: base seed of the env and policy per episode (episode i uses ``seed + i``).
+        progress: show a progress bar.
+        env_kwargs: extra :class:`LegJumpEnv` arguments.
+        policy_options: extra policy constructor arguments.
 
     Closing the iterator (or an exception while it waits: Ctrl-C, SIGTERM) terminates the
     worker processes at once, so a caller can summarise what it has so far.
@@ -162,36 +173,10 @@ def iter_episodes(
             pool.join()
 
 
-def evaluate(
-    policy_spec: str,
-    suite: Suite,
-    episodes: int | None = None,
-    jobs: int = 1,
-    seed: int = 0,
-    progress: bool = True,
-    env_kwargs: dict[str, Any] | None = None,
-    policy_options: dict[str, Any] | None = None,
-) -> dict[str, Any]:
-    """Evaluate ``policy_spec`` on the first ``episodes`` terrains of ``suite``.
-
-    Args:
-        policy_spec: see :func:`agents.policies.make_policy`.
-        suite: the terrains.
-        episodes: how many (default: all of the suite).
-        jobs: worker processes, >= 1 (episodes are independent; results do not depend on it).
-        seed: base seed of the env and policy per episode (episode i uses ``seed + i``).
-        progress: show a progress bar.
-        env_kwargs: extra :class:`LegJumpEnv` arguments.
-        policy_options: extra policy constructor arguments.
-
-    Returns:
-        The summary of :func:`summarise` with the per-episode results.
-    """
-    results = list(
-        iter_episodes(
-            policy_spec, suite, episodes, jobs, seed, progress, env_kwargs, policy_options
-        )
-    )
+def evaluate(policy_spec: str, suite: Suite, *args: Any, **kwargs: Any) -> dict[str, Any]:
+    """The summary (:func:`summarise`, with the per-episode results) of all episodes of
+    :func:`iter_episodes`, which takes the same arguments."""
+    results = list(iter_episodes(policy_spec, suite, *args, **kwargs))
     return summarise(policy_spec, suite.name, results)
 
 
