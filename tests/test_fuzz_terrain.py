@@ -30,7 +30,7 @@ def _mangle(rng: np.random.Generator, data: dict) -> object:
             int(rng.integers(len(ODD_VALUES)))
         ]
     elif kind == 1:
-        data.pop(["segments", "goal", "start", "name"][int(rng.integers(4))])
+        data.pop(["segments", "goal", "start", "name"][int(rng.integers(4))], None)
     elif kind == 2:
         data["goal"] = [float(v) for v in rng.uniform(-3, 3, 2)]
     elif kind == 3:
