@@ -6,11 +6,15 @@
 * ``planner`` / ``planner:replan`` / ``planner:open_loop`` — the MIQCP expert
   (:class:`planners.policy.PlannerPolicy`);
 * ``ppo:PATH.zip``, ``sac:PATH.zip``, ``td3:PATH.zip`` … — a Stable-Baselines3 checkpoint
-  trained on :func:`leg_env.wrappers.normalize_action` actions.
+  trained on :func:`leg_env.wrappers.normalize_action` actions;
+* ``DIR`` — an output directory of ``legjump train`` or ``legjump imitate``
+  (:mod:`agents.agent_dir`): its ``config.yaml`` names the algorithm, and its
+  ``vecnormalize.pkl`` normalises the observations as in training.
 """
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any, Protocol
 
 import gymnasium as gym
@@ -45,19 +49,37 @@ class RandomPolicy:
 
 
 class SB3Policy:
-    """A Stable-Baselines3 model trained in [-1, 1]; its actions are mapped to physical units."""
+    """A Stable-Baselines3 model trained in [-1, 1]; its actions are mapped to physical units.
 
-    def __init__(self, env: gym.Env, algo: str, path: str) -> None:
+    Args:
+        env: the env it acts in (its action box gives the physical units).
+        algo: SB3 algorithm name (ppo, sac, td3).
+        path: the model's ``.zip``.
+        normalizer: a saved ``VecNormalize`` whose ``normalize_obs`` the model was trained
+            behind, or None.
+    """
+
+    def __init__(self, env: gym.Env, algo: str, path: str, normalizer: Any = None) -> None:
         import stable_baselines3 as sb3
 
         name = algo.upper()
         if not hasattr(sb3, name):
             raise ValueError(f"policy: unknown SB3 algorithm {algo!r}; e.g. ppo, sac, td3")
         self.model = getattr(sb3, name).load(path, device="cpu")
+        self.normalizer = normalizer
         space = env.unwrapped.action_space
         self.low, self.high = space.low, space.high
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        observation = np.asarray(observation, dtype=np.float32)
+        shape = self.model.observation_space.shape
+        if observation.shape != shape:
+            raise ValueError(
+                f"observation: the agent expects shape {shape} (one LegJump-v0 observation), "
+                f"found {observation.shape}"
+            )
+        if self.normalizer is not None:
+            observation = self.normalizer.normalize_obs(observation).astype(np.float32)
         a, state = self.model.predict(observation, state, episode_start, deterministic)
         a = np.clip(a, -1.0, 1.0)  # the [-1, 1] box of the normalized env, as SB3 does
         return (self.low + (a + 1.0) * 0.5 * (self.high - self.low)).astype(np.float32), state
@@ -66,6 +88,13 @@ class SB3Policy:
 def make_policy(spec: str, env: gym.Env, **options: Any) -> PolicyPredictor:
     """Build the policy named by ``spec`` for ``env`` (see the module docstring)."""
     kind, _, arg = spec.partition(":")
+    if Path(spec).is_dir() or (not arg and "/" in spec):
+        from agents.agent_dir import VECNORMALIZE_FILE, load_obs_normalizer, read_agent_dir
+
+        agent = read_agent_dir(spec)  # raises, naming the directory, if it is not one
+        vn = agent.path / VECNORMALIZE_FILE
+        normalizer = load_obs_normalizer(vn) if agent.normalize else None
+        return SB3Policy(env, agent.algo, str(agent.model_path), normalizer)
     if kind == "random":
         return RandomPolicy(env, **options)
     if kind == "planner":
@@ -76,5 +105,5 @@ def make_policy(spec: str, env: gym.Env, **options: Any) -> PolicyPredictor:
         return SB3Policy(env, kind, arg)
     raise ValueError(
         f"policy: unknown spec {spec!r}; use random, planner[:replan|:open_loop] or "
-        f"ALGO:PATH.zip (e.g. ppo:models/ppo.zip)"
+        f"ALGO:PATH.zip (e.g. ppo:models/ppo/model.zip) or an agent directory (models/ppo)"
     )

@@ -1,0 +1,223 @@
+"""Hyperparameter files of the RL algorithms (``configs/agents/{ppo,sac,td3}.yaml``).
+
+They have the shape of rl-baselines3-zoo's: one mapping under the env id with the algorithm's
+constructor keyword arguments verbatim, plus ``n_timesteps``, ``n_envs``, ``normalize`` and
+``policy_kwargs``. Unlike the zoo nothing is ``eval``-ed: ``policy_kwargs`` is data
+(``activation_fn`` by name), and every key is checked against the constructor's signature and
+the type of its default, so a typo or a bad value is an error naming the file and the key.
+"""
+
+from __future__ import annotations
+
+import inspect
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from leg_env.config import ConfigError, config_dir, load_yaml
+
+ENV_ID = "LegJump-v0"
+ALGOS = ("ppo", "sac", "td3")
+OFF_POLICY = ("sac", "td3")
+
+RUN_KEYS = ("n_timesteps", "n_envs", "normalize", "policy", "policy_kwargs")
+"""Keys of a hyperparameter file that are not constructor arguments (the zoo's)."""
+NOISE_KEYS = ("noise_type", "noise_std")
+"""The zoo's action-noise keys of the off-policy algorithms (``noise_type: normal``)."""
+SET_BY_TRAINING = ("env", "verbose", "tensorboard_log", "seed", "device", "_init_setup_model")
+"""Constructor arguments that ``legjump train`` sets itself."""
+
+ACTIVATIONS = ("relu", "tanh", "elu", "leaky_relu")
+POLICY_KWARGS = ("net_arch", "activation_fn", "log_std_init", "ortho_init", "n_critics")
+UNIT_INTERVAL = ("gamma", "gae_lambda", "tau")
+"""Constructor arguments in (0, 1]."""
+POSITIVE = ("learning_rate", "n_steps", "batch_size", "n_epochs", "buffer_size", "train_freq")
+
+
+def algo_class(algo: str) -> type:
+    """The SB3 class of ``algo`` (ppo, sac, td3)."""
+    if algo not in ALGOS:
+        raise ConfigError(f"algo: unknown algorithm {algo!r}; valid are {list(ALGOS)}")
+    import stable_baselines3 as sb3
+
+    return getattr(sb3, algo.upper())
+
+
+def constructor_defaults(algo: str) -> dict[str, Any]:
+    """The keyword arguments of the algorithm's constructor that a file may set, with defaults."""
+    sig = inspect.signature(algo_class(algo).__init__)
+    return {
+        name: p.default
+        for name, p in sig.parameters.items()
+        if name not in ("self", "policy", "policy_kwargs", *SET_BY_TRAINING)
+        and p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)
+    }
+
+
+@dataclass(frozen=True)
+class AlgoConfig:
+    """One algorithm's resolved hyperparameters.
+
+    Attributes:
+        algo: ppo, sac or td3.
+        n_timesteps: training budget in jumps (env steps summed over workers).
+        n_envs: worker envs.
+        normalize: VecNormalize on observations (rewards are left as they are).
+        policy: SB3 policy name (``MlpPolicy``).
+        policy_kwargs: as data: ``net_arch``, ``activation_fn`` (a name), ...
+        hyperparams: the other constructor keyword arguments, verbatim.
+        noise_std: Gaussian action noise (off-policy algorithms), in [-1, 1] units; 0 for none.
+        source: the file it came from (for messages).
+    """
+
+    algo: str
+    n_timesteps: int
+    n_envs: int
+    normalize: bool
+    policy: str = "MlpPolicy"
+    policy_kwargs: dict[str, Any] = field(default_factory=dict)
+    hyperparams: dict[str, Any] = field(default_factory=dict)
+    noise_std: float = 0.0
+    source: str = ""
+
+    def to_zoo(self) -> dict[str, Any]:
+        """The file's mapping again (what ``config.yaml`` records as resolved settings)."""
+        out: dict[str, Any] = {
+            "n_timesteps": self.n_timesteps,
+            "n_envs": self.n_envs,
+            "normalize": self.normalize,
+            "policy": self.policy,
+            **self.hyperparams,
+            "policy_kwargs": dict(self.policy_kwargs),
+        }
+        if self.noise_std > 0:
+            out.update(noise_type="normal", noise_std=self.noise_std)
+        return out
+
+
+def _check_type(key: str, value: Any, default: Any, where: str) -> Any:
+    """``value`` coerced to the type of the constructor default ``default``."""
+    if isinstance(default, bool):
+        if not isinstance(value, bool):
+            raise ConfigError(f"{where}.{key}: expected true or false, found {value!r}")
+    elif isinstance(default, int):
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(f"{where}.{key}: expected an integer, found {value!r}")
+    elif isinstance(default, float):
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ConfigError(f"{where}.{key}: expected a number, found {value!r}")
+        value = float(value)
+    elif isinstance(value, str) and key == "learning_rate":
+        raise ConfigError(f"{where}.{key}: expected a number, found {value!r}")
+    if key in POSITIVE and isinstance(value, (int, float)) and value <= 0:
+        raise ConfigError(f"{where}.{key}: must be > 0, found {value!r}")
+    if key in UNIT_INTERVAL and not 0 < value <= 1:
+        raise ConfigError(f"{where}.{key}: must be in (0, 1], found {value!r}")
+    return value
+
+
+def _check_policy_kwargs(value: Any, where: str) -> dict[str, Any]:
+    if not isinstance(value, dict):
+        raise ConfigError(f"{where}: expected a mapping, found {value!r}")
+    unknown = sorted(set(value) - set(POLICY_KWARGS))
+    if unknown:
+        raise ConfigError(
+            f"{where}: unknown key(s) {unknown}; valid keys are {list(POLICY_KWARGS)}"
+        )
+    arch = value.get("net_arch", [64, 64])
+    layers = arch.values() if isinstance(arch, dict) else [arch]
+    for layer in layers:
+        ok = isinstance(layer, list) and all(
+            isinstance(n, int) and not isinstance(n, bool) and n > 0 for n in layer
+        )
+        if not ok:
+            raise ConfigError(
+                f"{where}.net_arch: expected a list of layer sizes > 0, found {arch!r}"
+            )
+    act = value.get("activation_fn", "tanh")
+    if act not in ACTIVATIONS:
+        raise ConfigError(
+            f"{where}.activation_fn: expected one of {list(ACTIVATIONS)}, found {act!r}"
+        )
+    return dict(value)
+
+
+def algo_config_from_dict(algo: str, data: Any, source: str) -> AlgoConfig:
+    """Validate a zoo-shaped mapping (``{ENV_ID: {...}}``) for ``algo``."""
+    defaults = constructor_defaults(algo)
+    if not isinstance(data, dict) or set(data) != {ENV_ID}:
+        found = sorted(data) if isinstance(data, dict) else data
+        raise ConfigError(f"{source}: expected one top-level key {ENV_ID!r}, found {found!r}")
+    body = data[ENV_ID]
+    where = f"{source}: {ENV_ID}"
+    if not isinstance(body, dict):
+        raise ConfigError(f"{where}: expected a mapping, found {body!r}")
+    valid = set(RUN_KEYS) | set(defaults) | (set(NOISE_KEYS) if algo in OFF_POLICY else set())
+    unknown = sorted(set(body) - valid)
+    if unknown:
+        raise ConfigError(f"{where}: unknown key(s) {unknown}; valid keys are {sorted(valid)}")
+    for key in ("n_timesteps", "n_envs"):
+        if key not in body:
+            raise ConfigError(f"{where}: missing key {key!r}")
+        v = body[key]
+        if isinstance(v, float) and v.is_integer():
+            v = int(v)
+        if isinstance(v, bool) or not isinstance(v, int) or v < 1:
+            raise ConfigError(f"{where}.{key}: expected an integer >= 1, found {body[key]!r}")
+    normalize = body.get("normalize", False)
+    if not isinstance(normalize, bool):
+        raise ConfigError(f"{where}.normalize: expected true or false, found {normalize!r}")
+    policy = body.get("policy", "MlpPolicy")
+    if policy != "MlpPolicy":
+        raise ConfigError(
+            f"{where}.policy: expected 'MlpPolicy' (vector observations), found {policy!r}"
+        )
+    hyper = {k: _check_type(k, v, defaults[k], where) for k, v in body.items() if k in defaults}
+    noise_std = 0.0
+    if algo in OFF_POLICY and ("noise_type" in body or "noise_std" in body):
+        if body.get("noise_type") != "normal":
+            raise ConfigError(
+                f"{where}.noise_type: expected 'normal', found {body.get('noise_type')!r}"
+            )
+        noise_std = body.get("noise_std")
+        if isinstance(noise_std, bool) or not isinstance(noise_std, (int, float)) or noise_std <= 0:
+            raise ConfigError(f"{where}.noise_std: expected a number > 0, found {noise_std!r}")
+    return AlgoConfig(
+        algo=algo,
+        n_timesteps=int(body["n_timesteps"]),
+        n_envs=int(body["n_envs"]),
+        normalize=normalize,
+        policy=policy,
+        policy_kwargs=_check_policy_kwargs(body.get("policy_kwargs", {}), f"{where}.policy_kwargs"),
+        hyperparams=hyper,
+        noise_std=float(noise_std),
+        source=source,
+    )
+
+
+def load_algo_config(algo: str, path: str | os.PathLike | None = None) -> AlgoConfig:
+    """``configs/agents/<algo>.yaml`` (or ``path``), validated."""
+    algo_class(algo)
+    path = Path(path) if path is not None else config_dir() / "agents" / f"{algo}.yaml"
+    return algo_config_from_dict(algo, load_yaml(path), str(path))
+
+
+def model_kwargs(config: AlgoConfig, n_actions: int) -> dict[str, Any]:
+    """Constructor keyword arguments for SB3: the hyperparameters, ``policy_kwargs`` with the
+    activation as a torch class, and the action noise object."""
+    import numpy as np
+    import torch
+    from stable_baselines3.common.noise import NormalActionNoise
+
+    pk = dict(config.policy_kwargs)
+    act = {"relu": torch.nn.ReLU, "tanh": torch.nn.Tanh, "elu": torch.nn.ELU,
+           "leaky_relu": torch.nn.LeakyReLU}  # fmt: skip
+    if "activation_fn" in pk:
+        pk["activation_fn"] = act[pk["activation_fn"]]
+    kwargs = {**config.hyperparams, "policy_kwargs": pk}
+    if config.noise_std > 0:
+        kwargs["action_noise"] = NormalActionNoise(
+            np.zeros(n_actions), np.full(n_actions, config.noise_std)
+        )
+    return kwargs

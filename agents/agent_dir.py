@@ -1,0 +1,132 @@
+"""An agent's output directory (DESIGN.md "Agents' outputs"): writing ``config.yaml`` with
+the run's provenance, and reading a directory back as a policy.
+
+``legjump train`` and ``legjump imitate`` both write ``model.zip`` (SB3), ``config.yaml`` and,
+where observations are normalised, ``vecnormalize.pkl``. ``config.yaml`` names the SB3
+algorithm whose ``load`` reads ``model.zip`` (``algo``) and whether ``vecnormalize.pkl``
+applies (``normalize``); everything else in it is the record of how the agent was made.
+"""
+
+from __future__ import annotations
+
+import pickle
+import platform
+import subprocess
+import sys
+from dataclasses import dataclass
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from agents.agent_config import ALGOS
+from leg_env.config import ConfigError
+
+CONFIG_FILE = "config.yaml"
+MODEL_FILE = "model.zip"
+BEST_MODEL_FILE = "best_model.zip"
+VECNORMALIZE_FILE = "vecnormalize.pkl"
+PACKAGES = ("stable-baselines3", "torch", "gymnasium", "mujoco", "numpy", "legjump")
+
+
+def provenance() -> dict[str, Any]:
+    """Package versions, Python, and the git commit of the source tree (None outside git)."""
+    versions = {}
+    for name in PACKAGES:
+        try:
+            versions[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            versions[name] = None
+    root = Path(__file__).resolve().parent.parent
+    try:
+        commit = subprocess.run(
+            ["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True,
+            check=True,
+        ).stdout.strip()  # fmt: skip
+        dirty = bool(
+            subprocess.run(
+                ["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+                capture_output=True,
+                text=True,
+                check=True,
+            ).stdout.strip()  # fmt: skip
+        )
+    except (OSError, subprocess.CalledProcessError):
+        commit, dirty = None, None
+    return {
+        "python": platform.python_version(),
+        "versions": versions,
+        "git_commit": commit,
+        "git_dirty": dirty,
+        "command": " ".join(sys.argv),
+    }
+
+
+def write_config(out: Path, config: dict[str, Any]) -> Path:
+    """``out/config.yaml`` with ``config`` (plain data) and the run's provenance."""
+    path = Path(out) / CONFIG_FILE
+    path.write_text(yaml.safe_dump({**config, **provenance()}, sort_keys=False))
+    return path
+
+
+@dataclass(frozen=True)
+class AgentDir:
+    """A readable agent directory: the model to load and how.
+
+    Attributes:
+        path: the directory.
+        algo: SB3 algorithm of ``model.zip`` (ppo, sac, td3).
+        normalize: whether ``vecnormalize.pkl`` is applied to observations.
+        config: the whole ``config.yaml``.
+    """
+
+    path: Path
+    algo: str
+    normalize: bool
+    config: dict[str, Any]
+
+    @property
+    def model_path(self) -> Path:
+        return self.path / MODEL_FILE
+
+
+def read_agent_dir(path: str | Path) -> AgentDir:
+    """Check that ``path`` is an output directory of ``legjump train`` or ``legjump imitate``.
+
+    Raises:
+        ConfigError: naming the directory and what is missing or wrong.
+    """
+    path = Path(path)
+    if not path.is_dir():
+        raise ConfigError(f"policy directory {str(path)!r}: not a directory")
+    cfg_path = path / CONFIG_FILE
+    if not cfg_path.is_file():
+        raise ConfigError(
+            f"policy directory {str(path)!r}: no {CONFIG_FILE}; expected the output directory "
+            f"of `legjump train` or `legjump imitate` (or give ALGO:PATH.zip)"
+        )
+    try:
+        cfg = yaml.safe_load(cfg_path.read_text())
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{cfg_path}: not valid YAML: {exc}") from exc
+    if not isinstance(cfg, dict):
+        raise ConfigError(f"{cfg_path}: expected a mapping, found {type(cfg).__name__}")
+    algo = cfg.get("algo")
+    if algo not in ALGOS:
+        raise ConfigError(f"{cfg_path}: algo: expected one of {list(ALGOS)}, found {algo!r}")
+    normalize = cfg.get("normalize")
+    if not isinstance(normalize, bool):
+        raise ConfigError(f"{cfg_path}: normalize: expected true or false, found {normalize!r}")
+    for name in (MODEL_FILE, *([VECNORMALIZE_FILE] if normalize else [])):
+        if not (path / name).is_file():
+            raise ConfigError(f"policy directory {str(path)!r}: {name} is missing")
+    return AgentDir(path, algo, normalize, cfg)
+
+
+def load_obs_normalizer(path: str | Path):
+    """The saved ``VecNormalize`` (without its env: only ``normalize_obs`` is used), frozen."""
+    with open(path, "rb") as f:
+        vn = pickle.load(f)
+    vn.training = False
+    return vn
