@@ -211,8 +211,12 @@ def model_kwargs(config: AlgoConfig, n_actions: int) -> dict[str, Any]:
     from stable_baselines3.common.noise import NormalActionNoise
 
     pk = dict(config.policy_kwargs)
-    act = {"relu": torch.nn.ReLU, "tanh": torch.nn.Tanh, "elu": torch.nn.ELU,
-           "leaky_relu": torch.nn.LeakyReLU}  # fmt: skip
+    act = {
+        "relu": torch.nn.ReLU,
+        "tanh": torch.nn.Tanh,
+        "elu": torch.nn.ELU,
+        "leaky_relu": torch.nn.LeakyReLU,
+    }
     if "activation_fn" in pk:
         pk["activation_fn"] = act[pk["activation_fn"]]
     kwargs = {**config.hyperparams, "policy_kwargs": pk}

@@ -15,7 +15,7 @@ import sys
 import threading
 import traceback
 
-COMMANDS = ("terrain", "rollout", "plan", "demo", "evaluate", "train")
+COMMANDS = ("terrain", "rollout", "plan", "demo", "evaluate", "train", "imitate")
 """Subcommand modules in ``agents/commands``; each has ``register(subparsers)``."""
 
 EXIT_USAGE = 2
@@ -46,7 +46,9 @@ def build_parser() -> argparse.ArgumentParser:
         prog="legjump",
         description="A boom-mounted leg jumping over terrain: env, MIQCP planner, agents.",
     )
-    parser.add_argument("--debug", action="store_true", help="show the traceback of an input error")
+    parser.add_argument(
+        "--debug", action="store_true", help="show the traceback of an input error"
+    )
     sub = parser.add_subparsers(dest="command", required=True)
     for name in COMMANDS:
         importlib.import_module(f"agents.commands.{name}").register(sub)

@@ -54,8 +54,10 @@ def plot_learning_curve(progress_csv: str | Path, png: str | Path, title: str = 
         ax.legend(loc="upper left", fontsize=8)
         ax.grid(alpha=0.3)
     ax = axes[1, 0]
-    for key, label, colour in (("rollout/ep_rew_mean", "training", "tab:blue"),
-                               ("eval/mean_reward", "held-out", "tab:green")):  # fmt: skip
+    for key, label, colour in (
+        ("rollout/ep_rew_mean", "training", "tab:blue"),
+        ("eval/mean_reward", "held-out", "tab:green"),
+    ):
         ax.plot(*_series(rows, STEPS, key), label=label, color=colour)
     ax.set_xlabel("jumps")
     ax.set_ylabel("mean episode return")

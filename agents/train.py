@@ -121,8 +121,9 @@ def _make_eval_env(seed: int, training: TrainingConfig) -> VecEnv:
     return DummyVecEnv([lambda: Monitor(normalize_action(FixedTerrains(LegJumpEnv(), terrains)))])
 
 
-def make_vec_env(n_envs: int, seed: int, training: TrainingConfig, difficulty: float,
-                 start_step: int = 0) -> VecEnv:  # fmt: skip
+def make_vec_env(
+    n_envs: int, seed: int, training: TrainingConfig, difficulty: float, start_step: int = 0
+) -> VecEnv:
     """``n_envs`` training envs: worker processes when more than one."""
     fns = [_make_env(i, seed, start_step, training, difficulty) for i in range(n_envs)]
     venv = SubprocVecEnv(fns) if n_envs > 1 else DummyVecEnv(fns)
@@ -178,8 +179,14 @@ def _wrap_normalize(venv: VecEnv, algo_cfg: AlgoConfig, stats: Path | None, trai
     return venv
 
 
-def _callbacks(out: Path, algo_cfg: AlgoConfig, training: TrainingConfig, seed: int,
-               difficulty: float, eval_env: VecEnv) -> CallbackList:  # fmt: skip
+def _callbacks(
+    out: Path,
+    algo_cfg: AlgoConfig,
+    training: TrainingConfig,
+    seed: int,
+    difficulty: float,
+    eval_env: VecEnv,
+) -> CallbackList:
     n = algo_cfg.n_envs
     ckpt = CheckpointCallback(
         save_freq=max(training.checkpoint_freq // n, 1),
@@ -189,15 +196,20 @@ def _callbacks(out: Path, algo_cfg: AlgoConfig, training: TrainingConfig, seed: 
         save_vecnormalize=algo_cfg.normalize,
     )
     evaluation = SuccessEvalCallback(
-        eval_env, out, n_eval_episodes=training.eval.episodes,
-        eval_freq=max(training.eval.freq // n, 1), deterministic=True, verbose=0,
-    )  # fmt: skip
+        eval_env,
+        out,
+        n_eval_episodes=training.eval.episodes,
+        eval_freq=max(training.eval.freq // n, 1),
+        deterministic=True,
+        verbose=0,
+    )
     curriculum = CurriculumCallback(training.curriculum, difficulty, out / CURRICULUM_FILE)
     return CallbackList([curriculum, ckpt, evaluation])
 
 
-def _run_config(settings: TrainSettings, algo_cfg: AlgoConfig, training: TrainingConfig,
-                **extra: Any) -> dict[str, Any]:  # fmt: skip
+def _run_config(
+    settings: TrainSettings, algo_cfg: AlgoConfig, training: TrainingConfig, **extra: Any
+) -> dict[str, Any]:
     return {
         "algo": algo_cfg.algo,
         "env_id": "LegJump-v0",
@@ -210,18 +222,25 @@ def _run_config(settings: TrainSettings, algo_cfg: AlgoConfig, training: Trainin
     }
 
 
-def _learn(model, out: Path, remaining: int, progress_bar: bool, callbacks, reset: bool) -> None:
+def _learn(model, out: Path, steps: int, progress_bar: bool, callback, reset: bool) -> None:
+    """``model.learn`` logging to ``out`` (stdout, ``progress.csv``, TensorBoard); whatever
+    ends it (the budget, Ctrl-C, SIGTERM), the model and its statistics are saved and the
+    training workers stopped."""
     model.set_logger(configure(str(out), ["stdout", "csv", "tensorboard"]))
     try:
-        model.learn(remaining, callback=callbacks, progress_bar=progress_bar,
-                    reset_num_timesteps=reset, tb_log_name="tb")  # fmt: skip
-    finally:  # interrupted too: keep what was learnt, stop the workers
+        model.learn(
+            steps,
+            callback=callback,
+            progress_bar=progress_bar,
+            reset_num_timesteps=reset,
+            tb_log_name="tb",
+        )
+    finally:
         model.save(out / MODEL_FILE)
         venv = model.get_vec_normalize_env()
         if venv is not None:
             venv.save(str(out / VECNORMALIZE_FILE))
         model.get_env().close()
-        callbacks.callbacks[-1].eval_env.close()
 
 
 def _finish(out: Path, cfg: dict[str, Any], model, wall: float, best) -> TrainResult:
@@ -275,13 +294,15 @@ def train(settings: TrainSettings) -> TrainResult:
         if init is not None:
             kwargs.pop("policy_kwargs")  # the network is the init model's
             log_std = algo_cfg.policy_kwargs.get("log_std_init")
-            model = cls.load(init.model_path, env=venv, device="cpu", seed=settings.seed,
-                             verbose=0, **kwargs)  # fmt: skip
+            model = cls.load(
+                init.model_path, env=venv, device="cpu", seed=settings.seed, verbose=0, **kwargs
+            )
             if log_std is not None:  # exploration of the fine-tuning, not of the BC fit
                 model.policy.log_std.data.fill_(float(log_std))
         else:
-            model = cls(algo_cfg.policy, venv, seed=settings.seed, device="cpu", verbose=0,
-                        **kwargs)  # fmt: skip
+            model = cls(
+                algo_cfg.policy, venv, seed=settings.seed, device="cpu", verbose=0, **kwargs
+            )
     except BaseException:
         venv.close()
         eval_env.close()
@@ -291,6 +312,7 @@ def train(settings: TrainSettings) -> TrainResult:
     try:
         _learn(model, out, algo_cfg.n_timesteps, settings.progress_bar, callbacks, reset=True)
     finally:
+        eval_env.close()
         best = callbacks.callbacks[-1].best[0]
         result = _finish(out, cfg, model, time.perf_counter() - t0, best if best >= 0 else None)
     return result
@@ -300,8 +322,11 @@ def checkpoint_steps(path: Path) -> int:
     """The step count in a checkpoint's name (``rl_model_<steps>_steps.zip``)."""
     stem = Path(path).name
     parts = stem.removesuffix(".zip").split("_")
-    if not (stem.startswith(CHECKPOINT_PREFIX + "_") and stem.endswith("_steps.zip")
-            and parts[-2].isdigit()):  # fmt: skip
+    if not (
+        stem.startswith(CHECKPOINT_PREFIX + "_")
+        and stem.endswith("_steps.zip")
+        and parts[-2].isdigit()
+    ):
         raise ConfigError(
             f"--resume {str(path)!r}: expected a checkpoint {CHECKPOINT_PREFIX}_<steps>_steps.zip "
             f"in a run's {CHECKPOINT_DIR}/ directory"
@@ -362,6 +387,7 @@ def resume(checkpoint: Path, progress_bar: bool = False) -> TrainResult:
     try:
         _learn(model, out, remaining, progress_bar, callbacks, reset=False)
     finally:
+        eval_env.close()
         _merge_progress(out)
         best = callbacks.callbacks[-1].best[0]
         result = _finish(out, cfg, model, time.perf_counter() - t0, best if best >= 0 else None)

@@ -27,8 +27,11 @@ def run(args: argparse.Namespace) -> int:
     from agents.train import TrainSettings, interactive, resume, train
 
     if args.resume is not None:
-        given = [f"--{k.replace('_', '-')}" for k in ("timesteps", "n_envs", "config",
-                 "training", "init") if getattr(args, k) is not None]  # fmt: skip
+        given = [
+            f"--{k.replace('_', '-')}"
+            for k in ("timesteps", "n_envs", "config", "training", "init")
+            if getattr(args, k) is not None
+        ]
         if given:
             raise CommandError(f"--resume continues with the run's own settings; drop {given}")
         result = resume(Path(args.resume), progress_bar=interactive())
@@ -40,11 +43,16 @@ def run(args: argparse.Namespace) -> int:
         if args.algo not in ALGOS:
             raise CommandError(f"--algo: unknown algorithm {args.algo!r}; valid are {list(ALGOS)}")
         settings = TrainSettings(
-            args.algo, Path(args.out), args.timesteps, args.n_envs, args.seed,
+            args.algo,
+            Path(args.out),
+            args.timesteps,
+            args.n_envs,
+            args.seed,
             None if args.config is None else Path(args.config),
             None if args.training is None else Path(args.training),
-            None if args.init is None else Path(args.init), interactive(),
-        )  # fmt: skip
+            None if args.init is None else Path(args.init),
+            interactive(),
+        )
         result = train(settings)
     print(
         f"trained {result.timesteps} jumps in {result.wall_time_s:.0f} s; best held-out success "
