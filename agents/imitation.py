@@ -33,6 +33,7 @@ from agents.agent_config import load_algo_config, model_kwargs
 from agents.agent_dir import CONFIG_FILE, MODEL_FILE, VECNORMALIZE_FILE, write_config
 from agents.curriculum import stream_rng, stream_terrains
 from agents.learning_curve import plot_rounds, write_progress
+from agents.threads import torch_threads
 from leg_env.config import ConfigError, config_dir, from_dict, load_yaml, to_dict
 from leg_env.env import LegJumpEnv
 from leg_env.terrain import FEATURES, Terrain, generate_terrain
@@ -419,14 +420,19 @@ def fit_bc(data: LabelledData, config: BCConfig, seed: int) -> tuple[Any, Any, d
         network's validation error), ``val_mse`` and ``train_mse`` of the kept weights, and
         ``best_epoch``; errors are mean squared in [-1, 1] action units.
     """
-    import torch
-
     train_rows, val_rows = validation_split(data, config.validation_fraction, seed)
     if not train_rows.any() or not val_rows.any():
         raise ValueError(
             f"the data set has {int(data.has_plan.sum())} labelled states in "
             f"{len(data.success)} episodes: too few to fit and validate (use more --episodes)"
         )
+    with torch_threads():
+        return _fit(data, config, seed, train_rows, val_rows)
+
+
+def _fit(data: LabelledData, config: BCConfig, seed: int, train_rows, val_rows):
+    import torch
+
     normalizer = observation_normalizer(data.obs[train_rows])
     x = torch.as_tensor(normalizer.normalize_obs(data.obs).astype(np.float32))
     y = torch.as_tensor(data.actions)

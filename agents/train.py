@@ -50,6 +50,7 @@ from agents.curriculum import (
     stream_terrains,
 )
 from agents.learning_curve import STEPS, WALL, plot_learning_curve, read_progress, write_progress
+from agents.threads import torch_threads
 from leg_env.config import ConfigError, from_dict, to_dict
 from leg_env.env import LegJumpEnv
 from leg_env.wrappers import normalize_action
@@ -310,7 +311,8 @@ def train(settings: TrainSettings) -> TrainResult:
     callbacks = _callbacks(out, algo_cfg, training, settings.seed, difficulty, eval_env)
     t0 = time.perf_counter()
     try:
-        _learn(model, out, algo_cfg.n_timesteps, settings.progress_bar, callbacks, reset=True)
+        with torch_threads():
+            _learn(model, out, algo_cfg.n_timesteps, settings.progress_bar, callbacks, reset=True)
     finally:
         eval_env.close()
         best = callbacks.callbacks[-1].best[0]
@@ -385,7 +387,8 @@ def resume(checkpoint: Path, progress_bar: bool = False) -> TrainResult:
     callbacks = _callbacks(out, algo_cfg, training, seed, difficulty, eval_env)
     t0 = time.perf_counter()
     try:
-        _learn(model, out, remaining, progress_bar, callbacks, reset=False)
+        with torch_threads():
+            _learn(model, out, remaining, progress_bar, callbacks, reset=False)
     finally:
         eval_env.close()
         _merge_progress(out)
