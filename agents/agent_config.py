@@ -62,7 +62,7 @@ class AlgoConfig:
     Attributes:
         algo: ppo, sac or td3.
         n_timesteps: training budget in jumps (env steps summed over workers).
-        n_envs: worker envs.
+        n_envs: worker envs (``auto`` in a file: the machine's cores).
         normalize: VecNormalize on observations (rewards are left as they are).
         policy: SB3 policy name (``MlpPolicy``).
         policy_kwargs: as data: ``net_arch``, ``activation_fn`` (a name), ...
@@ -157,6 +157,8 @@ def algo_config_from_dict(algo: str, data: Any, source: str) -> AlgoConfig:
     unknown = sorted(set(body) - valid)
     if unknown:
         raise ConfigError(f"{where}: unknown key(s) {unknown}; valid keys are {sorted(valid)}")
+    if body.get("n_envs") == "auto":
+        body = {**body, "n_envs": os.cpu_count() or 1}
     for key in ("n_timesteps", "n_envs"):
         if key not in body:
             raise ConfigError(f"{where}: missing key {key!r}")

@@ -9,6 +9,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+import numpy as np
 
 STEPS = "time/total_timesteps"
 WALL = "time/time_elapsed"
@@ -34,7 +35,20 @@ def write_progress(path: str | Path, rows: list[dict[str, str]]) -> None:
 
 
 def _series(rows: list[dict[str, str]], x: str, y: str) -> tuple[list[float], list[float]]:
-    pts = [(float(r[x]), float(r[y])) for r in rows if r.get(x) and r.get(y)]
+    """(x, y) of the rows that logged ``y``. Rows without wall time (the evaluation callback's)
+    get it interpolated from their step count."""
+    if x == WALL:
+        known = [(float(r[STEPS]), float(r[WALL])) for r in rows if r.get(STEPS) and r.get(WALL)]
+        if not known:
+            return [], []
+        steps, walls = zip(*sorted(known))
+        pts = [
+            (float(np.interp(float(r[STEPS]), steps, walls)), float(r[y]))
+            for r in rows
+            if r.get(STEPS) and r.get(y)
+        ]
+    else:
+        pts = [(float(r[x]), float(r[y])) for r in rows if r.get(x) and r.get(y)]
     return [p[0] for p in pts], [p[1] for p in pts]
 
 

@@ -135,28 +135,39 @@ def make_vec_env(
 class SuccessEvalCallback(EvalCallback):
     """SB3's ``EvalCallback`` on the held-out terrains (the same ones at every evaluation),
     keeping ``best_model.zip`` by success rate (``info["is_success"]``) rather than return;
-    ties go to the higher mean return."""
+    ties go to the higher mean return. It also evaluates at the end of training, so that a
+    run shorter than the evaluation period has a best model too."""
 
     def __init__(self, eval_env: VecEnv, out: Path, **kwargs: Any) -> None:
         super().__init__(eval_env, best_model_save_path=None, **kwargs)
         self.out = Path(out)
         self.best: tuple[float, float] = (-1.0, -np.inf)
+        self._last_eval_call = -1
 
     def _on_step(self) -> bool:
-        evaluating = self.eval_freq > 0 and self.n_calls % self.eval_freq == 0
-        if evaluating:
-            self.eval_env.env_method("restart")
+        if not (self.eval_freq > 0 and self.n_calls % self.eval_freq == 0):
+            return super()._on_step()
+        self.eval_env.env_method("restart")
         keep_going = super()._on_step()
-        if evaluating:
-            rate = float(np.mean(self._is_success_buffer)) if self._is_success_buffer else 0.0
-            if (rate, self.last_mean_reward) > self.best:
-                self.best = (rate, float(self.last_mean_reward))
-                self.model.save(self.out / BEST_MODEL_FILE)
-                venv = self.model.get_vec_normalize_env()
-                if venv is not None:
-                    venv.save(str(self.out / BEST_VECNORMALIZE_FILE))
-            self.logger.record("eval/best_success_rate", self.best[0])
+        self._last_eval_call = self.n_calls
+        rate = float(np.mean(self._is_success_buffer)) if self._is_success_buffer else 0.0
+        if (rate, self.last_mean_reward) > self.best:
+            self.best = (rate, float(self.last_mean_reward))
+            self.model.save(self.out / BEST_MODEL_FILE)
+            venv = self.model.get_vec_normalize_env()
+            if venv is not None:
+                venv.save(str(self.out / BEST_VECNORMALIZE_FILE))
+        self.logger.record("eval/best_success_rate", self.best[0])
         return keep_going
+
+    def _on_training_end(self) -> None:
+        if self._last_eval_call != self.n_calls and self.n_calls > 0:
+            period, self.eval_freq = self.eval_freq, self.n_calls  # evaluate at this call
+            try:
+                self._on_step()
+                self.logger.dump(self.num_timesteps)
+            finally:
+                self.eval_freq = period
 
 
 def _resolved(settings: TrainSettings) -> tuple[AlgoConfig, TrainingConfig]:

@@ -103,8 +103,10 @@ def table(summaries: list[dict[str, Any]]) -> str:
     for s in summaries:
         lo, hi = s["success_ci95"]
         dt = s["decision_time_s"]
-        ms = (fmt(dt["median"] and dt["median"] * 1e3, ".2f"),
-              fmt(dt["p95"] and dt["p95"] * 1e3, ".2f"))  # fmt: skip
+        ms = (
+            fmt(dt["median"] and dt["median"] * 1e3, ".2f"),
+            fmt(dt["p95"] and dt["p95"] * 1e3, ".2f"),
+        )
         lines.append(
             f"| {s['policy']} | {s['suite']} | {s['episodes']} | {s['success_rate']:.2f} "
             f"[{lo:.2f}, {hi:.2f}] | {fmt(s['success_rate_feasible'], '.2f')} | "
@@ -125,11 +127,14 @@ def plot(summaries: list[dict[str, Any]], policies: list[str], suites: list[str]
     for k, p in enumerate(policies):
         xs = [i + (k - (len(policies) - 1) / 2) * width for i in range(len(suites))]
         rates = [by[(p, s)]["success_rate"] if (p, s) in by else np.nan for s in suites]
-        err = np.array([
-            [r - by[(p, s)]["success_ci95"][0], by[(p, s)]["success_ci95"][1] - r]
-            if (p, s) in by else [0, 0]
-            for r, s in zip(rates, suites)
-        ]).T  # fmt: skip
+        err = np.array(
+            [
+                [r - by[(p, s)]["success_ci95"][0], by[(p, s)]["success_ci95"][1] - r]
+                if (p, s) in by
+                else [0, 0]
+                for r, s in zip(rates, suites)
+            ]
+        ).T
         a1.bar(xs, rates, width, yerr=err, capsize=2, label=p)
     a1.set_xticks(range(len(suites)), suites)
     a1.set_ylim(0, 1.05)
@@ -141,8 +146,13 @@ def plot(summaries: list[dict[str, Any]], policies: list[str], suites: list[str]
         s = by.get((p, ref))
         if s and s["decision_time_s"]["median"]:
             a2.scatter(s["decision_time_s"]["median"] * 1e3, s["success_rate"], s=50)
-            a2.annotate(p, (s["decision_time_s"]["median"] * 1e3, s["success_rate"]), fontsize=8,
-                        xytext=(4, 4), textcoords="offset points")  # fmt: skip
+            a2.annotate(
+                p,
+                (s["decision_time_s"]["median"] * 1e3, s["success_rate"]),
+                fontsize=8,
+                xytext=(4, 4),
+                textcoords="offset points",
+            )
     a2.set_xscale("log")
     a2.set_xlabel("median decision time (ms, log)")
     a2.set_ylabel(f"success rate on {ref}")
@@ -159,8 +169,12 @@ def main() -> None:
     parser.add_argument("--policies", default=",".join(default_policies()))
     parser.add_argument("--suites", default=",".join(bundled_suites()))
     parser.add_argument("--episodes", type=int, default=None, help="first N terrains per suite")
-    parser.add_argument("--planner-episodes", type=int, default=None,
-                        help="first N terrains per suite for the planner policies")  # fmt: skip
+    parser.add_argument(
+        "--planner-episodes",
+        type=int,
+        default=None,
+        help="first N terrains per suite for the planner policies",
+    )
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--reuse", action="store_true", help="reuse kept summaries")
     args = parser.parse_args()

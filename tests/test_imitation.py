@@ -26,10 +26,15 @@ SMALL = {
     "episodes": 4,
     "expert_mode": "replan",
     "heldout": {"episodes": 2, "difficulty": 0.2},
-    "bc": {"epochs": 150, "batch_size": 16, "learning_rate": 0.002,
-           "validation_fraction": 0.25, "log_std_init": -2.0},
+    "bc": {
+        "epochs": 150,
+        "batch_size": 16,
+        "learning_rate": 0.002,
+        "validation_fraction": 0.25,
+        "log_std_init": -2.0,
+    },
     "dagger": {"rounds": 1, "episodes_per_round": 2, "beta0": 0.5, "beta_decay": 0.5},
-}  # fmt: skip
+}
 
 
 @pytest.fixture(scope="module")
@@ -134,8 +139,13 @@ def test_imitate_dagger_end_to_end_and_fine_tune(tmp_path, monkeypatch):
     out = tmp_path / "dagger"
     args = ["imitate", "--method", "dagger", "--out", str(out), "--config", str(cfg)]
     assert main([*args, "--jobs", "2"]) == 0
-    for name in ("model.zip", "vecnormalize.pkl", "config.yaml", "progress.csv",
-                 "learning_curve.png"):  # fmt: skip
+    for name in (
+        "model.zip",
+        "vecnormalize.pkl",
+        "config.yaml",
+        "progress.csv",
+        "learning_curve.png",
+    ):
         assert (out / name).is_file(), name
     record = yaml.safe_load((out / "config.yaml").read_text())
     assert record["algo"] == "ppo" and record["method"] == "dagger"
@@ -145,15 +155,43 @@ def test_imitate_dagger_end_to_end_and_fine_tune(tmp_path, monkeypatch):
     assert main([*args[:4], str(tmp_path / "again"), *args[5:], "--method", "bc"]) == 0
     again = yaml.safe_load((tmp_path / "again" / "config.yaml").read_text())
     assert again["expert_dataset"]["cached"] is True
-    assert main(["evaluate", "--policy", str(out), "--suite", "easy", "--episodes", "2",
-                 "--out", str(tmp_path / "eval")]) == 0  # fmt: skip
+    assert (
+        main(
+            [
+                "evaluate",
+                "--policy",
+                str(out),
+                "--suite",
+                "easy",
+                "--episodes",
+                "2",
+                "--out",
+                str(tmp_path / "eval"),
+            ]
+        )
+        == 0
+    )
     ppo = tmp_path / "ppo.yaml"
     ppo.write_text(
         "LegJump-v0:\n  n_timesteps: 64\n  n_envs: 1\n  normalize: true\n  n_steps: 32\n"
         "  batch_size: 32\n  n_epochs: 1\n  policy_kwargs: {log_std_init: -2.0}\n"
     )
     tuned = tmp_path / "tuned"
-    assert main(["train", "--algo", "ppo", "--init", str(out), "--out", str(tuned),
-                 "--config", str(ppo)]) == 0  # fmt: skip
+    assert (
+        main(
+            [
+                "train",
+                "--algo",
+                "ppo",
+                "--init",
+                str(out),
+                "--out",
+                str(tuned),
+                "--config",
+                str(ppo),
+            ]
+        )
+        == 0
+    )
     assert (tuned / "model.zip").is_file()
     assert yaml.safe_load((tuned / "config.yaml").read_text())["init"] == str(out)

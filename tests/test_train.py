@@ -61,7 +61,7 @@ def tiny_suite(tmp_path_factory):
 def ppo_dir(tmp_path_factory, training_file):
     tmp = tmp_path_factory.mktemp("ppo")
     out = tmp / "run"
-    cfg = tiny_config(tmp, "ppo", n_timesteps=128, n_envs=2)
+    cfg = tiny_config(tmp, "ppo", n_timesteps=96, n_envs=1)
     train(TrainSettings("ppo", out, None, None, 3, cfg, training_file))
     return out
 
@@ -188,7 +188,11 @@ def test_ppo_run_directory_reloads_and_evaluates(ppo_dir, tiny_suite):
     assert sorted(checkpoint_steps(p) for p in (ppo_dir / "checkpoints").glob("*_steps.zip"))
     cfg = yaml.safe_load((ppo_dir / "config.yaml").read_text())
     assert cfg["algo"] == "ppo" and cfg["seed"] == 3 and cfg["normalize"] is True
-    assert cfg["budget"]["timesteps"] >= 128 and cfg["versions"]["stable-baselines3"]
+    assert cfg["budget"]["timesteps"] == 96 and cfg["versions"]["stable-baselines3"]
+    from agents.learning_curve import read_progress
+
+    evals = [r for r in read_progress(ppo_dir / "progress.csv") if r.get("eval/success_rate")]
+    assert [int(r["time/total_timesteps"]) for r in evals] == [64, 96]  # period, then the end
     assert "git_commit" in cfg and cfg["hyperparams"]["n_steps"] == 32
     summary = evaluate(str(ppo_dir), tiny_suite, progress=False)
     assert summary["episodes"] == 2 and summary["policy"] == str(ppo_dir)
@@ -256,7 +260,8 @@ def test_reloaded_policy_acts_as_trained_with_vecnormalize(tmp_path, training_fi
 @pytest.mark.parametrize("algo", ["sac", "td3"])
 def test_off_policy_algorithms_train_reload_and_evaluate(algo, tmp_path, training_file, tiny_suite):
     out = tmp_path / algo
-    train(TrainSettings(algo, out, None, None, 0, tiny_config(tmp_path, algo, 96), training_file))
+    cfg = tiny_config(tmp_path, algo, 96, n_envs=2)  # worker processes (SubprocVecEnv)
+    train(TrainSettings(algo, out, None, None, 0, cfg, training_file))
     assert (out / "model.zip").is_file() and (out / "best_model.zip").is_file()
     assert list((out / "checkpoints").glob("*replay_buffer*"))
     summary = evaluate(str(out), tiny_suite, progress=False)

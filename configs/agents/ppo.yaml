@@ -4,7 +4,7 @@
 # Loaded by agents.agent_config.load_algo_config; an unknown key is an error.
 LegJump-v0:
   n_timesteps: 1000000     # jumps
-  n_envs: 2                # worker processes (SubprocVecEnv); --n-envs overrides
+  n_envs: auto             # worker processes (SubprocVecEnv): the machine's cores; --n-envs overrides
   normalize: true
   policy: MlpPolicy
   n_steps: 256             # jumps per env per rollout (episodes are 1-6 jumps)

@@ -1,7 +1,7 @@
 # SAC on LegJump-v0, rl-baselines3-zoo shape (see ppo.yaml).
 LegJump-v0:
   n_timesteps: 1000000
-  n_envs: 2
+  n_envs: auto             # worker processes (SubprocVecEnv): the machine's cores; --n-envs overrides
   normalize: true
   policy: MlpPolicy
   learning_rate: 0.0003

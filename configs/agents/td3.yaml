@@ -2,7 +2,7 @@
 # zoo: Gaussian action noise of that standard deviation in the [-1, 1] action box.
 LegJump-v0:
   n_timesteps: 1000000
-  n_envs: 2
+  n_envs: auto             # worker processes (SubprocVecEnv): the machine's cores; --n-envs overrides
   normalize: true
   policy: MlpPolicy
   learning_rate: 0.001

@@ -1,0 +1,70 @@
+"""Training throughput of ``legjump train``: jumps per second with K worker envs against one.
+
+Runs PPO (``configs/agents/ppo.yaml``, curriculum and all) for a fixed budget per K, with
+evaluation and checkpoints pushed past the budget so that only rollouts and updates are timed.
+Prints a table and writes ``benchmarks/results/train_throughput.json``.
+
+    python benchmarks/train_throughput.py [--timesteps 2048] [--n-envs 1,2]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import tempfile
+import time
+from pathlib import Path
+
+import yaml
+
+from agents.train import TrainSettings, train
+from leg_env.config import config_dir
+
+OUT = Path(__file__).resolve().parent / "results" / "train_throughput.json"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--timesteps", type=int, default=2048)
+    parser.add_argument("--n-envs", default="1,2")
+    parser.add_argument("--algo", default="ppo")
+    args = parser.parse_args()
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        training = yaml.safe_load((config_dir() / "agents" / "training.yaml").read_text())
+        training["eval"]["freq"] = training["checkpoint_freq"] = 10 * args.timesteps
+        path = Path(tmp) / "training.yaml"
+        path.write_text(yaml.safe_dump(training))
+        for k in (int(x) for x in args.n_envs.split(",")):
+            t0 = time.perf_counter()
+            result = train(
+                TrainSettings(args.algo, Path(tmp) / f"k{k}", args.timesteps, k, training=path)
+            )
+            wall = time.perf_counter() - t0
+            rows.append(
+                {
+                    "n_envs": k,
+                    "timesteps": result.timesteps,
+                    "learn_wall_s": round(result.wall_time_s, 1),
+                    "jumps_per_s": round(result.timesteps / result.wall_time_s, 1),
+                    "total_wall_s": round(wall, 1),
+                }
+            )
+    base = rows[0]["jumps_per_s"]
+    print(f"| n_envs | jumps | learn wall (s) | jumps/s | speed-up | ({os.cpu_count()} cores)")
+    print("|---|---|---|---|---|")
+    for r in rows:
+        r["speedup"] = round(r["jumps_per_s"] / base, 2)
+        print(
+            f"| {r['n_envs']} | {r['timesteps']} | {r['learn_wall_s']} | {r['jumps_per_s']} | "
+            f"{r['speedup']} |"
+        )
+    OUT.write_text(
+        json.dumps({"algo": args.algo, "cpu_count": os.cpu_count(), "rows": rows}, indent=1)
+    )
+    print(f"-> {OUT}")
+
+
+if __name__ == "__main__":
+    main()
