@@ -65,7 +65,13 @@ class SB3Policy:
         name = algo.upper()
         if not hasattr(sb3, name):
             raise ValueError(f"policy: unknown SB3 algorithm {algo!r}; e.g. ppo, sac, td3")
+        import torch
+
+        # one observation at a time: torch's thread pool only adds overhead (a 256x256 MLP's
+        # decision took 21 ms on two threads of a busy 2-core machine, 1 ms on one)
+        torch.set_num_threads(1)
         self.model = getattr(sb3, name).load(path, device="cpu")
+        self.model.policy.set_training_mode(False)
         self.normalizer = normalizer
         space = env.unwrapped.action_space
         self.low, self.high = space.low, space.high
@@ -80,7 +86,13 @@ class SB3Policy:
             )
         if self.normalizer is not None:
             observation = self.normalizer.normalize_obs(observation).astype(np.float32)
-        a, state = self.model.predict(observation, state, episode_start, deterministic)
+        import torch
+
+        # the policy's forward pass without SB3 predict's per-call checks and conversions
+        # (0.6 ms of a 1 ms decision); the observation's shape is checked above
+        with torch.no_grad():
+            x = torch.as_tensor(observation[None])
+            a = self.model.policy._predict(x, deterministic=deterministic).numpy()[0]
         a = np.clip(a, -1.0, 1.0)  # the [-1, 1] box of the normalized env, as SB3 does
         return (self.low + (a + 1.0) * 0.5 * (self.high - self.low)).astype(np.float32), state
 

@@ -71,7 +71,27 @@ def budget_text(b: dict[str, Any] | None) -> str:
 
 
 def slim(summary: dict[str, Any]) -> dict[str, Any]:
-    return {k: v for k, v in summary.items() if k != "per_episode"}
+    """The summary without per-episode records, but with each episode's success (to compare
+    policies on the same first terrains when the planner ran on fewer)."""
+    out = {k: v for k, v in summary.items() if k != "per_episode"}
+    out["episode_success"] = [e["success"] for e in summary["per_episode"]]
+    return out
+
+
+def same_terrains(summaries: list[dict[str, Any]]) -> str:
+    """Success of every policy on the terrains the planner ran on, per suite (the first N)."""
+    suites = list(dict.fromkeys(s["suite"] for s in summaries))
+    policies = list(dict.fromkeys(s["policy"] for s in summaries))
+    by = {(s["policy"], s["suite"]): s["episode_success"] for s in summaries}
+    n = {u: min(len(by[(p, u)]) for p in policies if (p, u) in by) for u in suites}
+    lines = [
+        "| policy | " + " | ".join(f"{u} (first {n[u]})" for u in suites) + " |",
+        "|---|" + "---|" * len(suites),
+    ]
+    for p in policies:
+        cells = [f"{np.mean(by[(p, u)][: n[u]]):.2f}" if (p, u) in by else "–" for u in suites]
+        lines.append(f"| {p} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
 
 
 def run(spec: str, suite_name: str, episodes: int | None, jobs: int, reuse: bool) -> dict:
@@ -186,7 +206,7 @@ def main() -> None:
         jobs = args.jobs if spec.startswith("planner") else 1
         for suite in suites:
             summaries.append(run(spec, suite, n or args.episodes, jobs, args.reuse))
-    md = table(summaries)
+    md = table(summaries) + "\n\nSuccess on the same terrains:\n\n" + same_terrains(summaries)
     print(md)
     (OUT / "agents_vs_planner.md").write_text(md + "\n")
     (OUT / "agents_vs_planner.json").write_text(json.dumps({"summaries": summaries}, indent=1))

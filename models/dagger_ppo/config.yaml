@@ -1,0 +1,60 @@
+algo: ppo
+env_id: LegJump-v0
+seed: 0
+normalize: true
+hyperparams:
+  n_timesteps: 20000
+  n_envs: 1
+  normalize: true
+  policy: MlpPolicy
+  n_steps: 256
+  batch_size: 128
+  n_epochs: 5
+  learning_rate: 0.0001
+  gamma: 0.95
+  gae_lambda: 0.95
+  clip_range: 0.1
+  ent_coef: 0.0
+  policy_kwargs:
+    log_std_init: -2.0
+training:
+  features:
+  - flat
+  - step_up
+  - step_down
+  - gap
+  - slope_up
+  - slope_down
+  terrain_repeats: 4
+  curriculum:
+    start: 0.5
+    step: 0.1
+    max: 1.0
+    threshold: 0.85
+    window: 200
+  eval:
+    freq: 4000
+    episodes: 30
+    difficulty: 0.5
+  checkpoint_freq: 20000
+init: models/dagger
+start_timesteps: 0
+resumed_from: null
+budget:
+  timesteps: 12908
+  wall_time_s: 1244.2
+  jumps_per_s: 10.4
+  best_eval_success_rate: 0.9666666666666667
+python: 3.11.7
+versions:
+  stable-baselines3: 2.9.2
+  torch: 2.13.0+cpu
+  gymnasium: 1.4.0
+  mujoco: 4.1.0
+  numpy: 2.4.6
+  legjump: 0.1.0
+git_commit: 0805cf34d2b9f8cb8e9f1f6cde73373728cf6396
+git_dirty: true
+command: /work/wt-agents/agents/cli.py train --algo ppo --init models/dagger --config
+  configs/agents/ppo_finetune.yaml --training configs/agents/training_finetune.yaml
+  --out models/dagger_ppo --timesteps 20000 --n-envs 1 --seed 0
