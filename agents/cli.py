@@ -16,7 +16,7 @@ import sys
 import threading
 import traceback
 
-COMMANDS = ("terrain", "rollout", "plan", "demo", "evaluate")
+COMMANDS = ("terrain", "rollout", "plan", "demo", "evaluate", "train", "imitate")
 """Subcommand modules in ``agents/commands``; each has ``register(subparsers)``."""
 
 EXIT_USAGE = 2

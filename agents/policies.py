@@ -6,7 +6,10 @@
 * ``planner`` / ``planner:replan`` / ``planner:open_loop`` — the MIQCP expert
   (:class:`planners.policy.PlannerPolicy`);
 * ``ppo:PATH.zip``, ``sac:PATH.zip``, ``td3:PATH.zip`` … — a Stable-Baselines3 checkpoint
-  trained on :func:`leg_env.wrappers.normalize_action` actions.
+  trained on :func:`leg_env.wrappers.normalize_action` actions;
+* ``DIR`` — an output directory of ``legjump train`` or ``legjump imitate``
+  (:mod:`agents.agent_dir`): its ``config.yaml`` names the algorithm, and its
+  ``vecnormalize.pkl`` normalises the observations as in training.
 """
 
 from __future__ import annotations
@@ -46,17 +49,46 @@ class RandomPolicy:
 
 
 class SB3Policy:
-    """A Stable-Baselines3 model trained in [-1, 1]; its actions are mapped to physical units."""
+    """A Stable-Baselines3 model trained in [-1, 1]; its actions are mapped to physical units.
 
-    def __init__(self, env: gym.Env, algo: str, path: str) -> None:
+    Args:
+        env: the env it acts in (its action box gives the physical units).
+        algo: SB3 algorithm name (ppo, sac, td3).
+        path: the model's ``.zip``.
+        normalizer: a saved ``VecNormalize`` whose ``normalize_obs`` the model was trained
+            behind, or None.
+    """
+
+    def __init__(self, env: gym.Env, algo: str, path: str, normalizer: Any = None) -> None:
         import stable_baselines3 as sb3
+        import torch
 
+        # one observation at a time: torch's thread pool only adds overhead (a 256x256 MLP's
+        # decision took 21 ms on two threads of a busy 2-core machine, 1 ms on one)
+        torch.set_num_threads(1)
         self.model = getattr(sb3, algo.upper()).load(path, device="cpu")
+        self.model.policy.set_training_mode(False)
+        self.normalizer = normalizer
         space = env.unwrapped.action_space
         self.low, self.high = space.low, space.high
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
-        a, state = self.model.predict(observation, state, episode_start, deterministic)
+        observation = np.asarray(observation, dtype=np.float32)
+        shape = self.model.observation_space.shape
+        if observation.shape != shape:
+            raise ValueError(
+                f"observation: the agent expects shape {shape} (one LegJump-v0 observation), "
+                f"found {observation.shape}"
+            )
+        if self.normalizer is not None:
+            observation = self.normalizer.normalize_obs(observation).astype(np.float32)
+        import torch
+
+        # the policy's forward pass without SB3 predict's per-call checks and conversions
+        # (0.6 ms of a 1 ms decision); the observation's shape is checked above
+        with torch.no_grad():
+            x = torch.as_tensor(observation[None])
+            a = self.model.policy._predict(x, deterministic=deterministic).numpy()[0]
         a = np.clip(a, -1.0, 1.0)  # the [-1, 1] box of the normalized env, as SB3 does
         return (self.low + (a + 1.0) * 0.5 * (self.high - self.low)).astype(np.float32), state
 
@@ -65,15 +97,25 @@ SB3_ALGOS = ("a2c", "ddpg", "dqn", "ppo", "sac", "td3")
 """Stable-Baselines3 algorithms whose checkpoints ``ALGO:PATH.zip`` loads."""
 
 
+def _is_agent_dir(spec: str) -> bool:
+    return Path(spec).is_dir() or (":" not in spec and "/" in spec)
+
+
 def check_policy_spec(spec: str) -> None:
     """Check ``spec`` without building anything (see the module docstring).
 
     Raises:
         ValueError: naming the spec and what is wrong: an unknown kind or planner mode, a
-            suffix on ``random``, an unknown algorithm, or a checkpoint that is not a file.
+            suffix on ``random``, an unknown algorithm, a checkpoint that is not a file, or a
+            directory that is not an agent's output.
     """
     from planners.policy import MODES
 
+    if _is_agent_dir(spec):
+        from agents.agent_dir import read_agent_dir
+
+        read_agent_dir(spec)  # raises, naming the directory, if it is not one
+        return
     kind, sep, arg = spec.partition(":")
     if kind == "random":
         if sep:
@@ -85,8 +127,8 @@ def check_policy_spec(spec: str) -> None:
         return
     if not sep or not arg:
         raise ValueError(
-            f"policy: unknown spec {spec!r}; use random, planner[:replan|:open_loop] or "
-            f"ALGO:PATH.zip (e.g. ppo:models/ppo.zip)"
+            f"policy: unknown spec {spec!r}; use random, planner[:replan|:open_loop], "
+            f"ALGO:PATH.zip (e.g. ppo:models/ppo/model.zip) or an agent directory (models/ppo)"
         )
     if kind.lower() not in SB3_ALGOS:
         raise ValueError(f"policy {spec!r}: unknown SB3 algorithm {kind!r}; use {list(SB3_ALGOS)}")
@@ -98,6 +140,13 @@ def make_policy(spec: str, env: gym.Env, **options: Any) -> PolicyPredictor:
     """Build the policy named by ``spec`` for ``env`` (see the module docstring)."""
     check_policy_spec(spec)
     kind, _, arg = spec.partition(":")
+    if _is_agent_dir(spec):
+        from agents.agent_dir import VECNORMALIZE_FILE, load_obs_normalizer, read_agent_dir
+
+        agent = read_agent_dir(spec)
+        vn = agent.path / VECNORMALIZE_FILE
+        normalizer = load_obs_normalizer(vn) if agent.normalize else None
+        return SB3Policy(env, agent.algo, str(agent.model_path), normalizer)
     if kind == "random":
         return RandomPolicy(env, **options)
     if kind == "planner":
