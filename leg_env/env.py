@@ -14,7 +14,7 @@ import numpy as np
 
 from leg_env.action import ACTION_SIZE, ActionBounds, JumpAction, load_action_bounds
 from leg_env.backend import BackendStop, IOBackend, Sensors
-from leg_env.control import Failure, JumpController, JumpResult, Trajectory
+from leg_env.control import MIN_STANCE_TICKS, Failure, JumpController, JumpResult, Trajectory
 from leg_env.env_config import EnvConfig, load_env_config
 from leg_env.robot import RobotParams, load_robot
 from leg_env.sim import MujocoIO, standing_qpos
@@ -120,6 +120,12 @@ class LegJumpEnv(gym.Env):
             self.config = load_env_config(None, **overrides) if overrides else config
         else:
             self.config = load_env_config(config, **overrides)
+        ticks = self.robot.stance_time / self.config.timestep
+        if round(ticks) < MIN_STANCE_TICKS:
+            raise ValueError(
+                f"stance_time: {self.robot.stance_time} s is {ticks:.3g} ticks of timestep "
+                f"{self.config.timestep} s; a stance needs at least {MIN_STANCE_TICKS}"
+            )
         self.bounds: ActionBounds = load_action_bounds()
         self.fixed_terrain = resolve_terrain(terrain)
         self.render_mode = render_mode
@@ -164,8 +170,8 @@ class LegJumpEnv(gym.Env):
         failure, sensors, _ = self.controller.stand(
             self.io, self.foothold, cfg.stand_height, cfg.reset_settle_time
         )
-        if failure is not None:
-            raise RuntimeError(
+        if failure is not None:  # the terrain's start is no place to stand: bad input
+            raise ValueError(
                 f"the robot cannot stand at the start of terrain {terrain.name!r} "
                 f"({failure.value}); check the start point and stand_height"
             )
