@@ -20,6 +20,7 @@ def __getattr__(name: str):
         return getattr(emulator, name)
     raise AttributeError(f"module 'leg_env.hardware' has no attribute {name!r}")
 
+
 __all__ = [
     "FaultSpec",
     "PlaceRequest",
