@@ -83,6 +83,11 @@ def sanitise_command(
 ) -> SafeCommand:
     """The command that is safe to send for a request of (tau_hip, tau_knee) (N m) at a reading
     (rad, rad/s; ``yaw``/``pitch`` None on a rig without a boom) with its fault bits."""
+
+    def damp(reason: str) -> SafeCommand:
+        k = limits.damping_gain
+        return SafeCommand(Mode.DAMPING, -k * dq_hip, -k * dq_knee, False, None, reason)
+
     if faults & STOP_FAULTS:
         names = [f.name.lower() for f in Fault if f and f & STOP_FAULTS and faults & f]
         return SafeCommand(Mode.OFF, 0.0, 0.0, False, "rig_fault", f"rig fault: {', '.join(names)}")
@@ -110,26 +115,12 @@ def sanitise_command(
             )
     for name, q, soft in (("hip", q_hip, limits.soft_hip), ("knee", q_knee, limits.soft_knee)):
         if _outside(q, soft):
-            k = limits.damping_gain
-            return SafeCommand(
-                Mode.DAMPING,
-                -k * dq_hip,
-                -k * dq_knee,
-                False,
-                None,
+            return damp(
                 f"{name} at {math.degrees(q):.1f} deg beyond its soft limits "
-                f"[{math.degrees(soft[0]):.1f}, {math.degrees(soft[1]):.1f}]: damping",
+                f"[{math.degrees(soft[0]):.1f}, {math.degrees(soft[1]):.1f}]: damping"
             )
     if not (math.isfinite(tau_hip) and math.isfinite(tau_knee)):
-        k = limits.damping_gain
-        return SafeCommand(
-            Mode.DAMPING,
-            -k * dq_hip,
-            -k * dq_knee,
-            False,
-            None,
-            f"torque request ({tau_hip}, {tau_knee}) is not finite: damping",
-        )
+        return damp(f"torque request ({tau_hip}, {tau_knee}) is not finite: damping")
     lh, lk = limits.tau_hip, limits.tau_knee
     th = lh if tau_hip > lh else (-lh if tau_hip < -lh else tau_hip)
     tk = lk if tau_knee > lk else (-lk if tau_knee < -lk else tau_knee)
