@@ -50,6 +50,18 @@ clearance_fractions: [0.5, 0.75]  # these shares of each flight; not in the pape
                           # the CoM only), but without it plans skim edges the leg then hits
 min_normal_force: 2.0     # N, inner GRF coefficients 1-3 press at least this hard (ours): a GRF
                           # that dips to 0 mid-stance lets the foot lift and slide (seen on paper-2)
+groups:                   # constraint groups of the program (planners/miqcp/groups/)
+  - dynamics              # the paper's: stance dynamics (Bezier GRF)
+  - flight                # ballistic flight on the flight-time grid
+  - footholds             # foothold segments (Xi) and the goal
+  - friction              # friction cone of each foothold's slope
+  - cells                 # workspace cells of Omega
+  - torque                # torque ellipses (polygons) of the cells
+  - swing_speed           # legjump's: the foot's swing fits the flight time
+  - step_margins          # wider foothold margins near steps, CoM past step-down edges
+  - landing_speeds        # touchdowns come down; a slow final landing
+  - flight_clearance      # the CoM clears the ground it flies over
+  - normal_force          # inner GRF coefficients press at least min_normal_force
 solver: HIGHS             # HIGHS (polygon MILP) | SCIP | GUROBI | CPLEX | MOSEK. Default HIGHS +
                           # polygon: paper-2 0.24 s vs SCIP polygon 53 s, SCIP quadratic 33 s;
                           # paper-1 0.20 / 11.9 / 17.2 s (one run of benchmarks/planner_speed.py, 2

@@ -1,8 +1,10 @@
 """Planner settings (``configs/planner/miqcp.yaml``), one frozen dataclass.
 
-Every resolution and the solver are read from the YAML file; :func:`load_planner_config`
+Every resolution, the constraint groups and the solver are read from a YAML file, a bundled
+config by name (``miqcp``, the default, or ``paper-only``) or any path; a file may start
+from another with ``extends: NAME|PATH`` and change some keys. :func:`load_planner_config`
 accepts overrides (``{"n_r": 4}``) so benchmarks and the ``--set`` CLI option change one value
-without editing the file. Speed/quality trade-offs are stated per field.
+without editing the file.
 """
 
 from __future__ import annotations
@@ -11,7 +13,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from leg_env.config import ConfigError, config_dir, from_dict, load_yaml, parse_yaml
+from leg_env.config import (
+    ConfigError,
+    bundled_names,
+    from_dict,
+    load_yaml,
+    parse_yaml,
+    resolve_config_file,
+)
 
 SOLVERS = ("HIGHS", "SCIP", "GUROBI", "CPLEX", "MOSEK")
 TORQUE_MODELS = ("polygon", "quadratic")
@@ -95,6 +104,8 @@ class PlannerConfig:
         relax_cells_min_jumps: plans of at least this many jumps solve with the hull of the
             cells first and restore the exact cell disjunction only where a sample fails the
             check (exact, faster there); shorter plans use the exact cells from the start.
+        groups: the constraint groups of the program (:mod:`planners.miqcp.groups`): the
+            paper's and legjump's additions; ``paper-only`` lists the paper's only.
         max_rounds: cap on relax-and-check and refinement rounds per foothold-segment sequence.
         torque_tighten: factor on the torque bound of the used samples next to an instant
             whose true torque exceeds the limit.
@@ -146,6 +157,7 @@ class PlannerConfig:
     flight_clearance: tuple[float, ...]
     clearance_fractions: tuple[float, ...]
     min_normal_force: float
+    groups: tuple[str, ...]
     solver: str
     torque_model: str
     polygon_sides: int
@@ -165,6 +177,9 @@ class PlannerConfig:
     highs_options: dict[str, Any]
 
     def __post_init__(self) -> None:
+        from planners.miqcp.groups import check_groups  # the groups read this module
+
+        check_groups(self.groups)
         if len(self.flight_clearance) != len(self.clearance_fractions):
             raise ValueError(
                 f"flight_clearance {list(self.flight_clearance)} and clearance_fractions "
@@ -269,16 +284,40 @@ def _parse_override(value: Any) -> Any:
     return parse_yaml(value) if isinstance(value, str) else value
 
 
+def planner_configs() -> list[str]:
+    """Names of the bundled planner configs (``configs/planner/``, without the policy's)."""
+    return [name for name in bundled_names("planner") if name != "policy"]
+
+
+def _read(config: str | Path, seen: tuple[Path, ...] = ()) -> tuple[dict[str, Any], Path]:
+    """A config file's keys, with those of the file it ``extends`` under them."""
+    if str(config) == "policy":
+        raise ConfigError(f"unknown planner config 'policy': one of {planner_configs()} or a path")
+    path = resolve_config_file(config, "planner").resolve()
+    if path in seen:
+        raise ConfigError(f"{path}: extends: a cycle through {[str(p) for p in seen]}")
+    data = dict(load_yaml(path) or {})
+    base = data.pop("extends", None)
+    if base is None:
+        return data, path
+    if not isinstance(base, str):
+        raise ConfigError(f"{path}: extends: a config name or path, found {base!r}")
+    near = path.parent / base
+    parent, _ = _read(near if near.is_file() else base, (*seen, path))
+    return {**parent, **data}, path
+
+
 def load_planner_config(
-    path: str | Path | None = None, overrides: dict[str, Any] | None = None
+    config: str | Path | None = None, overrides: dict[str, Any] | None = None
 ) -> PlannerConfig:
-    """Read ``configs/planner/miqcp.yaml`` (or ``path``) and apply ``overrides``.
+    """A bundled planner config by name (default ``miqcp``) or a YAML path, with
+    ``overrides`` applied.
 
     Raises:
-        ConfigError: on an unknown key (in the file or the overrides) or a bad value.
+        ConfigError: on an unknown config or key (in the file or the overrides) or a bad
+            value.
     """
-    path = Path(path) if path is not None else config_dir() / "planner" / "miqcp.yaml"
-    data = load_yaml(path)
+    data, path = _read("miqcp" if config is None else config)
     for key, value in (overrides or {}).items():
         if key == "highs_options" or key.startswith("highs_options."):
             sub = dict(data.get("highs_options") or {})

@@ -13,17 +13,13 @@ import contextlib
 import os
 import sys
 import threading
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from concurrent.futures import ThreadPoolExecutor
 
 import cvxpy as cp
-import numpy as np
-import scipy.sparse as sp
 from cvxpy.reductions.solvers.conic_solvers.scip_conif import SCIP as CvxpyScip
 
-from planners.miqcp.builder import BuiltModel
 from planners.miqcp.config import PlannerConfig
-from planners.miqcp.highs import HighsProgram
 
 PACKAGES = {
     "HIGHS": "highspy",
@@ -54,6 +50,11 @@ class SolveInterrupted(BaseException):
 _STOP = threading.Event()
 _SCIP_SOLVING: set = set()  # pyscipopt models in SCIPsolve now
 _SCIP_LOCK = threading.Lock()
+
+
+def stopped() -> bool:
+    """Whether :func:`interrupt_solves` was called (and its pool has not ended yet)."""
+    return _STOP.is_set()
 
 
 def interrupt_solves() -> None:
@@ -217,7 +218,7 @@ CUTOFF_OPTIONS = {"HIGHS": "objective_bound", "GUROBI": "Cutoff"}
 """Solver options that prune every node whose bound is not below a given objective."""
 
 
-_STATUS = {
+STATUS = {
     cp.OPTIMAL: "optimal",
     cp.OPTIMAL_INACCURATE: "feasible",
     cp.INFEASIBLE: "infeasible",
@@ -225,72 +226,3 @@ _STATUS = {
     cp.USER_LIMIT: "time_limit",
 }
 """cvxpy status → the planner's status; anything else is ``error``."""
-
-
-def prepare(mdl: BuiltModel, cfg: PlannerConfig) -> None:
-    """Ready a built model for the configured solver, once: HiGHS takes the program directly
-    (:mod:`planners.miqcp.highs`); the others get cvxpy's compile, so a re-solve only applies
-    the new θ."""
-    mdl.theta.value = np.zeros(mdl.theta.shape)
-    if cfg.solver == "HIGHS":
-        mdl.highs = HighsProgram(mdl.data)
-    else:
-        mdl.problem.get_problem_data(cvxpy_solver(cfg.solver), enforce_dpp=True)
-
-
-def solve(
-    mdl: BuiltModel,
-    cfg: PlannerConfig,
-    cutoff: float | None = None,
-    cuts: tuple[sp.csr_matrix, np.ndarray] | None = None,
-    halt: Callable[[], bool] | None = None,
-) -> str:
-    """Solve at the model's θ with the config's options and the extra rows ``cuts`` = (A, u),
-    ``A x <= u`` over the stacked x (this solve only; cvxpy's solvers compile the problem
-    again when there are any); returns ``optimal``, ``feasible``
-    (inaccurate), ``infeasible``, ``time_limit`` or ``error`` and leaves the objective (N s)
-    and column values in ``mdl.objective`` and ``mdl.solution`` (None without a solution).
-    Raises :class:`SolverFailed` (with the model size) when a solver fails.
-
-    ``cutoff`` (where the solver takes one) prunes every node whose bound is not below it:
-    when no solution beats it, the status is ``infeasible`` or the solution returned is not
-    below it (HiGHS keeps a worse one its heuristics found), so callers compare the objective.
-    Warm-started from ``mdl.solution`` (HiGHS; cvxpy's other solvers from their last result):
-    HiGHS repairs an infeasible start with a small sub-MIP, which on paper-2's rounds pays
-    (the same model from its own optimum 2.9 s, cold 9 s).
-
-    ``halt`` (HiGHS only): stops the solve once it returns True (status ``interrupted``).
-
-    Raises :class:`SolveInterrupted` once :func:`interrupt_solves` was called. A SCIP solve
-    of the main thread runs in a thread of its own, so that a signal stops it at once.
-    """
-    if _STOP.is_set():
-        raise SolveInterrupted
-    if cfg.solver == "SCIP" and threading.current_thread() is threading.main_thread():
-        with solver_pool(1) as pool:
-            return pool.submit(solve, mdl, cfg, cutoff, cuts, halt).result()
-    opts = solver_options(cfg)
-    if cutoff is not None and cfg.solver in CUTOFF_OPTIONS:
-        opts[CUTOFF_OPTIONS[cfg.solver]] = cutoff
-    problem = mdl.problem
-    if cuts is not None and cuts[0].shape[0] and mdl.highs is None:
-        x = cp.hstack([mdl.x_bin, mdl.x_cont])
-        problem = cp.Problem(problem.objective, [*problem.constraints, cuts[0] @ x <= cuts[1]])
-    try:
-        with stdout_to_stderr():
-            if mdl.highs is not None:
-                status, mdl.objective, mdl.solution = mdl.highs.solve(
-                    mdl.theta.value, opts, mdl.solution, cuts, halt=halt
-                )
-                return status
-            problem.solve(solver=cvxpy_solver(cfg.solver), warm_start=True, **opts)
-    except cp.SolverError as exc:
-        raise SolverFailed(failure_message(cfg.solver, n_rows(problem), str(exc))) from exc
-    if problem.status in cp.settings.SOLUTION_PRESENT:
-        mdl.objective = float(problem.value)
-        mdl.solution = np.concatenate(
-            [np.asarray(mdl.x_bin.value).ravel(), np.asarray(mdl.x_cont.value).ravel()]
-        )
-    else:
-        mdl.objective = mdl.solution = None
-    return _STATUS.get(problem.status, "error")

@@ -1,0 +1,103 @@
+"""A solved round → :class:`planners.plan.Plan`: the GRF coefficients and flight times the
+solver chose, integrated forward from the start (the plan's states are the dynamics', not the
+solver's columns)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from leg_env.config import to_dict
+from leg_env.robot import GRAVITY
+from planners.miqcp.groups.footholds import goal_footholds
+from planners.miqcp.model import BuiltModel
+from planners.miqcp.problem import PlanningProblem
+from planners.plan import Plan, PlanJump, TouchdownState, stance_profile
+
+
+def plan_of(
+    prob: PlanningProblem, status: str, build: float, solve_s: float, rounds: int,
+    mdl: BuiltModel, message: str = "", objective: float | None = None, **fields,
+) -> Plan:  # fmt: skip
+    """A plan of ``status`` with the model's statistics; ``fields``: jumps and final."""
+    stats = {
+        **mdl.stats,
+        "mip_gap_tol": prob.config.mip_gap,
+        "rounds": rounds,
+        "message": message,
+        "n_jumps": mdl.n_jumps,
+    }
+    return Plan(
+        status, prob.config.solver, solve_s, build, objective, to_dict(prob.robot),
+        prob.terrain.to_dict(), stats=stats, **fields,
+    )  # fmt: skip
+
+
+def _footholds(prob: PlanningProblem, mdl: BuiltModel, values, start: TouchdownState):
+    """The segments and footholds (m) of the solution: the start's, then each landing's."""
+    terrain = prob.terrain
+    feet = values[mdl.cols["feet"]]
+    segs = [start.segment]
+    for j in range(1, mdl.n_jumps):
+        segs.append(mdl.segment_ids[int(np.argmax(values[mdl.cols["xi"]][j - 1]))])
+    segs.append(terrain.goal_segment)
+    footholds = [np.array(start.foothold)]
+    for j in range(mdl.n_jumps):
+        if not mdl.to_goal:  # a take-off model lands anywhere (its plan is never returned)
+            footholds.append(feet[j])
+            continue
+        seg = terrain.segments[segs[j + 1]]
+        lo, hi = seg.x0, seg.x1
+        if j == mdl.n_jumps - 1:  # the goal's part the footholds group allows
+            goal_lo, goal_hi = goal_footholds(terrain, prob.config)
+            lo, hi = max(lo, goal_lo), min(hi, goal_hi)
+        # the rows hold the foothold there; this takes off the solver's tolerance (a final
+        # foothold 2e-16 m short of the goal's start was not "in the goal")
+        x = float(np.clip(feet[j, 0], lo, hi))
+        footholds.append(np.array([x, seg.height_at(x)]))
+    return segs, footholds
+
+
+def extract(
+    prob: PlanningProblem, mdl: BuiltModel, values: np.ndarray, objective: float,
+    start: TouchdownState, rounds: int,
+) -> Plan:  # fmt: skip
+    """The ``optimal`` plan of the solution ``values`` (objective N s) from ``start``."""
+    robot = prob.robot
+    ax = values[mdl.cols["grf_x"]]
+    az = np.maximum(values[mdl.cols["grf_z"]], 0.0)
+    t_flt = mdl.flight_times[np.argmax(values[mdl.cols["lambda"]], axis=1)]
+    segs, footholds = _footholds(prob, mdl, values, start)
+    com, vel = np.array(start.com), np.array(start.com_vel)
+    jumps = []
+    ts = robot.stance_time
+    for j in range(mdl.n_jumps):
+        gx = (0.0, *map(float, ax[j]), 0.0)
+        gz = (robot.weight, *map(float, az[j]), 0.0)
+        proto = PlanJump(
+            segs[j], tuple(footholds[j]), ts, tuple(com), tuple(vel), gx, gz,
+            (0.0, 0.0), (0.0, 0.0), 0.0, (0.0, 0.0),
+        )  # fmt: skip
+        p, v, _ = stance_profile(robot, proto, np.array([ts]))
+        tf = float(t_flt[j])
+        land = p[0] + v[0] * tf - np.array([0.0, GRAVITY * tf**2 / 2])
+        jumps.append(
+            PlanJump(
+                segs[j],
+                tuple(map(float, footholds[j])),
+                ts,
+                tuple(map(float, com)),
+                tuple(map(float, vel)),
+                gx,
+                gz,
+                tuple(map(float, p[0])),
+                tuple(map(float, v[0])),
+                tf,
+                tuple(map(float, land)),
+            )
+        )
+        com, vel = land, v[0] - np.array([0.0, GRAVITY * tf])
+    final = {"segment": segs[-1], "foothold": [float(v) for v in footholds[-1]]}
+    return plan_of(
+        prob, "optimal", 0.0, 0.0, rounds, mdl, objective=objective, jumps=tuple(jumps),
+        final=final,
+    )  # fmt: skip

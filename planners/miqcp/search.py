@@ -1,0 +1,174 @@
+"""The search over foothold-segment sequences for one jump count: which sequence to solve
+next, the incumbent, and pruning. The threads are :mod:`.parallel`'s.
+
+Each sequence (the segments of the N − 1 intermediate footholds, fixed through θ) refines its
+own samples, and a round's optimum bounds its final optimum from below. The open sequences
+whose bound is within ``sequence_window`` of the lowest take turns, fewest rounds first
+(:func:`planners.miqcp.sequences.next_sequence`), each solve with the incumbent's objective as
+the solver's cutoff; a sequence whose bound reaches the incumbent is pruned. Taking turns lets
+the sequence cheapest to finish set the cutoff for the harder rounds of the others. Batches of
+``workers`` rounds start with the same cutoff and are taken in the order chosen, so the plan
+does not depend on timing.
+
+The result is the optimum over all sequences, each with the refinement its own plan needs.
+That refinement depends on the solutions met on the way (which of equal optima the solver
+returns decides where the dense check adds rows), so the result is optimal for the program its
+refinement ended with, not a lower bound over every refinement.
+"""
+
+from __future__ import annotations
+
+import functools
+import itertools
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from planners.miqcp.diagnose import why_infeasible
+from planners.miqcp.extract import plan_of
+from planners.miqcp.parallel import Bar, run_batch
+from planners.miqcp.problem import PlanningProblem, log
+from planners.miqcp.rounds import RoundResult, run_rounds
+from planners.miqcp.sequences import Sequence, next_sequence, start_levels
+from planners.miqcp.session import SolverSession
+from planners.miqcp.solvers import solver_pool, stdout_to_stderr
+from planners.plan import Plan, TouchdownState, check_plan
+
+
+@dataclass
+class _Counts:
+    """What a search did: solves, repairs, sequences pruned by the incumbent, and closed by a
+    free worker beside a batch."""
+
+    rounds: int = 0
+    repairs: int = 0
+    pruned: int = 0
+    beside: int = 0
+
+
+@dataclass
+class Search:
+    """The search of one jump count from ``start`` on the sessions of one model (one per
+    worker): open and closed sequences and the incumbent."""
+
+    prob: PlanningProblem
+    sessions: list[SolverSession]
+    start: TouchdownState
+    build_s: float
+    open_: list[Sequence] = field(default_factory=list)
+    closed: list[Sequence] = field(default_factory=list)  # infeasible, or nothing below
+    best: Plan | None = None
+    counts: _Counts = field(default_factory=_Counts)
+
+    def __post_init__(self) -> None:
+        mdl, cfg = self.sessions[0].model, self.prob.config
+        self.base = mdl.layout.at_start(
+            self.start.com, self.start.com_vel, self.start.foothold, self.start.segment
+        )
+        relaxed = mdl.n_jumps >= cfg.relax_cells_min_jumps
+        self.hull, self.exact = start_levels(mdl, cfg.refinement(mdl.n_jumps), relaxed)
+        n_pts = len(mdl.points)
+        self.open_ = [
+            Sequence(seq, self.hull.copy(), self.exact.copy(), np.ones(n_pts), np.zeros(n_pts))
+            for seq in itertools.product(range(len(mdl.segment_ids)), repeat=mdl.n_jumps - 1)
+        ]
+        self._t0 = time.perf_counter()
+
+    def _stop(self, status: str, message: str) -> Plan:
+        solve_s = time.perf_counter() - self._t0
+        mdl = self.sessions[0].model
+        return plan_of(self.prob, status, self.build_s, solve_s, self.counts.rounds, mdl, message)
+
+    def run(self) -> tuple[Plan, Callable[[], str] | None]:
+        """The optimal plan, and, when every sequence is infeasible, the diagnosis saying why
+        (to call only if that message is wanted)."""
+        cfg, mdl = self.prob.config, self.sessions[0].model
+        n_seq = len(self.open_)
+        bar = Bar()
+        rounds = functools.partial(run_rounds, self.prob, self.start)
+        with solver_pool(len(self.sessions)) as pool, stdout_to_stderr():
+            while self.open_:
+                self._prune()
+                batch = self._batch()
+                if any(q.rounds >= cfg.max_rounds for q in batch):
+                    msg = f"no torque-feasible plan after {cfg.max_rounds} rounds"
+                    return self._stop("error", msg), None
+                cutoff = None if self.best is None else self.best.objective
+                results, dominated = run_batch(
+                    self.prob, pool, self.sessions, batch, self.base, cutoff, bar, self.open_,
+                    rounds,
+                )  # fmt: skip
+                self.counts.rounds += len(dominated)
+                self.counts.beside += len(dominated)
+                for seq in dominated:
+                    self._close(seq)
+                for seq, result in zip(batch, results, strict=True):
+                    if failure := self._take(seq, result):
+                        return failure, None
+        if self.best is None:
+            why = functools.partial(
+                why_infeasible, self.prob, self.sessions[0], self.base, self.hull, self.exact,
+                self.closed,
+            )  # fmt: skip
+            return self._stop("infeasible", f"{mdl.n_jumps} jump(s) infeasible"), why
+        counts = self.counts
+        stats = dict(self.best.stats, rounds=counts.rounds, repairs=counts.repairs)
+        stats.update(sequences=n_seq, pruned=counts.pruned, closed_beside=counts.beside)
+        stats["workers"] = len(self.sessions)
+        solve_s = time.perf_counter() - self._t0
+        fields = {**self.best.__dict__, "solve_time_s": solve_s, "build_time_s": self.build_s}
+        return Plan(**{**fields, "stats": stats}), None
+
+    def _prune(self) -> None:
+        """Close the open sequences bounded below by the incumbent (within the MIP gap)."""
+        if self.best is not None:
+            kept = [q for q in self.open_ if self.prob.below(q.bound, self.best.objective)]
+            self.counts.pruned += len(self.open_) - len(kept)
+            self.open_ = kept
+
+    def _batch(self) -> list[Sequence]:
+        """Up to ``workers`` sequences, in the order :func:`next_sequence` takes them."""
+        batch: list[Sequence] = []
+        while len(batch) < len(self.sessions) and (
+            seq := next_sequence(self.open_, batch, self.prob.config.sequence_window)
+        ):
+            batch.append(seq)
+        return batch
+
+    def _close(self, seq: Sequence) -> None:
+        self.open_.remove(seq)
+        self.closed.append(seq)
+
+    def _take(self, seq: Sequence, result: RoundResult) -> Plan | None:
+        """Account for one sequence's rounds; a plan that beats the incumbent becomes it.
+        Returns the search's failure (a solver status or a plan failing check_plan), if any."""
+        mdl = self.sessions[0].model
+        self.counts.rounds += 1 + result.solves
+        self.counts.repairs += result.repairs
+        if result.status == "infeasible":  # (or nothing better than the incumbent)
+            self._close(seq)
+            return None
+        if result.status not in ("optimal", "feasible"):
+            return self._stop(
+                result.status, f"{mdl.n_jumps} jump(s): solver returned {result.status}"
+            )
+        plan = result.plan
+        if plan is None:
+            return None  # pruned below, or the sequence's next round has more rows
+        worst = None
+        if mdl.to_goal:
+            prob = self.prob
+            chk = check_plan(plan, prob.robot, prob.terrain, prob.bounds, self.start)
+            if not chk.ok:
+                return self._stop("error", "plan failed check_plan: " + "; ".join(chk.violations))
+            worst = chk.worst_torque_ratio
+        if result.final:  # the sequence's optimum: it is done
+            self.open_.remove(seq)
+        if self.best is None or plan.objective < self.best.objective:
+            rows = sum(len(c.b) for c in seq.cuts)
+            stats = dict(plan.stats, worst_torque_ratio=worst, refinement_rows=rows)
+            self.best = Plan(**{**plan.__dict__, "stats": stats})
+            log.info("%s: incumbent %.4f N s", mdl.name, self.best.objective)
+        return None
