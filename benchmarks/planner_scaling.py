@@ -29,12 +29,14 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from agents.suites import load_suite
-from leg_env.config import config_dir, load_yaml
+from leg_env.env_config import load_env_config
 from leg_env.robot import load_robot
 from leg_env.terrain import load_terrain
 from planners import MiqcpPlanner, load_planner_config
 
 OUT = Path(__file__).parent / "results" / "planner_scaling.json"
+STAND_HEIGHT = load_env_config().stand_height
+"""m: the env robot's standing CoM height, the plans' at-rest start."""
 RESOLUTIONS = [(2, 3), (2, 4), (3, 4), (3, 5), (4, 5), (4, 6), (5, 6)]
 
 
@@ -43,12 +45,13 @@ def timed(planner, n_jumps, repeats):
     return plans[0], statistics.median(p.solve_time_s for p in plans)
 
 
-def suite_times(robot, suite, n_terrains, overrides) -> list[float]:
+def suite_times(robot, suite, n_terrains, config, overrides) -> list[float]:
     """Solve times (s) of fresh fewest-jumps plans from rest on the suite's first terrains,
     each on its built models (a first call builds them)."""
     times = []
     for terrain in suite.terrains(n_terrains):
-        planner = MiqcpPlanner(robot, terrain, load_planner_config(overrides=overrides))
+        cfg = load_planner_config(config, overrides=overrides)
+        planner = MiqcpPlanner(robot, terrain, cfg, stand_height=STAND_HEIGHT)
         planner.plan()
         times.append(planner.plan().solve_time_s)
     return times
@@ -61,25 +64,22 @@ def main() -> None:
     ap.add_argument("--suite", default="mixed")
     ap.add_argument("--suite-terrains", type=int, default=12)
     ap.add_argument(
-        "--paper-only",
-        action="store_true",
-        help="the paper's rows only (configs/planner/paper-only.yaml)",
+        "--config",
+        default="miqcp",
+        help="planner config: a bundled name (miqcp, paper-only) or a YAML path",
     )
     args = ap.parse_args()
-    base = load_yaml(config_dir() / "planner" / "paper-only.yaml") if args.paper_only else {}
     robot = load_robot()
     terrain = load_terrain(args.terrain)
     suite = load_suite(args.suite)
     by_cells = []
     for n_r, n_theta in RESOLUTIONS:
-        planner = MiqcpPlanner(
-            robot, terrain, load_planner_config(overrides={**base, "n_r": n_r, "n_theta": n_theta})
-        )
+        cells = {"n_r": n_r, "n_theta": n_theta}
+        cfg = load_planner_config(args.config, overrides=cells)
+        planner = MiqcpPlanner(robot, terrain, cfg, stand_height=STAND_HEIGHT)
         plan, solve = timed(planner, 2, args.repeats)
         n_d = len(planner.groups[0].workspace.cells)
-        suite_s = suite_times(
-            robot, suite, args.suite_terrains, {**base, "n_r": n_r, "n_theta": n_theta}
-        )
+        suite_s = suite_times(robot, suite, args.suite_terrains, args.config, cells)
         by_cells.append({"n_r": n_r, "n_theta": n_theta, "n_d": n_d, "solve_s": solve,
                          "build_s": plan.build_time_s, "status": plan.status,
                          "objective": plan.objective, "suite_solve_s": suite_s,
@@ -87,7 +87,8 @@ def main() -> None:
                          "suite_p90_s": float(np.percentile(suite_s, 90))})  # fmt: skip
         print(f"N_r={n_r} N_θ={n_theta} N_d={n_d}: {solve:.3f} s {plan.status}; {suite.name} "
               f"median {np.median(suite_s):.3f} s", flush=True)  # fmt: skip
-    planner = MiqcpPlanner(robot, terrain, load_planner_config(overrides=base or None))
+    cfg = load_planner_config(args.config)
+    planner = MiqcpPlanner(robot, terrain, cfg, stand_height=STAND_HEIGHT)
     by_jumps = []
     for n in (1, 2, 3):
         plan, solve = timed(planner, n, args.repeats)
@@ -142,7 +143,7 @@ def main() -> None:
     data = {"by_cells": by_cells, "by_jumps": by_jumps, "quadratic_fit": fit.tolist(),
             "suite": suite.name, "suite_terrains": args.suite_terrains,
             "suite_quadratic_fit": suite_fit.tolist()}  # fmt: skip
-    OUT.write_text(json.dumps({**data, "paper_only": args.paper_only, "table": table}, indent=1))
+    OUT.write_text(json.dumps({**data, "config": args.config, "table": table}, indent=1))
     print(f"wrote {OUT} and {OUT.with_suffix('.png')}")
 
 

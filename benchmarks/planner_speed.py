@@ -33,7 +33,7 @@ from pathlib import Path
 import cvxpy as cp
 import numpy as np
 
-from leg_env.config import config_dir, load_yaml
+from leg_env.env_config import load_env_config
 from leg_env.robot import load_robot
 from leg_env.terrain import load_terrain
 from planners import MiqcpPlanner, TouchdownState, check_plan, load_planner_config
@@ -44,10 +44,10 @@ TARGET_S = 0.25
 REPLAN_TARGET_S = 0.1
 
 
-def run_case(robot, terrain_name, overrides, repeats, label, n_jumps=2):
+def run_case(robot, terrain_name, overrides, repeats, label, n_jumps=2, config="miqcp"):
     terrain = load_terrain(terrain_name)
-    cfg = load_planner_config(overrides=overrides)
-    planner = MiqcpPlanner(robot, terrain, cfg)
+    cfg = load_planner_config(config, overrides=overrides)
+    planner = MiqcpPlanner(robot, terrain, cfg, stand_height=load_env_config().stand_height)
     t0 = time.perf_counter()
     first = planner.plan(n_jumps=n_jumps)
     wall_first = time.perf_counter() - t0
@@ -164,26 +164,26 @@ def main() -> None:
     args = ap.parse_args()
     robot = load_robot()
     rows = []
-    paper_only = load_yaml(config_dir() / "planner" / "paper-only.yaml")
     variants = [
-        ("HiGHS polygon (default)", {}),
-        ("HiGHS polygon, 1 worker", {"workers": 1}),
-        ("HiGHS polygon, paper's rows only", paper_only),
+        ("HiGHS polygon (default)", "miqcp", {}),
+        ("HiGHS polygon, 1 worker", "miqcp", {"workers": 1}),
+        ("HiGHS polygon, paper's rows only", "paper-only", {}),
     ]
     if "SCIP" in cp.installed_solvers() and not args.no_scip:
-        variants.append(("SCIP polygon", {"solver": "SCIP"}))
+        variants.append(("SCIP polygon", "miqcp", {"solver": "SCIP"}))
         if not args.no_scip_quadratic:
-            variants.append(("SCIP quadratic", {"solver": "SCIP", "torque_model": "quadratic"}))
-    for label, ov in variants:
+            quadratic = {"solver": "SCIP", "torque_model": "quadratic"}
+            variants.append(("SCIP quadratic", "miqcp", quadratic))
+    for label, config, ov in variants:
         reps = args.repeats if ov.get("solver", "HIGHS") == "HIGHS" else 1
         for name in ("paper-1", "paper-2"):
-            row, planner, plan = run_case(robot, name, ov, reps, label)
+            row, planner, plan = run_case(robot, name, ov, reps, label, config=config)
             rows.append(row)
             print(f"{label:24s} {name}: solve {row['solve_s_median']:.3f} s", flush=True)
             if name == "paper-2" and ov.get("solver", "HIGHS") == "HIGHS" and "workers" not in ov:
                 rows.append(replan_case(robot, planner, plan, args.repeats, label))
                 rows.append(midsequence_case(robot, planner, plan, args.replans, label))
-                if not ov:  # a replan over two jumps: the first touchdown of a 3-jump plan
+                if not ov and config == "miqcp":  # two jumps left: a 3-jump plan's first touchdown
                     three = planner.plan(n_jumps=3)
                     rows.append(
                         midsequence_case(

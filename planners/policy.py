@@ -26,6 +26,7 @@ from __future__ import annotations
 import dataclasses
 import time
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
@@ -42,8 +43,8 @@ from leg_env.robot import (
     workspace_margin,
 )
 from leg_env.terrain import Terrain
-from planners.miqcp import MiqcpPlanner, load_planner_config
-from planners.miqcp.builder import goal_footholds
+from planners.miqcp import MiqcpPlanner, PlannerConfig, load_planner_config
+from planners.miqcp.groups.footholds import goal_footholds
 from planners.miqcp.workspace import boundary_rows
 from planners.plan import Plan, PlanJump, TouchdownState
 
@@ -113,7 +114,9 @@ class PlannerPolicy:
             ``configs/planner/policy.yaml`` (``effective_mass``, else ``"backend"`` if
             ``backend_effective_mass``). The env keeps the robot's mass (the controller's
             weight feedforward, the leg-mass compensation).
-        **planner_options: overrides of ``configs/planner/miqcp.yaml`` (e.g. ``solver="SCIP"``).
+        config: the planner config: a bundled name (``miqcp``, the default, or
+            ``paper-only``), a YAML path, or a :class:`PlannerConfig`.
+        **planner_options: overrides of that config (e.g. ``solver="SCIP"``).
 
     Attributes:
         no_plan: True when no plan was found at the episode start (nothing to play).
@@ -130,6 +133,7 @@ class PlannerPolicy:
         env: gym.Env,
         mode: str = "replan",
         effective_mass: float | str | None = None,
+        config: str | Path | PlannerConfig | None = None,
         **planner_options: Any,
     ) -> None:
         if mode not in MODES:
@@ -139,7 +143,10 @@ class PlannerPolicy:
             raise TypeError(f"PlannerPolicy needs a LegJump-v0 env, found {type(base).__name__}")
         self.env: LegJumpEnv = base
         self.mode = mode
-        self.config = load_planner_config(overrides=planner_options or None)
+        if isinstance(config, PlannerConfig):
+            self.config = dataclasses.replace(config, **planner_options)
+        else:
+            self.config = load_planner_config(config, overrides=planner_options or None)
         self.policy_config = load_policy_config()
         if effective_mass is None:
             effective_mass = self.policy_config.effective_mass

@@ -62,19 +62,21 @@ def test_corrupted_entry_is_recomputed_with_a_warning(
     assert caplog.text == ""
 
 
-def test_plan_on_a_corrupted_cache_equals_the_clean_plan(robot, tmp_path, monkeypatch, caplog):
+def test_plan_on_a_corrupted_cache_equals_the_clean_plan(
+    robot, stand_height, tmp_path, monkeypatch, caplog
+):
     from leg_env.terrain import load_terrain
     from planners import MiqcpPlanner
 
     monkeypatch.setenv("LEGJUMP_CACHE", str(tmp_path))
     terrain = load_terrain("flat")
-    clean = MiqcpPlanner(robot, terrain).plan(n_jumps=1)
+    clean = MiqcpPlanner(robot, terrain, stand_height=stand_height).plan(n_jumps=1)
     entries = sorted(tmp_path.glob("torque-*.npz"))
     assert entries
     for path, corrupt in zip(entries, [_truncate, _randomise, _scale] * len(entries)):
         corrupt(path)
     with caplog.at_level(logging.WARNING, logger="planners.miqcp.sdp_cache"):
-        again = MiqcpPlanner(robot, terrain).plan(n_jumps=1)
+        again = MiqcpPlanner(robot, terrain, stand_height=stand_height).plan(n_jumps=1)
     assert again.status == clean.status == "optimal"
     assert again.objective == pytest.approx(clean.objective, abs=1e-9)
     assert caplog.text.count("is invalid") == len(entries)

@@ -10,7 +10,7 @@ import leg_env  # noqa: F401
 from agents.suites import load_suite
 from leg_env.robot import com_offset, inverse_kinematics, load_robot, workspace_margin
 from planners import TouchdownState, check_plan
-from planners.miqcp.builder import goal_footholds
+from planners.miqcp.groups.footholds import goal_footholds
 from planners.policy import START_INSET, PlannerPolicy, compensated_foot_target
 from planners.rollout import plot_rollout, rollout, summary_lines
 

@@ -48,14 +48,19 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--png", help="write a plot of the plan to this file")
     p.add_argument("--robot", default=None, help="robot YAML (default configs/robot/leg.yaml)")
     p.add_argument(
+        "--config", default="miqcp", metavar="NAME|PATH",
+        help="planner config: a bundled name (miqcp, paper-only) or a YAML path (default miqcp)",
+    )  # fmt: skip
+    p.add_argument(
         "--set", action="append", default=[], metavar="KEY=VALUE",
-        help="override a key of configs/planner/miqcp.yaml (repeatable)",
+        help="override a key of the planner config (repeatable)",
     )  # fmt: skip
     p.set_defaults(func=run, input_error_exit=1)
     return p
 
 
 def run(args: argparse.Namespace) -> int:
+    from leg_env.env_config import load_env_config
     from leg_env.robot import load_robot
     from leg_env.terrain import load_terrain
     from planners import MiqcpPlanner, check_plan, load_planner_config
@@ -76,11 +81,12 @@ def run(args: argparse.Namespace) -> int:
     png = png_path(args.png) if args.png else None
     robot = load_robot(args.robot)
     terrain = load_terrain(args.terrain)
-    cfg = load_planner_config(overrides=overrides)
+    cfg = load_planner_config(args.config, overrides=overrides)
     print(f"planning {terrain.name} with {cfg.solver} ...", file=sys.stderr, flush=True)
     try:
         with stdout_to_stderr(), _progress():
-            planner = MiqcpPlanner(robot, terrain, cfg)
+            stand = load_env_config().stand_height  # the env's robot stands so at the start
+            planner = MiqcpPlanner(robot, terrain, cfg, stand_height=stand)
             plan = planner.plan(n_jumps=args.jumps)
     except (SolverUnavailable, SolverFailed) as exc:
         raise CommandError(str(exc)) from exc

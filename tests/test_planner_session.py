@@ -1,0 +1,149 @@
+"""planners.miqcp.session (and the HiGHS program under it): a solve at a θ, cutoffs, warm
+starts kept or not, and the solver errors."""
+
+import dataclasses
+
+import cvxpy as cp
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+from leg_env.terrain import load_terrain
+from planners import TouchdownState
+from planners.miqcp.highs import HighsProgram
+from planners.miqcp.model import ProgramData
+from planners.miqcp.sequences import start_levels
+from planners.miqcp.session import SolverSession
+from planners.miqcp.solvers import SIZE_LIMITS, SolverFailed, n_rows, solver_options
+
+
+@pytest.fixture(scope="module")
+def paper1(make_planner, stand_height):
+    """paper-1's 2-jump model and θ at rest with the exact cells at the paper's samples,
+    κ = 1 and every foothold segment allowed."""
+    planner = make_planner(load_terrain("paper-1"))
+    mdl = planner.model(2, 0)
+    s = TouchdownState.at_rest(planner.terrain, stand_height)
+    base = mdl.layout.at_start(s.com, s.com_vel, s.foothold, s.segment)
+    hull, exact = start_levels(mdl, planner.config.refinement(2), relaxed=False)
+    n = len(mdl.points)
+    theta = mdl.layout.for_round(base, hull, exact, np.ones(n), np.zeros(n), (0,))
+    theta[mdl.layout.slice("segment_off")] = 0.0
+    return planner, mdl, theta
+
+
+def test_highs_api_solves_the_program_cvxpy_states(paper1):
+    """The program handed to HiGHS directly is the cvxpy problem: same optimum and a solution
+    that meets every row; an infeasible θ gives no solution, and nothing is kept when asked."""
+    planner, mdl, theta = paper1
+    session = SolverSession(mdl, planner.config)
+    sol = session.solve(theta)
+    assert sol.status == "optimal" and session.last is sol
+    problem, param, _, _ = mdl.data.problem()
+    param.value = theta
+    problem.solve(solver="HIGHS", **solver_options(planner.config))
+    assert sol.objective == pytest.approx(problem.value, rel=2e-4)
+    (a_in, b_in, r_in), (a_eq, b_eq, r_eq) = mdl.data.ineq, mdl.data.eq
+    x = sol.x
+    assert np.all(a_in @ x <= r_in + b_in @ theta + 1e-5)
+    assert np.allclose(a_eq @ x, r_eq + b_eq @ theta, atol=1e-5)
+    assert mdl.data.c @ x == pytest.approx(sol.objective)
+    # ProgramData.satisfies (the planner's test whether new rows cut a solution off) agrees
+    none = (sp.csr_matrix((0, len(x))), np.zeros(0))
+    assert mdl.data.satisfies(x, theta, none, 1e-5)
+    row = sp.csr_matrix(mdl.data.c)  # c x <= 0.99 c x*: an extra row cutting x off
+    assert not mdl.data.satisfies(x, theta, (row, np.array([0.99 * sol.objective])), 1e-5)
+    closed = theta.copy()
+    closed[mdl.layout.slice("flight_off")] = 1.0  # no flight time allowed
+    assert not mdl.data.satisfies(x, closed, none, 1e-5)
+    off = session.solve(closed, keep=False)
+    assert off.status == "infeasible" and off.x is None and session.last is sol
+    assert session.solve(closed).x is None and session.last.status == "infeasible"
+
+
+def test_cutoff_keeps_the_optimum_and_cell_shrink_holds(paper1):
+    """A cutoff above the optimum keeps it (the search prunes with the incumbent's objective);
+    θ's shrink keeps the sample that far inside its cell."""
+    planner, mdl, theta = paper1
+    session = SolverSession(mdl, planner.config)
+    best = session.solve(theta).objective
+    again = session.solve(theta, cutoff=best * 1.001)
+    assert again.status == "optimal" and again.objective == pytest.approx(best, rel=2e-4)
+    shrunk = theta.copy()
+    shrunk[mdl.layout.slice("shrink").stop - 1] = 0.01  # the final touchdown: exact cells
+    sol = session.solve(shrunk)
+    assert sol.status == "optimal"
+    p = sol.x[mdl.cols["p"]][-1]
+    depth = max(-np.max(c.a @ p - c.b) for c in planner.groups[0].workspace.cells)
+    assert depth >= 0.01 - 1e-6
+    assert sol.objective >= best * (1 - 2e-4)
+
+
+def test_lps_fix_every_binary(paper1):
+    """``solve_lp`` fixes the binaries at the given values: the LP at the MILP's binaries has
+    the MILP's optimum, and one at another flight time is dearer or infeasible."""
+    planner, mdl, theta = paper1
+    session = SolverSession(mdl, planner.config)
+    milp = session.solve(theta)
+    fixed = np.round(milp.x[: mdl.data.n_binaries])
+    lp = session.solve_lp(theta, (sp.csr_matrix((0, mdl.data.n_columns)), np.zeros(0)), fixed)
+    assert lp.status == "optimal" and lp.objective == pytest.approx(milp.objective, rel=1e-6)
+    assert session.last is milp
+    lam = mdl.cols["lambda"][0]
+    moved = fixed.copy()
+    k = int(np.argmax(fixed[lam]))
+    moved[lam] = 0.0
+    moved[lam[k - 3]] = 1.0
+    other = session.solve_lp(theta, (sp.csr_matrix((0, mdl.data.n_columns)), np.zeros(0)), moved)
+    assert other.status == "infeasible" or other.objective > milp.objective
+
+
+def test_highs_default_cutoff_keeps_a_solution_at_the_objectives_largest_value():
+    """Without a cutoff, HighsProgram sets its own (it keeps HiGHS's root feasibility pump
+    off): the objective's largest value over the column bounds, plus 1, so it cuts off
+    nothing. A program whose one solution sits at that largest value still solves to it, and
+    a column without cost may be unbounded."""
+    # x = [binary b, x1 in [-1, 2], x2 in [-3, 0.5], x3 >= 0 without cost]; rows -b <= θ0,
+    # x1 <= θ1, x2 <= θ2
+    a = sp.csr_matrix(np.array([[-1.0, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]]))
+    data = ProgramData(
+        n_binaries=1,
+        lb=np.array([-1.0, -3.0, 0.0]),
+        ub=np.array([2.0, 0.5, np.inf]),
+        c=np.array([1.0, -2.0, -1.0, 0.0]),
+        ineq=(a, sp.csr_matrix(np.eye(3)), np.zeros(3)),
+        eq=(sp.csr_matrix((0, 4)), sp.csr_matrix((0, 3)), np.zeros(0)),
+        quad=None,
+        n_theta=3,
+    )
+    program, options = HighsProgram(data), {"output_flag": False, "mip_rel_gap": 0.0}
+    # b = 1, x1 = -1, x2 = -3: every column where its cost is largest, 1 + 2 + 3
+    status, objective, x = program.solve(np.array([-1.0, -1.0, -3.0]), options, None)
+    assert status == "optimal" and objective == pytest.approx(6.0)
+    assert x[:3] == pytest.approx([1.0, -1.0, -3.0])
+    status, objective, x = program.solve(np.array([-1.0, -1.0, -4.0]), options, None)
+    assert status == "infeasible" and x is None  # x2 <= -4 < its lower bound
+
+
+def test_solver_over_a_free_licence_limit_is_named(make_planner, monkeypatch):
+    """A cvxpy solver failing on a model over its free licence's row limit (Gurobi's pip
+    licence: 2000 rows) says so with the model's size; under the limit it says the size and
+    the solver's reason. (The solver is simulated: gurobipy is not a dependency.)"""
+    planner = make_planner(load_terrain("paper-2"))
+    mdl = planner.model(2, 0)
+
+    def fail(self, *args, **kwargs):
+        raise cp.SolverError("Solver 'GUROBI' failed.")
+
+    monkeypatch.setattr(cp.Problem, "get_problem_data", lambda self, *a, **k: None)
+    monkeypatch.setattr(cp.Problem, "solve", fail)
+    theta = np.zeros(mdl.data.n_theta)
+    rows = n_rows(mdl.data.problem()[0])
+    assert rows > SIZE_LIMITS["GUROBI"]
+    session = SolverSession(mdl, dataclasses.replace(planner.config, solver="GUROBI"))
+    limit = f"the model has {rows} rows, over the 2000-row limit of GUROBI's free"
+    with pytest.raises(SolverFailed, match=limit + r".*use HIGHS or SCIP"):
+        session.solve(theta)
+    session = SolverSession(mdl, dataclasses.replace(planner.config, solver="MOSEK"))
+    with pytest.raises(SolverFailed, match=f"MOSEK failed on a model of {rows} rows: Solver"):
+        session.solve(theta)
