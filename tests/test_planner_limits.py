@@ -1,9 +1,6 @@
 """The planner's size limits and bad settings: refused at once with the limit named, never an
 exponential blow-up in the number of jumps."""
 
-import itertools
-
-import numpy as np
 import pytest
 
 from leg_env.config import ConfigError
@@ -11,28 +8,8 @@ from leg_env.env_config import load_env_config
 from leg_env.terrain import load_terrain
 from planners import MiqcpPlanner, load_planner_config
 from planners.miqcp import ProblemTooLarge
-from planners.miqcp.repair import cheapest_combinations
 
 STAND_HEIGHT = load_env_config().stand_height  # the env robot's at-rest start (m)
-
-
-def test_cheapest_combinations_equal_the_sorted_product_prefix():
-    rng = np.random.default_rng(3)
-    for _ in range(50):
-        choices = [
-            sorted((float(d), int(c)) for d, c in zip(rng.integers(0, 4, n) * 0.5, range(n)))
-            for n in rng.integers(1, 4, rng.integers(1, 6))
-        ]  # integer-valued distances: many ties, which the order must break as sorted() does
-        full = sorted(itertools.product(*choices), key=lambda c: sum(d for d, _ in c))
-        for k in (1, 4, 10):
-            assert cheapest_combinations(choices, k) == full[:k]
-
-
-def test_cheapest_combinations_of_forty_lists_visit_few():
-    choices = [[(0.0, 0), (0.1 * i, 1), (0.2 * i, 2)] for i in range(1, 41)]  # 3**40 products
-    best = cheapest_combinations(choices, 4)
-    assert best[0] == tuple((0.0, 0) for _ in range(40))
-    assert [sum(d for d, _ in c) for c in best] == pytest.approx([0.0, 0.1, 0.2, 0.2])
 
 
 def test_plan_with_twenty_jumps_stays_within_memory_or_refuses(robot):

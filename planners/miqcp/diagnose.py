@@ -4,9 +4,12 @@ reason."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from leg_env.robot import stance_torque_ratio, workspace_margin
+from planners.miqcp.groups import GROUPS
 from planners.miqcp.problem import PlanningProblem
 from planners.miqcp.refinement import TOL_CHECK
 from planners.miqcp.sequences import Sequence
@@ -72,4 +75,23 @@ def why_infeasible(
     relaxed[layout.slice("kappa")] = 1e6
     if session.solve(relaxed).found:
         return "torque limits (even standing at the landing needs more than τ_max)"
+    blocking = blocking_groups(prob, session, relaxed)
+    if blocking:
+        return f"goal out of reach with legjump's {' and '.join(blocking)} rows (feasible without)"
     return "goal out of reach (kinematics, friction)"
+
+
+def blocking_groups(prob: PlanningProblem, session: SolverSession, theta: np.ndarray) -> list[str]:
+    """legjump's constraint groups of the config without whose rows the model is feasible at
+    ``theta`` (each left out alone; the paper's groups are never left out). A group that also
+    narrows another group's rows (``step_margins``' foothold intervals) is judged by its own
+    rows only."""
+    mdl = session.model
+    out = []
+    for name in prob.config.groups:
+        if GROUPS[name].paper or name not in mdl.rows:
+            continue
+        reduced = dataclasses.replace(mdl, data=mdl.data.without_rows(*mdl.rows[name]))
+        if SolverSession(reduced, prob.config).solve(theta).found:
+            out.append(name)
+    return out

@@ -10,6 +10,7 @@ continuous]``; θ (:mod:`planners.miqcp.theta`) enters only right-hand sides.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import cvxpy as cp
@@ -114,6 +115,16 @@ class ProgramData:
             u = (lmap @ x).reshape(len(m_q), 2)
             ok &= np.all((u**2).sum(axis=1) + hm @ x <= m_q + km @ theta + tol)
         return bool(ok)
+
+    def without_rows(self, ineq: np.ndarray, eq: np.ndarray) -> ProgramData:
+        """This program without the inequality rows ``ineq`` and equality rows ``eq``."""
+
+        def keep(block, drop):
+            mask = np.ones(block[0].shape[0], bool)
+            mask[drop] = False
+            return tuple(part[mask] for part in block)
+
+        return dataclasses.replace(self, ineq=keep(self.ineq, ineq), eq=keep(self.eq, eq))
 
     def problem(self) -> tuple[cp.Problem, cp.Parameter, cp.Variable, cp.Variable]:
         """A new cvxpy problem of this program (uncompiled), its θ and its x blocks."""
