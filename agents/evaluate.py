@@ -11,7 +11,6 @@ import json
 import math
 import multiprocessing as mp
 import signal
-import time
 from collections import Counter
 from collections.abc import Iterator
 from dataclasses import asdict, dataclass, field
@@ -21,10 +20,10 @@ from typing import Any
 import numpy as np
 from tqdm import tqdm
 
-from agents.policies import PolicyPredictor, make_policy
+from agents.policies import make_policy
 from agents.suites import Suite
 from leg_env.env import LegJumpEnv
-from leg_env.terrain import Terrain
+from leg_env.episode import Episode, run_episode
 
 Z_95 = 1.959964
 """Two-sided 95 % normal quantile for the Wilson interval."""
@@ -47,52 +46,21 @@ class EpisodeResult:
     decision_times_s: list[float] = field(default_factory=list)
 
 
-def run_episode(
-    env: LegJumpEnv, policy: PolicyPredictor, terrain: Terrain, index: int, seed: int
-) -> EpisodeResult:
-    """Reset on ``terrain``, let ``policy`` act until the episode ends."""
-    obs, _ = env.reset(seed=seed, options={"terrain": terrain})
-    if hasattr(policy, "reseed"):
-        policy.reseed(seed)
-    state = None
-    start = True
-    decision, errors = [], []
-    total, peak, clamped, jumps = 0.0, 0.0, 0.0, 0
-    info: dict[str, Any] = {}
-    while True:
-        t0 = time.perf_counter()
-        action, state = policy.predict(obs, state, np.array([start]), deterministic=True)
-        decision.append(time.perf_counter() - t0)
-        if getattr(policy, "no_plan", False):
-            return EpisodeResult(
-                index, terrain.name, False, True, "no_plan", 0, 0.0, 0.0, 0.0, [], decision
-            )
-        start = False
-        planned = getattr(policy, "planned_foothold", None)
-        obs, reward, terminated, truncated, info = env.step(action)
-        jumps += 1
-        total += reward
-        peak = max(peak, info["max_torque_ratio"])
-        clamped = max(clamped, info["clamped_fraction"])
-        if planned is not None and info["failure"] is None:
-            errors.append(float(math.dist(planned, info["foothold"])))
-        if terminated or truncated:
-            break
-    failure = info["failure"] if not truncated or info["failure"] else "out_of_jumps"
-    if info["is_success"]:
-        failure = None
+def episode_result(index: int, episode: Episode) -> EpisodeResult:
+    """The summary of ``episode`` (the ``index``-th of its suite) that ``results.json`` keeps."""
+    jumps = episode.jumps
     return EpisodeResult(
         index,
-        terrain.name,
-        bool(info["is_success"]),
-        False,
-        failure,
-        jumps,
-        total,
-        peak,
-        clamped,
-        errors,
-        decision,
+        episode.terrain.name,
+        episode.success,
+        episode.no_plan,
+        episode.failure,
+        len(jumps),
+        episode.reward,
+        max((j.max_torque_ratio for j in jumps), default=0.0),
+        max((j.clamped_fraction for j in jumps), default=0.0),
+        episode.landing_errors,
+        list(episode.decision_times_s),
     )
 
 
@@ -115,7 +83,8 @@ def _init_pool_worker(*args: Any) -> None:
 
 def _run_index(args: tuple[Suite, int, int]) -> EpisodeResult:
     suite, index, seed = args
-    return run_episode(_WORKER["env"], _WORKER["policy"], suite.terrain(index), index, seed)
+    episode = run_episode(_WORKER["env"], _WORKER["policy"], seed, suite.terrain(index))
+    return episode_result(index, episode)
 
 
 def iter_episodes(

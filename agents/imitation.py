@@ -36,6 +36,7 @@ from agents.learning_curve import plot_rounds, write_progress
 from agents.threads import torch_threads
 from leg_env.config import ConfigError, config_dir, from_dict, load_yaml, to_dict
 from leg_env.env import LegJumpEnv
+from leg_env.episode import run_episode
 from leg_env.terrain import FEATURES, Terrain, generate_terrain
 
 METHODS = ("bc", "dagger")
@@ -483,12 +484,11 @@ def save_learner(out: Path, model, normalizer, config: dict[str, Any]) -> Path:
 
 def learner_success(agent_dir: Path, tasks: list[EpisodeTask]) -> float:
     """Success rate of the agent in ``agent_dir`` acting alone on the tasks' terrains."""
-    from agents.evaluate import run_episode
     from agents.policies import make_policy
 
     env = LegJumpEnv()
     policy = make_policy(str(agent_dir), env)
-    wins = [run_episode(env, policy, t.terrain, i, t.env_seed).success for i, t in enumerate(tasks)]
+    wins = [run_episode(env, policy, t.env_seed, t.terrain).success for t in tasks]
     return float(np.mean(wins))
 
 

@@ -15,22 +15,12 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
-
-class PolicyPredictor(Protocol):
-    """SB3's calling convention (``stable_baselines3.common.type_aliases.PolicyPredictor``)."""
-
-    def predict(
-        self,
-        observation: np.ndarray,
-        state: tuple[np.ndarray, ...] | None = None,
-        episode_start: np.ndarray | None = None,
-        deterministic: bool = False,
-    ) -> tuple[np.ndarray, tuple[np.ndarray, ...] | None]: ...
+from leg_env.episode import PolicyPredictor
 
 
 class RandomPolicy:

@@ -30,9 +30,13 @@ import numpy as np
 
 from agents.suites import load_suite
 from leg_env.config import config_dir, load_yaml
+from leg_env.env_config import load_env_config
 from leg_env.robot import load_robot
 from leg_env.terrain import load_terrain
 from planners import MiqcpPlanner, load_planner_config
+
+STAND_HEIGHT = load_env_config().stand_height
+"""m: the env's standing height, the planner's at-rest start."""
 
 OUT = Path(__file__).parent / "results" / "planner_scaling.json"
 RESOLUTIONS = [(2, 3), (2, 4), (3, 4), (3, 5), (4, 5), (4, 6), (5, 6)]
@@ -48,7 +52,9 @@ def suite_times(robot, suite, n_terrains, overrides) -> list[float]:
     each on its built models (a first call builds them)."""
     times = []
     for terrain in suite.terrains(n_terrains):
-        planner = MiqcpPlanner(robot, terrain, load_planner_config(overrides=overrides))
+        planner = MiqcpPlanner(
+            robot, terrain, load_planner_config(overrides=overrides), stand_height=STAND_HEIGHT
+        )
         planner.plan()
         times.append(planner.plan().solve_time_s)
     return times
@@ -73,7 +79,10 @@ def main() -> None:
     by_cells = []
     for n_r, n_theta in RESOLUTIONS:
         planner = MiqcpPlanner(
-            robot, terrain, load_planner_config(overrides={**base, "n_r": n_r, "n_theta": n_theta})
+            robot,
+            terrain,
+            load_planner_config(overrides={**base, "n_r": n_r, "n_theta": n_theta}),
+            stand_height=STAND_HEIGHT,
         )
         plan, solve = timed(planner, 2, args.repeats)
         n_d = len(planner.groups[0].workspace.cells)
@@ -87,7 +96,9 @@ def main() -> None:
                          "suite_p90_s": float(np.percentile(suite_s, 90))})  # fmt: skip
         print(f"N_r={n_r} N_θ={n_theta} N_d={n_d}: {solve:.3f} s {plan.status}; {suite.name} "
               f"median {np.median(suite_s):.3f} s", flush=True)  # fmt: skip
-    planner = MiqcpPlanner(robot, terrain, load_planner_config(overrides=base or None))
+    planner = MiqcpPlanner(
+        robot, terrain, load_planner_config(overrides=base or None), stand_height=STAND_HEIGHT
+    )
     by_jumps = []
     for n in (1, 2, 3):
         plan, solve = timed(planner, n, args.repeats)

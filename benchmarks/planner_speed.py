@@ -34,9 +34,13 @@ import cvxpy as cp
 import numpy as np
 
 from leg_env.config import config_dir, load_yaml
+from leg_env.env_config import load_env_config
 from leg_env.robot import load_robot
 from leg_env.terrain import load_terrain
 from planners import MiqcpPlanner, TouchdownState, check_plan, load_planner_config
+
+STAND_HEIGHT = load_env_config().stand_height
+"""m: the env's standing height, the planner's at-rest start."""
 
 OUT = Path(__file__).parent / "results" / "planner_speed.json"
 PAPER_S = {"paper-1": 0.71, "paper-2": 0.9}
@@ -47,7 +51,7 @@ REPLAN_TARGET_S = 0.1
 def run_case(robot, terrain_name, overrides, repeats, label, n_jumps=2):
     terrain = load_terrain(terrain_name)
     cfg = load_planner_config(overrides=overrides)
-    planner = MiqcpPlanner(robot, terrain, cfg)
+    planner = MiqcpPlanner(robot, terrain, cfg, stand_height=STAND_HEIGHT)
     t0 = time.perf_counter()
     first = planner.plan(n_jumps=n_jumps)
     wall_first = time.perf_counter() - t0

@@ -180,7 +180,9 @@ class PlannerPolicy:
             gm = min(self.policy_config.goal_margin, 0.25 * (hi - lo))
             aim = Terrain(t.name, t.segments, (lo + gm, hi - gm), t.start)
             bounds = _shrunk(env.bounds, self.policy_config.foot_target_margin)
-            self._planner = MiqcpPlanner(self.planning_robot(), aim, self.config, bounds)
+            self._planner = MiqcpPlanner(
+                self.planning_robot(), aim, self.config, bounds, env.config.stand_height
+            )
             self._terrain = env.terrain
         return self._planner
 

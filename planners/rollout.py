@@ -1,15 +1,13 @@
-"""Closed-loop rollouts of a policy in the env, compared with what the planner expected.
+"""An episode of the planner policy (:func:`leg_env.episode.run_episode`) against its plans.
 
-:func:`rollout` runs one episode and records, per jump, where the plan expected the landing
-and where the simulation put it; :func:`plot_rollout` overlays planned and simulated CoM,
-footholds, GRF and torque ratio (like the paper's Figs. 7–8, simulation for experiment).
+:func:`summary_lines` tabulates, per jump, where the plan expected the landing and where the
+simulation put it; :func:`plot_rollout` overlays planned and simulated CoM, footholds, GRF and
+torque ratio (like the paper's Figs. 7–8, simulation for experiment).
 """
 
 from __future__ import annotations
 
-import math
-import time
-from dataclasses import dataclass, field
+from collections.abc import Sequence
 from pathlib import Path
 
 import matplotlib
@@ -19,7 +17,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from leg_env.control import Phase, Trajectory
-from leg_env.env import LegJumpEnv
+from leg_env.episode import Episode
 from leg_env.plot import draw_terrain
 from leg_env.robot import (
     RobotParams,
@@ -27,123 +25,13 @@ from leg_env.robot import (
     stance_torque_ratio,
 )
 from leg_env.terrain import Terrain
-from planners.plan import Plan, PlanJump, flight_arc, stance_profile
+from planners.plan import PlanJump, flight_arc, stance_profile
 
 FLIGHT_DT = 0.005
 """s between drawn points of a planned flight arc."""
 
 
-@dataclass(frozen=True)
-class JumpRecord:
-    """One jump of a rollout (world frame, SI units)."""
-
-    index: int
-    segment: int | None
-    foothold: tuple[float, float]
-    planned_foothold: tuple[float, float] | None
-    landing_error_m: float | None
-    decision_time_s: float
-    max_torque_ratio: float
-    clamped_fraction: float
-    failure: str | None
-
-
-@dataclass(frozen=True)
-class Rollout:
-    """One episode: its jumps, outcome, per-tick trajectory and the plans behind it."""
-
-    terrain: Terrain
-    jumps: tuple[JumpRecord, ...]
-    success: bool
-    failure: str | None
-    no_plan: bool
-    trajectory: Trajectory | None
-    start_foothold: tuple[float, float]
-    executed: tuple[PlanJump, ...] = ()
-    initial_plan: Plan | None = None
-    frames: list[np.ndarray] = field(default_factory=list, repr=False)
-
-    @property
-    def landing_errors(self) -> list[float]:
-        return [j.landing_error_m for j in self.jumps if j.landing_error_m is not None]
-
-
-def rollout(
-    env: LegJumpEnv,
-    policy,
-    seed: int = 0,
-    terrain: Terrain | None = None,
-    video_fps: int | None = None,
-) -> Rollout:
-    """Run ``policy`` for one episode of ``env`` (built with ``record_trajectory=True``).
-
-    Args:
-        env: the env (its trajectory recording is needed for the plot and the video).
-        policy: anything with SB3's ``predict``; planner policies also expose
-            ``planned_foothold``, ``no_plan``, ``executed`` and ``initial_plan``.
-        seed: reset seed.
-        terrain: terrain for this episode (default: the env's own choice).
-        video_fps: render frames at this rate (simulated time) for a video.
-    """
-    obs, _ = env.reset(seed=seed, options={"terrain": terrain} if terrain else None)
-    start = env.foothold
-    records: list[JumpRecord] = []
-    parts: list[Trajectory] = []
-    info: dict = {}
-    episode_start = True
-    no_plan = False
-    while True:
-        t0 = time.perf_counter()
-        action, _ = policy.predict(obs, None, np.array([episode_start]), True)
-        decision = time.perf_counter() - t0
-        episode_start = False
-        if getattr(policy, "no_plan", False):
-            no_plan = True
-            break
-        planned = getattr(policy, "planned_foothold", None)
-        obs, _, terminated, truncated, info = env.step(action)
-        if "trajectory" in info:
-            parts.append(info["trajectory"])
-        error = None
-        if planned is not None and info["failure"] is None:
-            error = math.dist(planned, info["foothold"])
-        records.append(
-            JumpRecord(
-                len(records) + 1,
-                info["segment"],
-                tuple(info["foothold"]),
-                planned,
-                error,
-                decision,
-                info["max_torque_ratio"],
-                info["clamped_fraction"],
-                info["failure"],
-            )
-        )
-        if terminated or truncated:
-            break
-    trajectory = Trajectory.concatenate(parts) if parts else None
-    frames = []
-    if video_fps and trajectory is not None:
-        frames = env.render_trajectory(trajectory, video_fps)
-    failure = "no_plan" if no_plan else info.get("failure")
-    if not no_plan and not info.get("is_success") and failure is None:
-        failure = "out_of_jumps"
-    return Rollout(
-        env.terrain,
-        tuple(records),
-        bool(info.get("is_success", False)),
-        failure,
-        no_plan,
-        trajectory,
-        tuple(start),
-        tuple(getattr(policy, "executed", ())),
-        getattr(policy, "initial_plan", None),
-        frames,
-    )
-
-
-def summary_lines(r: Rollout) -> list[str]:
+def summary_lines(r: Episode) -> list[str]:
     """A readable per-jump table and the outcome."""
     lines = [
         f"terrain {r.terrain.name}: goal x in [{r.terrain.goal[0]:.2f}, {r.terrain.goal[1]:.2f}]",
@@ -182,8 +70,14 @@ def _planned_jump_samples(robot: RobotParams, terrain: Terrain, jump: PlanJump, 
     return times, p, f, ratio, arc
 
 
-def plot_rollout(r: Rollout, robot: RobotParams, path: str | Path) -> Path:
-    """Planned vs simulated CoM and footholds over the terrain, GRF and torque ratio over time."""
+def plot_rollout(
+    r: Episode, robot: RobotParams, path: str | Path, executed: Sequence[PlanJump] = ()
+) -> Path:
+    """Planned vs simulated CoM and footholds over the terrain, GRF and torque ratio over time.
+
+    ``executed``: the planned jump behind each action of the episode, in order
+    (:attr:`planners.policy.PlannerPolicy.executed`); without them only the simulation and the
+    planned footholds are drawn."""
     fig, axes = plt.subplots(3, 1, figsize=(10, 10), gridspec_kw={"height_ratios": [2, 1, 1]})
     ax = axes[0]
     draw_terrain(ax, r.terrain)
@@ -204,7 +98,7 @@ def plot_rollout(r: Rollout, robot: RobotParams, path: str | Path) -> Path:
         mfc="none",
         label="footholds, simulation",
     )
-    for i, jump in enumerate(r.executed):
+    for i, jump in enumerate(executed):
         times, p, f, ratio, arc = _planned_jump_samples(robot, r.terrain, jump, 0.002)
         first = i == 0
         ax.plot(

@@ -9,9 +9,13 @@ import yaml
 
 from leg_env.config import ConfigError
 from leg_env.env import LegJumpEnv
+from leg_env.env_config import load_env_config
 from leg_env.terrain import generate_terrain, load_terrain
 from planners import MiqcpPlanner, load_planner_config
 from planners.plan import STATUSES
+
+STAND_HEIGHT = load_env_config().stand_height
+"""m: the env's standing height, the planner's at-rest start."""
 
 CASE_SECONDS = 60.0
 """Generous bound per case: a hang (the 1e9-wide terrain looped for good) is what it catches."""
@@ -67,7 +71,7 @@ def _case(rng, tmp_path, planner_cfg, robot):
     except ValueError as exc:  # a start the robot cannot stand on (too steep: it slips)
         assert f"cannot stand at the start of terrain {terrain.name!r}" in str(exc)
         return "no stand"
-    plan = MiqcpPlanner(robot, terrain, planner_cfg).plan()
+    plan = MiqcpPlanner(robot, terrain, planner_cfg, stand_height=STAND_HEIGHT).plan()
     assert plan.status in STATUSES
     return plan.status
 

@@ -7,10 +7,14 @@ import numpy as np
 import pytest
 
 from leg_env.config import ConfigError
+from leg_env.env_config import load_env_config
 from leg_env.terrain import load_terrain
 from planners import MiqcpPlanner, load_planner_config
 from planners.miqcp import ProblemTooLarge
 from planners.miqcp.planner import cheapest_combinations
+
+STAND_HEIGHT = load_env_config().stand_height
+"""m: the env's standing height, the planner's at-rest start."""
 
 
 def test_cheapest_combinations_equal_the_sorted_product_prefix():
@@ -33,14 +37,14 @@ def test_cheapest_combinations_of_forty_lists_visit_few():
 
 
 def test_plan_with_twenty_jumps_stays_within_memory_or_refuses(robot):
-    planner = MiqcpPlanner(robot, load_terrain("flat"))
+    planner = MiqcpPlanner(robot, load_terrain("flat"), stand_height=STAND_HEIGHT)
     with pytest.raises(ProblemTooLarge, match=r"n_jumps 20 is beyond the configured size: "):
         planner.plan(n_jumps=20)
 
 
 def test_more_foothold_sequences_than_configured_are_refused(robot):
     cfg = load_planner_config(overrides={"max_sequences": 8})
-    planner = MiqcpPlanner(robot, load_terrain("paper-2"), cfg)
+    planner = MiqcpPlanner(robot, load_terrain("paper-2"), cfg, stand_height=STAND_HEIGHT)
     with pytest.raises(ProblemTooLarge, match=r"4 jumps over 3 standable segments open 3 \*\* 3"):
         planner.plan(n_jumps=4)
 
@@ -63,7 +67,7 @@ def test_bad_planner_settings_are_refused(key, value, message):
 
 def test_a_time_limit_is_not_diagnosed_as_no_take_off(robot):
     cfg = load_planner_config(overrides={"time_limit_s": 1e-6})
-    plan = MiqcpPlanner(robot, load_terrain("paper-2"), cfg).plan()
+    plan = MiqcpPlanner(robot, load_terrain("paper-2"), cfg, stand_height=STAND_HEIGHT).plan()
     assert plan.status == "time_limit"
     assert "solver returned time_limit" in plan.message
     assert "no take-off" not in plan.message
@@ -76,12 +80,16 @@ def test_workers_change_neither_the_optimum_nor_its_validity(robot):
 
     terrain = load_terrain("slope")
     plans = {
-        w: MiqcpPlanner(robot, terrain, load_planner_config(overrides={"workers": w})).plan()
+        w: MiqcpPlanner(
+            robot, terrain, load_planner_config(overrides={"workers": w}), stand_height=STAND_HEIGHT
+        ).plan()
         for w in (1, 2)
     }
     gap = load_planner_config().mip_gap
     assert plans[1].objective == pytest.approx(plans[2].objective, rel=gap)
     for plan in plans.values():
         assert check_plan(plan, robot, terrain).ok
-    again = MiqcpPlanner(robot, terrain, load_planner_config(overrides={"workers": 2})).plan()
+    again = MiqcpPlanner(
+        robot, terrain, load_planner_config(overrides={"workers": 2}), stand_height=STAND_HEIGHT
+    ).plan()
     assert again.jumps == plans[2].jumps  # same calls, same workers: the same plan

@@ -10,6 +10,7 @@ import scipy.sparse as sp
 
 from agents.suites import load_suite
 from leg_env.config import ConfigError, config_dir, load_yaml
+from leg_env.env_config import load_env_config
 from leg_env.robot import GRAVITY, inverse_kinematics, joint_torques, torque_ratio, workspace_margin
 from leg_env.terrain import Segment, Terrain, load_terrain
 from planners import MiqcpPlanner, TouchdownState, check_plan, load_planner_config
@@ -18,6 +19,9 @@ from planners.miqcp.builder import ProgramData
 from planners.miqcp.highs import HighsProgram
 from planners.miqcp.planner import _Bar, _Batch, _Half, _Sequence
 from planners.miqcp.solvers import SIZE_LIMITS, SolverFailed, n_rows, solve, solver_options
+
+STAND_HEIGHT = load_env_config().stand_height
+"""m: the env's standing height, the planner's at-rest start."""
 
 # a low obstacle and a near goal: one or two jumps, small enough for the slow solver checks
 LOW_OBSTACLE = Terrain(
@@ -31,7 +35,7 @@ LOW_OBSTACLE = Terrain(
 @pytest.fixture(scope="module")
 def paper2(robot):
     terrain = load_terrain("paper-2")
-    planner = MiqcpPlanner(robot, terrain)
+    planner = MiqcpPlanner(robot, terrain, stand_height=STAND_HEIGHT)
     return planner, planner.plan()
 
 
@@ -51,7 +55,9 @@ def test_paper2_uses_the_stone_with_the_papers_rows(robot, paper2):
     sequences dearer, the stone's more: by default the leg hops on the flat ground first."""
     terrain = paper2[0].terrain
     overrides = load_yaml(config_dir() / "planner" / "paper-only.yaml")
-    plan = MiqcpPlanner(robot, terrain, load_planner_config(overrides=overrides)).plan()
+    plan = MiqcpPlanner(
+        robot, terrain, load_planner_config(overrides=overrides), stand_height=STAND_HEIGHT
+    ).plan()
     assert plan.status == "optimal" and check_plan(plan, robot, terrain).ok
     assert [j.segment for j in plan.jumps] == [0, 1]
     stone = terrain.segments[1]
@@ -81,7 +87,7 @@ def test_true_model_rows_reach_scip_through_cvxpy(robot, paper2, torque_model):
     """The refinement's rows go to cvxpy's solvers too: SCIP replans from a perturbed
     touchdown on the stone (where the torque limit binds) with them, and its plan passes."""
     cfg = load_planner_config(overrides={"solver": "SCIP", "torque_model": torque_model})
-    planner = MiqcpPlanner(robot, paper2[0].terrain, cfg)
+    planner = MiqcpPlanner(robot, paper2[0].terrain, cfg, stand_height=STAND_HEIGHT)
     start = TouchdownState((0.58, 0.2225), 1, (0.323, 0.3643), (1.166, -0.718))
     plan = planner.plan(start, n_jumps=1)
     assert plan.feasible and plan.stats["refinement_rows"] > 0
@@ -92,7 +98,7 @@ def test_start_between_the_cells_and_the_reach_circle_plans(robot):
     """Standing with the CoM 0.355 m above the foot: inside Ω (r_max = 0.36 m), outside every
     cell (their outer edges are chords). The start's sample has no cell rows, so it plans; it
     had none ("goal out of reach") while it had them."""
-    planner = MiqcpPlanner(robot, load_terrain("flat"))
+    planner = MiqcpPlanner(robot, load_terrain("flat"), stand_height=STAND_HEIGHT)
     p0 = np.array([0.0, 0.355])
     assert not planner.groups[0].workspace.cell_of(p0) and workspace_margin(robot, p0, 0.0) > 0
     start = TouchdownState((0.0, 0.0), 0, tuple(p0), (0.0, 0.0))
@@ -102,14 +108,14 @@ def test_start_between_the_cells_and_the_reach_circle_plans(robot):
 
 
 def test_start_foothold_off_its_segment_is_named(robot):
-    planner = MiqcpPlanner(robot, load_terrain("flat"))
+    planner = MiqcpPlanner(robot, load_terrain("flat"), stand_height=STAND_HEIGHT)
     start = TouchdownState((0.0, 0.001), 0, (0.0, 0.25), (0.0, 0.0))
     with pytest.raises(ValueError, match=r"start.foothold: \(0.0, 0.001\) m is not on segment 0"):
         planner.plan(start)
 
 
 def test_start_outside_the_workspace_is_infeasible(robot):
-    planner = MiqcpPlanner(robot, load_terrain("flat"))
+    planner = MiqcpPlanner(robot, load_terrain("flat"), stand_height=STAND_HEIGHT)
     start = TouchdownState((0.0, 0.0), 0, (0.0, 0.45), (0.0, 0.0))  # beyond r_max = 0.36 m
     plan = planner.plan(start)
     assert plan.status == "infeasible" and not plan.jumps
@@ -143,7 +149,10 @@ def test_relax_and_check_is_exact(robot, paper2):
     start = TouchdownState(j.foothold, j.segment, j.com_touchdown, j.vel_touchdown)
     relaxed = planner.plan(start, n_jumps=1)  # relax_cells_min_jumps 1: the hull, checked
     exact = MiqcpPlanner(  # 1 jump < 2: the exact cells from the start
-        robot, planner.terrain, load_planner_config(overrides={"relax_cells_min_jumps": 2})
+        robot,
+        planner.terrain,
+        load_planner_config(overrides={"relax_cells_min_jumps": 2}),
+        stand_height=STAND_HEIGHT,
     ).plan(start, n_jumps=1)
     assert exact.feasible and relaxed.feasible
     assert relaxed.objective == pytest.approx(exact.objective, rel=2e-4)
@@ -156,7 +165,10 @@ def test_sequence_search_order_does_not_change_the_optimum(robot, paper2):
     paper-2 (the flat-ground and the stone sequences), and reaches the same optimum."""
     planner, plan = paper2
     turns = MiqcpPlanner(
-        robot, planner.terrain, load_planner_config(overrides={"sequence_window": 1.0})
+        robot,
+        planner.terrain,
+        load_planner_config(overrides={"sequence_window": 1.0}),
+        stand_height=STAND_HEIGHT,
     ).plan(n_jumps=2)
     assert turns.feasible and check_plan(turns, robot, planner.terrain).ok
     assert plan.stats["sequences"] == turns.stats["sequences"] == 3
@@ -173,7 +185,9 @@ def test_parallel_workers_are_deterministic(robot, monkeypatch):
 
     def plans(*workers):
         cfgs = [load_planner_config(overrides={"workers": w}) for w in workers]
-        return [MiqcpPlanner(robot, terrain, c).plan(n_jumps=2) for c in cfgs]
+        return [
+            MiqcpPlanner(robot, terrain, c, stand_height=STAND_HEIGHT).plan(n_jumps=2) for c in cfgs
+        ]
 
     first, again, one = plans(2, 2, 1)
     monkeypatch.setattr(MiqcpPlanner, "_dominated", lambda *args: False)
@@ -189,7 +203,7 @@ def test_parallel_workers_are_deterministic(robot, monkeypatch):
 def _flat_search(planner):
     """paper-2's models (one per worker) at rest, θ, and its three unsolved sequences (the
     intermediate foothold on the flat ground, the stone, the platform)."""
-    start = TouchdownState.at_rest(planner.terrain, planner._stand_height)
+    start = TouchdownState.at_rest(planner.terrain, planner.stand_height)
     models = [planner.model(2, 0, k) for k in range(2)]
     theta, hull, exact = planner._search_start(models[0], start)
     n_pts = len(hull)
@@ -370,12 +384,12 @@ def test_earlier_calls_change_no_optimum(robot):
     # nearby states get faster); among equal optima the plan may differ (seen on "gap"), the
     # optimum does not
     terrain = load_terrain("gap")
-    used = MiqcpPlanner(robot, terrain)
+    used = MiqcpPlanner(robot, terrain, stand_height=STAND_HEIGHT)
     j0 = used.plan(n_jumps=2).jumps[0]
     com = (j0.com_touchdown[0] + 0.01, j0.com_touchdown[1])
     start = TouchdownState(j0.foothold, j0.segment, com, (0.05, 0.0))
     again = used.plan(start, n_jumps=2)
-    fresh = MiqcpPlanner(robot, terrain).plan(start, n_jumps=2)
+    fresh = MiqcpPlanner(robot, terrain, stand_height=STAND_HEIGHT).plan(start, n_jumps=2)
     assert again.feasible and again.objective == pytest.approx(fresh.objective, rel=1e-4)
 
 
@@ -383,7 +397,7 @@ def test_highs_api_solves_the_program_cvxpy_states(robot):
     """The program handed to HiGHS directly (planners.miqcp.highs) is the cvxpy problem: same
     optimum and a solution that meets every row; an infeasible θ gives no solution."""
     terrain = load_terrain("paper-1")
-    planner = MiqcpPlanner(robot, terrain)
+    planner = MiqcpPlanner(robot, terrain, stand_height=STAND_HEIGHT)
     assert planner.plan(n_jumps=2).feasible
     mdl, cfg = planner.model(2, 0), planner.config
     theta = mdl.theta.value.copy()
@@ -440,7 +454,7 @@ def test_refinement_candidates_get_rows_of_the_true_model(robot):
     fails the cells' X_d bound; a refinement candidate gets no cells: rows of the true torque
     at its configuration when that torque exceeds the limit, rows of Ω's boundary when it is
     outside Ω, and nothing when it meets both (X_d is conservative)."""
-    planner = MiqcpPlanner(robot, load_terrain("paper-1"))
+    planner = MiqcpPlanner(robot, load_terrain("paper-1"), stand_height=STAND_HEIGHT)
     assert planner.plan(n_jumps=2).feasible
     mdl, cfg = planner.model(2, 0), planner.config
     grp = mdl.groups[mdl.points[0].groups[0]]
@@ -491,14 +505,14 @@ def test_refinement_candidates_get_rows_of_the_true_model(robot):
 def test_bad_highs_option_is_named(robot):
     cfg = load_planner_config(overrides={"highs_options.mip_no_such_option": 1})
     with pytest.raises(ValueError, match="highs_options: HiGHS rejects mip_no_such_option = 1"):
-        MiqcpPlanner(robot, load_terrain("paper-1"), cfg)
+        MiqcpPlanner(robot, load_terrain("paper-1"), cfg, stand_height=STAND_HEIGHT)
 
 
 def test_solver_over_a_free_licence_limit_is_named(robot, monkeypatch):
     """A cvxpy solver failing on a model over its free licence's row limit (Gurobi's pip
     licence: 2000 rows) says so with the model's size; under the limit it says the size and
     the solver's reason. (The solver's failure is simulated: gurobipy is not a dependency.)"""
-    planner = MiqcpPlanner(robot, load_terrain("paper-2"))
+    planner = MiqcpPlanner(robot, load_terrain("paper-2"), stand_height=STAND_HEIGHT)
     mdl = planner.model(2, 0).copy()  # a cvxpy problem (no HiGHS program)
     mdl.theta.value = np.zeros(mdl.theta.shape)
     rows = n_rows(mdl.problem)
@@ -521,7 +535,7 @@ def test_cutoff_keeps_the_optimum_and_cell_shrink_holds(robot):
     """A cutoff above the optimum keeps it (the search prunes with the incumbent's objective);
     θ's shrink keeps the sample that far inside its cell."""
     terrain = load_terrain("paper-1")
-    planner = MiqcpPlanner(robot, terrain)
+    planner = MiqcpPlanner(robot, terrain, stand_height=STAND_HEIGHT)
     assert planner.plan(n_jumps=2).feasible
     mdl = planner.model(2, 0)  # θ: the last round's switches; now with every segment allowed
     theta = mdl.theta.value.copy()
@@ -543,7 +557,7 @@ def test_cutoff_keeps_the_optimum_and_cell_shrink_holds(robot):
 
 def test_paper1_solves(robot):
     terrain = load_terrain("paper-1")
-    plan = MiqcpPlanner(robot, terrain).plan(n_jumps=2)
+    plan = MiqcpPlanner(robot, terrain, stand_height=STAND_HEIGHT).plan(n_jumps=2)
     assert plan.status == "optimal"
     assert check_plan(plan, robot, terrain).ok
     assert terrain.in_goal(plan.final["foothold"][0])
@@ -553,10 +567,10 @@ def test_landing_after_a_step_down_passes_its_edge(robot):
     terrain = load_suite("mixed").terrain(30)  # the goal segment starts 0.1 m below, x = 0.59
     edge = terrain.segments[terrain.goal_segment].x0
     margin = load_planner_config().step_down_com_margin
-    plan = MiqcpPlanner(robot, terrain).plan(n_jumps=2)
+    plan = MiqcpPlanner(robot, terrain, stand_height=STAND_HEIGHT).plan(n_jumps=2)
     assert plan.feasible and plan.jumps[-1].com_landing[0] >= edge + margin - 1e-6
     free = load_planner_config(overrides={"step_down_com_margin": -1000.0})
-    short = MiqcpPlanner(robot, terrain, free).plan(n_jumps=2)
+    short = MiqcpPlanner(robot, terrain, free, stand_height=STAND_HEIGHT).plan(n_jumps=2)
     assert short.feasible and short.jumps[-1].com_landing[0] < edge + margin - 1e-3
 
 
@@ -567,7 +581,7 @@ def test_footholds_keep_the_riser_margin_before_a_step_up(robot):
     riser = terrain.segments[2].x0
     for margin in (0.08, 0.03):
         cfg = load_planner_config(overrides={"riser_margin": margin})
-        plan = MiqcpPlanner(robot, terrain, cfg).plan(n_jumps=2)
+        plan = MiqcpPlanner(robot, terrain, cfg, stand_height=STAND_HEIGHT).plan(n_jumps=2)
         assert plan.feasible and check_plan(plan, robot, terrain).ok
         assert plan.jumps[1].segment == 1
         x = plan.jumps[1].foothold[0]
@@ -584,7 +598,7 @@ def test_every_touchdown_comes_down(robot):
     terrain = load_suite("steps").terrain(15)
     for descent in (-1000.0, 0.0):
         cfg = load_planner_config(overrides={"landing_descent": descent})
-        plan = MiqcpPlanner(robot, terrain, cfg).plan(n_jumps=2)
+        plan = MiqcpPlanner(robot, terrain, cfg, stand_height=STAND_HEIGHT).plan(n_jumps=2)
         assert plan.feasible and check_plan(plan, robot, terrain).ok
         vz = [j.vel_takeoff[1] - GRAVITY * j.flight_time for j in plan.jumps]
         assert (max(vz) <= 1e-9) == (descent == 0.0), vz
@@ -592,7 +606,7 @@ def test_every_touchdown_comes_down(robot):
 
 def test_out_of_reach_goal_is_infeasible(robot):
     terrain = dataclasses.replace(load_terrain("flat"), goal=(1.8, 1.95))
-    planner = MiqcpPlanner(robot, terrain)
+    planner = MiqcpPlanner(robot, terrain, stand_height=STAND_HEIGHT)
     plan = planner.plan(n_jumps=1)
     assert plan.status == "infeasible"
     assert plan.message == "1 jump(s) infeasible: goal out of reach (kinematics, friction)"
@@ -603,7 +617,7 @@ def test_infeasible_without_explain_solves_no_diagnosis(robot, monkeypatch):
     """explain=False (the closed-loop policy's replans): the same answer, without the
     diagnosis's re-solves, and a message without the reason."""
     terrain = dataclasses.replace(load_terrain("flat"), goal=(1.8, 1.95))
-    planner = MiqcpPlanner(robot, terrain)
+    planner = MiqcpPlanner(robot, terrain, stand_height=STAND_HEIGHT)
 
     def no_diagnosis(*args):
         raise AssertionError("diagnosed with explain=False")
@@ -622,9 +636,9 @@ def _weak(robot, tau):
 
 def test_torque_binding_plan_respects_true_limit(robot):
     terrain = LOW_OBSTACLE
-    nominal = MiqcpPlanner(robot, terrain).plan(n_jumps=2)
+    nominal = MiqcpPlanner(robot, terrain, stand_height=STAND_HEIGHT).plan(n_jumps=2)
     weak = _weak(robot, 5.0)
-    plan = MiqcpPlanner(weak, terrain).plan(n_jumps=2)
+    plan = MiqcpPlanner(weak, terrain, stand_height=STAND_HEIGHT).plan(n_jumps=2)
     assert plan.feasible, plan.message
     chk = check_plan(plan, weak, terrain)
     assert chk.ok, chk.violations
@@ -637,24 +651,30 @@ def test_torque_binding_refinement_converges_at_low_torque(robot):
     # 4.25 N m: with the flight-clearance and step rows, 4.0 N m has no 2-jump plan here
     weak = _weak(robot, 4.25)
     terrain = LOW_OBSTACLE
-    plan = MiqcpPlanner(weak, terrain).plan(n_jumps=2)
+    plan = MiqcpPlanner(weak, terrain, stand_height=STAND_HEIGHT).plan(n_jumps=2)
     assert plan.feasible, plan.message
     assert check_plan(plan, weak, terrain).ok
 
 
 def test_torque_too_weak_is_infeasible_with_reason(robot):
-    plan = MiqcpPlanner(_weak(robot, 1.0), load_terrain("flat")).plan(n_jumps=1)
+    plan = MiqcpPlanner(_weak(robot, 1.0), load_terrain("flat"), stand_height=STAND_HEIGHT).plan(
+        n_jumps=1
+    )
     assert plan.status == "infeasible" and not plan.jumps
     assert plan.message.startswith("torque limits: start: CoM offset (0.0000, 0.2500) m")
     assert plan.message.endswith("needs 1.394 τ_max to carry the weight")
-    plan = MiqcpPlanner(_weak(robot, 1.5), load_terrain("flat")).plan(n_jumps=1)
+    plan = MiqcpPlanner(_weak(robot, 1.5), load_terrain("flat"), stand_height=STAND_HEIGHT).plan(
+        n_jumps=1
+    )
     assert plan.status == "infeasible" and "torque limits" in plan.message  # it stands, no jump
 
 
 def test_fewest_jumps_says_why_each_count_failed(robot):
     # the diagnosis runs only once no count has a plan, and names each count's reason
     cfg = load_planner_config(overrides={"max_jumps": 2})
-    plan = MiqcpPlanner(_weak(robot, 1.5), load_terrain("flat"), cfg).plan()
+    plan = MiqcpPlanner(
+        _weak(robot, 1.5), load_terrain("flat"), cfg, stand_height=STAND_HEIGHT
+    ).plan()
     assert plan.status == "infeasible" and not plan.jumps
     assert plan.message.startswith("no plan with 1 to 2 jumps: 1 jump(s) infeasible: torque")
     assert "; 2 jump(s) infeasible: torque limits" in plan.message
@@ -666,7 +686,7 @@ def test_touchdown_without_a_take_off_ends_the_fewest_jumps_search(robot):
     (the first jump of any plan, no landing rows) says so, and fewest-jumps mode stops after
     one jump instead of proving 2 and 3 jumps infeasible (4.3 s); 2 jumps are infeasible too."""
     terrain = load_suite("mixed").terrain(40)
-    planner = MiqcpPlanner(robot, terrain)
+    planner = MiqcpPlanner(robot, terrain, stand_height=STAND_HEIGHT)
     start = TouchdownState((0.60676, 0.0), 1, (0.39383, 0.23975), (0.77917, -0.84356))
     assert not planner.takes_off(start)
     plan = planner.plan(start)
@@ -687,11 +707,13 @@ def test_touchdown_without_a_take_off_ends_the_fewest_jumps_search(robot):
 def test_quadratic_model_on_scip(robot):
     terrain = LOW_OBSTACLE
     cfg = load_planner_config(overrides={"solver": "SCIP", "torque_model": "quadratic"})
-    plan = MiqcpPlanner(robot, terrain, cfg).plan(n_jumps=2)
+    plan = MiqcpPlanner(robot, terrain, cfg, stand_height=STAND_HEIGHT).plan(n_jumps=2)
     assert plan.status == "optimal" and plan.solver == "SCIP"
     chk = check_plan(plan, robot, terrain)
     assert chk.ok, chk.violations
-    milp = MiqcpPlanner(robot, terrain).plan(n_jumps=2)  # the quadratic model is less conservative
+    milp = MiqcpPlanner(robot, terrain, stand_height=STAND_HEIGHT).plan(
+        n_jumps=2
+    )  # the quadratic model is less conservative
     assert plan.objective <= milp.objective + 1e-3
 
 
@@ -711,7 +733,7 @@ def test_one_jump_models_take_their_own_refinement_grid(robot):
     candidate samples per interval, longer ones ``refine_factor``; both plan feasibly."""
     cfg = load_planner_config(overrides={"refine_factor": 2, "refine_factor_one_jump": 5})
     terrain = load_terrain("flat")
-    planner = MiqcpPlanner(robot, terrain, cfg)
+    planner = MiqcpPlanner(robot, terrain, cfg, stand_height=STAND_HEIGHT)
     for n, r in ((1, 5), (2, 2)):
         first_stance = {p.candidate for p in planner.model(n, 0).points if p.jump == 0}
         assert first_stance == set(range((cfg.n_t - 1) * r + 1))
@@ -728,7 +750,9 @@ def test_repairs_at_fixed_flight_times_keep_the_optimum(robot, paper2):
     and the plan passes check_plan."""
     terrain = paper2[0].terrain
     repaired, full = (
-        MiqcpPlanner(robot, terrain, load_planner_config(overrides=o)).plan(n_jumps=2)
+        MiqcpPlanner(
+            robot, terrain, load_planner_config(overrides=o), stand_height=STAND_HEIGHT
+        ).plan(n_jumps=2)
         for o in ({"repair_lp_tries": 0}, {"repair": False})
     )
     assert repaired.feasible and full.feasible
@@ -749,7 +773,9 @@ def test_repair_retries_keep_the_optimum_with_fewer_full_rounds(robot, paper2):
     com = (j0.com_touchdown[0] + 0.02, j0.com_touchdown[1] - 0.01)
     start = TouchdownState(j0.foothold, j0.segment, com, (0.05, 0.0))
     retried, once = (
-        MiqcpPlanner(robot, planner.terrain, load_planner_config(overrides=o)).plan(start, 2)
+        MiqcpPlanner(
+            robot, planner.terrain, load_planner_config(overrides=o), stand_height=STAND_HEIGHT
+        ).plan(start, 2)
         for o in ({"workers": 1}, {"workers": 1, "repair_retries": 0})
     )
     assert retried.feasible and once.feasible
@@ -766,7 +792,12 @@ def test_repair_lps_give_points_of_the_repair_milp(robot, paper2, monkeypatch):
     solution) and the MILP in the cell binaries. An LP's point is a point of the MILP, so it
     is never below the MILP's optimum, and it is "exact" only where the MILP is; the LPs do
     repair some rounds, and the plan passes check_plan."""
-    planner = MiqcpPlanner(robot, paper2[0].terrain, load_planner_config(overrides={"workers": 1}))
+    planner = MiqcpPlanner(
+        robot,
+        paper2[0].terrain,
+        load_planner_config(overrides={"workers": 1}),
+        stand_height=STAND_HEIGHT,
+    )
     lp_cfg = planner.config
     milp_cfg = dataclasses.replace(lp_cfg, repair_lp_tries=0)
     repair = MiqcpPlanner._repair

@@ -4,14 +4,18 @@ import numpy as np
 import pytest
 
 from leg_env import bezier
+from leg_env.env_config import load_env_config
 from leg_env.terrain import load_terrain
 from planners import MiqcpPlanner, Plan, check_plan
+
+STAND_HEIGHT = load_env_config().stand_height
+"""m: the env's standing height, the planner's at-rest start."""
 
 
 @pytest.fixture(scope="module")
 def plan_flat(robot):
     terrain = load_terrain("flat")
-    return terrain, MiqcpPlanner(robot, terrain).plan(n_jumps=1)
+    return terrain, MiqcpPlanner(robot, terrain, stand_height=STAND_HEIGHT).plan(n_jumps=1)
 
 
 def test_json_round_trip(plan_flat):

@@ -6,8 +6,12 @@ import logging
 import numpy as np
 import pytest
 
+from leg_env.env_config import load_env_config
 from planners.miqcp import sdp_cache, torque
 from planners.miqcp.workspace import build_workspace
+
+STAND_HEIGHT = load_env_config().stand_height
+"""m: the env's standing height, the planner's at-rest start."""
 
 
 def _entry(robot, directory, monkeypatch, slope=0.1):
@@ -68,13 +72,13 @@ def test_plan_on_a_corrupted_cache_equals_the_clean_plan(robot, tmp_path, monkey
 
     monkeypatch.setenv("LEGJUMP_CACHE", str(tmp_path))
     terrain = load_terrain("flat")
-    clean = MiqcpPlanner(robot, terrain).plan(n_jumps=1)
+    clean = MiqcpPlanner(robot, terrain, stand_height=STAND_HEIGHT).plan(n_jumps=1)
     entries = sorted(tmp_path.glob("torque-*.npz"))
     assert entries
     for path, corrupt in zip(entries, [_truncate, _randomise, _scale] * len(entries)):
         corrupt(path)
     with caplog.at_level(logging.WARNING, logger="planners.miqcp.sdp_cache"):
-        again = MiqcpPlanner(robot, terrain).plan(n_jumps=1)
+        again = MiqcpPlanner(robot, terrain, stand_height=STAND_HEIGHT).plan(n_jumps=1)
     assert again.status == clean.status == "optimal"
     assert again.objective == pytest.approx(clean.objective, abs=1e-9)
     assert caplog.text.count("is invalid") == len(entries)

@@ -8,18 +8,19 @@ import pytest
 
 import leg_env  # noqa: F401
 from agents.suites import load_suite
+from leg_env.episode import run_episode
 from leg_env.robot import com_offset, inverse_kinematics, load_robot, workspace_margin
 from planners import TouchdownState, check_plan
 from planners.miqcp.builder import goal_footholds
 from planners.policy import START_INSET, PlannerPolicy, compensated_foot_target
-from planners.rollout import plot_rollout, rollout, summary_lines
+from planners.rollout import plot_rollout, summary_lines
 
 
 @pytest.mark.parametrize("terrain", ["paper-1", "paper-2"])
 def test_planner_policy_reaches_goal_with_replanning(terrain, tmp_path):
     env = gym.make("LegJump-v0", terrain=terrain, record_trajectory=True)
     policy = PlannerPolicy(env, mode="replan")
-    result = rollout(env.unwrapped, policy)
+    result = run_episode(env.unwrapped, policy)
     assert result.success, "\n".join(summary_lines(result))
     assert not result.no_plan and result.failure is None
     # the simulation lands where the plan said: median under 3 cm (issue 4's target); the
@@ -28,7 +29,7 @@ def test_planner_policy_reaches_goal_with_replanning(terrain, tmp_path):
     assert max(result.landing_errors) < 0.08
     if terrain == "paper-2":
         assert 1 in [j.segment for j in result.jumps], "paper-2 uses the sloped stone"
-    png = plot_rollout(result, env.unwrapped.robot, tmp_path / "r.png")
+    png = plot_rollout(result, env.unwrapped.robot, tmp_path / "r.png", policy.executed)
     assert png.stat().st_size > 10_000
 
 
@@ -36,7 +37,7 @@ def test_step_down_landing_keeps_the_knee_off_the_edge():
     # mixed-030 steps down 0.1 m at x = 0.59; landing short of that edge put the knee on it
     terrain = load_suite("mixed").terrain(30)
     env = gym.make("LegJump-v0", terrain=terrain)
-    result = rollout(env.unwrapped, PlannerPolicy(env, mode="replan"))
+    result = run_episode(env.unwrapped, PlannerPolicy(env, mode="replan"))
     assert result.success, "\n".join(summary_lines(result))
 
 
@@ -46,7 +47,7 @@ def test_hop_onto_a_step_clears_its_wall():
     landing on the top (it was timed by the wall, and the foot hit it)."""
     terrain = load_suite("steps").terrain(16)
     env = gym.make("LegJump-v0", terrain=terrain)
-    result = rollout(env.unwrapped, PlannerPolicy(env, mode="replan"), seed=16)
+    result = run_episode(env.unwrapped, PlannerPolicy(env, mode="replan"), seed=16)
     assert result.success, "\n".join(summary_lines(result))
 
 
@@ -56,7 +57,7 @@ def test_take_off_before_a_step_up_lifts_the_foot_clear_of_its_wall():
     forward (lifted straight up from the base moving at 1.2 m/s, it hit the wall)."""
     terrain = load_suite("steps").terrain(14)
     env = gym.make("LegJump-v0", terrain=terrain)
-    result = rollout(env.unwrapped, PlannerPolicy(env, mode="replan"), seed=14)
+    result = run_episode(env.unwrapped, PlannerPolicy(env, mode="replan"), seed=14)
     assert result.success, "\n".join(summary_lines(result))
 
 
@@ -66,7 +67,7 @@ def test_hop_onto_a_step_lands_where_planned():
     22 cm."""
     terrain = load_suite("steps").terrain(15)
     env = gym.make("LegJump-v0", terrain=terrain)
-    result = rollout(env.unwrapped, PlannerPolicy(env, mode="replan"), seed=15)
+    result = run_episode(env.unwrapped, PlannerPolicy(env, mode="replan"), seed=15)
     assert result.success, "\n".join(summary_lines(result))
     assert result.landing_errors and max(result.landing_errors) < 0.05
 
@@ -99,7 +100,7 @@ def test_failed_replan_without_a_take_off_plays_on():
         return result
 
     planner.plan, planner.takes_off = spy, spy_takes_off
-    result = rollout(env.unwrapped, policy, seed=29)
+    result = run_episode(env.unwrapped, policy, seed=29)
     assert result.success, "\n".join(summary_lines(result))
     # only the first plan's message is ever read: replans skip the diagnosis
     assert calls == [(None, True, True), (1, False, False), ("take-off", False), (1, False, True)]
@@ -134,7 +135,7 @@ def test_goal_closed_to_footholds_gives_no_plan():
     )
     env = gym.make("LegJump-v0", terrain=closed)
     policy = PlannerPolicy(env, mode="replan")
-    result = rollout(env.unwrapped, policy)
+    result = run_episode(env.unwrapped, policy)
     lo, hi = goal_footholds(closed, policy.config)
     assert lo > hi and policy.planner().terrain.goal == pytest.approx((0.375, 0.425))
     assert result.no_plan and not result.success

@@ -14,10 +14,11 @@ import numpy as np
 
 from agents.outputs import output_dir
 from leg_env.env import LegJumpEnv
+from leg_env.episode import run_episode
 from leg_env.terrain import generate_terrain
 from leg_env.video import write_video
 from planners.policy import MODES, PlannerPolicy
-from planners.rollout import plot_rollout, rollout, summary_lines
+from planners.rollout import plot_rollout, summary_lines
 
 VIDEO_FPS = 30
 """Frames per second of simulated time in the video (played back in real time)."""
@@ -56,7 +57,7 @@ def run(args: argparse.Namespace) -> int:
     )
     policy = PlannerPolicy(env, mode=args.mode)
     print(f"planning and rolling out {env.fixed_terrain.name} ({args.mode}) ...", flush=True)
-    result = rollout(
+    result = run_episode(
         env, policy, seed=args.seed or 0, video_fps=None if args.no_video else VIDEO_FPS
     )
     lines = summary_lines(result)
@@ -69,7 +70,7 @@ def run(args: argparse.Namespace) -> int:
         )
     print("\n".join(lines))
     (out / "summary.txt").write_text("\n".join(lines) + "\n")
-    png = plot_rollout(result, env.robot, out / "demo.png")
+    png = plot_rollout(result, env.robot, out / "demo.png", policy.executed)
     print(f"plot  -> {png}")
     if result.frames:
         video = write_video(result.frames, out / "demo.mp4", fps=VIDEO_FPS)

@@ -56,6 +56,7 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
+    from leg_env.env_config import load_env_config
     from leg_env.robot import load_robot
     from leg_env.terrain import load_terrain
     from planners import MiqcpPlanner, check_plan, load_planner_config
@@ -80,7 +81,9 @@ def run(args: argparse.Namespace) -> int:
     print(f"planning {terrain.name} with {cfg.solver} ...", file=sys.stderr, flush=True)
     try:
         with stdout_to_stderr(), _progress():
-            planner = MiqcpPlanner(robot, terrain, cfg)
+            # the at-rest start stands as the env's robot does
+            stand = load_env_config().stand_height
+            planner = MiqcpPlanner(robot, terrain, cfg, stand_height=stand)
             plan = planner.plan(n_jumps=args.jumps)
     except (SolverUnavailable, SolverFailed) as exc:
         raise CommandError(str(exc)) from exc

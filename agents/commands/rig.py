@@ -14,6 +14,7 @@ import math
 
 import numpy as np
 
+from leg_env.episode import Expert
 from leg_env.hardware import emulator
 
 
@@ -78,7 +79,7 @@ def run(args: argparse.Namespace) -> int:
             jumps = 0
             while True:
                 action, _ = policy.predict(obs, None, np.array([jumps == 0]), deterministic=True)
-                if getattr(policy, "no_plan", False):
+                if isinstance(policy, Expert) and policy.no_plan:
                     print(f"episode {episode}: the planner found no plan")
                     break
                 obs, _, terminated, truncated, info = env.step(action)

@@ -88,7 +88,6 @@ import scipy.sparse as sp
 
 from leg_env.action import ActionBounds, load_action_bounds
 from leg_env.config import to_dict
-from leg_env.env_config import load_env_config
 from leg_env.robot import (
     GRAVITY,
     RobotParams,
@@ -310,6 +309,9 @@ class MiqcpPlanner:
         terrain: the ground, goal and start.
         config: resolutions and solver; default ``configs/planner/miqcp.yaml``.
         bounds: the env's action box; default ``configs/env/action.yaml``.
+        stand_height: m of the base above the start foothold in the at-rest start that
+            :meth:`plan` uses when given no start: the env's ``stand_height``, so both start
+            alike. None: :meth:`plan` needs a start.
     """
 
     def __init__(
@@ -318,12 +320,12 @@ class MiqcpPlanner:
         terrain: Terrain,
         config: PlannerConfig | None = None,
         bounds: ActionBounds | None = None,
+        stand_height: float | None = None,
     ) -> None:
         self.robot = robot
         self.terrain = terrain
         self.config = config or load_planner_config()
-        # the at-rest start stands like the env's robot (configs/env/legjump.yaml)
-        self._stand_height = load_env_config().stand_height
+        self.stand_height = stand_height
         self.bounds = bounds or load_action_bounds()
         check_solver(self.config.solver)
         check_highs_options(self.config)
@@ -392,7 +394,9 @@ class MiqcpPlanner:
         in the same order give the same plans.
         """
         cfg = self.config
-        start = start or TouchdownState.at_rest(self.terrain, self._stand_height)
+        if start is None and self.stand_height is None:
+            raise ValueError("start: None needs the planner's stand_height, which is None")
+        start = start or TouchdownState.at_rest(self.terrain, self.stand_height)
         self._validate_start(start)
         if n_jumps is not None and n_jumps < 1:
             raise ValueError(f"n_jumps must be >= 1, found {n_jumps}")
