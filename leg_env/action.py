@@ -21,11 +21,12 @@ from pathlib import Path
 
 import numpy as np
 
+from leg_env.bezier import GRF_ORDER
 from leg_env.config import config_dir, from_dict, load_yaml
 
 ACTION_SIZE = 10
-N_FREE = 4
-"""Free coefficients per GRF axis of the 5th-order Bézier."""
+N_FREE = GRF_ORDER - 1
+"""Free coefficients per GRF axis: all but the first and last (fixed by the stance's ends)."""
 
 _FIELDS = (
     [f"grf_x[{i + 1}]" for i in range(N_FREE)]

@@ -12,6 +12,9 @@ import math
 
 import numpy as np
 
+GRF_ORDER = 5
+"""Order M of the GRF Bézier curves (the paper's M = 5; DESIGN.md: 6 coefficients per axis)."""
+
 
 def bernstein(order: int, s: np.ndarray) -> np.ndarray:
     """Bernstein basis of ``order`` at phases ``s`` in [0, 1]; shape ``s.shape + (order + 1,)``."""

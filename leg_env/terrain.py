@@ -26,6 +26,9 @@ MAX_ABS_X_M = 50.0
 per-terrain tables grow with the x-range."""
 MAX_ABS_Z_M = 10.0
 """Largest |z| (m) of any segment end."""
+STEP_HEIGHT = 0.02
+"""m: ground this much higher than a foothold or a landing is a step: an edge the foot and
+the knee must keep clear of (the controller's swing, the planner's step margins)."""
 
 _TERRAIN_KEYS = ("name", "segments", "goal", "start")
 

@@ -8,6 +8,7 @@ Each check names the approximation of the planner it re-verifies.
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 from dataclasses import dataclass, field
@@ -17,6 +18,7 @@ import numpy as np
 
 from leg_env import bezier
 from leg_env.action import ActionBounds, JumpAction, load_action_bounds
+from leg_env.bezier import GRF_ORDER
 from leg_env.robot import (
     GRAVITY,
     RobotParams,
@@ -36,8 +38,8 @@ TOL_TORQUE = 1e-6
 """Accepted excess of the true torque ratio over 1."""
 TOL_FORCE = 1e-6
 """N: friction-cone and unilateral slack."""
-DENSE_INSTANTS = 201
-"""Instants per stance at which check_plan evaluates torques, Ω and friction."""
+N_COEFFS = GRF_ORDER + 1
+"""GRF Bézier coefficients per axis in a plan."""
 
 
 def _vec(v: Any) -> tuple[float, float]:
@@ -263,14 +265,26 @@ def flight_arc(jump: PlanJump, times: np.ndarray) -> np.ndarray:
     return arc
 
 
+@functools.cache
+def _dense_check() -> int:
+    from planners.miqcp.config import load_planner_config  # the planner imports this module
+
+    return load_planner_config().dense_check
+
+
 def check_plan(
     plan: Plan,
     robot: RobotParams,
     terrain: Terrain,
     bounds: ActionBounds | None = None,
     start: TouchdownState | None = None,
+    instants: int | None = None,
 ) -> PlanCheck:
     """Re-verify ``plan`` with exact kinematics and dynamics.
+
+    ``instants`` per stance, evenly spaced from touchdown to take-off, are where torques, Ω and
+    friction are evaluated; None: the planner config's ``dense_check``
+    (``configs/planner/miqcp.yaml``), the instants at which the planner guarantees them.
 
     Checks (and the planner approximation each one re-verifies): take-off states from the GRF
     (none: exact linear maps); landing from the ballistic flight (McCormick envelope, piecewise
@@ -281,6 +295,7 @@ def check_plan(
     equals ``start`` when given.
     """
     bounds = bounds or load_action_bounds()
+    instants = _dense_check() if instants is None else instants
     bad: list[str] = []
     worst = 0.0
     ratios = []
@@ -315,18 +330,21 @@ def check_plan(
     for i, j in enumerate(plan.jumps):
         where = f"jump {i}"
         on_segment(where, j.segment, j.foothold)
-        if len(j.grf_x) != 6 or len(j.grf_z) != 6:
-            bad.append(f"{where}: expected 6 GRF coefficients per axis")
+        if len(j.grf_x) != N_COEFFS or len(j.grf_z) != N_COEFFS:
+            bad.append(f"{where}: expected {N_COEFFS} GRF coefficients per axis")
             continue
-        if j.grf_x[0] != 0 or j.grf_x[5] != 0 or j.grf_z[5] != 0:
-            bad.append(f"{where}: fixed coefficients grf_x[0], grf_x[5], grf_z[5] must be 0")
+        if j.grf_x[0] != 0 or j.grf_x[-1] != 0 or j.grf_z[-1] != 0:
+            bad.append(
+                f"{where}: fixed coefficients grf_x[0], grf_x[{GRF_ORDER}], grf_z[{GRF_ORDER}] "
+                "must be 0"
+            )
         if abs(j.grf_z[0] - robot.weight) > 1e-9:
             bad.append(f"{where}: grf_z[0]={j.grf_z[0]} must be m·g = {robot.weight}")
         free = np.array([*j.grf_x[1:5], *j.grf_z[1:5]])
         lo, hi = bounds.low[:8], bounds.high[:8]
         if np.any(free < lo - 1e-6) or np.any(free > hi + 1e-6):
             bad.append(f"{where}: GRF coefficients outside the action box ±{bounds.f_max} N")
-        times = np.linspace(0, j.stance_time, DENSE_INSTANTS)
+        times = np.linspace(0, j.stance_time, instants)
         p, v, f = stance_profile(robot, j, times)
         if np.max(np.abs(p[-1] - j.com_takeoff)) > TOL_STATE:
             bad.append(f"{where}: integrated take-off CoM {p[-1].tolist()} != {j.com_takeoff}")

@@ -8,7 +8,7 @@ from leg_env import bezier
 from leg_env.action import load_action_bounds
 from leg_env.env_config import load_env_config
 from leg_env.terrain import Segment, Terrain, load_terrain
-from planners import MiqcpPlanner, Plan, TouchdownState, check_plan
+from planners import MiqcpPlanner, Plan, TouchdownState, check_plan, load_planner_config
 from planners.plan import flight_arc, stance_profile
 
 STAND_HEIGHT = load_env_config().stand_height
@@ -234,3 +234,13 @@ def test_check_plan_flags_a_final_foothold_outside_the_goal(robot, plan_flat):
         r"final: foothold x=0\.4500 not in the goal \[0\.5, 0\.8\]",
         only=False,
     )
+
+
+def test_check_plan_evaluates_the_planners_dense_instants(robot, plan_flat):
+    terrain, plan = plan_flat
+    dense = load_planner_config().dense_check  # where the planner guarantees torque and Ω
+    times, ratio = check_plan(plan, robot, terrain).torque_ratio[0]
+    assert len(times) == len(ratio) == dense
+    assert times[0] == 0 and times[-1] == plan.jumps[0].stance_time
+    times, _ = check_plan(plan, robot, terrain, instants=11).torque_ratio[0]
+    np.testing.assert_allclose(times, np.linspace(0, plan.jumps[0].stance_time, 11))

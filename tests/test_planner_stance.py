@@ -1,12 +1,14 @@
 import numpy as np
 
 from leg_env import bezier
-from planners.miqcp.stance import full_coefficients, stance_matrices
+from leg_env.action import JumpAction
+from planners.miqcp.stance import stance_matrices
 
 
 def test_sample_matrices_match_bezier_integration(robot):
     st = stance_matrices(0.15, np.linspace(0, 1, 7))
-    fx, fz = full_coefficients([3, 10, -4, 2], [20, 30, 25, 5], robot.weight)
+    action = JumpAction((3, 10, -4, 2), (20, 30, 25, 5), (0.0, -0.25))
+    fx, fz = np.array(action.grf_x_coeffs()), np.array(action.grf_z_coeffs(robot.weight))
     p0, v0, m, g = np.array([0.1, 0.25]), np.array([0.5, -0.3]), robot.mass, 9.81
     acc = np.stack([fx, fz]) / m
     acc[1] -= g

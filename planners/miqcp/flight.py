@@ -8,10 +8,10 @@ needed and the relaxation's choice of route can be the wrong one.
 Here T is restricted to a fine grid t_1 < … < t_K (``flight_time_step``) chosen by binaries
 λ_k, Σλ_k = 1, and v is disaggregated over the grid, v = Σ v_k, λ_k·v_lo ≤ v_k ≤ λ_k·v_hi.
 Then v·T = Σ t_k v_k and T² = Σ t_k² λ_k are linear and EXACT: on the cell {T = t_k} × [v_lo,
-v_hi] the McCormick envelope of v·T collapses to t_k·v (:func:`mccormick_bounds` with
-t_lo = t_hi), and the disaggregation is the convex hull of the union of the K cells (the
-tightest LP relaxation). The MILP optimum is the global optimum over flight times on the grid;
-the continuous-T optimum differs by at most what a ``flight_time_step`` shift of T costs.
+v_hi] the McCormick envelope of v·T collapses to t_k·v, and the disaggregation is the convex
+hull of the union of the K cells (the tightest LP relaxation). The MILP optimum is the global
+optimum over flight times on the grid; the continuous-T optimum differs by at most what a
+``flight_time_step`` shift of T costs.
 """
 
 from __future__ import annotations
@@ -19,20 +19,6 @@ from __future__ import annotations
 import numpy as np
 
 from planners.miqcp.config import PlannerConfig
-
-
-def mccormick_bounds(v: np.ndarray, t: np.ndarray, v_lo, v_hi, t_lo, t_hi):
-    """Lower and upper McCormick envelopes of v·t on the box [v_lo, v_hi] × [t_lo, t_hi]."""
-    lower = np.maximum(t_lo * v + v_lo * t - t_lo * v_lo, t_hi * v + v_hi * t - t_hi * v_hi)
-    upper = np.minimum(t_hi * v + v_lo * t - t_hi * v_lo, t_lo * v + v_hi * t - t_lo * v_hi)
-    return lower, upper
-
-
-def secant_square(t: np.ndarray, breaks: np.ndarray) -> np.ndarray:
-    """Piecewise-affine secant of t² with the given breakpoints (the paper's T² model)."""
-    i = np.clip(np.searchsorted(breaks, t, side="right") - 1, 0, len(breaks) - 2)
-    a, b = breaks[i], breaks[i + 1]
-    return (a + b) * t - a * b
 
 
 def flight_grid(cfg: PlannerConfig) -> np.ndarray:

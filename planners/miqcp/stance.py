@@ -16,9 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from leg_env import bezier
-
-ORDER = 5
-"""Bézier order of the GRF (paper: M = 5)."""
+from leg_env.bezier import GRF_ORDER
 
 
 @dataclass(frozen=True)
@@ -43,21 +41,14 @@ class StanceMatrices:
 def stance_matrices(duration: float, phases: np.ndarray) -> StanceMatrices:
     """Matrices of the stance of length ``duration`` (s) sampled at ``phases``."""
     phases = np.asarray(phases, dtype=float)
-    eye = np.eye(ORDER + 1)
-    vel = bezier.integrate(eye, duration, np.zeros(ORDER + 1))  # (6, 7) per unit coeff
-    pos = bezier.integrate(vel, duration, np.zeros(ORDER + 1))  # (6, 8)
-    position = bezier.bernstein(ORDER + 2, phases) @ pos.T
+    eye = np.eye(GRF_ORDER + 1)
+    vel = bezier.integrate(eye, duration, np.zeros(GRF_ORDER + 1))  # (6, 7) per unit coeff
+    pos = bezier.integrate(vel, duration, np.zeros(GRF_ORDER + 1))  # (6, 8)
+    position = bezier.bernstein(GRF_ORDER + 2, phases) @ pos.T
     return StanceMatrices(
         phases=phases,
-        force=bezier.bernstein(ORDER, phases),
+        force=bezier.bernstein(GRF_ORDER, phases),
         position=position,
         velocity_end=vel[:, -1],
         duration=duration,
     )
-
-
-def full_coefficients(free_x: np.ndarray, free_z: np.ndarray, weight: float):
-    """The 6 coefficients of F_x = (0, a1..a4, 0) and F_z = (m·g, a1..a4, 0) (paper, II-A)."""
-    fx = np.concatenate([[0.0], np.asarray(free_x, dtype=float), [0.0]])
-    fz = np.concatenate([[weight], np.asarray(free_z, dtype=float), [0.0]])
-    return fx, fz
