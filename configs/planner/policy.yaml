@@ -1,16 +1,13 @@
-# PlannerPolicy (planners.policy): margins that keep a plan away from the edges where a small
-# tracking error turns success into failure. Dataclass planners.policy.PolicyConfig.
+# PlannerPolicy (planners.policy; dataclass planners.policy.PolicyConfig): margins that keep a
+# plan away from the edges where a small tracking error turns success into failure.
 goal_margin: 0.1           # m, the planner aims this far inside the part of the goal open to a
-                           # last foothold (at most a quarter of its width; past a step down
-                           # step_margin closes the rest of the goal)
-foot_target_margin: 0.02   # m, the planned foot target stays this far inside the action box,
-                           # leaving room for the leg-mass compensation of the target
+                           # last foothold (at most a quarter of its width)
+foot_target_margin: 0.02   # m, the planned foot target stays this far inside the action box
+                           # (room for the leg-mass compensation of the target)
 compensation_iterations: 3 # fixed-point steps of the leg-mass foot-target compensation
-start_into_workspace: 0.01 # m: a touchdown whose CoM is at most this far outside Ω (into the knee
-                           # clearance, mostly) is moved onto Ω before replanning; the planner
-                           # starts only inside Ω (steps suite: 9 of 92 replans started 1-7 mm out)
+start_into_workspace: 0.01 # m, a touchdown CoM at most this far outside Ω is moved onto Ω before
+                           # replanning (the planner starts only inside Ω)
 effective_mass: null       # kg the planner lumps at the base; null: as below
 backend_effective_mass: true  # with effective_mass null: the backend's effective mass where it
-                           # has one (RigIO on the boom: the leg plus the boom's I/R², 0.997 kg;
-                           # mixed suite on the roll-mount boom 25/60 -> 59/60, benchmarks/
-                           # rig_link.py), else (MujocoIO) the robot's
+                           # has one (RigIO on the boom: the leg plus the boom's I/R²), else the
+                           # robot's
