@@ -53,8 +53,7 @@ class SB3Policy:
         import stable_baselines3 as sb3
         import torch
 
-        # one observation at a time: torch's thread pool only adds overhead (a 256x256 MLP's
-        # decision took 21 ms on two threads of a busy 2-core machine, 1 ms on one)
+        # one observation at a time: torch's thread pool only adds overhead
         torch.set_num_threads(1)
         self.model = getattr(sb3, algo.upper()).load(path, device="cpu")
         self.model.policy.set_training_mode(False)
@@ -74,8 +73,8 @@ class SB3Policy:
             observation = self.normalizer.normalize_obs(observation).astype(np.float32)
         import torch
 
-        # the policy's forward pass without SB3 predict's per-call checks and conversions
-        # (0.6 ms of a 1 ms decision); the observation's shape is checked above
+        # the policy's forward pass without SB3 predict's per-call checks and conversions (most
+        # of a decision's time); the observation's shape is checked above
         with torch.no_grad():
             x = torch.as_tensor(observation[None])
             a = self.model.policy._predict(x, deterministic=deterministic).numpy()[0]

@@ -1,6 +1,6 @@
 """One torch thread for the small networks here: on a machine whose cores also run the env
 workers (or other jobs), torch's own thread pool makes a small MLP's updates several times
-slower, not faster (a BC fit took 21 s on two threads and 3 s on one, on two busy cores)."""
+slower, not faster."""
 
 from __future__ import annotations
 

@@ -13,7 +13,7 @@ there instead of evaluated again (the planner's take minutes per suite).
     python benchmarks/agents_vs_planner.py [--jobs 2] [--episodes N] [--planner-episodes N]
         [--policies random,planner,models/dagger,...] [--suites easy,mixed,...] [--reuse]
 
-Targets (issue 16): DAgger >= 95 % of the planner's success on mixed and on a suite it was not
+Targets: DAgger >= 95 % of the planner's success on mixed and on a suite it was not
 trained on, deciding in < 1 ms (median); dagger_ppo above open-loop planning; the best pure RL
 agent >= 80 % on mixed.
 """

@@ -14,7 +14,7 @@ sequences, on ``workers`` threads; one row with a single worker), median of ``--
 calls on the built model (replans: over the feasible ones; "plans" counts them, "answers max"
 is the slowest of all replans, infeasible ones included). Ratios are
 against the paper's 0.71 s (paper-1) and 0.9 s (paper-2) with CPLEX on a desktop, and the
-issue's 0.25 s target (0.1 s for replans). Prints a markdown table and writes
+0.25 s target (0.1 s for replans). Prints a markdown table and writes
 ``benchmarks/results/planner_speed.json``.
 
     python benchmarks/planner_speed.py [--repeats 5] [--no-scip-quadratic]

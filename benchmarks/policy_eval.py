@@ -2,7 +2,7 @@
 
 Prints the markdown table and writes ``benchmarks/results/policy_eval.json`` (the summaries
 without per-episode lists) and the per-policy results under ``benchmarks/results/eval/``.
-Targets (issue 4): replanning succeeds on >= 95 % of the suite's feasible terrains, median
+Targets: replanning succeeds on >= 95 % of the suite's feasible terrains, median
 landing error < 3 cm, median decision time < 0.3 s, ``legjump demo`` < 60 s.
 
     python benchmarks/policy_eval.py [--suite mixed] [--episodes N] [--jobs 2]

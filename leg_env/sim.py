@@ -1,7 +1,7 @@
 """MuJoCo model of the boom-mounted leg on a terrain, and the ``MujocoIO`` backend.
 
 The model is generated with :class:`mujoco.MjSpec` from :class:`RobotParams` and
-:class:`Terrain` (a new terrain is a new model, ~1 ms to compile):
+:class:`Terrain` (a new terrain is a new model, quick to compile):
 
 * the base slides in x and z (``slide_x``, ``slide_z``) and never rotates — the boom holds it;
 * ``hip`` and ``knee`` hinge about -y (positive angle swings the link forward, as in

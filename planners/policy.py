@@ -10,9 +10,8 @@ plan's next :class:`leg_env.action.JumpAction` as the flat action. Two modes:
   solution it tries one jump more (up to the planner's ``max_jumps``: a landing short of the
   plan may need it) unless no take-off from that touchdown is feasible at all
   (:meth:`planners.miqcp.MiqcpPlanner.takes_off`), and where nothing is found it plays on the
-  last plan. (A fewest-jumps search from one jump found nothing in any of the 5 such replans
-  of the 260 suite episodes, and took up to 10 s: the first stance from that touchdown is the
-  same for every count.)
+  last plan. (No fewest-jumps search from one jump: the first stance from that touchdown is the
+  same for every count, so where one count fails for want of it, all do.)
 
 The planner's point mass is the whole robot, so the policy hands it the whole-robot CoM
 (:func:`leg_env.robot.com_offset`), not the base, and converts the planned landing back into a
@@ -168,8 +167,8 @@ class PlannerPolicy:
     def planner(self) -> MiqcpPlanner:
         """The planner of the env's current terrain (built once per terrain), aiming
         ``goal_margin`` inside the part of the goal open to a foothold (at most a quarter of
-        its width; past a step down the planner's ``step_margin`` closes the rest: a margin
-        off the whole goal left easy-009, slopes-015 and -035 without a plan) and
+        its width; past a step down the planner's ``step_margin`` closes the rest, and a margin
+        off the whole goal could leave nothing) and
         ``foot_target_margin`` inside the action box."""
         env = self.env
         if self._planner is None or self._terrain != env.terrain:

@@ -684,7 +684,7 @@ def test_touchdown_without_a_take_off_ends_the_fewest_jumps_search(robot):
     """An open-loop landing on mixed-040 (CoM 21 cm behind the foot, falling at 0.84 m/s): no
     first stance from it stays within τ_max and Ω, whatever the landing. The take-off model
     (the first jump of any plan, no landing rows) says so, and fewest-jumps mode stops after
-    one jump instead of proving 2 and 3 jumps infeasible (4.3 s); 2 jumps are infeasible too."""
+    one jump instead of proving 2 and 3 jumps infeasible; 2 jumps are infeasible too."""
     terrain = load_suite("mixed").terrain(40)
     planner = MiqcpPlanner(robot, terrain, stand_height=STAND_HEIGHT)
     start = TouchdownState((0.60676, 0.0), 1, (0.39383, 0.23975), (0.77917, -0.84356))

@@ -23,8 +23,8 @@ def test_planner_policy_reaches_goal_with_replanning(terrain, tmp_path):
     result = run_episode(env.unwrapped, policy)
     assert result.success, "\n".join(summary_lines(result))
     assert not result.no_plan and result.failure is None
-    # the simulation lands where the plan said: median under 3 cm (issue 4's target); the
-    # long jump off paper-2's 37° stone loses ~3 % of its impulse and lands ~4-6 cm short
+    # the simulation lands where the plan said: median under 3 cm; the long jump off paper-2's
+    # 37° stone loses ~3 % of its impulse and lands ~4-6 cm short
     assert np.median(result.landing_errors) < 0.03
     assert max(result.landing_errors) < 0.08
     if terrain == "paper-2":
@@ -44,7 +44,7 @@ def test_step_down_landing_keeps_the_knee_off_the_edge():
 def test_hop_onto_a_step_clears_its_wall():
     """steps-016's first flight lands on a 14 cm step past a lower one: the foot target, carried
     along the flight, meets the lower step's wall before any top. The swing is timed by the
-    landing on the top (it was timed by the wall, and the foot hit it)."""
+    landing on the top (timed by the wall, the foot would hit it)."""
     terrain = load_suite("steps").terrain(16)
     env = gym.make("LegJump-v0", terrain=terrain)
     result = run_episode(env.unwrapped, PlannerPolicy(env, mode="replan"), seed=16)
@@ -62,9 +62,8 @@ def test_take_off_before_a_step_up_lifts_the_foot_clear_of_its_wall():
 
 
 def test_hop_onto_a_step_lands_where_planned():
-    """steps-015: the plan's hop onto the 13 cm step comes down onto it (``landing_descent``);
-    the plan landing while still rising made the held foot land 9 cm long (now 4.3 cm), then
-    22 cm."""
+    """steps-015: the plan's hop onto the 13 cm step comes down onto it (``landing_descent``):
+    a plan landing while still rising makes the held foot land late and long."""
     terrain = load_suite("steps").terrain(15)
     env = gym.make("LegJump-v0", terrain=terrain)
     result = run_episode(env.unwrapped, PlannerPolicy(env, mode="replan"), seed=15)
@@ -75,10 +74,9 @@ def test_hop_onto_a_step_lands_where_planned():
 def test_failed_replan_without_a_take_off_plays_on():
     """mixed-029's first landing (4 cm off) leaves a touchdown from which no count of jumps has
     a plan (its first stance cannot stay in Ω): the policy tries the 1 jump left, finds that no
-    take-off exists (so one jump more cannot help; trying 2 took 0.7 s there) and plays on its
-    last plan, which lands where a 1-jump replan exists. Replans do not ask why there is no
-    plan (the diagnosis took 0.05–0.07 s more there). (A fewest-jumps search 1..3 there
-    took 8 s and found nothing.)"""
+    take-off exists (so one jump more cannot help) and plays on its last plan, which lands
+    where a 1-jump replan exists. Replans do not ask why there is no plan (the diagnosis
+    costs solves that nobody reads)."""
     terrain = load_suite("mixed").terrain(29)
     env = gym.make("LegJump-v0", terrain=terrain)
     policy = PlannerPolicy(env, mode="replan")

@@ -4,8 +4,8 @@ The program is already in matrix form (:class:`planners.miqcp.builder.ProgramDat
 right-hand sides), so it goes to HiGHS as it is: the rows in cvxpy's order (equalities, then
 inequalities), the binaries first, the same options. cvxpy's HiGHS interface costs two things
 this does not: a compile per model copy, and a dual-ray solve after every infeasible MIP, which
-most of the search's cut-off rounds are (15–76 ms each on paper-2's models, 0.16 s of a 1.1 s
-plan). The other solvers, and the quadratic torque model, go through cvxpy.
+most of the search's cut-off rounds are. The other solvers, and the quadratic torque model, go
+through cvxpy.
 """
 
 from __future__ import annotations
@@ -86,8 +86,7 @@ class HighsProgram:
         Without a cutoff in ``options`` (``objective_bound``), the objective's largest value over
         the column bounds, plus 1, is the cutoff: it cuts off no solution, and HiGHS runs its
         root feasibility pump only while its cutoff is infinite. The pump found nothing the
-        search did not; on touchdowns with no plan it took 0.09–0.13 s of a 0.10–0.15 s
-        infeasibility proof (the proof itself: 0.01 s)."""
+        search did not, and took most of the time of proving that a touchdown has no plan."""
         options = {"objective_bound": self._ceiling, **options}
         rhs = self._r + self._b @ theta
         lower = rhs.copy()

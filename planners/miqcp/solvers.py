@@ -256,8 +256,7 @@ def solve(
     when no solution beats it, the status is ``infeasible`` or the solution returned is not
     below it (HiGHS keeps a worse one its heuristics found), so callers compare the objective.
     Warm-started from ``mdl.solution`` (HiGHS; cvxpy's other solvers from their last result):
-    HiGHS repairs an infeasible start with a small sub-MIP, which on paper-2's rounds pays
-    (the same model from its own optimum 2.9 s, cold 9 s).
+    HiGHS repairs an infeasible start with a small sub-MIP, which pays on the search's rounds.
 
     ``halt`` (HiGHS only): stops the solve once it returns True (status ``interrupted``).
 
