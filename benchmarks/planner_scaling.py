@@ -34,9 +34,10 @@ from leg_env.robot import load_robot
 from leg_env.terrain import load_terrain
 from planners import MiqcpPlanner, load_planner_config
 
-OUT = Path(__file__).parent / "results" / "planner_scaling.json"
 STAND_HEIGHT = load_env_config().stand_height
-"""m: the env robot's standing CoM height, the plans' at-rest start."""
+"""m: the env's standing height, the planner's at-rest start."""
+
+OUT = Path(__file__).parent / "results" / "planner_scaling.json"
 RESOLUTIONS = [(2, 3), (2, 4), (3, 4), (3, 5), (4, 5), (4, 6), (5, 6)]
 
 

@@ -14,7 +14,8 @@ from leg_env.terrain import generate_terrain, load_terrain
 from planners import MiqcpPlanner, load_planner_config
 from planners.plan import STATUSES
 
-STAND_HEIGHT = load_env_config().stand_height  # the env robot's at-rest start (m)
+STAND_HEIGHT = load_env_config().stand_height
+"""m: the env's standing height, the planner's at-rest start."""
 
 CASE_SECONDS = 60.0
 """Generous bound per case: a hang (the 1e9-wide terrain looped for good) is what it catches."""

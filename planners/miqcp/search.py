@@ -160,7 +160,9 @@ class Search:
         worst = None
         if mdl.to_goal:
             prob = self.prob
-            chk = check_plan(plan, prob.robot, prob.terrain, prob.bounds, self.start)
+            chk = check_plan(
+                plan, prob.robot, prob.terrain, prob.bounds, self.start, prob.config.dense_check
+            )
             if not chk.ok:
                 return self._stop("error", "plan failed check_plan: " + "; ".join(chk.violations))
             worst = chk.worst_torque_ratio

@@ -11,12 +11,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from leg_env.terrain import Terrain
+from leg_env.terrain import STEP_HEIGHT, Terrain
 from planners.miqcp.config import PlannerConfig
 from planners.miqcp.groups.context import ModelContext, Place
-
-STEP_HEIGHT = 0.02
-"""m: ground this much higher than a segment's near end makes a step there."""
 
 
 def step_down(terrain: Terrain, index: int, cfg: PlannerConfig) -> bool:
