@@ -124,7 +124,7 @@ class MiqcpPlanner:
         cfg = self.config
         if start is None:
             if self.stand_height is None:
-                raise ValueError("plan() without a start needs the planner's stand_height")
+                raise ValueError("start: None needs the planner's stand_height (m), which is None")
             start = TouchdownState.at_rest(self.terrain, self.stand_height)
         self._validate_start(start)
         if n_jumps is not None and n_jumps < 1:
