@@ -159,20 +159,28 @@ def main() -> None:
         finally:
             subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(old)])
     differ = 0
-    print(f"A = {args.against}, B = this checkout; median solve s of {args.repeats} runs\n")
-    print("| config | case | same plan | A s | B s | B / A |\n|---|---|---|---|---|---|")
+    lines = [
+        f"A = {args.against}, B = this checkout; median solve s of {args.repeats} runs",
+        "",
+        "| config | case | same plan | A s | B s | B / A |",
+        "|---|---|---|---|---|---|",
+    ]
     for config, rows in result["configs"].items():
         for row in rows:
             differ += not row["same"]
             ratio = row["b_solve_s"] / row["a_solve_s"] if row["a_solve_s"] else float("nan")
-            print(
+            lines.append(
                 f"| {config} | {row['case']} | {'yes' if row['same'] else 'NO'} | "
                 f"{row['a_solve_s']:.3f} | {row['b_solve_s']:.3f} | {ratio:.2f} |"
             )
         total_a = sum(r["a_solve_s"] for r in rows)
         total_b = sum(r["b_solve_s"] for r in rows)
         result["configs"][config] = {"cases": rows, "total_a_s": total_a, "total_b_s": total_b}
-        print(f"| {config} | total | | {total_a:.2f} | {total_b:.2f} | {total_b / total_a:.2f} |")
+        lines.append(
+            f"| {config} | total | | {total_a:.2f} | {total_b:.2f} | {total_b / total_a:.2f} |"
+        )
+    result["table"] = "\n".join(lines)
+    print(result["table"])
     result["plans_differ"] = differ
     OUT.parent.mkdir(parents=True, exist_ok=True)
     OUT.write_text(json.dumps(result, indent=1) + "\n")

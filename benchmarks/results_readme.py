@@ -144,6 +144,7 @@ SECTIONS: dict[str, tuple[str, Callable[[dict[str, Any]], str]]] = {
     "agents_vs_planner": ("Agents against the planner on the five suites", _success_by_suite),
     "ellipsoid_samples": ("Torque ellipses against sample points per cell", _own_table),
     "env_speed": ("Environment speed", _env_speed),
+    "planner_ab": ("Planner A/B: the same plans as an earlier revision, and its speed", _own_table),
     "planner_memory": ("Planner memory", _planner_memory),
     "planner_scaling": ("Planner solve time against cells and jumps", _own_table),
     "planner_speed": ("Planner speed", _own_table),
