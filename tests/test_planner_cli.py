@@ -35,3 +35,22 @@ def test_search_without_a_proof_is_not_called_infeasible(capfd):
     assert rc == 1
     assert json.loads(cap.out)["status"] == "error"
     assert "error: no torque-feasible plan after 1 rounds" in cap.err
+
+
+def test_plan_takes_a_named_or_a_file_config(tmp_path, capfd):
+    """``--config paper-only`` plans with the paper's groups (on paper-2 it lands on the sloped
+    stone, as in the paper; the default hops on the flat ground first), a YAML path that
+    extends it works too, and ``--set`` applies on top; an unknown config is one line."""
+    rc = main(["plan", "--terrain", "paper-2", "--jumps", "2", "--json", "--config", "paper-only"])
+    plan = json.loads(capfd.readouterr().out)
+    assert rc == 0 and [j["segment"] for j in plan["jumps"]] == [0, 1]
+    mine = tmp_path / "mine.yaml"
+    mine.write_text("extends: paper-only\nworkers: 1\n")
+    args = ["plan", "--terrain", "paper-2", "--jumps", "2", "--json", "--config", str(mine)]
+    rc = main([*args, "--set", "n_theta=4"])
+    again = json.loads(capfd.readouterr().out)
+    assert rc == 0 and again["stats"]["workers"] == 1
+    rc = main(["plan", "--terrain", "paper-2", "--config", "fastest"])
+    err = capfd.readouterr().err
+    assert rc == 1 and "legjump plan: error: unknown planner config 'fastest'" in err
+    assert "Traceback" not in err

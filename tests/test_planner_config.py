@@ -43,7 +43,7 @@ def test_a_config_file_extends_another_and_overrides_apply_on_top(tmp_path):
 @pytest.mark.parametrize(
     ("text", "message"),
     [
-        ("extends: nowhere\n", r"unknown planner 'nowhere'"),
+        ("extends: nowhere\n", r"unknown planner config 'nowhere'"),
         ("extends: [miqcp]\n", r"extends: a config name or path, found \['miqcp'\]"),
         ("extends: self.yaml\n", r"extends: a cycle through"),
         ("extends: miqcp\ngroups: [dynamics, flight, footholds, swirl]\n",
@@ -63,7 +63,9 @@ def test_bad_config_files_are_named(tmp_path, text, message):
 
 
 def test_unknown_and_non_planner_names_are_refused():
-    with pytest.raises(ConfigError, match=r"unknown planner 'fast'.*\['miqcp', 'paper-only'"):
+    with pytest.raises(
+        ConfigError, match=r"unknown planner config 'fast'.*\['miqcp', 'paper-only'\]"
+    ):
         load_planner_config("fast")
     with pytest.raises(ConfigError, match=r"unknown planner config 'policy'"):
         load_planner_config("policy")

@@ -291,8 +291,11 @@ def planner_configs() -> list[str]:
 
 def _read(config: str | Path, seen: tuple[Path, ...] = ()) -> tuple[dict[str, Any], Path]:
     """A config file's keys, with those of the file it ``extends`` under them."""
-    if str(config) == "policy":
-        raise ConfigError(f"unknown planner config 'policy': one of {planner_configs()} or a path")
+    if not Path(config).is_file() and str(config) not in planner_configs():
+        raise ConfigError(
+            f"unknown planner config {str(config)!r}: not a file, and not one of the bundled "
+            f"{planner_configs()}"
+        )
     path = resolve_config_file(config, "planner").resolve()
     if path in seen:
         raise ConfigError(f"{path}: extends: a cycle through {[str(p) for p in seen]}")
