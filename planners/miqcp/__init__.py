@@ -1,8 +1,13 @@
-"""The paper's MIQCP jump planner (TOWR-like layout: a module per constraint group + builder).
+"""The paper's MIQCP jump planner.
 
-Modules: ``config`` (PlannerConfig), ``workspace`` (cells of Ω), ``torque`` (X_d SDP, cache,
-polygons), ``stance`` (Bézier dynamics), ``flight`` (McCormick, piecewise T²), ``footholds``
-(Ξ, friction), ``builder`` (assembly with Parameters), ``solvers``, ``planner``.
+Where things are: ``planner`` (the facade, ``MiqcpPlanner``), ``config`` (named configs),
+``groups/`` (the constraint groups, one module each), ``builder`` and ``assembly`` (a model from
+the config's groups), ``model`` (a built model), ``theta`` (what changes between solves),
+``session`` (a worker's solver state), ``search`` (which sequence to solve next, the
+incumbent), ``rounds`` (one sequence's rounds), ``parallel`` (where the threads meet),
+``refinement``, ``repair``, ``extract`` (solution → Plan), ``diagnose`` (why no plan); the
+paper's maths in ``workspace``, ``torque``, ``stance``, ``flight``, ``footholds``. The method:
+``docs/planner.md``.
 """
 
 from planners.miqcp.config import PlannerConfig, load_planner_config
