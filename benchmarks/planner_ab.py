@@ -9,9 +9,13 @@ perturbed touchdown (a moving start), and the first ``--per-suite`` terrains of 
 five original suites in fewest-jumps mode (what the planner policy solves first).
 
     python benchmarks/planner_ab.py --against HEAD~1 [--repeats 3] [--per-suite 10]
+    python benchmarks/planner_ab.py --against HEAD~1 --closed-loop
 
 Prints a table, writes ``benchmarks/results/planner_ab.json``, and exits 1 when a plan
-differs. Run it alone: the machine's other load is in the timings.
+differs. Run it alone: the machine's other load is in the timings. ``--closed-loop`` instead
+runs the planner policy (``legjump evaluate --policy planner``) on every episode of the five
+suites with each revision and compares the episodes field by field (success, failure, jumps,
+reward, torque, landing errors; not the times), writing ``planner_ab_closed_loop.json``.
 """
 
 from __future__ import annotations
@@ -28,6 +32,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "benchmarks" / "results" / "planner_ab.json"
+OUT_CLOSED = ROOT / "benchmarks" / "results" / "planner_ab_closed_loop.json"
 SUITES = ("easy", "gaps", "steps", "slopes", "mixed")
 CONFIGS = ("miqcp", "paper-only")
 
@@ -128,12 +133,44 @@ def compare(a: list[list[dict]], b: list[list[dict]], tol: float) -> list[dict]:
     return rows
 
 
+def closed_loop(old: Path, out: Path) -> dict:
+    """Episode-by-episode comparison of the planner policy on the five suites, A vs B."""
+    table = [
+        "| suite | episodes | A success | B success | episodes that differ |",
+        "|---|---|---|---|---|",
+    ]
+    suites, differ = {}, 0
+    for suite in SUITES:
+        runs = {}
+        for side, tree in (("a", old), ("b", ROOT)):
+            print(f"closed loop: {suite} with {side}", file=sys.stderr)
+            env = dict(os.environ, PYTHONPATH=str(tree), LEGJUMP_CONFIGS=str(tree / "configs"))
+            cmd = [sys.executable, "-m", "agents.cli", "evaluate", "--policy", "planner"]
+            cmd += ["--suite", suite, "--jobs", "1", "--out", str(out / f"{side}-{suite}")]
+            done = out / f"{side}-{suite}" / "results.json"
+            if not done.is_file():  # an earlier run's suite is kept: the comparison resumes
+                subprocess.run(cmd, env=env, cwd=tree, check=True, capture_output=True)
+            runs[side] = json.loads(done.read_text())
+        eps = [runs[s]["per_episode"] for s in ("a", "b")]
+        keys = [k for k in eps[0][0] if "time" not in k]
+        bad = [x["index"] for x, y in zip(*eps, strict=True) if any(x[k] != y[k] for k in keys)]
+        differ += len(bad)
+        rates = [runs[s]["success_rate"] for s in ("a", "b")]
+        suites[suite] = {"episodes": len(eps[0]), "success": rates, "differ": bad, "fields": keys}
+        table.append(f"| {suite} | {len(eps[0])} | {rates[0]:.3f} | {rates[1]:.3f} | {len(bad)} |")
+    return {"suites": suites, "episodes_differ": differ, "table": "\n".join(table)}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--against", default="HEAD", help="git revision A (default HEAD)")
     parser.add_argument("--repeats", type=int, default=3, help="runs of each side")
     parser.add_argument("--per-suite", type=int, default=10, help="terrains of each suite")
     parser.add_argument("--tol", type=float, default=1e-6, help="objective tolerance (relative)")
+    parser.add_argument("--closed-loop", action="store_true", help="compare suite episodes")
+    parser.add_argument(
+        "--runs", type=Path, help="--closed-loop: keep the evaluations here (and resume them)"
+    )
     parser.add_argument("--worker", choices=CONFIGS, help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.worker:
@@ -148,6 +185,12 @@ def main() -> None:
             check=True,
         )
         try:
+            if args.closed_loop:
+                runs = args.runs or Path(tmp)
+                result = {"against": args.against, **closed_loop(old, runs)}
+                OUT_CLOSED.write_text(json.dumps(result, indent=1) + "\n")
+                print(result["table"] + f"\n\nwrote {OUT_CLOSED}")
+                sys.exit(1 if result["episodes_differ"] else 0)
             result = {"against": args.against, "repeats": args.repeats, "configs": {}}
             for config in CONFIGS:
                 runs = {"a": [], "b": []}

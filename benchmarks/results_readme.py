@@ -145,6 +145,10 @@ SECTIONS: dict[str, tuple[str, Callable[[dict[str, Any]], str]]] = {
     "ellipsoid_samples": ("Torque ellipses against sample points per cell", _own_table),
     "env_speed": ("Environment speed", _env_speed),
     "planner_ab": ("Planner A/B: the same plans as an earlier revision, and its speed", _own_table),
+    "planner_ab_closed_loop": (
+        "Planner A/B in closed loop: the planner policy's episodes on the five suites",
+        _own_table,
+    ),
     "planner_memory": ("Planner memory", _planner_memory),
     "planner_scaling": ("Planner solve time against cells and jumps", _own_table),
     "planner_speed": ("Planner speed", _own_table),
