@@ -20,6 +20,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from agents.numpy_policy import matches_torch, numpy_actor
 from leg_env.episode import PolicyPredictor
 
 
@@ -58,6 +59,12 @@ class SB3Policy:
         self.model = getattr(sb3, algo.upper()).load(path, device="cpu")
         self.model.policy.set_training_mode(False)
         self.normalizer = normalizer
+        forward = numpy_actor(self.model.policy)
+        ok = forward is not None and matches_torch(
+            self.model.policy, forward, self.model.observation_space
+        )
+        self._numpy = forward if ok else None
+        """The deterministic action as a numpy forward pass (checked against torch), or None."""
         space = env.unwrapped.action_space
         self.low, self.high = space.low, space.high
 
@@ -71,6 +78,9 @@ class SB3Policy:
             )
         if self.normalizer is not None:
             observation = self.normalizer.normalize_obs(observation).astype(np.float32)
+        if deterministic and self._numpy is not None:
+            a = np.clip(self._numpy(observation), -1.0, 1.0)
+            return (self.low + (a + 1.0) * 0.5 * (self.high - self.low)).astype(np.float32), state
         import torch
 
         # the policy's forward pass without SB3 predict's per-call checks and conversions (most

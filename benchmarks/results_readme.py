@@ -144,6 +144,7 @@ SECTIONS: dict[str, tuple[str, Callable[[dict[str, Any]], str]]] = {
     "agents_vs_planner": ("Agents against the planner on the five suites", _success_by_suite),
     "ellipsoid_samples": ("Torque ellipses against sample points per cell", _own_table),
     "env_speed": ("Environment speed", _env_speed),
+    "agent_decision": ("Agent decision time", _own_table),
     "planner_ab": ("Planner A/B: the same plans as an earlier revision, and its speed", _own_table),
     "planner_ab_closed_loop": (
         "Planner A/B in closed loop: the planner policy's episodes on the five suites",
