@@ -11,7 +11,7 @@ import pytest
 import leg_env
 from leg_env.hardware.emulator import RigEmulator
 from leg_env.hardware.log import COLUMNS, load_log, plot_log
-from leg_env.hardware.rig_io import PlaceRequest
+from leg_env.hardware.placing import PlaceRequest
 
 HOP = np.array([4, 4, 4, 4, 20, 20, 20, 20, 0.08, -0.27], np.float32)
 

@@ -76,11 +76,11 @@ def test_sensor_freeze_is_link_lost_within_the_watchdog_with_torque_off(spawned)
             break
     assert terminated and not truncated and info["failure"] == "link_lost"
     assert info["link_rejects"]["stale"] > 0  # the frozen readings were dropped
-    assert io.stop_delay_s <= io.link.watchdog_ms / 1e3 + SLACK_S
+    assert io.stop_delay_s <= io.rig.link.watchdog_ms / 1e3 + SLACK_S
     assert io.torque_off_sent >= 1
     env.close()
     stop_process(proc)
-    assert _off_commands(proc) >= io.link.torque_off_repeats  # the rig got them
+    assert _off_commands(proc) >= io.rig.link.torque_off_repeats  # the rig got them
 
 
 def test_emulator_killed_mid_jump_is_link_lost_with_torque_off(spawned):
@@ -95,8 +95,8 @@ def test_emulator_killed_mid_jump_is_link_lost_with_torque_off(spawned):
     killer.join()
     assert terminated and info["failure"] == "link_lost"
     assert time.monotonic() - t0 < 1.0
-    assert io.stop_delay_s <= io.link.watchdog_ms / 1e3 + SLACK_S
-    assert io.torque_off_sent >= 1 and io.modes_sent["OFF"] >= io.link.torque_off_repeats
+    assert io.stop_delay_s <= io.rig.link.watchdog_ms / 1e3 + SLACK_S
+    assert io.torque_off_sent >= 1 and io.modes_sent["OFF"] >= io.rig.link.torque_off_repeats
     env.close()  # no hang on a dead peer
     assert proc.wait(5) == -signal.SIGKILL
 
@@ -108,7 +108,7 @@ def test_motor_fault_bit_stops_the_robot():
         env.reset(seed=0)
         _, _, terminated, _, info = env.step(HOP)
         assert terminated and info["failure"] == "rig_fault"
-        assert "driver" in env.io._stopped[1]
+        assert "driver" in env.io.supervisor.stopped[1]
         assert emu.mode.name == "OFF"
         env.close()
 

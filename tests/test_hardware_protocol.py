@@ -158,8 +158,8 @@ def test_every_rule_is_counted_at_the_rig_and_not_acted_on(emulator):
         io.reset([0.0, 0.25, -0.9, 1.8])
         sid, addr = io.session, emulator.address
         ticks0, cmds0 = emulator.stats["ticks"], dict(emulator.stats["commands"])
-        seq = io._seq_out + 100
-        answer = io._msg_seq
+        seq = io.link.seq_out + 100
+        answer = io.link.msg_seq
         cmd = p.CommandMsg(int(p.Mode.TORQUE), 5.0, 5.0, answer)
         good = p.encode(p.MsgType.COMMAND, sid, seq, cmd)
         cases = {
@@ -172,21 +172,21 @@ def test_every_rule_is_counted_at_the_rig_and_not_acted_on(emulator):
         rogue = _raw_socket()
         rogue.sendto(good, addr)
         for data in cases.values():
-            io._sock.sendto(data, addr)
+            io.link.sock.sendto(data, addr)
         # sequence rules: an accepted command first (a lockstep tick), then its duplicate,
         # then an older one, then one answering a reading long gone (stale)
-        io._sock.sendto(good, addr)
+        io.link.sock.sendto(good, addr)
         assert _wait(lambda: emulator.stats["ticks"] == ticks0 + 1)
-        io._sock.sendto(good, addr)
-        io._sock.sendto(p.encode(p.MsgType.COMMAND, sid, seq - 1, cmd), addr)
+        io.link.sock.sendto(good, addr)
+        io.link.sock.sendto(p.encode(p.MsgType.COMMAND, sid, seq - 1, cmd), addr)
         stale = p.CommandMsg(int(p.Mode.TORQUE), 5.0, 5.0, max(0, answer - 50))
         for _ in range(60):  # move the rig's readings on with OFF commands (always taken)
             seq += 1
             off = p.CommandMsg(int(p.Mode.OFF), 0.0, 0.0, answer)
-            io._sock.sendto(p.encode(p.MsgType.COMMAND, sid, seq, off), addr)
+            io.link.sock.sendto(p.encode(p.MsgType.COMMAND, sid, seq, off), addr)
         assert _wait(lambda: emulator.stats["ticks"] == ticks0 + 61)
         seq += 1
-        io._sock.sendto(p.encode(p.MsgType.COMMAND, sid, seq, stale), addr)
+        io.link.sock.sendto(p.encode(p.MsgType.COMMAND, sid, seq, stale), addr)
         drops = emulator.stats["drops"]
         assert _wait(lambda: drops[p.Drop.STALE] == 1)
         for rule in (
@@ -208,7 +208,7 @@ def test_every_rule_is_counted_at_the_rig_and_not_acted_on(emulator):
 def test_every_rule_is_counted_at_the_controller_and_not_acted_on(emulator):
     with RigIO(emulator.address) as io:
         s0 = io.reset([0.0, 0.25, -0.9, 1.8])
-        sid, last = io.session, io._seq_in.last
+        sid, last = io.session, io.link.seq_in.last
         fake = p.SensorMsg(9.0, 0, 0, 0, 5.0, 5.0, 0.5, 0.5, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 2, 0)
         here = io.local_address
         # sent from the rig's own socket, so only the rule under test applies
@@ -227,7 +227,7 @@ def test_every_rule_is_counted_at_the_controller_and_not_acted_on(emulator):
         rogue = _raw_socket()
         rogue.sendto(good, here)  # foreign
         time.sleep(0.05)
-        io._drain()
+        io.link.drain()
         assert io.drops.as_dict() | {"unexpected": 0} == {
             "malformed": 1,
             "crc": 1,

@@ -101,7 +101,7 @@ def test_clamp_is_reported_in_info_and_applied(emulator):
     io = env.io
     assert io.actuate(40.0, -40.0) == (10.0, -10.0)
     io.advance()
-    assert io._msg.tau_hip == 10.0 and io._msg.tau_knee == -10.0  # what the rig applied
+    assert io.link.msg.tau_hip == 10.0 and io.link.msg.tau_knee == -10.0  # what the rig applied
     assert io.step_info()["link_clamped_ticks"] == 1
     env.close()
 
@@ -134,7 +134,7 @@ def test_approaching_a_joint_limit_damps_then_turns_off(emulator):
         deadline = time.monotonic() + 2.0  # the emulator thread takes the OFFs in its time
         while emulator.stats["commands"]["OFF"] < off0 + 3 and time.monotonic() < deadline:
             time.sleep(0.005)
-        assert emulator.stats["commands"]["OFF"] >= off0 + io.link.torque_off_repeats
+        assert emulator.stats["commands"]["OFF"] >= off0 + io.rig.link.torque_off_repeats
         assert emulator.mode is Mode.OFF
         assert io.step_info()["link_damping_ticks"] >= 1
         assert np.isfinite(io.sense().q_hip)

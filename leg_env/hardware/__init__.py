@@ -8,7 +8,9 @@ and an emulated boom rig (``legjump rig emulate``). ``docs/hardware.md`` is the 
 """
 
 from leg_env.hardware.config import RigConfig, load_rig_config
-from leg_env.hardware.rig_io import PlaceRequest, RigIO, RigRefused, RigUnreachable
+from leg_env.hardware.link import RigRefused, RigUnreachable
+from leg_env.hardware.placing import PlaceRequest
+from leg_env.hardware.rig_io import RigIO
 
 
 def __getattr__(name: str):

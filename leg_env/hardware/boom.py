@@ -28,6 +28,8 @@ from __future__ import annotations
 
 import math
 
+from leg_env.backend import Sensors
+from leg_env.hardware import protocol as p
 from leg_env.robot import RobotParams, foot_state_scalar
 
 
@@ -102,3 +104,38 @@ def true_base(radius: float, pivot_height: float, yaw: float, pitch: float) -> t
     """The base's terrain coordinates (R·ψ, its height) (m): what the paper's approximation
     estimates by R·[ψ, φ] (+ h0)."""
     return radius * yaw, pivot_height + radius * math.sin(pitch)
+
+
+def reading_to_sensors(
+    m: p.SensorMsg,
+    robot: RobotParams,
+    radius: float,
+    pivot_height: float,
+    flags: p.RigFlag,
+    t0: float,
+) -> Sensors:
+    """The controller's :class:`Sensors` of a reading: the boom angles through
+    :func:`boom_to_planar` (a planar rig sends base x, z in their place), time since ``t0``."""
+    if flags & p.RigFlag.PLANAR:
+        x, z, vx, vz = m.boom_yaw, m.boom_pitch, m.d_boom_yaw, m.d_boom_pitch
+    else:
+        # the roll mount's plane leans by pitch + roll; the rigid mount's by the pitch (None)
+        roll = bool(flags & p.RigFlag.ROLL_MOUNT)
+        x, z, vx, vz = boom_to_planar(
+            robot,
+            radius,
+            pivot_height,
+            m.boom_yaw,
+            m.boom_pitch,
+            m.q_hip,
+            m.q_knee,
+            m.d_boom_yaw,
+            m.d_boom_pitch,
+            m.dq_hip,
+            m.dq_knee,
+            m.boom_pitch + m.boom_roll if roll else None,
+            m.d_boom_pitch + m.d_boom_roll if roll else 0.0,
+        )
+    return Sensors(
+        m.q_hip, m.q_knee, m.dq_hip, m.dq_knee, x, z, vx, vz, bool(m.contact), m.rig_time - t0
+    )

@@ -9,7 +9,8 @@ from typing import Any, ClassVar
 from leg_env.env import LegJumpEnv, TerrainSpec
 from leg_env.env_config import EnvConfig, load_env_config
 from leg_env.hardware.config import RigConfig
-from leg_env.hardware.rig_io import Operator, RigIO
+from leg_env.hardware.placing import Operator
+from leg_env.hardware.rig_io import RigIO
 from leg_env.robot import RobotParams, load_robot
 
 

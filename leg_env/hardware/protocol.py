@@ -27,6 +27,8 @@ import zlib
 from collections import Counter
 from typing import NamedTuple
 
+from leg_env.terrain import Segment, Terrain
+
 MAGIC = b"LJRG"
 VERSION = 1
 HEADER = struct.Struct("<4sBBHII")
@@ -184,6 +186,42 @@ class TerrainMsg(NamedTuple):
     goal_hi: float
     start: float
     segments: tuple[float, ...]  # MAX_SEGMENTS × (x0, z0, x1, z1), unused ones 0
+
+
+def terrain_msg(terrain: Terrain) -> TerrainMsg:
+    """The TERRAIN message of ``terrain``.
+
+    Raises:
+        ValueError: it has more segments than the message holds.
+    """
+    n = len(terrain.segments)
+    if n > MAX_SEGMENTS:
+        raise ValueError(
+            f"terrain {terrain.name!r} has {n} segments; the TERRAIN message holds {MAX_SEGMENTS}"
+        )
+    segs = [v for s in terrain.segments for v in (s.x0, s.z0, s.x1, s.z1)]
+    segs += [0.0] * (4 * MAX_SEGMENTS - len(segs))
+    goal_lo, goal_hi = terrain.goal
+    return TerrainMsg(
+        text(terrain.name, NAME_BYTES), n, goal_lo, goal_hi, terrain.start, tuple(segs)
+    )
+
+
+def msg_terrain(m: TerrainMsg) -> Terrain:
+    """The terrain a TERRAIN message carries.
+
+    Raises:
+        ValueError: a segment count out of range, or segments that make no terrain.
+    """
+    if not 1 <= m.n_segments <= MAX_SEGMENTS:
+        raise ValueError(
+            f"TERRAIN: n_segments must be in [1, {MAX_SEGMENTS}], found {m.n_segments}"
+        )
+    v = m.segments
+    segs = tuple(
+        Segment(v[4 * i], v[4 * i + 1], v[4 * i + 2], v[4 * i + 3]) for i in range(m.n_segments)
+    )
+    return Terrain(untext(m.name), segs, (m.goal_lo, m.goal_hi), m.start)
 
 
 class Place(NamedTuple):
