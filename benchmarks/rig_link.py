@@ -39,7 +39,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import leg_env  # noqa: F401
 from leg_env.env import LegJumpEnv
-from leg_env.hardware.emulator import spawn_emulator, stop_process
+from leg_env.hardware.emulator_cli import spawn_emulator, stop_process
 from leg_env.hardware.log import load_log
 from leg_env.hardware.rig_io import RigIO
 

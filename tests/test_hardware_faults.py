@@ -13,7 +13,9 @@ import pytest
 
 from leg_env.env import LegJumpEnv
 from leg_env.hardware.config import load_rig_config
-from leg_env.hardware.emulator import FaultSpec, RigEmulator, spawn_emulator, stop_process
+from leg_env.hardware.emulator import RigEmulator
+from leg_env.hardware.emulator_cli import spawn_emulator, stop_process
+from leg_env.hardware.faults import FaultSpec
 from leg_env.hardware.rig_io import RigIO
 
 HOP = np.array([4, 4, 4, 4, 20, 20, 20, 20, 0.08, -0.27], np.float32)

@@ -9,20 +9,24 @@ writes every tick to ``--log-dir`` and, with ``--png``, plots the last episode's
 from __future__ import annotations
 
 import argparse
+import atexit
 import json
 import math
+import os
+import sys
 
 import numpy as np
 
-from leg_env.hardware import emulator
+from agents.cli import EXIT_SIGINT, EXIT_SIGTERM, Terminated
+from leg_env.hardware import emulator_cli
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("rig", help="the emulated rig, and policy episodes on a rig")
     rig_sub = p.add_subparsers(dest="rig_command", required=True)
     e = rig_sub.add_parser("emulate", help="serve the rig protocol with a MuJoCo boom rig")
-    emulator.add_arguments(e)
-    e.set_defaults(func=emulator.run)
+    emulator_cli.add_arguments(e)
+    e.set_defaults(func=emulate)
     r = rig_sub.add_parser("run", help="run a policy on a rig through LegJumpHardware-v0")
     r.add_argument("--address", default=None, help="the rig, HOST:PORT (default from rig.yaml)")
     r.add_argument("--terrain", required=True, help="terrain YAML path or bundled name")
@@ -46,6 +50,27 @@ def register(sub: argparse._SubParsersAction) -> None:
     r.add_argument("--png", default=None, help="plot the last episode's log to this PNG")
     r.add_argument("--seed", type=int, default=0)
     r.set_defaults(func=run)
+
+
+def emulate(args: argparse.Namespace) -> int:
+    """Serve until Ctrl-C or SIGTERM. By the time the exception leaves, the emulator has
+    turned its drives off, closed its socket and printed its last line; the process then ends
+    at once (130 or 143, after agents.cli's message) instead of tearing down the modules every
+    command's parser imported, which takes seconds and holds nothing of the rig's."""
+    try:
+        return emulator_cli.run(args)
+    except KeyboardInterrupt:
+        atexit.register(_exit_now, EXIT_SIGINT)
+        raise
+    except Terminated:
+        atexit.register(_exit_now, EXIT_SIGTERM)
+        raise
+
+
+def _exit_now(code: int) -> None:
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
 
 
 def run(args: argparse.Namespace) -> int:

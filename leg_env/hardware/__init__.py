@@ -14,12 +14,15 @@ from leg_env.hardware.rig_io import RigIO
 
 
 def __getattr__(name: str):
-    # the emulator is imported on use, so that ``python -m leg_env.hardware.emulator`` runs it
-    # as __main__ without a second copy in sys.modules
-    if name in ("FaultSpec", "RigEmulator"):
-        from leg_env.hardware import emulator
+    # the emulator is imported on use: it builds MuJoCo models, which a controller never needs
+    if name == "FaultSpec":
+        from leg_env.hardware.faults import FaultSpec
 
-        return getattr(emulator, name)
+        return FaultSpec
+    if name == "RigEmulator":
+        from leg_env.hardware.emulator import RigEmulator
+
+        return RigEmulator
     raise AttributeError(f"module 'leg_env.hardware' has no attribute {name!r}")
 
 

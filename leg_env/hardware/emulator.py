@@ -1,46 +1,36 @@
-"""The emulated rig: the boom model of :mod:`leg_env.hardware.rig_model` behind the wire protocol.
+"""The emulated rig: :class:`leg_env.hardware.emulated_rig.EmulatedRig` behind the protocol.
 
 It serves one controller at a time on 127.0.0.1 (``legjump rig emulate --port P``), like the
-rig's firmware would:
+rig's firmware would: sessions (HELLO → WELCOME, a second controller refused), a reading each
+tick, commands checked by the protocol's rules and the firmware's staleness rule, TERRAIN and
+PLACE (the emulator-only messages: the terrain to lay along the arc, the operator's placing of
+the leg), and the faults of :class:`leg_env.hardware.faults.FaultSpec`. Two modes:
+**lockstep** (one physics tick per valid command, a reading after each: deterministic, for
+tests) or **real time** (1 kHz by the wall clock, each command applied at the next tick).
 
-* quantised encoders, noisy velocity and torque readings, a contact switch with a threshold,
-  drives with a first-order bandwidth and the torque limit (``--ideal``: none of these);
-* modes OFF, DAMPING (τ = -k q̇) and TORQUE; its own command watchdog: no valid command for
-  ``firmware.watchdog_ms`` → DAMPING, ``off_after_ms`` later → OFF (real time only);
-* TERRAIN and PLACE, the emulator-only messages: the terrain to lay along the arc, and the
-  operator's placing of the leg at rest (the leg is then held until the first TORQUE command);
-* **lockstep** (one physics tick per valid command, a reading after each: deterministic, for
-  tests) or **real time** (1 kHz by the wall clock, each command applied at the next tick);
-* faults (:class:`FaultSpec`): loss and corruption of datagrams both ways, a delay of the
-  readings, a sensor freeze (readings repeat, rig time stands), a driver fault bit, and the
-  process dying (``kill_at``).
-
-Run it in a thread (:meth:`RigEmulator.start`, tests) or as a process (the command line,
-:func:`spawn_emulator`).
+Run it in a thread (:meth:`RigEmulator.start`, tests) or as a process
+(:mod:`leg_env.hardware.emulator_cli`). Whichever way it stops, :meth:`RigEmulator.stop` turns
+the drives off, tells a controller in session so with a last reading, and closes the socket.
 """
 
 from __future__ import annotations
 
-import dataclasses
-import heapq
-import math
 import os
 import random
 import select
 import socket
-import subprocess
-import sys
 import threading
 import time
-from dataclasses import dataclass
 from typing import Any
 
 from leg_env.hardware import protocol as p
 from leg_env.hardware.config import RigConfig, load_rig_config
-from leg_env.hardware.rig_model import RigPhysics
+from leg_env.hardware.emulated_rig import EmulatedRig
+from leg_env.hardware.faults import IN, OUT, FaultInjector, FaultSpec
+from leg_env.hardware.link_stats import NO_LATENCY
 from leg_env.robot import RobotParams, load_robot
 from leg_env.sim import standing_qpos
-from leg_env.terrain import Segment, Terrain, load_terrain
+from leg_env.terrain import Terrain, load_terrain
 
 SPIN_S = 0.0003
 """s before a tick the real-time loop stops sleeping and spins (select's wake-up is ~0.1 ms
@@ -50,57 +40,8 @@ LATE_TICKS = 5
 LOCKSTEP_POLL_S = 0.05
 """s a lockstep emulator waits for a packet before looking at its stop flag."""
 LOOPBACK = "127.0.0.1"
-READY = "rig emulator listening on"
-"""First line the process prints (then the address), which :func:`spawn_emulator` waits for."""
-
-
-@dataclass(frozen=True)
-class FaultSpec:
-    """Faults the emulator injects. Times are s of rig time after the last PLACE.
-
-    Attributes:
-        loss: probability that a datagram is lost, each direction.
-        delay_ms: readings leave the rig this late.
-        corrupt: probability that a datagram has one byte changed, each direction.
-        freeze_ms: the sensors freeze this long: readings repeat the last values and rig time.
-        freeze_at: when the freeze begins.
-        motor_fault_at: when the driver fault bit comes on (the drives go off; a PLACE clears it).
-        kill_at: when the emulator dies without a word (the process exits; a thread stops).
-    """
-
-    loss: float = 0.0
-    delay_ms: float = 0.0
-    corrupt: float = 0.0
-    freeze_ms: float = 0.0
-    freeze_at: float = 0.3
-    motor_fault_at: float | None = None
-    kill_at: float | None = None
-
-    def __post_init__(self) -> None:
-        for f in ("loss", "corrupt"):
-            if not 0 <= getattr(self, f) <= 1:
-                raise ValueError(f"faults: {f} must be in [0, 1], found {getattr(self, f)}")
-        for f in ("delay_ms", "freeze_ms", "freeze_at"):
-            if getattr(self, f) < 0:
-                raise ValueError(f"faults: {f} must be >= 0, found {getattr(self, f)}")
-
-    @classmethod
-    def parse(cls, text: str | None) -> FaultSpec:
-        """``"loss=0.05,delay_ms=3,corrupt=0.01,freeze_ms=20,motor_fault_at=0.4"``."""
-        if not text:
-            return cls()
-        names = [f.name for f in dataclasses.fields(cls)]
-        values: dict[str, float] = {}
-        for item in text.split(","):
-            key, sep, value = item.partition("=")
-            key = key.strip()
-            if not sep or key not in names:
-                raise ValueError(f"faults: expected KEY=VALUE with KEY in {names}, found {item!r}")
-            try:
-                values[key] = float(value)
-            except ValueError:
-                raise ValueError(f"faults: {key} needs a number, found {value!r}") from None
-        return cls(**values)
+STAND_HEIGHT = 0.25
+"""m, the base height the leg is placed at when a session opens or the terrain changes."""
 
 
 class _Session:
@@ -152,6 +93,7 @@ class RigEmulator:
         self.exit_on_kill = exit_on_kill
         self.dt = self.rig.dt
         self._rng = random.Random(seed)
+        self.injector = FaultInjector(self.faults, self._rng)
         self._sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self._sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 20)
         self._sock.bind((LOOPBACK, port))
@@ -159,10 +101,11 @@ class RigEmulator:
         self.address: tuple[str, int] = self._sock.getsockname()
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
+        self._closed = False
         self.session: _Session | None = None
         self._seq_out = 0
         self._readings_sent = 0
-        self._delayed: list[tuple[float, int, bytes, tuple]] = []
+        self._sent_at: dict[int, tuple[float, int]] = {}
         self.stats: dict[str, Any] = {
             "received": {t.name: 0 for t in p.MsgType},
             "drops": p.DropCounter(),
@@ -175,7 +118,19 @@ class RigEmulator:
         }
         self.mode_log: list[tuple[float, int]] = []
         """(wall time, mode) of every command acted on, for tests (bounded)."""
-        self._set_terrain(load_terrain(terrain) if isinstance(terrain, str) else terrain)
+        t = load_terrain(terrain) if isinstance(terrain, str) else terrain
+        self.model = EmulatedRig(self.robot, self.rig, t, boom, ideal, self._rng)
+        self._place(standing_qpos(self.robot, t, STAND_HEIGHT))
+
+    @property
+    def terrain(self) -> Terrain:
+        """The terrain laid along the arc (the latest TERRAIN's)."""
+        return self.model.terrain
+
+    @property
+    def mode(self) -> p.Mode:
+        """The drives' mode now."""
+        return self.model.mode
 
     # -- life cycle ---------------------------------------------------------------------------
 
@@ -186,10 +141,20 @@ class RigEmulator:
         return self
 
     def stop(self, timeout: float = 2.0) -> None:
+        """Stop serving, turn the drives off (a controller in session gets a last reading that
+        says so), close the socket. Idempotent."""
         self._stop.set()
-        if self._thread is not None:
+        if self._thread is not None and self._thread is not threading.current_thread():
             self._thread.join(timeout)
             self._thread = None
+        if self._closed:
+            return
+        self.model.off()
+        self.injector.clear()  # what is held would arrive after the drives are off
+        if self.session is not None:
+            self.model.tick(None, False)
+            self._send_reading(time.perf_counter(), faults=False)
+        self._closed = True
         self._sock.close()
 
     def __enter__(self) -> RigEmulator:
@@ -203,8 +168,9 @@ class RigEmulator:
         try:
             if self.lockstep:
                 while not self._stop.is_set():
-                    due = self._delayed[0][0] - time.perf_counter() if self._delayed else 1.0
-                    self._poll(max(0.0, min(LOCKSTEP_POLL_S, due)))
+                    due = self.injector.next_due()
+                    wait = LOCKSTEP_POLL_S if due is None else due - time.perf_counter()
+                    self._poll(max(0.0, min(LOCKSTEP_POLL_S, wait)))
                     self._housekeeping(time.perf_counter())
             else:
                 self._serve_real_time()
@@ -218,12 +184,12 @@ class RigEmulator:
             now = time.perf_counter()
             if now < next_tick:
                 wait = next_tick - now - SPIN_S
-                due = self._delayed[0][0] - now if self._delayed else wait
-                self._poll(max(0.0, min(wait, due)))
-                self._flush_delayed(time.perf_counter())
+                due = self.injector.next_due()
+                self._poll(max(0.0, wait if due is None else min(wait, due - now)))
+                self._release_held(time.perf_counter())
                 continue
             self._tick(now)
-            self._flush_delayed(time.perf_counter())
+            self._release_held(time.perf_counter())
             next_tick += self.dt
             if now - next_tick > LATE_TICKS * self.dt:
                 # fell behind (a model rebuild, a busy machine): go on from now, as firmware
@@ -234,118 +200,27 @@ class RigEmulator:
 
     # -- per tick -----------------------------------------------------------------------------
 
-    def _set_terrain(self, terrain: Terrain) -> None:
-        self.physics = RigPhysics(self.robot, self.rig, terrain, self.dt, self.boom)
-        self.terrain = terrain
-        self._place(standing_qpos(self.robot, terrain, 0.25))
-
     def _place(self, qpos) -> None:
-        self.physics.place(*(float(v) for v in qpos))
-        self.rig_time = 0.0
-        self.held = True
-        self.faults_on = p.Fault.NONE
-        self.mode = p.Mode.OFF
-        self._command: p.CommandMsg | None = None
-        self._command_seq = 0
-        self._command_latency = 0xFFFFFFFF
-        self._tau = [0.0, 0.0]
-        self._frozen: tuple | None = None
-        self._sent_at: dict[int, float] = {}
+        self.model.place(qpos)
+        self._sent_at = {}
 
     def _tick(self, now: float) -> None:
         """One physics period with the current command, then a reading."""
-        f, t = self.faults, self.rig_time
+        f, t = self.faults, self.model.rig_time
         if f.kill_at is not None and t >= f.kill_at:
             self._die()
             return
-        if f.motor_fault_at is not None and t >= f.motor_fault_at:
-            self.faults_on |= p.Fault.DRIVER
+        silent = None
         if not self.lockstep and self.session is not None:
             silent = (now - self.session.last_command) * 1e3
-            fw = self.rig.firmware
-            if silent > fw.watchdog_ms + fw.off_after_ms:
-                self.mode = p.Mode.OFF
-                self.faults_on |= p.Fault.WATCHDOG
-            elif silent > fw.watchdog_ms:
-                self.mode = min(self.mode, p.Mode.DAMPING)
-                self.faults_on |= p.Fault.WATCHDOG
-        if self.faults_on & p.STOP_FAULTS:
-            self.mode = p.Mode.OFF
-        tau = self._drive_torques()
-        if not self.held:
-            self.physics.step(*tau)
-        self.rig_time += self.dt
+        self.model.tick(silent, f.motor_fault_at is not None and t >= f.motor_fault_at)
         self.stats["ticks"] += 1
         self._send_reading(now)
 
-    def _drive_torques(self) -> tuple[float, float]:
-        _, v, _, _ = self.physics.state()
-        lim = (self.robot.torque_limit.hip, self.robot.torque_limit.knee)
-        if self.mode is p.Mode.TORQUE and self._command is not None:
-            want = [self._command.tau_hip, self._command.tau_knee]
-        elif self.mode is p.Mode.DAMPING:
-            k = self.rig.motor.damping_gain
-            want = [-k * v[2], -k * v[3]]
-        else:
-            want = [0.0, 0.0]
-        want = [max(-lim[i], min(lim[i], want[i])) for i in range(2)]
-        bw = self.rig.motor.bandwidth_hz
-        if self.ideal or bw <= 0:
-            self._tau = want
-        else:
-            a = 1.0 - math.exp(-2 * math.pi * bw * self.dt)
-            self._tau = [self._tau[i] + a * (want[i] - self._tau[i]) for i in range(2)]
-        return self._tau[0], self._tau[1]
-
-    def _reading(self) -> p.SensorMsg:
-        q, v, tau, touch = self.physics.state()
-        s = self.rig.sensors
-        if not self.ideal:
-            rng = self._rng
-            jq = 2 * math.pi / (1 << s.joint_encoder_bits)
-            bq = 2 * math.pi / (1 << s.boom_encoder_bits)
-            if self.boom:
-                q[0], q[1], q[4] = (round(q[i] / bq) * bq for i in (0, 1, 4))
-            q[2], q[3] = round(q[2] / jq) * jq, round(q[3] / jq) * jq
-            bn = s.boom_velocity_noise * (1.0 if self.boom else self.rig.boom.radius)
-            v = [
-                v[0] + rng.gauss(0, bn),
-                v[1] + rng.gauss(0, bn),
-                v[2] + rng.gauss(0, s.velocity_noise),
-                v[3] + rng.gauss(0, s.velocity_noise),
-                v[4] + (rng.gauss(0, bn) if q[4] or v[4] else 0.0),
-            ]
-            tau = (tau[0] + rng.gauss(0, s.torque_noise), tau[1] + rng.gauss(0, s.torque_noise))
-            contact = touch > s.contact_threshold
-        else:
-            contact = touch > 0.0
-        return p.SensorMsg(
-            self.rig_time,
-            self._command_seq,
-            self._command.answer if self._command is not None else 0,
-            self._command_latency,
-            *q[:4],
-            *v[:4],
-            *tau,
-            q[4],
-            v[4],
-            int(contact),
-            int(self.faults_on),
-            int(self.mode),
-            0,
-        )
-
-    def _send_reading(self, now: float) -> None:
+    def _send_reading(self, now: float, faults: bool = True) -> None:
         if self.session is None:
             return
-        f = self.faults
-        t_freeze = self.rig_time - f.freeze_at
-        if f.freeze_ms > 0 and 0 <= t_freeze < f.freeze_ms / 1e3:
-            if self._frozen is None:
-                self._frozen = self._reading()
-            msg = self._frozen
-        else:
-            msg = self._reading()
+        msg = self.model.reading(faults and self.faults.frozen(self.model.rig_time))
         seq = self._next_seq()
         self._readings_sent += 1
         self._sent_at[seq] = (now, self._readings_sent)
@@ -353,7 +228,10 @@ class RigEmulator:
             for k in sorted(self._sent_at)[:256]:
                 del self._sent_at[k]
         data = p.encode(p.MsgType.SENSOR, self.session.id, seq, msg)
-        self._send(data, self.session.addr, f.delay_ms / 1e3, now)
+        if faults:
+            self._send(data, self.session.addr, now)
+        else:
+            self._sendto(data, self.session.addr)
 
     # -- sending and receiving ----------------------------------------------------------------
 
@@ -361,16 +239,11 @@ class RigEmulator:
         self._seq_out += 1
         return self._seq_out
 
-    def _send(self, data: bytes, addr: tuple, delay: float = 0.0, now: float = 0.0) -> None:
-        f = self.faults
-        if f.loss and self._rng.random() < f.loss:
-            return
-        if f.corrupt and self._rng.random() < f.corrupt:
-            data = self._corrupted(data)
-        if delay > 0:
-            heapq.heappush(self._delayed, (now + delay, self._seq_out, data, addr))
-            return
-        self._sendto(data, addr)
+    def _send(self, data: bytes, addr: tuple, now: float | None = None) -> None:
+        now = time.perf_counter() if now is None else now
+        data = self.injector.through(data, addr, OUT, now)
+        if data is not None:
+            self._sendto(data, addr)
 
     def _sendto(self, data: bytes, addr: tuple) -> None:
         try:
@@ -379,19 +252,16 @@ class RigEmulator:
         except OSError:  # the peer's port is gone (ICMP): UDP goes on
             pass
 
-    def _flush_delayed(self, now: float) -> None:
-        while self._delayed and self._delayed[0][0] <= now:
-            _, _, data, addr = heapq.heappop(self._delayed)
-            self._sendto(data, addr)
-
-    def _corrupted(self, data: bytes) -> bytes:
-        b = bytearray(data)
-        i = self._rng.randrange(len(b))
-        b[i] ^= 1 << self._rng.randrange(8)
-        return bytes(b)
+    def _release_held(self, now: float) -> None:
+        """Send or act on the delayed datagrams that are due."""
+        for direction, data, addr in self.injector.due(now):
+            if direction == OUT:
+                self._sendto(data, addr)
+            else:
+                self._handle(data, addr, now)
 
     def _poll(self, timeout: float) -> None:
-        """Handle every datagram that arrives within ``timeout`` s (at least those queued)."""
+        """Take every datagram that arrives within ``timeout`` s (at least those queued)."""
         try:
             ready, _, _ = select.select([self._sock], [], [], timeout)
         except (OSError, ValueError):
@@ -403,14 +273,12 @@ class RigEmulator:
                 return
             except OSError:  # e.g. ICMP port unreachable from a gone controller
                 continue
-            self._handle(data, addr, time.perf_counter())
+            now = time.perf_counter()
+            data = self.injector.through(data, addr, IN, now)
+            if data is not None:
+                self._handle(data, addr, now)
 
     def _handle(self, data: bytes, addr: tuple, now: float) -> None:
-        f = self.faults
-        if f.loss and self._rng.random() < f.loss:
-            return
-        if f.corrupt and self._rng.random() < f.corrupt:
-            data = self._corrupted(data)
         pkt = p.decode(data)
         drops = self.stats["drops"]
         if isinstance(pkt, p.Drop):
@@ -455,6 +323,8 @@ class RigEmulator:
         msg = p.Refuse(nonce, int(reason), p.text(text))
         self._send(p.encode(p.MsgType.REFUSE, 0, 0, msg), addr)
 
+    # -- messages -----------------------------------------------------------------------------
+
     def _on_hello(self, pkt: p.Packet, addr: tuple, now: float) -> None:
         hello: p.Hello = pkt.msg
         s = self.session
@@ -471,7 +341,7 @@ class RigEmulator:
             s = self.session = _Session(self._rng.getrandbits(32) | 1, addr, hello.nonce, now)
             self.stats["sessions"] += 1
             self._seq_out = 0
-            self._place(standing_qpos(self.robot, self.terrain, 0.25))
+            self._place(standing_qpos(self.robot, self.model.terrain, STAND_HEIGHT))
         flags = p.RigFlag.EMULATED
         if self.lockstep:
             flags |= p.RigFlag.LOCKSTEP
@@ -489,8 +359,7 @@ class RigEmulator:
 
     def _end_session(self) -> None:
         self.session = None
-        self.mode = p.Mode.OFF
-        self._command = None
+        self.model.off()
 
     def _on_bye(self, pkt: p.Packet, now: float) -> None:
         self._end_session()
@@ -517,28 +386,16 @@ class RigEmulator:
         self.stats["commands"][mode.name] += 1
         if len(self.mode_log) < 100_000:
             self.mode_log.append((now, int(mode)))
-        self._command_latency = 0xFFFFFFFF if sent is None else int((now - sent[0]) * 1e6)
-        self._command, self._command_seq = cmd, pkt.seq
-        if not self.faults_on & p.STOP_FAULTS:
-            self.mode = mode
-        self.faults_on &= ~p.Fault.WATCHDOG
-        if mode is p.Mode.TORQUE:
-            self.held = False
+        latency = NO_LATENCY if sent is None else int((now - sent[0]) * 1e6)
+        self.model.command_in(cmd, mode, pkt.seq, latency)
         if self.lockstep:
             self._tick(now)
 
     def _on_terrain(self, pkt: p.Packet, now: float) -> None:
-        m: p.TerrainMsg = pkt.msg
         try:
-            if not 1 <= m.n_segments <= p.MAX_SEGMENTS:
-                raise ValueError(f"n_segments {m.n_segments}")
-            v = m.segments
-            segs = tuple(
-                Segment(v[4 * i], v[4 * i + 1], v[4 * i + 2], v[4 * i + 3])
-                for i in range(m.n_segments)
-            )
-            terrain = Terrain(p.untext(m.name), segs, (m.goal_lo, m.goal_hi), m.start)
-            self._set_terrain(terrain)
+            terrain = p.msg_terrain(pkt.msg)
+            self.model.set_terrain(terrain)
+            self._place(standing_qpos(self.robot, terrain, STAND_HEIGHT))
             status = 0
         except (ValueError, TypeError):
             status = int(p.RefuseReason.INVALID)
@@ -556,136 +413,11 @@ class RigEmulator:
         if s is not None and (now - s.last_packet) * 1e3 > self.rig.firmware.session_timeout_ms:
             self._end_session()
         if self.lockstep:
-            self._flush_delayed(now)
+            self._release_held(now)
 
     def _die(self) -> None:
         if self.exit_on_kill:
             os._exit(137)
         self._stop.set()
+        self._closed = True
         self._sock.close()
-
-
-def spawn_emulator(*args: str, timeout: float = 30.0) -> tuple[subprocess.Popen, tuple[str, int]]:
-    """Start ``legjump rig emulate --port 0 ARGS`` as a process; returns it and its address.
-
-    The caller stops it (``terminate()`` then ``wait()``); :func:`stop_process` does both.
-    """
-    cmd = [sys.executable, "-m", "leg_env.hardware.emulator", "--port", "0", *args]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        ready, _, _ = select.select([proc.stdout], [], [], max(0.0, deadline - time.monotonic()))
-        if not ready:
-            break
-        line = proc.stdout.readline()
-        if not line:
-            break
-        if line.startswith(READY):
-            host, port = line.split()[len(READY.split())].rsplit(":", 1)
-            return proc, (host, int(port))
-    stop_process(proc)
-    raise RuntimeError(f"the emulator did not start: {proc.stderr.read()[-2000:]}")
-
-
-def stop_process(proc: subprocess.Popen, timeout: float = 5.0) -> int:
-    """Terminate ``proc`` (SIGKILL after ``timeout`` s), reap it, and keep what it printed in
-    ``proc.output`` (stdout) and ``proc.errors`` (stderr). Idempotent."""
-    if getattr(proc, "output", None) is not None:
-        return proc.returncode
-    if proc.poll() is None:
-        proc.terminate()
-    try:
-        out, err = proc.communicate(timeout=timeout)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        out, err = proc.communicate(timeout=timeout)
-    proc.output, proc.errors = out or "", err or ""
-    return proc.returncode
-
-
-def main(argv: list[str] | None = None) -> int:
-    """``python -m leg_env.hardware.emulator`` = ``legjump rig emulate`` (without the CLI)."""
-    import argparse
-
-    parser = argparse.ArgumentParser(prog="legjump rig emulate")
-    add_arguments(parser)
-    return run(parser.parse_args(argv))
-
-
-def add_arguments(parser) -> None:
-    rig = load_rig_config()
-    parser.add_argument(
-        "--port",
-        type=int,
-        default=rig.link.port,
-        help=f"UDP port on 127.0.0.1 (default {rig.link.port}; 0: a free one)",
-    )
-    parser.add_argument(
-        "--lockstep",
-        action="store_true",
-        help="one physics tick per command (deterministic; for tests)",
-    )
-    parser.add_argument(
-        "--no-boom", action="store_true", help="the planar model of MujocoIO instead of the boom"
-    )
-    parser.add_argument(
-        "--ideal",
-        action="store_true",
-        help="noise off: no quantisation, sensor noise, contact threshold, drive lag",
-    )
-    parser.add_argument(
-        "--faults",
-        default=None,
-        help="e.g. loss=0.05,delay_ms=3,corrupt=0.01,freeze_ms=20,freeze_at=0.3,"
-        "motor_fault_at=0.5,kill_at=0.4 (times: s after a PLACE)",
-    )
-    parser.add_argument("--seed", type=int, default=0, help="noise and fault draws")
-    parser.add_argument("--rig", default=None, help="rig YAML (default configs/robot/rig.yaml)")
-    parser.add_argument(
-        "--mount",
-        choices=["rigid", "roll"],
-        default=None,
-        help="the leg's mount on the boom (default: the rig YAML's)",
-    )
-
-
-def run(args) -> int:
-    rig = load_rig_config(args.rig)
-    if args.mount is not None:
-        rig = load_rig_config(rig, boom={"mount": args.mount})
-    emulator = RigEmulator(
-        rig=rig,
-        port=args.port,
-        lockstep=args.lockstep,
-        boom=not args.no_boom,
-        ideal=args.ideal,
-        faults=FaultSpec.parse(args.faults),
-        seed=args.seed,
-        exit_on_kill=True,
-    )
-    host, port = emulator.address
-    mode = "lockstep" if args.lockstep else "real time"
-    model = "planar, no boom" if args.no_boom else f"boom, {rig.boom.mount} mount"
-    print(f"{READY} {host}:{port} ({mode}, {model}{', ideal' if args.ideal else ''})", flush=True)
-    try:
-        emulator.serve()
-    finally:
-        s = emulator.stats
-        print(
-            f"rig emulator: {s['sessions']} session(s), {s['refused']} refused, {s['ticks']} "
-            f"ticks, commands {s['commands']}, drops "
-            f"{ {k.value: v for k, v in s['drops'].items()} }",
-            flush=True,
-        )
-        emulator.stop()
-    return 0
-
-
-if __name__ == "__main__":
-    import signal
-
-    signal.signal(signal.SIGTERM, lambda *a: sys.exit(0))
-    try:
-        sys.exit(main())
-    except KeyboardInterrupt:
-        sys.exit(130)

@@ -1,0 +1,157 @@
+"""The emulator's command line (``legjump rig emulate``, or ``python -m`` this module), and
+:func:`spawn_emulator` / :func:`stop_process` for tests and benchmarks that run it as a process.
+
+Ctrl-C and SIGTERM stop it: the drives go off, a controller in session gets a last reading
+that says so, the socket is closed, the end-of-run line is printed, and the process exits 130
+or 143. ``legjump`` turns SIGTERM into :class:`agents.cli.Terminated`; run as a module, the
+handler here raises :class:`SystemExit` with 143.
+"""
+
+from __future__ import annotations
+
+import select
+import signal
+import subprocess
+import sys
+import time
+
+from leg_env.hardware.config import load_rig_config
+from leg_env.hardware.emulator import RigEmulator
+from leg_env.hardware.faults import FaultSpec
+
+READY = "rig emulator listening on"
+"""First line the process prints (then the address), which :func:`spawn_emulator` waits for."""
+EXIT_SIGINT = 128 + signal.SIGINT
+EXIT_SIGTERM = 128 + signal.SIGTERM
+
+
+def spawn_emulator(*args: str, timeout: float = 30.0) -> tuple[subprocess.Popen, tuple[str, int]]:
+    """Start ``legjump rig emulate --port 0 ARGS`` as a process; returns it and its address.
+
+    The caller stops it (``terminate()`` then ``wait()``); :func:`stop_process` does both.
+    """
+    cmd = [sys.executable, "-m", "leg_env.hardware.emulator_cli", "--port", "0", *args]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        ready, _, _ = select.select([proc.stdout], [], [], max(0.0, deadline - time.monotonic()))
+        if not ready:
+            break
+        line = proc.stdout.readline()
+        if not line:
+            break
+        if line.startswith(READY):
+            host, port = line.split()[len(READY.split())].rsplit(":", 1)
+            return proc, (host, int(port))
+    stop_process(proc)
+    raise RuntimeError(f"the emulator did not start: {proc.stderr.read()[-2000:]}")
+
+
+def stop_process(proc: subprocess.Popen, timeout: float = 5.0) -> int:
+    """Terminate ``proc`` (SIGKILL after ``timeout`` s), reap it, and keep what it printed in
+    ``proc.output`` (stdout) and ``proc.errors`` (stderr). Idempotent."""
+    if getattr(proc, "output", None) is not None:
+        return proc.returncode
+    if proc.poll() is None:
+        proc.terminate()
+    try:
+        out, err = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        out, err = proc.communicate(timeout=timeout)
+    proc.output, proc.errors = out or "", err or ""
+    return proc.returncode
+
+
+def add_arguments(parser) -> None:
+    rig = load_rig_config()
+    parser.add_argument(
+        "--port",
+        type=int,
+        default=rig.link.port,
+        help=f"UDP port on 127.0.0.1 (default {rig.link.port}; 0: a free one)",
+    )
+    parser.add_argument(
+        "--lockstep",
+        action="store_true",
+        help="one physics tick per command (deterministic; for tests)",
+    )
+    parser.add_argument(
+        "--no-boom", action="store_true", help="the planar model of MujocoIO instead of the boom"
+    )
+    parser.add_argument(
+        "--ideal",
+        action="store_true",
+        help="noise off: no quantisation, sensor noise, contact threshold, drive lag",
+    )
+    parser.add_argument(
+        "--faults",
+        default=None,
+        help="e.g. loss=0.05,delay_ms=3,corrupt=0.01,freeze_ms=20,freeze_at=0.3,"
+        "motor_fault_at=0.5,kill_at=0.4 (times: s after a PLACE; delay_ms: added round trip)",
+    )
+    parser.add_argument("--seed", type=int, default=0, help="noise and fault draws")
+    parser.add_argument("--rig", default=None, help="rig YAML (default configs/robot/rig.yaml)")
+    parser.add_argument(
+        "--mount",
+        choices=["rigid", "roll"],
+        default=None,
+        help="the leg's mount on the boom (default: the rig YAML's)",
+    )
+
+
+def run(args) -> int:
+    """Serve until Ctrl-C or SIGTERM (raised here as exceptions); stop the emulator whatever
+    ends it, and print the end-of-run line."""
+    rig = load_rig_config(args.rig)
+    if args.mount is not None:
+        rig = load_rig_config(rig, boom={"mount": args.mount})
+    emulator = RigEmulator(
+        rig=rig,
+        port=args.port,
+        lockstep=args.lockstep,
+        boom=not args.no_boom,
+        ideal=args.ideal,
+        faults=FaultSpec.parse(args.faults),
+        seed=args.seed,
+        exit_on_kill=True,
+    )
+    host, port = emulator.address
+    mode = "lockstep" if args.lockstep else "real time"
+    model = "planar, no boom" if args.no_boom else f"boom, {rig.boom.mount} mount"
+    print(f"{READY} {host}:{port} ({mode}, {model}{', ideal' if args.ideal else ''})", flush=True)
+    try:
+        emulator.serve()
+    finally:
+        emulator.stop()
+        s = emulator.stats
+        print(
+            f"rig emulator: {s['sessions']} session(s), {s['refused']} refused, {s['ticks']} "
+            f"ticks, commands {s['commands']}, drops "
+            f"{ {k.value: v for k, v in s['drops'].items()} }",
+            flush=True,
+        )
+    return 0
+
+
+def _terminated(signum, frame) -> None:
+    raise SystemExit(EXIT_SIGTERM)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m leg_env.hardware.emulator_cli`` = ``legjump rig emulate`` (without the CLI's
+    imports: it starts in about a second)."""
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="legjump rig emulate")
+    add_arguments(parser)
+    args = parser.parse_args(argv)
+    signal.signal(signal.SIGTERM, _terminated)
+    try:
+        return run(args)
+    except KeyboardInterrupt:
+        return EXIT_SIGINT
+
+
+if __name__ == "__main__":
+    sys.exit(main())
