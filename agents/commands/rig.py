@@ -13,11 +13,13 @@ import atexit
 import json
 import math
 import os
+import signal
 import sys
+import threading
 
 import numpy as np
 
-from agents.cli import EXIT_SIGINT, EXIT_SIGTERM, Terminated
+from agents.cli import EXIT_SIGINT, EXIT_SIGTERM
 from leg_env.hardware import emulator_cli
 
 
@@ -57,14 +59,23 @@ def emulate(args: argparse.Namespace) -> int:
     turned its drives off, closed its socket and printed its last line; the process then ends
     at once (130 or 143, after agents.cli's message) instead of tearing down the modules every
     command's parser imported, which takes seconds and holds nothing of the rig's."""
+    term = signal.getsignal(signal.SIGTERM)
+    chain = callable(term) and threading.current_thread() is threading.main_thread()
+
+    def on_term(signum, frame) -> None:
+        atexit.register(_exit_now, EXIT_SIGTERM)
+        term(signum, frame)  # agents.cli's: raises Terminated
+
+    if chain:
+        signal.signal(signal.SIGTERM, on_term)
     try:
         return emulator_cli.run(args)
     except KeyboardInterrupt:
         atexit.register(_exit_now, EXIT_SIGINT)
         raise
-    except Terminated:
-        atexit.register(_exit_now, EXIT_SIGTERM)
-        raise
+    finally:
+        if chain:
+            signal.signal(signal.SIGTERM, term)
 
 
 def _exit_now(code: int) -> None:

@@ -25,12 +25,17 @@ EXIT_SIGINT = 128 + signal.SIGINT
 EXIT_SIGTERM = 128 + signal.SIGTERM
 
 
-def spawn_emulator(*args: str, timeout: float = 30.0) -> tuple[subprocess.Popen, tuple[str, int]]:
+def spawn_emulator(
+    *args: str, timeout: float = 30.0, command: list[str] | None = None
+) -> tuple[subprocess.Popen, tuple[str, int]]:
     """Start ``legjump rig emulate --port 0 ARGS`` as a process; returns it and its address.
 
-    The caller stops it (``terminate()`` then ``wait()``); :func:`stop_process` does both.
+    ``command`` runs it another way (default: ``python -m`` this module, which imports less
+    than ``legjump``). The caller stops it (``terminate()`` then ``wait()``);
+    :func:`stop_process` does both.
     """
-    cmd = [sys.executable, "-m", "leg_env.hardware.emulator_cli", "--port", "0", *args]
+    cmd = command or [sys.executable, "-m", "leg_env.hardware.emulator_cli"]
+    cmd = [*cmd, "--port", "0", *args]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
@@ -119,8 +124,9 @@ def run(args) -> int:
     host, port = emulator.address
     mode = "lockstep" if args.lockstep else "real time"
     model = "planar, no boom" if args.no_boom else f"boom, {rig.boom.mount} mount"
-    print(f"{READY} {host}:{port} ({mode}, {model}{', ideal' if args.ideal else ''})", flush=True)
-    try:
+    try:  # (a signal right after the first line still stops the emulator)
+        ideal = ", ideal" if args.ideal else ""
+        print(f"{READY} {host}:{port} ({mode}, {model}{ideal})", flush=True)
         emulator.serve()
     finally:
         emulator.stop()
