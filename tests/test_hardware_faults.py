@@ -1,5 +1,6 @@
 """Faults, each with its documented outcome, nothing hanging, no process left behind."""
 
+import ast
 import os
 import re
 import signal
@@ -65,6 +66,56 @@ def test_loss_and_delay_the_episode_goes_on_with_statistics(spawned):
     assert info["link_lost"] > 0  # 5 % of the readings never came
     assert info["link_readings"] > 200
     assert info["link_latency_median_ms"] >= 3.0  # the readings leave 3 ms late
+
+
+def _end_line(proc: subprocess.Popen, name: str) -> dict:
+    """A dict of the emulator process's end-of-run line (``drops``, ``faults``)."""
+    stop_process(proc)
+    m = re.search(name + r" (\{[^}]*\})", proc.output)
+    assert m, proc.output + proc.errors
+    return ast.literal_eval(m.group(1))
+
+
+def test_corrupted_datagrams_are_dropped_and_counted_both_ways_and_the_episode_goes_on(spawned):
+    proc, addr = spawned("--faults", "corrupt=0.02", "--seed", "5")
+    env = LegJumpEnv(terrain="flat", io=RigIO(addr, rig=BUSY_RIG))
+    env.reset(seed=0)
+    infos = []
+    for _ in range(2):
+        _, _, terminated, truncated, info = env.step(HOP)
+        infos.append(info)
+        if terminated or truncated:
+            break
+    env.close()
+    assert all(i["failure"] != "link_lost" for i in infos)
+    info = infos[-1]
+    assert info["link_readings"] > 200
+    rejects = info["link_rejects"]
+    bad = rejects["crc"] + rejects["malformed"]  # a flipped bit fails the CRC (or the magic)
+    # a dropped reading is a gap in the sequence (seen once the next one comes)
+    assert bad > 0 and info["link_lost"] >= bad - 1
+    faults = _end_line(proc, "faults")
+    drops = _end_line(proc, "drops")
+    assert 0 < bad <= faults["corrupted_out"]  # (the last may have come after the close)
+    # every corrupted command was dropped by the rig's framing check, none acted on
+    assert faults["corrupted_in"] > 0
+    assert drops.get("crc", 0) + drops.get("malformed", 0) == faults["corrupted_in"]
+
+
+def test_delay_holds_datagrams_both_ways():
+    """delay_ms is added to the round trip: half on the way out, half on the way in."""
+    with RigEmulator(lockstep=True, boom=False, ideal=True, faults=FaultSpec(delay_ms=4)) as emu:
+        with RigIO(emu.address) as io:
+            rtts = [io.ping(i) for i in range(5)]  # PING in, PONG out
+            io.reset([0.0, 0.25, -0.9, 1.8])
+            for _ in range(20):
+                io.actuate(0.0, 0.0)
+                io.advance()
+            info = io.step_info()
+    assert min(rtts) >= 4e-3
+    # the rig's clock, a reading sent → the command answering it taken: both held 2 ms
+    assert info["link_latency_median_ms"] >= 4.0
+    assert info["link_readings"] == 20 and info["link_lost"] == 0
 
 
 def test_sensor_freeze_is_link_lost_within_the_watchdog_with_torque_off(spawned):

@@ -229,7 +229,7 @@ class RigEmulator:
                 del self._sent_at[k]
         data = p.encode(p.MsgType.SENSOR, self.session.id, seq, msg)
         if faults:
-            self._send(data, self.session.addr, now)
+            self._send(data, self.session.addr)
         else:
             self._sendto(data, self.session.addr)
 
@@ -239,9 +239,9 @@ class RigEmulator:
         self._seq_out += 1
         return self._seq_out
 
-    def _send(self, data: bytes, addr: tuple, now: float | None = None) -> None:
-        now = time.perf_counter() if now is None else now
-        data = self.injector.through(data, addr, OUT, now)
+    def _send(self, data: bytes, addr: tuple) -> None:
+        # held from now, not from the tick's time: what is sent later must not leave earlier
+        data = self.injector.through(data, addr, OUT, time.perf_counter())
         if data is not None:
             self._sendto(data, addr)
 

@@ -134,7 +134,7 @@ def run(args) -> int:
         print(
             f"rig emulator: {s['sessions']} session(s), {s['refused']} refused, {s['ticks']} "
             f"ticks, commands {s['commands']}, drops "
-            f"{ {k.value: v for k, v in s['drops'].items()} }",
+            f"{ {k.value: v for k, v in s['drops'].items()} }, faults {emulator.injector.counts}",
             flush=True,
         )
     return 0
