@@ -49,9 +49,9 @@ def spawned():
         assert proc.poll() is not None  # reaped: no orphan
 
 
-@pytest.mark.slow
-def test_loss_and_delay_the_episode_goes_on_with_statistics(spawned):
-    _, addr = spawned("--faults", "loss=0.05,delay_ms=3", "--seed", "3")
+def _two_hops_without_link_loss(addr) -> dict:
+    """Two hops on flat through the real-time emulator at ``addr``; none loses the link.
+    Returns the last step's ``info``."""
     env = LegJumpEnv(terrain="flat", io=RigIO(addr, rig=BUSY_RIG))
     env.reset(seed=0)
     infos = []
@@ -62,10 +62,16 @@ def test_loss_and_delay_the_episode_goes_on_with_statistics(spawned):
             break
     env.close()
     assert all(i["failure"] != "link_lost" for i in infos)
-    info = infos[-1]
+    return infos[-1]
+
+
+@pytest.mark.slow
+def test_loss_and_delay_the_episode_goes_on_with_statistics(spawned):
+    _, addr = spawned("--faults", "loss=0.05,delay_ms=3", "--seed", "3")
+    info = _two_hops_without_link_loss(addr)
     assert info["link_lost"] > 0  # 5 % of the readings never came
     assert info["link_readings"] > 200
-    assert info["link_latency_median_ms"] >= 3.0  # the readings leave 3 ms late
+    assert info["link_latency_median_ms"] >= 3.0  # reading → command: 1.5 ms each way
 
 
 def _end_line(proc: subprocess.Popen, name: str) -> dict:
@@ -78,17 +84,7 @@ def _end_line(proc: subprocess.Popen, name: str) -> dict:
 
 def test_corrupted_datagrams_are_dropped_and_counted_both_ways_and_the_episode_goes_on(spawned):
     proc, addr = spawned("--faults", "corrupt=0.02", "--seed", "5")
-    env = LegJumpEnv(terrain="flat", io=RigIO(addr, rig=BUSY_RIG))
-    env.reset(seed=0)
-    infos = []
-    for _ in range(2):
-        _, _, terminated, truncated, info = env.step(HOP)
-        infos.append(info)
-        if terminated or truncated:
-            break
-    env.close()
-    assert all(i["failure"] != "link_lost" for i in infos)
-    info = infos[-1]
+    info = _two_hops_without_link_loss(addr)
     assert info["link_readings"] > 200
     rejects = info["link_rejects"]
     bad = rejects["crc"] + rejects["malformed"]  # a flipped bit fails the CRC (or the magic)
