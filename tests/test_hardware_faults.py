@@ -1,5 +1,6 @@
 """Faults, each with its documented outcome, nothing hanging, no process left behind."""
 
+import ast
 import os
 import re
 import signal
@@ -13,7 +14,9 @@ import pytest
 
 from leg_env.env import LegJumpEnv
 from leg_env.hardware.config import load_rig_config
-from leg_env.hardware.emulator import FaultSpec, RigEmulator, spawn_emulator, stop_process
+from leg_env.hardware.emulator import RigEmulator
+from leg_env.hardware.emulator_cli import spawn_emulator, stop_process
+from leg_env.hardware.faults import FaultSpec
 from leg_env.hardware.rig_io import RigIO
 
 HOP = np.array([4, 4, 4, 4, 20, 20, 20, 20, 0.08, -0.27], np.float32)
@@ -46,9 +49,9 @@ def spawned():
         assert proc.poll() is not None  # reaped: no orphan
 
 
-@pytest.mark.slow
-def test_loss_and_delay_the_episode_goes_on_with_statistics(spawned):
-    _, addr = spawned("--faults", "loss=0.05,delay_ms=3", "--seed", "3")
+def _two_hops_without_link_loss(addr) -> dict:
+    """Two hops on flat through the real-time emulator at ``addr``; none loses the link.
+    Returns the last step's ``info``."""
     env = LegJumpEnv(terrain="flat", io=RigIO(addr, rig=BUSY_RIG))
     env.reset(seed=0)
     infos = []
@@ -59,10 +62,56 @@ def test_loss_and_delay_the_episode_goes_on_with_statistics(spawned):
             break
     env.close()
     assert all(i["failure"] != "link_lost" for i in infos)
-    info = infos[-1]
+    return infos[-1]
+
+
+@pytest.mark.slow
+def test_loss_and_delay_the_episode_goes_on_with_statistics(spawned):
+    _, addr = spawned("--faults", "loss=0.05,delay_ms=3", "--seed", "3")
+    info = _two_hops_without_link_loss(addr)
     assert info["link_lost"] > 0  # 5 % of the readings never came
     assert info["link_readings"] > 200
-    assert info["link_latency_median_ms"] >= 3.0  # the readings leave 3 ms late
+    assert info["link_latency_median_ms"] >= 3.0  # reading → command: 1.5 ms each way
+
+
+def _end_line(proc: subprocess.Popen, name: str) -> dict:
+    """A dict of the emulator process's end-of-run line (``drops``, ``faults``)."""
+    stop_process(proc)
+    m = re.search(name + r" (\{[^}]*\})", proc.output)
+    assert m, proc.output + proc.errors
+    return ast.literal_eval(m.group(1))
+
+
+def test_corrupted_datagrams_are_dropped_and_counted_both_ways_and_the_episode_goes_on(spawned):
+    proc, addr = spawned("--faults", "corrupt=0.02", "--seed", "5")
+    info = _two_hops_without_link_loss(addr)
+    assert info["link_readings"] > 200
+    rejects = info["link_rejects"]
+    bad = rejects["crc"] + rejects["malformed"]  # a flipped bit fails the CRC (or the magic)
+    # a dropped reading is a gap in the sequence (seen once the next one comes)
+    assert bad > 0 and info["link_lost"] >= bad - 1
+    faults = _end_line(proc, "faults")
+    drops = _end_line(proc, "drops")
+    assert 0 < bad <= faults["corrupted_out"]  # (the last may have come after the close)
+    # every corrupted command was dropped by the rig's framing check, none acted on
+    assert faults["corrupted_in"] > 0
+    assert drops.get("crc", 0) + drops.get("malformed", 0) == faults["corrupted_in"]
+
+
+def test_delay_holds_datagrams_both_ways():
+    """delay_ms is added to the round trip: half on the way out, half on the way in."""
+    with RigEmulator(lockstep=True, boom=False, ideal=True, faults=FaultSpec(delay_ms=4)) as emu:
+        with RigIO(emu.address) as io:
+            rtts = [io.ping(i) for i in range(5)]  # PING in, PONG out
+            io.reset([0.0, 0.25, -0.9, 1.8])
+            for _ in range(20):
+                io.actuate(0.0, 0.0)
+                io.advance()
+            info = io.step_info()
+    assert min(rtts) >= 4e-3
+    # the rig's clock, a reading sent → the command answering it taken: both held 2 ms
+    assert info["link_latency_median_ms"] >= 4.0
+    assert info["link_readings"] == 20 and info["link_lost"] == 0
 
 
 def test_sensor_freeze_is_link_lost_within_the_watchdog_with_torque_off(spawned):
@@ -76,11 +125,11 @@ def test_sensor_freeze_is_link_lost_within_the_watchdog_with_torque_off(spawned)
             break
     assert terminated and not truncated and info["failure"] == "link_lost"
     assert info["link_rejects"]["stale"] > 0  # the frozen readings were dropped
-    assert io.stop_delay_s <= io.link.watchdog_ms / 1e3 + SLACK_S
+    assert io.stop_delay_s <= io.rig.link.watchdog_ms / 1e3 + SLACK_S
     assert io.torque_off_sent >= 1
     env.close()
     stop_process(proc)
-    assert _off_commands(proc) >= io.link.torque_off_repeats  # the rig got them
+    assert _off_commands(proc) >= io.rig.link.torque_off_repeats  # the rig got them
 
 
 def test_emulator_killed_mid_jump_is_link_lost_with_torque_off(spawned):
@@ -95,8 +144,8 @@ def test_emulator_killed_mid_jump_is_link_lost_with_torque_off(spawned):
     killer.join()
     assert terminated and info["failure"] == "link_lost"
     assert time.monotonic() - t0 < 1.0
-    assert io.stop_delay_s <= io.link.watchdog_ms / 1e3 + SLACK_S
-    assert io.torque_off_sent >= 1 and io.modes_sent["OFF"] >= io.link.torque_off_repeats
+    assert io.stop_delay_s <= io.rig.link.watchdog_ms / 1e3 + SLACK_S
+    assert io.torque_off_sent >= 1 and io.modes_sent["OFF"] >= io.rig.link.torque_off_repeats
     env.close()  # no hang on a dead peer
     assert proc.wait(5) == -signal.SIGKILL
 
@@ -108,7 +157,7 @@ def test_motor_fault_bit_stops_the_robot():
         env.reset(seed=0)
         _, _, terminated, _, info = env.step(HOP)
         assert terminated and info["failure"] == "rig_fault"
-        assert "driver" in env.io._stopped[1]
+        assert "driver" in env.io.supervisor.stopped[1]
         assert emu.mode.name == "OFF"
         env.close()
 
