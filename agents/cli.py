@@ -59,21 +59,24 @@ def _raise_terminated(signum, frame) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
     in_main = threading.current_thread() is threading.main_thread()
+    # before the commands' modules load (seconds): a SIGTERM meanwhile ends cleanly too
     previous = signal.signal(signal.SIGTERM, _raise_terminated) if in_main else None
+    command, args = "startup", None
     try:
+        args = build_parser().parse_args(argv)
+        command = args.command
         return int(args.func(args) or 0)
     except KeyboardInterrupt:
-        print(f"legjump {args.command}: interrupted", file=sys.stderr)
+        print(f"legjump {command}: interrupted", file=sys.stderr)
         return EXIT_SIGINT
     except Terminated:
-        print(f"legjump {args.command}: terminated", file=sys.stderr)
+        print(f"legjump {command}: terminated", file=sys.stderr)
         return EXIT_SIGTERM
     except _input_errors() as exc:
-        if args.debug:
+        if args is not None and args.debug:
             traceback.print_exc()
-        print(f"legjump {args.command}: error: {exc}", file=sys.stderr)
+        print(f"legjump {command}: error: {exc}", file=sys.stderr)
         return getattr(args, "input_error_exit", EXIT_USAGE)
     finally:
         if in_main:

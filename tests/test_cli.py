@@ -176,3 +176,16 @@ def test_ctrl_c_stops_a_scip_plan_within_seconds(tmp_path):
     assert time.monotonic() - t0 < 5
     assert "legjump plan: interrupted" in log.read_text()
     assert "failed" not in log.read_text()
+
+
+def test_sigterm_while_the_commands_load_ends_cleanly():
+    """A SIGTERM before the command has started (its modules take seconds to load) exits 143
+    with one line, not by the signal's default action."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "agents.cli", "evaluate", "--policy", "random", "--suite", "easy"],
+        stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    time.sleep(1.5)  # the interpreter is up; the commands' modules load for several seconds
+    proc.send_signal(signal.SIGTERM)
+    assert proc.wait(30) == 143
+    assert "terminated" in proc.stderr.read()
