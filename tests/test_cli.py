@@ -185,7 +185,7 @@ def test_sigterm_while_the_commands_load_ends_cleanly():
         [sys.executable, "-m", "agents.cli", "evaluate", "--policy", "random", "--suite", "easy"],
         stderr=subprocess.PIPE, text=True,
     )  # fmt: skip
-    time.sleep(1.5)  # the interpreter is up; the commands' modules load for several seconds
+    time.sleep(3.0)  # the interpreter is up; the commands' modules load for several seconds
     proc.send_signal(signal.SIGTERM)
     assert proc.wait(30) == 143
     assert "terminated" in proc.stderr.read()
