@@ -62,3 +62,15 @@ def integrate(coeffs: np.ndarray, duration: float, initial: np.ndarray | float) 
     h = duration / coeffs.shape[-1]
     initial = np.asarray(initial, dtype=float)[..., None]
     return np.concatenate([initial, initial + h * np.cumsum(coeffs, axis=-1)], axis=-1)
+
+
+def com_curves(
+    grf: np.ndarray, mass: float, com: np.ndarray, vel: np.ndarray, duration: float, gravity: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Bézier coefficients of the point mass's position (2, M + 3) and velocity (2, M + 2)
+    over a stance of ``duration`` (s) under the GRF ``grf`` (2, M + 1) (N, world x and z)
+    from ``com`` (m) and ``vel`` (m/s): the paper's (1)–(2), as the planner integrates it."""
+    acc = np.asarray(grf, dtype=float) / mass
+    acc[1] -= gravity
+    v = integrate(acc, duration, np.asarray(vel, dtype=float))
+    return integrate(v, duration, np.asarray(com, dtype=float)), v

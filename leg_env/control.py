@@ -8,7 +8,11 @@ Phases of one jump (DESIGN.md "One jump is one env step"):
 
 * **stance** for ``robot.stance_time``: τ = Jᵀ(q)·F(t) (:func:`stance_torques`) with F(t) the
   action's Bézier GRF sampled at each tick's midpoint, clamped to the limits
-  (:func:`clamp_torques`, the count of clamped ticks is reported);
+  (:func:`clamp_torques`, the count of clamped ticks is reported); with stance gains, plus
+  bounded PD on the whole-robot CoM's error from the trajectory that GRF implies from the
+  touchdown reading (:meth:`JumpController.stance_reference`) — the paper's stance is
+  feedforward, and a leg's inertia, its rotors and a landing's transient make the real CoM
+  drift from that point-mass trajectory;
 * **flight**: PD on the foot position relative to the base along a swing path that lifts the
   foot and ends at ``foot_target`` (:func:`swing_target`);
 * **touchdown**: the first contact after ``min_flight_time`` without one.
@@ -25,11 +29,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from leg_env import bezier
 from leg_env.action import JumpAction
 from leg_env.backend import IOBackend, Sensors
-from leg_env.bezier import bernstein
 from leg_env.env_config import ControllerConfig
-from leg_env.robot import GRAVITY, RobotParams, foot_state_scalar, rolling_offset
+from leg_env.robot import (
+    GRAVITY,
+    RobotParams,
+    com_offset_scalar,
+    foot_state_scalar,
+    rolling_offset,
+)
 from leg_env.terrain import Terrain
 
 EDGE_HEIGHT = 0.02
@@ -113,6 +123,18 @@ def stance_torques(
     _, _, j11, j12, j21, j22 = foot_state
     rf = roll[0] * fx + roll[1] * fz
     return -(j11 * fx + j21 * fz) - rf, -(j12 * fx + j22 * fz) - rf
+
+
+def feedback_share(rows: tuple[tuple[float, float], ...]) -> float:
+    """The largest share a in [0, 1] of a correction with c0 + a·c1 >= 0 for every row
+    (c0, c1); 0 if a row is violated without it (the correction is not to make it worse)."""
+    share = 1.0
+    for c0, c1 in rows:
+        if c0 < 0.0:
+            return 0.0
+        if c0 + share * c1 < 0.0:
+            share = -c0 / c1
+    return share
 
 
 def _ease(a: tuple[float, float], b: tuple[float, float], u: float) -> tuple[float, float]:
@@ -247,7 +269,7 @@ class JumpController:
         self.dt = timestep
         self.n_stance = round(robot.stance_time / timestep)
         # Bernstein basis at each stance tick's midpoint phase: the GRF profile is one matmul
-        self._stance_basis = bernstein(
+        self._stance_basis = bezier.bernstein(
             BEZIER_ORDER, (np.arange(self.n_stance) + 0.5) / self.n_stance
         )
         self._x0 = [s.x0 for s in terrain.segments]
@@ -257,7 +279,14 @@ class JumpController:
         self._bins_x0, self._bins_inv, self._bins_top = self._clearance_bins()
         self._n_bins = len(self._bins_top)
         self._l1 = robot.links.thigh
+        self._l2 = robot.links.shank
+        lm = robot.link_masses
+        self._masses = (lm.thigh, lm.shank, lm.foot, robot.mass)
         self._hx, _, self._hz = robot.base_size
+        # Bernstein bases of the CoM's velocity and position curves at each tick's start
+        start = np.arange(self.n_stance) / self.n_stance
+        self._ref_basis_v = bezier.bernstein(BEZIER_ORDER + 1, start)
+        self._ref_basis_p = bezier.bernstein(BEZIER_ORDER + 2, start)
 
     def _clearance_bins(self) -> tuple[float, float, list[float]]:
         """Highest ground within base half-width + thigh of each 2 cm bin of x: above it, the
@@ -353,39 +382,107 @@ class JumpController:
         self, io: IOBackend, action: JumpAction, foothold: tuple[float, float], record: bool = False
     ) -> JumpResult:
         """Run one jump from a touchdown (or standing) state with the foot at ``foothold``."""
-        lim_h, lim_k = self._lim
         rec = _Recorder(io) if record else None
         fxs, fzs = self.stance_profile(action)
-        damping = self.robot.joint_damping
         roll = self.rolling(foothold)
         clamped = 0
         peak = 0.0
         s = io.sense()
+        ref = self.stance_reference(action, s) if self.cfg.stance_kp or self.cfg.stance_kd else None
         failure, kin = self._stance_check(s, foothold)
         for k in range(self.n_stance):
             if failure is not None:
                 return self._result(failure, s, foothold, None, 0.0, peak, clamped, rec)
             fx, fz = fxs[k], fzs[k]
-            th, tk = stance_torques(kin, fx, fz, roll)
-            th += damping * s.dq_hip  # viscous joint friction, compensated
-            tk += damping * s.dq_knee
-            r = abs(th) / lim_h
-            r2 = abs(tk) / lim_k
-            if r2 > r:
-                r = r2
-            if r > peak:
-                peak = r
-            th, tk, was_clamped = clamp_torques(th, tk, lim_h, lim_k)
+            if ref is not None:
+                fx, fz = self._stance_feedback(s, kin, fx, fz, roll, ref, k)
+            s, failure, kin, ratio, was_clamped = self._stance_tick(
+                io, s, kin, fx, fz, roll, foothold, rec, Phase.STANCE
+            )
+            if ratio > peak:
+                peak = ratio
             clamped += was_clamped
-            applied = io.actuate(th, tk)
-            if rec is not None:
-                rec.add(s, applied, (fx, fz), Phase.STANCE)
-            io.advance()
-            s = io.sense()
-            failure, kin = self._stance_check(s, foothold)
         if failure is not None:
             return self._result(failure, s, foothold, None, 0.0, peak, clamped, rec)
         return self._flight(io, action, s, peak, clamped, rec)
+
+    def stance_reference(self, action: JumpAction, s: Sensors) -> tuple[list[float], ...]:
+        """The whole-robot CoM (m) and velocity (m/s), (x, z, vx, vz), at the start of each
+        stance tick that the action's GRF implies from the reading ``s`` (the point mass of
+        the planner, :func:`leg_env.bezier.com_curves`)."""
+        ox, oz, ovx, ovz = com_offset_scalar(
+            self._l1, self._l2, self._masses, s.q_hip, s.q_knee, s.dq_hip, s.dq_knee
+        )
+        grf = np.array([action.grf_x_coeffs(), action.grf_z_coeffs(self.robot.weight)])
+        pos, vel = bezier.com_curves(
+            grf,
+            self.robot.mass,
+            np.array([s.x + ox, s.z + oz]),
+            np.array([s.vx + ovx, s.vz + ovz]),
+            self.robot.stance_time,
+            GRAVITY,
+        )
+        p = self._ref_basis_p @ pos.T
+        v = self._ref_basis_v @ vel.T
+        return p[:, 0].tolist(), p[:, 1].tolist(), v[:, 0].tolist(), v[:, 1].tolist()
+
+    def _stance_feedback(self, s, kin, fx, fz, roll, ref, k) -> tuple[float, float]:
+        """The GRF (N) of stance tick ``k``: the feedforward ``(fx, fz)`` plus PD on the CoM's
+        error from ``ref`` (:meth:`stance_reference`), each axis bounded by
+        ``stance_max_correction``, and scaled down (:func:`feedback_share`) so that it leads
+        neither out of the friction cone (``stand_friction`` of it) nor past a torque limit
+        that the feedforward keeps."""
+        cfg = self.cfg
+        ox, oz, ovx, ovz = com_offset_scalar(
+            self._l1, self._l2, self._masses, s.q_hip, s.q_knee, s.dq_hip, s.dq_knee
+        )
+        px, pz, vx, vz = ref
+        dx = cfg.stance_kp * (px[k] - s.x - ox) + cfg.stance_kd * (vx[k] - s.vx - ovx)
+        dz = cfg.stance_kp * (pz[k] - s.z - oz) + cfg.stance_kd * (vz[k] - s.vz - ovz)
+        bound = cfg.stance_max_correction
+        dx = min(max(dx, -bound), bound)
+        dz = min(max(dz, -bound), bound)
+        mu = cfg.stand_friction * self.robot.friction
+        damping = self.robot.joint_damping
+        th, tk = stance_torques(kin, fx, fz, roll)
+        th += damping * s.dq_hip
+        tk += damping * s.dq_knee
+        dth, dtk = stance_torques(kin, dx, dz, roll)
+        lim_h, lim_k = self._lim
+        share = feedback_share(
+            (
+                (mu * fz - fx, mu * dz - dx),
+                (mu * fz + fx, mu * dz + dx),
+                (lim_h - th, -dth),
+                (lim_h + th, dth),
+                (lim_k - tk, -dtk),
+                (lim_k + tk, dtk),
+            )
+        )
+        return fx + share * dx, fz + share * dz
+
+    def _stance_tick(self, io, s, kin, fx, fz, roll, foothold, rec, phase):
+        """One tick with the foot on the ground: τ = Jᵀ F for the GRF ``(fx, fz)`` (N) plus the
+        compensation of the joints' viscous friction, clamped to the limits, applied. Returns
+        the next reading, its :meth:`_stance_check`, the torque ratio before the clamp and
+        whether it clamped."""
+        lim_h, lim_k = self._lim
+        damping = self.robot.joint_damping
+        th, tk = stance_torques(kin, fx, fz, roll)
+        th += damping * s.dq_hip
+        tk += damping * s.dq_knee
+        ratio = abs(th) / lim_h
+        r2 = abs(tk) / lim_k
+        if r2 > ratio:
+            ratio = r2
+        th, tk, was_clamped = clamp_torques(th, tk, lim_h, lim_k)
+        applied = io.actuate(th, tk)
+        if rec is not None:
+            rec.add(s, applied, (fx, fz), phase)
+        io.advance()
+        s = io.sense()
+        failure, kin = self._stance_check(s, foothold)
+        return s, failure, kin, ratio, was_clamped
 
     def _stance_check(
         self, s: Sensors, foothold: tuple[float, float]
@@ -529,9 +626,7 @@ class JumpController:
         """Hold the CoM ``height`` (m) above the foot for ``duration`` (s): virtual-force PD
         plus weight compensation, τ = Jᵀ F. Fails on body contact, slip, or a fall."""
         cfg = self.cfg
-        lim_h, lim_k = self._lim
         weight = self.robot.mass * GRAVITY
-        damping = self.robot.joint_damping
         friction = cfg.stand_friction * self.robot.friction
         roll = self.rolling(foothold)
         rec = _Recorder(io) if record else None
@@ -553,14 +648,7 @@ class JumpController:
                 fx = limit
             elif fx < -limit:
                 fx = -limit
-            th, tk = stance_torques(kin, fx, fz, roll)
-            th += damping * s.dq_hip
-            tk += damping * s.dq_knee
-            th, tk, _ = clamp_torques(th, tk, lim_h, lim_k)
-            applied = io.actuate(th, tk)
-            if rec is not None:
-                rec.add(s, applied, (fx, fz), Phase.STAND)
-            io.advance()
-            s = io.sense()
-            failure, kin = self._stance_check(s, foothold)
+            s, failure, kin, _, _ = self._stance_tick(
+                io, s, kin, fx, fz, roll, foothold, rec, Phase.STAND
+            )
         return failure, s, rec.trajectory() if rec is not None else None

@@ -12,7 +12,9 @@ from leg_env.config import config_dir, from_dict, load_yaml, to_dict
 
 @dataclass(frozen=True)
 class ControllerConfig:
-    """Gains (N/m, N s/m) and failure bounds (s, m) of :mod:`leg_env.control`."""
+    """Gains (N/m, N s/m) and failure bounds (s, m) of :mod:`leg_env.control`.
+
+    ``stance_kp`` and ``stance_kd`` may be 0 (both 0: the paper's feedforward stance)."""
 
     swing_kp: float
     swing_kd: float
@@ -27,6 +29,9 @@ class ControllerConfig:
     stand_kp_z: float
     stand_kd_z: float
     stand_friction: float
+    stance_kp: float
+    stance_kd: float
+    stance_max_correction: float
     min_flight_time: float
     max_flight_time: float
     slip_limit: float
@@ -36,7 +41,12 @@ class ControllerConfig:
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
-            if getattr(self, f.name) <= 0:
+            if f.name in ("stance_kp", "stance_kd"):
+                if not getattr(self, f.name) >= 0:
+                    raise ValueError(
+                        f"controller.{f.name} must be >= 0, found {getattr(self, f.name)}"
+                    )
+            elif not getattr(self, f.name) > 0:
                 raise ValueError(f"controller.{f.name} must be > 0, found {getattr(self, f.name)}")
         if not self.swing_retract < self.swing_end - self.swing_extend < self.swing_end <= 1.0:
             raise ValueError(

@@ -317,10 +317,28 @@ def com_offset(robot: RobotParams, q: np.ndarray) -> np.ndarray:
     """
     q = np.asarray(q, dtype=float)
     lm = robot.link_masses
-    knee = knee_position(robot, q)
-    foot = forward_kinematics(robot, q)
-    moment = lm.thigh * knee / 2 + lm.shank * (knee + foot) / 2 + lm.foot * foot
-    return moment / robot.mass
+    masses = (lm.thigh, lm.shank, lm.foot, robot.mass)
+    x, z = com_offset_scalar(
+        robot.links.thigh, robot.links.shank, masses, q[..., 0], q[..., 1], 0.0, 0.0, np.sin, np.cos
+    )[:2]
+    return np.stack([x, z], axis=-1)
+
+
+def com_offset_scalar(l1, l2, masses, q1, q2, dq1, dq2, sin=math.sin, cos=math.cos):
+    """:func:`com_offset` (m) and its rate (m/s) in one pass: (x, z, vx, vz), for joint
+    velocities ``dq1``, ``dq2`` (rad/s); ``masses`` = (thigh, shank, foot, total) (kg)."""
+    mt, ms, mf, m = masses
+    fx, fz, j11, j12, j21, j22 = foot_state_scalar(l1, l2, q1, q2, sin, cos)
+    s1, c1 = sin(q1), cos(q1)
+    kx, kz = l1 * s1, l1 * -c1
+    kvx, kvz = l1 * c1 * dq1, l1 * s1 * dq1
+    fvx, fvz = j11 * dq1 + j12 * dq2, j21 * dq1 + j22 * dq2
+    return (
+        (mt * kx / 2 + ms * (kx + fx) / 2 + mf * fx) / m,
+        (mt * kz / 2 + ms * (kz + fz) / 2 + mf * fz) / m,
+        (mt * kvx / 2 + ms * (kvx + fvx) / 2 + mf * fvx) / m,
+        (mt * kvz / 2 + ms * (kvz + fvz) / 2 + mf * fvz) / m,
+    )
 
 
 def com_state(

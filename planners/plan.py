@@ -245,10 +245,9 @@ def stance_profile(
     """CoM (n, 2), velocity (n, 2) and GRF (n, 2) at ``times`` (s) of the stance, integrated
     with :mod:`leg_env.bezier` from the plan's touchdown state."""
     t_st = jump.stance_time
-    acc = np.stack([np.asarray(jump.grf_x), np.asarray(jump.grf_z)]) / robot.mass
-    acc[1] -= GRAVITY
-    vel = bezier.integrate(acc, t_st, np.asarray(jump.vel_touchdown))
-    pos = bezier.integrate(vel, t_st, np.asarray(jump.com_touchdown))
+    grf = np.stack([np.asarray(jump.grf_x), np.asarray(jump.grf_z)])
+    com, v0 = np.asarray(jump.com_touchdown), np.asarray(jump.vel_touchdown)
+    pos, vel = bezier.com_curves(grf, robot.mass, com, v0, t_st, GRAVITY)
     f = np.stack([bezier.evaluate(c, times, t_st) for c in (jump.grf_x, jump.grf_z)], -1)
     v = np.stack([bezier.evaluate(c, times, t_st) for c in vel], -1)
     p = np.stack([bezier.evaluate(c, times, t_st) for c in pos], -1)

@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from leg_env import bezier
 from leg_env.action import JumpAction
 from leg_env.backend import Sensors
 from leg_env.control import (
@@ -12,6 +13,7 @@ from leg_env.control import (
     Failure,
     JumpController,
     clamp_torques,
+    feedback_share,
     scale_torques,
     stance_torques,
     swing_target,
@@ -188,3 +190,80 @@ def test_recorded_grf_matches_command_in_stance():
     stance = tr.phase == 0
     # measured contact force follows the feedforward command (the leg's own inertia aside)
     assert np.mean(tr.grf[stance, 1]) == pytest.approx(np.mean(tr.grf_cmd[stance, 1]), rel=0.05)
+
+
+def _landing_then_jump(controller: dict):
+    """Hop forward, then jump again from that landing (a touchdown state the action was not
+    made for: the CoM still moving down and forward); the second jump's take-off CoM velocity
+    and the one its GRF implies from the measured touchdown state (m/s)."""
+    cfg = load_env_config(controller=controller)
+    robot, terrain = load_robot(), load_terrain("flat")
+    io = MujocoIO(robot, terrain, cfg.timestep)
+    ctrl = JumpController(robot, terrain, cfg.controller, cfg.timestep)
+    io.reset(standing_qpos(robot, terrain, cfg.stand_height))
+    foothold = (terrain.start, terrain.start_height)
+    assert ctrl.stand(io, foothold, cfg.stand_height, cfg.reset_settle_time)[0] is None
+    action = JumpAction((4.0,) * 4, (20.0,) * 4, (0.08, -0.27))
+    first = ctrl.jump(io, action, foothold, record=True)
+    assert first.failure is None
+    s = io.sense()
+    _, vel = _com(robot, s)
+    grf = np.array([action.grf_x_coeffs(), action.grf_z_coeffs(robot.weight)])
+    _, v = bezier.com_curves(grf, robot.mass, _com(robot, s)[0], vel, robot.stance_time, GRAVITY)
+    second = ctrl.jump(io, action, first.foothold, record=True)
+    assert second.failure is None
+    return first, second, _com(robot, second.takeoff)[1], v[:, -1], ctrl, action
+
+
+def _com(robot, s):
+    return com_state(
+        robot,
+        np.array([s.q_hip, s.q_knee]),
+        np.array([s.x, s.z]),
+        np.array([s.dq_hip, s.dq_knee]),
+        np.array([s.vx, s.vz]),
+    )
+
+
+def test_stance_without_feedback_commands_the_feedforward_grf_exactly():
+    off, _, _, _, ctrl, action = _landing_then_jump({"stance_kp": 0.0, "stance_kd": 0.0})
+    on = _landing_then_jump({"stance_kp": 300.0, "stance_kd": 30.0})[0]
+    stance = off.trajectory.phase == 0
+    ff = np.column_stack(ctrl.stance_profile(action))
+    assert np.array_equal(off.trajectory.grf_cmd[stance], ff)  # bit for bit
+    assert not np.array_equal(on.trajectory.grf_cmd[on.trajectory.phase == 0], ff)
+
+
+def test_stance_feedback_takes_off_closer_to_the_implied_velocity():
+    *_, v_off, implied, _, _ = _landing_then_jump({"stance_kp": 0.0, "stance_kd": 0.0})
+    *_, v_on, implied_on, _, _ = _landing_then_jump({"stance_kp": 300.0, "stance_kd": 30.0})
+    err_off = np.linalg.norm(v_off - implied)
+    err_on = np.linalg.norm(v_on - implied_on)
+    assert err_off > 0.05  # the landing's transient and the leg's inertia: ~0.1 m/s
+    assert err_on < 0.4 * err_off
+
+
+def test_stance_feedback_stays_in_the_friction_cone_and_torque_limits():
+    first, second, *_ = _landing_then_jump(
+        {"stance_kp": 3000.0, "stance_kd": 300.0, "stance_max_correction": 50.0}
+    )
+    robot = load_robot()
+    mu = CFG.controller.stand_friction * robot.friction
+    for jump in (first, second):
+        tr = jump.trajectory
+        cmd = tr.grf_cmd[tr.phase == 0]
+        ff_ok = np.abs(cmd[:, 0]) <= mu * cmd[:, 1] + 1e-9
+        assert ff_ok.all()
+        assert np.all(np.abs(tr.tau[tr.phase == 0]) <= robot.tau_max + 1e-9)
+
+
+def test_feedback_share():
+    assert feedback_share(((1.0, 1.0), (2.0, -1.0))) == 1.0
+    assert feedback_share(((1.0, -4.0), (2.0, -1.0))) == 0.25
+    assert feedback_share(((-0.1, 5.0),)) == 0.0
+
+
+@pytest.mark.parametrize("key", ["stance_kp", "stance_kd"])
+def test_negative_stance_gain_is_refused(key):
+    with pytest.raises(ValueError, match=f"controller.{key} must be >= 0, found -1.0"):
+        load_env_config(controller={key: -1.0})
