@@ -18,7 +18,7 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
 from leg_env.config import config_dir, from_dict, load_yaml
-from leg_env.terrain import FEATURES, Terrain, generate_terrain
+from leg_env.terrain import DEFAULT_FEATURES, FEATURES, Terrain, generate_terrain
 
 STREAMS = {"train": 16_001, "heldout": 16_002, "imitation": 16_003, "dagger": 16_004}
 """Entropy tag of each terrain stream (none is a suite seed: suites use 1001-1005)."""
@@ -33,7 +33,7 @@ def stream_rng(stream: str, seed: int, worker: int = 0, offset: int = 0) -> np.r
 
 
 def stream_terrains(
-    stream: str, seed: int, n: int, difficulty: float, features: tuple[str, ...] = FEATURES
+    stream: str, seed: int, n: int, difficulty: float, features: tuple[str, ...] = DEFAULT_FEATURES
 ) -> list[Terrain]:
     """The first ``n`` terrains of ``stream`` (one worker), named ``<stream>-<i>``."""
     rng = stream_rng(stream, seed)

@@ -93,6 +93,9 @@ class LegJumpEnv(gym.Env):
             through its ``set_terrain`` (if it has one), must have the config's ``timestep``,
             and is closed by :meth:`close`. Rendering a backend without a MuJoCo model shows
             its readings on a display model.
+        sim_robot: the robot the simulator builds (YAML path or name, or RobotParams), where
+            it differs from ``robot``, which the controller and a planner policy believe in:
+            model error (``configs/robot/*-*.yaml`` variants). None: ``robot``.
         **overrides: any :class:`EnvConfig` field (``difficulty``, ``max_jumps``,
             ``timestep``, ``settle_time``, ``reward={...}``, ``controller={...}``,
             ``render_width``, ...).
@@ -108,6 +111,7 @@ class LegJumpEnv(gym.Env):
         render_mode: str | None = None,
         record_trajectory: bool = False,
         io: IOBackend | None = None,
+        sim_robot: RobotParams | str | os.PathLike | None = None,
         **overrides: Any,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -116,6 +120,17 @@ class LegJumpEnv(gym.Env):
                 f"found {render_mode!r}"
             )
         self.robot = robot if isinstance(robot, RobotParams) else load_robot(robot)
+        if sim_robot is not None and io is not None:
+            raise ValueError(
+                "sim_robot: only for the built-in simulator, but an io backend is given"
+            )
+        self.sim_robot = (
+            self.robot
+            if sim_robot is None
+            else sim_robot
+            if isinstance(sim_robot, RobotParams)
+            else load_robot(sim_robot)
+        )
         if isinstance(config, EnvConfig):
             self.config = load_env_config(None, **overrides) if overrides else config
         else:
@@ -270,7 +285,7 @@ class LegJumpEnv(gym.Env):
             return
         self.terrain = terrain
         if self._backend is None:
-            self.io = MujocoIO(self.robot, terrain, self.config.timestep)
+            self.io = MujocoIO(self.sim_robot, terrain, self.config.timestep)
         else:
             set_terrain = getattr(self._backend, "set_terrain", None)
             if set_terrain is not None:
@@ -356,7 +371,7 @@ class LegJumpEnv(gym.Env):
         if hasattr(self.io, "model"):
             return self.io
         if self._display is None:
-            self._display = MujocoIO(self.robot, self.terrain, self.config.timestep)
+            self._display = MujocoIO(self.sim_robot, self.terrain, self.config.timestep)
         s = self.io.sense()
         self._display.data.qpos[:] = [s.x, s.z, s.q_hip, s.q_knee]
         mujoco.mj_forward(self._display.model, self._display.data)

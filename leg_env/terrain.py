@@ -231,19 +231,31 @@ def load_terrain(name_or_path: str | Path) -> Terrain:
 
 # --- generator -----------------------------------------------------------------------------
 
-FEATURES = ("flat", "step_up", "step_down", "gap", "slope_up", "slope_down")
+DEFAULT_FEATURES = ("flat", "step_up", "step_down", "gap", "slope_up", "slope_down")
+"""The kinds :func:`generate_terrain` draws from unless told: the env's random terrains."""
+FEATURES = (*DEFAULT_FEATURES, "stones")
+"""Every kind: ``stones`` is a run of narrow platforms between gaps (the paper's stepping stone)."""
+STONE_WIDTH = (0.12, 0.3)
+"""m, range of a stone's length along x."""
+STONE_SLOPED = 0.3
+"""Share of stones that are sloped."""
 FEATURES_END = 0.8
 """m: generated features end before this x (plus one gap), so the goal stays within three jumps."""
 
 
 def generate_terrain(
-    rng: np.random.Generator, difficulty: float = 0.5, features: tuple[str, ...] = FEATURES
+    rng: np.random.Generator,
+    difficulty: float = 0.5,
+    features: tuple[str, ...] = DEFAULT_FEATURES,
 ) -> Terrain:
     """A random terrain from ``rng``: a start platform, 0–3 features, a goal platform.
 
     Sizes grow with ``difficulty`` in [0, 1]: step heights up to 0.05 + 0.20·d m, gap widths up
     to 0.05 + 0.15·d m, slopes up to 10 + 20·d deg, and the goal 0.25–1.2 m ahead, so a goal
-    needs one to three jumps. The same generator state gives the same terrain.
+    needs one to three jumps; ``stones``: two or three platforms of :data:`STONE_WIDTH`, each
+    after a gap, up or down by up to 0.02 + 0.08·d m, some sloped (up to 5 + 15·d deg), and a
+    gap after the last. The same generator state gives the same terrain, and a kind not asked
+    for draws nothing from ``rng``.
 
     Args:
         rng: the source of randomness (``np.random.default_rng(seed)``).
@@ -267,6 +279,9 @@ def generate_terrain(
         length = float(rng.uniform(0.12, 0.3))
         if x + length > FEATURES_END:
             break
+        if kind == "stones":
+            x, z = _stones(rng, segments, x, z, length, d)
+            continue
         if kind == "gap":
             x += float(rng.uniform(0.04, 0.05 + 0.15 * d))
             segments.append(Segment(x, z, x + length, z))
@@ -295,6 +310,31 @@ def generate_terrain(
     goal_hi = goal_lo + float(rng.uniform(0.15, 0.3))
     segments.append(Segment(x, z, goal_hi + 0.3, z))
     return Terrain(f"generated-d{d:.2f}", tuple(segments), (goal_lo, goal_hi), 0.0)
+
+
+def _stones(
+    rng: np.random.Generator, segments: list[Segment], x: float, z: float, width: float, d: float
+) -> tuple[float, float]:
+    """Append two or three stones from ``x`` (m) at height ``z`` (m), the first ``width`` (m)
+    long, each after a gap and the last followed by one; returns where the ground goes on."""
+    for i in range(int(rng.integers(2, 4))):
+        gap = float(rng.uniform(0.04, 0.05 + 0.15 * d))
+        if i > 0:
+            width = float(rng.uniform(*STONE_WIDTH))
+        if x + gap + width > FEATURES_END:
+            if i == 0:
+                return x, z  # no room for a stone: no gap either
+            break
+        x += gap
+        z += float(rng.uniform(-1.0, 1.0)) * (0.02 + 0.08 * d)
+        dz = 0.0
+        if rng.random() < STONE_SLOPED:
+            angle = math.radians(float(rng.uniform(5.0, 5.0 + 15.0 * d)))
+            dz = width * math.tan(angle) * float(rng.choice((-1.0, 1.0)))
+        segments.append(Segment(x, z, x + width, z + dz))
+        x += width
+        z += dz
+    return x + float(rng.uniform(0.04, 0.05 + 0.15 * d)), z
 
 
 def _merge_collinear(segments: tuple[Segment, ...]) -> list[Segment]:

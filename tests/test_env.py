@@ -268,3 +268,35 @@ def test_backend_stop_ends_the_episode_with_its_failure():
         env.step(HOP)
     env.close()
     assert io.closed
+
+
+def test_sim_robot_changes_the_simulated_robot_not_the_planners():
+    from leg_env.robot import load_robot
+    from planners.policy import PlannerPolicy
+
+    nominal, heavy = load_robot(), load_robot("leg-mass-110")
+    runs = {}
+    for name, sim_robot in (("nominal", None), ("heavy", "leg-mass-110")):
+        env = LegJumpEnv(terrain="flat", sim_robot=sim_robot)
+        env.reset(seed=0)
+        mass = float(env.io.model.body_mass.sum())
+        assert env.robot == nominal  # the controller's robot
+        assert PlannerPolicy(env).planning_robot() == nominal  # the planner's
+        action = np.array([0, 0, 0, 0, 20, 20, 20, 20, 0.0, -0.28])
+        _, _, _, _, info = env.step(action)
+        runs[name] = (mass, info["foothold"], env.sensors)
+        env.close()
+    assert runs["nominal"][0] == pytest.approx(nominal.mass, rel=1e-6)
+    assert runs["heavy"][0] == pytest.approx(heavy.mass, rel=1e-6)
+    # the same impulse lifts 10 % more mass: a shorter flight, landing sooner
+    assert runs["heavy"][2].time < runs["nominal"][2].time - 0.01
+
+
+def test_sim_robot_with_a_backend_is_refused():
+    from leg_env.robot import load_robot
+    from leg_env.sim import MujocoIO
+    from leg_env.terrain import load_terrain
+
+    io = MujocoIO(load_robot(), load_terrain("flat"), 0.001)
+    with pytest.raises(ValueError, match="sim_robot: only for the built-in simulator"):
+        LegJumpEnv(terrain="flat", io=io, sim_robot="leg-mass-110")

@@ -3,15 +3,17 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from agents.suites import bundled_suites, load_suite
 from leg_env.config import ConfigError
+from leg_env.terrain import FEATURES, STONE_WIDTH, generate_terrain
 
 
 def test_bundled_suites_have_fifty_terrains_or_more():
     names = bundled_suites()
-    assert {"easy", "gaps", "steps", "slopes", "mixed"} <= set(names)
+    assert {"easy", "gaps", "steps", "slopes", "mixed", "hard", "stones"} <= set(names)
     for name in names:
         assert load_suite(name).n_terrains >= 50
 
@@ -45,8 +47,8 @@ def test_suite_features_are_respected():
 
 
 def test_unknown_suite_and_bad_field(tmp_path):
-    with pytest.raises(ConfigError, match=r"unknown suite 'hard'.*'mixed'"):
-        load_suite("hard")
+    with pytest.raises(ConfigError, match=r"unknown suite 'lava'.*'mixed'"):
+        load_suite("lava")
     path = tmp_path / "s.yaml"
     path.write_text("name: x\nseed: 1\nn_terrains: 0\ndifficulty: 0.5\nfeatures: [gap]\n")
     with pytest.raises(ConfigError, match=r"n_terrains must be >= 1, found 0"):
@@ -67,3 +69,29 @@ SUITE_SHA256 = {
 def test_published_suites_keep_exactly_their_terrains(name):
     blob = json.dumps([t.to_dict() for t in load_suite(name).terrains()], sort_keys=True)
     assert hashlib.sha256(blob.encode()).hexdigest() == SUITE_SHA256[name]
+
+
+def test_hard_suite_is_full_difficulty_with_every_feature():
+    hard = load_suite("hard")
+    assert (hard.n_terrains, hard.difficulty, set(hard.features)) == (60, 1.0, set(FEATURES))
+    assert load_suite("stones").n_terrains == 50
+
+
+def test_stones_are_narrow_platforms_between_gaps_some_sloped():
+    suite = load_suite("stones")
+    stones = [seg for t in suite.terrains() for seg in t.segments[1:-1]]
+    lo, hi = STONE_WIDTH
+    assert len(stones) > suite.n_terrains
+    assert all(lo <= s.x1 - s.x0 <= hi for s in stones)
+    assert 0.15 < np.mean([s.slope != 0 for s in stones]) < 0.45
+    assert len({round(s.z0, 6) for s in stones}) > 0.9 * len(stones)  # at different heights
+    for t in suite.terrains():
+        assert all(b.x0 > a.x1 for a, b in zip(t.segments, t.segments[1:]))  # gaps between
+
+
+def test_stones_are_deterministic_per_seed():
+    def draw(seed):
+        return generate_terrain(np.random.default_rng(seed), 0.5, ("stones",))
+
+    assert draw(3) == draw(3)
+    assert len({draw(s).segments for s in range(10)}) == 10

@@ -14,6 +14,7 @@ from agents.evaluate import iter_episodes, markdown_table, summarise, write_resu
 from agents.outputs import output_dir
 from agents.policies import check_policy_spec
 from agents.suites import bundled_suites, load_suite
+from leg_env.robot import load_robot
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -27,6 +28,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--episodes", type=int, default=None, help="first N terrains (default all)")
     p.add_argument("--jobs", type=int, default=1, help="worker processes")
     p.add_argument("--seed", type=int, default=0, help="base seed of env and policy")
+    p.add_argument(
+        "--sim-robot",
+        default=None,
+        help="robot YAML (path or name in configs/robot/) the simulator builds; the policy and "
+        "the controller keep the default robot (model error)",
+    )
     p.add_argument("--out", default=None, help="output directory (default results/SUITE-POLICY)")
     p.set_defaults(func=run)
 
@@ -38,10 +45,18 @@ def run(args: argparse.Namespace) -> int:
         raise CommandError(f"--episodes must be in [1, {suite.n_terrains}], found {args.episodes}")
     if args.jobs < 1:
         raise CommandError(f"--jobs must be >= 1, found {args.jobs}")
+    env_kwargs = {}
+    if args.sim_robot is not None:
+        try:
+            env_kwargs["sim_robot"] = load_robot(args.sim_robot)
+        except (OSError, ValueError) as exc:
+            raise CommandError(f"--sim-robot {args.sim_robot}: {exc}") from exc
     tag = args.policy.replace(":", "-").replace("/", "_")
     out = output_dir(args.out or f"results/{suite.name}-{tag}", "--out")
     results = []
-    episodes = iter_episodes(args.policy, suite, args.episodes, args.jobs, args.seed)
+    episodes = iter_episodes(
+        args.policy, suite, args.episodes, args.jobs, args.seed, env_kwargs=env_kwargs
+    )
     try:
         with contextlib.closing(episodes):
             results.extend(episodes)
