@@ -516,10 +516,15 @@ class JumpController:
             if s.time > t_end:
                 foot = self.foot_position(s)
                 return self._result(Failure.NO_TOUCHDOWN, s, foot, takeoff, 0.0, peak, clamped, rec)
-            tx, tz = swing_target(start, tuck, target, s.time - t_swing0, times, lift_vx)
+            t_sw = s.time - t_swing0
+            tx, tz = swing_target(start, tuck, target, t_sw, times, lift_vx)
+            # the set-point's velocity (one tick ahead): damping against the foot's motion
+            # relative to it, not to the base, so the foot keeps up and is at the target when
+            # it lands (with -kd·v alone it trails by kd/kp · its speed, centimetres)
+            nx, nz = swing_target(start, tuck, target, t_sw + self.dt, times, lift_vx)
             fx, fz, j11, j12, j21, j22 = foot_state_scalar(l1, l2, s.q_hip, s.q_knee)
-            vx = j11 * s.dq_hip + j12 * s.dq_knee
-            vz = j21 * s.dq_hip + j22 * s.dq_knee
+            vx = j11 * s.dq_hip + j12 * s.dq_knee - (nx - tx) / self.dt
+            vz = j21 * s.dq_hip + j22 * s.dq_knee - (nz - tz) / self.dt
             ux = kp * (tx - fx) - kd * vx
             uz = kp * (tz - fz) - kd * vz
             th, tk = scale_torques(j11 * ux + j21 * uz, j12 * ux + j22 * uz, lim_h, lim_k)

@@ -267,3 +267,17 @@ def test_feedback_share():
 def test_negative_stance_gain_is_refused(key):
     with pytest.raises(ValueError, match=f"controller.{key} must be >= 0, found -1.0"):
         load_env_config(controller={key: -1.0})
+
+
+def test_swing_foot_is_at_its_target_at_touchdown_after_a_late_extension():
+    """Onto the stairs' first step the leg stays tucked and extends late and fast; damping
+    relative to the moving set-point keeps the foot up with it (damping against the foot's
+    speed alone left it 7 mm short, touching down late)."""
+    _, io, ctrl, foothold = standing("stairs")
+    action = JumpAction((4.0,) * 4, (22.0,) * 4, (0.1, -0.25))
+    res = ctrl.jump(io, action, foothold)
+    assert res.failure is None
+    s = res.sensors
+    rel = ctrl.foot_position(s)
+    err = np.subtract((rel[0] - s.x, rel[1] - s.z), action.foot_target)
+    assert np.all(np.abs(err) < 0.003), err
