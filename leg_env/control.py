@@ -388,7 +388,9 @@ class JumpController:
         clamped = 0
         peak = 0.0
         s = io.sense()
-        ref = self.stance_reference(action, s) if self.cfg.stance_kp or self.cfg.stance_kd else None
+        ref = None
+        if self.cfg.stance_kp or self.cfg.stance_kd:
+            ref = self.stance_reference(action, s, getattr(io, "effective_mass", self.robot.mass))
         failure, kin = self._stance_check(s, foothold)
         for k in range(self.n_stance):
             if failure is not None:
@@ -406,17 +408,20 @@ class JumpController:
             return self._result(failure, s, foothold, None, 0.0, peak, clamped, rec)
         return self._flight(io, action, s, peak, clamped, rec)
 
-    def stance_reference(self, action: JumpAction, s: Sensors) -> tuple[list[float], ...]:
+    def stance_reference(
+        self, action: JumpAction, s: Sensors, mass: float
+    ) -> tuple[list[float], ...]:
         """The whole-robot CoM (m) and velocity (m/s), (x, z, vx, vz), at the start of each
-        stance tick that the action's GRF implies from the reading ``s`` (the point mass of
-        the planner, :func:`leg_env.bezier.com_curves`)."""
+        stance tick that the action's GRF implies from the reading ``s`` for a point mass of
+        ``mass`` (kg): the planner's model (:func:`leg_env.bezier.com_curves`), with the
+        backend's effective mass where it has one, as the planner policy plans with it."""
         ox, oz, ovx, ovz = com_offset_scalar(
             self._l1, self._l2, self._masses, s.q_hip, s.q_knee, s.dq_hip, s.dq_knee
         )
         grf = np.array([action.grf_x_coeffs(), action.grf_z_coeffs(self.robot.weight)])
         pos, vel = bezier.com_curves(
             grf,
-            self.robot.mass,
+            mass,
             np.array([s.x + ox, s.z + oz]),
             np.array([s.vx + ovx, s.vz + ovz]),
             self.robot.stance_time,

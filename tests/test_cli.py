@@ -45,6 +45,10 @@ def _fails(argv, capfd, message, code=2):
             ["evaluate", "--policy", "planner:fast", "--suite", "easy"],
             "unknown planner mode 'fast'",
         ),
+        (
+            ["evaluate", "--policy", "planner", "--suite", "easy", "--sim-robot", "nosuch"],
+            "--sim-robot nosuch: unknown robot 'nosuch'",
+        ),
         (["terrain", "nowhere"], "unknown terrain 'nowhere'"),
     ],
 )
