@@ -1,9 +1,9 @@
 """Closed-loop fidelity of the planner policy: suites × (replan, open loop) × stance feedback,
 and model error (``--sim-robot`` variants) on ``mixed``.
 
-Each row is one evaluation (:func:`agents.evaluate.iter_episodes`), kept under
-``benchmarks/results/suite_fidelity/`` as soon as it finishes, so an interrupted run resumes
-where it stopped (``--rerun`` evaluates again). The table (success with its 95 % interval,
+Each row is one evaluation (:func:`agents.evaluate.iter_episodes`; "on" is ``--kp``, ``--kd``),
+kept under ``benchmarks/results/suite_fidelity/`` as soon as it finishes, so an interrupted run
+resumes where it stopped (``--rerun`` evaluates again). The table (success with its 95 % interval,
 failures, landing error median / p95 / p99) is printed and written to
 ``benchmarks/results/suite_fidelity.{json,md}``.
 
@@ -33,8 +33,9 @@ ROWS = OUT / "suite_fidelity"
 VARIANTS = ("leg-mass-110", "leg-friction-06", "leg-torque-90", "leg-heavy-leg")
 
 
-def row_path(suite: str, mode: str, feedback: str, robot: str) -> Path:
-    return ROWS / f"{suite}-{mode}-fb_{feedback}-{robot}.json"
+def row_path(suite: str, mode: str, feedback: str, robot: str, gains: tuple[float, float]) -> Path:
+    fb = "off" if feedback == "off" else f"{gains[0]:g}-{gains[1]:g}"
+    return ROWS / f"{suite}-{mode}-fb_{fb}-{robot}.json"
 
 
 def evaluate_row(
@@ -96,7 +97,9 @@ def main() -> None:
     p.add_argument("--suites", default="mixed,easy,gaps,slopes,steps,hard,stones")
     p.add_argument("--modes", default="open_loop,replan")
     p.add_argument("--feedback", default="off,on")
-    p.add_argument("--variants", default=",".join(VARIANTS), help="sim robots, on mixed")
+    p.add_argument(
+        "--variants", default=",".join(VARIANTS), help="sim robots, on mixed with replanning"
+    )
     p.add_argument("--episodes", type=int, default=None, help="first N terrains of each suite")
     p.add_argument("--kp", type=float, default=300.0, help="stance_kp (N/m) of 'on'")
     p.add_argument("--kd", type=float, default=30.0, help="stance_kd (N s/m) of 'on'")
@@ -104,23 +107,33 @@ def main() -> None:
     p.add_argument("--rerun", action="store_true", help="evaluate rows that are kept, again")
     args = p.parse_args()
     gains = (args.kp, args.kd)
+    feedback = args.feedback.split(",")
     plan = [
         (suite, mode, fb, "leg")
         for suite in args.suites.split(",")
+        if suite
         for mode in args.modes.split(",")
-        for fb in args.feedback.split(",")
+        for fb in feedback
     ]
-    plan += [("mixed", "replan", "on", v) for v in args.variants.split(",") if v]
+    plan += [("mixed", "replan", fb, v) for v in args.variants.split(",") if v for fb in feedback]
     ROWS.mkdir(parents=True, exist_ok=True)
     for key in plan:
-        path = row_path(*key)
+        path = row_path(*key, gains)
         if path.is_file() and not args.rerun:
             continue
         row = evaluate_row(*key, gains, args)
         path.write_text(json.dumps(row, indent=1))
         print(table([row]).splitlines()[-1], flush=True)
     rows = [json.loads(p.read_text()) for p in sorted(ROWS.glob("*.json"))]
-    rows.sort(key=lambda r: (r["sim_robot"] != "leg", r["suite"], r["mode"], r["feedback"]))
+    rows.sort(
+        key=lambda r: (
+            r["sim_robot"] != "leg",
+            r["suite"],
+            r["mode"],
+            r["stance_kp"],
+            r["stance_kd"],
+        )
+    )
     md = table(rows)
     (OUT / "suite_fidelity.md").write_text(md + "\n")
     slim = [{k: v for k, v in r.items() if k != "landing_errors_m"} for r in rows]

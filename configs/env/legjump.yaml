@@ -24,8 +24,9 @@ controller:
   stand_kd_z: 33.0       # N s/m, about critically damped for 0.91 kg
   stand_friction: 0.8    # fraction of the friction coefficient the settle GRF and the stance
                          #   feedback may use
-  stance_kp: 0.0         # N/m, stance feedback on the CoM's position error from the trajectory
-  stance_kd: 0.0         # N s/m  the action's GRF implies from the touchdown state; 0, 0: none
+  stance_kp: 300.0       # N/m, stance feedback on the CoM's position error from the trajectory
+  stance_kd: 30.0        # N s/m  the action's GRF implies from the touchdown state; 0, 0: the
+                         #   paper's feedforward (benchmarks/results/suite_fidelity.md)
   stance_max_correction: 5.0  # N, bound on each axis of the feedback force
   min_flight_time: 0.02  # s of no contact before a new contact counts as touchdown
   max_flight_time: 1.5   # s without touchdown before "no_touchdown"
