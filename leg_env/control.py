@@ -1,4 +1,4 @@
-"""The jump controller: stance feedforward GRF, swing PD, touchdown and failure detection.
+"""The jump controller: stance GRF (feedforward and feedback), swing PD, touchdown, failures.
 
 It talks only to an :class:`leg_env.backend.IOBackend`, so the simulator and the rig run the
 same code. Per tick it uses scalar ``math`` and preallocated lists: no numpy, no objects beyond

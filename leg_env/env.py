@@ -34,7 +34,8 @@ class LegJumpEnv(gym.Env):
     """A single leg on a boom jumps towards a goal region; one ``step`` is one whole jump.
 
     An episode starts with the robot standing at rest on ``terrain.start``. Each step runs a
-    stance of ``stance_time`` with the action's GRF profile as feedforward torques, a ballistic
+    stance of ``stance_time`` with the action's GRF profile as feedforward torques (plus bounded
+    feedback on the CoM, :meth:`leg_env.control.JumpController.stance_reference`), a ballistic
     flight with the swing foot held at ``foot_target``, and ends at the next touchdown or at a
     failure. A touchdown in the goal region is followed by ``settle_time`` of standing control;
     the episode succeeds if the robot stays up.
