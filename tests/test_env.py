@@ -277,7 +277,8 @@ def test_sim_robot_changes_the_simulated_robot_not_the_planners():
     nominal, heavy = load_robot(), load_robot("leg-mass-110")
     runs = {}
     for name, sim_robot in (("nominal", None), ("heavy", "leg-mass-110")):
-        env = LegJumpEnv(terrain="flat", sim_robot=sim_robot)
+        feedforward = {"stance_kp": 0.0, "stance_kd": 0.0}  # no feedback to make up for it
+        env = LegJumpEnv(terrain="flat", sim_robot=sim_robot, controller=feedforward)
         env.reset(seed=0)
         mass = float(env.io.model.body_mass.sum())
         assert env.robot == nominal  # the controller's robot

@@ -71,13 +71,11 @@ def test_hop_onto_a_step_lands_where_planned():
     assert result.landing_errors and max(result.landing_errors) < 0.05
 
 
-def test_failed_replan_without_a_take_off_plays_on():
-    """mixed-029's first landing (4 cm off) leaves a touchdown from which no count of jumps has
-    a plan (its first stance cannot stay in Ω): the policy tries the 1 jump left, finds that no
-    take-off exists (so one jump more cannot help; trying 2 took 0.7 s there) and plays on its
-    last plan, which lands where a 1-jump replan exists. Replans do not ask why there is no
-    plan (the diagnosis took 0.05–0.07 s more there). (A fewest-jumps search 1..3 there
-    took 8 s and found nothing.)"""
+def test_replan_after_a_landing_skips_the_diagnosis():
+    """mixed-029: the first plan explains itself, the replan after the first landing (1.4 cm
+    off) does not ask why there is no plan and finds one at the count of jumps left. (Before the
+    swing damped relative to its set-point that landing was 4 cm off, no count of jumps had a
+    plan from it, and the policy checked the take-off and played on its last plan.)"""
     terrain = load_suite("mixed").terrain(29)
     env = gym.make("LegJump-v0", terrain=terrain)
     policy = PlannerPolicy(env, mode="replan")
@@ -102,7 +100,8 @@ def test_failed_replan_without_a_take_off_plays_on():
     result = rollout(env.unwrapped, policy, seed=29)
     assert result.success, "\n".join(summary_lines(result))
     # only the first plan's message is ever read: replans skip the diagnosis
-    assert calls == [(None, True, True), (1, False, False), ("take-off", False), (1, False, True)]
+    assert calls == [(None, True, True), (1, False, True)]
+    assert result.landing_errors[0] < 0.02
 
 
 def test_goal_margin_shrinks_the_part_of_the_goal_open_to_a_foothold():
