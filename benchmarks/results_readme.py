@@ -150,11 +150,13 @@ SECTIONS: dict[str, tuple[str, Callable[[dict[str, Any]], str]]] = {
         "Planner A/B in closed loop: the planner policy's episodes on the five suites",
         _own_table,
     ),
+    "margin_feasibility": ("Foothold margins against feasibility", _own_table),
     "planner_memory": ("Planner memory", _planner_memory),
     "planner_scaling": ("Planner solve time against cells and jumps", _own_table),
     "planner_speed": ("Planner speed", _own_table),
     "policy_eval": ("Planner policy, replanning and open loop", _policy_eval),
     "rig_link": ("Rig link and the planner on the boom", _rig_link),
+    "suite_fidelity": ("Closed-loop fidelity of the planner policy", _own_table),
     "train_throughput": ("Training throughput", _train_throughput),
 }
 """Per benchmark (its JSON's stem): the section title and its headline table."""

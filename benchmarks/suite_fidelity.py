@@ -124,6 +124,11 @@ def main() -> None:
         row = evaluate_row(*key, gains, args)
         path.write_text(json.dumps(row, indent=1))
         print(table([row]).splitlines()[-1], flush=True)
+    print(write_results())
+
+
+def write_results() -> str:
+    """The table of every kept row, written to ``suite_fidelity.{md,json}``."""
     rows = [json.loads(p.read_text()) for p in sorted(ROWS.glob("*.json"))]
     rows.sort(
         key=lambda r: (
@@ -137,8 +142,8 @@ def main() -> None:
     md = table(rows)
     (OUT / "suite_fidelity.md").write_text(md + "\n")
     slim = [{k: v for k, v in r.items() if k != "landing_errors_m"} for r in rows]
-    (OUT / "suite_fidelity.json").write_text(json.dumps(slim, indent=1))
-    print(md)
+    (OUT / "suite_fidelity.json").write_text(json.dumps({"rows": slim, "table": md}, indent=1))
+    return md
 
 
 if __name__ == "__main__":
