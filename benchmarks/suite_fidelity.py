@@ -26,6 +26,7 @@ import numpy as np
 from agents.evaluate import iter_episodes, summarise
 from agents.suites import load_suite
 from leg_env.robot import load_robot
+from planners import load_planner_config
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "benchmarks" / "results"
@@ -34,8 +35,10 @@ VARIANTS = ("leg-mass-110", "leg-friction-06", "leg-torque-90", "leg-heavy-leg")
 
 
 def row_path(suite: str, mode: str, feedback: str, robot: str, gains: tuple[float, float]) -> Path:
+    """A row's file: one per suite, mode, gains, sim robot and the planner's edge margin."""
     fb = "off" if feedback == "off" else f"{gains[0]:g}-{gains[1]:g}"
-    return ROWS / f"{suite}-{mode}-fb_{fb}-{robot}.json"
+    margin = 100 * load_planner_config().edge_margin
+    return ROWS / f"{suite}-{mode}-fb_{fb}-{robot}-m{margin:g}cm.json"
 
 
 def evaluate_row(
@@ -49,7 +52,7 @@ def evaluate_row(
     spec = "planner" if mode == "replan" else "planner:open_loop"
     s = load_suite(suite)
     n = None if args.episodes is None else min(args.episodes, s.n_terrains)
-    results = list(iter_episodes(spec, s, n, 1, args.seed, True, env_kwargs))
+    results = list(iter_episodes(spec, s, n, args.jobs, args.seed, True, env_kwargs))
     summary = summarise(spec, suite, results)
     errors = [e for r in results for e in r.landing_errors]
     row = {k: v for k, v in summary.items() if k != "per_episode"}
@@ -60,6 +63,7 @@ def evaluate_row(
         stance_kd=kd,
         sim_robot=robot,
         landing_error_p99_m=float(np.percentile(errors, 99)) if errors else None,
+        edge_margin_m=load_planner_config().edge_margin,
         failed_terrains=[r.terrain for r in results if not r.success],
         landing_errors_m=errors,
     )
@@ -72,9 +76,9 @@ def fmt(v: float | None, spec: str) -> str:
 
 def table(rows: list[dict[str, Any]]) -> str:
     lines = [
-        "| suite | mode | feedback (kp, kd) | sim robot | episodes | success [95 % CI] | "
-        "failures | landing error median / p95 / p99 (cm) |",
-        "|---|---|---|---|---|---|---|---|",
+        "| suite | mode | feedback (kp, kd) | edge margin (cm) | sim robot | episodes | "
+        "success [95 % CI] | failures | landing error median / p95 / p99 (cm) |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lo, hi = r["success_ci95"]
@@ -86,7 +90,8 @@ def table(rows: list[dict[str, Any]]) -> str:
         fb = "off" if r["feedback"] == "off" else f"on ({r['stance_kp']:g}, {r['stance_kd']:g})"
         fails = ", ".join(f"{k} {v}" for k, v in r["failures"].items()) or "none"
         lines.append(
-            f"| {r['suite']} | {r['mode']} | {fb} | {r['sim_robot']} | {r['episodes']} | "
+            f"| {r['suite']} | {r['mode']} | {fb} | {100 * r['edge_margin_m']:g} | "
+            f"{r['sim_robot']} | {r['episodes']} | "
             f"{r['success_rate']:.3f} [{lo:.2f}, {hi:.2f}] | {fails} | {cm} |"
         )
     return "\n".join(lines)
@@ -104,6 +109,7 @@ def main() -> None:
     p.add_argument("--kp", type=float, default=300.0, help="stance_kp (N/m) of 'on'")
     p.add_argument("--kd", type=float, default=30.0, help="stance_kd (N s/m) of 'on'")
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--jobs", type=int, default=1, help="worker processes per evaluation")
     p.add_argument("--rerun", action="store_true", help="evaluate rows that are kept, again")
     args = p.parse_args()
     gains = (args.kp, args.kd)

@@ -23,13 +23,15 @@ def test_config_errors_name_the_key():
 
 def test_bundled_configs_are_the_default_and_the_papers_program():
     """``miqcp`` (the default) lists every group; ``paper-only`` extends it with the paper's
-    groups only, and every other value the same."""
+    groups only and the 3 cm edge margin, every other value the same."""
     assert planner_configs() == ["miqcp", "paper-only"]
     default, paper = load_planner_config(), load_planner_config("paper-only")
     assert default == load_planner_config("miqcp")
     assert set(default.groups) == set(GROUPS)
     assert set(paper.groups) == set(PAPER_GROUPS)
-    assert dataclasses.replace(paper, groups=default.groups) == default
+    assert paper.edge_margin == 0.03 < default.edge_margin  # legjump's landing-error margin
+    same = dataclasses.replace(paper, groups=default.groups, edge_margin=default.edge_margin)
+    assert same == default
 
 
 def test_a_config_file_extends_another_and_overrides_apply_on_top(tmp_path):

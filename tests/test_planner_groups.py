@@ -116,3 +116,18 @@ def test_an_infeasible_plan_names_the_group_that_makes_it_so(make_planner):
     assert plan.status == "infeasible"
     assert plan.message.startswith("2 jump(s) infeasible: goal out of reach with legjump's ")
     assert "flight_clearance" in plan.message and plan.message.endswith("(feasible without)")
+
+
+def test_footholds_keep_the_edge_margin_from_both_ends(make_planner):
+    """stones-002: the intermediate foothold on a 13 cm stone sits at the margin from its far
+    end (it binds), with the default's wider margin as with paper-only's 3 cm; a wider margin
+    moves it in by the difference."""
+    terrain = load_suite("stones").terrain(2)
+    for cfg in (load_planner_config(), load_planner_config("paper-only")):
+        plan = make_planner(terrain, cfg).plan(n_jumps=2)
+        assert plan.feasible
+        (mid,) = plan.jumps[1:]
+        seg = terrain.segments[mid.segment]
+        x, m = mid.foothold[0], cfg.edge_margin
+        assert x >= seg.x0 + m - 1e-9 and x <= seg.x1 - m + 1e-9
+        assert x == pytest.approx(seg.x1 - m, abs=1e-6)

@@ -2,3 +2,4 @@
 # additions), for comparisons with the paper's formulation: legjump plan --config paper-only.
 extends: miqcp
 groups: [dynamics, flight, footholds, friction, cells, torque]
+edge_margin: 0.03  # m; miqcp's wider margin covers legjump's closed-loop landing error
