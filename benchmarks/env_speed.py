@@ -24,8 +24,11 @@ import leg_env  # noqa: F401  (registers LegJump-v0)
 OUT = Path(__file__).parent / "results" / "env_speed.json"
 
 
-def bench_legjump(seconds: float, seed: int) -> dict:
-    env = gym.make("LegJump-v0", terrain="flat").unwrapped
+def bench_legjump(seconds: float, seed: int, controller: dict | None = None) -> dict:
+    """Random valid jumps on flat ground; ``controller``: overrides of the env's controller
+    settings (the stance feedback's gains, for its cost)."""
+    extra = {} if controller is None else {"controller": controller}
+    env = gym.make("LegJump-v0", terrain="flat", **extra).unwrapped
     rng = np.random.default_rng(seed)
     low, high = env.action_space.low, env.action_space.high
     # a valid random jump: modest forces so most jumps land and episodes continue
@@ -105,11 +108,13 @@ def main() -> None:
     args = parser.parse_args()
     print(f"measuring LegJump-v0 and Hopper-v5, {args.seconds:.0f} s each ...", flush=True)
     leg = bench_legjump(args.seconds, args.seed)
+    feedforward = bench_legjump(args.seconds, args.seed, {"stance_kp": 0.0, "stance_kd": 0.0})
     hop = bench_hopper(args.seconds, args.seed)
     rebuild = bench_rebuild(50, args.seed)
     ratio = leg["real_time_factor"] / hop["real_time_factor"]
     rows = [
         ("LegJump-v0 jumps/s", f"{leg['jumps_per_s']:.0f}"),
+        ("LegJump-v0 jumps/s, stance feedback off (gain 0)", f"{feedforward['jumps_per_s']:.0f}"),
         ("LegJump-v0 physics ticks/s (1 kHz)", f"{leg['ticks_per_s']:.0f}"),
         ("LegJump-v0 µs per tick", f"{leg['us_per_tick']:.1f}"),
         ("LegJump-v0 real-time factor", f"{leg['real_time_factor']:.1f}"),
@@ -127,6 +132,7 @@ def main() -> None:
         json.dumps(
             {
                 "legjump": leg,
+                "legjump_feedforward": feedforward,
                 "hopper_v5": hop,
                 "rtf_ratio": ratio,
                 "python": platform.python_version(),

@@ -86,10 +86,12 @@ def _policy_eval(d: dict[str, Any]) -> str:
 
 
 def _env_speed(d: dict[str, Any]) -> str:
-    lj, hop = d["legjump"], d["hopper_v5"]
+    lj, ff, hop = d["legjump"], d["legjump_feedforward"], d["hopper_v5"]
     rows = [
         ["legjump", f"{lj['jumps_per_s']:.0f} jumps", f"{lj['ticks_per_s']:.0f}",
          f"{lj['real_time_factor']:.0f}"],
+        ["legjump, stance feedback off", f"{ff['jumps_per_s']:.0f} jumps",
+         f"{ff['ticks_per_s']:.0f}", f"{ff['real_time_factor']:.0f}"],
         ["Hopper-v5", f"{hop['env_steps_per_s']:.0f} steps", f"{hop['physics_steps_per_s']:.0f}",
          f"{hop['real_time_factor']:.0f}"],
     ]  # fmt: skip
