@@ -74,6 +74,12 @@ class Point:
     candidate: int
     groups: tuple[int, ...]
 
+    def is_candidate(self, n_jumps: int, refinement: int) -> bool:
+        """Whether this is a refinement candidate (no cells; rows of the true model are added
+        where it is used), not one of the paper's samples: a stance phase between every
+        ``refinement``-th."""
+        return self.jump < n_jumps and self.candidate % refinement != 0
+
 
 @dataclass(frozen=True)
 class ProgramData:

@@ -49,8 +49,7 @@ def torque_ok(cfg: PlannerConfig, grp: SlopeGroup, d: int, force: np.ndarray, ka
 
 def is_candidate(mdl: BuiltModel, cfg: PlannerConfig, idx: int) -> bool:
     """Whether sample point ``idx`` is a refinement candidate (not one of the paper's)."""
-    pt = mdl.points[idx]
-    return pt.jump < mdl.n_jumps and pt.candidate % cfg.refinement(mdl.n_jumps) != 0
+    return mdl.points[idx].is_candidate(mdl.n_jumps, cfg.refinement(mdl.n_jumps))
 
 
 def check_samples(prob: PlanningProblem, mdl: BuiltModel, values, seq: Sequence) -> bool:

@@ -36,7 +36,7 @@ def sample_points(ctx: ModelContext):
 
 def is_candidate(ctx: ModelContext, pt) -> bool:
     """Whether ``pt`` is a refinement candidate (no cells), not one of the paper's samples."""
-    return pt.jump < ctx.n and pt.candidate % ctx.cfg.refinement(ctx.n) != 0
+    return pt.is_candidate(ctx.n, ctx.cfg.refinement(ctx.n))
 
 
 def cells(ctx: ModelContext) -> None:
