@@ -38,6 +38,7 @@ from leg_env.robot import (
     RobotParams,
     com_offset_scalar,
     foot_state_scalar,
+    inverse_kinematics,
     rolling_offset,
 )
 from leg_env.terrain import STEP_HEIGHT, Terrain
@@ -168,6 +169,24 @@ def swing_target(
     if t < half:
         return start[0] - vx * t, _ease(start, lifted, t / half)[1]
     return _ease(lifted, tuck, (t - half) / half)
+
+
+@dataclass(frozen=True)
+class SwingPlan:
+    """The flight's foot path (:func:`swing_target`), relative to the base.
+
+    Attributes:
+        via: the point the foot retracts to (m): the tuck, or the lifted midpoint.
+        times: (tucked, extend, end), s after take-off.
+        drift: m/s of the lift against the base (straight up in the world), or 0.
+        target: where the foot ends (m): the action's ``foot_target``, lifted onto the surface
+            when the path peaks just under it.
+    """
+
+    via: tuple[float, float]
+    times: tuple[float, float, float]
+    drift: float
+    target: tuple[float, float]
 
 
 @dataclass(frozen=True)
@@ -504,10 +523,10 @@ class JumpController:
         lim_h, lim_k = self._lim
         kp, kd = cfg.swing_kp, cfg.swing_kd
         start = foot_state_scalar(l1, l2, s.q_hip, s.q_knee)[:2]
-        target = action.foot_target
         t_end = s.time + cfg.max_flight_time
         t_swing0 = s.time
-        tuck, times, lift_vx = self.swing_plan(s, start, target)
+        swing = self.swing_plan(s, start, action.foot_target)
+        tuck, times, lift_vx, target = swing.via, swing.times, swing.drift, swing.target
         takeoff: Sensors | None = None
         while True:
             if takeoff is None and not s.contact:
@@ -541,15 +560,35 @@ class JumpController:
                     failure = Failure.FELL_IN_GAP
                 return self._result(failure, s, foot, takeoff, 0.0, peak, clamped, rec)
 
+    def landing_origin(
+        self, s: Sensors, target: tuple[float, float]
+    ) -> tuple[float, float, float, float]:
+        """Where the foot would be at the reading ``s`` if it were held at ``target`` (relative
+        to the base) in flight, and its velocity: (x, z, vx, vz), world (m, m/s). The CoM flies
+        ballistically; the base sits off it by the landing pose's :func:`com_offset_scalar`
+        (a target out of reach is taken at the reach's bound along its direction)."""
+        l1, l2 = self._l1, self._l2
+        ox, oz, ovx, ovz = com_offset_scalar(
+            l1, l2, self._masses, s.q_hip, s.q_knee, s.dq_hip, s.dq_knee
+        )
+        r = math.hypot(*target)
+        lo, hi = abs(l1 - l2) + 1e-9, l1 + l2 - 1e-9
+        pose = np.array(target) * (min(max(r, lo), hi) / r) if r > 0 else np.array([0.0, -lo])
+        q = inverse_kinematics(self.robot, pose)
+        lx, lz, _, _ = com_offset_scalar(l1, l2, self._masses, q[0], q[1], 0.0, 0.0)
+        return s.x + ox - lx + target[0], s.z + oz - lz + target[1], s.vx + ovx, s.vz + ovz
+
     def swing_plan(
         self, s: Sensors, start: tuple[float, float], target: tuple[float, float]
-    ) -> tuple[tuple[float, float], tuple[float, float, float], float]:
-        """Via point, phase times (s after take-off) and lift drift (m/s) of
-        :func:`swing_target` for a flight from ``s`` with the foot at ``start`` (relative to
-        the base).
+    ) -> SwingPlan:
+        """The :class:`SwingPlan` of a flight from ``s`` with the foot at ``start`` (relative
+        to the base) towards ``target``.
 
-        The times are shares of the predicted flight time: the base flies ballistically and the
-        foot, held at ``target``, meets the ground when it first comes down onto it. Over ground
+        The times are shares of the predicted flight time: the whole-robot CoM flies
+        ballistically (:meth:`landing_origin`) and the foot, held at ``target``, meets the
+        ground when it first comes down onto it. A path that peaks within ``landing_reach``
+        under a surface it is inside (a jump planned to land at its apex, flown a little low)
+        lands there at its apex, with the target lifted onto the surface. Over ground
         higher than the landing (a step or an edge) the via point is the tuck under the hip,
         reached by lifting the foot straight up in the world first (the drift is the base's
         vx: a step's wall may stand just ahead of the foot), and the leg stays tucked until
@@ -560,25 +599,35 @@ class JumpController:
         dt = FLIGHT_PREDICTION_STEP
         t = dt
         above = False  # the target point starts inside an obstacle ahead: wait till it is out
-        x_prev, z_prev = s.x + target[0], s.z + target[1]
+        # the foot held at the target, where the ballistic whole-robot CoM carries it: the base
+        # is not ballistic (the leg's momentum at take-off slows it, ~2 cm of apex on a high jump)
+        x0, z0, vx, vz = self.landing_origin(s, target)
+        x_prev, z_prev = x0, z0
+        lift = 0.0
         while t < cfg.max_flight_time:
-            x = s.x + s.vx * t + target[0]
-            z = s.z + s.vz * t - 0.5 * GRAVITY * t * t + target[1]
+            x = x0 + vx * t
+            z = z0 + vz * t - 0.5 * GRAVITY * t * t
             g = self.ground(x)
             if g is not None and z <= g:
                 if self._through_riser(x_prev, z_prev, x):
                     above = False  # into a step's wall, not onto its top: wait till it is out
                 elif above:
                     break
+                elif z < z_prev and g - z_prev <= cfg.landing_reach:
+                    t -= dt  # it peaked just under the top: land there, at the apex
+                    lift = g - z_prev
+                    break
             else:
                 above = True
             x_prev, z_prev = x, z
             t += dt
-        t_end = cfg.swing_end * t
+        # the foot arrives early and is held while the path comes down, or, at an apex landing,
+        # arrives at the apex: held early under the surface it would touch down short
+        t_end = t if lift else cfg.swing_end * t
         t_extend = t_end - cfg.swing_extend * t
         # ground higher than the landing between here and there (a step or an edge flown
         # over): the leg stays tucked until the hip is past it, then extends quickly
-        x_land = s.x + s.vx * t + target[0]
+        x_land = x0 + vx * t
         z_land = self.ground(x_land)
         z_here = self.ground(s.x + start[0])
         z_ref = z_land if z_here is None or z_land is None else min(z_here, z_land)
@@ -593,7 +642,8 @@ class JumpController:
                 if t_past > t_extend:
                     t_extend = min(t_past, t_end - cfg.min_extend_time)
         t_tucked = min(cfg.swing_retract * t, 0.5 * t_extend)
-        return via, (t_tucked, max(t_extend, t_tucked), t_end), drift
+        times = (t_tucked, max(t_extend, t_tucked), t_end)
+        return SwingPlan(via, times, drift, (target[0], target[1] + lift))
 
     def _touchdown(self, s, takeoff, peak, clamped, rec) -> JumpResult:
         foot = self.foot_position(s)

@@ -24,6 +24,7 @@ class ControllerConfig:
     swing_extend: float
     swing_end: float
     min_extend_time: float
+    landing_reach: float
     stand_kp_x: float
     stand_kd_x: float
     stand_kp_z: float

@@ -18,6 +18,8 @@ controller:
   swing_extend: 0.35     #   retract to the tuck by 0.3, extend during the 0.35 before 0.85,
   swing_end: 0.85        #   so the foot is at foot_target before touchdown
   min_extend_time: 0.04  # s, shortest extension (when the leg stays tucked over a step)
+  landing_reach: 0.02    # m, how far under a surface the held foot's path may peak and still land
+                         #   there, at its apex (a jump planned to land at its apex, flown low)
   stand_kp_x: 40.0       # N/m, standing/settle PD of the CoM over the foot, horizontal: soft, so
   stand_kd_x: 12.0       # N s/m  a landing at ~1 m/s is braked, not thrown over the foot
   stand_kp_z: 300.0      # N/m, vertical: stiff enough to catch the landing
