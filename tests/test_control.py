@@ -19,7 +19,15 @@ from leg_env.control import (
     swing_target,
 )
 from leg_env.env_config import load_env_config
-from leg_env.robot import GRAVITY, com_state, foot_jacobian, joint_torques, load_robot
+from leg_env.robot import (
+    GRAVITY,
+    com_offset,
+    com_state,
+    foot_jacobian,
+    inverse_kinematics,
+    joint_torques,
+    load_robot,
+)
 from leg_env.sim import MujocoIO, standing_qpos
 from leg_env.terrain import Segment, Terrain, load_terrain
 
@@ -84,8 +92,8 @@ def test_swing_target_path():
 
 def test_swing_is_timed_by_the_landing_on_a_step_not_its_wall():
     """A hop onto a 13.3 cm step (steps-018's first jump): the target point, carried by the
-    ballistic base, runs into the step's wall at t = 0.016 s, below its top, and comes down on
-    the top at t = 0.101 s. The swing ends ``swing_end`` of the way to the latter; timed by
+    ballistic CoM, runs into the step's wall at t = 0.016 s, below its top, and comes down on
+    the top at t = 0.10 s. The swing ends ``swing_end`` of the way to the latter; timed by
     the wall, it ended at 0.017 s and the foot hit the wall."""
     robot = load_robot()
     terrain = Terrain(
@@ -95,15 +103,83 @@ def test_swing_is_timed_by_the_landing_on_a_step_not_its_wall():
         0.0,
     )
     ctrl = JumpController(robot, terrain, CFG.controller, CFG.timestep)
-    s = Sensors(0.0, 0.0, 0.0, 0.0, 0.117, 0.345, 1.26, 0.674, False, 0.0)
     start, target = (-0.115, -0.345), (0.106, -0.230)
-    via, (_, _, t_end), drift = ctrl.swing_plan(s, start, target)
-    assert via == (0.0, -CFG.controller.swing_tuck_depth) and drift == s.vx  # a step: the tuck
-    # z of the point: 0.115 + 0.674 t - g t²/2 = 0.133 on the way down
-    c = s.z + target[1] - 0.133
-    t_land = (s.vz + math.sqrt(s.vz**2 + 2 * GRAVITY * c)) / GRAVITY
-    assert t_land == pytest.approx(0.101, abs=1e-3)
+    q = inverse_kinematics(robot, np.array(start))
+    s = Sensors(q[0], q[1], 0.0, 0.0, 0.117, 0.345, 1.26, 0.674, False, 0.0)
+    swing = ctrl.swing_plan(s, start, target)
+    assert swing.via == (0.0, -CFG.controller.swing_tuck_depth)  # a step: the tuck
+    assert swing.drift == s.vx and swing.target == target
+    # z of the point: z0 + 0.674 t - g t²/2 = 0.133 on the way down
+    _, z0, _, vz = ctrl.landing_origin(s, target)
+    t_land = (vz + math.sqrt(vz**2 + 2 * GRAVITY * (z0 - 0.133))) / GRAVITY
+    assert t_land == pytest.approx(0.10, abs=3e-3)
+    t_end = swing.times[2]
     assert t_end == pytest.approx(CFG.controller.swing_end * t_land, abs=FLIGHT_PREDICTION_STEP)
+
+
+def test_held_foot_rides_on_the_ballistic_com():
+    """In flight the whole-robot CoM is ballistic, not the base: the foot held at the target
+    sits at the CoM minus the landing pose's CoM offset, and moves with the CoM's velocity
+    (the base's plus the legs' share of their joint motion)."""
+    robot = load_robot()
+    ctrl = JumpController(robot, load_terrain("flat"), CFG.controller, CFG.timestep)
+    # at take-off: the foot, planted until now, moves down from the rising base at its speed
+    q = np.array([0.3, 0.5])
+    dq = np.linalg.solve(foot_jacobian(robot, q), [-1.0, -2.0])
+    s = Sensors(*q, *dq, 0.1, 0.35, 1.0, 2.0, False, 0.0)
+    com, com_vel = com_state(robot, q, np.array([s.x, s.z]), dq, np.array([s.vx, s.vz]))
+    target = np.array([0.15, -0.25])
+    foot = com - com_offset(robot, inverse_kinematics(robot, target)) + target
+    x0, z0, vx, vz = ctrl.landing_origin(s, tuple(target))
+    np.testing.assert_allclose([x0, z0], foot, atol=1e-9)
+    np.testing.assert_allclose([vx, vz], com_vel, atol=1e-6)
+    assert s.vz - vz > 0.015  # the extending leg's momentum: the CoM rises slower than the base
+
+
+def _apex_case(depth: float):
+    """A flight whose held foot peaks ``depth`` (m) under the top of a platform it entered
+    through its wall; the platform ends at x = 0.5 m, above flat ground."""
+    robot = load_robot()
+    target = (0.2, -0.25)
+    q = inverse_kinematics(robot, np.array(target))
+    s = Sensors(q[0], q[1], 0.0, 0.0, 0.0, 0.3, 1.0, 1.5, False, 0.0)  # at rest: CoM = base
+    t_apex = s.vz / GRAVITY
+    z_apex = s.z + target[1] + s.vz**2 / (2 * GRAVITY)
+    top = z_apex + depth
+    terrain = Terrain(
+        "platform",
+        (Segment(-0.5, 0.0, 0.25, 0.0), Segment(0.25, top, 0.5, top), Segment(0.5, 0.0, 1.5, 0.0)),
+        (1.0, 1.4),
+        0.0,
+    )
+    ctrl = JumpController(robot, terrain, CFG.controller, CFG.timestep)
+    return ctrl.swing_plan(s, (-0.05, -0.3), target), target, t_apex, s
+
+
+def test_a_foot_peaking_just_under_a_top_lands_there_at_its_apex():
+    """A jump planned to land at its apex that flies 1 cm low: the held foot never comes down
+    onto the platform, it peaks 1 cm inside it. Within ``landing_reach`` it lands there: the
+    target is lifted onto the top and reached at the apex (not early, where it would touch down
+    short; hard-052, a 32 cm step, hit the platform's wall)."""
+    swing, target, t_apex, _ = _apex_case(0.01)
+    assert swing.target[0] == target[0]
+    assert swing.target[1] - target[1] == pytest.approx(0.01, abs=2e-4)
+    assert swing.times[2] == pytest.approx(t_apex, abs=FLIGHT_PREDICTION_STEP)
+
+
+def test_a_foot_peaking_deep_under_a_top_lands_beyond_it():
+    """Deeper than ``landing_reach`` under the top, the foot flies on and lands on the ground
+    past the platform, with the target as given."""
+    assert CFG.controller.landing_reach < 0.03
+    swing, target, _, s = _apex_case(0.03)
+    assert swing.target == target
+    # z of the point: s.z + target_z + vz t - g t²/2 = 0 past the platform
+    z0 = s.z + target[1]
+    t_land = (s.vz + math.sqrt(s.vz**2 + 2 * GRAVITY * z0)) / GRAVITY
+    assert s.x + target[0] + s.vx * t_land > 0.5
+    assert swing.times[2] == pytest.approx(
+        CFG.controller.swing_end * t_land, abs=FLIGHT_PREDICTION_STEP
+    )
 
 
 def test_vertical_impulse_sets_takeoff_velocity_and_flight_time():
