@@ -603,20 +603,23 @@ class JumpController:
         # is not ballistic (the leg's momentum at take-off slows it, ~2 cm of apex on a high jump)
         x0, z0, vx, vz = self.landing_origin(s, target)
         x_prev, z_prev = x0, z0
+        t_apex = vz / GRAVITY
         lift = 0.0
         while t < cfg.max_flight_time:
             x = x0 + vx * t
             z = z0 + vz * t - 0.5 * GRAVITY * t * t
             g = self.ground(x)
             if g is not None and z <= g:
-                if self._through_riser(x_prev, z_prev, x):
-                    above = False  # into a step's wall, not onto its top: wait till it is out
+                if not above and t - dt < t_apex <= t:  # it peaked inside: just under the top,
+                    xa, za = x0 + vx * t_apex, z0 + 0.5 * vz * t_apex  # it lands there
+                    ga = self.ground(xa)
+                    if ga is not None and 0.0 <= ga - za <= cfg.landing_reach:
+                        t, lift = t_apex, ga - za
+                        break
+                if z >= z_prev or self._through_riser(x_prev, z_prev, x):
+                    above = False  # rising into a slope or a step's wall: wait till it is out
                 elif above:
-                    break
-                elif z < z_prev and g - z_prev <= cfg.landing_reach:
-                    t -= dt  # it peaked just under the top: land there, at the apex
-                    lift = g - z_prev
-                    break
+                    break  # down onto a surface: the landing
             else:
                 above = True
             x_prev, z_prev = x, z

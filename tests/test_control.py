@@ -182,6 +182,36 @@ def test_a_foot_peaking_deep_under_a_top_lands_beyond_it():
     )
 
 
+def test_a_foot_rising_through_a_slope_does_not_land_on_it():
+    """hard-003: the held foot starts on an up-slope and rises more steeply than it, then
+    less: it goes back under the surface while still rising, 65 ms after take-off, and leaves
+    the slope's end inside it. A touchdown comes down (the planner's ``landing_descent``), so
+    it lands on the ground below, past the slope (timed by the slope, the swing ended at 0.05 s
+    and the foot landed 38 cm short)."""
+    robot = load_robot()
+    target = (0.2, -0.3)
+    q = inverse_kinematics(robot, np.array(target))
+    s = Sensors(q[0], q[1], 0.0, 0.0, 0.0, 0.33, 1.47, 0.76, False, 0.0)  # CoM = base
+    terrain = Terrain(
+        "slope-then-drop",
+        (
+            Segment(-0.5, 0.0, 0.1, 0.0),
+            Segment(0.1, 0.0, 0.31, 0.063),
+            Segment(0.31, -0.15, 1.2, -0.15),
+        ),
+        (0.9, 1.1),
+        0.0,
+    )
+    ctrl = JumpController(robot, terrain, CFG.controller, CFG.timestep)
+    swing = ctrl.swing_plan(s, (-0.1, -0.33), target)
+    z0 = s.z + target[1]
+    t_land = (s.vz + math.sqrt(s.vz**2 + 2 * GRAVITY * (z0 + 0.15))) / GRAVITY
+    assert swing.target == target
+    assert swing.times[2] == pytest.approx(
+        CFG.controller.swing_end * t_land, abs=FLIGHT_PREDICTION_STEP
+    )
+
+
 def test_vertical_impulse_sets_takeoff_velocity_and_flight_time():
     robot, io, ctrl, foothold = standing("flat")
     level = 20.0

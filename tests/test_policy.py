@@ -71,12 +71,12 @@ def test_hop_onto_a_step_lands_where_planned():
     assert result.landing_errors and max(result.landing_errors) < 0.05
 
 
-@pytest.mark.parametrize("index", [47, 52])
-def test_jumps_planned_to_land_at_their_apex_land(index):
+@pytest.mark.parametrize("index", [3, 47, 52])
+def test_swing_timing_on_hard_terrain(index):
     """hard-047 (a 15 cm platform 20 cm up) and hard-052 (a 32 cm step) are planned to land at
     the flight's apex. The take-off is 2 % slow in v_z and the held foot peaks 3 mm and 1 cm
     under the platform: it lands there, at the apex (it used to end in knee_contact and
-    hit_wall)."""
+    hit_wall). hard-003's foot rises through the slope it takes off from: not a landing."""
     terrain = load_suite("hard").terrain(index)
     env = gym.make("LegJump-v0", terrain=terrain)
     result = run_episode(env.unwrapped, PlannerPolicy(env, mode="replan"), seed=index)
