@@ -6,15 +6,15 @@ the backend's ``Sensors`` tuple.
 
 Phases of one jump (DESIGN.md "One jump is one env step"):
 
-* **stance** for ``robot.stance_time``: τ = Jᵀ(q)·F(t) (:func:`stance_torques`) with F(t) the
-  action's Bézier GRF sampled at each tick's midpoint, clamped to the limits
-  (:func:`clamp_torques`, the count of clamped ticks is reported); with stance gains, plus
-  bounded PD on the whole-robot CoM's error from the trajectory that GRF implies from the
-  touchdown reading (:meth:`JumpController.stance_reference`) — the paper's stance is
-  feedforward, and a leg's inertia, its rotors and a landing's transient make the real CoM
-  drift from that point-mass trajectory;
+* **stance** for ``robot.stance_time``: τ = Jᵀ(q)·F(t) (:mod:`leg_env.torques`) with F(t)
+  the action's Bézier GRF sampled at each tick's midpoint, clamped to the limits (the count
+  of clamped ticks is reported); with stance gains, plus bounded PD on the whole-robot CoM's
+  error from the trajectory that GRF implies from the touchdown reading
+  (:meth:`JumpController.stance_reference`) — the paper's stance is feedforward, and a leg's
+  inertia, its rotors and a landing's transient make the real CoM drift from that point-mass
+  trajectory;
 * **flight**: PD on the foot position relative to the base along a swing path that lifts the
-  foot and ends at ``foot_target`` (:func:`swing_target`);
+  foot and ends at ``foot_target`` (:mod:`leg_env.swing`);
 * **touchdown**: the first contact after ``min_flight_time`` without one.
 
 Failures are one enum, :class:`Failure`; ``None`` means the jump went as commanded.
@@ -22,7 +22,6 @@ Failures are one enum, :class:`Failure`; ``None`` means the jump went as command
 
 from __future__ import annotations
 
-import bisect
 import enum
 import math
 from dataclasses import dataclass
@@ -33,18 +32,12 @@ from leg_env import bezier
 from leg_env.action import JumpAction
 from leg_env.backend import IOBackend, Sensors
 from leg_env.env_config import ControllerConfig
-from leg_env.robot import (
-    GRAVITY,
-    RobotParams,
-    com_offset_scalar,
-    foot_state_scalar,
-    inverse_kinematics,
-    rolling_offset,
-)
-from leg_env.terrain import STEP_HEIGHT, Terrain
+from leg_env.ground import Ground
+from leg_env.robot import GRAVITY, RobotParams, com_offset_scalar, foot_state_scalar, rolling_offset
+from leg_env.swing import plan_swing, swing_target
+from leg_env.terrain import Terrain
+from leg_env.torques import clamp_torques, feedback_share, scale_torques, stance_torques
 
-FLIGHT_PREDICTION_STEP = 0.005
-"""s, time step of the touchdown prediction that times the swing."""
 MIN_STANCE_TICKS = 10
 """Fewest control ticks a stance may last: fewer cannot follow a 5th-order GRF profile."""
 
@@ -74,119 +67,6 @@ class Phase(enum.IntEnum):
     STANCE = 0
     FLIGHT = 1
     STAND = 2
-
-
-def clamp_torques(
-    tau_hip: float, tau_knee: float, limit_hip: float, limit_knee: float
-) -> tuple[float, float, bool]:
-    """Clamp each torque to ±limit (N m); also say whether anything was clamped."""
-    th = limit_hip if tau_hip > limit_hip else (-limit_hip if tau_hip < -limit_hip else tau_hip)
-    tk = (
-        limit_knee
-        if tau_knee > limit_knee
-        else (-limit_knee if tau_knee < -limit_knee else tau_knee)
-    )
-    return th, tk, (th != tau_hip or tk != tau_knee)
-
-
-def scale_torques(
-    tau_hip: float, tau_knee: float, limit_hip: float, limit_knee: float
-) -> tuple[float, float]:
-    """Scale both torques by one factor so neither exceeds its limit (N m).
-
-    Unlike :func:`clamp_torques` this keeps the direction of the force at the foot, which the
-    swing PD needs: clamping the joints apart turns a pull upwards into a kick forwards.
-    """
-    r = max(abs(tau_hip) / limit_hip, abs(tau_knee) / limit_knee)
-    if r <= 1.0:
-        return tau_hip, tau_knee
-    return tau_hip / r, tau_knee / r
-
-
-def stance_torques(
-    foot_state: tuple[float, ...],
-    fx: float,
-    fz: float,
-    roll: tuple[float, float] = (0.0, 0.0),
-) -> tuple[float, float]:
-    """τ = J_cᵀ F (N m) making the ground push on the robot with (fx, fz) (N).
-
-    ``foot_state`` is :func:`leg_env.robot.foot_state_scalar`'s (x, z, j11, j12, j21, j22),
-    the Jacobian ∂foot/∂q of the foot centre in its last four entries. The ground pushes at
-    the contact point, one foot radius r below the centre along the surface normal; as the
-    shank turns, that point rolls, which adds r·t (t the surface tangent) to both columns of
-    the Jacobian. ``roll`` is r·t (m); (0, 0) gives the point-foot torques of the paper.
-    """
-    _, _, j11, j12, j21, j22 = foot_state
-    rf = roll[0] * fx + roll[1] * fz
-    return -(j11 * fx + j21 * fz) - rf, -(j12 * fx + j22 * fz) - rf
-
-
-def feedback_share(rows: tuple[tuple[float, float], ...]) -> float:
-    """The largest share a in [0, 1] of a correction with c0 + a·c1 >= 0 for every row
-    (c0, c1); 0 if a row is violated without it (the correction is not to make it worse)."""
-    share = 1.0
-    for c0, c1 in rows:
-        if c0 < 0.0:
-            return 0.0
-        if c0 + share * c1 < 0.0:
-            share = -c0 / c1
-    return share
-
-
-def _ease(a: tuple[float, float], b: tuple[float, float], u: float) -> tuple[float, float]:
-    """Cosine blend from a to b, u in [0, 1] (zero velocity at both ends)."""
-    w = 0.5 - 0.5 * math.cos(math.pi * u)
-    return a[0] + (b[0] - a[0]) * w, a[1] + (b[1] - a[1]) * w
-
-
-def swing_target(
-    start: tuple[float, float],
-    tuck: tuple[float, float],
-    target: tuple[float, float],
-    t: float,
-    times: tuple[float, float, float],
-    vx: float,
-) -> tuple[float, float]:
-    """Foot set-point relative to the base, ``t`` s after take-off.
-
-    The foot retracts from ``start`` to ``tuck`` (under the hip, leg folded) until
-    ``times[0]`` — first straight up, then forward, so it lifts off before moving towards an
-    edge or the wall of a step just ahead; with ``vx`` (m/s, the base's) the lift moves back
-    against the base, straight up in the world (0: straight up from the base) — stays
-    tucked, clear of steps and edges the body flies over, until ``times[1]``, then extends to
-    ``target``, arriving at ``times[2]`` before touchdown.
-    """
-    t_tucked, t_extend, t_end = times
-    if t >= t_end:
-        return target
-    if t >= t_extend:
-        return _ease(tuck, target, (t - t_extend) / (t_end - t_extend))
-    if t >= t_tucked:
-        return tuck
-    half = 0.5 * t_tucked
-    lifted = (start[0] - vx * half, tuck[1])
-    if t < half:
-        return start[0] - vx * t, _ease(start, lifted, t / half)[1]
-    return _ease(lifted, tuck, (t - half) / half)
-
-
-@dataclass(frozen=True)
-class SwingPlan:
-    """The flight's foot path (:func:`swing_target`), relative to the base.
-
-    Attributes:
-        via: the point the foot retracts to (m): the tuck, or the lifted midpoint.
-        times: (tucked, extend, end), s after take-off.
-        drift: m/s of the lift against the base (straight up in the world), or 0.
-        target: where the foot ends (m): the action's ``foot_target``, lifted onto the surface
-            when the path peaks just under it.
-    """
-
-    via: tuple[float, float]
-    times: tuple[float, float, float]
-    drift: float
-    target: tuple[float, float]
 
 
 @dataclass(frozen=True)
@@ -287,12 +167,9 @@ class JumpController:
         self._stance_basis = bezier.bernstein(
             bezier.GRF_ORDER, (np.arange(self.n_stance) + 0.5) / self.n_stance
         )
-        self._x0 = [s.x0 for s in terrain.segments]
-        self._seg = [(s.x0, s.x1, s.z0, s.slope) for s in terrain.segments]
+        self._ground = Ground(terrain, robot.base_size[0] + robot.links.thigh)
         self._lim = (robot.torque_limit.hip, robot.torque_limit.knee)
         self._max_len_sq = (config.overextension * (robot.links.thigh + robot.links.shank)) ** 2
-        self._bins_x0, self._bins_inv, self._bins_top = self._clearance_bins()
-        self._n_bins = len(self._bins_top)
         self._l1 = robot.links.thigh
         self._l2 = robot.links.shank
         lm = robot.link_masses
@@ -303,74 +180,23 @@ class JumpController:
         self._ref_basis_v = bezier.bernstein(bezier.GRF_ORDER + 1, start)
         self._ref_basis_p = bezier.bernstein(bezier.GRF_ORDER + 2, start)
 
-    def _clearance_bins(self) -> tuple[float, float, list[float]]:
-        """Highest ground within base half-width + thigh of each 2 cm bin of x: above it, the
-        base and knee cannot touch the ground, so the per-tick check is one comparison. A
-        segment reaching into a bin's reach counts with its highest end."""
-        width = 0.02
-        reach = self.robot.base_size[0] + self.robot.links.thigh
-        x_lo, x_hi = self.terrain.x_range
-        lo = x_lo - reach - width
-        n = int((x_hi + reach - lo) / width) + 2
-        seg = np.array([(s.x0, s.x1, max(s.z0, s.z1)) for s in self.terrain.segments])
-        i = np.arange(n)
-        a, b = lo + i * width - reach, lo + (i + 1) * width + reach
-        near = (seg[None, :, 1] >= a[:, None]) & (seg[None, :, 0] <= b[:, None])
-        top = np.where(near, seg[None, :, 2], -math.inf).max(axis=1)
-        return lo, 1.0 / width, top.tolist()
-
-    # -- geometry -------------------------------------------------------------------------
-
-    def ground(self, x: float) -> float | None:
-        """Ground height (m) under x, None over a gap or off the terrain (bisect, scalar)."""
-        i = bisect.bisect_right(self._x0, x) - 1
-        if i < 0:
-            return None
-        x0, x1, z0, slope = self._seg[i]
-        if x > x1:
-            return None
-        return z0 + slope * (x - x0)
-
     def _body_failure(self, s: Sensors) -> Failure | None:
         """Base box or knee below the ground (the paper's (3a)–(3b), checked on the robot)."""
         l1 = self._l1
         kz = s.z - l1 * math.cos(s.q_hip)
         bottom = s.z - self._hz
-        i = int((s.x - self._bins_x0) * self._bins_inv)
-        if 0 <= i < self._n_bins:
-            top = self._bins_top[i]
-            if bottom > top and kz > top:
-                return None  # the fast path: well above all ground within reach
+        top = self._ground.top_near(s.x)
+        if bottom > top and kz > top:
+            return None  # the fast path: well above all ground within reach
         hx = self._hx
         for x in (s.x - hx, s.x + hx):
-            g = self.ground(x)
+            g = self._ground.height(x)
             if g is not None and bottom < g:
                 return Failure.BASE_CONTACT
-        g = self.ground(s.x + l1 * math.sin(s.q_hip))
+        g = self._ground.height(s.x + l1 * math.sin(s.q_hip))
         if g is not None and kz < g:
             return Failure.KNEE_CONTACT
         return None
-
-    def last_edge_above(self, x0: float, x1: float, z: float | None) -> float | None:
-        """The last x in [x0, x1] the leg must fly clear of: where ground higher than ``z``
-        ends, or, for the segment holding ``x1`` (a step up onto the landing), where it
-        starts. None if there is no such ground (or ``z`` is None)."""
-        if z is None:
-            return None
-        edge = None
-        for sx0, sx1, sz0, slope in self._seg:
-            if sx1 < x0 or sx0 > x1:
-                continue
-            if max(sz0, sz0 + slope * (sx1 - sx0)) > z + STEP_HEIGHT:
-                x = sx0 if sx0 <= x1 <= sx1 else sx1
-                edge = x if edge is None else max(edge, x)
-        return edge
-
-    def _through_riser(self, x_prev: float, z_prev: float, x: float) -> bool:
-        """Whether a point moving from (x_prev, z_prev) to x (m) enters the segment under x
-        through its start, below its top: into the wall of a step up, not down onto it."""
-        i = bisect.bisect_right(self._x0, x) - 1
-        return i >= 0 and x_prev < self._x0[i] and z_prev < self._seg[i][2]
 
     def rolling(self, foothold: tuple[float, float]) -> tuple[float, float]:
         """r·t (m) of the surface under ``foothold``: see :func:`stance_torques`."""
@@ -525,7 +351,7 @@ class JumpController:
         start = foot_state_scalar(l1, l2, s.q_hip, s.q_knee)[:2]
         t_end = s.time + cfg.max_flight_time
         t_swing0 = s.time
-        swing = self.swing_plan(s, start, action.foot_target)
+        swing = plan_swing(self._ground, self.robot, cfg, s, start, action.foot_target)
         tuck, times, lift_vx, target = swing.via, swing.times, swing.drift, swing.target
         takeoff: Sensors | None = None
         while True:
@@ -556,102 +382,14 @@ class JumpController:
             failure = self._body_failure(s)
             if failure is not None:
                 foot = self.foot_position(s)
-                if self.ground(foot[0]) is None:  # the body hit the ground: the foot went in
+                if self._ground.height(foot[0]) is None:  # the body hit the ground: foot went in
                     failure = Failure.FELL_IN_GAP
                 return self._result(failure, s, foot, takeoff, 0.0, peak, clamped, rec)
-
-    def landing_origin(
-        self, s: Sensors, target: tuple[float, float]
-    ) -> tuple[float, float, float, float]:
-        """Where the foot would be at the reading ``s`` if it were held at ``target`` (relative
-        to the base) in flight, and its velocity: (x, z, vx, vz), world (m, m/s). The CoM flies
-        ballistically; the base sits off it by the landing pose's :func:`com_offset_scalar`
-        (a target out of reach is taken at the reach's bound along its direction)."""
-        l1, l2 = self._l1, self._l2
-        ox, oz, ovx, ovz = com_offset_scalar(
-            l1, l2, self._masses, s.q_hip, s.q_knee, s.dq_hip, s.dq_knee
-        )
-        r = math.hypot(*target)
-        lo, hi = abs(l1 - l2) + 1e-9, l1 + l2 - 1e-9
-        pose = np.array(target) * (min(max(r, lo), hi) / r) if r > 0 else np.array([0.0, -lo])
-        q = inverse_kinematics(self.robot, pose)
-        lx, lz, _, _ = com_offset_scalar(l1, l2, self._masses, q[0], q[1], 0.0, 0.0)
-        return s.x + ox - lx + target[0], s.z + oz - lz + target[1], s.vx + ovx, s.vz + ovz
-
-    def swing_plan(
-        self, s: Sensors, start: tuple[float, float], target: tuple[float, float]
-    ) -> SwingPlan:
-        """The :class:`SwingPlan` of a flight from ``s`` with the foot at ``start`` (relative
-        to the base) towards ``target``.
-
-        The times are shares of the predicted flight time: the whole-robot CoM flies
-        ballistically (:meth:`landing_origin`) and the foot, held at ``target``, meets the
-        ground when it first comes down onto it. A path that peaks within ``landing_reach``
-        under a surface it is inside (a jump planned to land at its apex, flown a little low)
-        lands there at its apex, with the target lifted onto the surface. Over ground
-        higher than the landing (a step or an edge) the via point is the tuck under the hip,
-        reached by lifting the foot straight up in the world first (the drift is the base's
-        vx: a step's wall may stand just ahead of the foot), and the leg stays tucked until
-        the hip is past it; otherwise it is the midpoint of start and target lifted by
-        ``swing_lift``, so a short hop is not delayed by a deep tuck (no drift).
-        """
-        cfg = self.cfg
-        dt = FLIGHT_PREDICTION_STEP
-        t = dt
-        above = False  # the target point starts inside an obstacle ahead: wait till it is out
-        # the foot held at the target, where the ballistic whole-robot CoM carries it: the base
-        # is not ballistic (the leg's momentum at take-off slows it, ~2 cm of apex on a high jump)
-        x0, z0, vx, vz = self.landing_origin(s, target)
-        x_prev, z_prev = x0, z0
-        t_apex = vz / GRAVITY
-        lift = 0.0
-        while t < cfg.max_flight_time:
-            x = x0 + vx * t
-            z = z0 + vz * t - 0.5 * GRAVITY * t * t
-            g = self.ground(x)
-            if g is not None and z <= g:
-                if not above and t - dt < t_apex <= t:  # it peaked inside: just under the top,
-                    xa, za = x0 + vx * t_apex, z0 + 0.5 * vz * t_apex  # it lands there
-                    ga = self.ground(xa)
-                    if ga is not None and 0.0 <= ga - za <= cfg.landing_reach:
-                        t, lift = t_apex, ga - za
-                        break
-                if z >= z_prev or self._through_riser(x_prev, z_prev, x):
-                    above = False  # rising into a slope or a step's wall: wait till it is out
-                elif above:
-                    break  # down onto a surface: the landing
-            else:
-                above = True
-            x_prev, z_prev = x, z
-            t += dt
-        # the foot arrives early and is held while the path comes down, or, at an apex landing,
-        # arrives at the apex: held early under the surface it would touch down short
-        t_end = t if lift else cfg.swing_end * t
-        t_extend = t_end - cfg.swing_extend * t
-        # ground higher than the landing between here and there (a step or an edge flown
-        # over): the leg stays tucked until the hip is past it, then extends quickly
-        x_land = x0 + vx * t
-        z_land = self.ground(x_land)
-        z_here = self.ground(s.x + start[0])
-        z_ref = z_land if z_here is None or z_land is None else min(z_here, z_land)
-        edge = self.last_edge_above(s.x + start[0], x_land, z_ref)
-        drift = 0.0
-        if edge is None:
-            via = (0.5 * (start[0] + target[0]), max(start[1], target[1]) + cfg.swing_lift)
-        else:
-            via, drift = (0.0, -cfg.swing_tuck_depth), s.vx
-            if s.vx > 0:
-                t_past = (edge + self.robot.links.thigh - s.x) / s.vx  # knee ≤ a thigh behind
-                if t_past > t_extend:
-                    t_extend = min(t_past, t_end - cfg.min_extend_time)
-        t_tucked = min(cfg.swing_retract * t, 0.5 * t_extend)
-        times = (t_tucked, max(t_extend, t_tucked), t_end)
-        return SwingPlan(via, times, drift, (target[0], target[1] + lift))
 
     def _touchdown(self, s, takeoff, peak, clamped, rec) -> JumpResult:
         foot = self.foot_position(s)
         x_lo, x_hi = self.terrain.x_range
-        g = self.ground(foot[0])
+        g = self._ground.height(foot[0])
         if not x_lo <= foot[0] <= x_hi:
             failure = Failure.OFF_TERRAIN
         elif g is None:
@@ -693,7 +431,7 @@ class JumpController:
         failure, kin = self._stance_check(s, foothold)
         for _ in range(round(duration / self.dt)):
             if failure is None:
-                g = self.ground(s.x)
+                g = self._ground.height(s.x)
                 if g is not None and s.z - g < cfg.fall_height:
                     failure = Failure.FELL
             if failure is not None:

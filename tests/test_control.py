@@ -8,17 +8,9 @@ import pytest
 from leg_env import bezier
 from leg_env.action import JumpAction
 from leg_env.backend import Sensors
-from leg_env.control import (
-    FLIGHT_PREDICTION_STEP,
-    Failure,
-    JumpController,
-    clamp_torques,
-    feedback_share,
-    scale_torques,
-    stance_torques,
-    swing_target,
-)
+from leg_env.control import Failure, JumpController
 from leg_env.env_config import load_env_config
+from leg_env.ground import Ground
 from leg_env.robot import (
     GRAVITY,
     com_offset,
@@ -29,7 +21,9 @@ from leg_env.robot import (
     load_robot,
 )
 from leg_env.sim import MujocoIO, standing_qpos
+from leg_env.swing import FLIGHT_PREDICTION_STEP, landing_origin, plan_swing, swing_target
 from leg_env.terrain import Segment, Terrain, load_terrain
+from leg_env.torques import clamp_torques, feedback_share, scale_torques, stance_torques
 
 CFG = load_env_config()
 
@@ -102,15 +96,14 @@ def test_swing_is_timed_by_the_landing_on_a_step_not_its_wall():
         (0.5, 0.9),
         0.0,
     )
-    ctrl = JumpController(robot, terrain, CFG.controller, CFG.timestep)
     start, target = (-0.115, -0.345), (0.106, -0.230)
     q = inverse_kinematics(robot, np.array(start))
     s = Sensors(q[0], q[1], 0.0, 0.0, 0.117, 0.345, 1.26, 0.674, False, 0.0)
-    swing = ctrl.swing_plan(s, start, target)
+    swing = plan_swing(Ground(terrain, 0.0), robot, CFG.controller, s, start, target)
     assert swing.via == (0.0, -CFG.controller.swing_tuck_depth)  # a step: the tuck
     assert swing.drift == s.vx and swing.target == target
     # z of the point: z0 + 0.674 t - g t²/2 = 0.133 on the way down
-    _, z0, _, vz = ctrl.landing_origin(s, target)
+    _, z0, _, vz = landing_origin(robot, s, target)
     t_land = (vz + math.sqrt(vz**2 + 2 * GRAVITY * (z0 - 0.133))) / GRAVITY
     assert t_land == pytest.approx(0.10, abs=3e-3)
     t_end = swing.times[2]
@@ -122,7 +115,6 @@ def test_held_foot_rides_on_the_ballistic_com():
     sits at the CoM minus the landing pose's CoM offset, and moves with the CoM's velocity
     (the base's plus the legs' share of their joint motion)."""
     robot = load_robot()
-    ctrl = JumpController(robot, load_terrain("flat"), CFG.controller, CFG.timestep)
     # at take-off: the foot, planted until now, moves down from the rising base at its speed
     q = np.array([0.3, 0.5])
     dq = np.linalg.solve(foot_jacobian(robot, q), [-1.0, -2.0])
@@ -130,7 +122,7 @@ def test_held_foot_rides_on_the_ballistic_com():
     com, com_vel = com_state(robot, q, np.array([s.x, s.z]), dq, np.array([s.vx, s.vz]))
     target = np.array([0.15, -0.25])
     foot = com - com_offset(robot, inverse_kinematics(robot, target)) + target
-    x0, z0, vx, vz = ctrl.landing_origin(s, tuple(target))
+    x0, z0, vx, vz = landing_origin(robot, s, tuple(target))
     np.testing.assert_allclose([x0, z0], foot, atol=1e-9)
     np.testing.assert_allclose([vx, vz], com_vel, atol=1e-6)
     assert s.vz - vz > 0.015  # the extending leg's momentum: the CoM rises slower than the base
@@ -152,8 +144,8 @@ def _apex_case(depth: float):
         (1.0, 1.4),
         0.0,
     )
-    ctrl = JumpController(robot, terrain, CFG.controller, CFG.timestep)
-    return ctrl.swing_plan(s, (-0.05, -0.3), target), target, t_apex, s
+    swing = plan_swing(Ground(terrain, 0.0), robot, CFG.controller, s, (-0.05, -0.3), target)
+    return swing, target, t_apex, s
 
 
 def test_a_foot_peaking_just_under_a_top_lands_there_at_its_apex():
@@ -202,8 +194,7 @@ def test_a_foot_rising_through_a_slope_does_not_land_on_it():
         (0.9, 1.1),
         0.0,
     )
-    ctrl = JumpController(robot, terrain, CFG.controller, CFG.timestep)
-    swing = ctrl.swing_plan(s, (-0.1, -0.33), target)
+    swing = plan_swing(Ground(terrain, 0.0), robot, CFG.controller, s, (-0.1, -0.33), target)
     z0 = s.z + target[1]
     t_land = (s.vz + math.sqrt(s.vz**2 + 2 * GRAVITY * (z0 + 0.15))) / GRAVITY
     assert swing.target == target
