@@ -25,6 +25,7 @@ class ControllerConfig:
     swing_end: float
     min_extend_time: float
     landing_reach: float
+    corner_skim: float
     stand_kp_x: float
     stand_kd_x: float
     stand_kp_z: float

@@ -67,6 +67,25 @@ class Ground:
                 edge = x if edge is None else max(edge, x)
         return edge
 
+    def near_corner(self, x: float, within: float) -> bool:
+        """Whether x (m) lies on a segment within ``within`` (m) of a corner where the ground
+        turns down: the segment's end, where a gap, a step down or a steeper slope down
+        begins, or its start, where it begins one (a convex corner)."""
+        i = bisect.bisect_right(self._x0, x) - 1
+        if i < 0 or x > self._seg[i][1]:
+            return False
+        return (self._seg[i][1] - x <= within and self._turns_down(i)) or (
+            x - self._x0[i] <= within and i > 0 and self._turns_down(i - 1)
+        )
+
+    def _turns_down(self, i: int) -> bool:
+        """Whether the ground turns down at the end of segment i (or the terrain ends)."""
+        x0, x1, z0, slope = self._seg[i]
+        if i + 1 == len(self._seg) or self._x0[i + 1] > x1:
+            return True  # a gap or the terrain's end
+        _, _, z_next, slope_next = self._seg[i + 1]
+        return z_next < z0 + slope * (x1 - x0) or slope_next < slope
+
     def through_riser(self, x_prev: float, z_prev: float, x: float) -> bool:
         """Whether a point moving from (x_prev, z_prev) to x (m) enters the segment under x
         through its start, below its top: into the wall of a step up, not down onto it."""

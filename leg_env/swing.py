@@ -140,8 +140,8 @@ def plan_swing(
                     break
             if z >= z_prev or ground.through_riser(x_prev, z_prev, x):
                 above = False  # rising into a slope or a step's wall: wait till it is out
-            elif above:
-                break  # down onto a surface: the landing
+            elif above and not ground.near_corner(x, cfg.corner_skim):
+                break  # down onto a surface: the landing (not one skimming over a corner)
         else:
             above = True
         x_prev, z_prev = x, z

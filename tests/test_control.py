@@ -1,5 +1,6 @@
 """Physics sanity of the jump controller on MuJoCo, against hand-computed numbers."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -128,6 +129,11 @@ def test_held_foot_rides_on_the_ballistic_com():
     assert s.vz - vz > 0.015  # the extending leg's momentum: the CoM rises slower than the base
 
 
+def flat_to(x: float) -> Segment:
+    """Flat ground at z = 0 from x = -0.5 to ``x`` (m)."""
+    return Segment(-0.5, 0.0, x, 0.0)
+
+
 def _apex_case(depth: float):
     """A flight whose held foot peaks ``depth`` (m) under the top of a platform it entered
     through its wall; the platform ends at x = 0.5 m, above flat ground."""
@@ -201,6 +207,30 @@ def test_a_foot_rising_through_a_slope_does_not_land_on_it():
     assert swing.times[2] == pytest.approx(
         CFG.controller.swing_end * t_land, abs=FLIGHT_PREDICTION_STEP
     )
+
+
+def test_a_foot_coming_down_at_a_corner_skims_over_it():
+    """slopes-038's first hop, 7 mm high, is planned onto a slope down, 3.5 cm past where it
+    begins. The held foot comes down onto the flat 6 mm before that corner: within
+    ``corner_skim`` it skims over it and lands on the slope (timed by the flat, the foot
+    landed 4.5 cm short and the next jump hit the slope)."""
+    robot = load_robot()
+    target = (-0.06, -0.343)
+    q = inverse_kinematics(robot, np.array(target))
+    s = Sensors(q[0], q[1], 0.0, 0.0, 0.1252, 0.3429, 1.185, 0.368, False, 0.0)  # CoM = base
+    slope = Segment(0.16, 0.0, 0.432, -0.153)
+    terrain = Terrain("corner", (flat_to(0.16), slope, Segment(0.432, -0.153, 1.0, -0.153)),
+                      (0.6, 0.9), 0.0)  # fmt: skip
+    x0, z0 = s.x + target[0], s.z + target[1]
+    t_flat = 2 * s.vz / GRAVITY + 2 * z0 / s.vz  # back at z = 0 (z0 ~ 0)
+    assert 0.15 < x0 + s.vx * t_flat < 0.16  # onto the flat, within corner_skim of its end
+    cfg = CFG.controller
+    swing = plan_swing(Ground(terrain, 0.0), robot, cfg, s, (-0.1, -0.34), target)
+    x_land = x0 + s.vx * swing.times[2] / cfg.swing_end
+    assert slope.x0 + cfg.corner_skim <= x_land <= slope.x1
+    no_skim = dataclasses.replace(cfg, corner_skim=1e-6)
+    early = plan_swing(Ground(terrain, 0.0), robot, no_skim, s, (-0.1, -0.34), target)
+    assert early.times[2] / cfg.swing_end < t_flat + FLIGHT_PREDICTION_STEP
 
 
 def test_vertical_impulse_sets_takeoff_velocity_and_flight_time():

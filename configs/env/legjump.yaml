@@ -20,6 +20,9 @@ controller:
   min_extend_time: 0.04  # s, shortest extension (when the leg stays tucked over a step)
   landing_reach: 0.02    # m, how far under a surface the held foot's path may peak and still land
                          #   there, at its apex (a jump planned to land at its apex, flown low)
+  corner_skim: 0.01      # m, the held foot's path coming down this close to a corner where the
+                         #   ground turns down skims over it and lands beyond (planned footholds
+                         #   keep edge_margin from segment ends)
   stand_kp_x: 40.0       # N/m, standing/settle PD of the CoM over the foot, horizontal: soft, so
   stand_kd_x: 12.0       # N s/m  a landing at ~1 m/s is braked, not thrown over the foot
   stand_kp_z: 300.0      # N/m, vertical: stiff enough to catch the landing
