@@ -163,13 +163,59 @@ def _policy_episode(env, terrain, mass, seed=0) -> dict:
     }
 
 
-def bench_policy(n_mixed: int | None, only: list[str] | None = None) -> dict:
+def policy_cases(n_mixed: int | None) -> list[tuple[str, object]]:
+    """(label, terrain) of paper-1, paper-2 and the first ``n_mixed`` (None: all) of ``mixed``."""
     from agents.suites import load_suite
 
     suite = load_suite("mixed")
     n = suite.n_terrains if n_mixed is None else min(n_mixed, suite.n_terrains)
     cases = [("paper-1", "paper-1"), ("paper-2", "paper-2")]
-    cases += [(f"mixed-{i:03d}", suite.terrain(i)) for i in range(n)]
+    return cases + [(f"mixed-{i:03d}", suite.terrain(i)) for i in range(n)]
+
+
+def run_policy(name: str, cases: list, setup: tuple[list[str], str] | None) -> dict:
+    """The planner policy on ``cases`` in the plain simulation (``setup`` None) or through a
+    lockstep emulator started with ``setup``'s arguments, the planner's mass ``setup[1]``
+    ("robot" or "backend"). The summary (paper-1, paper-2, mixed successes, failures, the
+    landing error's median) and every episode."""
+    t0 = time.perf_counter()
+    proc = None
+    if setup is None:
+        env, mass = LegJumpEnv(), "robot"
+    else:
+        proc, addr = spawn_emulator(*setup[0])
+        env, mass = LegJumpEnv(io=RigIO(addr)), setup[1]
+    rows = []
+    try:
+        for label, terrain in cases:
+            rows.append(_policy_episode(env, terrain, mass))
+            r = rows[-1]
+            print(f"  {name:>20} {label:>10}: {'ok' if r['success'] else r['failure']}", flush=True)
+    except BaseException:
+        if proc is not None:
+            stop_process(proc)
+            print(f"emulator ({proc.returncode}): {proc.output[-500:]} {proc.errors[-2000:]}")
+        raise
+    finally:
+        env.close()
+        if proc is not None:
+            stop_process(proc)
+    mixed = rows[2:]
+    errs = [e for r in rows for e in r["landing_error"]]
+    return {
+        "paper-1": rows[0]["success"],
+        "paper-2": rows[1]["success"],
+        "mixed_success": sum(r["success"] for r in mixed),
+        "mixed_rate": sum(r["success"] for r in mixed) / max(1, len(mixed)),
+        "failures": dict(sorted(_count(r["failure"] for r in rows if not r["success"]).items())),
+        "landing_error_median_m": float(np.median(errs)) if errs else math.nan,
+        "wall_s": time.perf_counter() - t0,
+        "episodes": rows,
+    }
+
+
+def bench_policy(n_mixed: int | None, only: list[str] | None = None) -> dict:
+    cases = policy_cases(n_mixed)
     setups = {
         "sim": None,
         "boom": (["--lockstep"], "robot"),
@@ -179,47 +225,9 @@ def bench_policy(n_mixed: int | None, only: list[str] | None = None) -> dict:
     }
     if only:
         setups = {k: v for k, v in setups.items() if k in only}
-    out: dict = {"mixed_episodes": n}
+    out: dict = {"mixed_episodes": len(cases) - 2}
     for name, setup in setups.items():
-        t0 = time.perf_counter()
-        proc = None
-        if setup is None:
-            env, mass = LegJumpEnv(), "robot"
-        else:
-            proc, addr = spawn_emulator(*setup[0])
-            env, mass = LegJumpEnv(io=RigIO(addr)), setup[1]
-        rows = []
-        try:
-            for label, terrain in cases:
-                rows.append(_policy_episode(env, terrain, mass))
-                r = rows[-1]
-                print(
-                    f"  {name:>20} {label:>10}: {'ok' if r['success'] else r['failure']}",
-                    flush=True,
-                )
-        except BaseException:
-            if proc is not None:
-                stop_process(proc)
-                print(f"emulator ({proc.returncode}): {proc.output[-500:]} {proc.errors[-2000:]}")
-            raise
-        finally:
-            env.close()
-            if proc is not None:
-                stop_process(proc)
-        mixed = rows[2:]
-        errs = [e for r in rows for e in r["landing_error"]]
-        out[name] = {
-            "paper-1": rows[0]["success"],
-            "paper-2": rows[1]["success"],
-            "mixed_success": sum(r["success"] for r in mixed),
-            "mixed_rate": sum(r["success"] for r in mixed) / max(1, len(mixed)),
-            "failures": dict(
-                sorted(_count(r["failure"] for r in rows if not r["success"]).items())
-            ),
-            "landing_error_median_m": float(np.median(errs)) if errs else math.nan,
-            "wall_s": time.perf_counter() - t0,
-            "episodes": rows,
-        }
+        out[name] = run_policy(name, cases, setup)
     return out
 
 

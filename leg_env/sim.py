@@ -70,12 +70,17 @@ def new_spec(robot: RobotParams, terrain: Terrain, timestep: float) -> mujoco.Mj
 @dataclass(frozen=True)
 class Arc:
     """Lays the terrain along a horizontal arc around the z axis (the emulated boom rig):
-    terrain x becomes the angle x / ``radius`` (0 on the -y axis, growing towards +x), each
-    segment cut into pieces of at most ``piece`` m of arc; y spans ``radius`` ± ``half_width``."""
+    terrain x becomes the angle x / ``radius`` (0 on the -y axis, growing towards +x); y spans
+    ``radius`` ± ``half_width``. A sloped segment (a helical ramp on the arc) is cut into
+    pieces of at most ``piece`` m of arc; a flat one into as few pieces of at most
+    ``flat_piece`` m as it takes, each one convex annular sector whose arcs are polygons of
+    ``piece`` m sides: a seam between two pieces has an edge that a foot standing on it
+    touches with a tilted normal (up to 15 deg 3 mm from the seam at 1 mm penetration)."""
 
     radius: float
     half_width: float
     piece: float
+    flat_piece: float
 
     def point(self, x: float, r: float, z: float) -> tuple[float, float, float]:
         a = x / self.radius
@@ -152,8 +157,10 @@ def add_terrain(
 
 
 def _add_arc_segment(spec, i, s, top0, top1, z_bottom, arc: Arc) -> None:
-    """Segment ``i`` as convex pieces along the arc, their ends on radial lines."""
-    n = max(1, math.ceil((s.x1 - s.x0) / arc.piece))
+    """Segment ``i`` as convex pieces along the arc, their ends on radial lines (a flat
+    piece: the convex hull of its annular sector, whose inner chord lies inside the arc)."""
+    flat = top0 == top1
+    n = max(1, math.ceil((s.x1 - s.x0) / (arc.flat_piece if flat else arc.piece)))
     r_in, r_out = arc.radius - arc.half_width, arc.radius + arc.half_width
     for k in range(n):
         xa = s.x0 + (s.x1 - s.x0) * k / n
@@ -162,8 +169,10 @@ def _add_arc_segment(spec, i, s, top0, top1, z_bottom, arc: Arc) -> None:
         zb = top0 + (top1 - top0) * (k + 1) / n
         mesh = spec.add_mesh()
         mesh.name = f"segment{i}_{k}"
+        sides = max(1, math.ceil((xb - xa) / arc.piece)) if flat else 1
         verts = []
-        for x, z in ((xa, za), (xb, zb)):
+        for j in range(sides + 1):
+            x, z = xa + (xb - xa) * j / sides, za + (zb - za) * j / sides
             for r in (r_in, r_out):
                 verts += [*arc.point(x, r, z), *arc.point(x, r, z_bottom)]
         mesh.uservert = verts
@@ -181,14 +190,17 @@ def add_leg(
     robot: RobotParams,
     parent: mujoco.MjsBody | None = None,
     pos: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    quat: tuple[float, float, float, float] = (1.0, 0.0, 0.0, 0.0),
 ) -> None:
     """The leg: a base box that slides in x and z in the world, or (``parent`` given) is rigid
-    on ``parent`` at ``pos``; thigh, shank, foot, touch sensor and the two motors."""
+    on ``parent`` at ``pos``, turned by ``quat``; thigh, shank, foot, touch sensor and the two
+    motors."""
     l1, l2 = robot.links.thigh, robot.links.shank
     lm = robot.link_masses
     base = (spec.worldbody if parent is None else parent).add_body()
     base.name = "base"
     base.pos = list(pos)
+    base.quat = list(quat)
     if parent is None:
         for name, axis in (("slide_x", [1, 0, 0]), ("slide_z", [0, 0, 1])):
             j = base.add_joint()

@@ -14,7 +14,7 @@ from leg_env.hardware.rig_io import RigIO
 
 SAMPLES = {
     p.MsgType.HELLO: p.Hello(7, p.text("ctl", p.NAME_BYTES).ljust(p.NAME_BYTES, b"\0")),
-    p.MsgType.WELCOME: p.Welcome(7, 0xDEADBEEF, 1000, 3, 1.25, 0.35),
+    p.MsgType.WELCOME: p.Welcome(7, 0xDEADBEEF, 1000, 3, 1.25, 0.35, -0.08),
     p.MsgType.REFUSE: p.Refuse(7, 1, p.text("busy").ljust(p.TEXT_BYTES, b"\0")),
     p.MsgType.BYE: p.Bye(),
     p.MsgType.SENSOR: p.SensorMsg(

@@ -6,6 +6,10 @@
 boom:
   radius: 1.25              # m, pitch axis to the leg's base; must equal leg.yaml's boom_radius
   pivot_height: 0.35        # m, height of the pitch axis above z = 0 (the boom is level there)
+  upright_height: 0.25      # m, base height at which the leg's plane is vertical: the leg is
+                            # mounted on the boom at the pitch that puts the base there,
+                            # asin((upright_height - pivot_height) / radius); 0.25 m is the
+                            # env's stand_height over z = 0
   tube_mass: 0.25           # kg, carbon tube from the pivot to the leg (a uniform rod)
   counterweight_mass: 0.4   # kg, behind the pivot, set so that the boom's weight at the leg
   counterweight_arm: 0.12   # m   equals its inertia there (0.087 kg both): a point mass at the leg
@@ -15,7 +19,7 @@ boom:
   yaw_friction: 0.02        # N m, bearing Coulomb friction (MuJoCo frictionloss)
   pitch_friction: 0.02      # N m
   yaw_stops_deg: [-40.0, 110.0]    # mechanical stops (terrain x in [-0.87, 2.4] m at the radius)
-  pitch_stops_deg: [-30.0, 40.0]
+  pitch_stops_deg: [-30.0, 65.0]   # (paper-2's platform: 47 deg with the pitch axis at z = 0)
   mount: rigid              # the leg on the boom's end: rigid (the paper's: its plane tilts with
                             # the pitch, so a planted foot must slide radially as the leg
                             # extends), or roll (a passive hinge about the tangent keeps the plane
@@ -55,4 +59,4 @@ safety:
   joint_soft_deg: {hip: [-135.0, 135.0], knee: [8.0, 168.0]}   # beyond: DAMPING
   joint_hard_deg: {hip: [-145.0, 145.0], knee: [4.0, 173.0]}   # beyond: OFF and joint_limit
   boom_yaw_deg: [-35.0, 105.0]    # beyond: OFF and boom_limit (inside the stops)
-  boom_pitch_deg: [-25.0, 35.0]
+  boom_pitch_deg: [-25.0, 60.0]

@@ -1,25 +1,29 @@
 """Boom geometry: the rig's encoder angles ↔ the planar base position the controller uses.
 
 The leg's base is rigid at the end of a boom of radius R whose pivot, at height h0, has a yaw
-hinge ψ (about the vertical) and a pitch hinge φ (about the horizontal tangent). The leg's
-plane is spanned by the tangent t̂ and the boom's normal ẑ' = -sin φ r̂ + cos φ ẑ: it tilts by
-φ as the boom pitches. The terrain is laid along the arc: terrain x is R × the yaw angle of a
-point, z is its height.
+hinge ψ (about the vertical) and a pitch hinge φ (about the horizontal tangent). The leg is
+mounted on the boom at the angle α about the tangent (:class:`BoomGeometry`): its plane is
+spanned by the tangent t̂ and ẑ' = -sin(φ - α) r̂ + cos(φ - α) ẑ, vertical at φ = α, and it
+tilts by φ - α as the boom pitches. The terrain is laid along the arc: terrain x is R × the yaw
+angle of a point, z is its height.
 
 The paper's planar approximation is base = R·[q_x, q_z]. :func:`boom_to_planar` does better:
 it reports the base (x, z) for which the planar kinematics, base + FK(q), put the foot exactly
 where the tilted leg has it (its terrain x and height). Foot-based checks of the controller
 (touchdown on a segment, walls, slip) are then exact; what remains is in the base:
 
-* height: the reported z exceeds the true base height by |f_z|·(1 - cos φ), f = FK(q);
+* height: the reported z exceeds the true base height by |f_z|·(1 - cos(φ - α)), f = FK(q);
 * arc: the reported x differs from R·ψ by R·atan2(f_x, ρ) - f_x, ρ the foot's distance from
   the yaw axis (about f_x·(R/ρ - 1)); and the base moves R·cos φ·ψ̇ along its own circle while
   x changes at R·ψ̇;
-* in the leg's plane gravity is g·cos φ, and its out-of-plane part is carried by the boom;
-* with the foot on the ground the tilting plane cannot follow the leg's extension: the foot
-  must slide radially by about |f_z|·Δz/R (3 cm in a 13 cm push-off at R = 1.25 m), against
-  friction. ``boom.mount: roll`` (a passive roll hinge at the boom's end, with a fifth
-  encoder) lets the plane hang vertical instead; its lean (pitch + roll) is then ``tilt``.
+* in the leg's plane gravity is g·cos(φ - α), and its out-of-plane part is carried by the boom;
+* with the foot on the ground the tilting plane cannot follow the leg's extension: a point d
+  below the pitch axis moves radially by d·Δφ as the boom pitches, so a planted foot d below
+  the axis must slide radially by about d·Δz/R (3 cm in a 13 cm push-off at R = 1.25 m with
+  the axis at hip height, d = 0.35 m), against friction. A pitch axis at the ground's height
+  (d ≈ 0) removes that to first order. ``boom.mount: roll`` (a passive roll hinge at the boom's
+  end, with a fifth encoder) lets the plane hang vertical instead; its lean
+  (pitch + roll - α) is then ``tilt``.
 
 ``docs/hardware.md`` gives their sizes over the rig's range (``residuals``).
 """
@@ -27,16 +31,27 @@ where the tilted leg has it (its terrain x and height). Foot-based checks of the
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 from leg_env.backend import Sensors
 from leg_env.hardware import protocol as p
 from leg_env.robot import RobotParams, foot_state_scalar
 
 
+@dataclass(frozen=True)
+class BoomGeometry:
+    """What turns boom angles into the base position: the radius R (m, pitch axis to the leg's
+    base), the pitch axis' height h0 (m, above z = 0) and the leg's mount angle α (rad, the
+    boom pitch at which the leg's plane is vertical). The rig reports all three (WELCOME)."""
+
+    radius: float
+    pivot_height: float
+    mount_angle: float
+
+
 def boom_to_planar(
     robot: RobotParams,
-    radius: float,
-    pivot_height: float,
+    geometry: BoomGeometry,
     yaw: float,
     pitch: float,
     q_hip: float,
@@ -51,7 +66,8 @@ def boom_to_planar(
     """Planar base (x, z) (m) and its velocity (vx, vz) (m/s) from boom and joint encoders.
 
     ``tilt`` (rad, rate ``d_tilt``): how far the leg's plane leans from the vertical, about the
-    tangent; None is the rigid mount's, the pitch. A roll mount's is pitch + roll hinge."""
+    tangent; None is the rigid mount's, pitch - α. A roll mount's is pitch + roll hinge - α."""
+    radius, pivot_height = geometry.radius, geometry.pivot_height
     fx, fz, j11, j12, j21, j22 = foot_state_scalar(
         robot.links.thigh, robot.links.shank, q_hip, q_knee
     )
@@ -59,7 +75,7 @@ def boom_to_planar(
     dfz = j21 * dq_hip + j22 * dq_knee
     s, c = math.sin(pitch), math.cos(pitch)
     if tilt is None:
-        tilt, d_tilt = pitch, d_pitch
+        tilt, d_tilt = pitch - geometry.mount_angle, d_pitch
     st, ct, dt = math.sin(tilt), math.cos(tilt), d_tilt  # the leg plane's lean
     rho = radius * c - fz * st  # foot's horizontal component along r̂ (its distance: with f_x)
     drho = -radius * s * d_pitch - dfz * st - fz * ct * dt
@@ -73,44 +89,37 @@ def boom_to_planar(
 
 def planar_to_boom(
     robot: RobotParams,
-    radius: float,
-    pivot_height: float,
+    geometry: BoomGeometry,
     x: float,
     z: float,
     q_hip: float,
     q_knee: float,
     tilt: bool = True,
 ) -> tuple[float, float]:
-    """Boom (yaw, pitch) (rad) at which :func:`boom_to_planar` gives (x, z) for these joints."""
+    """Boom (yaw, pitch) (rad) at which :func:`boom_to_planar` gives (x, z) for these joints:
+    the rigid mount's tilting plane (``tilt``), or a plane held vertical (a placed roll mount)."""
+    radius, pivot_height, alpha = geometry.radius, geometry.pivot_height, geometry.mount_angle
     fx, fz = foot_state_scalar(robot.links.thigh, robot.links.shank, q_hip, q_knee)[:2]
+    pitch = math.asin(max(-1.0, min(1.0, (z - pivot_height) / radius)))
     if not tilt:
-        pitch = math.asin(max(-1.0, min(1.0, (z - pivot_height) / radius)))
         rho = radius * math.cos(pitch)
         return (x + fx) / radius - math.atan2(fx, rho), pitch
-    pitch = math.asin(max(-1.0, min(1.0, (z - pivot_height) / radius)))
-    for _ in range(50):  # Newton on z(φ) = h0 + R sin φ + f_z (cos φ - 1), monotone here
-        g = pivot_height + radius * math.sin(pitch) + fz * (math.cos(pitch) - 1.0) - z
-        dg = radius * math.cos(pitch) - fz * math.sin(pitch)
+    for _ in range(50):  # Newton on z(φ) = h0 + R sin φ + f_z (cos(φ - α) - 1), monotone here
+        g = pivot_height + radius * math.sin(pitch) + fz * (math.cos(pitch - alpha) - 1.0) - z
+        dg = radius * math.cos(pitch) - fz * math.sin(pitch - alpha)
         step = g / dg
         pitch -= step
         if abs(step) < 1e-15:
             break
-    rho = radius * math.cos(pitch) - fz * math.sin(pitch)
+    rho = radius * math.cos(pitch) - fz * math.sin(pitch - alpha)
     yaw = (x + fx) / radius - math.atan2(fx, rho)
     return yaw, pitch
-
-
-def true_base(radius: float, pivot_height: float, yaw: float, pitch: float) -> tuple[float, float]:
-    """The base's terrain coordinates (R·ψ, its height) (m): what the paper's approximation
-    estimates by R·[ψ, φ] (+ h0)."""
-    return radius * yaw, pivot_height + radius * math.sin(pitch)
 
 
 def reading_to_sensors(
     m: p.SensorMsg,
     robot: RobotParams,
-    radius: float,
-    pivot_height: float,
+    geometry: BoomGeometry,
     flags: p.RigFlag,
     t0: float,
 ) -> Sensors:
@@ -119,12 +128,11 @@ def reading_to_sensors(
     if flags & p.RigFlag.PLANAR:
         x, z, vx, vz = m.boom_yaw, m.boom_pitch, m.d_boom_yaw, m.d_boom_pitch
     else:
-        # the roll mount's plane leans by pitch + roll; the rigid mount's by the pitch (None)
+        # the roll mount's plane leans by pitch + roll - α; the rigid mount's by pitch - α (None)
         roll = bool(flags & p.RigFlag.ROLL_MOUNT)
         x, z, vx, vz = boom_to_planar(
             robot,
-            radius,
-            pivot_height,
+            geometry,
             m.boom_yaw,
             m.boom_pitch,
             m.q_hip,
@@ -133,7 +141,7 @@ def reading_to_sensors(
             m.d_boom_pitch,
             m.dq_hip,
             m.dq_knee,
-            m.boom_pitch + m.boom_roll if roll else None,
+            m.boom_pitch + m.boom_roll - geometry.mount_angle if roll else None,
             m.d_boom_pitch + m.d_boom_roll if roll else 0.0,
         )
     return Sensors(

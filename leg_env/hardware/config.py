@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 from leg_env.config import config_dir, from_dict, load_yaml, to_dict
+from leg_env.hardware.boom import BoomGeometry
 from leg_env.robot import RobotParams
 
 
@@ -22,10 +23,13 @@ def _range(name: str, lo_hi: tuple[float, float]) -> None:
 class BoomConfig:
     """The passive boom: a yaw and a pitch hinge at the pivot, the leg rigid at its end.
 
-    Lengths m, masses kg, damping N m s/rad, friction N m, stops deg."""
+    ``pivot_height``: the pitch axis above z = 0; ``upright_height``: the base height at which
+    the leg's plane is vertical, which sets the angle the leg is mounted at on the boom
+    (:attr:`mount_angle`). Lengths m, masses kg, damping N m s/rad, friction N m, stops deg."""
 
     radius: float
     pivot_height: float
+    upright_height: float
     tube_mass: float
     counterweight_mass: float
     counterweight_arm: float
@@ -42,8 +46,16 @@ class BoomConfig:
     def __post_init__(self) -> None:
         if self.mount not in ("rigid", "roll"):
             raise ValueError(f"boom.mount must be 'rigid' or 'roll', found {self.mount!r}")
-        if self.radius <= 0:
+        if not self.radius > 0:
             raise ValueError(f"boom.radius must be > 0 m, found {self.radius}")
+        for f in ("pivot_height", "upright_height"):
+            if not math.isfinite(getattr(self, f)):
+                raise ValueError(f"boom.{f} must be a finite height (m), found {getattr(self, f)}")
+        if not abs(self.upright_height - self.pivot_height) < self.radius:
+            raise ValueError(
+                f"boom.upright_height {self.upright_height} m is out of the boom's reach: it must "
+                f"lie within boom.radius {self.radius} m of boom.pivot_height {self.pivot_height} m"
+            )
         for f in (
             "tube_mass",
             "counterweight_mass",
@@ -58,6 +70,23 @@ class BoomConfig:
                 raise ValueError(f"boom.{f} must be >= 0, found {getattr(self, f)}")
         _range("boom.yaw_stops_deg", self.yaw_stops_deg)
         _range("boom.pitch_stops_deg", self.pitch_stops_deg)
+        lo, hi = self.pitch_stops_deg
+        if not lo < math.degrees(self.mount_angle) < hi:
+            raise ValueError(
+                f"boom.upright_height {self.upright_height} m puts the boom at "
+                f"{math.degrees(self.mount_angle):.1f} deg, outside boom.pitch_stops_deg "
+                f"[{lo}, {hi}]"
+            )
+
+    @property
+    def mount_angle(self) -> float:
+        """rad, the boom pitch at which the base is at ``upright_height``: the leg is mounted
+        at this angle on the boom, so its plane is vertical there."""
+        return math.asin((self.upright_height - self.pivot_height) / self.radius)
+
+    @property
+    def geometry(self) -> BoomGeometry:
+        return BoomGeometry(self.radius, self.pivot_height, self.mount_angle)
 
     @property
     def yaw_inertia(self) -> float:

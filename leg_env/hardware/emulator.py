@@ -351,7 +351,13 @@ class RigEmulator:
             flags |= p.RigFlag.ROLL_MOUNT
         b = self.rig.boom
         msg = p.Welcome(
-            hello.nonce, s.id, self.rig.firmware.rate_hz, int(flags), b.radius, b.pivot_height
+            hello.nonce,
+            s.id,
+            self.rig.firmware.rate_hz,
+            int(flags),
+            b.radius,
+            b.pivot_height,
+            b.mount_angle,
         )
         self._reply(p.MsgType.WELCOME, msg)
         if self.lockstep:

@@ -9,6 +9,7 @@ handler here raises :class:`SystemExit` with 143.
 
 from __future__ import annotations
 
+import math
 import select
 import signal
 import subprocess
@@ -103,14 +104,33 @@ def add_arguments(parser) -> None:
         default=None,
         help="the leg's mount on the boom (default: the rig YAML's)",
     )
+    parser.add_argument(
+        "--pivot-height",
+        type=float,
+        default=None,
+        help="m, the boom's pitch axis above z = 0 (default: the rig YAML's)",
+    )
+    parser.add_argument(
+        "--upright-height",
+        type=float,
+        default=None,
+        help="m, the base height at which the leg's plane is vertical, which sets the leg's "
+        "mount angle on the boom (default: the rig YAML's)",
+    )
 
 
 def run(args) -> int:
     """Serve until Ctrl-C or SIGTERM (raised here as exceptions); stop the emulator whatever
     ends it, and print the end-of-run line."""
     rig = load_rig_config(args.rig)
-    if args.mount is not None:
-        rig = load_rig_config(rig, boom={"mount": args.mount})
+    boom = {
+        "mount": args.mount,
+        "pivot_height": args.pivot_height,
+        "upright_height": args.upright_height,
+    }
+    boom = {k: v for k, v in boom.items() if v is not None}
+    if boom:
+        rig = load_rig_config(rig, boom=boom)
     emulator = RigEmulator(
         rig=rig,
         port=args.port,
@@ -123,7 +143,13 @@ def run(args) -> int:
     )
     host, port = emulator.address
     mode = "lockstep" if args.lockstep else "real time"
-    model = "planar, no boom" if args.no_boom else f"boom, {rig.boom.mount} mount"
+    b = rig.boom
+    model = (
+        "planar, no boom"
+        if args.no_boom
+        else f"boom, {b.mount} mount, pivot {b.pivot_height} m, mount angle "
+        f"{math.degrees(b.mount_angle):.1f} deg"
+    )
     try:  # (a signal right after the first line still stops the emulator)
         ideal = ", ideal" if args.ideal else ""
         print(f"{READY} {host}:{port} ({mode}, {model}{ideal})", flush=True)

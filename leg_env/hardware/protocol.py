@@ -121,6 +121,7 @@ class Welcome(NamedTuple):
     flags: int
     boom_radius: float
     pivot_height: float
+    mount_angle: float
 
 
 class Refuse(NamedTuple):
@@ -239,7 +240,7 @@ class Ack(NamedTuple):
 
 PAYLOADS: dict[MsgType, tuple[struct.Struct, type]] = {
     MsgType.HELLO: (struct.Struct(f"<I{NAME_BYTES}s"), Hello),
-    MsgType.WELCOME: (struct.Struct("<IIHHdd"), Welcome),
+    MsgType.WELCOME: (struct.Struct("<IIHHddd"), Welcome),
     MsgType.REFUSE: (struct.Struct(f"<IH{TEXT_BYTES}s"), Refuse),
     MsgType.BYE: (struct.Struct("<"), Bye),
     MsgType.SENSOR: (struct.Struct("<dIII12dBBBB"), SensorMsg),

@@ -37,7 +37,7 @@ import numpy as np
 
 from leg_env.backend import BackendStop, Sensors
 from leg_env.hardware import protocol as p
-from leg_env.hardware.boom import reading_to_sensors
+from leg_env.hardware.boom import BoomGeometry, reading_to_sensors
 from leg_env.hardware.config import RigConfig, load_rig_config
 from leg_env.hardware.episode_log import EpisodeLog
 from leg_env.hardware.link import LinkLost, RigLink, parse_address
@@ -125,7 +125,7 @@ class RigIO:
                 f"the rig's boom radius is {w.boom_radius} m, the robot's "
                 f"{self.robot.boom_radius} m"
             )
-        self.boom_radius, self.pivot_height = w.boom_radius, w.pivot_height
+        self.geometry = BoomGeometry(w.boom_radius, w.pivot_height, w.mount_angle)
 
     # -- properties --------------------------------------------------------------------------
 
@@ -377,9 +377,7 @@ class RigIO:
         self.supervisor.stop(failure, reason)
 
     def _convert(self, m: p.SensorMsg) -> Sensors:
-        return reading_to_sensors(
-            m, self.robot, self.boom_radius, self.pivot_height, self.flags, self._t0
-        )
+        return reading_to_sensors(m, self.robot, self.geometry, self.flags, self._t0)
 
     def _start_log(self) -> None:
         from leg_env.config import to_dict

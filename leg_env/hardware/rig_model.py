@@ -20,10 +20,15 @@ from leg_env.robot import RobotParams
 from leg_env.sim import CONTACT_SOLREF, Arc, add_leg, add_terrain, build_spec, new_spec
 from leg_env.terrain import Terrain
 
-ARC_HALF_WIDTH = 0.25
-"""m either side of the boom radius the terrain spans (the foot strays ±0.1 m with the tilt)."""
+ARC_HALF_WIDTH = 0.5
+"""m either side of the boom radius the terrain spans: the base circles at R·cos(pitch) (0.86 m
+on paper-2's platform with the pitch axis at the ground) and the foot strays ±0.15 m with the
+tilt."""
 ARC_PIECE = 0.05
-"""m of arc per terrain piece (a chord's sag at 1.5 m radius: 0.2 mm)."""
+"""m of arc per sloped terrain piece, and per side of a flat piece's arcs (a chord's sag at
+1.75 m radius: 0.2 mm)."""
+ARC_FLAT_PIECE = 1.0
+"""m of arc per flat terrain piece at most (a 46 deg sector at the boom radius)."""
 TUBE_RADIUS = 0.01
 """m, drawing size of the boom tube (its mass is the config's, spread along the tube)."""
 assert CONTACT_SOLREF  # the leg and the terrain keep sim's contact settings
@@ -36,7 +41,9 @@ def build_rig_spec(
     b = rig.boom
     spec = new_spec(robot, terrain, timestep)
     spec.modelname = f"legjump-rig-{terrain.name}"
-    add_terrain(spec, terrain, robot.foot_radius, Arc(b.radius, ARC_HALF_WIDTH, ARC_PIECE))
+    add_terrain(
+        spec, terrain, robot.foot_radius, Arc(b.radius, ARC_HALF_WIDTH, ARC_PIECE, ARC_FLAT_PIECE)
+    )
     hub = spec.worldbody.add_body()
     hub.name = "boom_hub"
     hub.pos = [0.0, 0.0, b.pivot_height]
@@ -79,19 +86,22 @@ def build_rig_spec(
     tube.mass = max(b.tube_mass, 1e-6)
     tube.contype, tube.conaffinity = 0, 0
     tube.rgba = [0.1, 0.1, 0.1, 1.0]
-    parent = boom
+    # the leg turned by the mount angle α about the pitch axis' direction (+x: against the
+    # pitch), so that its plane is vertical when the boom's pitch is α
+    half = b.mount_angle / 2
+    mount = (math.cos(half), math.sin(half), 0.0, 0.0)
     if b.mount == "roll":  # a passive hinge about the tangent at the boom's end
-        parent = boom.add_body()
-        parent.name = "roll_mount"
-        parent.pos = [0.0, -b.radius, 0.0]
-        j = parent.add_joint()
+        hinge = boom.add_body()
+        hinge.name = "roll_mount"
+        hinge.pos = [0.0, -b.radius, 0.0]
+        j = hinge.add_joint()
         j.name = "boom_roll"
         j.type = mujoco.mjtJoint.mjJNT_HINGE
         j.axis = [-1, 0, 0]
         j.damping = [b.roll_damping, 0.0, 0.0]
-        add_leg(spec, robot, parent=parent)
+        add_leg(spec, robot, parent=hinge, quat=mount)
     else:
-        add_leg(spec, robot, parent=boom, pos=(0.0, -b.radius, 0.0))
+        add_leg(spec, robot, parent=boom, pos=(0.0, -b.radius, 0.0), quat=mount)
     return spec
 
 
@@ -129,13 +139,14 @@ class RigPhysics:
         if self.boom:
             b = self.rig.boom
             tilt = b.mount == "rigid"
-            a, c = planar_to_boom(self.robot, b.radius, b.pivot_height, x, z, q_hip, q_knee, tilt)
+            a, c = planar_to_boom(self.robot, b.geometry, x, z, q_hip, q_knee, tilt)
         else:
             a, c = x, z
         for adr, v in zip(self._qadr, (a, c, q_hip, q_knee)):
             self.data.qpos[adr] = v
         if self._roll is not None:
-            self.data.qpos[self._roll] = -c  # the leg's plane vertical
+            # the leg's plane vertical: pitch + roll - α = 0
+            self.data.qpos[self._roll] = self.rig.boom.mount_angle - c
         mujoco.mj_forward(self.model, self.data)
 
     def step(self, tau_hip: float, tau_knee: float) -> None:
