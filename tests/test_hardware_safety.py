@@ -67,7 +67,9 @@ def test_hard_limit_turns_off_with_an_error():
 
 
 def test_boom_limits_turn_off():
-    assert cmd(1.0, 1.0, pitch=D(36.0)).stop == "boom_limit"
+    pitch_hi = LIMITS.pitch[1]
+    assert cmd(1.0, 1.0, pitch=pitch_hi - 0.01).mode is Mode.TORQUE
+    assert cmd(1.0, 1.0, pitch=pitch_hi + 0.01).stop == "boom_limit"
     assert cmd(1.0, 1.0, yaw=D(-36.0)).stop == "boom_limit"
     assert cmd(1.0, 1.0, yaw=None, pitch=None).mode is Mode.TORQUE  # a rig without a boom
 

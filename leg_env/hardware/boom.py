@@ -17,12 +17,13 @@ where the tilted leg has it (its terrain x and height). Foot-based checks of the
   the yaw axis (about f_x·(R/ρ - 1)); and the base moves R·cos φ·ψ̇ along its own circle while
   x changes at R·ψ̇;
 * in the leg's plane gravity is g·cos(φ - α), and its out-of-plane part is carried by the boom;
-* with the foot on the ground the tilting plane cannot follow the leg's extension: a point d
-  below the pitch axis moves radially by d·Δφ as the boom pitches, so a planted foot d below
-  the axis must slide radially by about d·Δz/R (3 cm in a 13 cm push-off at R = 1.25 m with
-  the axis at hip height, d = 0.35 m), against friction. A pitch axis at the ground's height
-  (d ≈ 0) removes that to first order. ``boom.mount: roll`` (a passive roll hinge at the boom's
-  end, with a fifth encoder) lets the plane hang vertical instead; its lean
+* with the foot on the ground the tilting plane cannot follow the leg's extension: as the boom
+  pitches by Δφ the planted contact point moves radially by (h_c - h0 - ρ·tan τ)·Δφ (h_c its
+  height, ρ its distance from the yaw axis, τ = φ - α), so the foot must slide against
+  friction unless the line from the axis to it is normal to the leg's plane (3 cm in a 13 cm
+  push-off with a level boom at hip height, h0 = 0.35 m; second order with the axis at the
+  ground and the leg upright at rest). ``boom.mount: roll`` (a passive roll hinge at the
+  boom's end, with a fifth encoder) lets the plane hang vertical instead; its lean
   (pitch + roll - α) is then ``tilt``.
 
 ``docs/hardware.md`` gives their sizes over the rig's range (``residuals``).
