@@ -45,6 +45,7 @@ SETUPS: dict[str, tuple[str, float, float, str]] = {
     "rigid_h0_em": ("rigid", 0.0, 0.25, "backend"),
     "rigid_ground_em": ("rigid", -0.012, 0.25, "backend"),  # the contact point's height
     "roll_h0.35_level_em": ("roll", 0.35, 0.35, "backend"),
+    "roll_h0.2_em": ("roll", 0.2, 0.25, "backend"),
     "roll_h0_em": ("roll", 0.0, 0.25, "backend"),
 }
 """The setups measured; an upright height of 0.25 m puts the leg's plane vertical at the env's
