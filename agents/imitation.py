@@ -296,9 +296,31 @@ def collect(
     )
 
 
+ROLLOUT_PACKAGES = ("leg_env", "planners")
+"""Packages whose source decides what an expert rollout records (the controller, physics, env,
+planner): their code is part of a data set's cache key."""
+
+
+def source_digest(packages: tuple[str, ...] = ROLLOUT_PACKAGES) -> str:
+    """SHA-256 over the ``.py`` files of ``packages`` (relative path and bytes, sorted), so a
+    change to the code, e.g. the low-level controller's, is a different cache key even where
+    no config value changed."""
+    import importlib
+
+    h = hashlib.sha256()
+    for name in packages:
+        root = Path(importlib.import_module(name).__file__).parent
+        for f in sorted(root.rglob("*.py")):
+            h.update(f"{name}/{f.relative_to(root).as_posix()}".encode())
+            h.update(f.read_bytes())
+    return h.hexdigest()
+
+
 def cache_path(tasks: list[EpisodeTask], expert_mode: str) -> Path:
-    """Where the expert data of ``tasks`` is cached: keyed by the terrains, seeds, expert mode
-    and every config the rollouts read (env, robot, action bounds, planner, policy margins)."""
+    """Where the expert data of ``tasks`` is cached: keyed by the terrains, seeds, expert mode,
+    every config the rollouts read (env with its controller gains, robot, action bounds,
+    planner, policy margins) and the source of the code that runs them
+    (:func:`source_digest`)."""
     from planners.miqcp import load_planner_config
     from planners.miqcp.sdp_cache import cache_dir
     from planners.policy import load_policy_config
@@ -313,6 +335,7 @@ def cache_path(tasks: list[EpisodeTask], expert_mode: str) -> Path:
         "bounds": to_dict(env.bounds),
         "planner": to_dict(load_planner_config()),
         "policy": to_dict(load_policy_config()),
+        "code": source_digest(),
     }
     digest = hashlib.sha256(json.dumps(key, sort_keys=True, default=str).encode()).hexdigest()
     return cache_dir() / "expert" / f"{digest[:20]}.npz"

@@ -1,3 +1,5 @@
+import shutil
+
 import numpy as np
 import pytest
 import yaml
@@ -7,6 +9,7 @@ from agents.imitation import (
     EpisodeTask,
     ImitationConfig,
     LabelledData,
+    cache_path,
     collect,
     expert_data,
     fit_bc,
@@ -16,7 +19,7 @@ from agents.imitation import (
     validation_split,
 )
 from agents.policies import make_policy
-from leg_env.config import ConfigError, from_dict
+from leg_env.config import ConfigError, config_dir, from_dict
 from leg_env.env import LegJumpEnv
 from leg_env.terrain import Segment, Terrain
 
@@ -80,6 +83,21 @@ def test_expert_data_is_deterministic_and_cached(small, monkeypatch, tmp_path):
     assert cached
     np.testing.assert_array_equal(reused.actions, first.actions)
     assert np.abs(first.actions[first.has_plan]).max() <= 1.0 + 1e-6  # in [-1, 1] units
+
+
+def test_cache_key_changes_with_the_controller_config_and_code(small, monkeypatch, tmp_path):
+    tasks = generated_tasks("imitation", 5, 2, small)
+    key = cache_path(tasks, "replan")
+    assert cache_path(tasks, "replan") == key
+    configs = tmp_path / "configs"
+    shutil.copytree(config_dir(), configs)
+    env_yaml = configs / "env" / "legjump.yaml"
+    env_yaml.write_text(env_yaml.read_text().replace("stance_kp: 300.0", "stance_kp: 299.0"))
+    monkeypatch.setenv("LEGJUMP_CONFIGS", str(configs))
+    assert cache_path(tasks, "replan") != key  # gains are settings
+    monkeypatch.delenv("LEGJUMP_CONFIGS")
+    monkeypatch.setattr("agents.imitation.source_digest", lambda: "another controller")
+    assert cache_path(tasks, "replan") != key  # so is the code that runs the rollouts
 
 
 def test_no_plan_states_are_recorded_and_left_out_of_training(expert_set):
