@@ -96,7 +96,7 @@ def test_cache_key_changes_with_the_controller_config_and_code(small, monkeypatc
     monkeypatch.setenv("LEGJUMP_CONFIGS", str(configs))
     assert cache_path(tasks, "replan") != key  # gains are settings
     monkeypatch.delenv("LEGJUMP_CONFIGS")
-    monkeypatch.setattr("agents.imitation.source_digest", lambda: "another controller")
+    monkeypatch.setattr("agents.expert_data.source_digest", lambda: "another controller")
     assert cache_path(tasks, "replan") != key  # so is the code that runs the rollouts
 
 

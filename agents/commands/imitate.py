@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from agents.imitation import METHODS
+from agents.imitation_config import METHODS
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -21,7 +21,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from agents.imitation import ImitateSettings, imitate
+    from agents.imitation_config import ImitateSettings
 
     settings = ImitateSettings(
         args.method,
@@ -32,6 +32,8 @@ def run(args: argparse.Namespace) -> int:
         args.seed,
         None if args.config is None else Path(args.config),
     )
+    from agents.imitation import imitate  # torch and the planner: after the input is checked
+
     records = imitate(settings)
     last = records[-1]
     print(

@@ -1,4 +1,4 @@
-# Planner distillation (`legjump imitate`; dataclass agents.imitation.ImitationConfig).
+# Planner distillation (`legjump imitate`; dataclass agents.imitation_config.ImitationConfig).
 # The learner is PPO's MlpPolicy with configs/agents/ppo.yaml's network, so that
 # `legjump train --init DIR` fine-tunes it with PPO.
 features: [flat, step_up, step_down, gap, slope_up, slope_down]   # terrain kinds of the data
