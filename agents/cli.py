@@ -84,4 +84,8 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    # `python -m agents.cli`: run the importable module's main, so that the CommandError it
+    # catches is the class the commands import (this __main__ copy's would miss theirs)
+    from agents.cli import main as _main
+
+    sys.exit(_main())

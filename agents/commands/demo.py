@@ -10,16 +10,6 @@ from __future__ import annotations
 import argparse
 import time
 
-import numpy as np
-
-from agents.outputs import output_dir
-from leg_env.env import LegJumpEnv
-from leg_env.episode import run_episode
-from leg_env.terrain import generate_terrain
-from leg_env.video import write_video
-from planners.policy import MODES, PlannerPolicy
-from planners.rollout import plot_rollout, summary_lines
-
 VIDEO_FPS = 30
 """Frames per second of simulated time in the video (played back in real time)."""
 
@@ -34,7 +24,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="use a random terrain from this seed instead of --terrain",
     )
     p.add_argument("--difficulty", type=float, default=0.5, help="random terrain difficulty")
-    p.add_argument("--mode", choices=MODES, default="replan", help="planner policy mode")
+    p.add_argument(
+        "--mode", default="replan", help="planner policy mode: replan (default) or open_loop"
+    )
     p.add_argument("--out", default="demo", help="output directory (default: ./demo)")
     p.add_argument("--width", type=int, default=640, help="video width (px)")
     p.add_argument("--height", type=int, default=360, help="video height (px)")
@@ -43,6 +35,19 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from agents.cli import CommandError
+    from agents.outputs import output_dir
+    from leg_env.env import LegJumpEnv
+    from leg_env.episode import run_episode
+    from leg_env.terrain import generate_terrain
+    from leg_env.video import write_video
+    from planners.policy import MODES, PlannerPolicy
+    from planners.rollout import plot_rollout, summary_lines
+
+    if args.mode not in MODES:
+        raise CommandError(f"--mode: expected one of {list(MODES)}, found {args.mode!r}")
     t_start = time.perf_counter()
     out = output_dir(args.out, "--out")
     terrain = args.terrain

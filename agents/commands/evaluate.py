@@ -10,11 +10,7 @@ import argparse
 import contextlib
 
 from agents.cli import CommandError
-from agents.evaluate import iter_episodes, markdown_table, summarise, write_results
-from agents.outputs import output_dir
-from agents.policies import check_policy_spec
-from agents.suites import bundled_suites, load_suite
-from leg_env.robot import load_robot
+from leg_env.config import bundled_names
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -24,7 +20,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         required=True,
         help="planner | planner:open_loop | random | ALGO:PATH.zip (e.g. ppo:m.zip)",
     )
-    p.add_argument("--suite", required=True, help=f"suite name {bundled_suites()} or YAML path")
+    p.add_argument(
+        "--suite", required=True, help=f"suite name {bundled_names('suites')} or YAML path"
+    )
     p.add_argument("--episodes", type=int, default=None, help="first N terrains (default all)")
     p.add_argument("--jobs", type=int, default=1, help="worker processes")
     p.add_argument("--seed", type=int, default=0, help="base seed of env and policy")
@@ -39,6 +37,12 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from agents.evaluate import iter_episodes, markdown_table, summarise, write_results
+    from agents.outputs import output_dir
+    from agents.policies import check_policy_spec
+    from agents.suites import load_suite
+    from leg_env.robot import load_robot
+
     suite = load_suite(args.suite)
     check_policy_spec(args.policy)
     if args.episodes is not None and not 1 <= args.episodes <= suite.n_terrains:

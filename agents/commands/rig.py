@@ -17,10 +17,7 @@ import signal
 import sys
 import threading
 
-import numpy as np
-
 from agents.cli import EXIT_SIGINT, EXIT_SIGTERM
-from leg_env.episode import Expert
 from leg_env.hardware import emulator_cli
 
 
@@ -87,9 +84,11 @@ def _exit_now(code: int) -> None:
 
 def run(args: argparse.Namespace) -> int:
     import gymnasium as gym
+    import numpy as np
 
     import leg_env  # noqa: F401  (registers LegJumpHardware-v0)
     from agents.policies import make_policy
+    from leg_env.episode import Expert
     from leg_env.hardware.log import plot_log
 
     env = gym.make(

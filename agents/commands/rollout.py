@@ -10,15 +10,10 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import numpy as np
-
-from agents.outputs import output_dir, png_path
-from leg_env.action import JumpAction
-from leg_env.control import Trajectory
-from leg_env.env import LegJumpEnv
-from leg_env.plot import save_rollout_png
-from leg_env.video import write_video
+if TYPE_CHECKING:
+    import numpy as np
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -32,6 +27,10 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def load_actions(path: str | Path) -> list[np.ndarray]:
     """Parse an actions file (see the module docstring) into flat arrays."""
+    import numpy as np
+
+    from leg_env.action import JumpAction
+
     text = Path(path).read_text()
     try:
         data = json.loads(text)
@@ -66,6 +65,14 @@ def load_actions(path: str | Path) -> list[np.ndarray]:
 
 
 def run(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from agents.outputs import output_dir, png_path
+    from leg_env.control import Trajectory
+    from leg_env.env import LegJumpEnv
+    from leg_env.plot import save_rollout_png
+    from leg_env.video import write_video
+
     actions = load_actions(args.actions)
     png = png_path(args.png) if args.png else None
     if args.video:

@@ -4,10 +4,6 @@ from __future__ import annotations
 
 import argparse
 
-from agents.outputs import png_path
-from leg_env.plot import save_terrain_png
-from leg_env.terrain import load_terrain
-
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("terrain", help="draw a terrain to PNG")
@@ -17,6 +13,10 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from agents.outputs import png_path
+    from leg_env.plot import save_terrain_png
+    from leg_env.terrain import load_terrain
+
     terrain = load_terrain(args.terrain)
     path = save_terrain_png(terrain, png_path(args.png or f"{terrain.name}.png"))
     lo, hi = terrain.goal

@@ -24,7 +24,12 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from agents.train import TrainSettings, interactive, resume, train
+    if args.resume is None:
+        if args.algo is None or args.out is None:
+            raise CommandError("--algo and --out are required (unless --resume)")
+        if args.algo not in ALGOS:
+            raise CommandError(f"--algo: unknown algorithm {args.algo!r}; valid are {list(ALGOS)}")
+    from agents.train import TrainSettings, interactive, resume, train  # torch: after the checks
 
     if args.resume is not None:
         given = [
@@ -38,10 +43,6 @@ def run(args: argparse.Namespace) -> int:
         if args.out is not None and Path(args.out).resolve() != result.out.resolve():
             raise CommandError(f"--out {args.out!r}: the checkpoint belongs to {result.out}")
     else:
-        if args.algo is None or args.out is None:
-            raise CommandError("--algo and --out are required (unless --resume)")
-        if args.algo not in ALGOS:
-            raise CommandError(f"--algo: unknown algorithm {args.algo!r}; valid are {list(ALGOS)}")
         settings = TrainSettings(
             args.algo,
             Path(args.out),

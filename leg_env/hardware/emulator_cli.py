@@ -16,7 +16,6 @@ import sys
 import time
 
 from leg_env.hardware.config import load_rig_config
-from leg_env.hardware.emulator import RigEmulator
 from leg_env.hardware.faults import FaultSpec
 
 READY = "rig emulator listening on"
@@ -108,6 +107,8 @@ def add_arguments(parser) -> None:
 def run(args) -> int:
     """Serve until Ctrl-C or SIGTERM (raised here as exceptions); stop the emulator whatever
     ends it, and print the end-of-run line."""
+    from leg_env.hardware.emulator import RigEmulator  # MuJoCo: not for `legjump --help`
+
     rig = load_rig_config(args.rig)
     if args.mount is not None:
         rig = load_rig_config(rig, boom={"mount": args.mount})
