@@ -8,10 +8,13 @@ planner's only), jumps used, worst torque ratio, decision time (median and p95 o
 
 Writes ``benchmarks/results/agents_vs_planner.{json,md,png}``; each (policy, suite) summary is
 also kept under ``benchmarks/results/agents_vs_planner/`` and, with ``--reuse``, read from
-there instead of evaluated again (the planner's take minutes per suite).
+there instead of evaluated again (the planner's take minutes per suite). ``--rerun P,Q``
+evaluates only those policies again and reads every other row from its kept summary, e.g.
+after retraining ``models/bc`` and ``models/dagger``.
 
     python benchmarks/agents_vs_planner.py [--jobs 2] [--episodes N] [--planner-episodes N]
-        [--policies random,planner,models/dagger,...] [--suites easy,mixed,...] [--reuse]
+        [--policies random,planner,models/dagger,...] [--suites easy,mixed,...]
+        [--reuse | --rerun models/bc,models/dagger]
 
 Targets: DAgger >= 95 % of the planner's success on mixed and on a suite it was not
 trained on, deciding in < 1 ms (median); dagger_ppo above open-loop planning; the best pure RL
@@ -94,12 +97,19 @@ def same_terrains(summaries: list[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
-def run(spec: str, suite_name: str, episodes: int | None, jobs: int, reuse: bool) -> dict:
+def run(
+    spec: str, suite_name: str, episodes: int | None, jobs: int, reuse: bool, required: bool
+) -> dict:
+    """The summary of ``spec`` on the suite: the kept one if ``reuse`` and there is one, else
+    evaluated (and kept). ``required``: a missing kept summary is an error (``--rerun``'s
+    other rows must not start an unplanned evaluation)."""
     cache = (
         OUT / "agents_vs_planner" / f"{suite_name}-{spec.replace(':', '-').replace('/', '_')}.json"
     )
     if reuse and cache.is_file():
         return json.loads(cache.read_text())
+    if required:
+        raise FileNotFoundError(f"{spec} on {suite_name}: no kept summary {cache} to reuse")
     suite = load_suite(suite_name)
     n = None if episodes is None else min(episodes, suite.n_terrains)
     summary = slim(evaluate(spec, suite, n, jobs))
@@ -197,15 +207,29 @@ def main() -> None:
     )
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--reuse", action="store_true", help="reuse kept summaries")
+    parser.add_argument(
+        "--rerun",
+        default=None,
+        help="evaluate only these policies (comma-separated) again; the other rows from their "
+        "kept summaries",
+    )
     args = parser.parse_args()
     policies, suites = args.policies.split(","), args.suites.split(",")
+    rerun = set() if args.rerun is None else set(args.rerun.split(","))
+    if args.reuse and rerun:
+        parser.error("--reuse and --rerun: give one (--rerun reuses every row it does not name)")
+    if rerun - set(policies):
+        parser.error(f"--rerun: {sorted(rerun - set(policies))} are not in --policies")
     summaries = []
     for spec in policies:
         n = args.planner_episodes if spec.startswith("planner") else args.episodes
         # agents decide in one process: decision times are comparable without pool overhead
         jobs = args.jobs if spec.startswith("planner") else 1
+        kept_only = bool(rerun) and spec not in rerun
         for suite in suites:
-            summaries.append(run(spec, suite, n or args.episodes, jobs, args.reuse))
+            summaries.append(
+                run(spec, suite, n or args.episodes, jobs, args.reuse or kept_only, kept_only)
+            )
     md = table(summaries) + "\n\nSuccess on the same terrains:\n\n" + same_terrains(summaries)
     print(md)
     (OUT / "agents_vs_planner.md").write_text(md + "\n")
