@@ -193,3 +193,20 @@ def test_sigterm_while_the_commands_load_ends_cleanly():
     proc.send_signal(signal.SIGTERM)
     assert proc.wait(30) == 143
     assert "terminated" in proc.stderr.read()
+
+
+def test_parser_and_early_input_errors_load_no_heavy_module():
+    """`legjump --help` and the input checks before a command's work import neither torch,
+    SB3, MuJoCo, matplotlib nor the planner (each costs seconds)."""
+    heavy = ("torch", "stable_baselines3", "mujoco", "matplotlib", "planners")
+    code = (
+        "import sys\n"
+        "from agents.cli import main\n"
+        "codes = [main(['imitate', '--method', 'bc', '--out', 'x', '--episodes', '0']),\n"
+        "         main(['train', '--algo', 'dqn', '--out', 'x'])]\n"
+        f"print(codes, [m for m in {heavy!r} if m in sys.modules])\n"
+    )
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert run.stdout.strip() == "[2, 2] []", run.stdout + run.stderr
+    assert "--episodes: expected >= 1, found 0" in run.stderr
+    assert "unknown algorithm 'dqn'" in run.stderr
