@@ -13,7 +13,7 @@ imitation:
   difficulty:
   - 0.1
   - 0.9
-  episodes: 300
+  episodes: 1500
   expert_mode: replan
   heldout:
     episodes: 40
@@ -30,35 +30,35 @@ imitation:
     beta0: 0.5
     beta_decay: 0.5
 expert_dataset:
-  path: /root/.cache/legjump/expert/a1724ef90a2db8fca4b4.npz
-  cached: false
-  planner_time_s: 1995.8
+  path: /root/.cache/legjump/expert/c6ecd9eb10fafd8097f7.npz
+  cached: true
+  planner_time_s: 2338.6
 rounds:
 - round: 0
   beta: 1.0
-  episodes: 300
-  samples: 527
-  no_plan_states: 6
-  untrained_val_mse: 0.334818
-  val_mse: 0.089248
-  train_mse: 0.033644
-  best_epoch: 113
-  heldout_success_rate: 0.95
-  expert_success_rate: 0.95
-  wall_time_s: 1251.9
+  episodes: 1500
+  samples: 2605
+  no_plan_states: 18
+  untrained_val_mse: 0.333399
+  val_mse: 0.061635
+  train_mse: 0.039958
+  best_epoch: 114
+  heldout_success_rate: 0.875
+  expert_success_rate: 1.0
+  wall_time_s: 30.5
 budget:
-  expert_episodes: 300
-  labelled_states: 527
-  wall_time_s: 1251.9
+  expert_episodes: 1500
+  labelled_states: 2605
+  wall_time_s: 30.5
 python: 3.11.7
 versions:
   stable-baselines3: 2.9.2
   torch: 2.13.0+cpu
   gymnasium: 1.4.0
-  mujoco: 4.1.0
+  mujoco: 4.2.0
   numpy: 2.4.6
   legjump: 0.1.0
-git_commit: dde830e171cd4558635194eb88326f5d87a846fd
-git_dirty: true
-command: /work/wt-agents/agents/cli.py imitate --method bc --out /tmp/runs/bc --jobs
-  2 --seed 0
+git_commit: f2cf53409215d06518a9205e26b98e481a97ac82
+git_dirty: false
+command: /work/wt-agents-run/agents/cli.py imitate --method bc --episodes 1500 --out
+  /work/scratch-agents/bc_1500 --jobs 2 --seed 0
