@@ -5,7 +5,7 @@ The landing error the closed loop shows (``benchmarks/suite_fidelity.py``: p99 o
 suites) is what a foothold's distance from its segment's ends must cover; this says what a
 margin that wide costs in terrains without a plan.
 
-    python benchmarks/margin_feasibility.py [--margins 0.03,0.035] [--suites easy,...,stones]
+    python benchmarks/margin_feasibility.py [--margins 0.03,0.035,0.04] [--suites easy,...,stones]
 
 Prints a table and writes ``benchmarks/results/margin_feasibility.json``.
 """
@@ -33,7 +33,7 @@ def feasible(robot, terrain, cfg, stand: float) -> tuple[bool, str]:
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--margins", default="0.03,0.035", help="edge_margin values (m)")
+    p.add_argument("--margins", default="0.03,0.035,0.04", help="edge_margin values (m)")
     p.add_argument("--suites", default=SUITES)
     args = p.parse_args()
     try:

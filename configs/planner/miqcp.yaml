@@ -16,7 +16,8 @@ takeoff_vz: [-1.0, 4.5]   # m/s, range of the take-off velocity z
 max_jumps: 3              # fewest-jumps mode tries 1..max_jumps
 jump_limit: 8             # most jumps a plan may be asked for
 max_sequences: 3000       # most foothold-segment sequences (segments^(jumps-1)) one search opens
-edge_margin: 0.035        # m, footholds keep this far from segment ends
+edge_margin: 0.04         # m, footholds keep this far from segment ends (covers the closed loop's
+                          # landing-error p99 over the seven suites, benchmarks/results/suite_fidelity.md)
 landing_descent: 0.0      # m/s, least downward CoM speed at every touchdown (legjump: a touchdown
                           # while rising comes later and farther, as the swing holds the foot)
 final_landing_speed: [1.2, 1.0]  # m/s, most |v_x| and downward v_z at the final touchdown (legjump)
