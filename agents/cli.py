@@ -15,6 +15,7 @@ import signal
 import sys
 import threading
 import traceback
+from collections.abc import Callable
 
 COMMANDS = ("terrain", "rollout", "plan", "demo", "evaluate", "train", "imitate", "rig", "log")
 """Subcommand modules in ``agents/commands``; each has ``register(subparsers)``."""
@@ -58,29 +59,54 @@ def _raise_terminated(signum, frame) -> None:
     raise Terminated
 
 
-def main(argv: list[str] | None = None) -> int:
+def guarded(
+    body: Callable[[], int | None],
+    label: Callable[[], str],
+    debug: Callable[[], bool] = lambda: False,
+    error_exit: Callable[[], int] = lambda: EXIT_USAGE,
+) -> int:
+    """Run ``body`` under the commands' rules: Ctrl-C and SIGTERM unwind it through its
+    ``finally`` blocks (which stop its workers) and exit 130 and 143; an input error prints
+    ``<label>: error: ...`` and exits ``error_exit()``; each with one line on stderr."""
     in_main = threading.current_thread() is threading.main_thread()
-    # before the commands' modules load (seconds): a SIGTERM meanwhile ends cleanly too
     previous = signal.signal(signal.SIGTERM, _raise_terminated) if in_main else None
-    command, args = "startup", None
     try:
-        args = build_parser().parse_args(argv)
-        command = args.command
-        return int(args.func(args) or 0)
+        return int(body() or 0)
     except KeyboardInterrupt:
-        print(f"legjump {command}: interrupted", file=sys.stderr)
+        print(f"{label()}: interrupted", file=sys.stderr)
         return EXIT_SIGINT
     except Terminated:
-        print(f"legjump {command}: terminated", file=sys.stderr)
+        print(f"{label()}: terminated", file=sys.stderr)
         return EXIT_SIGTERM
     except _input_errors() as exc:
-        if args is not None and args.debug:
+        if debug():
             traceback.print_exc()
-        print(f"legjump {command}: error: {exc}", file=sys.stderr)
-        return getattr(args, "input_error_exit", EXIT_USAGE)
+        print(f"{label()}: error: {exc}", file=sys.stderr)
+        return error_exit()
     finally:
         if in_main:
             signal.signal(signal.SIGTERM, previous)
+
+
+def run_script(name: str, main: Callable[[], int | None]) -> int:
+    """A script's (a benchmark's) ``main`` under :func:`guarded`, labelled ``name``."""
+    return guarded(main, lambda: name)
+
+
+def main(argv: list[str] | None = None) -> int:
+    # SIGTERM is handled before the commands' modules load (seconds): it ends cleanly then too
+    parsed: list[argparse.Namespace] = []
+
+    def run() -> int | None:
+        parsed.append(build_parser().parse_args(argv))
+        return parsed[0].func(parsed[0])
+
+    return guarded(
+        run,
+        lambda: f"legjump {parsed[0].command if parsed else 'startup'}",
+        lambda: bool(parsed) and parsed[0].debug,
+        lambda: getattr(parsed[0], "input_error_exit", EXIT_USAGE) if parsed else EXIT_USAGE,
+    )
 
 
 if __name__ == "__main__":

@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import json
 import platform
+import sys
 import time
 from pathlib import Path
 
@@ -18,6 +19,7 @@ import gymnasium as gym
 import numpy as np
 
 import leg_env  # noqa: F401  (registers LegJump-v0)
+from agents.cli import run_script
 from agents.policies import make_policy
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -79,4 +81,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(run_script("agent_decision.py", main))

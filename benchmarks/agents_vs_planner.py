@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -35,6 +36,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import yaml
 
+from agents.cli import run_script
 from agents.evaluate import evaluate
 from agents.suites import bundled_suites, load_suite
 
@@ -239,4 +241,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(run_script("agents_vs_planner.py", main))

@@ -29,6 +29,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+from agents.cli import run_script
 from benchmarks.rig_link import policy_cases, run_policy
 from leg_env.hardware.config import load_rig_config
 
@@ -121,4 +122,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(run_script("boom_geometry.py", main))

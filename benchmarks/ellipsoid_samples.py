@@ -19,6 +19,7 @@ table and writes ``benchmarks/results/ellipsoid_samples.json`` and ``ellipsoid_s
 from __future__ import annotations
 
 import json
+import sys
 import time
 from pathlib import Path
 
@@ -28,6 +29,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from agents.cli import run_script
 from leg_env.robot import load_robot
 from planners import load_planner_config
 from planners.miqcp.torque import (
@@ -123,4 +125,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(run_script("ellipsoid_samples.py", main))

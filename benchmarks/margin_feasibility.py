@@ -17,6 +17,7 @@ import json
 import sys
 from pathlib import Path
 
+from agents.cli import run_script
 from agents.suites import load_suite
 from leg_env.env_config import load_env_config
 from leg_env.robot import load_robot
@@ -73,4 +74,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(run_script("margin_feasibility.py", main))

@@ -27,12 +27,14 @@ import dataclasses
 import json
 import platform
 import statistics
+import sys
 import time
 from pathlib import Path
 
 import cvxpy as cp
 import numpy as np
 
+from agents.cli import run_script
 from leg_env.env_config import load_env_config
 from leg_env.robot import load_robot
 from leg_env.terrain import load_terrain
@@ -235,4 +237,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(run_script("planner_speed.py", main))

@@ -18,6 +18,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from agents.cli import run_script
 from agents.evaluate import evaluate, markdown_table, write_results
 from agents.suites import load_suite
 
@@ -71,4 +72,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(run_script("policy_eval.py", main))

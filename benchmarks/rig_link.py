@@ -38,6 +38,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import leg_env  # noqa: F401
+from agents.cli import run_script
 from leg_env.env import LegJumpEnv
 from leg_env.hardware.emulator_cli import spawn_emulator, stop_process
 from leg_env.hardware.log import load_log
@@ -341,4 +342,4 @@ def print_tables(r: dict) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(run_script("rig_link.py", main))

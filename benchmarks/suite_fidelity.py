@@ -18,11 +18,13 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from agents.cli import run_script
 from agents.evaluate import iter_episodes, summarise
 from agents.suites import load_suite
 from leg_env.robot import load_robot
@@ -153,4 +155,4 @@ def write_results() -> str:
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(run_script("suite_fidelity.py", main))

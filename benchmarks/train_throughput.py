@@ -12,12 +12,14 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import sys
 import tempfile
 import time
 from pathlib import Path
 
 import yaml
 
+from agents.cli import run_script
 from agents.train import TrainSettings, train
 from leg_env.config import config_dir
 
@@ -67,4 +69,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(run_script("train_throughput.py", main))

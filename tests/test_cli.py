@@ -124,14 +124,10 @@ def _alive(pid):
     return state != "Z"
 
 
-@pytest.mark.parametrize(
-    ("sig", "code"),
-    [(signal.SIGTERM, 143), pytest.param(signal.SIGINT, 130, marks=pytest.mark.slow)],
-)
-def test_signal_stops_evaluate_workers_and_writes_partial_results(tmp_path, sig, code):
-    out = tmp_path / "res"
-    cmd = [sys.executable, "-m", "agents.cli", "evaluate", "--policy", "random", "--suite",
-           "mixed", "--jobs", "2", "--out", str(out)]  # fmt: skip
+def _signal_after_an_episode(cmd, tmp_path, sig, code) -> str:
+    """Start ``cmd`` (2 evaluation workers on ``mixed``), send it ``sig`` once its progress bar
+    shows an episode done; check that it exits ``code`` within 30 s and leaves no worker
+    alive. Returns its stderr."""
     log = tmp_path / "stderr.txt"
     with open(log, "wb") as err:
         proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err)
@@ -153,6 +149,40 @@ def test_signal_stops_evaluate_workers_and_writes_partial_results(tmp_path, sig,
     while time.monotonic() < deadline and any(_alive(p) for p in everyone):
         time.sleep(0.1)
     assert not [p for p in everyone if _alive(p)], "a worker outlived the command"
+    return log.read_text()
+
+
+def test_sigterm_stops_a_benchmark_script_and_its_workers(tmp_path):
+    """A benchmark's main under ``run_script`` (its ``__main__``): SIGTERM stops the evaluation
+    workers and exits 143 with one line, not with the workers' broken-pipe tracebacks."""
+    script = tmp_path / "bench.py"
+    script.write_text(
+        "import sys\n"
+        "from agents.cli import run_script\n"
+        "from agents.evaluate import iter_episodes\n"
+        "from agents.suites import load_suite\n"
+        "def main():\n"
+        "    for _ in iter_episodes('planner:open_loop', load_suite('mixed'), None, 2):\n"
+        "        pass\n"
+        "if __name__ == '__main__':\n"
+        "    sys.exit(run_script('bench.py', main))\n"
+    )
+    log = _signal_after_an_episode([sys.executable, str(script)], tmp_path, signal.SIGTERM, 143)
+    assert log.splitlines()[-1] == "bench.py: terminated"
+    assert "Traceback" not in log
+
+
+@pytest.mark.parametrize(
+    ("sig", "code"),
+    [(signal.SIGTERM, 143), pytest.param(signal.SIGINT, 130, marks=pytest.mark.slow)],
+)
+def test_signal_stops_evaluate_workers_and_writes_partial_results(tmp_path, sig, code):
+    out = tmp_path / "res"
+    cmd = [sys.executable, "-m", "agents.cli", "evaluate", "--policy", "random", "--suite",
+           "mixed", "--jobs", "2", "--out", str(out)]  # fmt: skip
+    log = _signal_after_an_episode(cmd, tmp_path, sig, code)
+    assert log.splitlines()[-1] == ("legjump evaluate: terminated" if code == 143 else
+                                    "legjump evaluate: interrupted")  # fmt: skip
     summary = json.loads((out / "results.json").read_text())
     assert summary["partial"] is True and 1 <= summary["episodes"] < 60
 
