@@ -212,14 +212,14 @@ def test_ctrl_c_stops_a_scip_plan_within_seconds(tmp_path):
     assert "failed" not in log.read_text()
 
 
-def test_sigterm_while_the_commands_load_ends_cleanly():
-    """A SIGTERM before the command has started (its modules take seconds to load) exits 143
-    with one line, not by the signal's default action."""
+def test_sigterm_while_the_command_loads_ends_cleanly():
+    """A SIGTERM while the command loads its modules (MuJoCo, the planner: about a second)
+    exits 143 with one line, not by the signal's default action."""
     proc = subprocess.Popen(
-        [sys.executable, "-m", "agents.cli", "evaluate", "--policy", "random", "--suite", "easy"],
+        [sys.executable, "-m", "agents.cli", "evaluate", "--policy", "planner", "--suite", "hard"],
         stderr=subprocess.PIPE, text=True,
     )  # fmt: skip
-    time.sleep(3.0)  # the interpreter is up; the commands' modules load for several seconds
+    time.sleep(1.0)  # the interpreter is up, the command's modules are loading
     proc.send_signal(signal.SIGTERM)
     assert proc.wait(30) == 143
     assert "terminated" in proc.stderr.read()

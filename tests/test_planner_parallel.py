@@ -11,7 +11,7 @@ import pytest
 import scipy.sparse as sp
 
 from leg_env.terrain import load_terrain
-from planners import TouchdownState
+from planners import TouchdownState, load_planner_config
 from planners.miqcp import parallel
 from planners.miqcp.parallel import Bar, Batch, Half, run_batch, solve_half, split_solve
 from planners.miqcp.refinement import cut_rows
@@ -20,10 +20,14 @@ from planners.miqcp.search import Search
 from planners.miqcp.session import Solution, SolverSession
 from planners.miqcp.solvers import SolverFailed
 
+PINNED = load_planner_config(overrides={"edge_margin": 0.035})
+"""The default program at a 3.5 cm edge margin: the paper-2 objectives below are its."""
+
 
 @pytest.fixture(scope="module")
 def paper2(make_planner):
-    planner = make_planner(load_terrain("paper-2"))
+    """paper-2's planner and plan at the 3.5 cm edge margin the tests' objectives are of."""
+    planner = make_planner(load_terrain("paper-2"), PINNED)
     return planner, planner.plan()
 
 

@@ -137,7 +137,7 @@ def test_check_plan_flags_a_take_off_the_grf_does_not_reach(robot, plan_flat):
         com_landing=_shift(j.com_landing, dz=1e-4),
     )
     _flagged(moved, robot, terrain, r"jump 1: integrated take-off CoM \[.*\] != .*")
-    dv, tf = -1e-3, j.flight_time  # slower: the final touchdown is on the edge of Ω
+    dv, tf = 1e-3, j.flight_time  # faster: the foot target is on the action box's edge
     faster = _jump(
         plan,
         1,
@@ -150,8 +150,9 @@ def test_check_plan_flags_a_take_off_the_grf_does_not_reach(robot, plan_flat):
 def test_check_plan_flags_a_landing_off_the_ballistic_flight(robot, plan_flat):
     terrain, plan = plan_flat
     j = plan.jumps[1]
-    short = _jump(plan, 1, com_landing=_shift(j.com_landing, dx=-1e-3))
-    _flagged(short, robot, terrain, r"jump 1: ballistic landing \[.*\] != planned .*")
+    long = _jump(plan, 1, com_landing=_shift(j.com_landing, dx=1e-3))  # short: the foot
+    _flagged(long, robot, terrain, r"jump 1: ballistic landing \[.*\] != planned .*")  # target
+    # would leave the action box, on whose edge it is
     backwards = _jump(plan, 1, flight_time=-j.flight_time)
     _flagged(backwards, robot, terrain, r"jump 1: ballistic landing .*", only=False)
 

@@ -82,8 +82,10 @@ def test_repair_lps_give_points_of_the_repair_milp(make_planner):
 
 
 def test_a_repair_with_nothing_below_its_cutoff_keeps_the_last_solution(make_planner):
-    """An incumbent below the sequence's bound leaves a repair nothing to find: NONE, and the
-    session's last solution is the round's as before."""
+    """An incumbent below the sequence's bound leaves a repair nothing to find: no plan. Either
+    NONE, the session's last solution the round's as before, or POINT, a feasible point of the
+    next round above the cutoff as its warm start (HiGHS 1.16 reports one from a MILP whose
+    cutoff is below its optimum; 1.15 did not)."""
     planner = make_planner(load_terrain("paper-2"))
     prob = dataclasses.replace(
         planner.problem, config=dataclasses.replace(planner.config, repair_lp_tries=0)
@@ -99,7 +101,10 @@ def test_a_repair_with_nothing_below_its_cutoff_keeps_the_last_solution(make_pla
     assert meets_rows(prob, session, search.base, seq)  # the rows it was solved with
     assert round_plan(prob, session, seq, start) is None  # the check added rows
     outcome, how = repair(prob, session, search.base, seq, incumbent=0.5 * sol.objective)
-    assert (outcome, how) == (RepairOutcome.NONE, "MILP") and session.last is sol
-    assert np.array_equal(session.values(), sol.x)
+    assert how == "MILP" and outcome in (RepairOutcome.NONE, RepairOutcome.POINT)
+    if outcome is RepairOutcome.NONE:
+        assert session.last is sol and np.array_equal(session.values(), sol.x)
+    else:
+        assert session.last.objective >= sol.objective - 1e-6  # not below the round's bound
     seq.cuts.append(Cut(1, "p", np.array([[0.0, 1.0]]), np.array([-1.0])))  # p_z <= -1 m
     assert not meets_rows(prob, session, search.base, seq)

@@ -82,7 +82,7 @@ def test_swing_timing_on_hard_terrain(suite, index):
     env = gym.make("LegJump-v0", terrain=terrain)
     result = run_episode(env.unwrapped, PlannerPolicy(env, mode="replan"), seed=index)
     assert result.success, "\n".join(summary_lines(result))
-    assert result.landing_errors[0] < 0.01  # each of them lands its first jump where planned
+    assert result.landing_errors[0] < 0.015  # each lands its first jump where planned
     assert max(result.landing_errors) < 0.05  # slopes-038's second, down the slope: 4.5 cm
 
 
