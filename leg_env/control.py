@@ -172,8 +172,7 @@ class JumpController:
         self._max_len_sq = (config.overextension * (robot.links.thigh + robot.links.shank)) ** 2
         self._l1 = robot.links.thigh
         self._l2 = robot.links.shank
-        lm = robot.link_masses
-        self._masses = (lm.thigh, lm.shank, lm.foot, robot.mass)
+        self._masses = robot.com_masses
         self._hx, _, self._hz = robot.base_size
         # Bernstein bases of the CoM's velocity and position curves at each tick's start
         start = np.arange(self.n_stance) / self.n_stance

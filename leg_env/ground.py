@@ -23,7 +23,6 @@ class Ground:
     knee can touch the ground, so the per-tick check is one comparison)."""
 
     def __init__(self, terrain: Terrain, reach: float) -> None:
-        self.terrain = terrain
         self._x0 = [s.x0 for s in terrain.segments]
         self._seg = [(s.x0, s.x1, s.z0, s.slope) for s in terrain.segments]
         x_lo, x_hi = terrain.x_range

@@ -206,6 +206,12 @@ class RobotParams:
         """m·g (N)."""
         return self.mass * GRAVITY
 
+    @property
+    def com_masses(self) -> tuple[float, float, float, float]:
+        """(thigh, shank, foot, total) masses (kg), the ``masses`` of :func:`com_offset_scalar`."""
+        lm = self.link_masses
+        return lm.thigh, lm.shank, lm.foot, self.mass
+
 
 GRAVITY = 9.81
 """m/s²; one value for the point-mass planner, the env and the MuJoCo model."""
@@ -316,10 +322,9 @@ def com_offset(robot: RobotParams, q: np.ndarray) -> np.ndarray:
     CoM — not the base — follows the ballistic path.
     """
     q = np.asarray(q, dtype=float)
-    lm = robot.link_masses
-    masses = (lm.thigh, lm.shank, lm.foot, robot.mass)
+    l1, l2 = robot.links.thigh, robot.links.shank
     x, z = com_offset_scalar(
-        robot.links.thigh, robot.links.shank, masses, q[..., 0], q[..., 1], 0.0, 0.0, np.sin, np.cos
+        l1, l2, robot.com_masses, q[..., 0], q[..., 1], 0.0, 0.0, np.sin, np.cos
     )[:2]
     return np.stack([x, z], axis=-1)
 

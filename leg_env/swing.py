@@ -85,8 +85,7 @@ def landing_origin(
     ballistically; the base sits off it by the landing pose's :func:`com_offset_scalar`
     (a target out of reach is taken at the reach's bound along its direction)."""
     l1, l2 = robot.links.thigh, robot.links.shank
-    lm = robot.link_masses
-    masses = (lm.thigh, lm.shank, lm.foot, robot.mass)
+    masses = robot.com_masses
     ox, oz, ovx, ovz = com_offset_scalar(l1, l2, masses, s.q_hip, s.q_knee, s.dq_hip, s.dq_knee)
     r = math.hypot(*target)
     lo, hi = abs(l1 - l2) + 1e-9, l1 + l2 - 1e-9
@@ -126,7 +125,7 @@ def plan_swing(
     x0, z0, vx, vz = landing_origin(robot, s, target)
     x_prev, z_prev = x0, z0
     t_apex = vz / GRAVITY
-    lift = 0.0
+    apex, lift = False, 0.0
     while t < cfg.max_flight_time:
         x = x0 + vx * t
         z = z0 + vz * t - 0.5 * GRAVITY * t * t
@@ -136,7 +135,7 @@ def plan_swing(
                 xa, za = x0 + vx * t_apex, z0 + 0.5 * vz * t_apex  # it lands there
                 ga = ground.height(xa)
                 if ga is not None and 0.0 <= ga - za <= cfg.landing_reach:
-                    t, lift = t_apex, ga - za
+                    t, apex, lift = t_apex, True, ga - za
                     break
             if z >= z_prev or ground.through_riser(x_prev, z_prev, x):
                 above = False  # rising into a slope or a step's wall: wait till it is out
@@ -148,7 +147,7 @@ def plan_swing(
         t += dt
     # the foot arrives early and is held while the path comes down, or, at an apex landing,
     # arrives at the apex: held early under the surface it would touch down short
-    t_end = t if lift else cfg.swing_end * t
+    t_end = t if apex else cfg.swing_end * t
     t_extend = t_end - cfg.swing_extend * t
     # ground higher than the landing between here and there (a step or an edge flown
     # over): the leg stays tucked until the hip is past it, then extends quickly
