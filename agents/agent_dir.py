@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import pickle
 import platform
+import re
 import subprocess
 import sys
 from dataclasses import dataclass
@@ -76,25 +77,61 @@ class AgentDir:
         algo: SB3 algorithm of ``model.zip`` (ppo, sac, td3).
         normalize: whether ``vecnormalize.pkl`` is applied to observations.
         config: the whole ``config.yaml``.
+        model_file: the model in the directory to load: ``model.zip`` (the final one),
+            ``best_model.zip`` or a checkpoint, ``checkpoints/rl_model_N_steps.zip``.
     """
 
     path: Path
     algo: str
     normalize: bool
     config: dict[str, Any]
+    model_file: str = MODEL_FILE
 
     @property
     def model_path(self) -> Path:
-        return self.path / MODEL_FILE
+        return self.path / self.model_file
+
+    @property
+    def normalizer_path(self) -> Path:
+        """The observation statistics saved with ``model_file`` (SB3's names for each)."""
+        return self.path / normalizer_file(self.model_file)
+
+
+def normalizer_file(model_file: str) -> str:
+    """The ``VecNormalize`` file saved beside ``model_file``: ``vecnormalize.pkl`` for
+    ``model.zip``, ``best_vecnormalize.pkl`` for ``best_model.zip``, and SB3's
+    ``CheckpointCallback`` name, ``PREFIX_vecnormalize_N_steps.pkl``, for a checkpoint."""
+    stem = Path(model_file).stem
+    if stem == "model":
+        return VECNORMALIZE_FILE
+    if stem == "best_model":
+        return f"best_{VECNORMALIZE_FILE}"
+    checkpoint = re.fullmatch(r"(.+)_(\d+)_steps", stem)
+    if checkpoint:
+        prefix, steps = checkpoint.groups()
+        return str(Path(model_file).with_name(f"{prefix}_vecnormalize_{steps}_steps.pkl"))
+    raise ConfigError(
+        f"policy model {model_file!r}: expected model.zip, best_model.zip or a checkpoint "
+        f"PREFIX_N_steps.zip"
+    )
 
 
 def read_agent_dir(path: str | Path) -> AgentDir:
-    """Check that ``path`` is an output directory of ``legjump train`` or ``legjump imitate``.
+    """Check that ``path`` is an output directory of ``legjump train`` or ``legjump imitate``,
+    or a model file in one (``DIR/best_model.zip``, ``DIR/checkpoints/rl_model_N_steps.zip``),
+    which is then the model to load, with its own observation statistics.
 
     Raises:
         ConfigError: naming the directory and what is missing or wrong.
     """
     path = Path(path)
+    model_file = MODEL_FILE
+    if path.suffix == ".zip":
+        parts = path.parent.parts
+        root = path.parent.parent if parts and parts[-1] == "checkpoints" else path.parent
+        model_file = str(path.relative_to(root))
+        normalizer_file(model_file)  # raises on a name that is none of the three
+        path = root
     if not path.is_dir():
         raise ConfigError(f"policy directory {str(path)!r}: not a directory")
     cfg_path = path / CONFIG_FILE
@@ -115,10 +152,10 @@ def read_agent_dir(path: str | Path) -> AgentDir:
     normalize = cfg.get("normalize")
     if not isinstance(normalize, bool):
         raise ConfigError(f"{cfg_path}: normalize: expected true or false, found {normalize!r}")
-    for name in (MODEL_FILE, *([VECNORMALIZE_FILE] if normalize else [])):
+    for name in (model_file, *([normalizer_file(model_file)] if normalize else [])):
         if not (path / name).is_file():
             raise ConfigError(f"policy directory {str(path)!r}: {name} is missing")
-    return AgentDir(path, algo, normalize, cfg)
+    return AgentDir(path, algo, normalize, cfg, model_file)
 
 
 def load_obs_normalizer(path: str | Path):

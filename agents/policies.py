@@ -9,7 +9,9 @@
   trained on :func:`leg_env.wrappers.normalize_action` actions;
 * ``DIR`` — an output directory of ``legjump train`` or ``legjump imitate``
   (:mod:`agents.agent_dir`): its ``config.yaml`` names the algorithm, and its
-  ``vecnormalize.pkl`` normalises the observations as in training.
+  ``vecnormalize.pkl`` normalises the observations as in training; ``DIR/best_model.zip`` or
+  a checkpoint ``DIR/checkpoints/rl_model_N_steps.zip`` loads that model instead, with the
+  statistics saved beside it.
 """
 
 from __future__ import annotations
@@ -97,6 +99,7 @@ SB3_ALGOS = ("a2c", "ddpg", "dqn", "ppo", "sac", "td3")
 
 
 def _is_agent_dir(spec: str) -> bool:
+    """A directory, or a path without ``ALGO:`` (an agent directory or a model file in one)."""
     return Path(spec).is_dir() or (":" not in spec and "/" in spec)
 
 
@@ -140,11 +143,10 @@ def make_policy(spec: str, env: gym.Env, **options: Any) -> PolicyPredictor:
     check_policy_spec(spec)
     kind, _, arg = spec.partition(":")
     if _is_agent_dir(spec):
-        from agents.agent_dir import VECNORMALIZE_FILE, load_obs_normalizer, read_agent_dir
+        from agents.agent_dir import load_obs_normalizer, read_agent_dir
 
         agent = read_agent_dir(spec)
-        vn = agent.path / VECNORMALIZE_FILE
-        normalizer = load_obs_normalizer(vn) if agent.normalize else None
+        normalizer = load_obs_normalizer(agent.normalizer_path) if agent.normalize else None
         return SB3Policy(env, agent.algo, str(agent.model_path), normalizer)
     if kind == "random":
         return RandomPolicy(env, **options)

@@ -244,7 +244,9 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=None, help="mixed terrains (default all)")
     parser.add_argument("--seconds", type=float, default=5.0, help="per speed measurement")
     parser.add_argument("--pings", type=int, default=2000)
-    parser.add_argument("--skip-policy", action="store_true")
+    parser.add_argument(
+        "--skip-policy", action="store_true", help="keep the policy results of the last run"
+    )
     parser.add_argument("--policy-only", action="store_true", help="keep the link results")
     parser.add_argument(
         "--setups",
@@ -281,6 +283,8 @@ def main() -> None:
             kept = json.loads(OUT.read_text()).get("policy", {})
             policy = {**kept, **policy}
         result["policy"] = policy
+    elif OUT.is_file() and "policy" in (kept := json.loads(OUT.read_text())):
+        result["policy"] = kept["policy"]
     OUT.parent.mkdir(parents=True, exist_ok=True)
     OUT.write_text(json.dumps(result, indent=2))
     print_tables(result)

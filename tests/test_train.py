@@ -226,6 +226,39 @@ def test_bad_policy_directories_name_the_problem(tmp_path, ppo_dir):
         make_policy(str(bad), env)
 
 
+def test_model_files_in_a_directory_load_with_their_own_statistics(ppo_dir):
+    """``DIR/best_model.zip`` and a checkpoint load that model with the observation
+    statistics saved beside it, not the final model's."""
+    from stable_baselines3 import PPO
+
+    from agents.agent_dir import load_obs_normalizer
+
+    env = LegJumpEnv()
+    obs, _ = env.reset(seed=4)
+    low, high = env.action_space.low, env.action_space.high
+    steps = sorted(checkpoint_steps(p) for p in (ppo_dir / "checkpoints").glob("*_steps.zip"))
+    cases = {
+        "model.zip": "vecnormalize.pkl",
+        "best_model.zip": "best_vecnormalize.pkl",
+        f"checkpoints/rl_model_{steps[0]}_steps.zip": (
+            f"checkpoints/rl_model_vecnormalize_{steps[0]}_steps.pkl"
+        ),
+    }
+    for model_file, stats_file in cases.items():
+        model = PPO.load(ppo_dir / model_file, device="cpu")
+        stats = load_obs_normalizer(ppo_dir / stats_file)
+        expected, _ = model.predict(stats.normalize_obs(obs), deterministic=True)
+        expected = low + (np.clip(expected, -1, 1) + 1) * 0.5 * (high - low)
+        action, _ = make_policy(str(ppo_dir / model_file), env).predict(obs)
+        np.testing.assert_allclose(action, expected, rtol=1e-5, atol=1e-5, err_msg=model_file)
+    first = load_obs_normalizer(ppo_dir / cases[f"checkpoints/rl_model_{steps[0]}_steps.zip"])
+    assert first.obs_rms.count < load_obs_normalizer(ppo_dir / "vecnormalize.pkl").obs_rms.count
+    with pytest.raises(ConfigError, match=r"'other\.zip': expected model\.zip, best_model"):
+        make_policy(str(ppo_dir / "other.zip"), env)
+    with pytest.raises(ConfigError, match=r"rl_model_7_steps\.zip is missing"):
+        make_policy(str(ppo_dir / "checkpoints" / "rl_model_7_steps.zip"), env)
+
+
 def test_reloaded_policy_acts_as_trained_with_vecnormalize(tmp_path, training_file):
     """The directory's policy gives the actions of the in-memory model behind the in-memory
     VecNormalize it was trained with, on the same raw observations."""

@@ -18,7 +18,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--policy",
         required=True,
-        help="planner | planner:open_loop | random | ALGO:PATH.zip (e.g. ppo:m.zip)",
+        help="planner | planner:open_loop | random | ALGO:PATH.zip (e.g. ppo:m.zip) | an agent "
+        "directory (models/dagger: its model.zip) | a model in one (models/ppo/best_model.zip)",
     )
     p.add_argument(
         "--suite", required=True, help=f"suite name {bundled_names('suites')} or YAML path"
