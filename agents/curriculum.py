@@ -91,6 +91,7 @@ class TrainingConfig:
     curriculum: CurriculumConfig
     eval: EvalConfig
     checkpoint_freq: int
+    critic_warmup: int = 0
 
     def __post_init__(self) -> None:
         if self.terrain_repeats < 1:
@@ -100,6 +101,8 @@ class TrainingConfig:
             raise ValueError(f"features: unknown {unknown}; valid are {list(FEATURES)}")
         if self.checkpoint_freq < 1:
             raise ValueError(f"checkpoint_freq must be >= 1 jumps, found {self.checkpoint_freq}")
+        if self.critic_warmup < 0:
+            raise ValueError(f"critic_warmup must be >= 0 jumps, found {self.critic_warmup}")
 
 
 def load_training_config(path: str | Path | None = None) -> TrainingConfig:

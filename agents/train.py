@@ -40,6 +40,7 @@ from agents.agent_dir import (
     read_agent_dir,
     write_config,
 )
+from agents.critic_warmup import CriticWarmupCallback
 from agents.curriculum import (
     CurriculumCallback,
     FixedTerrains,
@@ -216,7 +217,8 @@ def _callbacks(
         verbose=0,
     )
     curriculum = CurriculumCallback(training.curriculum, difficulty, out / CURRICULUM_FILE)
-    return CallbackList([curriculum, ckpt, evaluation])
+    warmup = [CriticWarmupCallback(training.critic_warmup)] if training.critic_warmup else []
+    return CallbackList([*warmup, curriculum, ckpt, evaluation])
 
 
 def _run_config(
@@ -291,6 +293,11 @@ def train(settings: TrainSettings) -> TrainResult:
         )
     if init is not None and init.normalize:
         algo_cfg = replace(algo_cfg, normalize=True)
+    if training.critic_warmup and settings.algo != "ppo":
+        raise ConfigError(
+            f"critic_warmup: {training.critic_warmup} jumps freezes a PPO actor; --algo "
+            f"{settings.algo} has none (set it to 0 in --training)"
+        )
     out.mkdir(parents=True, exist_ok=True)
     difficulty = training.curriculum.start
     cfg = _run_config(settings, algo_cfg, training, start_timesteps=0, resumed_from=None)

@@ -259,6 +259,52 @@ def test_model_files_in_a_directory_load_with_their_own_statistics(ppo_dir):
         make_policy(str(ppo_dir / "checkpoints" / "rl_model_7_steps.zip"), env)
 
 
+def test_critic_warmup_trains_the_value_function_alone_first(training_file):
+    """Until ``critic_warmup`` jumps the actor (MLP, head, log_std) stays as it was and only
+    the value network learns; the first update after it moves the actor too."""
+    import torch
+    from stable_baselines3 import PPO
+
+    from agents.critic_warmup import CriticWarmupCallback
+    from agents.curriculum import load_training_config
+    from agents.train import make_vec_env
+
+    venv = make_vec_env(1, 0, load_training_config(training_file), 0.0)
+    model = PPO("MlpPolicy", venv, n_steps=32, batch_size=32, n_epochs=2, device="cpu", seed=0)
+    policy = model.policy
+
+    def snapshot(module):
+        return [p.detach().clone() for p in module.parameters()]
+
+    def same(a, b):
+        return all(torch.equal(x, y) for x, y in zip(a, b, strict=True))
+
+    actor = [policy.mlp_extractor.policy_net, policy.action_net]
+    before = [snapshot(m) for m in actor], policy.log_std.detach().clone()
+    critic = snapshot(policy.value_net)
+    callback = CriticWarmupCallback(64)
+    model.learn(64, callback=callback)
+    assert all(same(b, snapshot(m)) for b, m in zip(before[0], actor, strict=True))
+    assert torch.equal(before[1], policy.log_std) and callback.frozen
+    assert not same(critic, snapshot(policy.value_net))
+    model.learn(32, callback=callback, reset_num_timesteps=False)
+    assert not callback.frozen
+    assert not same(before[0][1], snapshot(policy.action_net))
+    venv.close()
+
+
+def test_critic_warmup_is_only_for_ppo(tmp_path, training_file):
+    from agents.curriculum import load_training_config
+
+    body = training_file.read_text() + "critic_warmup: 64\n"
+    (tmp_path / "t.yaml").write_text(body)
+    with pytest.raises(ConfigError, match=r"critic_warmup: 64 jumps freezes a PPO actor"):
+        train(TrainSettings("sac", tmp_path / "run", 64, 1, 0, None, tmp_path / "t.yaml"))
+    (tmp_path / "t.yaml").write_text(training_file.read_text() + "critic_warmup: -1\n")
+    with pytest.raises(ConfigError, match=r"critic_warmup must be >= 0 jumps, found -1"):
+        load_training_config(tmp_path / "t.yaml")
+
+
 def test_reloaded_policy_acts_as_trained_with_vecnormalize(tmp_path, training_file):
     """The directory's policy gives the actions of the in-memory model behind the in-memory
     VecNormalize it was trained with, on the same raw observations."""

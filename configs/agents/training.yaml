@@ -12,3 +12,4 @@ eval:                      # held-out split for best_model.zip (EvalCallback, by
   episodes: 30             # held-out terrains, the same ones at every evaluation
   difficulty: 0.5          # the mixed suite's
 checkpoint_freq: 20000     # jumps between checkpoints (summed over the worker envs)
+critic_warmup: 0            # jumps with the PPO actor frozen while the value function learns (fine-tuning)

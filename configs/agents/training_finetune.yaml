@@ -13,3 +13,5 @@ eval:
   episodes: 30
   difficulty: 0.5
 checkpoint_freq: 20000
+critic_warmup: 2048         # jumps (8 rollouts) of the cloned actor, frozen, while the random value
+                            # network learns its returns (agents/critic_warmup.py)
