@@ -217,12 +217,13 @@ def run_policy(name: str, cases: list, setup: tuple[list[str], str] | None) -> d
 
 def bench_policy(n_mixed: int | None, only: list[str] | None = None) -> dict:
     cases = policy_cases(n_mixed)
+    level = ["--pivot-height", "0.35", "--upright-height", "0.35"]  # the boom level at the hip
     setups = {
         "sim": None,
-        "boom": (["--lockstep"], "robot"),
+        "boom": (["--lockstep"], "robot"),  # rig.yaml's boom: rigid, its axis at the ground
         "boom_effective_mass": (["--lockstep"], "backend"),
-        "boom_roll_mount": (["--lockstep", "--mount", "roll"], "robot"),
-        "boom_roll_mount_effective_mass": (["--lockstep", "--mount", "roll"], "backend"),
+        "boom_roll_mount": (["--lockstep", "--mount", "roll", *level], "robot"),
+        "boom_roll_mount_effective_mass": (["--lockstep", "--mount", "roll", *level], "backend"),
     }
     if only:
         setups = {k: v for k, v in setups.items() if k in only}

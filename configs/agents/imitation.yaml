@@ -13,7 +13,8 @@ bc:
   batch_size: 256
   learning_rate: 0.001     # Adam
   validation_fraction: 0.1 # share of episodes held out for the action error
-  log_std_init: -2.0       # std ~0.14 in [-1, 1] units: exploration if PPO fine-tunes it
+  log_std_init: -2.0       # the saved policy's std (0.14 in [-1, 1] units); evaluation is
+                           # deterministic, and a fine-tuning sets its own (ppo_finetune.yaml)
 dagger:
   rounds: 4                # --rounds overrides
   episodes_per_round: 60

@@ -5,17 +5,16 @@
 # of a light carbon boom with a counterweight, chosen for the 0.91 kg leg.
 boom:
   radius: 1.25              # m, pitch axis to the leg's base; must equal leg.yaml's boom_radius
-  pivot_height: 0.35        # m, height of the pitch axis above z = 0. At hip height a planted
-                            # foot lies 0.25-0.36 m below the axis and must slide radially as
-                            # the boom pitches up; at the ground's height (0, or -0.012: the
-                            # contact point's) it need not, and the rigid mount succeeds on 51-54
-                            # of mixed's 60 instead of 21, paper-1 too, but paper-2 still slips
-                            # off its stone (benchmarks/results/boom_geometry.md): not the default
-  upright_height: 0.35      # m, base height at which the leg's plane is vertical: the leg is
+  pivot_height: -0.012      # m, height of the pitch axis above z = 0: the planted foot's contact
+                            # point on flat ground. With the axis at hip height (0.35) a planted
+                            # foot lies 0.25-0.36 m below it and must slide radially as the boom
+                            # pitches up: the planner succeeds on 21-27 of mixed's 60; here on 57,
+                            # paper-1 too, and only a foot planted well above the axis (paper-2's
+                            # stone) still slides (benchmarks/results/boom_geometry.md)
+  upright_height: 0.25      # m, base height at which the leg's plane is vertical: the leg is
                             # mounted on the boom at the pitch that puts the base there,
-                            # asin((upright_height - pivot_height) / radius) (0 here: a level
-                            # boom); with a lower axis, 0.25 (the env's stand_height) stands the
-                            # leg upright at rest
+                            # asin((upright_height - pivot_height) / radius) (12.1 deg here), so
+                            # that it stands upright at the env's stand_height
   tube_mass: 0.25           # kg, carbon tube from the pivot to the leg (a uniform rod)
   counterweight_mass: 0.4   # kg, behind the pivot, set so that the boom's weight at the leg
   counterweight_arm: 0.12   # m   equals its inertia there (0.087 kg both): a point mass at the leg

@@ -1,0 +1,97 @@
+"""Action-noise sensitivity: how a policy's success falls with Gaussian noise on its actions,
+in the [-1, 1] units the RL agents act in (``normalize_action``).
+
+    python benchmarks/action_noise.py [--policy models/dagger] [--suite mixed]
+        [--episodes 40] [--stds 0,0.01,0.03,0.05,0.1,0.14]
+
+This is what a stochastic policy's exploration costs on a task whose successes are narrow
+targets in action space: it sets the fine-tuning's ``log_std_init``
+(``configs/agents/ppo_finetune.yaml``) and explains why PPO from scratch, exploring with a
+std of 0.6, rarely lands. Noise of one seed per std, the same terrains for every std. Prints
+a table and writes ``benchmarks/results/action_noise.json``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from agents.cli import run_script
+from agents.evaluate import wilson_interval
+from agents.policies import make_policy
+from agents.suites import load_suite
+from leg_env.env import LegJumpEnv
+
+OUT = Path(__file__).parent / "results" / "action_noise.json"
+
+
+def success_with_noise(policy, env, suite, episodes: int, std: float, seed: int) -> int:
+    """Episodes of ``suite`` (the first ``episodes``) that ``policy`` wins with N(0, std²)
+    added to each action component in [-1, 1] units (clipped to the box, as the env would
+    not take it otherwise)."""
+    rng = np.random.default_rng(seed)
+    low, high = env.action_space.low, env.action_space.high
+    wins = 0
+    for i in range(episodes):
+        obs, _ = env.reset(seed=i, options={"terrain": suite.terrain(i)})
+        while True:
+            action, _ = policy.predict(obs)
+            u = 2 * (action - low) / (high - low) - 1 + std * rng.standard_normal(action.shape)
+            action = low + (np.clip(u, -1, 1) + 1) / 2 * (high - low)
+            obs, _, terminated, truncated, info = env.step(action.astype(np.float32))
+            if terminated or truncated:
+                break
+        wins += bool(info["is_success"])
+    return wins
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--policy", default="models/dagger")
+    parser.add_argument("--suite", default="mixed")
+    parser.add_argument("--episodes", type=int, default=40, help="first N terrains")
+    parser.add_argument("--stds", default="0,0.01,0.03,0.05,0.1,0.14")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the noise")
+    args = parser.parse_args()
+    try:
+        stds = [float(s) for s in args.stds.split(",")]
+    except ValueError:
+        parser.error(f"--stds {args.stds!r}: expected comma-separated numbers")
+    if any(s < 0 for s in stds):
+        parser.error(f"--stds {args.stds!r}: a std must be >= 0")
+    suite = load_suite(args.suite)
+    episodes = min(args.episodes, suite.n_terrains)
+    if episodes < 1:
+        parser.error(f"--episodes {args.episodes}: at least 1")
+    env = LegJumpEnv()
+    policy = make_policy(args.policy, env)
+    rows = []
+    print(f"| noise std ([-1, 1] units) | success on {suite.name} [95 % CI] |")
+    print("| --- | --- |")
+    for std in stds:
+        wins = success_with_noise(policy, env, suite, episodes, std, args.seed)
+        lo, hi = wilson_interval(wins, episodes)
+        rows.append({"std": std, "successes": wins, "episodes": episodes, "ci95": [lo, hi]})
+        print(f"| {std:g} | {wins / episodes:.2f} [{lo:.2f}, {hi:.2f}] |", flush=True)
+    env.close()
+    result = {
+        "python": platform.python_version(),
+        "policy": args.policy,
+        "suite": suite.name,
+        "seed": args.seed,
+        "rows": rows,
+    }
+    OUT.parent.mkdir(parents=True, exist_ok=True)
+    OUT.write_text(json.dumps(result, indent=2))
+    print(f"-> {OUT}")
+
+
+if __name__ == "__main__":
+    sys.exit(run_script("action_noise", main))
