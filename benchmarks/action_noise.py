@@ -73,13 +73,17 @@ def main() -> None:
     env = LegJumpEnv()
     policy = make_policy(args.policy, env)
     rows = []
-    print(f"| noise std ([-1, 1] units) | success on {suite.name} [95 % CI] |")
-    print("| --- | --- |")
+    lines = [
+        f"| noise std ([-1, 1] units) | {args.policy} on {suite.name} [95 % CI] |",
+        "|---|---|",
+    ]
+    print("\n".join(lines))
     for std in stds:
         wins = success_with_noise(policy, env, suite, episodes, std, args.seed)
         lo, hi = wilson_interval(wins, episodes)
         rows.append({"std": std, "successes": wins, "episodes": episodes, "ci95": [lo, hi]})
-        print(f"| {std:g} | {wins / episodes:.2f} [{lo:.2f}, {hi:.2f}] |", flush=True)
+        lines.append(f"| {std:g} | {wins / episodes:.2f} [{lo:.2f}, {hi:.2f}] |")
+        print(lines[-1], flush=True)
     env.close()
     result = {
         "python": platform.python_version(),
@@ -87,6 +91,7 @@ def main() -> None:
         "suite": suite.name,
         "seed": args.seed,
         "rows": rows,
+        "table": "\n".join(lines),
     }
     OUT.parent.mkdir(parents=True, exist_ok=True)
     OUT.write_text(json.dumps(result, indent=2))

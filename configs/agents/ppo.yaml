@@ -18,5 +18,6 @@ LegJump-v0:
   policy_kwargs:
     net_arch: [256, 256]
     activation_fn: tanh
-    log_std_init: -2.3     # std 0.1 in [-1, 1] units, TD3's noise: a std of 0.14 already
-                           # fails most jumps of a policy that lands them (benchmarks/action_noise.py)
+    log_std_init: -0.5     # std 0.6 in [-1, 1] units: wide, so that some untrained jumps land;
+                           # with TD3's 0.1 all fail alike (reward -10 each) and PPO learned
+                           # nothing in 20 k jumps

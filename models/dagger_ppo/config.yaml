@@ -3,7 +3,7 @@ env_id: LegJump-v0
 seed: 0
 normalize: true
 hyperparams:
-  n_timesteps: 20000
+  n_timesteps: 30000
   n_envs: 1
   normalize: true
   policy: MlpPolicy
@@ -16,7 +16,7 @@ hyperparams:
   clip_range: 0.1
   ent_coef: 0.0
   policy_kwargs:
-    log_std_init: -2.0
+    log_std_init: -3.5
 training:
   features:
   - flat
@@ -37,24 +37,25 @@ training:
     episodes: 30
     difficulty: 0.5
   checkpoint_freq: 20000
+  critic_warmup: 2048
 init: models/dagger
 start_timesteps: 0
 resumed_from: null
 budget:
-  timesteps: 12908
-  wall_time_s: 1244.2
-  jumps_per_s: 10.4
-  best_eval_success_rate: 0.9666666666666667
+  timesteps: 30208
+  wall_time_s: 375.6
+  jumps_per_s: 80.4
+  best_eval_success_rate: 1.0
 python: 3.11.7
 versions:
   stable-baselines3: 2.9.2
   torch: 2.13.0+cpu
   gymnasium: 1.4.0
-  mujoco: 4.1.0
+  mujoco: 4.2.0
   numpy: 2.4.6
   legjump: 0.1.0
-git_commit: 0805cf34d2b9f8cb8e9f1f6cde73373728cf6396
-git_dirty: true
-command: /work/wt-agents/agents/cli.py train --algo ppo --init models/dagger --config
-  configs/agents/ppo_finetune.yaml --training configs/agents/training_finetune.yaml
-  --out models/dagger_ppo --timesteps 20000 --n-envs 1 --seed 0
+git_commit: d0627e688f6180893d67ad813f4c89427b753f76
+git_dirty: false
+command: /work/venv/bin/legjump train --algo ppo --init models/dagger --config configs/agents/ppo_finetune.yaml
+  --training configs/agents/training_finetune.yaml --out /work/runs/dagger_ppo --timesteps
+  30000 --n-envs 1 --seed 0
