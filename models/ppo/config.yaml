@@ -3,7 +3,7 @@ env_id: LegJump-v0
 seed: 0
 normalize: true
 hyperparams:
-  n_timesteps: 30000
+  n_timesteps: 60000
   n_envs: 1
   normalize: true
   policy: MlpPolicy
@@ -41,23 +41,24 @@ training:
     episodes: 30
     difficulty: 0.5
   checkpoint_freq: 20000
+  critic_warmup: 0
 init: null
 start_timesteps: 0
 resumed_from: null
 budget:
-  timesteps: 13475
-  wall_time_s: 1246.8
-  jumps_per_s: 10.8
-  best_eval_success_rate: 0.26666666666666666
+  timesteps: 60160
+  wall_time_s: 560.5
+  jumps_per_s: 107.3
+  best_eval_success_rate: 0.5333333333333333
 python: 3.11.7
 versions:
   stable-baselines3: 2.9.2
   torch: 2.13.0+cpu
   gymnasium: 1.4.0
-  mujoco: 4.1.0
+  mujoco: 4.2.0
   numpy: 2.4.6
   legjump: 0.1.0
-git_commit: 0805cf34d2b9f8cb8e9f1f6cde73373728cf6396
-git_dirty: true
-command: /work/wt-agents/agents/cli.py train --algo ppo --out models/ppo --timesteps
-  30000 --n-envs 1 --seed 0
+git_commit: 414dca1c5a9513c124a3515dde23ab44ea78a36c
+git_dirty: false
+command: /work/venv/bin/legjump train --algo ppo --out /work/runs/ppo --timesteps
+  60000 --n-envs 1 --seed 0
