@@ -28,6 +28,7 @@ CONFIG_FILE = "config.yaml"
 MODEL_FILE = "model.zip"
 BEST_MODEL_FILE = "best_model.zip"
 VECNORMALIZE_FILE = "vecnormalize.pkl"
+BEST_VECNORMALIZE_FILE = "best_vecnormalize.pkl"
 PACKAGES = ("stable-baselines3", "torch", "gymnasium", "mujoco", "numpy", "legjump")
 
 
@@ -105,7 +106,7 @@ def normalizer_file(model_file: str) -> str:
     if stem == "model":
         return VECNORMALIZE_FILE
     if stem == "best_model":
-        return f"best_{VECNORMALIZE_FILE}"
+        return BEST_VECNORMALIZE_FILE
     checkpoint = re.fullmatch(r"(.+)_(\d+)_steps", stem)
     if checkpoint:
         prefix, steps = checkpoint.groups()

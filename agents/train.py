@@ -34,9 +34,11 @@ from agents.agent_config import (
 )
 from agents.agent_dir import (
     BEST_MODEL_FILE,
+    BEST_VECNORMALIZE_FILE,
     CONFIG_FILE,
     MODEL_FILE,
     VECNORMALIZE_FILE,
+    normalizer_file,
     read_agent_dir,
     write_config,
 )
@@ -59,7 +61,6 @@ from leg_env.wrappers import normalize_action
 CHECKPOINT_DIR = "checkpoints"
 CHECKPOINT_PREFIX = "rl_model"
 CURRICULUM_FILE = "curriculum.json"
-BEST_VECNORMALIZE_FILE = "best_vecnormalize.pkl"
 
 
 @dataclass(frozen=True)
@@ -383,7 +384,7 @@ def resume(checkpoint: Path, progress_bar: bool = False) -> TrainResult:
     venv = make_vec_env(algo_cfg.n_envs, seed, training, difficulty, start_step=steps)
     eval_env = _make_eval_env(seed, training)
     ckpt_dir = checkpoint.parent
-    stats = ckpt_dir / f"{CHECKPOINT_PREFIX}_vecnormalize_{steps}_steps.pkl"
+    stats = out / normalizer_file(str(checkpoint.relative_to(out)))
     try:
         if algo_cfg.normalize and not stats.is_file():
             raise ConfigError(f"--resume: {stats} is missing (the run normalises observations)")
