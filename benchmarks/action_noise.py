@@ -7,8 +7,9 @@ in the [-1, 1] units the RL agents act in (``normalize_action``).
 This is what a stochastic policy's exploration costs on a task whose successes are narrow
 targets in action space: it sets the fine-tuning's ``log_std_init``
 (``configs/agents/ppo_finetune.yaml``) and explains why PPO from scratch, exploring with a
-std of 0.6, rarely lands. Noise of one seed per std, the same terrains for every std. Prints
-a table and writes ``benchmarks/results/action_noise.json``.
+std of 0.6, rarely lands. The noise of each episode is seeded by (``--seed``, the episode),
+on the same terrains for every std. Prints a table and writes
+``benchmarks/results/action_noise.json``.
 """
 
 from __future__ import annotations
@@ -28,28 +29,33 @@ from agents.evaluate import wilson_interval
 from agents.policies import make_policy
 from agents.suites import load_suite
 from leg_env.env import LegJumpEnv
+from leg_env.episode import run_episode
 
 OUT = Path(__file__).parent / "results" / "action_noise.json"
 
 
-def success_with_noise(policy, env, suite, episodes: int, std: float, seed: int) -> int:
-    """Episodes of ``suite`` (the first ``episodes``) that ``policy`` wins with N(0, std²)
-    added to each action component in [-1, 1] units (clipped to the box, as the env would
-    not take it otherwise)."""
-    rng = np.random.default_rng(seed)
-    low, high = env.action_space.low, env.action_space.high
-    wins = 0
-    for i in range(episodes):
-        obs, _ = env.reset(seed=i, options={"terrain": suite.terrain(i)})
-        while True:
-            action, _ = policy.predict(obs)
-            u = 2 * (action - low) / (high - low) - 1 + std * rng.standard_normal(action.shape)
-            action = low + (np.clip(u, -1, 1) + 1) / 2 * (high - low)
-            obs, _, terminated, truncated, info = env.step(action.astype(np.float32))
-            if terminated or truncated:
-                break
-        wins += bool(info["is_success"])
-    return wins
+class NoisyPolicy:
+    """``policy`` with N(0, std²) added to each action component in [-1, 1] units (clipped to
+    the box, as the env would not take it otherwise); the noise of an episode is seeded by
+    (``seed``, the episode's seed)."""
+
+    def __init__(self, policy, env, std: float, seed: int) -> None:
+        self.policy, self.std, self.seed = policy, std, seed
+        self.low, self.high = env.action_space.low, env.action_space.high
+        self.rng = np.random.default_rng(seed)
+
+    def reseed(self, seed: int) -> None:
+        self.rng = np.random.default_rng((self.seed, seed))
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        action, state = self.policy.predict(observation, state, episode_start, deterministic)
+        low, high = self.low, self.high
+        u = (
+            2 * (action - low) / (high - low)
+            - 1
+            + self.std * self.rng.standard_normal(action.shape)
+        )
+        return (low + (np.clip(u, -1, 1) + 1) / 2 * (high - low)).astype(np.float32), state
 
 
 def main() -> None:
@@ -79,7 +85,8 @@ def main() -> None:
     ]
     print("\n".join(lines))
     for std in stds:
-        wins = success_with_noise(policy, env, suite, episodes, std, args.seed)
+        noisy = NoisyPolicy(policy, env, std, args.seed)
+        wins = sum(run_episode(env, noisy, i, suite.terrain(i)).success for i in range(episodes))
         lo, hi = wilson_interval(wins, episodes)
         rows.append({"std": std, "successes": wins, "episodes": episodes, "ci95": [lo, hi]})
         lines.append(f"| {std:g} | {wins / episodes:.2f} [{lo:.2f}, {hi:.2f}] |")

@@ -40,9 +40,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import leg_env  # noqa: F401
 from agents.cli import run_script
 from leg_env.env import LegJumpEnv
+from leg_env.episode import run_episode
 from leg_env.hardware.emulator_cli import spawn_emulator, stop_process
 from leg_env.hardware.log import load_log
 from leg_env.hardware.rig_io import RigIO
+from leg_env.terrain import load_terrain
 
 OUT = Path(__file__).parent / "results" / "rig_link.json"
 
@@ -135,32 +137,14 @@ def bench_speed(seconds: float) -> dict:
 def _policy_episode(env, terrain, mass, seed=0) -> dict:
     from planners.policy import PlannerPolicy
 
-    policy = PlannerPolicy(env, effective_mass=mass)
-    obs, _ = env.reset(seed=seed, options={"terrain": terrain})
-    errors, jumps, info = [], 0, {}
-    while True:
-        action, _ = policy.predict(obs)
-        if policy.no_plan:
-            return {
-                "terrain": terrain if isinstance(terrain, str) else terrain.name,
-                "success": False,
-                "failure": "no_plan",
-                "jumps": 0,
-                "landing_error": [],
-            }
-        planned = policy.planned_foothold
-        obs, _, terminated, truncated, info = env.step(action)
-        jumps += 1
-        if planned is not None and info["failure"] is None:
-            errors.append(math.dist(planned, info["foothold"]))
-        if terminated or truncated:
-            break
+    terrain = load_terrain(terrain) if isinstance(terrain, str) else terrain
+    episode = run_episode(env, PlannerPolicy(env, effective_mass=mass), seed, terrain)
     return {
-        "terrain": env.terrain.name,
-        "success": bool(info["is_success"]),
-        "failure": info["failure"] or (None if info["is_success"] else "out_of_jumps"),
-        "jumps": jumps,
-        "landing_error": errors,
+        "terrain": terrain.name,
+        "success": episode.success,
+        "failure": episode.failure,
+        "jumps": len(episode.jumps),
+        "landing_error": episode.landing_errors,
     }
 
 
