@@ -19,12 +19,14 @@ Parts:
 * **policy**: the planner policy (replan) on paper-1, paper-2 and the ``mixed`` suite, in the
   plain simulation and through the lockstep emulator with the boom (noise on; the rigid mount
   of ``rig.yaml`` and the roll mount), with the planner's mass as the robot's and as the rig's
-  effective mass (leg + boom I/R²).
+  effective mass (leg + boom I/R²), and on the rigid mount without the foot reach
+  (``backend_foot_slide``) too.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import os
@@ -134,11 +136,19 @@ def bench_speed(seconds: float) -> dict:
     return out
 
 
-def _policy_episode(env, terrain, mass, seed=0) -> dict:
-    from planners.policy import PlannerPolicy
+CONFIG = "config"
+"""A setup's foot slide: policy.yaml's ``backend_foot_slide``."""
+
+
+def _policy_episode(env, terrain, mass, slide, seed=0) -> dict:
+    from planners.policy import PlannerPolicy, load_policy_config
 
     terrain = load_terrain(terrain) if isinstance(terrain, str) else terrain
-    episode = run_episode(env, PlannerPolicy(env, effective_mass=mass), seed, terrain)
+    config = load_policy_config()
+    if slide != CONFIG:
+        config = dataclasses.replace(config, backend_foot_slide=slide)
+    policy = PlannerPolicy(env, effective_mass=mass, policy_config=config)
+    episode = run_episode(env, policy, seed, terrain)
     return {
         "terrain": terrain.name,
         "success": episode.success,
@@ -158,22 +168,23 @@ def policy_cases(n_mixed: int | None) -> list[tuple[str, object]]:
     return cases + [(f"mixed-{i:03d}", suite.terrain(i)) for i in range(n)]
 
 
-def run_policy(name: str, cases: list, setup: tuple[list[str], str] | None) -> dict:
+def run_policy(name: str, cases: list, setup: tuple[list[str], str, object] | None) -> dict:
     """The planner policy on ``cases`` in the plain simulation (``setup`` None) or through a
     lockstep emulator started with ``setup``'s arguments, the planner's mass ``setup[1]``
-    ("robot" or "backend"). The summary (paper-1, paper-2, mixed successes, failures, the
-    landing error's median) and every episode."""
+    ("robot" or "backend") and foot slide ``setup[2]`` (m, None: no foot reach, or
+    :data:`CONFIG`). The summary (paper-1, paper-2, mixed successes, failures, the landing
+    error's median) and every episode."""
     t0 = time.perf_counter()
     proc = None
     if setup is None:
-        env, mass = LegJumpEnv(), "robot"
+        env, mass, slide = LegJumpEnv(), "robot", CONFIG
     else:
         proc, addr = spawn_emulator(*setup[0])
-        env, mass = LegJumpEnv(io=RigIO(addr)), setup[1]
+        env, mass, slide = LegJumpEnv(io=RigIO(addr)), setup[1], setup[2]
     rows = []
     try:
         for label, terrain in cases:
-            rows.append(_policy_episode(env, terrain, mass))
+            rows.append(_policy_episode(env, terrain, mass, slide))
             r = rows[-1]
             print(f"  {name:>20} {label:>10}: {'ok' if r['success'] else r['failure']}", flush=True)
     except BaseException:
@@ -204,10 +215,15 @@ def bench_policy(n_mixed: int | None, only: list[str] | None = None) -> dict:
     level = ["--pivot-height", "0.35", "--upright-height", "0.35"]  # the boom level at the hip
     setups = {
         "sim": None,
-        "boom": (["--lockstep"], "robot"),  # rig.yaml's boom: rigid, its axis at the ground
-        "boom_effective_mass": (["--lockstep"], "backend"),
-        "boom_roll_mount": (["--lockstep", "--mount", "roll", *level], "robot"),
-        "boom_roll_mount_effective_mass": (["--lockstep", "--mount", "roll", *level], "backend"),
+        "boom": (["--lockstep"], "robot", CONFIG),  # rig.yaml's boom: rigid, axis at the ground
+        "boom_effective_mass": (["--lockstep"], "backend", CONFIG),  # the policy's defaults
+        "boom_effective_mass_no_reach": (["--lockstep"], "backend", None),
+        "boom_roll_mount": (["--lockstep", "--mount", "roll", *level], "robot", CONFIG),
+        "boom_roll_mount_effective_mass": (
+            ["--lockstep", "--mount", "roll", *level],
+            "backend",
+            CONFIG,
+        ),
     }
     if only:
         setups = {k: v for k, v in setups.items() if k in only}
@@ -319,6 +335,7 @@ def print_tables(r: dict) -> None:
             "sim",
             "boom",
             "boom_effective_mass",
+            "boom_effective_mass_no_reach",
             "boom_roll_mount",
             "boom_roll_mount_effective_mass",
         ):

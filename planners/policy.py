@@ -62,10 +62,15 @@ class PolicyConfig:
     start_into_workspace: float
     effective_mass: float | None = None
     backend_effective_mass: bool = True
+    backend_foot_slide: float | None = None
 
     def __post_init__(self) -> None:
         if self.effective_mass is not None and self.effective_mass <= 0:
             raise ValueError(f"effective_mass must be > 0 kg or null, found {self.effective_mass}")
+        if self.backend_foot_slide is not None and self.backend_foot_slide <= 0:
+            raise ValueError(
+                f"backend_foot_slide must be > 0 m or null, found {self.backend_foot_slide}"
+            )
         if self.goal_margin < 0 or self.foot_target_margin < 0:
             raise ValueError("goal_margin and foot_target_margin must be >= 0 m")
         if self.compensation_iterations < 0:
@@ -92,6 +97,14 @@ def compensated_foot_target(
     return f
 
 
+def _within_reach(bounds: ActionBounds, reach: float | None) -> ActionBounds:
+    """``bounds`` with the foot target's x inside [-reach, reach] (None: as it is)."""
+    if reach is None:
+        return bounds
+    xl, xh = bounds.foot_target_x
+    return dataclasses.replace(bounds, foot_target_x=(max(xl, -reach), min(xh, reach)))
+
+
 def _shrunk(bounds: ActionBounds, margin: float) -> ActionBounds:
     (xl, xh), (zl, zh) = bounds.foot_target_x, bounds.foot_target_z
     return dataclasses.replace(
@@ -115,6 +128,7 @@ class PlannerPolicy:
             weight feedforward, the leg-mass compensation).
         config: the planner config: a bundled name (``miqcp``, the default, or
             ``paper-only``), a YAML path, or a :class:`PlannerConfig`.
+        policy_config: the margins; default ``configs/planner/policy.yaml``.
         **planner_options: overrides of that config (e.g. ``solver="SCIP"``).
 
     Attributes:
@@ -133,6 +147,7 @@ class PlannerPolicy:
         mode: str = "replan",
         effective_mass: float | str | None = None,
         config: str | Path | PlannerConfig | None = None,
+        policy_config: PolicyConfig | None = None,
         **planner_options: Any,
     ) -> None:
         if mode not in MODES:
@@ -146,7 +161,7 @@ class PlannerPolicy:
             self.config = dataclasses.replace(config, **planner_options)
         else:
             self.config = load_planner_config(config, overrides=planner_options or None)
-        self.policy_config = load_policy_config()
+        self.policy_config = policy_config or load_policy_config()
         if effective_mass is None:
             effective_mass = self.policy_config.effective_mass
             if effective_mass is None and self.policy_config.backend_effective_mass:
@@ -176,7 +191,8 @@ class PlannerPolicy:
         ``goal_margin`` inside the part of the goal open to a foothold (at most a quarter of
         its width; past a step down the planner's ``step_margin`` closes the rest, and a margin
         off the whole goal could leave nothing) and
-        ``foot_target_margin`` inside the action box."""
+        ``foot_target_margin`` inside the action box, and within the backend's ``foot_reach``
+        (see :meth:`foot_reach`)."""
         env = self.env
         if self._planner is None or self._terrain != env.terrain:
             t = env.terrain
@@ -186,11 +202,21 @@ class PlannerPolicy:
             gm = min(self.policy_config.goal_margin, 0.25 * (hi - lo))
             aim = Terrain(t.name, t.segments, (lo + gm, hi - gm), t.start)
             bounds = _shrunk(env.bounds, self.policy_config.foot_target_margin)
+            bounds = _within_reach(bounds, self.foot_reach())
             self._planner = MiqcpPlanner(
                 self.planning_robot(), aim, self.config, bounds, env.config.stand_height
             )
             self._terrain = env.terrain
         return self._planner
+
+    def foot_reach(self) -> float | None:
+        """m, how far ahead of or behind the CoM the planner may put a touchdown: the backend's
+        ``foot_reach(slide)`` for ``backend_foot_slide`` (on the rigid boom mount a foot planted
+        d off the base slides about d²/(2R) radially as the base passes over it), None where the
+        backend has none (``MujocoIO``, the roll mount) or the config sets no slide."""
+        slide = self.policy_config.backend_foot_slide
+        reach = getattr(self.env.io, "foot_reach", None)
+        return None if slide is None or reach is None else reach(slide)
 
     def planning_robot(self) -> RobotParams:
         """The env's robot with the planner's lumped mass (see ``effective_mass``)."""

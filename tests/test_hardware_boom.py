@@ -11,7 +11,7 @@ import pytest
 from leg_env.hardware.boom import BoomGeometry, boom_to_planar, planar_to_boom
 from leg_env.hardware.config import load_rig_config
 from leg_env.hardware.rig_model import RigPhysics
-from leg_env.robot import foot_state_scalar, load_robot
+from leg_env.robot import foot_state_scalar, inverse_kinematics, load_robot
 from leg_env.sim import standing_qpos
 from leg_env.terrain import load_terrain
 
@@ -137,3 +137,24 @@ def test_a_foot_on_flat_ground_pushes_straight_down_anywhere():
         normals = [phys.data.contact[c].frame[:3] for c in range(phys.data.ncon)]
         assert len(normals) == 1
         assert abs(normals[0][2]) == pytest.approx(1.0, abs=1e-9)
+
+
+@pytest.mark.parametrize("d", [-0.25, -0.15, 0.1, 0.15, 0.25])
+def test_a_foot_off_the_base_lies_farther_from_the_yaw_axis_as_touchdown_reach_says(d):
+    """The rigid leg's plane turns with the yaw: its point d ahead of or behind the base is
+    d²/(2R cos α) farther from the yaw axis than the one under it (so a foot planted there
+    slides radially that much as the base passes over it), and ``touchdown_reach`` inverts
+    that slide into d."""
+    phys = _physics(-0.012, 0.25, "rigid")
+    b = phys.rig.boom
+
+    def foot_radius(dx: float) -> float:
+        for adr, val in zip(phys._qadr, (0.3, b.mount_angle)):  # the leg upright
+            phys.data.qpos[adr] = val
+        phys.data.qpos[phys._qadr[2:]] = inverse_kinematics(ROBOT, np.array([dx, -0.25]))
+        mujoco.mj_forward(phys.model, phys.data)
+        return float(np.hypot(*phys.data.geom("foot").xpos[:2]))
+
+    slide = foot_radius(d) - foot_radius(0.0)
+    assert slide == pytest.approx(d**2 / (2 * b.radius * math.cos(b.mount_angle)), rel=0.02)
+    assert b.geometry.touchdown_reach(slide) == pytest.approx(abs(d), rel=0.01)

@@ -141,3 +141,51 @@ def test_session_stays_alive_before_the_first_reset(lockstep):
         assert emu.session is not None
         env.reset(seed=0)
         env.close()
+
+
+@pytest.mark.parametrize("boom,mount", [(True, "rigid"), (True, "roll"), (False, "rigid")])
+def test_planner_keeps_touchdowns_within_the_rigid_booms_reach(boom, mount):
+    """On the rigid mount the planner's touchdowns stay within the rig's foot reach for
+    policy.yaml's slide (a foot planted farther off the base slides radially as the base passes
+    over it); the roll mount's hinge and the planar rig have no such limit, nor has MujocoIO."""
+    from leg_env.hardware.config import load_rig_config
+    from planners.policy import PlannerPolicy, load_policy_config
+
+    rig = load_rig_config(None, boom={"mount": mount})
+    slide = load_policy_config().backend_foot_slide
+    sim = gym.make("LegJump-v0", terrain="flat")
+    sim.reset(seed=0)
+    free = PlannerPolicy(sim).planner().bounds.foot_target_x
+    with RigEmulator(rig=rig, lockstep=True, boom=boom, ideal=True) as emu:
+        env = gym.make("LegJumpHardware-v0", terrain="flat", address=_address(emu), rig=rig)
+        policy = PlannerPolicy(env)
+        env.reset(seed=0)
+        x_box = policy.planner().bounds.foot_target_x
+        env.close()
+    if boom and mount == "rigid":
+        reach = rig.boom.geometry.touchdown_reach(slide)
+        assert 0.1 < reach < free[1]  # the limit binds
+        assert policy.foot_reach() == pytest.approx(reach)
+        assert x_box == pytest.approx((-reach, reach))
+    else:
+        assert policy.foot_reach() is None
+        assert x_box == free
+
+
+@pytest.mark.slow
+def test_planner_policy_jumps_paper_2_on_the_boom_rig():
+    """The paper's rig: the leg rigid on the boom, sensors and drives as rig.yaml has them.
+    The planner (with the rig's effective mass and foot reach) reaches paper-2's platform."""
+    from planners.policy import PlannerPolicy
+
+    with RigEmulator(lockstep=True) as emu:
+        env = gym.make("LegJumpHardware-v0", terrain="paper-2", address=_address(emu))
+        policy = PlannerPolicy(env)
+        obs, _ = env.reset(seed=0)
+        for _ in range(4):
+            action, _ = policy.predict(obs)
+            obs, _, terminated, truncated, info = env.step(action)
+            if terminated or truncated:
+                break
+        env.close()
+    assert info["is_success"], info["failure"]

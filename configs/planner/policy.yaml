@@ -11,3 +11,7 @@ effective_mass: null       # kg the planner lumps at the base; null: as below
 backend_effective_mass: true  # with effective_mass null: the backend's effective mass where it
                            # has one (RigIO on the boom: the leg plus the boom's I/R²), else the
                            # robot's
+backend_foot_slide: 0.009  # m a planted foot may have to slide radially on a backend that says
+                           # how far its touchdowns may reach for that (RigIO on the rigid boom
+                           # mount: 0.148 m, d²/(2R cos α) = 9 mm; farther, paper-2's touchdown on
+                           # its 37 deg stone slides off it); null: no limit

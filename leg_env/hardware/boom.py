@@ -17,6 +17,12 @@ where the tilted leg has it (its terrain x and height). Foot-based checks of the
   the yaw axis (about f_x·(R/ρ - 1)); and the base moves R·cos φ·ψ̇ along its own circle while
   x changes at R·ψ̇;
 * in the leg's plane gravity is g·cos(φ - α), and its out-of-plane part is carried by the boom;
+* with the foot on the ground the turning plane cannot keep a foot that is off the base: the
+  plane turns with the yaw, and its point d ahead of or behind the base lies about d²/(2ρ)
+  farther from the yaw axis than the base's (ρ = R·cos α), so as the base passes over a foot
+  planted there the foot slides radially by that much (25 mm from d = 0.25 m: friction spent
+  across the plane, which a foot on a steep stone needs in it). The planner keeps touchdowns
+  within :meth:`BoomGeometry.touchdown_reach` on the rigid mount;
 * with the foot on the ground the tilting plane cannot follow the leg's extension: as the boom
   pitches by Δφ the planted contact point moves radially by (h_c - h0 - ρ·tan τ)·Δφ (h_c its
   height, ρ its distance from the yaw axis, τ = φ - α), so the foot must slide against
@@ -48,6 +54,12 @@ class BoomGeometry:
     radius: float
     pivot_height: float
     mount_angle: float
+
+    def touchdown_reach(self, slide: float) -> float:
+        """m, how far ahead of or behind the base a foot may touch down for the base passing
+        over it to slide it at most ``slide`` m radially (rigid mount): sqrt(2·slide·R·cos α),
+        from a slide of d²/(2·R·cos α) (module docstring)."""
+        return math.sqrt(2.0 * slide * self.radius * math.cos(self.mount_angle))
 
 
 def boom_to_planar(

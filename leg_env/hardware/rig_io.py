@@ -182,6 +182,14 @@ class RigIO:
         """kg the planner may lump at the base on this rig: the leg plus the boom's I/R²."""
         return self.robot.mass + (0.0 if self.planar else self.rig.boom.added_mass)
 
+    def foot_reach(self, slide: float) -> float | None:
+        """m the planner may put a touchdown off the base for a planted foot to slide at most
+        ``slide`` m radially (:meth:`BoomGeometry.touchdown_reach`); None where nothing slides:
+        no boom, or the roll mount (its hinge takes the foot's radial motion up)."""
+        if self.planar or self.flags & p.RigFlag.ROLL_MOUNT:
+            return None
+        return self.geometry.touchdown_reach(slide)
+
     # -- the IOBackend contract ---------------------------------------------------------------
 
     def set_terrain(self, terrain: Terrain) -> None:
