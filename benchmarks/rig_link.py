@@ -20,7 +20,7 @@ Parts:
   plain simulation and through the lockstep emulator with the boom (noise on; the rigid mount
   of ``rig.yaml`` and the roll mount), with the planner's mass as the robot's and as the rig's
   effective mass (leg + boom I/R²), and on the rigid mount without the foot reach
-  (``backend_foot_slide``) too.
+  (``backend_foot_slide``) and with two more seeds of the emulator's noise too.
 """
 
 from __future__ import annotations
@@ -217,6 +217,14 @@ def bench_policy(n_mixed: int | None, only: list[str] | None = None) -> dict:
         "sim": None,
         "boom": (["--lockstep"], "robot", CONFIG),  # rig.yaml's boom: rigid, axis at the ground
         "boom_effective_mass": (["--lockstep"], "backend", CONFIG),  # the policy's defaults
+        **{  # the same, other draws of the sensor noise
+            f"boom_effective_mass_seed{seed}": (
+                ["--lockstep", "--seed", str(seed)],
+                "backend",
+                CONFIG,
+            )
+            for seed in (1, 2)
+        },
         "boom_effective_mass_no_reach": (["--lockstep"], "backend", None),
         "boom_roll_mount": (["--lockstep", "--mount", "roll", *level], "robot", CONFIG),
         "boom_roll_mount_effective_mass": (
@@ -335,6 +343,8 @@ def print_tables(r: dict) -> None:
             "sim",
             "boom",
             "boom_effective_mass",
+            "boom_effective_mass_seed1",
+            "boom_effective_mass_seed2",
             "boom_effective_mass_no_reach",
             "boom_roll_mount",
             "boom_roll_mount_effective_mass",
