@@ -15,6 +15,9 @@ Why the pitch axis' height matters: with the foot planted, the foot's point move
 the leg plane's), so unless the leg's plane points at the axis the foot must slide against
 friction as the leg pushes the boom up. With the axis at the ground's height and the leg
 upright when standing, that slide starts at zero and grows only with the push's own pitch.
+The foot reach (policy.yaml's ``backend_foot_slide``) bounds the other slide, from the plane
+turning with the yaw; the rigid mount's give (rig.yaml's ``mount_stiffness``) lets a planted
+foot take a little of either without sliding.
 """
 
 from __future__ import annotations
@@ -26,6 +29,7 @@ import os
 import platform
 import sys
 from pathlib import Path
+from typing import NamedTuple
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
@@ -36,25 +40,41 @@ from planners.policy import load_policy_config
 
 OUT = Path(__file__).parent / "results"
 
-SETUPS: dict[str, tuple[str, float, float, str, object]] = {
-    # name: (mount, pivot height m, upright height m, planner mass, foot slide); "em": the
-    # rig's effective mass, "level": the boom level with the base at the axis' height (no mount
-    # angle); the slide m policy.yaml's (CONFIG), or None: no foot reach ("free")
-    "rigid_h0.35_level": ("rigid", 0.35, 0.35, "robot", CONFIG),
-    "rigid_h0.35_level_em": ("rigid", 0.35, 0.35, "backend", CONFIG),
-    "rigid_h0.35_em": ("rigid", 0.35, 0.25, "backend", CONFIG),
-    "rigid_h0.15_em": ("rigid", 0.15, 0.25, "backend", CONFIG),
-    "rigid_h0": ("rigid", 0.0, 0.25, "robot", CONFIG),
-    "rigid_h0_em": ("rigid", 0.0, 0.25, "backend", CONFIG),
-    "rigid_ground_em": ("rigid", -0.012, 0.25, "backend", CONFIG),  # rig.yaml's, the defaults
-    "rigid_ground_em_free": ("rigid", -0.012, 0.25, "backend", None),
+
+class Setup(NamedTuple):
+    """One measured setup: the mount, the pitch axis' height and the upright height (m), the
+    planner's mass ("robot" or "backend": the rig's effective mass), the foot slide (m; None:
+    no foot reach) and the rigid mount's give (N m/rad; None: perfectly rigid); CONFIG:
+    policy.yaml's or rig.yaml's."""
+
+    mount: str
+    pivot: float
+    upright: float
+    mass: str
+    slide: object = CONFIG
+    stiffness: object = CONFIG
+
+
+SETUPS: dict[str, Setup] = {
+    # "em": the rig's effective mass, "level": the boom level with the base at the axis' height
+    # (no mount angle), "free": no foot reach, "no_give": perfectly rigid
+    "rigid_h0.35_level": Setup("rigid", 0.35, 0.35, "robot"),
+    "rigid_h0.35_level_em": Setup("rigid", 0.35, 0.35, "backend"),
+    "rigid_h0.35_em": Setup("rigid", 0.35, 0.25, "backend"),
+    "rigid_h0.15_em": Setup("rigid", 0.15, 0.25, "backend"),
+    "rigid_h0": Setup("rigid", 0.0, 0.25, "robot"),
+    "rigid_h0_em": Setup("rigid", 0.0, 0.25, "backend"),
+    "rigid_ground_em": Setup("rigid", -0.012, 0.25, "backend"),  # rig.yaml's, the defaults
+    "rigid_ground_em_free": Setup("rigid", -0.012, 0.25, "backend", None),
     **{
-        f"rigid_ground_em_slide{1e3 * slide:g}": ("rigid", -0.012, 0.25, "backend", slide)
+        f"rigid_ground_em_slide{1e3 * slide:g}": Setup("rigid", -0.012, 0.25, "backend", slide)
         for slide in (0.006, 0.0075, 0.0105, 0.012, 0.016)
     },
-    "roll_h0.35_level_em": ("roll", 0.35, 0.35, "backend", CONFIG),
-    "roll_h0.2_em": ("roll", 0.2, 0.25, "backend", CONFIG),
-    "roll_h0_em": ("roll", 0.0, 0.25, "backend", CONFIG),
+    "rigid_ground_em_no_give": Setup("rigid", -0.012, 0.25, "backend", CONFIG, None),
+    "rigid_ground_em_free_no_give": Setup("rigid", -0.012, 0.25, "backend", None, None),
+    "roll_h0.35_level_em": Setup("roll", 0.35, 0.35, "backend"),
+    "roll_h0.2_em": Setup("roll", 0.2, 0.25, "backend"),
+    "roll_h0_em": Setup("roll", 0.0, 0.25, "backend"),
 }
 """The setups measured; an upright height of 0.25 m puts the leg's plane vertical at the env's
 stand height over z = 0. The slide rows sweep the foot reach of rig.yaml's rigid boom
@@ -62,12 +82,15 @@ stand height over z = 0. The slide rows sweep the foot reach of rig.yaml's rigid
 
 
 def run_setup(name: str, cases: list) -> dict:
-    mount, pivot, upright, mass, slide = SETUPS[name]
-    boom = load_rig_config(
-        boom={"mount": mount, "pivot_height": pivot, "upright_height": upright}
-    ).boom
+    setup = SETUPS[name]
+    mount, pivot, upright, mass, slide, stiffness = setup
+    boom = {"mount": mount, "pivot_height": pivot, "upright_height": upright}
     args = ["--lockstep", "--mount", mount, "--pivot-height", str(pivot)]
     args += ["--upright-height", str(upright)]
+    if stiffness != CONFIG:
+        boom["mount_stiffness"] = stiffness
+        args += ["--mount-stiffness", "none" if stiffness is None else str(stiffness)]
+    boom = load_rig_config(boom=boom).boom
     load = os.getloadavg()[0]
     if slide == CONFIG:
         slide = load_policy_config().backend_foot_slide
@@ -78,12 +101,20 @@ def run_setup(name: str, cases: list) -> dict:
         "pivot_height_m": pivot,
         "upright_height_m": upright,
         "mount_angle_deg": math.degrees(boom.mount_angle),
+        "mount_stiffness": boom.mount_stiffness if mount == "rigid" else None,
         "planner_mass": mass,
         "foot_slide_m": slide,
         "foot_reach_m": reach,
         "load_1min": [load, os.getloadavg()[0]],
         **row,
     }
+
+
+def _give(row: dict) -> str:
+    if row["mount"] != "rigid":
+        return "hinge"
+    k = row.get("mount_stiffness")
+    return "none" if k is None else f"{k:g} N m/rad"
 
 
 def _reach(row: dict) -> str:
@@ -93,15 +124,15 @@ def _reach(row: dict) -> str:
 
 def table(rows: dict, n_mixed: int) -> str:
     lines = [
-        "| setup | pitch axis | mount angle | planner mass | foot reach | paper-1 | paper-2 | "
-        f"mixed ({n_mixed}) | landing error median | failures |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        "| setup | pitch axis | mount angle | give | planner mass | foot reach | paper-1 | "
+        f"paper-2 | mixed ({n_mixed}) | landing error median | failures |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for name, r in rows.items():
         fails = ", ".join(f"{k} {v}" for k, v in r["failures"].items()) or "–"
         lines.append(
             f"| {name} ({r['mount']}) | {r['pivot_height_m']:.3f} m | "
-            f"{r['mount_angle_deg']:.1f}° | "
+            f"{r['mount_angle_deg']:.1f}° | {_give(r)} | "
             f"{r['planner_mass']} | {_reach(r)} | {'ok' if r['paper-1'] else 'fail'} | "
             f"{'ok' if r['paper-2'] else 'fail'} | {r['mixed_success']}/{n_mixed} | "
             f"{1e3 * r['landing_error_median_m']:.1f} mm | {fails} |"

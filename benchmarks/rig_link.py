@@ -20,7 +20,8 @@ Parts:
   plain simulation and through the lockstep emulator with the boom (noise on; the rigid mount
   of ``rig.yaml`` and the roll mount), with the planner's mass as the robot's and as the rig's
   effective mass (leg + boom I/R²), and on the rigid mount without the foot reach
-  (``backend_foot_slide``) and with two more seeds of the emulator's noise too.
+  (``backend_foot_slide``), perfectly rigid (no ``mount_stiffness``) and with two more seeds of
+  the emulator's noise too.
 """
 
 from __future__ import annotations
@@ -226,6 +227,11 @@ def bench_policy(n_mixed: int | None, only: list[str] | None = None) -> dict:
             for seed in (1, 2)
         },
         "boom_effective_mass_no_reach": (["--lockstep"], "backend", None),
+        "boom_effective_mass_no_give": (
+            ["--lockstep", "--mount-stiffness", "none"],
+            "backend",
+            CONFIG,
+        ),
         "boom_roll_mount": (["--lockstep", "--mount", "roll", *level], "robot", CONFIG),
         "boom_roll_mount_effective_mass": (
             ["--lockstep", "--mount", "roll", *level],
@@ -346,6 +352,7 @@ def print_tables(r: dict) -> None:
             "boom_effective_mass_seed1",
             "boom_effective_mass_seed2",
             "boom_effective_mass_no_reach",
+            "boom_effective_mass_no_give",
             "boom_roll_mount",
             "boom_roll_mount_effective_mass",
         ):

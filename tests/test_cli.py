@@ -56,6 +56,16 @@ def test_input_errors_name_the_value_without_a_traceback(argv, message, capfd):
     _fails(argv, capfd, message)
 
 
+@pytest.mark.parametrize("value", ["-5", "stiff", "inf"])
+def test_bad_mount_stiffness_is_a_usage_error_naming_the_value(value, capfd):
+    with pytest.raises(SystemExit) as exit_:
+        main(["rig", "emulate", "--port", "0", "--mount-stiffness", value])
+    err = capfd.readouterr().err
+    assert exit_.value.code == 2 and "Traceback" not in err
+    expected = f"argument --mount-stiffness: expected N m/rad > 0 or none, found '{value}'"
+    assert f"legjump rig emulate: error: {expected}" in err
+
+
 def test_malformed_actions_json_names_the_missing_key(tmp_path, capfd):
     acts = tmp_path / "acts.json"
     acts.write_text(json.dumps({"jumps": 5}))

@@ -158,3 +158,29 @@ def test_a_foot_off_the_base_lies_farther_from_the_yaw_axis_as_touchdown_reach_s
     slide = foot_radius(d) - foot_radius(0.0)
     assert slide == pytest.approx(d**2 / (2 * b.radius * math.cos(b.mount_angle)), rel=0.02)
     assert b.geometry.touchdown_reach(slide) == pytest.approx(abs(d), rel=0.01)
+
+
+def test_rigid_mount_gives_a_fraction_of_a_degree_and_the_projection_holds():
+    """rig.yaml's rigid mount is a stiff hinge about the tangent (the tube's bending): the leg
+    standing on its PD-held joints flexes it (under its weight and the boom's), by less than a
+    quarter of a degree, the planted foot stays where it is, and the rigid projection, which
+    does not see the flex, still finds the foot within a millimetre."""
+    rig = load_rig_config()
+    assert rig.boom.mount == "rigid" and rig.boom.mount_stiffness is not None
+    phys = RigPhysics(ROBOT, rig, TERRAIN, 0.001, boom=True)
+    flex = phys.model.joint("mount_flex")
+    x, z, hip, knee = standing_qpos(ROBOT, TERRAIN, 0.25)
+    phys.place(x, z, hip, knee)
+    foot0 = phys.data.geom("foot").xpos.copy()
+    angles = []
+    for _ in range(300):
+        q, v, _, _ = phys.state()
+        phys.step(20.0 * (hip - q[2]) - 0.3 * v[2], 20.0 * (knee - q[3]) - 0.3 * v[3])
+        angles.append(phys.data.qpos[flex.qposadr[0]])
+    assert 1e-5 < max(np.abs(angles)) < math.radians(0.25)
+    radial = np.hypot(*phys.data.geom("foot").xpos[:2]) - np.hypot(*foot0[:2])
+    assert abs(radial) < 5e-4  # the foot does not slide across the plane
+    assert _planar_foot(phys) == pytest.approx(_foot_in_terrain(phys), abs=1e-3)
+    perfectly_rigid = load_rig_config(boom={"mount_stiffness": None})
+    model = RigPhysics(ROBOT, perfectly_rigid, TERRAIN, 0.001, boom=True).model
+    assert all(model.joint(j).name != "mount_flex" for j in range(model.njnt))

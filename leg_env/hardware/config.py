@@ -25,7 +25,9 @@ class BoomConfig:
 
     ``pivot_height``: the pitch axis above z = 0; ``upright_height``: the base height at which
     the leg's plane is vertical, which sets the angle the leg is mounted at on the boom
-    (:attr:`mount_angle`). Lengths m, masses kg, damping N m s/rad, friction N m, stops deg."""
+    (:attr:`mount_angle`); ``mount_stiffness`` (N m/rad, None: perfectly rigid) and
+    ``mount_damping``: the rigid mount's give about the tangent at the boom's end. Lengths m,
+    masses kg, damping N m s/rad, friction N m, stops deg."""
 
     radius: float
     pivot_height: float
@@ -42,10 +44,15 @@ class BoomConfig:
     pitch_stops_deg: tuple[float, float]
     mount: Literal["rigid", "roll"] = "rigid"
     roll_damping: float = 0.01
+    mount_stiffness: float | None = None
+    mount_damping: float = 0.0
 
     def __post_init__(self) -> None:
         if self.mount not in ("rigid", "roll"):
             raise ValueError(f"boom.mount must be 'rigid' or 'roll', found {self.mount!r}")
+        k = self.mount_stiffness
+        if k is not None and not (math.isfinite(k) and k > 0):
+            raise ValueError(f"boom.mount_stiffness must be > 0 N m/rad or null, found {k}")
         if not self.radius > 0:
             raise ValueError(f"boom.radius must be > 0 m, found {self.radius}")
         for f in ("pivot_height", "upright_height"):
@@ -65,6 +72,8 @@ class BoomConfig:
             "pitch_damping",
             "yaw_friction",
             "pitch_friction",
+            "roll_damping",
+            "mount_damping",
         ):
             if getattr(self, f) < 0:
                 raise ValueError(f"boom.{f} must be >= 0, found {getattr(self, f)}")

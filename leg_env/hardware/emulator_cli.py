@@ -9,6 +9,7 @@ handler here raises :class:`SystemExit` with 143.
 
 from __future__ import annotations
 
+import argparse
 import math
 import select
 import signal
@@ -116,6 +117,33 @@ def add_arguments(parser) -> None:
         help="m, the base height at which the leg's plane is vertical, which sets the leg's "
         "mount angle on the boom (default: the rig YAML's)",
     )
+    parser.add_argument(
+        "--mount-stiffness",
+        type=_stiffness,
+        default=False,
+        metavar="K|none",
+        help="N m/rad of the rigid mount's give about the boom's tangent; none: perfectly rigid "
+        "(default: the rig YAML's)",
+    )
+
+
+def _stiffness(text: str) -> float | None:
+    if text == "none":
+        return None
+    try:
+        k = float(text)
+    except ValueError:
+        k = math.nan
+    if not (math.isfinite(k) and k > 0):
+        raise argparse.ArgumentTypeError(f"expected N m/rad > 0 or none, found {text!r}")
+    return k
+
+
+def _give(boom) -> str:
+    if boom.mount != "rigid":
+        return ""
+    k = boom.mount_stiffness
+    return " (no give)" if k is None else f" (give {k:g} N m/rad)"
 
 
 def run(args) -> int:
@@ -130,6 +158,8 @@ def run(args) -> int:
         "upright_height": args.upright_height,
     }
     boom = {k: v for k, v in boom.items() if v is not None}
+    if args.mount_stiffness is not False:
+        boom["mount_stiffness"] = args.mount_stiffness
     if boom:
         rig = load_rig_config(rig, boom=boom)
     emulator = RigEmulator(
@@ -148,7 +178,7 @@ def run(args) -> int:
     model = (
         "planar, no boom"
         if args.no_boom
-        else f"boom, {b.mount} mount, pivot {b.pivot_height} m, mount angle "
+        else f"boom, {b.mount} mount{_give(b)}, pivot {b.pivot_height} m, mount angle "
         f"{math.degrees(b.mount_angle):.1f} deg"
     )
     try:  # (a signal right after the first line still stops the emulator)

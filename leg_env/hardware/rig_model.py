@@ -1,6 +1,11 @@
 """The MuJoCo model of the rig for the emulator: the leg of :mod:`leg_env.sim` rigid at the end
 of a boom with yaw and pitch hinges, the terrain laid along the boom's arc.
 
+"Rigid" is a stiff hinge about the boom's tangent at its end (``boom.mount_stiffness``, the
+tube's bending), unless that is null: a perfectly rigid chain leaves a planted foot no elastic
+give across the leg's plane, so any radial motion the mechanism imposes on it is a slide, and
+Coulomb friction spends itself there (docs/hardware.md, "The rigid mount's give").
+
 The leg, the terrain prisms and the options are :mod:`leg_env.sim`'s own builders
 (:func:`leg_env.sim.new_spec`, :func:`leg_env.sim.add_terrain` with an
 :class:`leg_env.sim.Arc`, :func:`leg_env.sim.add_leg` on the boom); this module adds the boom.
@@ -90,15 +95,19 @@ def build_rig_spec(
     # pitch), so that its plane is vertical when the boom's pitch is α
     half = b.mount_angle / 2
     mount = (math.cos(half), math.sin(half), 0.0, 0.0)
-    if b.mount == "roll":  # a passive hinge about the tangent at the boom's end
+    if b.mount == "roll" or b.mount_stiffness is not None:  # a hinge about the tangent
         hinge = boom.add_body()
-        hinge.name = "roll_mount"
         hinge.pos = [0.0, -b.radius, 0.0]
         j = hinge.add_joint()
-        j.name = "boom_roll"
         j.type = mujoco.mjtJoint.mjJNT_HINGE
         j.axis = [-1, 0, 0]
-        j.damping = [b.roll_damping, 0.0, 0.0]
+        if b.mount == "roll":  # passive, read by a fifth encoder
+            hinge.name, j.name = "roll_mount", "boom_roll"
+            j.damping = [b.roll_damping, 0.0, 0.0]
+        else:  # the rigid mount's give: the tube's bending at its end, not measured
+            hinge.name, j.name = "mount_flex", "mount_flex"
+            j.stiffness = [b.mount_stiffness, 0.0, 0.0]
+            j.damping = [b.mount_damping, 0.0, 0.0]
         add_leg(spec, robot, parent=hinge, quat=mount)
     else:
         add_leg(spec, robot, parent=boom, pos=(0.0, -b.radius, 0.0), quat=mount)
