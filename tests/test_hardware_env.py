@@ -112,10 +112,14 @@ def test_legjump_log_command(emulator, tmp_path):
 
 
 @pytest.mark.slow
-def test_planner_policy_runs_unchanged_on_the_rig():
+@pytest.mark.parametrize("boom", [False, True])
+def test_planner_policy_runs_unchanged_on_the_rig(boom):
+    """Without the boom (ideal) the emulator is the simulator, and the plan works. On rig.yaml's
+    boom (the paper's rig: the leg rigid on it, sensors and drives on) the planner, with the
+    rig's effective mass and foot reach, reaches paper-2's platform too."""
     from planners.policy import PlannerPolicy
 
-    with RigEmulator(lockstep=True, boom=False, ideal=True) as emu:
+    with RigEmulator(lockstep=True, boom=boom, ideal=not boom) as emu:
         env = gym.make("LegJumpHardware-v0", terrain="paper-2", address=_address(emu))
         policy = PlannerPolicy(env)
         obs, _ = env.reset(seed=0)
@@ -125,7 +129,7 @@ def test_planner_policy_runs_unchanged_on_the_rig():
             if terminated or truncated:
                 break
         env.close()
-    assert info["is_success"]  # the planar emulator is the simulator: the plan works
+    assert info["is_success"], info["failure"]
 
 
 @pytest.mark.parametrize("lockstep", [True, False])
@@ -170,22 +174,3 @@ def test_planner_keeps_touchdowns_within_the_rigid_booms_reach(boom, mount):
     else:
         assert policy.foot_reach() is None
         assert x_box == free
-
-
-@pytest.mark.slow
-def test_planner_policy_jumps_paper_2_on_the_boom_rig():
-    """The paper's rig: the leg rigid on the boom, sensors and drives as rig.yaml has them.
-    The planner (with the rig's effective mass and foot reach) reaches paper-2's platform."""
-    from planners.policy import PlannerPolicy
-
-    with RigEmulator(lockstep=True) as emu:
-        env = gym.make("LegJumpHardware-v0", terrain="paper-2", address=_address(emu))
-        policy = PlannerPolicy(env)
-        obs, _ = env.reset(seed=0)
-        for _ in range(4):
-            action, _ = policy.predict(obs)
-            obs, _, terminated, truncated, info = env.step(action)
-            if terminated or truncated:
-                break
-        env.close()
-    assert info["is_success"], info["failure"]

@@ -31,9 +31,9 @@ boom:
   roll_damping: 0.01        # N m s/rad of that hinge
   mount_stiffness: 600.0    # N m/rad, the rigid mount's give about the tangent at the boom's end:
                             # the tube's bending, EI/R (25 x 1.6 mm carbon, E 75 GPa: the 0.25 kg
-                            # tube); 0.24 deg under a 10 N radial push at the foot. null: perfectly
-                            # rigid, where a planted foot has no elastic give across the leg's
-                            # plane (mixed 56-57 of 60 against 57-58, docs/hardware.md)
+                            # tube); 0.24 deg under a 10 N radial push at the foot; rigid mount
+                            # only. null: perfectly rigid, where a planted foot has no elastic give
+                            # across the leg's plane (docs/hardware.md, "The rigid mount's give")
   mount_damping: 0.5        # N m s/rad of that give (damping ratio ~0.25 with the leg's
                             # 0.0018 kg m^2 about it: a 91 Hz mode)
 sensors:
