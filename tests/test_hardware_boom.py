@@ -118,6 +118,12 @@ def test_planar_to_boom_inverts_boom_to_planar(alpha):
         ({"pivot_height": 0.0, "upright_height": 1.5}, "boom.upright_height 1.5"),
         ({"pivot_height": float("nan")}, "boom.pivot_height"),
         ({"upright_height": float("inf")}, "boom.upright_height"),
+        (
+            {"mount_stiffness": -600.0},
+            "boom.mount_stiffness must be > 0 N m/rad or null, found -600",
+        ),
+        ({"mount_stiffness": float("nan")}, "boom.mount_stiffness"),
+        ({"mount_damping": -0.5}, "boom.mount_damping must be >= 0, found -0.5"),
         ({"pivot_height": 0.0, "upright_height": 1.2}, "outside boom.pitch_stops_deg"),
     ],
 )
