@@ -123,7 +123,7 @@ def _rig_link(d: dict[str, Any]) -> str:
         ["backend", "jumps per s"],
         [[name, f"{v['jumps_per_s']:.1f}"] for name, v in d["speed"].items()],
     )
-    runs = {k: v for k, v in d["policy"].items() if isinstance(v, dict)}
+    runs = {k: v for k, v in d["policy"].items() if isinstance(v, dict) and "paper-1" in v}
     n = d["policy"]["mixed_episodes"]
     policy = _table(
         ["planner on", "paper-1", "paper-2", f"mixed ({n})", "landing error median (m)"],
@@ -133,7 +133,11 @@ def _rig_link(d: dict[str, Any]) -> str:
             for name, v in runs.items()
         ],
     )  # fmt: skip
-    return "\n\n".join([link, speed, "Planner policy successes:", policy])
+    parts = [link, speed, "Planner policy successes:", policy]
+    if "paper2_seeds" in d["policy"]:
+        q = d["policy"]["paper2_seeds"]
+        parts.append(f"paper-2 alone over {q['seeds']} noise seeds: {q['success']} successes.")
+    return "\n\n".join(parts)
 
 
 def _train_throughput(d: dict[str, Any]) -> str:

@@ -21,7 +21,8 @@ Parts:
   of ``rig.yaml`` and the roll mount), with the planner's mass as the robot's and as the rig's
   effective mass (leg + boom I/R²), and on the rigid mount without the foot reach
   (``backend_foot_slide``), perfectly rigid (no ``mount_stiffness``) and with two more seeds of
-  the emulator's noise too.
+  the emulator's noise too; and paper-2 alone over ``--paper2-seeds`` noise seeds, its pass
+  being narrow.
 """
 
 from __future__ import annotations
@@ -156,6 +157,7 @@ def _policy_episode(env, terrain, mass, slide, seed=0) -> dict:
         "failure": episode.failure,
         "jumps": len(episode.jumps),
         "landing_error": episode.landing_errors,
+        "footholds": [list(j.foothold) for j in episode.jumps],
     }
 
 
@@ -247,6 +249,29 @@ def bench_policy(n_mixed: int | None, only: list[str] | None = None) -> dict:
     return out
 
 
+def bench_paper2_seeds(n: int) -> dict:
+    """paper-2 alone with the policy's defaults through a lockstep emulator for each of ``n``
+    noise seeds: how narrow its pass on the rigid boom is (the last foothold against the goal's
+    end)."""
+    rows = []
+    for seed in range(n):
+        proc, addr = spawn_emulator("--lockstep", "--seed", str(seed))
+        env = LegJumpEnv(io=RigIO(addr))
+        try:
+            rows.append({"seed": seed, **_policy_episode(env, "paper-2", "backend", CONFIG)})
+        finally:
+            env.close()
+            stop_process(proc)
+        r = rows[-1]
+        print(f"  paper-2 seed {seed}: {'ok' if r['success'] else r['failure']}", flush=True)
+    return {
+        "success": sum(r["success"] for r in rows),
+        "seeds": n,
+        "goal": list(load_terrain("paper-2").goal),
+        "episodes": rows,
+    }
+
+
 def _count(items) -> dict:
     d: dict = {}
     for i in items:
@@ -269,8 +294,16 @@ def main() -> None:
         help="comma-separated policy setups to (re)run; the others are kept "
         "from the last results file",
     )
+    parser.add_argument(
+        "--paper2-seeds",
+        type=int,
+        default=10,
+        help="noise seeds of the paper-2 part (setup name paper2_seeds)",
+    )
     parser.add_argument("--tmp", default="/tmp/legjump-rig-bench")
     args = parser.parse_args()
+    if args.paper2_seeds < 1:
+        parser.error(f"--paper2-seeds must be >= 1, found {args.paper2_seeds}")
     tmp = Path(args.tmp)
     result: dict = {
         "python": platform.python_version(),
@@ -294,6 +327,8 @@ def main() -> None:
         print("policy ...", flush=True)
         only = args.setups.split(",") if args.setups else None
         policy = bench_policy(args.episodes, only)
+        if not only or "paper2_seeds" in only:
+            policy["paper2_seeds"] = bench_paper2_seeds(args.paper2_seeds)
         if only and OUT.is_file():
             kept = json.loads(OUT.read_text()).get("policy", {})
             policy = {**kept, **policy}
@@ -361,6 +396,17 @@ def print_tables(r: dict) -> None:
                 f"| {k} | {'ok' if v['paper-1'] else 'fail'} | {'ok' if v['paper-2'] else 'fail'} "
                 f"| {v['mixed_success']}/{p['mixed_episodes']} | "
                 f"{1e3 * v['landing_error_median_m']:.1f} mm | {v['failures'] or '-'} |"
+            )
+        if "paper2_seeds" in p:
+            q = p["paper2_seeds"]
+            lo, hi = q["goal"]
+            first = [  # the first landing in the goal's range: where the platform jump ended
+                next((f[0] for f in e["footholds"] if f[0] >= lo), math.nan) for e in q["episodes"]
+            ]
+            print(
+                f"\npaper-2 over {q['seeds']} noise seeds (the defaults): {q['success']} ok; "
+                f"the platform landing at x {min(first):.3f}-{max(first):.3f} m, the goal "
+                f"{lo}-{hi} m"
             )
 
 
