@@ -149,6 +149,7 @@ def _train_throughput(d: dict[str, Any]) -> str:
 SECTIONS: dict[str, tuple[str, Callable[[dict[str, Any]], str]]] = {
     "action_noise": ("A policy's success against noise on its actions", _own_table),
     "agents_vs_planner": ("Agents against the planner on the evaluation suites", _success_by_suite),
+    "boom_flight": ("Flights on the boom against the ballistic flight", _own_table),
     "boom_geometry": ("The boom's pitch-axis height and mount against the planner", _own_table),
     "ellipsoid_samples": ("Torque ellipses against sample points per cell", _own_table),
     "env_speed": ("Environment speed", _env_speed),
