@@ -19,8 +19,9 @@ torques off itself and raises :class:`BackendStop`; the env ends the episode wit
 failure it names. Optional methods the env uses where a backend has them: ``set_terrain``
 (a backend that serves any terrain, told the env's at reset), ``step_info`` (extra ``info``
 keys, e.g. link statistics) and ``close``; and the planner policy's, where the robot differs
-from the planar model it plans on: ``effective_mass`` (kg to plan with) and ``foot_reach(slide)``
-(m a touchdown may lie off the base; :class:`planners.policy.PlannerPolicy`).
+from the planar model it plans on: ``effective_mass`` (kg to plan with), ``foot_reach(slide)``
+(m a touchdown may lie off the base) and ``flight`` (the flight where it is not ballistic in the
+planar coordinates; :class:`planners.policy.PlannerPolicy`).
 """
 
 from __future__ import annotations

@@ -1,8 +1,9 @@
 """The planner's result (:class:`Plan`), its JSON (DESIGN.md "Plan") and :func:`check_plan`.
 
 ``check_plan`` re-evaluates a plan without the optimizer: it integrates the point-mass dynamics
-from the GRF with :mod:`leg_env.bezier` (the env's integrator), the ballistic flights in closed
-form, and computes true joint torques by inverse kinematics at dense instants of every stance.
+from the GRF with :mod:`leg_env.bezier` (the env's integrator), the flights in closed form (the
+ballistic one plus each jump's ``flight_shift``), and computes true joint torques by inverse
+kinematics at dense instants of every stance.
 Each check names the approximation of the planner it re-verifies.
 """
 
@@ -72,7 +73,12 @@ class TouchdownState:
 
 @dataclass(frozen=True)
 class PlanJump:
-    """One jump: stance on ``foothold`` then flight (DESIGN.md "Plan" field names)."""
+    """One jump: stance on ``foothold`` then flight (DESIGN.md "Plan" field names).
+
+    ``flight_shift`` (m, m/s; not in DESIGN.md's plan, written only when nonzero): how far the
+    landing CoM position and velocity (Δx, Δz, Δvx, Δvz) lie from the ballistic flight's, for a
+    robot whose flight is not ballistic in the planar coordinates (the boom rig: the base flies
+    on a sphere; :class:`planners.miqcp.flight_model.FlightModel`). Zero in the planar sim."""
 
     segment: int
     foothold: tuple[float, float]
@@ -85,9 +91,10 @@ class PlanJump:
     vel_takeoff: tuple[float, float]
     flight_time: float
     com_landing: tuple[float, float]
+    flight_shift: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
 
     def to_dict(self) -> dict[str, Any]:
-        return {
+        d = {
             "segment": self.segment,
             "foothold": list(self.foothold),
             "stance_time": self.stance_time,
@@ -100,6 +107,9 @@ class PlanJump:
             "flight_time": self.flight_time,
             "com_landing": list(self.com_landing),
         }
+        if any(self.flight_shift):
+            d["flight_shift"] = list(self.flight_shift)
+        return d
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> PlanJump:
@@ -115,7 +125,18 @@ class PlanJump:
             vel_takeoff=_vec(d["vel_takeoff"]),
             flight_time=float(d["flight_time"]),
             com_landing=_vec(d["com_landing"]),
+            flight_shift=tuple(float(v) for v in d.get("flight_shift", (0.0,) * 4)),
         )
+
+    def landing_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """CoM position (m) and velocity (m/s) at the end of the flight: the ballistic flight
+        from the take-off plus ``flight_shift``."""
+        tf, shift = self.flight_time, np.asarray(self.flight_shift)
+        pos = np.asarray(self.com_takeoff) + np.asarray(self.vel_takeoff) * tf + shift[:2]
+        vel = np.asarray(self.vel_takeoff) + shift[2:]
+        pos[1] -= GRAVITY * tf**2 / 2
+        vel[1] -= GRAVITY * tf
+        return pos, vel
 
 
 @dataclass(frozen=True)
@@ -257,10 +278,18 @@ def stance_profile(
 
 
 def flight_arc(jump: PlanJump, times: np.ndarray) -> np.ndarray:
-    """Planned CoM (n, 2) at ``times`` (s) after take-off: the ballistic flight."""
+    """Planned CoM (n, 2) at ``times`` (s) after take-off: the ballistic flight, plus the cubic
+    in t that grows from 0 (with zero slope) at the take-off to the jump's ``flight_shift`` in
+    position and velocity at the landing."""
     t = np.asarray(times, dtype=float)
     arc = np.asarray(jump.com_takeoff) + np.outer(t, jump.vel_takeoff)
     arc[:, 1] -= GRAVITY * t**2 / 2
+    if any(jump.flight_shift):
+        tf, shift = jump.flight_time, np.asarray(jump.flight_shift)
+        dp, dv = shift[:2], shift[2:]
+        a = (3 * dp - dv * tf) / tf**2  # Δp(t) = a t² + b t³: Δp(tf) = dp, Δp'(tf) = dv
+        b = (dv * tf - 2 * dp) / tf**3
+        arc += np.outer(t**2, a) + np.outer(t**3, b)
     return arc
 
 
@@ -286,12 +315,12 @@ def check_plan(
     (``configs/planner/miqcp.yaml``), the instants at which the planner guarantees them.
 
     Checks (and the planner approximation each one re-verifies): take-off states from the GRF
-    (none: exact linear maps); landing from the ballistic flight (McCormick envelope, piecewise
-    T²); continuity flight → stance; footholds on their segments and the last one in the goal
-    (big-M of Ξ); p in Ω at dense instants and at the last touchdown (cells at samples only);
-    true torque ratio ≤ 1 at dense instants (X_d bound at samples only, 2-norm bound); friction
-    cone and F_n ≥ 0 at dense instants; actions inside the env's action box; the first touchdown
-    equals ``start`` when given.
+    (none: exact linear maps); landing from the flight, ballistic plus ``flight_shift``
+    (McCormick envelope, piecewise T²); continuity flight → stance; footholds on their segments
+    and the last one in the goal (big-M of Ξ); p in Ω at dense instants and at the last
+    touchdown (cells at samples only); true torque ratio ≤ 1 at dense instants (X_d bound at
+    samples only, 2-norm bound); friction cone and F_n ≥ 0 at dense instants; actions inside
+    the env's action box; the first touchdown equals ``start`` when given.
     """
     bounds = bounds or load_action_bounds()
     instants = _dense_check() if instants is None else instants
@@ -372,20 +401,17 @@ def _coefficient_violations(robot, bounds: ActionBounds, where: str, j: PlanJump
 
 
 def _state_violations(i: int, j: PlanJump, nxt: PlanJump | None, com_to, vel_to) -> list[str]:
-    """Take-off from the integrated GRF (``com_to``, ``vel_to``), the ballistic landing, and
-    continuity into the next touchdown."""
+    """Take-off from the integrated GRF (``com_to``, ``vel_to``), the landing of the flight
+    (ballistic plus ``flight_shift``), and continuity into the next touchdown."""
     where, bad = f"jump {i}", []
     if np.max(np.abs(com_to - j.com_takeoff)) > TOL_STATE:
         bad.append(f"{where}: integrated take-off CoM {com_to.tolist()} != {j.com_takeoff}")
     if np.max(np.abs(vel_to - j.vel_takeoff)) > TOL_STATE:
         bad.append(f"{where}: integrated take-off velocity {vel_to.tolist()} != {j.vel_takeoff}")
-    tf = j.flight_time
-    land = np.array(j.com_takeoff) + np.array(j.vel_takeoff) * tf
-    land[1] -= GRAVITY * tf**2 / 2
-    if tf < 0 or np.max(np.abs(land - j.com_landing)) > TOL_STATE:
-        bad.append(f"{where}: ballistic landing {land.tolist()} != planned {j.com_landing}")
+    land, v_land = j.landing_state()
+    if j.flight_time < 0 or np.max(np.abs(land - j.com_landing)) > TOL_STATE:
+        bad.append(f"{where}: flight's landing {land.tolist()} != planned {j.com_landing}")
     if nxt is not None:
-        v_land = np.array([j.vel_takeoff[0], j.vel_takeoff[1] - GRAVITY * tf])
         if np.max(np.abs(np.array(nxt.com_touchdown) - j.com_landing)) > TOL_STATE:
             bad.append(f"jump {i + 1}: com_touchdown != landing of jump {i}")
         if np.max(np.abs(np.array(nxt.vel_touchdown) - v_land)) > TOL_STATE:

@@ -43,6 +43,7 @@ from leg_env.robot import (
 )
 from leg_env.terrain import Terrain
 from planners.miqcp import MiqcpPlanner, PlannerConfig, load_planner_config
+from planners.miqcp.flight_model import FlightModel
 from planners.miqcp.groups.footholds import goal_footholds
 from planners.miqcp.workspace import boundary_rows
 from planners.plan import Plan, PlanJump, TouchdownState
@@ -63,6 +64,7 @@ class PolicyConfig:
     effective_mass: float | None = None
     backend_effective_mass: bool = True
     backend_foot_slide: float | None = None
+    backend_flight: bool = True
 
     def __post_init__(self) -> None:
         if self.effective_mass is not None and self.effective_mass <= 0:
@@ -191,8 +193,8 @@ class PlannerPolicy:
         ``goal_margin`` inside the part of the goal open to a foothold (at most a quarter of
         its width; past a step down the planner's ``step_margin`` closes the rest, and a margin
         off the whole goal could leave nothing) and
-        ``foot_target_margin`` inside the action box, and within the backend's ``foot_reach``
-        (see :meth:`foot_reach`)."""
+        ``foot_target_margin`` inside the action box, within the backend's ``foot_reach``
+        (see :meth:`foot_reach`), and with the backend's flight (see :meth:`flight_model`)."""
         env = self.env
         if self._planner is None or self._terrain != env.terrain:
             t = env.terrain
@@ -204,8 +206,9 @@ class PlannerPolicy:
             bounds = _shrunk(env.bounds, self.policy_config.foot_target_margin)
             bounds = _within_reach(bounds, self.foot_reach())
             self._planner = MiqcpPlanner(
-                self.planning_robot(), aim, self.config, bounds, env.config.stand_height
-            )
+                self.planning_robot(), aim, self.config, bounds, env.config.stand_height,
+                self.flight_model(),
+            )  # fmt: skip
             self._terrain = env.terrain
         return self._planner
 
@@ -217,6 +220,15 @@ class PlannerPolicy:
         slide = self.policy_config.backend_foot_slide
         reach = getattr(self.env.io, "foot_reach", None)
         return None if slide is None or reach is None else reach(slide)
+
+    def flight_model(self) -> FlightModel | None:
+        """The backend's ``flight`` where ``backend_flight`` is on: on the boom rig the base
+        flies on the boom's sphere (:class:`leg_env.hardware.boom.BoomFlight`), so the planner
+        plans each flight with what that adds to the ballistic one; None (ballistic) on a
+        backend without one (``MujocoIO``, a planar rig)."""
+        if not self.policy_config.backend_flight:
+            return None
+        return getattr(self.env.io, "flight", None)
 
     def planning_robot(self) -> RobotParams:
         """The env's robot with the planner's lumped mass (see ``effective_mass``)."""

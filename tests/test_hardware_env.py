@@ -1,5 +1,6 @@
 """LegJumpHardware-v0: made by gym.make against an emulator, the operator, logs, the policy."""
 
+import dataclasses
 import subprocess
 import sys
 import time
@@ -151,7 +152,9 @@ def test_session_stays_alive_before_the_first_reset(lockstep):
 def test_planner_keeps_touchdowns_within_the_rigid_booms_reach(boom, mount):
     """On the rigid mount the planner's touchdowns stay within the rig's foot reach for
     policy.yaml's slide (a foot planted farther off the base slides radially as the base passes
-    over it); the roll mount's hinge and the planar rig have no such limit, nor has MujocoIO."""
+    over it); the roll mount's hinge and the planar rig have no such limit, nor has MujocoIO.
+    On either mount the planner plans with the boom's flight; without the boom, ballistic."""
+    from leg_env.hardware.boom import BoomFlight
     from leg_env.hardware.config import load_rig_config
     from planners.policy import PlannerPolicy, load_policy_config
 
@@ -160,12 +163,17 @@ def test_planner_keeps_touchdowns_within_the_rigid_booms_reach(boom, mount):
     sim = gym.make("LegJump-v0", terrain="flat")
     sim.reset(seed=0)
     free = PlannerPolicy(sim).planner().bounds.foot_target_x
+    assert PlannerPolicy(sim).planner().flight is None
     with RigEmulator(rig=rig, lockstep=True, boom=boom, ideal=True) as emu:
         env = gym.make("LegJumpHardware-v0", terrain="flat", address=_address(emu), rig=rig)
         policy = PlannerPolicy(env)
         env.reset(seed=0)
         x_box = policy.planner().bounds.foot_target_x
+        flight = policy.planner().flight
+        off = dataclasses.replace(load_policy_config(), backend_flight=False)
+        assert PlannerPolicy(env, policy_config=off).flight_model() is None
         env.close()
+    assert flight == (BoomFlight(rig.boom.geometry) if boom else None)
     if boom and mount == "rigid":
         reach = rig.boom.geometry.touchdown_reach(slide)
         assert 0.1 < reach < free[1]  # the limit binds

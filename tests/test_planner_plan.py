@@ -151,10 +151,10 @@ def test_check_plan_flags_a_landing_off_the_ballistic_flight(robot, plan_flat):
     terrain, plan = plan_flat
     j = plan.jumps[1]
     long = _jump(plan, 1, com_landing=_shift(j.com_landing, dx=1e-3))  # short: the foot
-    _flagged(long, robot, terrain, r"jump 1: ballistic landing \[.*\] != planned .*")  # target
+    _flagged(long, robot, terrain, r"jump 1: flight's landing \[.*\] != planned .*")  # target
     # would leave the action box, on whose edge it is
     backwards = _jump(plan, 1, flight_time=-j.flight_time)
-    _flagged(backwards, robot, terrain, r"jump 1: ballistic landing .*", only=False)
+    _flagged(backwards, robot, terrain, r"jump 1: flight's landing .*", only=False)
 
 
 def test_check_plan_flags_a_touchdown_off_the_last_landing(robot, plan_flat):

@@ -96,7 +96,9 @@ def test_dense_check_switches_on_rows_where_a_round_leaves_the_model(robot, make
     seq = search.open_[1]  # the foothold on the obstacle
     sol = session.solve(seq.theta(mdl, search.base, True))
     assert sol.found
-    plan = extract(planner.problem, mdl, sol.x, sol.objective, start, 1)
+    plan = extract(
+        planner.problem, mdl, sol.x, sol.objective, start, 1, mdl.layout.flight_shift(search.base)
+    )
     assert any(
         "leaves the workspace" in v for v in check_plan(plan, weak, planner.terrain).violations
     )

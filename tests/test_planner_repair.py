@@ -56,7 +56,7 @@ def test_repair_lps_give_points_of_the_repair_milp(make_planner):
         sol = session.solve(seq.theta(mdl, base, True), None, cut_rows(mdl, seq))
         assert sol.found
         seq.bound = sol.objective
-        if round_plan(prob, session, seq, start) is not None:
+        if round_plan(prob, session, seq, start, base) is not None:
             break
         last = session.last
         milp, _ = repair(milp_prob, session, base, seq, None)
@@ -99,7 +99,7 @@ def test_a_repair_with_nothing_below_its_cutoff_keeps_the_last_solution(make_pla
     sol = session.solve(seq.theta(mdl, search.base, True))
     seq.bound = sol.objective
     assert meets_rows(prob, session, search.base, seq)  # the rows it was solved with
-    assert round_plan(prob, session, seq, start) is None  # the check added rows
+    assert round_plan(prob, session, seq, start, search.base) is None  # the check added rows
     outcome, how = repair(prob, session, search.base, seq, incumbent=0.5 * sol.objective)
     assert how == "MILP" and outcome in (RepairOutcome.NONE, RepairOutcome.POINT)
     if outcome is RepairOutcome.NONE:

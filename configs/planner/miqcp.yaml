@@ -31,6 +31,10 @@ step_down_com_margin: 0.15  # m, the landing CoM keeps this far past a step-down
 flight_clearance: [0.15, 0.2]  # m, least CoM height above the ground flown over (steps, edges), at
 clearance_fractions: [0.5, 0.75]  # these shares of each flight (legjump: the leg below the CoM)
 min_normal_force: 2.0     # N, least value of the inner GRF coefficients 1-3 (legjump: no lift-off)
+flight_model_iterations: 8 # most plans solved per jump count to make the flights agree with a
+                          # backend's flight model (the boom rig's; the sim's flight is ballistic)
+flight_model_tolerance: 0.005  # m: a plan's flights agree with the model when their shifts are
+                          # this close to the model's at its take-offs
 groups:                   # constraint groups of the program (planners/miqcp/groups/)
   - dynamics              # the paper's: stance dynamics (Bezier GRF)
   - flight                # ballistic flight on the flight-time grid

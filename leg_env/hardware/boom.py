@@ -32,6 +32,12 @@ where the tilted leg has it (its terrain x and height). Foot-based checks of the
   boom's end, with a fifth encoder) lets the plane hang vertical instead; its lean
   (pitch + roll - α) is then ``tilt``.
 
+* in flight x is not ballistic: the yaw rate grows as the boom pitches up (the boom's and the
+  leg's yaw inertia go as cos² of the pitch, and their momentum about the yaw axis is kept),
+  ẍ = 2·tan φ·φ̇·ẋ: 3 m/s² forward at 30° and (ẋ, ż) = (1.2, 2.6) m/s. :class:`BoomFlight`
+  gives it to the planner (paper-2's jump up to the platform lands 0.26 m past the ballistic
+  landing).
+
 ``docs/hardware.md`` gives their sizes over the rig's range (``residuals``).
 """
 
@@ -40,9 +46,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+from scipy.integrate import cumulative_simpson
+
 from leg_env.backend import Sensors
 from leg_env.hardware import protocol as p
-from leg_env.robot import RobotParams, foot_state_scalar
+from leg_env.robot import GRAVITY, RobotParams, foot_state_scalar
 
 
 @dataclass(frozen=True)
@@ -60,6 +69,45 @@ class BoomGeometry:
         over it to slide it at most ``slide`` m radially (rigid mount): sqrt(2·slide·R·cos α),
         from a slide of d²/(2·R·cos α) (module docstring)."""
         return math.sqrt(2.0 * slide * self.radius * math.cos(self.mount_angle))
+
+
+@dataclass(frozen=True)
+class BoomFlight:
+    """The flight on the boom in the planar coordinates the planner plans in: a
+    :class:`planners.miqcp.flight_model.FlightModel`.
+
+    The yaw about the boom's axis keeps its momentum, which goes as cos²φ·ψ̇ (the leg's and the
+    boom's yaw inertia shrink with the pitch φ as their distance from the axis does): as the
+    boom pitches up the yaw rate grows, and x = R·ψ runs ahead of the ballistic flight,
+    ẋ(t) = ẋ₀·cos²φ₀ / cos²φ(t). The height is taken as ballistic, with φ the pitch that puts
+    the base there, z = h0 + R·sin φ. Against the emulated rig's flights, from their measured
+    lift-off (``benchmarks/boom_flight.py``): the landing x within 5 cm where the ballistic
+    flight is 27 cm short (paper-2's jump up to the platform, 27° to 45° of pitch), the flight
+    time within 27 ms. (The CoM as a point on the boom's sphere, whose height falls slower near
+    the top, lands 32 cm long there.)"""
+
+    geometry: BoomGeometry
+    step: float = 1e-3
+    """s, the quadrature step of x."""
+
+    def __call__(
+        self, com: tuple[float, float], vel: tuple[float, float], times: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """CoM positions (n, 2) (m) and velocities (n, 2) (m/s) at ``times`` (s, increasing,
+        >= 0) after a take-off at ``com`` with ``vel``."""
+        radius, h0 = self.geometry.radius, self.geometry.pivot_height
+        times = np.asarray(times, float)
+        fine = np.linspace(0.0, times[-1], max(int(np.ceil(times[-1] / self.step)), 1) + 1)
+        z = com[1] + vel[1] * fine - GRAVITY * fine**2 / 2
+        sin_phi = (z - h0) / radius
+        if np.any(np.abs(sin_phi) >= 1):
+            raise ValueError(f"a flight from z {com[1]} m at {vel[1]} m/s leaves the boom's reach")
+        cos2 = 1.0 - sin_phi**2
+        vx = vel[0] * cos2[0] / cos2
+        x = com[0] + cumulative_simpson(vx, x=fine, initial=0.0)
+        pos = np.stack([np.interp(times, fine, x), np.interp(times, fine, z)], axis=-1)
+        v = np.stack([np.interp(times, fine, vx), vel[1] - GRAVITY * times], axis=-1)
+        return pos, v
 
 
 def boom_to_planar(

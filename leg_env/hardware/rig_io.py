@@ -37,7 +37,7 @@ import numpy as np
 
 from leg_env.backend import BackendStop, Sensors
 from leg_env.hardware import protocol as p
-from leg_env.hardware.boom import BoomGeometry, reading_to_sensors
+from leg_env.hardware.boom import BoomFlight, BoomGeometry, reading_to_sensors
 from leg_env.hardware.config import RigConfig, load_rig_config
 from leg_env.hardware.episode_log import EpisodeLog
 from leg_env.hardware.link import LinkLost, RigLink, parse_address
@@ -181,6 +181,12 @@ class RigIO:
     def effective_mass(self) -> float:
         """kg the planner may lump at the base on this rig: the leg plus the boom's I/R²."""
         return self.robot.mass + (0.0 if self.planar else self.rig.boom.added_mass)
+
+    @property
+    def flight(self) -> BoomFlight | None:
+        """The flight on the boom for the planner (:class:`BoomFlight`: x = R·ψ spins up as the
+        boom pitches up); None without a boom (a planar rig flies ballistically)."""
+        return None if self.planar else BoomFlight(self.geometry)
 
     def foot_reach(self, slide: float) -> float | None:
         """m the planner may put a touchdown off the base for a planted foot to slide at most

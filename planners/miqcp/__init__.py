@@ -5,7 +5,8 @@ Where things are: ``planner`` (the facade, ``MiqcpPlanner``), ``config`` (named 
 the config's groups), ``model`` (a built model), ``theta`` (what changes between solves),
 ``session`` (a worker's solver state), ``search`` (which sequence to solve next, the
 incumbent), ``rounds`` (one sequence's rounds), ``parallel`` (where the threads meet),
-``refinement``, ``repair``, ``extract`` (solution → Plan), ``diagnose`` (why no plan); the
+``refinement``, ``repair``, ``extract`` (solution → Plan), ``diagnose`` (why no plan),
+``flight_model`` (plans that agree with a non-ballistic flight); the
 paper's maths in ``workspace``, ``torque``, ``stance``, ``flight``, ``footholds``. The method:
 ``docs/planner.md``.
 """

@@ -86,7 +86,9 @@ def _context(robot, terrain, cfg, bounds, groups, n, start_group, to_goal) -> Mo
     goal_group = key[round(terrain.segments[goal_seg].angle, SLOPE_DECIMALS)]
     points.append(Point(n, 0.0, 0, (goal_group,)))
     t_grid = flight_grid(cfg)
-    layout = ThetaLayout(len(points), len(terrain.segments), len(segs), n, len(t_grid))
+    layout = ThetaLayout(
+        len(points), len(terrain.segments), len(segs), n, len(t_grid), len(cfg.clearance_fractions)
+    )
     return ModelContext(
         robot, terrain, cfg, bounds, groups, layout, n, to_goal, start_group,
         frozenset(cfg.groups), points, segs, seg_group, mid_groups, goal_seg, goal_group, st,

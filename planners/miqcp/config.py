@@ -97,6 +97,11 @@ class PlannerConfig:
         clearance_fractions: shares of the flight time at which the clearances are imposed.
         min_normal_force: least normal force (N) of the inner Bézier coefficients 1–3 of each
             stance GRF (the Bézier stays above it there): keeps the foot loaded until push-off.
+        flight_model_iterations: with a flight model (:mod:`planners.miqcp.flight_model`), the
+            most plans solved per jump count, each with the flights' shifts the model gives
+            at the last one's take-offs, for the shifts to agree.
+        flight_model_tolerance: largest difference (m) between a plan's shifts and the
+            model's at its take-offs at which they agree.
         solver: HIGHS, SCIP, GUROBI, CPLEX or MOSEK.
         torque_model: ``polygon`` (inscribed n-gon: a MILP) or ``quadratic`` (the paper's
             FᵀX_dF ≤ τ²: needs SCIP, Gurobi, CPLEX or MOSEK).
@@ -157,6 +162,8 @@ class PlannerConfig:
     flight_clearance: tuple[float, ...]
     clearance_fractions: tuple[float, ...]
     min_normal_force: float
+    flight_model_iterations: int
+    flight_model_tolerance: float
     groups: tuple[str, ...]
     solver: str
     torque_model: str
@@ -192,6 +199,14 @@ class PlannerConfig:
         for name in ("n_r", "n_theta", "max_jumps", "relax_cells_min_jumps", "workers"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1, found {getattr(self, name)}")
+        if self.flight_model_iterations < 1:
+            raise ValueError(
+                f"flight_model_iterations must be >= 1, found {self.flight_model_iterations}"
+            )
+        if not self.flight_model_tolerance > 0:
+            raise ValueError(
+                f"flight_model_tolerance must be > 0 (m), found {self.flight_model_tolerance}"
+            )
         for name in ("jump_limit", "max_sequences"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1, found {getattr(self, name)}")

@@ -1,13 +1,12 @@
 """A solved round → :class:`planners.plan.Plan`: the GRF coefficients and flight times the
 solver chose, integrated forward from the start (the plan's states are the dynamics', not the
-solver's columns)."""
+solver's columns), with each flight's shift from θ."""
 
 from __future__ import annotations
 
 import numpy as np
 
 from leg_env.config import to_dict
-from leg_env.robot import GRAVITY
 from planners.miqcp.groups.footholds import goal_footholds
 from planners.miqcp.model import BuiltModel
 from planners.miqcp.problem import PlanningProblem
@@ -59,9 +58,10 @@ def _footholds(prob: PlanningProblem, mdl: BuiltModel, values, start: TouchdownS
 
 def extract(
     prob: PlanningProblem, mdl: BuiltModel, values: np.ndarray, objective: float,
-    start: TouchdownState, rounds: int,
+    start: TouchdownState, rounds: int, shift: np.ndarray,
 ) -> Plan:  # fmt: skip
-    """The ``optimal`` plan of the solution ``values`` (objective N s) from ``start``."""
+    """The ``optimal`` plan of the solution ``values`` (objective N s) from ``start``, with the
+    flights' ``shift`` (θ's ``flight_shift``, jumps × its width)."""
     robot = prob.robot
     ax = values[mdl.cols["grf_x"]]
     az = np.maximum(values[mdl.cols["grf_z"]], 0.0)
@@ -78,24 +78,22 @@ def extract(
             (0.0, 0.0), (0.0, 0.0), 0.0, (0.0, 0.0),
         )  # fmt: skip
         p, v, _ = stance_profile(robot, proto, np.array([ts]))
-        tf = float(t_flt[j])
-        land = p[0] + v[0] * tf - np.array([0.0, GRAVITY * tf**2 / 2])
-        jumps.append(
-            PlanJump(
-                segs[j],
-                tuple(map(float, footholds[j])),
-                ts,
-                tuple(map(float, com)),
-                tuple(map(float, vel)),
-                gx,
-                gz,
-                tuple(map(float, p[0])),
-                tuple(map(float, v[0])),
-                tf,
-                tuple(map(float, land)),
-            )
+        flown = PlanJump(
+            segs[j],
+            tuple(map(float, footholds[j])),
+            ts,
+            tuple(map(float, com)),
+            tuple(map(float, vel)),
+            gx,
+            gz,
+            tuple(map(float, p[0])),
+            tuple(map(float, v[0])),
+            float(t_flt[j]),
+            (0.0, 0.0),
+            tuple(map(float, shift[j, :4])),
         )
-        com, vel = land, v[0] - np.array([0.0, GRAVITY * tf])
+        com, vel = flown.landing_state()
+        jumps.append(PlanJump(**{**flown.__dict__, "com_landing": tuple(map(float, com))}))
     final = {"segment": segs[-1], "foothold": [float(v) for v in footholds[-1]]}
     return plan_of(
         prob, "optimal", 0.0, 0.0, rounds, mdl, objective=objective, jumps=tuple(jumps),

@@ -10,13 +10,19 @@ integration (:mod:`.extract`) and must pass :func:`planners.plan.check_plan`; wi
 :mod:`.diagnose` says why. The method: ``docs/planner.md``.
 
 Models are built once per (N, start slope) and solved again with a new θ (touchdown state,
-switches, torque scales, sequence): replanning from a moving state does not rebuild.
+switches, torque scales, sequence): replanning from a moving state does not rebuild. With a
+``flight`` model (a robot whose flight is not ballistic) each jump count is solved again with
+the flights' shifts until they agree with the model (:mod:`.flight_model`).
 """
 
 from __future__ import annotations
 
+import dataclasses
+import math
 import time
 from collections.abc import Callable
+
+import numpy as np
 
 from leg_env.action import ActionBounds, load_action_bounds
 from leg_env.config import to_dict
@@ -25,6 +31,7 @@ from leg_env.terrain import Terrain
 from planners.miqcp.builder import build_model
 from planners.miqcp.config import PlannerConfig, load_planner_config
 from planners.miqcp.diagnose import start_problem
+from planners.miqcp.flight_model import FlightModel, next_shift, plan_shift
 from planners.miqcp.model import BuiltModel, make_slope_groups, slope_index
 from planners.miqcp.problem import PlanningProblem
 from planners.miqcp.search import Search
@@ -47,6 +54,8 @@ class MiqcpPlanner:
         bounds: the env's action box; default ``configs/env/action.yaml``.
         stand_height: CoM height (m) above the foot of the at-rest start (the env's robot
             stands so); needed only by :meth:`plan` without a ``start``.
+        flight: the robot's flight where it is not ballistic in the planar coordinates (the
+            boom rig's, :meth:`leg_env.hardware.rig_io.RigIO.flight`); None: ballistic.
     """
 
     def __init__(
@@ -56,8 +65,10 @@ class MiqcpPlanner:
         config: PlannerConfig | None = None,
         bounds: ActionBounds | None = None,
         stand_height: float | None = None,
+        flight: FlightModel | None = None,
     ) -> None:
         self.robot = robot
+        self.flight = flight
         self.terrain = terrain
         self.config = config or load_planner_config()
         self.stand_height = stand_height
@@ -232,7 +243,64 @@ class MiqcpPlanner:
             )
         sessions = self.sessions(n, g0, min(cfg.workers, n_seg ** (n - 1)), to_goal)
         build = 0.0 if built else time.perf_counter() - t_build
-        return Search(self.problem, sessions, start, build).run()
+        if self.flight is None or not to_goal:  # a take-off model has no landing
+            return Search(self.problem, sessions, start, build).run()
+        return self._agreeing(start, sessions, build)
+
+    def _agreeing(
+        self, start: TouchdownState, sessions: list[SolverSession], build: float
+    ) -> tuple[Plan, Callable[[], str] | None]:
+        """The plan whose flights' shifts agree with the flight model: solved with no shift,
+        then at its flight times with :func:`next_shift`'s shifts, until the model's shifts at
+        a plan differ from those it was solved with by at most ``flight_model_tolerance``.
+        ``stats`` get ``flight_model_iterations`` and ``flight_model_residual`` (that
+        difference, m). Without such a plan in ``flight_model_iterations`` the jump count has
+        none.
+
+        The flight times stay the first plan's: a free flight time lets the shifted plans swap
+        between take-offs of near-equal cost whose shifts differ, and a slower, higher take-off
+        is one the model has not been measured on (``benchmarks/boom_flight.py``)."""
+        cfg = self.config
+        mdl = sessions[0].model
+        layout = mdl.layout
+        tried = [np.zeros((layout.n_jumps, layout.shift_width))]
+        flown: list[np.ndarray] = []
+        flights = None
+        closest = math.inf
+        solve_s = 0.0
+        for k in range(1, cfg.flight_model_iterations + 1):
+            plan, why = Search(self.problem, sessions, start, build, tried[-1], flights).run()
+            solve_s += plan.solve_time_s
+            if not plan.feasible:
+                if k > 1:
+                    note = "with the flight model's shifts at the first plan's flight times"
+                    stats = dict(plan.stats, message=f"{plan.stats['message']} ({note})")
+                    plan = dataclasses.replace(plan, stats=stats)
+                return dataclasses.replace(plan, solve_time_s=solve_s), why
+            flown.append(plan_shift(plan, self.flight, cfg.clearance_fractions))
+            residual = float(np.max(np.abs(flown[-1] - tried[-1])))
+            if residual <= cfg.flight_model_tolerance:
+                stats = dict(plan.stats, flight_model_iterations=k, flight_model_residual=residual)
+                return dataclasses.replace(plan, solve_time_s=solve_s, stats=stats), why
+            closest = min(closest, residual)
+            if flights is None:
+                grid = mdl.flight_times
+                flights = np.array(
+                    [int(np.argmin(np.abs(grid - j.flight_time))) for j in plan.jumps]
+                )
+            tried.append(next_shift(tried, flown))
+        message = (
+            f"{layout.n_jumps} jump(s): no plan's flights agree with the flight model within "
+            f"{cfg.flight_model_tolerance} m after {k} plan(s) (the closest is off by "
+            f"{closest:.4f} m)"
+        )
+        stats = dict(plan.stats, message=message, flight_model_iterations=k)
+        stats["flight_model_residual"] = closest
+        no_plan = Plan(
+            "infeasible", plan.solver, solve_s, plan.build_time_s, None, plan.robot,
+            plan.terrain, stats=stats,
+        )  # fmt: skip
+        return no_plan, None
 
 
 __all__ = ["MiqcpPlanner", "ProblemTooLarge"]

@@ -58,14 +58,20 @@ class Advance:
 
 
 def round_plan(
-    prob: PlanningProblem, session: SolverSession, seq: Sequence, start: TouchdownState
+    prob: PlanningProblem,
+    session: SolverSession,
+    seq: Sequence,
+    start: TouchdownState,
+    base: np.ndarray,
 ) -> Plan | None:
-    """The plan of the session's solved round of ``seq``, or None when the check or the
-    dense refinement switched on more of its rows (then it needs another round)."""
+    """The plan of the session's solved round of ``seq`` (``base``: the search's θ, for the
+    flights' shift), or None when the check or the dense refinement switched on more of its
+    rows (then it needs another round)."""
     mdl, values = session.model, session.values()
     if check_samples(prob, mdl, values, seq):
         return None
-    plan = extract(prob, mdl, values, session.last.objective, start, seq.rounds)
+    shift = mdl.layout.flight_shift(base)
+    plan = extract(prob, mdl, values, session.last.objective, start, seq.rounds, shift)
     return None if refine(prob, mdl, plan, seq, values) else plan
 
 
@@ -83,7 +89,7 @@ def advance(
     the sequence's bound reaches the ``bar``. A repair above the bound whose plan the check
     rejects is tried again with the rows it added, up to ``repair_retries`` times."""
     cfg, mdl = prob.config, session.model
-    plan = round_plan(prob, session, seq, start)
+    plan = round_plan(prob, session, seq, start, base)
     solves = retries = 0
     optimum = True  # the session's last solution is the optimum of seq's last round
     while plan is None and cfg.repair and seq.rounds < cfg.max_rounds:
@@ -108,7 +114,7 @@ def advance(
             "kept (it meets the new rows)" if kept else f"at the same flight times ({how})",
             time.perf_counter() - t0,
         )  # fmt: skip
-        plan = round_plan(prob, session, seq, start)
+        plan = round_plan(prob, session, seq, start, base)
         if not exact:
             if plan is not None or retries == cfg.repair_retries:
                 return Advance(plan, False, solves, False)

@@ -51,12 +51,16 @@ class _Counts:
 @dataclass
 class Search:
     """The search of one jump count from ``start`` on the sessions of one model (one per
-    worker): open and closed sequences and the incumbent."""
+    worker), with the flights' ``shift`` (θ's ``flight_shift``; None: ballistic) and, where
+    given, their ``flights`` (grid indices) fixed: open and closed sequences and the
+    incumbent."""
 
     prob: PlanningProblem
     sessions: list[SolverSession]
     start: TouchdownState
     build_s: float
+    shift: np.ndarray | None = None
+    flights: np.ndarray | None = None
     open_: list[Sequence] = field(default_factory=list)
     closed: list[Sequence] = field(default_factory=list)  # infeasible, or nothing below
     best: Plan | None = None
@@ -65,8 +69,9 @@ class Search:
     def __post_init__(self) -> None:
         mdl, cfg = self.sessions[0].model, self.prob.config
         self.base = mdl.layout.at_start(
-            self.start.com, self.start.com_vel, self.start.foothold, self.start.segment
-        )
+            self.start.com, self.start.com_vel, self.start.foothold, self.start.segment,
+            self.shift, self.flights,
+        )  # fmt: skip
         relaxed = mdl.n_jumps >= cfg.relax_cells_min_jumps
         self.hull, self.exact = start_levels(mdl, cfg.refinement(mdl.n_jumps), relaxed)
         n_pts = len(mdl.points)

@@ -15,7 +15,9 @@ repair's fixed flight times re-solve the same program. Its parts, in order:
 * ``segment_off`` (per intermediate foothold and candidate segment): 1 forbids that segment,
   so one foothold-segment sequence is solved at a time;
 * ``flight_off`` (per jump and flight-time grid point): 1 forbids that flight time (a repair
-  solves at the flight times of the last solution).
+  solves at the flight times of the last solution);
+* ``flight_shift`` (per jump: Δx, Δz, Δvx, Δvz, then Δz at each clearance fraction; m, m/s):
+  what a non-ballistic flight adds to the ballistic one (:mod:`..flight_model`); 0 in the sim.
 """
 
 from __future__ import annotations
@@ -38,6 +40,7 @@ class ThetaLayout:
         n_choices: candidate segments of each intermediate foothold.
         n_jumps: jumps.
         n_flight: flight-time grid points.
+        n_fractions: clearance fractions of a flight (``clearance_fractions``).
     """
 
     n_points: int
@@ -45,6 +48,7 @@ class ThetaLayout:
     n_choices: int
     n_jumps: int
     n_flight: int
+    n_fractions: int
 
     def _sizes(self) -> dict[str, int]:
         return {
@@ -56,7 +60,17 @@ class ThetaLayout:
             "start_segment": self.n_segments,
             "segment_off": (self.n_jumps - 1) * self.n_choices,
             "flight_off": self.n_jumps * self.n_flight,
+            "flight_shift": self.n_jumps * self.shift_width,
         }
+
+    @property
+    def shift_width(self) -> int:
+        """Entries of one jump's ``flight_shift``: the landing's 4, one per clearance fraction."""
+        return 4 + self.n_fractions
+
+    def shift_index(self) -> np.ndarray:
+        """θ indices of ``flight_shift``, shaped (jumps, :attr:`shift_width`)."""
+        return self.index("flight_shift").reshape(self.n_jumps, self.shift_width)
 
     def slice(self, name: str) -> slice:
         """The part ``name`` of θ."""
@@ -77,13 +91,31 @@ class ThetaLayout:
         return sum(self._sizes().values())
 
     def at_start(
-        self, com: tuple[float, float], com_vel: tuple[float, float], foothold, segment: int
+        self,
+        com: tuple[float, float],
+        com_vel: tuple[float, float],
+        foothold,
+        segment: int,
+        shift: np.ndarray | None = None,
+        flights: np.ndarray | None = None,
     ) -> np.ndarray:
-        """θ of a start state with every switch at 0 (every row on, every choice allowed)."""
+        """θ of a start state with every switch at 0 (every row on, every choice allowed) but
+        the flights': ``shift`` (jumps × :attr:`shift_width`; None: ballistic flights) and
+        ``flights`` (each jump's flight-time grid index, the only one allowed; None: all)."""
         theta = np.zeros(self.size)
         theta[:START_SIZE] = [*com, *com_vel, *foothold]
         theta[self.slice("start_segment")] = np.eye(self.n_segments)[segment]
+        if shift is not None:
+            theta[self.slice("flight_shift")] = np.asarray(shift, float).ravel()
+        if flights is not None:
+            off = np.ones((self.n_jumps, self.n_flight))
+            off[np.arange(self.n_jumps), flights] = 0.0
+            theta[self.slice("flight_off")] = off.ravel()
         return theta
+
+    def flight_shift(self, theta: np.ndarray) -> np.ndarray:
+        """The flights' shift in ``theta`` (jumps × :attr:`shift_width`)."""
+        return theta[self.shift_index()]
 
     def for_round(
         self,
@@ -95,10 +127,10 @@ class ThetaLayout:
         segments: tuple[int, ...],
         flights: np.ndarray | None = None,
     ) -> np.ndarray:
-        """θ of one search round: ``base`` (the start) with the sample levels ``hull`` and
-        ``exact`` (1 = on), torque scales ``kappa`` (as the rows read them), ``shrink`` (m),
-        the intermediate footholds' ``segments`` (indices among the candidates), and, for a
-        repair, each jump's flight-time grid index ``flights``."""
+        """θ of one search round: ``base`` (the start, and any flight times it forbids) with the
+        sample levels ``hull`` and ``exact`` (1 = on), torque scales ``kappa`` (as the rows read
+        them), ``shrink`` (m), the intermediate footholds' ``segments`` (indices among the
+        candidates), and, for a repair, each jump's flight-time grid index ``flights``."""
         theta = base.copy()
         theta[self.slice("hull_off")] = 1.0 - hull
         theta[self.slice("exact_off")] = 1.0 - exact
@@ -107,7 +139,7 @@ class ThetaLayout:
         off = np.ones((self.n_jumps - 1, self.n_choices))
         off[np.arange(self.n_jumps - 1), list(segments)] = 0.0
         theta[self.slice("segment_off")] = off.ravel()
-        lam_off = np.zeros((self.n_jumps, self.n_flight))
+        lam_off = base[self.slice("flight_off")].reshape(self.n_jumps, self.n_flight).copy()
         if flights is not None:
             lam_off[:] = 1.0
             lam_off[np.arange(self.n_jumps), flights] = 0.0

@@ -5,7 +5,8 @@ The paper models the CoM only, so its plans skim steps and edges that the tucked
 extending leg then hits. z(αT) = z_to + α Σ t_k v_z,k − (g α²/2) Σ t_k² λ_k is linear in the
 flight's disaggregated variables, so each (take-off segment, landing segment) pair is one
 big-M row per fraction α, active when Ξ (or, for the first jump, θ's start segment) picks
-both. Checked at those fractions only, not along the whole arc."""
+both, plus θ's ``flight_shift`` of z at α (a non-ballistic flight's; 0 in the sim). Checked at
+those fractions only, not along the whole arc."""
 
 from __future__ import annotations
 
@@ -32,6 +33,7 @@ def flight_clearance(ctx: ModelContext) -> None:
     x, t_grid = ctx.x, ctx.t_grid
     xi, lam, vk, com_to = x["xi"], x["lambda"], x["vk"], x["com_takeoff"]
     start_th = ctx.layout.index("start_segment")
+    shift = ctx.layout.shift_index()[:, 4:]  # Δz at each clearance fraction
     last = [ctx.goal_seg] if ctx.to_goal else []
     g = GRAVITY
     t_max = cfg.flight_time[1]
@@ -45,7 +47,8 @@ def flight_clearance(ctx: ModelContext) -> None:
                 height = between_height(terrain, a, b)
                 if height is None:
                     continue
-                for alpha, h in zip(cfg.clearance_fractions, cfg.flight_clearance, strict=True):
+                fractions = zip(cfg.clearance_fractions, cfg.flight_clearance, strict=True)
+                for i, (alpha, h) in enumerate(fractions):
                     big = height + h - z_floor
                     terms = [
                         (com_to[j, 1:2], -1.0),
@@ -53,7 +56,7 @@ def flight_clearance(ctx: ModelContext) -> None:
                         (lam[j][None, :], g * alpha**2 / 2 * t_grid[None, :] ** 2),
                     ]
                     rhs = -(height + h)
-                    theta_terms = []
+                    theta_terms = [(shift[j, i : i + 1], 1.0)]
                     if j == 0:
                         rhs += big
                         theta_terms.append((start_th[a : a + 1], -big))

@@ -7,6 +7,10 @@ McCormick envelope of v·T on the (v box × grid point) cells, where it is exact
 state is exact and the optimum is the global one over the grid's flight times; it differs
 from the continuous-T optimum by at most what a ``flight_time_step`` shift of T costs
 (:mod:`planners.miqcp.flight`).
+
+θ's ``flight_shift`` adds a constant to each jump's landing position and velocity: a robot
+whose flight is not ballistic in the planar coordinates (the boom rig) is planned with the
+shift its flight model gives at the last plan's take-off (:mod:`planners.miqcp.flight_model`).
 """
 
 from __future__ import annotations
@@ -31,6 +35,7 @@ def flight(ctx: ModelContext) -> None:
         (n, 2, n_k), np.minimum(v_lo, 0)[None, :, None], np.maximum(v_hi, 0)[None, :, None]
     )
     flight_off = ctx.layout.index("flight_off").reshape(n, n_k)
+    shift = ctx.layout.shift_index()  # Δx, Δz, Δvx, Δvz of each landing
     at = (Place.FLIGHT,)
     for j in range(n):
         asm.add(at, [(lam[j][None, :], 1.0)], np.ones(1), eq=True)
@@ -39,11 +44,12 @@ def flight(ctx: ModelContext) -> None:
             asm.add(at, [(vk[j, a][None, :], 1.0), (vel_to[j, a : a + 1], -1.0)], [0.0], eq=True)
             asm.add(at, [(vk[j, a], -1.0), (lam[j], v_lo[a])], np.zeros(n_k))
             asm.add(at, [(vk[j, a], 1.0), (lam[j], -v_hi[a])], np.zeros(n_k))
-        # landing = take-off + Σ t_k v_k - [0, g/2 Σ t_k² λ_k]
+        # landing = take-off + Σ t_k v_k - [0, g/2 Σ t_k² λ_k] + shift
         asm.add(
             at,
             [(land[j, 0:1], 1.0), (com_to[j, 0:1], -1.0), (vk[j, 0][None, :], -t_grid[None, :])],
             [0.0],
+            [(shift[j, 0:1], 1.0)],
             eq=True,
         )
         asm.add(
@@ -55,12 +61,20 @@ def flight(ctx: ModelContext) -> None:
                 (lam[j][None, :], g / 2 * t_grid[None, :] ** 2),
             ],
             [0.0],
+            [(shift[j, 1:2], 1.0)],
             eq=True,
         )
-        asm.add(at, [(vland[j, 0:1], 1.0), (vel_to[j, 0:1], -1.0)], [0.0], eq=True)
+        asm.add(
+            at,
+            [(vland[j, 0:1], 1.0), (vel_to[j, 0:1], -1.0)],
+            [0.0],
+            [(shift[j, 2:3], 1.0)],
+            eq=True,
+        )
         asm.add(
             at,
             [(vland[j, 1:2], 1.0), (vel_to[j, 1:2], -1.0), (lam[j][None, :], g * t_grid[None, :])],
             [0.0],
+            [(shift[j, 3:4], 1.0)],
             eq=True,
         )
