@@ -19,10 +19,10 @@ Parts:
 * **policy**: the planner policy (replan) on paper-1, paper-2 and the ``mixed`` suite, in the
   plain simulation and through the lockstep emulator with the boom (noise on; the rigid mount
   of ``rig.yaml`` and the roll mount), with the planner's mass as the robot's and as the rig's
-  effective mass (leg + boom I/R²), and on the rigid mount without the foot reach
-  (``backend_foot_slide``), perfectly rigid (no ``mount_stiffness``) and with two more seeds of
-  the emulator's noise too; and paper-2 alone over ``--paper2-seeds`` noise seeds, its pass
-  being narrow.
+  effective mass (leg + boom I/R²), and on the rigid mount with ballistic flights (no
+  ``backend_flight``), without the foot reach (``backend_foot_slide``), perfectly rigid (no
+  ``mount_stiffness``) and with two more seeds of the emulator's noise too; and paper-2 alone
+  over ``--paper2-seeds`` noise seeds (where its landing on the platform lies in the goal).
 """
 
 from __future__ import annotations
@@ -142,11 +142,11 @@ CONFIG = "config"
 """A setup's foot slide: policy.yaml's ``backend_foot_slide``."""
 
 
-def _policy_episode(env, terrain, mass, slide, seed=0) -> dict:
+def _policy_episode(env, terrain, mass, slide, seed=0, flight=True) -> dict:
     from planners.policy import PlannerPolicy, load_policy_config
 
     terrain = load_terrain(terrain) if isinstance(terrain, str) else terrain
-    config = load_policy_config()
+    config = dataclasses.replace(load_policy_config(), backend_flight=flight)
     if slide != CONFIG:
         config = dataclasses.replace(config, backend_foot_slide=slide)
     policy = PlannerPolicy(env, effective_mass=mass, policy_config=config)
@@ -174,20 +174,23 @@ def policy_cases(n_mixed: int | None) -> list[tuple[str, object]]:
 def run_policy(name: str, cases: list, setup: tuple[list[str], str, object] | None) -> dict:
     """The planner policy on ``cases`` in the plain simulation (``setup`` None) or through a
     lockstep emulator started with ``setup``'s arguments, the planner's mass ``setup[1]``
-    ("robot" or "backend") and foot slide ``setup[2]`` (m, None: no foot reach, or
-    :data:`CONFIG`). The summary (paper-1, paper-2, mixed successes, failures, the landing
+    ("robot" or "backend"), foot slide ``setup[2]`` (m, None: no foot reach, or
+    :data:`CONFIG`) and, where it has one, ``setup[3]``: False plans ballistic flights (no
+    ``backend_flight``). The summary (paper-1, paper-2, mixed successes, failures, the landing
     error's median) and every episode."""
     t0 = time.perf_counter()
     proc = None
+    flight = True
     if setup is None:
         env, mass, slide = LegJumpEnv(), "robot", CONFIG
     else:
         proc, addr = spawn_emulator(*setup[0])
         env, mass, slide = LegJumpEnv(io=RigIO(addr)), setup[1], setup[2]
+        flight = setup[3] if len(setup) > 3 else True
     rows = []
     try:
         for label, terrain in cases:
-            rows.append(_policy_episode(env, terrain, mass, slide))
+            rows.append(_policy_episode(env, terrain, mass, slide, flight=flight))
             r = rows[-1]
             print(f"  {name:>20} {label:>10}: {'ok' if r['success'] else r['failure']}", flush=True)
     except BaseException:
@@ -228,6 +231,7 @@ def bench_policy(n_mixed: int | None, only: list[str] | None = None) -> dict:
             )
             for seed in (1, 2)
         },
+        "boom_effective_mass_ballistic_flight": (["--lockstep"], "backend", CONFIG, False),
         "boom_effective_mass_no_reach": (["--lockstep"], "backend", None),
         "boom_effective_mass_no_give": (
             ["--lockstep", "--mount-stiffness", "none"],
@@ -251,8 +255,7 @@ def bench_policy(n_mixed: int | None, only: list[str] | None = None) -> dict:
 
 def bench_paper2_seeds(n: int) -> dict:
     """paper-2 alone with the policy's defaults through a lockstep emulator for each of ``n``
-    noise seeds: how narrow its pass on the rigid boom is (the last foothold against the goal's
-    end)."""
+    noise seeds: where on the platform it lands (the last foothold against the goal)."""
     rows = []
     for seed in range(n):
         proc, addr = spawn_emulator("--lockstep", "--seed", str(seed))
@@ -380,18 +383,9 @@ def print_tables(r: dict) -> None:
             "landing error median | failures |"
         )
         print("| --- | --- | --- | --- | --- | --- |")
-        for k in (
-            "sim",
-            "boom",
-            "boom_effective_mass",
-            "boom_effective_mass_seed1",
-            "boom_effective_mass_seed2",
-            "boom_effective_mass_no_reach",
-            "boom_effective_mass_no_give",
-            "boom_roll_mount",
-            "boom_roll_mount_effective_mass",
-        ):
-            v = p[k]
+        for k, v in p.items():
+            if not isinstance(v, dict) or "paper-1" not in v:
+                continue
             print(
                 f"| {k} | {'ok' if v['paper-1'] else 'fail'} | {'ok' if v['paper-2'] else 'fail'} "
                 f"| {v['mixed_success']}/{p['mixed_episodes']} | "

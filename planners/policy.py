@@ -222,10 +222,11 @@ class PlannerPolicy:
         return None if slide is None or reach is None else reach(slide)
 
     def flight_model(self) -> FlightModel | None:
-        """The backend's ``flight`` where ``backend_flight`` is on: on the boom rig the base
-        flies on the boom's sphere (:class:`leg_env.hardware.boom.BoomFlight`), so the planner
-        plans each flight with what that adds to the ballistic one; None (ballistic) on a
-        backend without one (``MujocoIO``, a planar rig)."""
+        """The backend's ``flight`` where ``backend_flight`` is on: on the boom rig x = R·ψ
+        runs ahead of the ballistic flight as the boom pitches up
+        (:class:`leg_env.hardware.boom.BoomFlight`), so the planner plans each flight with what
+        that adds to the ballistic one; None (ballistic) on a backend without one
+        (``MujocoIO``, a planar rig)."""
         if not self.policy_config.backend_flight:
             return None
         return getattr(self.env.io, "flight", None)

@@ -13,8 +13,8 @@ backend_effective_mass: true  # with effective_mass null: the backend's effectiv
                            # robot's
 backend_foot_slide: 0.009  # m a planted foot may have to slide radially on a backend that says
                            # how far its touchdowns may reach for that (RigIO on the rigid boom
-                           # mount: 0.148 m, d²/(2R cos α) = 9 mm; farther, paper-2's touchdown on
-                           # its 37 deg stone slides off it); null: no limit
+                           # mount: 0.148 m, d²/(2R cos α) = 9 mm; without it a foot planted far
+                           # off the base slides, as on paper-2's 37 deg stone); null: no limit
 backend_flight: true       # plan each flight with the backend's flight model where it has one
-                           # (RigIO on a boom: the base flies on the boom's sphere, which lands
-                           # paper-2's jump up to the platform 0.23 m past the ballistic landing)
+                           # (RigIO on a boom: x = R*yaw runs ahead of the ballistic flight as
+                           # the boom pitches up; paper-2's platform jump lands tens of cm past it)

@@ -80,11 +80,9 @@ class BoomFlight:
     boom's yaw inertia shrink with the pitch φ as their distance from the axis does): as the
     boom pitches up the yaw rate grows, and x = R·ψ runs ahead of the ballistic flight,
     ẋ(t) = ẋ₀·cos²φ₀ / cos²φ(t). The height is taken as ballistic, with φ the pitch that puts
-    the base there, z = h0 + R·sin φ. Against the emulated rig's flights, from their measured
-    lift-off (``benchmarks/boom_flight.py``): the landing x within 5 cm where the ballistic
-    flight is 27 cm short (paper-2's jump up to the platform, 27° to 45° of pitch), the flight
-    time within 27 ms. (The CoM as a point on the boom's sphere, whose height falls slower near
-    the top, lands 32 cm long there.)"""
+    the base there, z = h0 + R·sin φ. ``benchmarks/boom_flight.py`` measures it against the
+    emulated rig's flights, from their measured lift-off, next to the ballistic flight and the
+    CoM as a point on the boom's sphere (``docs/hardware.md``, "The boom's flight")."""
 
     geometry: BoomGeometry
     step: float = 1e-3
