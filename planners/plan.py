@@ -277,13 +277,21 @@ def stance_profile(
     return p, v, f
 
 
+def ballistic_arc(com, vel, times: np.ndarray) -> np.ndarray:
+    """CoM (n, 2) (m) at ``times`` (s) after leaving ``com`` (m) with ``vel`` (m/s) under
+    gravity alone."""
+    t = np.asarray(times, dtype=float)
+    arc = np.asarray(com, dtype=float) + np.outer(t, vel)
+    arc[:, 1] -= GRAVITY * t**2 / 2
+    return arc
+
+
 def flight_arc(jump: PlanJump, times: np.ndarray) -> np.ndarray:
     """Planned CoM (n, 2) at ``times`` (s) after take-off: the ballistic flight, plus the cubic
     in t that grows from 0 (with zero slope) at the take-off to the jump's ``flight_shift`` in
     position and velocity at the landing."""
     t = np.asarray(times, dtype=float)
-    arc = np.asarray(jump.com_takeoff) + np.outer(t, jump.vel_takeoff)
-    arc[:, 1] -= GRAVITY * t**2 / 2
+    arc = ballistic_arc(jump.com_takeoff, jump.vel_takeoff, t)
     if any(jump.flight_shift):
         tf, shift = jump.flight_time, np.asarray(jump.flight_shift)
         dp, dv = shift[:2], shift[2:]

@@ -20,8 +20,7 @@ from typing import Protocol
 
 import numpy as np
 
-from leg_env.robot import GRAVITY
-from planners.plan import Plan
+from planners.plan import Plan, ballistic_arc
 
 SECANT_MIN_STEP = 1e-3
 """m, m/s: an entry that moved less than this between the last two plans takes a plain
@@ -57,10 +56,7 @@ def plan_shift(plan: Plan, model: FlightModel, fractions: tuple[float, ...]) -> 
         tf = jump.flight_time
         times = np.array([*(a * tf for a in fractions), tf])
         pos, _ = model(jump.com_takeoff, jump.vel_takeoff, times)
-        p0, v0 = np.asarray(jump.com_takeoff), np.asarray(jump.vel_takeoff)
-        ballistic = p0 + np.outer(times, v0)
-        ballistic[:, 1] -= GRAVITY * times**2 / 2
-        d = pos - ballistic
+        d = pos - ballistic_arc(jump.com_takeoff, jump.vel_takeoff, times)
         rows.append([*d[-1], 0.0, 0.0, *d[:-1, 1]])
     return np.array(rows)
 
