@@ -77,8 +77,9 @@ class PlanJump:
 
     ``flight_shift`` (m, m/s; not in DESIGN.md's plan, written only when nonzero): how far the
     landing CoM position and velocity (Δx, Δz, Δvx, Δvz) lie from the ballistic flight's, for a
-    robot whose flight is not ballistic in the planar coordinates (the boom rig: the base flies
-    on a sphere; :class:`planners.miqcp.flight_model.FlightModel`). Zero in the planar sim."""
+    robot whose flight is not ballistic in the planar coordinates (the boom rig: x = R·ψ runs
+    ahead as the boom pitches up; :class:`planners.miqcp.flight_model.FlightModel`). Zero in
+    the planar sim."""
 
     segment: int
     foothold: tuple[float, float]
@@ -132,9 +133,8 @@ class PlanJump:
         """CoM position (m) and velocity (m/s) at the end of the flight: the ballistic flight
         from the take-off plus ``flight_shift``."""
         tf, shift = self.flight_time, np.asarray(self.flight_shift)
-        pos = np.asarray(self.com_takeoff) + np.asarray(self.vel_takeoff) * tf + shift[:2]
+        pos = ballistic_arc(self.com_takeoff, self.vel_takeoff, [tf])[0] + shift[:2]
         vel = np.asarray(self.vel_takeoff) + shift[2:]
-        pos[1] -= GRAVITY * tf**2 / 2
         vel[1] -= GRAVITY * tf
         return pos, vel
 

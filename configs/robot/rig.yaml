@@ -8,8 +8,9 @@ boom:
   pivot_height: -0.012      # m, height of the pitch axis above z = 0: the planted foot's contact
                             # point on flat ground. With the axis at hip height (0.35) a planted
                             # foot lies 0.25-0.36 m below it and must slide radially as the boom
-                            # pitches up: the planner succeeds on 15-27 of mixed's 60; here on 57,
-                            # paper-1 and paper-2 (benchmarks/results/boom_geometry.md)
+                            # pitches up: the planner succeeds on 41-53 of mixed's 60 and fails
+                            # paper-2; here on 59, paper-1 and paper-2
+                            # (benchmarks/results/boom_geometry.md)
   upright_height: 0.25      # m, base height at which the leg's plane is vertical: the leg is
                             # mounted on the boom at the pitch that puts the base there,
                             # asin((upright_height - pivot_height) / radius) (12.1 deg here), so

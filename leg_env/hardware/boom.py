@@ -34,9 +34,8 @@ where the tilted leg has it (its terrain x and height). Foot-based checks of the
 
 * in flight x is not ballistic: the yaw rate grows as the boom pitches up (the boom's and the
   leg's yaw inertia go as cos² of the pitch, and their momentum about the yaw axis is kept),
-  ẍ = 2·tan φ·φ̇·ẋ: 3 m/s² forward at 30° and (ẋ, ż) = (1.2, 2.6) m/s. :class:`BoomFlight`
-  gives it to the planner (paper-2's jump up to the platform lands 0.26 m past the ballistic
-  landing).
+  ẍ = 2·tan φ·φ̇·ẋ (φ̇ = ż/(R·cos φ)). :class:`BoomFlight` gives it to the planner
+  (``docs/hardware.md``, "The boom's flight").
 
 ``docs/hardware.md`` gives their sizes over the rig's range (``residuals``).
 """

@@ -4,6 +4,8 @@ solver's columns), with each flight's shift from θ."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from leg_env.config import to_dict
@@ -93,7 +95,7 @@ def extract(
             tuple(map(float, shift[j, :4])),
         )
         com, vel = flown.landing_state()
-        jumps.append(PlanJump(**{**flown.__dict__, "com_landing": tuple(map(float, com))}))
+        jumps.append(dataclasses.replace(flown, com_landing=tuple(map(float, com))))
     final = {"segment": segs[-1], "foothold": [float(v) for v in footholds[-1]]}
     return plan_of(
         prob, "optimal", 0.0, 0.0, rounds, mdl, objective=objective, jumps=tuple(jumps),
