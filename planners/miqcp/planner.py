@@ -56,6 +56,10 @@ class MiqcpPlanner:
             stands so); needed only by :meth:`plan` without a ``start``.
         flight: the robot's flight where it is not ballistic in the planar coordinates (the
             boom rig's, :meth:`leg_env.hardware.rig_io.RigIO.flight`); None: ballistic.
+        refine: False plans on the program of the samples alone, without the dense
+            refinement, so plans are not held to ``check_plan`` (its violations are in
+            ``stats["check_violations"]``): the program whose optimum
+            :func:`planners.miqcp.oracle.solve_oracle` proves in one MILP.
     """
 
     def __init__(
@@ -66,6 +70,7 @@ class MiqcpPlanner:
         bounds: ActionBounds | None = None,
         stand_height: float | None = None,
         flight: FlightModel | None = None,
+        refine: bool = True,
     ) -> None:
         self.robot = robot
         self.flight = flight
@@ -79,7 +84,7 @@ class MiqcpPlanner:
         self.groups = make_slope_groups(robot, terrain, self.config)
         self._setup_time_s = time.perf_counter() - t0
         self.problem = PlanningProblem(
-            robot, terrain, self.config, self.bounds, self.groups, slope_index(terrain)
+            robot, terrain, self.config, self.bounds, self.groups, slope_index(terrain), refine
         )
         self._models: dict[tuple[int, int, bool], BuiltModel] = {}
         self._sessions: dict[tuple[int, int, bool], list[SolverSession]] = {}

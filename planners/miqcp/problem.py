@@ -29,6 +29,9 @@ class PlanningProblem:
         bounds: the env's action box.
         groups: cells, torque matrices and friction rows per distinct slope.
         slope_groups: rounded slope (rad) → index into ``groups``.
+        refine: whether rounds get the dense refinement (true torque and Ω between the
+            samples) and plans must pass ``check_plan``; False: the program of the samples
+            alone, the one :mod:`planners.miqcp.oracle` solves in one MILP to check the search.
     """
 
     robot: RobotParams
@@ -37,6 +40,7 @@ class PlanningProblem:
     bounds: ActionBounds
     groups: list[SlopeGroup]
     slope_groups: dict[float, int]
+    refine: bool = True
 
     def group_of_segment(self, segment: int) -> int:
         """The slope group of terrain segment ``segment``."""

@@ -65,14 +65,14 @@ def round_plan(
     base: np.ndarray,
 ) -> Plan | None:
     """The plan of the session's solved round of ``seq`` (``base``: the search's θ, for the
-    flights' shift), or None when the check or the dense refinement switched on more of its
-    rows (then it needs another round)."""
+    flights' shift), or None when the check or the dense refinement (where the problem has it)
+    switched on more of its rows (then it needs another round)."""
     mdl, values = session.model, session.values()
     if check_samples(prob, mdl, values, seq):
         return None
     shift = mdl.layout.flight_shift(base)
     plan = extract(prob, mdl, values, session.last.objective, start, seq.rounds, shift)
-    return None if refine(prob, mdl, plan, seq, values) else plan
+    return None if prob.refine and refine(prob, mdl, plan, seq, values) else plan
 
 
 def advance(

@@ -162,20 +162,22 @@ class Search:
         plan = result.plan
         if plan is None:
             return None  # pruned below, or the sequence's next round has more rows
-        worst = None
+        worst, violations = None, []
         if mdl.to_goal:
             prob = self.prob
             chk = check_plan(
                 plan, prob.robot, prob.terrain, prob.bounds, self.start, prob.config.dense_check
             )
-            if not chk.ok:
+            if not chk.ok and prob.refine:
                 return self._stop("error", "plan failed check_plan: " + "; ".join(chk.violations))
-            worst = chk.worst_torque_ratio
+            worst, violations = chk.worst_torque_ratio, list(chk.violations)
         if result.final:  # the sequence's optimum: it is done
             self.open_.remove(seq)
         if self.best is None or plan.objective < self.best.objective:
             rows = sum(len(c.b) for c in seq.cuts)
             stats = dict(plan.stats, worst_torque_ratio=worst, refinement_rows=rows)
+            if violations:  # only without the dense refinement (the samples' program)
+                stats["check_violations"] = violations
             self.best = Plan(**{**plan.__dict__, "stats": stats})
             log.info("%s: incumbent %.4f N s", mdl.name, self.best.objective)
         return None

@@ -124,20 +124,24 @@ class ThetaLayout:
         exact: np.ndarray,
         kappa: np.ndarray,
         shrink: np.ndarray,
-        segments: tuple[int, ...],
+        segments: tuple[int, ...] | None,
         flights: np.ndarray | None = None,
     ) -> np.ndarray:
         """θ of one search round: ``base`` (the start, and any flight times it forbids) with the
         sample levels ``hull`` and ``exact`` (1 = on), torque scales ``kappa`` (as the rows read
         them), ``shrink`` (m), the intermediate footholds' ``segments`` (indices among the
-        candidates), and, for a repair, each jump's flight-time grid index ``flights``."""
+        candidates; None: every candidate allowed, Ξ free), and, for a repair, each jump's
+        flight-time grid index ``flights``."""
         theta = base.copy()
         theta[self.slice("hull_off")] = 1.0 - hull
         theta[self.slice("exact_off")] = 1.0 - exact
         theta[self.slice("kappa")] = kappa
         theta[self.slice("shrink")] = shrink
         off = np.ones((self.n_jumps - 1, self.n_choices))
-        off[np.arange(self.n_jumps - 1), list(segments)] = 0.0
+        if segments is None:
+            off[:] = 0.0
+        else:
+            off[np.arange(self.n_jumps - 1), list(segments)] = 0.0
         theta[self.slice("segment_off")] = off.ravel()
         lam_off = base[self.slice("flight_off")].reshape(self.n_jumps, self.n_flight).copy()
         if flights is not None:
