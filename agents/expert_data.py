@@ -7,7 +7,10 @@ the expert's with probability β, else the learner's (β = 1: a pure expert roll
 where the expert found no plan is kept in the data with ``has_plan = False`` and left out of
 training. Data sets of expert episodes are cached on disk (``$LEGJUMP_CACHE/expert/``, keyed by
 the terrains, the configs, the episode settings and the source of the code that runs them), so
-a second run reuses them and a changed controller or planner does not.
+a second run reuses them and a changed controller or planner does not. Like the SDP cache
+(:mod:`planners.miqcp.sdp_cache`), every entry holds its key, the format version and a SHA-256
+checksum of its arrays, and is checked on load: a truncated, foreign or edited file is
+collected afresh and replaced, with a warning naming it.
 """
 
 from __future__ import annotations
@@ -15,7 +18,9 @@ from __future__ import annotations
 import hashlib
 import importlib
 import json
+import logging
 import multiprocessing as mp
+import zipfile
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
@@ -30,8 +35,11 @@ from leg_env.config import to_dict
 from leg_env.env import LegJumpEnv
 from leg_env.terrain import Terrain, generate_terrain
 
-DATASET_VERSION = 1
-"""Bumped when what a cached data set holds changes."""
+log = logging.getLogger(__name__)
+
+DATASET_VERSION = 2
+"""Bumped when what a cached data set holds changes (2: entries carry their key, this version
+and a checksum)."""
 
 
 @dataclass(frozen=True)
@@ -54,16 +62,50 @@ class LabelledData:
     success: np.ndarray
     planning_time_s: np.ndarray
 
-    def save(self, path: Path) -> None:
+    def checksum(self) -> str:
+        """SHA-256 over every field's name, dtype, shape and bytes."""
+        h = hashlib.sha256()
+        for name in self.__dataclass_fields__:
+            a = np.ascontiguousarray(getattr(self, name))
+            h.update(f"{name}:{a.dtype.str}:{a.shape}".encode())
+            h.update(a.tobytes())
+        return h.hexdigest()
+
+    def save(self, path: Path, key: str) -> None:
+        """A cache entry at ``path``: the arrays with ``key``, the version and the checksum,
+        written to a temporary file renamed into place (no reader sees half a file)."""
         path.parent.mkdir(parents=True, exist_ok=True)
         tmp = path.with_suffix(".tmp.npz")
-        np.savez_compressed(tmp, **{k: getattr(self, k) for k in self.__dataclass_fields__})
+        arrays = {k: getattr(self, k) for k in self.__dataclass_fields__}
+        meta = {"key": key, "version": DATASET_VERSION, "checksum": self.checksum()}
+        np.savez_compressed(tmp, **arrays, **meta)
         tmp.replace(path)
 
     @classmethod
-    def load(cls, path: Path) -> LabelledData:
-        with np.load(path) as f:
-            return cls(**{k: f[k] for k in cls.__dataclass_fields__})
+    def load(cls, path: Path, key: str) -> LabelledData:
+        """The entry at ``path``, checked against ``key``, the version and its checksum.
+
+        Raises:
+            ValueError: saying what is wrong with the file (unreadable, a missing array, another
+                key or version, a checksum or row-count mismatch).
+        """
+        try:
+            with np.load(path, allow_pickle=False) as f:
+                data = cls(**{k: f[k] for k in cls.__dataclass_fields__})
+                stored_key, version = str(f["key"]), int(f["version"])
+                stored_sum = str(f["checksum"])
+        except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
+            raise ValueError(f"unreadable ({type(exc).__name__}: {exc})") from exc
+        if version != DATASET_VERSION:
+            raise ValueError(f"format version {version}, expected {DATASET_VERSION}")
+        if stored_key != key:
+            raise ValueError(f"key {stored_key!r}, expected {key!r}")
+        if data.checksum() != stored_sum:
+            raise ValueError("checksum mismatch")
+        rows = {len(data.obs), len(data.actions), len(data.has_plan), len(data.episode)}
+        if len(rows) != 1 or len(data.success) != len(data.planning_time_s):
+            raise ValueError("arrays of different lengths")
+        return data
 
     @classmethod
     def concatenate(cls, parts: list[LabelledData]) -> LabelledData:
@@ -214,13 +256,12 @@ def source_digest(packages: tuple[str, ...] = ROLLOUT_PACKAGES) -> str:
     return h.hexdigest()
 
 
-def cache_path(tasks: list[EpisodeTask], expert_mode: str) -> Path:
-    """Where the expert data of ``tasks`` is cached: keyed by the terrains, seeds, expert mode,
-    every config the rollouts read (env with its controller gains, robot, action bounds,
-    planner, policy margins) and the source of the code that runs them
+def cache_key(tasks: list[EpisodeTask], expert_mode: str) -> str:
+    """The cache key of the expert data of ``tasks`` (SHA-256, hex): the terrains, seeds,
+    expert mode, every config the rollouts read (env with its controller gains, robot, action
+    bounds, planner, policy margins) and the source of the code that runs them
     (:func:`source_digest`)."""
     from planners.miqcp import load_planner_config
-    from planners.miqcp.sdp_cache import cache_dir
     from planners.policy import load_policy_config
 
     env = LegJumpEnv()
@@ -235,19 +276,32 @@ def cache_path(tasks: list[EpisodeTask], expert_mode: str) -> Path:
         "policy": to_dict(load_policy_config()),
         "code": source_digest(),
     }
-    digest = hashlib.sha256(json.dumps(key, sort_keys=True, default=str).encode()).hexdigest()
-    return cache_dir() / "expert" / f"{digest[:20]}.npz"
+    return hashlib.sha256(json.dumps(key, sort_keys=True, default=str).encode()).hexdigest()
+
+
+def cache_path(tasks: list[EpisodeTask], expert_mode: str, key: str | None = None) -> Path:
+    """Where the expert data of ``tasks`` is cached (``key``: their :func:`cache_key`, computed
+    when not given)."""
+    from planners.miqcp.sdp_cache import cache_dir
+
+    key = key or cache_key(tasks, expert_mode)
+    return cache_dir() / "expert" / f"{key[:20]}.npz"
 
 
 def expert_data(
     tasks: list[EpisodeTask], jobs: int, expert_mode: str, progress: bool, desc: str
 ) -> tuple[LabelledData, bool]:
-    """Expert rollouts of ``tasks``, from the cache when there; (data, whether cached)."""
-    path = cache_path(tasks, expert_mode)
+    """Expert rollouts of ``tasks``, from a valid cache entry when there, else collected and
+    stored (an invalid entry is replaced, with a warning naming it); (data, whether cached)."""
+    key = cache_key(tasks, expert_mode)
+    path = cache_path(tasks, expert_mode, key)
     if path.is_file():
-        return LabelledData.load(path), True
+        try:
+            return LabelledData.load(path, key), True
+        except ValueError as exc:
+            log.warning("expert data cache entry %s is invalid (%s): collecting again", path, exc)
     data = collect(tasks, jobs, expert_mode, progress, desc)
-    data.save(path)
+    data.save(path, key)
     return data, False
 
 

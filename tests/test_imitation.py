@@ -213,3 +213,57 @@ def test_imitate_dagger_end_to_end_and_fine_tune(tmp_path, monkeypatch):
     )
     assert (tuned / "model.zip").is_file()
     assert yaml.safe_load((tuned / "config.yaml").read_text())["init"] == str(out)
+
+
+def _tiny_data() -> LabelledData:
+    """Two labelled rows of one episode: what a stubbed collection returns."""
+    return LabelledData(
+        np.arange(58, dtype=np.float32).reshape(2, 29),
+        np.zeros((2, 10), np.float32),
+        np.array([True, False]),
+        np.zeros(2, np.int64),
+        np.array([True]),
+        np.array([0.5]),
+    )
+
+
+@pytest.mark.parametrize("bad", ["garbage", "missing_keys"])
+def test_an_invalid_expert_cache_entry_is_collected_again_with_a_warning(
+    bad, small, monkeypatch, tmp_path, caplog
+):
+    monkeypatch.setenv("LEGJUMP_CACHE", str(tmp_path))
+    collected = []
+    monkeypatch.setattr(
+        "agents.expert_data.collect", lambda *a, **k: collected.append(1) or _tiny_data()
+    )
+    tasks = generated_tasks("imitation", 5, 2, small)
+    path = cache_path(tasks, "replan")
+    path.parent.mkdir(parents=True)
+    if bad == "garbage":
+        path.write_bytes(b"not an npz at all " * 10)
+    else:  # an npz of the old layout's arrays but without obs
+        data = _tiny_data()
+        np.savez(path, actions=data.actions, has_plan=data.has_plan)
+    with caplog.at_level("WARNING", logger="agents.expert_data"):
+        data, cached = expert_data(tasks, 1, "replan", False, "")
+    assert not cached and collected == [1]
+    np.testing.assert_array_equal(data.obs, _tiny_data().obs)
+    assert str(path) in caplog.text and "invalid" in caplog.text
+    again, cached = expert_data(tasks, 1, "replan", False, "")  # the entry was replaced
+    assert cached and collected == [1]
+    np.testing.assert_array_equal(again.obs, data.obs)
+
+
+def test_an_edited_expert_cache_entry_fails_its_checksum(small, monkeypatch, tmp_path):
+    monkeypatch.setenv("LEGJUMP_CACHE", str(tmp_path))
+    path = tmp_path / "entry.npz"
+    _tiny_data().save(path, "k")
+    with np.load(path) as f:
+        fields = dict(f)
+    fields["actions"] = fields["actions"] + 1.0
+    np.savez(path, **fields)
+    with pytest.raises(ValueError, match="checksum mismatch"):
+        LabelledData.load(path, "k")
+    _tiny_data().save(path, "k")
+    with pytest.raises(ValueError, match="key 'k', expected 'other'"):
+        LabelledData.load(path, "other")
