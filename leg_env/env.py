@@ -243,6 +243,17 @@ class LegJumpEnv(gym.Env):
         s = self.io.sense()
         return JumpResult(Failure(stop.failure), s, self.foothold, None, 0.0, 0.0, 0.0, None)
 
+    def __reduce_ex__(self, protocol):
+        """Refuse ``copy.copy``, ``copy.deepcopy`` and pickling: the MuJoCo data, the jump
+        controller and its swing predictor share state that a copy does not carry over
+        consistently, so a copy with the same qpos, qvel and time would still diverge from the
+        original on the same action."""
+        raise TypeError(
+            f"{type(self).__name__} cannot be copied or pickled (its MuJoCo data, jump "
+            f"controller and swing predictor would not follow); build a new env and reset it "
+            f"with the same seed and terrain instead"
+        )
+
     def render(self):
         if self.io is None:
             raise RuntimeError("render() before reset()")

@@ -301,3 +301,17 @@ def test_sim_robot_with_a_backend_is_refused():
     io = MujocoIO(load_robot(), load_terrain("flat"), 0.001)
     with pytest.raises(ValueError, match="sim_robot: only for the built-in simulator"):
         LegJumpEnv(terrain="flat", io=io, sim_robot="leg-mass-110")
+
+
+@pytest.mark.parametrize("how", ["deepcopy", "copy", "pickle"])
+def test_copying_an_env_is_refused_rather_than_diverging(how):
+    import copy
+    import pickle
+
+    env = gym.make("LegJump-v0", terrain="flat")
+    env.reset(seed=0)
+    copier = {"deepcopy": copy.deepcopy, "copy": copy.copy, "pickle": pickle.dumps}[how]
+    target = env if how != "copy" else env.unwrapped  # a wrapper's shallow copy shares its env
+    with pytest.raises(TypeError, match=r"LegJumpEnv cannot be copied or pickled.*same seed"):
+        copier(target)
+    env.close()
