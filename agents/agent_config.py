@@ -28,7 +28,8 @@ NOISE_KEYS = ("noise_type", "noise_std")
 SET_BY_TRAINING = ("env", "verbose", "tensorboard_log", "seed", "device", "_init_setup_model")
 """Constructor arguments that ``legjump train`` sets itself."""
 
-ACTIVATIONS = ("relu", "tanh", "elu", "leaky_relu")
+ACTIVATIONS = {"relu": "ReLU", "tanh": "Tanh", "elu": "ELU", "leaky_relu": "LeakyReLU"}
+"""``activation_fn`` names and their ``torch.nn`` classes."""
 POLICY_KWARGS = ("net_arch", "activation_fn", "log_std_init", "ortho_init", "n_critics")
 UNIT_INTERVAL = ("gamma", "gae_lambda", "tau")
 """Constructor arguments in (0, 1]."""
@@ -117,7 +118,8 @@ def _check_type(key: str, value: Any, default: Any, where: str) -> Any:
     return value
 
 
-def _check_policy_kwargs(value: Any, where: str) -> dict[str, Any]:
+def check_policy_kwargs(value: Any, where: str) -> dict[str, Any]:
+    """``policy_kwargs`` as data, checked (``where`` names it in errors)."""
     if not isinstance(value, dict):
         raise ConfigError(f"{where}: expected a mapping, found {value!r}")
     unknown = sorted(set(value) - set(POLICY_KWARGS))
@@ -191,7 +193,7 @@ def algo_config_from_dict(algo: str, data: Any, source: str) -> AlgoConfig:
         n_envs=int(body["n_envs"]),
         normalize=normalize,
         policy=policy,
-        policy_kwargs=_check_policy_kwargs(body.get("policy_kwargs", {}), f"{where}.policy_kwargs"),
+        policy_kwargs=check_policy_kwargs(body.get("policy_kwargs", {}), f"{where}.policy_kwargs"),
         hyperparams=hyper,
         noise_std=float(noise_std),
         source=source,
@@ -209,21 +211,30 @@ def model_kwargs(config: AlgoConfig, n_actions: int) -> dict[str, Any]:
     """Constructor keyword arguments for SB3: the hyperparameters, ``policy_kwargs`` with the
     activation as a torch class, and the action noise object."""
     import numpy as np
-    import torch
     from stable_baselines3.common.noise import NormalActionNoise
 
-    pk = dict(config.policy_kwargs)
-    act = {
-        "relu": torch.nn.ReLU,
-        "tanh": torch.nn.Tanh,
-        "elu": torch.nn.ELU,
-        "leaky_relu": torch.nn.LeakyReLU,
-    }
-    if "activation_fn" in pk:
-        pk["activation_fn"] = act[pk["activation_fn"]]
+    pk = policy_kwargs_objects(config.policy_kwargs)
     kwargs = {**config.hyperparams, "policy_kwargs": pk}
     if config.noise_std > 0:
         kwargs["action_noise"] = NormalActionNoise(
             np.zeros(n_actions), np.full(n_actions, config.noise_std)
         )
     return kwargs
+
+
+def policy_kwargs_objects(policy_kwargs: dict[str, Any]) -> dict[str, Any]:
+    """``policy_kwargs`` as SB3 takes them: ``activation_fn`` as its ``torch.nn`` class."""
+    import torch
+
+    pk = dict(policy_kwargs)
+    if "activation_fn" in pk:
+        pk["activation_fn"] = getattr(torch.nn, ACTIVATIONS[pk["activation_fn"]])
+    return pk
+
+
+def activation_name(cls: type) -> str:
+    """The ``activation_fn`` name of a ``torch.nn`` activation class."""
+    names = [name for name, torch_name in ACTIVATIONS.items() if torch_name == cls.__name__]
+    if not names:
+        raise ConfigError(f"activation_fn: {cls.__name__} is none of {list(ACTIVATIONS)}")
+    return names[0]

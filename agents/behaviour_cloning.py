@@ -2,8 +2,9 @@
 
 The learner is the network of an SB3 PPO ``MlpPolicy`` (``configs/agents/ppo.yaml``'s
 ``policy_kwargs``); the fit minimises the mean squared error in [-1, 1] action units behind
-observation statistics stored as a ``VecNormalize``, so the result is an ordinary agent
-directory: ``evaluate --policy DIR`` runs it, and ``train --init DIR`` fine-tunes it with PPO.
+observation statistics of a ``VecNormalize`` (saved as plain arrays), so the result is an
+ordinary agent directory: ``evaluate --policy DIR`` runs it, and ``train --init DIR``
+fine-tunes it with PPO.
 """
 
 from __future__ import annotations
@@ -14,7 +15,13 @@ from typing import Any
 import numpy as np
 
 from agents.agent_config import load_algo_config, model_kwargs
-from agents.agent_dir import MODEL_FILE, VECNORMALIZE_FILE, write_config
+from agents.agent_dir import (
+    MODEL_FILE,
+    VECNORMALIZE_FILE,
+    network_of,
+    save_obs_normalizer,
+    write_config,
+)
 from agents.expert_data import LabelledData
 from agents.imitation_config import BCConfig
 from agents.threads import torch_threads
@@ -128,9 +135,10 @@ def _fit(data: LabelledData, config: BCConfig, seed: int, train_rows, val_rows):
 
 
 def save_learner(out: Path, model, normalizer, config: dict[str, Any]) -> Path:
-    """An agent directory: ``model.zip``, ``vecnormalize.pkl``, ``config.yaml``."""
+    """An agent directory: ``model.zip``, ``vecnormalize.npz``, ``config.yaml`` (with the
+    ``network`` record that rebuilds the policy)."""
     out.mkdir(parents=True, exist_ok=True)
     model.save(out / MODEL_FILE)
-    normalizer.save(str(out / VECNORMALIZE_FILE))
-    write_config(out, {"algo": "ppo", "normalize": True, **config})
+    save_obs_normalizer(normalizer, out / VECNORMALIZE_FILE)
+    write_config(out, {"algo": "ppo", "normalize": True, "network": network_of(model), **config})
     return out

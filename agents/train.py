@@ -5,14 +5,19 @@ One env step is one jump, so every budget here is in jumps. The training envs ru
 (:mod:`agents.curriculum`, disjoint from the evaluation suites); observations go through
 ``VecNormalize`` when the hyperparameter file says ``normalize: true``. The output directory
 (DESIGN.md "Agents' outputs") holds ``model.zip``, ``best_model.zip`` (best success rate on a
-held-out split, with ``best_vecnormalize.pkl``), ``vecnormalize.pkl``, ``config.yaml``,
-``checkpoints/``, the TensorBoard events, ``progress.csv`` and ``learning_curve.png``.
+held-out split, with ``best_vecnormalize.npz``), ``vecnormalize.npz``, ``config.yaml`` (with
+the ``network`` record that rebuilds the policy), ``checkpoints/`` (each model with its
+statistics and, off-policy, its replay buffer as ``.npz``), the TensorBoard events,
+``progress.csv`` and ``learning_curve.png``: nothing in it is a pickle that loading needs
+(:mod:`agents.agent_dir`).
 """
 
 from __future__ import annotations
 
+import json
 import sys
 import time
+import zipfile
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -31,6 +36,7 @@ from agents.agent_config import (
     algo_config_from_dict,
     load_algo_config,
     model_kwargs,
+    policy_kwargs_objects,
 )
 from agents.agent_dir import (
     BEST_MODEL_FILE,
@@ -38,8 +44,14 @@ from agents.agent_dir import (
     CONFIG_FILE,
     MODEL_FILE,
     VECNORMALIZE_FILE,
-    normalizer_file,
+    ObsStats,
+    load_network,
+    load_obs_normalizer,
+    load_pickled_model,
+    network_of,
     read_agent_dir,
+    save_obs_normalizer,
+    warn_trust_pickle,
     write_config,
 )
 from agents.critic_warmup import CriticWarmupCallback
@@ -77,6 +89,7 @@ class TrainSettings:
         training: curriculum/eval/checkpoint file (None: ``configs/agents/training.yaml``).
         init: an agent directory whose PPO policy weights (and normalisation) to start from.
         progress_bar: SB3's progress bar.
+        trust_pickle: let ``init`` be a directory that only SB3's pickle-based load reads.
     """
 
     algo: str
@@ -88,6 +101,7 @@ class TrainSettings:
     training: Path | None = None
     init: Path | None = None
     progress_bar: bool = False
+    trust_pickle: bool = False
 
     def __post_init__(self) -> None:
         algo_class(self.algo)
@@ -158,7 +172,7 @@ class SuccessEvalCallback(EvalCallback):
             self.model.save(self.out / BEST_MODEL_FILE)
             venv = self.model.get_vec_normalize_env()
             if venv is not None:
-                venv.save(str(self.out / BEST_VECNORMALIZE_FILE))
+                save_obs_normalizer(venv, self.out / BEST_VECNORMALIZE_FILE)
         self.logger.record("eval/best_success_rate", self.best[0])
         return keep_going
 
@@ -182,15 +196,51 @@ def _resolved(settings: TrainSettings) -> tuple[AlgoConfig, TrainingConfig]:
     return replace(algo_cfg, **over), load_training_config(settings.training)
 
 
-def _wrap_normalize(venv: VecEnv, algo_cfg: AlgoConfig, stats: Path | None, train: bool) -> VecEnv:
+def _wrap_normalize(
+    venv: VecEnv, algo_cfg: AlgoConfig, stats: ObsStats | None, train: bool
+) -> VecEnv:
     if stats is not None:
-        venv = VecNormalize.load(str(stats), venv)
-        venv.training = train
-        venv.norm_reward = False
-        return venv
+        return stats.wrap(venv, train)
     if algo_cfg.normalize:
         return VecNormalize(venv, training=train, norm_obs=True, norm_reward=False)
     return venv
+
+
+REPLAY_FIELDS = ("observations", "next_observations", "actions", "rewards", "dones", "timeouts")
+"""The arrays of SB3's ``ReplayBuffer`` that a checkpoint keeps (their filled rows)."""
+
+
+class Checkpoints(CheckpointCallback):
+    """SB3's ``CheckpointCallback`` for the model, with the observation statistics
+    (``PREFIX_vecnormalize_N_steps.npz``) and an off-policy replay buffer
+    (``PREFIX_replay_buffer_N_steps.npz``) as plain arrays instead of SB3's pickles."""
+
+    def _on_step(self) -> bool:
+        keep_going = super()._on_step()
+        if self.n_calls % self.save_freq == 0:
+            venv = self.model.get_vec_normalize_env()
+            if venv is not None:
+                save_obs_normalizer(venv, self._checkpoint_path("vecnormalize_", extension="npz"))
+            buffer = getattr(self.model, "replay_buffer", None)
+            if buffer is not None:
+                rows = buffer.size()
+                arrays = {k: getattr(buffer, k)[:rows] for k in REPLAY_FIELDS if hasattr(buffer, k)}
+                with open(self._checkpoint_path("replay_buffer_", extension="npz"), "wb") as f:
+                    np.savez(f, pos=buffer.pos, full=buffer.full, **arrays)
+        return keep_going
+
+
+def _load_replay_buffer(model, path: Path) -> None:
+    """Fill ``model``'s replay buffer from a checkpoint's ``.npz`` (``allow_pickle=False``)."""
+    buffer = model.replay_buffer
+    try:
+        with np.load(path, allow_pickle=False) as f:
+            for name in REPLAY_FIELDS:
+                if name in f.files:
+                    getattr(buffer, name)[: len(f[name])] = f[name]
+            buffer.pos, buffer.full = int(f["pos"]), bool(f["full"])
+    except (OSError, ValueError, KeyError, zipfile.BadZipFile) as exc:
+        raise ConfigError(f"--resume: {path}: not a replay buffer ({exc})") from exc
 
 
 def _callbacks(
@@ -202,12 +252,10 @@ def _callbacks(
     eval_env: VecEnv,
 ) -> CallbackList:
     n = algo_cfg.n_envs
-    ckpt = CheckpointCallback(
+    ckpt = Checkpoints(
         save_freq=max(training.checkpoint_freq // n, 1),
         save_path=str(out / CHECKPOINT_DIR),
         name_prefix=CHECKPOINT_PREFIX,
-        save_replay_buffer=algo_cfg.algo in OFF_POLICY,
-        save_vecnormalize=algo_cfg.normalize,
     )
     evaluation = SuccessEvalCallback(
         eval_env,
@@ -254,7 +302,7 @@ def _learn(model, out: Path, steps: int, progress_bar: bool, callback, reset: bo
         model.save(out / MODEL_FILE)
         venv = model.get_vec_normalize_env()
         if venv is not None:
-            venv.save(str(out / VECNORMALIZE_FILE))
+            save_obs_normalizer(venv, out / VECNORMALIZE_FILE)
         model.get_env().close()
 
 
@@ -286,7 +334,8 @@ def train(settings: TrainSettings) -> TrainResult:
             f"--out {str(out)!r} already holds a run ({CONFIG_FILE}); choose another directory "
             f"or continue it with --resume {out}/{CHECKPOINT_DIR}/<checkpoint>.zip"
         )
-    init = read_agent_dir(settings.init) if settings.init is not None else None
+    trust = settings.trust_pickle
+    init = read_agent_dir(settings.init, trust) if settings.init is not None else None
     if init is not None and (settings.algo != "ppo" or init.algo != "ppo"):
         raise ConfigError(
             f"--init {str(settings.init)!r}: fine-tuning starts PPO from a PPO policy (the one "
@@ -301,32 +350,30 @@ def train(settings: TrainSettings) -> TrainResult:
         )
     out.mkdir(parents=True, exist_ok=True)
     difficulty = training.curriculum.start
-    cfg = _run_config(settings, algo_cfg, training, start_timesteps=0, resumed_from=None)
-    write_config(out, cfg)
     venv = make_vec_env(algo_cfg.n_envs, settings.seed, training, difficulty)
     eval_env = _make_eval_env(settings.seed, training)
     try:
-        stats = init.path / VECNORMALIZE_FILE if init is not None and init.normalize else None
+        stats = load_obs_normalizer(init, trust) if init is not None and init.normalize else None
         venv = _wrap_normalize(venv, algo_cfg, stats, train=stats is None)
         eval_env = _wrap_normalize(eval_env, algo_cfg, stats, train=False)
         cls = algo_class(settings.algo)
         kwargs = model_kwargs(algo_cfg, venv.action_space.shape[0])
         if init is not None:
-            kwargs.pop("policy_kwargs")  # the network is the init model's
+            network, weights = load_network(init, trust)
+            kwargs["policy_kwargs"] = policy_kwargs_objects(network["policy_kwargs"])
+        model = cls(algo_cfg.policy, venv, seed=settings.seed, device="cpu", verbose=0, **kwargs)
+        if init is not None:
+            model.policy.load_state_dict(weights)
             log_std = algo_cfg.policy_kwargs.get("log_std_init")
-            model = cls.load(
-                init.model_path, env=venv, device="cpu", seed=settings.seed, verbose=0, **kwargs
-            )
             if log_std is not None:  # exploration of the fine-tuning, not of the BC fit
                 model.policy.log_std.data.fill_(float(log_std))
-        else:
-            model = cls(
-                algo_cfg.policy, venv, seed=settings.seed, device="cpu", verbose=0, **kwargs
-            )
     except BaseException:
         venv.close()
         eval_env.close()
         raise
+    cfg = _run_config(settings, algo_cfg, training, start_timesteps=0, resumed_from=None)
+    cfg["network"] = network_of(model)
+    write_config(out, cfg)
     callbacks = _callbacks(out, algo_cfg, training, settings.seed, difficulty, eval_env)
     t0 = time.perf_counter()
     try:
@@ -355,8 +402,11 @@ def checkpoint_steps(path: Path) -> int:
     return int(parts[-2])
 
 
-def resume(checkpoint: Path, progress_bar: bool = False) -> TrainResult:
-    """Continue the run that wrote ``checkpoint`` up to its budget, with its settings."""
+def resume(checkpoint: Path, progress_bar: bool = False, trust_pickle: bool = False) -> TrainResult:
+    """Continue the run that wrote ``checkpoint`` up to its budget, with its settings: the
+    model rebuilt from ``config.yaml`` and the checkpoint's weights and optimizer states read
+    without unpickling (SB3's ``set_parameters``), its statistics and replay buffer from
+    ``.npz``; a checkpoint of the older pickled layout loads only with ``trust_pickle``."""
     checkpoint = Path(checkpoint)
     if not checkpoint.is_file():
         raise ConfigError(f"--resume {str(checkpoint)!r}: no such checkpoint file")
@@ -383,21 +433,29 @@ def resume(checkpoint: Path, progress_bar: bool = False) -> TrainResult:
     _keep_progress(out, steps)
     venv = make_vec_env(algo_cfg.n_envs, seed, training, difficulty, start_step=steps)
     eval_env = _make_eval_env(seed, training)
-    ckpt_dir = checkpoint.parent
-    stats = out / normalizer_file(str(checkpoint.relative_to(out)))
+    buffer = checkpoint.parent / f"{CHECKPOINT_PREFIX}_replay_buffer_{steps}_steps.npz"
     try:
-        if algo_cfg.normalize and not stats.is_file():
-            raise ConfigError(f"--resume: {stats} is missing (the run normalises observations)")
+        agent = read_agent_dir(checkpoint, trust_pickle)
+        stats = load_obs_normalizer(agent, trust_pickle) if algo_cfg.normalize else None
         frozen = cfg.get("init") is not None  # fine-tuning keeps the init's statistics
-        venv = _wrap_normalize(venv, algo_cfg, stats if algo_cfg.normalize else None, not frozen)
-        eval_env = _wrap_normalize(eval_env, algo_cfg, stats if algo_cfg.normalize else None, False)
+        venv = _wrap_normalize(venv, algo_cfg, stats, not frozen)
+        eval_env = _wrap_normalize(eval_env, algo_cfg, stats, False)
         kwargs = model_kwargs(algo_cfg, venv.action_space.shape[0])
-        kwargs = {k: v for k, v in kwargs.items() if k in ("action_noise",)}
-        model = algo_class(algo).load(checkpoint, env=venv, device="cpu", **kwargs)
+        if agent.network is None:  # the older layout: SB3's load, trusted
+            kwargs = {k: v for k, v in kwargs.items() if k in ("action_noise",)}
+            model = load_pickled_model(algo, checkpoint, trust_pickle, env=venv, **kwargs)
+        else:
+            kwargs["policy_kwargs"] = policy_kwargs_objects(agent.network["policy_kwargs"])
+            model = algo_class(algo)(
+                algo_cfg.policy, venv, seed=seed, device="cpu", verbose=0, **kwargs
+            )
+            _restore_training_state(model, checkpoint)
         if algo in OFF_POLICY:
-            buffer = ckpt_dir / f"{CHECKPOINT_PREFIX}_replay_buffer_{steps}_steps.pkl"
             if buffer.is_file():
-                model.load_replay_buffer(buffer)
+                _load_replay_buffer(model, buffer)
+            elif buffer.with_suffix(".pkl").is_file() and trust_pickle:
+                warn_trust_pickle(buffer.with_suffix(".pkl"))
+                model.load_replay_buffer(buffer.with_suffix(".pkl"))
     except BaseException:
         venv.close()
         eval_env.close()
@@ -414,6 +472,29 @@ def resume(checkpoint: Path, progress_bar: bool = False) -> TrainResult:
         best = callbacks.callbacks[-1].best[0]
         result = _finish(out, cfg, model, time.perf_counter() - t0, best if best >= 0 else None)
     return result
+
+
+def _restore_training_state(model, checkpoint: Path) -> None:
+    """Put a checkpoint's training state into a model built from the run's settings: the
+    networks and optimizers (SB3's ``set_parameters``, ``torch.load(weights_only=True)``),
+    the other torch variables (SAC's entropy coefficient) and the step and update counters,
+    which are plain numbers in the zip's JSON ``data`` (nothing in it is unpickled)."""
+    from stable_baselines3.common.save_util import load_from_zip_file, recursive_setattr
+
+    try:
+        model.set_parameters(str(checkpoint), exact_match=True, device="cpu")
+        _, _, variables = load_from_zip_file(checkpoint, load_data=False, device="cpu")
+        with zipfile.ZipFile(checkpoint) as archive:
+            data = json.loads(archive.read("data"))
+        counters = {k: int(data[k]) for k in ("num_timesteps", "_n_updates")}
+    except (ValueError, KeyError, RuntimeError, zipfile.BadZipFile) as exc:
+        raise ConfigError(
+            f"--resume {str(checkpoint)!r}: not a checkpoint of this run ({exc})"
+        ) from exc
+    for name, value in (variables or {}).items():
+        if value is not None:
+            recursive_setattr(model, f"{name}.data", value.data)
+    model.num_timesteps, model._n_updates = counters["num_timesteps"], counters["_n_updates"]
 
 
 PROGRESS_BEFORE = "progress-before-resume.csv"

@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 
+from agents.agent_dir import TRUST_PICKLE_HELP
 from agents.cli import CommandError
 from leg_env.config import bundled_names
 
@@ -18,8 +19,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--policy",
         required=True,
-        help="planner | planner:open_loop | random | ALGO:PATH.zip (e.g. ppo:m.zip) | an agent "
-        "directory (models/dagger: its model.zip) | a model in one (models/ppo/best_model.zip)",
+        help="planner | planner:open_loop | random | an agent directory (models/dagger: its "
+        "model.zip) | a model in one (models/ppo/best_model.zip) | ALGO:PATH.zip (an SB3 file, "
+        "with --trust-pickle)",
     )
     p.add_argument(
         "--suite", required=True, help=f"suite name {bundled_names('suites')} or YAML path"
@@ -34,6 +36,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "the controller keep the default robot (model error)",
     )
     p.add_argument("--out", default=None, help="output directory (default results/SUITE-POLICY)")
+    p.add_argument("--trust-pickle", action="store_true", help=TRUST_PICKLE_HELP)
     p.set_defaults(func=run)
 
 
@@ -45,7 +48,7 @@ def run(args: argparse.Namespace) -> int:
     from leg_env.robot import load_robot
 
     suite = load_suite(args.suite)
-    check_policy_spec(args.policy)
+    check_policy_spec(args.policy, args.trust_pickle)
     if args.episodes is not None and not 1 <= args.episodes <= suite.n_terrains:
         raise CommandError(f"--episodes must be in [1, {suite.n_terrains}], found {args.episodes}")
     if args.jobs < 1:
@@ -60,7 +63,13 @@ def run(args: argparse.Namespace) -> int:
     out = output_dir(args.out or f"results/{suite.name}-{tag}", "--out")
     results = []
     episodes = iter_episodes(
-        args.policy, suite, args.episodes, args.jobs, args.seed, env_kwargs=env_kwargs
+        args.policy,
+        suite,
+        args.episodes,
+        args.jobs,
+        args.seed,
+        env_kwargs=env_kwargs,
+        policy_options={"trust_pickle": True} if args.trust_pickle else None,
     )
     try:
         with contextlib.closing(episodes):

@@ -17,6 +17,7 @@ import signal
 import sys
 import threading
 
+from agents.agent_dir import TRUST_PICKLE_HELP
 from agents.cli import EXIT_SIGINT, EXIT_SIGTERM
 from leg_env.hardware import emulator_cli
 
@@ -31,7 +32,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     r.add_argument("--address", default=None, help="the rig, HOST:PORT (default from rig.yaml)")
     r.add_argument("--terrain", required=True, help="terrain YAML path or bundled name")
     r.add_argument(
-        "--policy", default="planner", help="planner | planner:open_loop | random | ALGO:PATH.zip"
+        "--policy",
+        default="planner",
+        help="planner | planner:open_loop | random | an agent directory | "
+        "ALGO:PATH.zip (with --trust-pickle)",
     )
     r.add_argument("--episodes", type=int, default=1)
     r.add_argument(
@@ -48,6 +52,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     r.add_argument("--log-dir", default="rig-logs", help="per-tick logs (.npz) go here")
     r.add_argument("--png", default=None, help="plot the last episode's log to this PNG")
+    r.add_argument("--trust-pickle", action="store_true", help=TRUST_PICKLE_HELP)
     r.add_argument("--seed", type=int, default=0)
     r.set_defaults(func=run)
 
@@ -106,7 +111,7 @@ def run(args: argparse.Namespace) -> int:
                 raise ValueError("--effective-mass is for the planner policy only")
             m = args.effective_mass
             options["effective_mass"] = m if m in ("backend", "robot") else float(m)
-        policy = make_policy(args.policy, env, **options)
+        policy = make_policy(args.policy, env, args.trust_pickle, **options)
         base = env.unwrapped
         for episode in range(args.episodes):
             obs, _ = env.reset(seed=args.seed + episode)

@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from agents.agent_config import ALGOS
+from agents.agent_dir import TRUST_PICKLE_HELP
 from agents.cli import CommandError
 
 
@@ -20,6 +21,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--training", default=None, help="curriculum/eval YAML (training.yaml)")
     p.add_argument("--init", default=None, help="agent directory to start PPO from (BC/DAgger)")
     p.add_argument("--resume", default=None, help="a checkpoint of a run to continue")
+    p.add_argument("--trust-pickle", action="store_true", help=TRUST_PICKLE_HELP)
     p.set_defaults(func=run)
 
 
@@ -39,7 +41,7 @@ def run(args: argparse.Namespace) -> int:
         ]
         if given:
             raise CommandError(f"--resume continues with the run's own settings; drop {given}")
-        result = resume(Path(args.resume), progress_bar=interactive())
+        result = resume(Path(args.resume), interactive(), args.trust_pickle)
         if args.out is not None and Path(args.out).resolve() != result.out.resolve():
             raise CommandError(f"--out {args.out!r}: the checkpoint belongs to {result.out}")
     else:
@@ -53,6 +55,7 @@ def run(args: argparse.Namespace) -> int:
             None if args.training is None else Path(args.training),
             None if args.init is None else Path(args.init),
             interactive(),
+            args.trust_pickle,
         )
         result = train(settings)
     print(
