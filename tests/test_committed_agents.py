@@ -39,3 +39,36 @@ def test_the_best_committed_agents_still_land_on_mixed(name):
     or better): a change to the env or controller that costs them two shows here."""
     summary = evaluate(str(ROOT / "models" / name), load_suite("mixed"), 10, progress=False)
     assert summary["successes"] >= 9, summary
+
+
+@pytest.mark.parametrize("name", AGENTS)
+def test_committed_agent_acts_bit_for_bit_as_its_pickled_original(name):
+    """The safe files (``network`` in config.yaml, ``vecnormalize.npz``) give exactly the
+    actions of SB3's pickle-based load behind the pickled ``VecNormalize``."""
+    import pickle
+
+    from agents.agent_dir import load_pickled_model
+    from agents.policies import SB3Policy
+
+    agent = ROOT / "models" / name
+    env = LegJumpEnv()
+    with open(agent / "vecnormalize.pkl", "rb") as f:
+        pickled_stats = pickle.load(f)
+    model = load_pickled_model(yaml_algo(agent), agent / "model.zip", trust_pickle=True)
+    original = SB3Policy(env, model.policy, pickled_stats)
+    safe = make_policy(str(agent), env)
+    suite = load_suite("mixed")
+    for i in range(4):
+        obs, _ = env.reset(seed=i, options={"terrain": suite.terrain(i)})
+        np.testing.assert_array_equal(
+            safe.normalizer.normalize_obs(obs), pickled_stats.normalize_obs(obs)
+        )
+        np.testing.assert_array_equal(safe.predict(obs)[0], original.predict(obs)[0])
+    safe._numpy = original._numpy = None  # the torch forward pass too
+    np.testing.assert_array_equal(safe.predict(obs)[0], original.predict(obs)[0])
+
+
+def yaml_algo(agent: Path) -> str:
+    import yaml
+
+    return yaml.safe_load((agent / "config.yaml").read_text())["algo"]

@@ -1,5 +1,14 @@
 algo: ppo
 normalize: true
+network:
+  policy: MlpPolicy
+  policy_kwargs:
+    net_arch:
+    - 256
+    - 256
+    activation_fn: tanh
+    log_std_init: -2.0
+  use_sde: false
 method: dagger
 seed: 0
 imitation:

@@ -2,6 +2,15 @@ algo: ppo
 env_id: LegJump-v0
 seed: 0
 normalize: true
+network:
+  policy: MlpPolicy
+  policy_kwargs:
+    net_arch:
+    - 256
+    - 256
+    activation_fn: tanh
+    log_std_init: -0.5
+  use_sde: false
 hyperparams:
   n_timesteps: 60000
   n_envs: 1

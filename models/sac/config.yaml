@@ -2,6 +2,14 @@ algo: sac
 env_id: LegJump-v0
 seed: 0
 normalize: true
+network:
+  policy: MlpPolicy
+  policy_kwargs:
+    net_arch:
+    - 256
+    - 256
+    activation_fn: relu
+  use_sde: false
 hyperparams:
   n_timesteps: 80000
   n_envs: 1
