@@ -94,6 +94,8 @@ def test_sb3_checkpoint_policy_runs_on_suite(tmp_path):
     model.learn(64)
     path = tmp_path / "ppo.zip"
     model.save(path)
-    summary = evaluate(f"ppo:{path}", _tiny(), progress=False)
+    summary = evaluate(
+        f"ppo:{path}", _tiny(), progress=False, policy_options={"trust_pickle": True}
+    )
     assert summary["episodes"] == 3 and summary["no_plan"] == 0
     assert all(e["jumps"] >= 1 for e in summary["per_episode"])

@@ -159,7 +159,7 @@ def test_imitate_dagger_end_to_end_and_fine_tune(tmp_path, monkeypatch):
     assert main([*args, "--jobs", "2"]) == 0
     for name in (
         "model.zip",
-        "vecnormalize.pkl",
+        "vecnormalize.npz",
         "config.yaml",
         "progress.csv",
         "learning_curve.png",

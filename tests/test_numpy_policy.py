@@ -44,8 +44,7 @@ def test_policies_it_does_not_read_keep_torch(env):
 
 def test_sb3_policy_acts_through_numpy_with_torchs_actions(env, tmp_path):
     model = sb3.PPO("MlpPolicy", env, seed=0, device="cpu", policy_kwargs={"net_arch": [16]})
-    model.save(tmp_path / "m.zip")
-    policy = SB3Policy(env, "ppo", str(tmp_path / "m.zip"))
+    policy = SB3Policy(env, model.policy)
     assert policy._numpy is not None
     obs, _ = env.reset(seed=3)
     fast, _ = policy.predict(obs)

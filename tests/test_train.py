@@ -177,7 +177,7 @@ def test_ppo_run_directory_reloads_and_evaluates(ppo_dir, tiny_suite):
     for name in (
         "model.zip",
         "best_model.zip",
-        "vecnormalize.pkl",
+        "vecnormalize.npz",
         "config.yaml",
         "progress.csv",
         "learning_curve.png",
@@ -222,7 +222,13 @@ def test_bad_policy_directories_name_the_problem(tmp_path, ppo_dir):
         make_policy(str(bad), env)
     (bad / "config.yaml").write_text("algo: ppo\nnormalize: true\n")
     (bad / "model.zip").write_bytes((ppo_dir / "model.zip").read_bytes())
-    with pytest.raises(ConfigError, match=r"vecnormalize\.pkl is missing"):
+    with pytest.raises(ConfigError, match=r"no network record.*--trust-pickle"):
+        make_policy(str(bad), env)
+    cfg = yaml.safe_load((ppo_dir / "config.yaml").read_text())
+    (bad / "config.yaml").write_text(
+        yaml.safe_dump({"algo": "ppo", "normalize": True, "network": cfg["network"]})
+    )
+    with pytest.raises(ConfigError, match=r"vecnormalize\.npz is missing"):
         make_policy(str(bad), env)
 
 
@@ -231,28 +237,28 @@ def test_model_files_in_a_directory_load_with_their_own_statistics(ppo_dir):
     statistics saved beside it, not the final model's."""
     from stable_baselines3 import PPO
 
-    from agents.agent_dir import load_obs_normalizer
+    from agents.agent_dir import ObsStats
 
     env = LegJumpEnv()
     obs, _ = env.reset(seed=4)
     low, high = env.action_space.low, env.action_space.high
     steps = sorted(checkpoint_steps(p) for p in (ppo_dir / "checkpoints").glob("*_steps.zip"))
     cases = {
-        "model.zip": "vecnormalize.pkl",
-        "best_model.zip": "best_vecnormalize.pkl",
+        "model.zip": "vecnormalize.npz",
+        "best_model.zip": "best_vecnormalize.npz",
         f"checkpoints/rl_model_{steps[0]}_steps.zip": (
-            f"checkpoints/rl_model_vecnormalize_{steps[0]}_steps.pkl"
+            f"checkpoints/rl_model_vecnormalize_{steps[0]}_steps.npz"
         ),
     }
     for model_file, stats_file in cases.items():
         model = PPO.load(ppo_dir / model_file, device="cpu")
-        stats = load_obs_normalizer(ppo_dir / stats_file)
+        stats = ObsStats.load(ppo_dir / stats_file)
         expected, _ = model.predict(stats.normalize_obs(obs), deterministic=True)
         expected = low + (np.clip(expected, -1, 1) + 1) * 0.5 * (high - low)
         action, _ = make_policy(str(ppo_dir / model_file), env).predict(obs)
         np.testing.assert_allclose(action, expected, rtol=1e-5, atol=1e-5, err_msg=model_file)
-    first = load_obs_normalizer(ppo_dir / cases[f"checkpoints/rl_model_{steps[0]}_steps.zip"])
-    assert first.obs_rms.count < load_obs_normalizer(ppo_dir / "vecnormalize.pkl").obs_rms.count
+    first = ObsStats.load(ppo_dir / cases[f"checkpoints/rl_model_{steps[0]}_steps.zip"])
+    assert first.count < ObsStats.load(ppo_dir / "vecnormalize.npz").count
     with pytest.raises(ConfigError, match=r"'other\.zip': expected model\.zip, best_model"):
         make_policy(str(ppo_dir / "other.zip"), env)
     with pytest.raises(ConfigError, match=r"rl_model_7_steps\.zip is missing"):
@@ -310,7 +316,7 @@ def test_reloaded_policy_acts_as_trained_with_vecnormalize(tmp_path, training_fi
     VecNormalize it was trained with, on the same raw observations."""
     from stable_baselines3 import PPO
 
-    from agents.agent_dir import write_config
+    from agents.agent_dir import network_of, write_config
     from agents.curriculum import load_training_config
     from agents.train import _learn, _wrap_normalize, make_vec_env
 
@@ -319,7 +325,7 @@ def test_reloaded_policy_acts_as_trained_with_vecnormalize(tmp_path, training_fi
     venv = _wrap_normalize(make_vec_env(1, 0, training, 0.0), cfg, None, train=True)
     model = PPO("MlpPolicy", venv, n_steps=32, batch_size=32, n_epochs=1, device="cpu", seed=0)
     _learn(model, tmp_path, 64, False, None, reset=True)
-    write_config(tmp_path, {"algo": "ppo", "normalize": True})
+    write_config(tmp_path, {"algo": "ppo", "normalize": True, "network": network_of(model)})
     loaded = make_policy(str(tmp_path), LegJumpEnv())
     env = LegJumpEnv()
     low, high = env.action_space.low, env.action_space.high
