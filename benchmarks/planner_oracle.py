@@ -27,6 +27,7 @@ import statistics
 import sys
 from pathlib import Path
 
+from agents.agent_dir import provenance
 from agents.cli import run_script
 from leg_env.env_config import load_env_config
 from leg_env.robot import load_robot
@@ -48,11 +49,14 @@ def refinement_gap(row: dict) -> float | None:
 
 def refined_consistent(row: dict) -> bool:
     """The refined plan passes check_plan and its optimum is not below the samples' (its
-    program only adds rows to theirs), and there is none where the samples have none."""
+    program only adds rows to theirs), equal where its search added no refinement row, and
+    there is none where the samples have none."""
     if row["refined_objective"] is None:
         return True  # the refinement may leave no plan (tightened torque, Ω)
     gap = refinement_gap(row)
-    return bool(row["refined_check_ok"]) and gap is not None and gap > -2e-4
+    if not row["refined_check_ok"] or gap is None or gap < -2e-4:
+        return False
+    return row["refined_program"] == "refined" or gap < 2e-4  # no rows added: the same optimum
 
 
 def _table(rows: list[dict]) -> str:
@@ -99,12 +103,14 @@ def main() -> int:
     )
     configs = {name: load_planner_config(name) for name in CONFIGS}
     rows: list[dict] = []
+    stamp = provenance()
     total = len(terrains) * len(configs) * args.max_jumps
 
     def write() -> None:
         args.out.parent.mkdir(parents=True, exist_ok=True)
         payload = {
             "machine": platform.processor() or platform.machine(),
+            "provenance": stamp,
             "terrains": len(terrains),
             "generated": args.terrains,
             "seed": args.seed,

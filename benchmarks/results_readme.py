@@ -161,6 +161,7 @@ SECTIONS: dict[str, tuple[str, Callable[[dict[str, Any]], str]]] = {
     ),
     "margin_feasibility": ("Foothold margins against feasibility", _own_table),
     "planner_memory": ("Planner memory", _planner_memory),
+    "planner_oracle": ("The search against the one-MILP oracle", _own_table),
     "planner_scaling": ("Planner solve time against cells and jumps", _own_table),
     "planner_speed": ("Planner speed", _own_table),
     "policy_eval": ("Planner policy, replanning and open loop", _policy_eval),

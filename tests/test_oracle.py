@@ -18,6 +18,8 @@ def _assert_consistent(a):
     if a.refined_objective is not None:
         assert a.refined_check_ok, a
         assert a.refined_objective >= a.oracle_objective * (1 - 2e-4), a
+        if a.refined_program == "samples":  # no refinement row: the samples' optimum
+            assert a.refined_objective <= a.oracle_objective * (1 + 2e-4), a
 
 
 def _cases(count, seed, jumps):

@@ -112,6 +112,9 @@ class Agreement:
             refinement) on the same case; its optimum is never below the samples' (its
             rows only add to them), and its plan passes ``check_plan``.
         refined_check_ok: whether that plan passes ``check_plan`` (None without a plan).
+        refined_program: its ``stats["program"]``: ``samples`` where no refinement row was
+            added anywhere in its search (then it is the samples' optimum too), else
+            ``refined``; None without a plan.
     """
 
     terrain: str
@@ -128,6 +131,7 @@ class Agreement:
     refined_status: str
     refined_objective: float | None
     refined_check_ok: bool | None
+    refined_program: str | None
 
 
 def _verdict(search: Plan, oracle: OracleResult, gap: float) -> tuple[bool, str]:
@@ -175,7 +179,7 @@ def compare(
         oracle_status=oracle.status, oracle_objective=oracle.objective,
         oracle_time_s=oracle.solve_time_s, agree=agree, why=why,
         refined_status=refined.status, refined_objective=refined.objective,
-        refined_check_ok=check,
+        refined_check_ok=check, refined_program=refined.stats.get("program"),
     )  # fmt: skip
 
 

@@ -65,6 +65,7 @@ class Search:
     closed: list[Sequence] = field(default_factory=list)  # infeasible, or nothing below
     best: Plan | None = None
     counts: _Counts = field(default_factory=_Counts)
+    refined: bool = False  # some sequence got rows of the dense refinement
 
     def __post_init__(self) -> None:
         mdl, cfg = self.sessions[0].model, self.prob.config
@@ -122,6 +123,7 @@ class Search:
         stats = dict(self.best.stats, rounds=counts.rounds, repairs=counts.repairs)
         stats.update(sequences=n_seq, pruned=counts.pruned, closed_beside=counts.beside)
         stats["workers"] = len(self.sessions)
+        stats["program"] = "refined" if self.refined else "samples"
         solve_s = time.perf_counter() - self._t0
         fields = {**self.best.__dict__, "solve_time_s": solve_s, "build_time_s": self.build_s}
         return Plan(**{**fields, "stats": stats}), None
@@ -152,6 +154,7 @@ class Search:
         mdl = self.sessions[0].model
         self.counts.rounds += 1 + result.solves
         self.counts.repairs += result.repairs
+        self.refined |= seq.refined(mdl, self.prob.config.refinement(mdl.n_jumps))
         if result.status == "infeasible":  # (or nothing better than the incumbent)
             self._close(seq)
             return None

@@ -50,6 +50,19 @@ class Sequence:
             base, self.hull, self.exact, kappa, self.shrink, self.segments, flights
         )
 
+    def refined(self, mdl: BuiltModel, refinement: int) -> bool:
+        """Whether the dense refinement gave this sequence rows beyond the samples' program:
+        a candidate switched on, a true-model row, a lowered κ or a shrunk cell."""
+        candidates = [
+            i for i, p in enumerate(mdl.points) if p.is_candidate(mdl.n_jumps, refinement)
+        ]
+        return bool(
+            self.cuts
+            or self.hull[candidates].any()
+            or (self.kappa < 1).any()
+            or (self.shrink > 0).any()
+        )
+
     def label(self, mdl: BuiltModel) -> list[int]:
         """The terrain segments of this sequence's intermediate footholds, for the log."""
         return [mdl.segment_ids[i] for i in self.segments]
