@@ -100,7 +100,7 @@ def test_decode_drops_with_the_rule(data, why):
 
 
 def test_seq_filter_duplicate_and_out_of_order():
-    f = p.SeqFilter()
+    f = p.SeqFilter(16, 0.0)
     assert f.check(1) is None and f.check(3) is None
     assert f.check(3) is p.Drop.DUPLICATE
     assert f.check(2) is p.Drop.OUT_OF_ORDER
@@ -158,7 +158,7 @@ def test_every_rule_is_counted_at_the_rig_and_not_acted_on(emulator):
         io.reset([0.0, 0.25, -0.9, 1.8])
         sid, addr = io.session, emulator.address
         ticks0, cmds0 = emulator.stats["ticks"], dict(emulator.stats["commands"])
-        seq = io.link.seq_out + 100
+        seq = io.link.seq_out + 10  # (within the window)
         answer = io.link.msg_seq
         cmd = p.CommandMsg(int(p.Mode.TORQUE), 5.0, 5.0, answer)
         good = p.encode(p.MsgType.COMMAND, sid, seq, cmd)
@@ -167,6 +167,7 @@ def test_every_rule_is_counted_at_the_rig_and_not_acted_on(emulator):
             p.Drop.VERSION: p.encode(p.MsgType.COMMAND, sid, seq, cmd, version=3),
             p.Drop.SESSION: p.encode(p.MsgType.COMMAND, sid ^ 0xFF, seq, cmd),
             p.Drop.MALFORMED: _framed(int(p.MsgType.COMMAND), bytes(30)),  # wrong length
+            p.Drop.AHEAD: p.encode(p.MsgType.COMMAND, sid, seq + 10**6, cmd),
         }
         # the same command from another socket is foreign
         rogue = _raw_socket()
@@ -197,6 +198,7 @@ def test_every_rule_is_counted_at_the_rig_and_not_acted_on(emulator):
             p.Drop.FOREIGN,
             p.Drop.DUPLICATE,
             p.Drop.OUT_OF_ORDER,
+            p.Drop.AHEAD,
         ):
             assert drops[rule] == 1, rule
         # not acted on: one TORQUE command and 60 OFF ones were the only ones applied
@@ -238,6 +240,8 @@ def test_every_rule_is_counted_at_the_controller_and_not_acted_on(emulator):
             "out_of_order": 1,
             "foreign": 1,
             "unexpected": 0,
+            "ahead": 0,
+            "auth": 0,
         }
         assert io.sense() == s0  # none of them was taken as a reading
         rogue.close()
@@ -268,8 +272,7 @@ def test_second_client_refused_with_a_reason(emulator):
     with RigIO(emulator.address):
         with pytest.raises(
             ConnectionError,
-            match=r"refused the session: busy: controller "
-            r"127\.0\.0\.1:\d+ holds session",
+            match=r"refused the session: busy: another controller holds the rig$",
         ):
             RigIO(emulator.address)
     # the first one said BYE: the rig is free again

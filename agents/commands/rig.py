@@ -3,7 +3,9 @@
 ``legjump rig emulate --port P [--lockstep] [--no-boom] [--ideal] [--faults ...]`` serves the
 rig protocol on 127.0.0.1 until Ctrl-C. ``legjump rig run --address HOST:PORT --terrain T``
 runs a policy through ``LegJumpHardware-v0``, prints each jump with the link statistics,
-writes every tick to ``--log-dir`` and, with ``--png``, plots the last episode's log.
+writes every tick to ``--log-dir`` and, with ``--png``, plots the last episode's log. Every
+input and output is checked before the rig is contacted, so an error never comes after the rig
+has moved; a rig that does not answer or is busy is an input error too (one line, exit 2).
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ import signal
 import sys
 import threading
 
-from agents.cli import EXIT_SIGINT, EXIT_SIGTERM
+from agents.cli import EXIT_SIGINT, EXIT_SIGTERM, CommandError
 from leg_env.hardware import emulator_cli
 
 
@@ -33,7 +35,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     r.add_argument(
         "--policy", default="planner", help="planner | planner:open_loop | random | ALGO:PATH.zip"
     )
-    r.add_argument("--episodes", type=int, default=1)
+    r.add_argument("--episodes", type=int, default=1, help="episodes to run (>= 1)")
     r.add_argument(
         "--operator",
         default="auto",
@@ -48,6 +50,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     r.add_argument("--log-dir", default="rig-logs", help="per-tick logs (.npz) go here")
     r.add_argument("--png", default=None, help="plot the last episode's log to this PNG")
+    r.add_argument(
+        "--key-file",
+        default=None,
+        help="shared HMAC key file of the rig (default: rig.yaml's link.key_file; needed off "
+        "loopback; docs/hardware.md, 'Threat model')",
+    )
     r.add_argument("--seed", type=int, default=0)
     r.set_defaults(func=run)
 
@@ -87,25 +95,35 @@ def run(args: argparse.Namespace) -> int:
     import numpy as np
 
     import leg_env  # noqa: F401  (registers LegJumpHardware-v0)
+    from agents.outputs import output_dir, png_path
     from agents.policies import make_policy
     from leg_env.episode import Expert
+    from leg_env.hardware.config import load_rig_config
+    from leg_env.hardware.link import RigRefused, RigUnreachable, parse_address
     from leg_env.hardware.log import plot_log
 
-    env = gym.make(
-        "LegJumpHardware-v0",
-        terrain=args.terrain,
-        address=args.address,
-        operator=args.operator,
-        log_dir=args.log_dir,
-    )
+    # everything is checked before the rig is contacted: on hardware, nothing may fail after
+    # the first command
+    if args.episodes < 1:
+        raise CommandError(f"--episodes must be >= 1, found {args.episodes}")
+    options = _planner_options(args.policy, args.effective_mass)
+    log_dir = output_dir(args.log_dir, "--log-dir")
+    png = png_path(args.png) if args.png else None
+    rig = load_rig_config(None, **({"link": {"key_file": args.key_file}} if args.key_file else {}))
+    address = parse_address(args.address, rig)
+    try:
+        env = gym.make(
+            "LegJumpHardware-v0",
+            terrain=args.terrain,
+            address=address,
+            operator=args.operator,
+            log_dir=log_dir,
+            rig=rig,
+        )
+    except (RigUnreachable, RigRefused) as exc:
+        raise CommandError(str(exc)) from exc
     successes = 0
     try:
-        options = {}
-        if args.effective_mass is not None:
-            if not args.policy.startswith("planner"):
-                raise ValueError("--effective-mass is for the planner policy only")
-            m = args.effective_mass
-            options["effective_mass"] = m if m in ("backend", "robot") else float(m)
         policy = make_policy(args.policy, env, **options)
         base = env.unwrapped
         for episode in range(args.episodes):
@@ -142,9 +160,32 @@ def run(args: argparse.Namespace) -> int:
     last = getattr(base.io, "last_log", None)
     if last is not None:
         print(f"log -> {last}")
-        if args.png:
-            print(f"plot -> {plot_log(last, args.png)}")
+        if png is not None:
+            print(f"plot -> {plot_log(last, png)}")
     return 0 if successes == args.episodes else 1
+
+
+def _planner_options(policy: str, effective_mass: str | None) -> dict:
+    """``make_policy``'s options of ``--effective-mass`` (kg > 0, ``robot`` or ``backend``).
+
+    Raises:
+        CommandError: a mass that is not one of those, or a policy that is not the planner.
+    """
+    if effective_mass is None:
+        return {}
+    if not policy.startswith("planner"):
+        raise CommandError(f"--effective-mass is for the planner policy only, not {policy!r}")
+    if effective_mass in ("backend", "robot"):
+        return {"effective_mass": effective_mass}
+    try:
+        m = float(effective_mass)
+    except ValueError:
+        m = math.nan
+    if not (math.isfinite(m) and m > 0):
+        raise CommandError(
+            f"--effective-mass: expected kg > 0, 'robot' or 'backend', found {effective_mass!r}"
+        )
+    return {"effective_mass": m}
 
 
 def _ms(v: float) -> str:

@@ -53,6 +53,12 @@ firmware:
   off_after_ms: 200.0       # DAMPING this long without a valid command: OFF
   command_stale_ms: 5.0     # a command answering a reading older than this is dropped
   session_timeout_ms: 2000.0  # no packet from the controller this long: the session ends
+  datagrams_per_tick: 16    # the most datagrams taken from the socket per 1 ms period; the rest
+                            # wait in the socket (the kernel drops what overflows it). A
+                            # controller sends one command per reading plus a few (3 OFF
+                            # repeats, a PING, a BYE): 16 leaves it room; at about 20 us each
+                            # they cost at most ~0.3 ms of the period, so a flood of any rate
+                            # cannot starve the loop or delay the watchdog (docs/hardware.md)
 link:
   host: 127.0.0.1           # the rig's address when none is given
   port: 9870                # its UDP port
@@ -67,6 +73,17 @@ link:
   hold_kp: 20.0             # N m/rad, the hold's joint stiffness (plus the last torque)
   hold_kd: 0.3              # N m s/rad
   hold_max_s: 10.0          # after this long holding: DAMPING
+  seq_window: 16            # packets a sequence number may lie ahead of the newest accepted
+                            # (beyond: dropped as ahead, the newest kept): a forged packet at the
+                            # window's edge holds back at most 15 genuine ones, under the 20
+                            # commands of firmware.watchdog_ms at 1 kHz
+  seq_window_per_s: 2000.0  # packets/s the window widens by while nothing is accepted, so that a
+                            # sender that lost a burst is taken again: twice the 1 kHz a sender
+                            # numbers (a reading or a command a tick, and a few replies)
+  key_file: null            # file with the shared HMAC-SHA256 key (>= 16 bytes, e.g.
+                            # `python -c "import secrets; print(secrets.token_hex(32))"`, mode
+                            # 600); null: no tag, loopback only (an address off loopback without
+                            # a key is an error). docs/hardware.md, "Threat model"
 safety:
   joint_soft_deg: {hip: [-135.0, 135.0], knee: [8.0, 168.0]}   # beyond: DAMPING
   joint_hard_deg: {hip: [-145.0, 145.0], knee: [4.0, 173.0]}   # beyond: OFF and joint_limit

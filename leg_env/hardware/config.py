@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import ipaddress
 import math
 import os
 from dataclasses import dataclass
@@ -151,17 +152,23 @@ class MotorConfig:
 
 @dataclass(frozen=True)
 class FirmwareConfig:
-    """The rig's own loop and rules (Hz, ms)."""
+    """The rig's own loop and rules (Hz, ms; ``datagrams_per_tick``: the most datagrams the
+    rig takes from its socket in one control period, so that no sender can starve the loop)."""
 
     rate_hz: int
     watchdog_ms: float
     off_after_ms: float
     command_stale_ms: float
     session_timeout_ms: float
+    datagrams_per_tick: int
 
     def __post_init__(self) -> None:
         if self.rate_hz < 1:
             raise ValueError(f"firmware.rate_hz must be >= 1, found {self.rate_hz}")
+        if self.datagrams_per_tick < 1:
+            raise ValueError(
+                f"firmware.datagrams_per_tick must be >= 1, found {self.datagrams_per_tick}"
+            )
         for f in ("watchdog_ms", "off_after_ms", "command_stale_ms", "session_timeout_ms"):
             if getattr(self, f) <= 0:
                 raise ValueError(f"firmware.{f} must be > 0 ms, found {getattr(self, f)}")
@@ -169,7 +176,10 @@ class FirmwareConfig:
 
 @dataclass(frozen=True)
 class LinkConfig:
-    """The controller's side of the link (:class:`leg_env.hardware.rig_io.RigIO`)."""
+    """The link, both ends (:class:`leg_env.hardware.rig_io.RigIO`, the emulator): ms, N m/rad,
+    N m s/rad, s; ``seq_window`` (packets) and ``seq_window_per_s`` (packets/s) of
+    :class:`leg_env.hardware.protocol.SeqFilter`; ``key_file``: the shared HMAC key (None: no
+    tag; required off loopback, see :func:`link_key`)."""
 
     host: str
     port: int
@@ -184,10 +194,19 @@ class LinkConfig:
     hold_kp: float
     hold_kd: float
     hold_max_s: float
+    seq_window: int
+    seq_window_per_s: float
+    key_file: str | None = None
 
     def __post_init__(self) -> None:
         if not 0 <= self.port < 65536:
             raise ValueError(f"link.port must be in [0, 65535], found {self.port}")
+        if self.seq_window < 1:
+            raise ValueError(f"link.seq_window must be >= 1 packet, found {self.seq_window}")
+        if not (math.isfinite(self.seq_window_per_s) and self.seq_window_per_s >= 0):
+            raise ValueError(
+                f"link.seq_window_per_s must be >= 0 packets/s, found {self.seq_window_per_s}"
+            )
         for f in (
             "watchdog_ms",
             "lockstep_watchdog_ms",
@@ -269,6 +288,48 @@ class RigConfig:
     @property
     def dt(self) -> float:
         return 1.0 / self.firmware.rate_hz
+
+
+KEY_MIN_BYTES = 16
+"""The shortest shared key accepted (128 bits; ``secrets.token_hex(32)`` makes 64 bytes)."""
+
+
+def is_loopback(host: str) -> bool:
+    """``host`` is ``localhost`` or a loopback IP address (no name is resolved)."""
+    if host == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
+
+
+def link_key(cfg: LinkConfig, host: str) -> bytes | None:
+    """The shared key of ``link.key_file`` (its bytes, surrounding whitespace stripped), or None
+    without one.
+
+    Raises:
+        ValueError: ``host`` (the address bound or connected to) is not loopback and there is no
+            key, or the key is shorter than :data:`KEY_MIN_BYTES`.
+        FileNotFoundError: the key file is missing.
+    """
+    if cfg.key_file is None:
+        if not is_loopback(host):
+            raise ValueError(
+                f"address {host!r} is not loopback and link.key_file is not set: a rig off "
+                "loopback needs a shared key (docs/hardware.md, 'Threat model')"
+            )
+        return None
+    path = Path(cfg.key_file).expanduser()
+    if not path.is_file():
+        raise FileNotFoundError(f"link.key_file {str(path)!r}: no such file")
+    key = path.read_bytes().strip()
+    if len(key) < KEY_MIN_BYTES:
+        raise ValueError(
+            f"link.key_file {str(path)!r}: the key must be at least {KEY_MIN_BYTES} bytes, found "
+            f"{len(key)}"
+        )
+    return key
 
 
 def load_rig_config(

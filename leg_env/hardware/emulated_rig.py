@@ -9,7 +9,8 @@
 * drives with a first-order bandwidth, clamped to the torque limit;
 * quantised encoders, noisy velocity and torque readings and a contact switch with a
   threshold (``ideal``: none of these, nor the drive lag);
-* after a PLACE the leg is held (the operator's hand) until the first TORQUE command.
+* after a PLACE the leg is held (the operator's hand) until the first TORQUE command; a PLACE
+  outside the joints' limits or the boom's stops is refused (:meth:`EmulatedRig.place_error`).
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ import math
 import random
 
 from leg_env.hardware import protocol as p
+from leg_env.hardware.boom import planar_to_boom
 from leg_env.hardware.config import RigConfig
 from leg_env.hardware.link_stats import NO_LATENCY
 from leg_env.hardware.rig_model import RigPhysics
@@ -46,6 +48,31 @@ class EmulatedRig:
         """Rebuild the model with ``terrain`` laid along the arc (then :meth:`place`)."""
         self.physics = RigPhysics(self.robot, self.rig, terrain, self.dt, self.boom)
         self.terrain = terrain
+
+    def place_error(self, m: p.Place) -> str | None:
+        """Why the operator cannot put the leg at the planar pose of a PLACE (m, rad), or None:
+        a joint outside the robot's ``joint_limits_deg``; with the boom, a base height out of
+        its reach or boom angles outside ``boom.yaw_stops_deg`` / ``pitch_stops_deg``."""
+        limits = self.robot.joint_limits_deg
+        for name, q, (lo, hi) in (
+            ("q_hip", m.q_hip, limits.hip),
+            ("q_knee", m.q_knee, limits.knee),
+        ):
+            if not lo <= math.degrees(q) <= hi:
+                return f"{name} {math.degrees(q):g} deg outside the joint limits [{lo}, {hi}]"
+        if not self.boom:
+            return None
+        b = self.rig.boom
+        if not abs(m.z - b.pivot_height) < b.radius:
+            return f"z {m.z:g} m out of the boom's reach ({b.radius} m about {b.pivot_height} m)"
+        tilt = b.mount == "rigid"
+        angles = planar_to_boom(self.robot, b.geometry, m.x, m.z, m.q_hip, m.q_knee, tilt)
+        for name, a, (lo, hi) in zip(
+            ("yaw", "pitch"), angles, (b.yaw_stops_deg, b.pitch_stops_deg)
+        ):
+            if not lo <= math.degrees(a) <= hi:
+                return f"boom {name} {math.degrees(a):g} deg outside the stops [{lo}, {hi}]"
+        return None
 
     def place(self, qpos) -> None:
         """The operator puts the leg at rest at the planar ``qpos``: rig time 0, drives OFF,

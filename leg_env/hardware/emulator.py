@@ -1,10 +1,12 @@
 """The emulated rig: :class:`leg_env.hardware.emulated_rig.EmulatedRig` behind the protocol.
 
-It serves one controller at a time on 127.0.0.1 (``legjump rig emulate --port P``), like the
-rig's firmware would: sessions (HELLO → WELCOME, a second controller refused), a reading each
-tick, commands checked by the protocol's rules and the firmware's staleness rule, TERRAIN and
-PLACE (the emulator-only messages: the terrain to lay along the arc, the operator's placing of
-the leg), and the faults of :class:`leg_env.hardware.faults.FaultSpec`. Two modes:
+It serves one controller at a time on 127.0.0.1 (``legjump rig emulate --port P``; another
+address only with a shared key), like the rig's firmware would: sessions (HELLO → WELCOME, a
+second controller refused), a reading each tick, at most ``firmware.datagrams_per_tick``
+datagrams taken per tick (a flood waits in the socket, the loop keeps its period), commands
+checked by the protocol's rules and the firmware's staleness rule, TERRAIN and PLACE
+(the emulator-only messages: the terrain to lay along the arc, the operator's placing of the
+leg; both range-checked), and the faults of :class:`leg_env.hardware.faults.FaultSpec`. Two modes:
 **lockstep** (one physics tick per valid command, a reading after each: deterministic, for
 tests) or **real time** (1 kHz by the wall clock, each command applied at the next tick).
 
@@ -17,6 +19,7 @@ from __future__ import annotations
 
 import os
 import random
+import secrets
 import select
 import socket
 import threading
@@ -24,7 +27,7 @@ import time
 from typing import Any
 
 from leg_env.hardware import protocol as p
-from leg_env.hardware.config import RigConfig, load_rig_config
+from leg_env.hardware.config import RigConfig, link_key, load_rig_config
 from leg_env.hardware.emulated_rig import EmulatedRig
 from leg_env.hardware.faults import IN, OUT, FaultInjector, FaultSpec
 from leg_env.hardware.link_stats import NO_LATENCY
@@ -45,19 +48,21 @@ STAND_HEIGHT = 0.25
 
 
 class _Session:
-    def __init__(self, ident: int, addr: tuple, nonce: int, now: float) -> None:
+    def __init__(self, ident: int, addr: tuple, nonce: int, now: float, seq_in: p.SeqFilter):
         self.id, self.addr, self.nonce = ident, addr, nonce
-        self.seq_in = p.SeqFilter()
+        self.seq_in = seq_in
         self.last_packet = now
         self.last_command = now
 
 
 class RigEmulator:
-    """The emulated rig on a UDP port of 127.0.0.1 (0: a free one; see :attr:`address`).
+    """The emulated rig on a UDP port of ``host`` (0: a free one; see :attr:`address`).
 
     Args:
-        robot, rig: the leg and ``configs/robot/rig.yaml`` (defaults: the bundled ones).
+        robot, rig: the leg and ``configs/robot/rig.yaml`` (defaults: the bundled ones); its
+            ``link.key_file`` keys the link (every datagram tagged, untagged ones dropped).
         port: UDP port; 0 picks a free one.
+        host: the address to listen on; off loopback only with ``link.key_file``.
         lockstep: one physics tick per command instead of 1 kHz real time.
         boom: False runs the planar model of ``MujocoIO`` (base on two slides, no boom).
         ideal: no quantisation, noise, contact threshold or drive lag.
@@ -68,7 +73,11 @@ class RigEmulator:
 
     Attributes:
         stats: counters for tests and the end-of-run line: packets by type, drops by rule,
-            sessions, refusals, commands by mode, ticks, late ticks.
+            sessions, refusals, commands by mode, ticks, late ticks, PLACE requests refused.
+
+    Raises:
+        ValueError: ``port`` out of range, ``host`` off loopback without a key, or the
+            address cannot be bound (in use, not this machine's).
     """
 
     def __init__(
@@ -77,6 +86,7 @@ class RigEmulator:
         rig: RigConfig | None = None,
         *,
         port: int = 0,
+        host: str = LOOPBACK,
         lockstep: bool = False,
         boom: bool = True,
         ideal: bool = False,
@@ -94,9 +104,18 @@ class RigEmulator:
         self.dt = self.rig.dt
         self._rng = random.Random(seed)
         self.injector = FaultInjector(self.faults, self._rng)
+        if not 0 <= port <= 65535:
+            raise ValueError(f"port must be in [0, 65535], found {port}")
+        self._key = link_key(self.rig.link, host)
         self._sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        self._sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 20)
-        self._sock.bind((LOOPBACK, port))
+        try:
+            self._sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 20)
+            self._sock.bind((host, port))
+        except OSError as exc:
+            self._sock.close()
+            raise ValueError(
+                f"port {port}: cannot listen on {host}:{port} ({exc.strerror})"
+            ) from exc
         self._sock.setblocking(False)
         self.address: tuple[str, int] = self._sock.getsockname()
         self._stop = threading.Event()
@@ -115,6 +134,7 @@ class RigEmulator:
             "ticks": 0,
             "late_ticks": 0,
             "sent": 0,
+            "place_refused": 0,
         }
         self.mode_log: list[tuple[float, int]] = []
         """(wall time, mode) of every command acted on, for tests (bounded)."""
@@ -167,10 +187,11 @@ class RigEmulator:
         """Run until :meth:`stop` (or a ``kill_at`` fault)."""
         try:
             if self.lockstep:
+                per_tick = self.rig.firmware.datagrams_per_tick
                 while not self._stop.is_set():
                     due = self.injector.next_due()
                     wait = LOCKSTEP_POLL_S if due is None else due - time.perf_counter()
-                    self._poll(max(0.0, min(LOCKSTEP_POLL_S, wait)))
+                    self._poll(max(0.0, min(LOCKSTEP_POLL_S, wait)), per_tick)
                     self._housekeeping(time.perf_counter())
             else:
                 self._serve_real_time()
@@ -179,15 +200,24 @@ class RigEmulator:
                 raise
 
     def _serve_real_time(self) -> None:
+        """1 kHz by the wall clock; between ticks at most ``firmware.datagrams_per_tick``
+        datagrams are taken (the rest wait in the socket until the next period)."""
+        per_tick = self.rig.firmware.datagrams_per_tick
         next_tick = time.perf_counter()
+        left = per_tick
         while not self._stop.is_set():
             now = time.perf_counter()
             if now < next_tick:
                 wait = next_tick - now - SPIN_S
                 due = self.injector.next_due()
-                self._poll(max(0.0, wait if due is None else min(wait, due - now)))
+                wait = max(0.0, wait if due is None else min(wait, due - now))
+                if left:
+                    left -= self._poll(wait, left)
+                else:
+                    time.sleep(wait)
                 self._release_held(time.perf_counter())
                 continue
+            left = per_tick
             self._tick(now)
             self._release_held(time.perf_counter())
             next_tick += self.dt
@@ -227,7 +257,7 @@ class RigEmulator:
         if len(self._sent_at) > 512:
             for k in sorted(self._sent_at)[:256]:
                 del self._sent_at[k]
-        data = p.encode(p.MsgType.SENSOR, self.session.id, seq, msg)
+        data = p.encode(p.MsgType.SENSOR, self.session.id, seq, msg, key=self._key)
         if faults:
             self._send(data, self.session.addr)
         else:
@@ -260,30 +290,34 @@ class RigEmulator:
             else:
                 self._handle(data, addr, now)
 
-    def _poll(self, timeout: float) -> None:
-        """Take every datagram that arrives within ``timeout`` s (at least those queued)."""
+    def _poll(self, timeout: float, most: int) -> int:
+        """Take the datagrams queued or arriving within ``timeout`` s, at most ``most`` of them;
+        returns how many were taken."""
         try:
             ready, _, _ = select.select([self._sock], [], [], timeout)
         except (OSError, ValueError):
-            return
-        while ready:
+            return 0
+        if not ready:
+            return 0
+        for taken in range(most):
             try:
                 data, addr = self._sock.recvfrom(4096)
             except (BlockingIOError, InterruptedError):
-                return
+                return taken
             except OSError:  # e.g. ICMP port unreachable from a gone controller
                 continue
             now = time.perf_counter()
             data = self.injector.through(data, addr, IN, now)
             if data is not None:
                 self._handle(data, addr, now)
+        return most
 
     def _handle(self, data: bytes, addr: tuple, now: float) -> None:
-        pkt = p.decode(data)
+        pkt = p.decode(data, self._key)
         drops = self.stats["drops"]
         if isinstance(pkt, p.Drop):
             drops[pkt] += 1
-            if pkt is p.Drop.VERSION and p.hello_version(data) is not None:
+            if pkt is p.Drop.VERSION and p.hello_version(data, self._key) is not None:
                 self._refuse(addr, 0, p.RefuseReason.VERSION, f"rig speaks version {p.VERSION}")
             return
         self.stats["received"][pkt.type.name] += 1
@@ -316,12 +350,12 @@ class RigEmulator:
 
     def _reply(self, msg_type: p.MsgType, msg) -> None:
         s = self.session
-        self._send(p.encode(msg_type, s.id, self._next_seq(), msg), s.addr)
+        self._send(p.encode(msg_type, s.id, self._next_seq(), msg, key=self._key), s.addr)
 
     def _refuse(self, addr: tuple, nonce: int, reason: p.RefuseReason, text: str) -> None:
         self.stats["refused"] += 1
         msg = p.Refuse(nonce, int(reason), p.text(text))
-        self._send(p.encode(p.MsgType.REFUSE, 0, 0, msg), addr)
+        self._send(p.encode(p.MsgType.REFUSE, 0, 0, msg, key=self._key), addr)
 
     # -- messages -----------------------------------------------------------------------------
 
@@ -329,16 +363,16 @@ class RigEmulator:
         hello: p.Hello = pkt.msg
         s = self.session
         if s is not None and (s.addr != addr or s.nonce != hello.nonce):
-            who = f"{s.addr[0]}:{s.addr[1]}"
+            # nothing of the holder (address, session id): they would help a forger
             self._refuse(
-                addr,
-                hello.nonce,
-                p.RefuseReason.BUSY,
-                f"busy: controller {who} holds session {s.id:08x}",
+                addr, hello.nonce, p.RefuseReason.BUSY, "busy: another controller holds the rig"
             )
             return
         if s is None:
-            s = self.session = _Session(self._rng.getrandbits(32) | 1, addr, hello.nonce, now)
+            # the session id is a secret of the two ends: from the OS, not the seeded draws
+            link = self.rig.link
+            seq_in = p.SeqFilter(link.seq_window, link.seq_window_per_s)
+            s = self.session = _Session(secrets.randbits(32) | 1, addr, hello.nonce, now, seq_in)
             self.stats["sessions"] += 1
             self._seq_out = 0
             self._place(standing_qpos(self.robot, self.model.terrain, STAND_HEIGHT))
@@ -409,6 +443,12 @@ class RigEmulator:
 
     def _on_place(self, pkt: p.Packet, now: float) -> None:
         m: p.Place = pkt.msg
+        if self.model.place_error(m) is not None:
+            self.stats["place_refused"] += 1
+            self._reply(
+                p.MsgType.ACK, p.Ack(int(p.MsgType.PLACE), int(p.RefuseReason.INVALID), pkt.seq)
+            )
+            return
         self._place((m.x, m.z, m.q_hip, m.q_knee))
         self._reply(p.MsgType.ACK, p.Ack(int(p.MsgType.PLACE), 0, pkt.seq))
         if self.lockstep:

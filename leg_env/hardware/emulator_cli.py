@@ -78,6 +78,17 @@ def add_arguments(parser) -> None:
         help=f"UDP port on 127.0.0.1 (default {rig.link.port}; 0: a free one)",
     )
     parser.add_argument(
+        "--host",
+        default="127.0.0.1",
+        help="address to listen on (default 127.0.0.1; another needs a key: --key-file)",
+    )
+    parser.add_argument(
+        "--key-file",
+        default=None,
+        help="shared HMAC key file: every datagram tagged (default: the rig YAML's "
+        "link.key_file; docs/hardware.md, 'Threat model')",
+    )
+    parser.add_argument(
         "--lockstep",
         action="store_true",
         help="one physics tick per command (deterministic; for tests)",
@@ -160,11 +171,15 @@ def run(args) -> int:
     boom = {k: v for k, v in boom.items() if v is not None}
     if args.mount_stiffness is not False:
         boom["mount_stiffness"] = args.mount_stiffness
-    if boom:
-        rig = load_rig_config(rig, boom=boom)
+    overrides = {"boom": boom} if boom else {}
+    if args.key_file is not None:
+        overrides["link"] = {"key_file": args.key_file}
+    if overrides:
+        rig = load_rig_config(rig, **overrides)
     emulator = RigEmulator(
         rig=rig,
         port=args.port,
+        host=args.host,
         lockstep=args.lockstep,
         boom=not args.no_boom,
         ideal=args.ideal,
@@ -183,7 +198,8 @@ def run(args) -> int:
     )
     try:  # (a signal right after the first line still stops the emulator)
         ideal = ", ideal" if args.ideal else ""
-        print(f"{READY} {host}:{port} ({mode}, {model}{ideal})", flush=True)
+        keyed = ", HMAC-keyed" if rig.link.key_file else ""
+        print(f"{READY} {host}:{port} ({mode}, {model}{ideal}{keyed})", flush=True)
         emulator.serve()
     finally:
         emulator.stop()
@@ -214,6 +230,9 @@ def main(argv: list[str] | None = None) -> int:
         return run(args)
     except KeyboardInterrupt:
         return EXIT_SIGINT
+    except (ValueError, FileNotFoundError) as exc:  # (legjump's own guard says it so too)
+        print(f"{parser.prog}: error: {exc}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

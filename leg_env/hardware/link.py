@@ -1,12 +1,13 @@
 """The controller's end of the UDP link: one session with a rig (or its emulator).
 
 :class:`RigLink` does the handshake (HELLO → WELCOME or REFUSE), numbers what it sends, and
-takes only the datagrams that pass the protocol's rules (framing and CRC, the peer's address,
-the session, strictly increasing sequence numbers; a reading also needs a rig time that
-advances): the rest are dropped and counted by rule in :attr:`RigLink.drops`. It keeps the
-latest valid reading and the episode's :class:`leg_env.hardware.link_stats.LinkStats`.
-It knows nothing of safety: a missing reading raises :class:`LinkLost`, and the caller decides
-what that means (:class:`leg_env.hardware.rig_io.RigIO` turns the torques off).
+takes only the datagrams that pass the protocol's rules (the tag on a keyed link, framing and
+CRC, the peer's address, the session, increasing sequence numbers within the window; a reading
+also needs a rig time that advances): the rest are dropped and counted by rule in
+:attr:`RigLink.drops`. It keeps the latest valid reading and the episode's
+:class:`leg_env.hardware.link_stats.LinkStats`. It knows nothing of safety: a missing reading
+raises :class:`LinkLost`, and the caller decides what that means
+(:class:`leg_env.hardware.rig_io.RigIO` turns the torques off).
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ import time
 from collections.abc import Callable
 
 from leg_env.hardware import protocol as p
-from leg_env.hardware.config import LinkConfig, RigConfig
+from leg_env.hardware.config import LinkConfig, RigConfig, link_key
 from leg_env.hardware.link_stats import LinkStats
 
 
@@ -44,6 +45,8 @@ def parse_address(address: str | tuple[str, int] | None, rig: RigConfig) -> tupl
     host, sep, port = str(address).rpartition(":")
     if not sep or not host or not port.isdigit():
         raise ValueError(f"address: expected HOST:PORT, found {address!r}")
+    if not 1 <= int(port) <= 65535:
+        raise ValueError(f"address {address!r}: the port must be in [1, 65535], found {port}")
     return host, int(port)
 
 
@@ -57,11 +60,16 @@ class RigLink:
         cmd_seq, last_cmd: the sequence number and (mode, τ_hip, τ_knee) of the last command.
         modes_sent: commands sent, by mode name; torque_off_sent: torque-off bursts sent.
         drops: datagrams dropped, by rule (the whole session); stats: the episode's counts.
+        key: the shared key of ``link.key_file`` (None: datagrams untagged).
+
+    Raises:
+        ValueError: ``address`` is off loopback and ``cfg`` has no key (:func:`link_key`).
     """
 
     def __init__(self, address: tuple[str, int], cfg: LinkConfig) -> None:
         self.address = address
         self.cfg = cfg
+        self.key = link_key(cfg, address[0])
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 20)
         self.sock.bind(("127.0.0.1" if address[0].startswith("127.") else "", 0))
@@ -71,7 +79,7 @@ class RigLink:
         self.session = 0
         self.flags = p.RigFlag.NONE
         self.seq_out = 0
-        self.seq_in = p.SeqFilter()
+        self.seq_in = p.SeqFilter(cfg.seq_window, cfg.seq_window_per_s)
         self.drops = p.DropCounter()
         self.stats = LinkStats(self.drops)
         self.msg: p.SensorMsg | None = None
@@ -98,7 +106,9 @@ class RigLink:
             RigRefused: the rig refused (the reason is in the message).
             RigUnreachable: no answer.
         """
-        hello = p.encode(p.MsgType.HELLO, 0, 0, p.Hello(nonce, p.text("legjump", p.NAME_BYTES)))
+        hello = p.encode(
+            p.MsgType.HELLO, 0, 0, p.Hello(nonce, p.text("legjump", p.NAME_BYTES)), key=self.key
+        )
         timeout = self.cfg.handshake_timeout_ms / 1e3
         for _ in range(self.cfg.handshake_tries):
             self.sendto(hello, self.address)
@@ -108,7 +118,7 @@ class RigLink:
                 if got is None:
                     break
                 data, addr = got
-                pkt = p.decode(data)
+                pkt = p.decode(data, self.key)
                 if isinstance(pkt, p.Drop):
                     self.drops[pkt] += 1
                     continue
@@ -151,7 +161,7 @@ class RigLink:
     def send(self, msg_type: p.MsgType, msg) -> int:
         """Send ``msg`` to the peer with the next sequence number; returns it."""
         self.seq_out += 1
-        self.sendto(p.encode(msg_type, self.session, self.seq_out, msg), self.peer)
+        self.sendto(p.encode(msg_type, self.session, self.seq_out, msg, key=self.key), self.peer)
         return self.seq_out
 
     def sendto(self, data: bytes, addr) -> None:
@@ -199,7 +209,7 @@ class RigLink:
                     return None
                 continue
             data, addr = got
-            pkt = p.decode(data)
+            pkt = p.decode(data, self.key)
             if isinstance(pkt, p.Drop):
                 self.drops[pkt] += 1
             elif addr != self.peer:

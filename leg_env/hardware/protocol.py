@@ -5,26 +5,36 @@ Every datagram is ``header | payload | crc``:
 * header (:data:`HEADER`, 16 bytes): magic ``b"LJRG"``, version (u8), message type (u8),
   payload length (u16), session id (u32), sequence number (u32);
 * payload: the message type's struct (:data:`PAYLOADS`), its length fixed per type;
-* crc (u32): ``zlib.crc32`` of header and payload.
+* crc (u32): ``zlib.crc32`` of header and payload;
+* tag (:data:`TAG_BYTES`, only on a keyed link): HMAC-SHA256 of everything before it under the
+  shared key (``link.key_file``), truncated to its first 16 bytes (128 bits).
 
 One controller at a time holds a session (HELLO → WELCOME, or REFUSE with a reason); every
 later packet carries its session id, and each sender numbers its packets 1, 2, 3, ... in the
 session. A receiver drops, counts and never acts on a packet that is malformed (short, wrong
 magic, unknown type, wrong length), has a wrong CRC, a wrong version, a wrong session, a
-sequence number it has seen (duplicate) or older than the newest it accepted (out of order),
-or that is stale (a reading whose rig time does not advance; a command answering a reading
-older than the rig's ``command_stale_ms``). The rules are :class:`Drop`; :func:`decode` applies
-the first four, :class:`SeqFilter` the next two, and each end the last (it needs its state).
+sequence number it has seen (duplicate), older than the newest it accepted (out of order) or
+too far ahead of it (ahead: beyond :class:`SeqFilter`'s window, so that one forged packet
+cannot move the numbering past the genuine sender's), a missing or wrong tag on a keyed link
+(auth; checked first: nothing unauthenticated is parsed), or that is stale (a reading whose rig
+time does not advance; a command answering a reading older than the rig's
+``command_stale_ms``). The rules are :class:`Drop`; :func:`decode` applies the framing, CRC,
+version and tag rules, :class:`SeqFilter` the sequence ones, and each end the rest (they need
+its state).
 ``docs/hardware.md`` documents every field.
 """
 
 from __future__ import annotations
 
 import enum
+import hashlib
+import hmac
 import math
 import struct
+import time
 import zlib
 from collections import Counter
+from collections.abc import Callable
 from typing import NamedTuple
 
 from leg_env.terrain import Segment, Terrain
@@ -34,6 +44,8 @@ VERSION = 1
 HEADER = struct.Struct("<4sBBHII")
 """magic, version, type, payload length, session id, sequence number (16 bytes)."""
 CRC = struct.Struct("<I")
+TAG_BYTES = 16
+"""Bytes of the HMAC-SHA256 tag a keyed link appends (the first 128 of its 256 bits)."""
 MAX_SEGMENTS = 32
 """Terrain segments a TERRAIN message holds (the generator makes at most 12)."""
 NAME_BYTES = 32
@@ -107,6 +119,8 @@ class Drop(str, enum.Enum):
     OUT_OF_ORDER = "out_of_order"
     FOREIGN = "foreign"  # from an address that is not the peer
     UNEXPECTED = "unexpected"  # well-formed, but not a type this end takes now
+    AHEAD = "ahead"  # a sequence number beyond the window ahead of the newest accepted
+    AUTH = "auth"  # keyed link: the HMAC tag is missing or wrong
 
 
 class Hello(NamedTuple):
@@ -263,10 +277,20 @@ class Packet(NamedTuple):
     msg: NamedTuple
 
 
+def _tag(key: bytes, body: bytes | memoryview) -> bytes:
+    return hmac.new(key, body, hashlib.sha256).digest()[:TAG_BYTES]
+
+
 def encode(
-    msg_type: MsgType, session: int, seq: int, msg: NamedTuple, version: int = VERSION
+    msg_type: MsgType,
+    session: int,
+    seq: int,
+    msg: NamedTuple,
+    version: int = VERSION,
+    key: bytes | None = None,
 ) -> bytes:
-    """The datagram of ``msg`` (``version`` other than :data:`VERSION` is for tests)."""
+    """The datagram of ``msg``, tagged under ``key`` when given (``version`` other than
+    :data:`VERSION` is for tests)."""
     fmt = PAYLOADS[msg_type][0]
     if msg_type is MsgType.TERRAIN:
         payload = fmt.pack(*msg[:5], *msg.segments)
@@ -274,11 +298,27 @@ def encode(
         payload = fmt.pack(*msg)
     head = HEADER.pack(MAGIC, version, int(msg_type), len(payload), session, seq)
     body = head + payload
-    return body + CRC.pack(zlib.crc32(body))
+    body += CRC.pack(zlib.crc32(body))
+    return body if key is None else body + _tag(key, body)
 
 
-def decode(data: bytes) -> Packet | Drop:
-    """The packet in ``data``, or why it is dropped: MALFORMED, CRC or VERSION. Never raises."""
+def _untag(data: bytes, key: bytes | None) -> bytes | None:
+    """``data`` without its tag if the tag is right under ``key`` (``data`` itself if there is
+    no key), else None."""
+    if key is None:
+        return data
+    if len(data) < TAG_BYTES:
+        return None
+    body = memoryview(data)[:-TAG_BYTES]
+    return bytes(body) if hmac.compare_digest(data[-TAG_BYTES:], _tag(key, body)) else None
+
+
+def decode(data: bytes, key: bytes | None = None) -> Packet | Drop:
+    """The packet in ``data``, or why it is dropped: AUTH (with ``key``: a missing or wrong
+    tag, checked before anything else), MALFORMED, CRC or VERSION. Never raises."""
+    data = _untag(data, key)
+    if data is None:
+        return Drop.AUTH
     n = len(data)
     if n < HEADER.size + CRC.size:
         return Drop.MALFORMED
@@ -306,10 +346,12 @@ def decode(data: bytes) -> Packet | Drop:
     return Packet(msg_type, session, seq, msg)
 
 
-def hello_version(data: bytes) -> int | None:
-    """The version field of a datagram that frames like a HELLO with a good CRC (so a rig can
-    refuse an old or new controller with a reason instead of dropping it silently)."""
-    if len(data) < HEADER.size + CRC.size:
+def hello_version(data: bytes, key: bytes | None = None) -> int | None:
+    """The version field of a datagram that frames like a HELLO with a good CRC (and tag, with
+    ``key``), so a rig can refuse an old or new controller with a reason instead of dropping it
+    silently."""
+    data = _untag(data, key)
+    if data is None or len(data) < HEADER.size + CRC.size:
         return None
     magic, version, type_code, *_ = HEADER.unpack_from(data)
     n = len(data)
@@ -329,22 +371,40 @@ def untext(value: bytes) -> str:
 
 
 class SeqFilter:
-    """Per-sender sequence check: accepts strictly increasing numbers only."""
+    """Per-sender sequence check: accepts a number newer than every one accepted and at most
+    ``window + per_s * (s since the last accepted)`` ahead of the newest; a number beyond that
+    is dropped (AHEAD) without moving the newest, so a forged far-ahead packet cannot make the
+    genuine sender's next ones look old, while a genuine sender that lost a burst (it numbers
+    at most ``per_s`` packets a second) is taken again.
 
-    def __init__(self) -> None:
-        self.last = 0
+    Args:
+        window: packets a sender may skip with no time passed.
+        per_s: packets per s the window widens by while nothing is accepted.
+        clock: s, monotonic (for tests).
+    """
+
+    def __init__(
+        self, window: int, per_s: float, clock: Callable[[], float] = time.monotonic
+    ) -> None:
+        self.window, self.per_s, self.clock = window, per_s, clock
+        self.reset()
 
     def check(self, seq: int) -> Drop | None:
-        """None (and remember ``seq``) if it is newer than every one accepted, else why not."""
+        """None (and remember ``seq``) if it is newer than every one accepted and within the
+        window, else why not."""
         if seq == self.last:
             return Drop.DUPLICATE
         if seq < self.last:
             return Drop.OUT_OF_ORDER
-        self.last = seq
+        now = self.clock()
+        if seq - self.last > self.window + self.per_s * (now - self.since):
+            return Drop.AHEAD
+        self.last, self.since = seq, now
         return None
 
     def reset(self) -> None:
         self.last = 0
+        self.since = self.clock()
 
 
 class DropCounter(Counter):
