@@ -4,13 +4,16 @@ policy through the emulated boom rig next to the plain simulation.
 Every emulator is a ``legjump rig emulate`` process on 127.0.0.1 (a free port), stopped at the
 end of its part. Prints tables and writes ``benchmarks/results/rig_link.json``.
 
-    python benchmarks/rig_link.py [--episodes N] [--seconds S] [--skip-policy]
+    python benchmarks/rig_link.py [--episodes N] [--seconds S] [--skip-policy] [--hmac-only]
 
 Parts:
 
 * **latency**: PING → PONG round trips (lockstep emulator: it answers at once; real-time: it
   answers between ticks), and the rig-measured loop latency (reading sent → its command
   arrived) while the controller stands the leg in real time;
+* **hmac**: the cost of the shared-key tag (``link.key_file``): PING round trips through a
+  lockstep emulator untagged and tagged, and the µs to encode and decode one SENSOR datagram
+  either way (``--hmac-only`` reruns just this part and keeps the rest of the results file);
 * **rate**: the controller's period in real time (1 kHz target), from the per-tick log of a
   3 s stand: median, p99 of |period - 1 ms|, the aim being < 0.5 ms;
 * **speed**: jumps/s of random valid hops on ``flat``, ``MujocoIO`` against ``RigIO`` → a
@@ -33,6 +36,7 @@ import json
 import math
 import os
 import platform
+import secrets
 import sys
 import time
 from pathlib import Path
@@ -45,6 +49,8 @@ import leg_env  # noqa: F401
 from agents.cli import run_script
 from leg_env.env import LegJumpEnv
 from leg_env.episode import run_episode
+from leg_env.hardware import protocol as p
+from leg_env.hardware.config import link_key, load_rig_config
 from leg_env.hardware.emulator_cli import spawn_emulator, stop_process
 from leg_env.hardware.log import load_log
 from leg_env.hardware.rig_io import RigIO
@@ -63,16 +69,45 @@ def _stats_ms(values_s) -> dict:
     }
 
 
-def bench_ping(lockstep: bool, n: int) -> dict:
-    proc, addr = spawn_emulator(*(["--lockstep"] if lockstep else []), "--no-boom")
+def bench_ping(lockstep: bool, n: int, key_file: Path | None = None) -> dict:
+    """PING → PONG round trips (ms), with every datagram tagged under ``key_file`` if given."""
+    keyed = ["--key-file", str(key_file)] if key_file is not None else []
+    proc, addr = spawn_emulator(*(["--lockstep"] if lockstep else []), "--no-boom", *keyed)
+    rig = load_rig_config(None, link={"key_file": str(key_file)}) if key_file else None
     try:
-        with RigIO(addr) as io:
+        with RigIO(addr, rig=rig) as io:
             for i in range(50):  # warm up
                 io.ping(i + 1)
             rtt = [io.ping(100 + i) for i in range(n)]
     finally:
         stop_process(proc)
     return _stats_ms(rtt)
+
+
+def bench_hmac(n: int, tmp: Path) -> dict:
+    """The tag's cost: lockstep PING round trips untagged and tagged (ms), and µs per SENSOR
+    datagram encoded then decoded, untagged and tagged (best of 5 runs of 20 000)."""
+    tmp.mkdir(parents=True, exist_ok=True)
+    key_file = tmp / "rig.key"
+    key_file.write_text(secrets.token_hex(32))
+    key_file.chmod(0o600)
+    key = link_key(load_rig_config(None, link={"key_file": str(key_file)}).link, "127.0.0.1")
+    out = {
+        "ping_lockstep_plain": bench_ping(True, n),
+        "ping_lockstep_hmac": bench_ping(True, n, key_file),
+    }
+    reading = p.SensorMsg(0.5, 1, 1, 250, *([0.1] * 12), 1, 0, 2, 0)
+    per = {}
+    for name, k in (("plain", None), ("hmac", key)):
+        best = math.inf
+        for _ in range(5):
+            t = time.perf_counter()
+            for i in range(20_000):
+                p.decode(p.encode(p.MsgType.SENSOR, 7, i, reading, key=k), k)
+            best = min(best, (time.perf_counter() - t) / 20_000 * 1e6)
+        per[name] = best
+    out["sensor_encode_decode_us"] = per
+    return out
 
 
 def bench_real_time(seconds: float, tmp: Path) -> dict:
@@ -303,6 +338,11 @@ def main() -> None:
         default=10,
         help="noise seeds of the paper-2 part (setup name paper2_seeds)",
     )
+    parser.add_argument(
+        "--hmac-only",
+        action="store_true",
+        help="rerun only the HMAC part (--pings round trips each way); keep the rest",
+    )
     parser.add_argument("--tmp", default="/tmp/legjump-rig-bench")
     args = parser.parse_args()
     if args.paper2_seeds < 1:
@@ -313,10 +353,22 @@ def main() -> None:
         "machine": platform.machine(),
         "cpus": os.cpu_count(),
     }
+    if args.hmac_only:
+        kept = json.loads(OUT.read_text()) if OUT.is_file() else {}
+        print("hmac ...", flush=True)
+        result = {**kept, **result, "hmac": bench_hmac(args.pings, tmp)}
+        OUT.write_text(json.dumps(result, indent=2))
+        print_hmac(result["hmac"])
+        print(f"-> {OUT}")
+        return
     if args.policy_only and OUT.is_file():
         kept = json.loads(OUT.read_text())
         result.update(
-            {k: kept[k] for k in ("ping_lockstep", "ping_real_time", "real_time", "speed")}
+            {
+                k: kept[k]
+                for k in ("ping_lockstep", "ping_real_time", "real_time", "speed", "hmac")
+                if k in kept
+            }
         )
     else:
         print("latency ...", flush=True)
@@ -326,6 +378,8 @@ def main() -> None:
         result["real_time"] = bench_real_time(3.0, tmp)
         print("speed ...", flush=True)
         result["speed"] = bench_speed(args.seconds)
+        print("hmac ...", flush=True)
+        result["hmac"] = bench_hmac(args.pings, tmp)
     if not args.skip_policy:
         print("policy ...", flush=True)
         only = args.setups.split(",") if args.setups else None
@@ -342,6 +396,18 @@ def main() -> None:
     OUT.write_text(json.dumps(result, indent=2))
     print_tables(result)
     print(f"-> {OUT}")
+
+
+def print_hmac(h: dict) -> None:
+    a, b = h["ping_lockstep_plain"], h["ping_lockstep_hmac"]
+    e = h["sensor_encode_decode_us"]
+    print("\n| HMAC-SHA256 tag (link.key_file) | untagged | tagged |")
+    print("| --- | --- | --- |")
+    print(
+        f"| PING round trip, lockstep, median / p99 | {a['median_ms']:.3f} / {a['p99_ms']:.3f} ms "
+        f"| {b['median_ms']:.3f} / {b['p99_ms']:.3f} ms |"
+    )
+    print(f"| SENSOR datagram encoded + decoded | {e['plain']:.2f} us | {e['hmac']:.2f} us |")
 
 
 def print_tables(r: dict) -> None:
@@ -372,6 +438,8 @@ def print_tables(r: dict) -> None:
         f"\nreal-time rate achieved: {rt['rate_hz']:.1f} Hz over {rt['ticks']} ticks, "
         f"{rt['skipped_readings']} ticks that skipped a reading, {rt['lost']} lost"
     )
+    if "hmac" in r:
+        print_hmac(r["hmac"])
     print("\n| backend (random hops on flat) | jumps/s |")
     print("| --- | --- |")
     for k, v in sp.items():
