@@ -249,6 +249,17 @@ def knee_position(robot: RobotParams, q: np.ndarray) -> np.ndarray:
     return robot.links.thigh * np.stack([np.sin(q[..., 0]), -np.cos(q[..., 0])], axis=-1)
 
 
+def ik_scalar(l1, l2, knee_sign, x, z, acos, atan2, sin, cos, clip):
+    """Joint angles (q_hip, q_knee) (rad) putting the foot at (x, z) m relative to the hip, on
+    the knee branch ``knee_sign``: the one formula, with the functions passed in (numpy's for
+    :func:`inverse_kinematics`, CasADi's for the symbolic torque limit of
+    :mod:`planners.nlp`). ``clip`` maps the knee's cosine into the domain of ``acos``."""
+    c2 = clip((x * x + z * z - l1 * l1 - l2 * l2) / (2 * l1 * l2))
+    q2 = knee_sign * acos(c2)
+    q1 = atan2(x, -z) - atan2(l2 * sin(q2), l1 + l2 * cos(q2))
+    return q1, q2
+
+
 def inverse_kinematics(robot: RobotParams, foot: np.ndarray) -> np.ndarray:
     """Joint angles (rad) putting the foot at ``foot`` (relative to the hip, m), on the
     configured knee branch.
@@ -267,8 +278,10 @@ def inverse_kinematics(robot: RobotParams, foot: np.ndarray) -> np.ndarray:
             f"foot position {bad.tolist()} m out of reach: distance {np.hypot(*bad):.4f} m not "
             f"in [{abs(l1 - l2)}, {l1 + l2}]"
         )
-    q2 = robot.knee_sign * np.arccos(np.clip(c2, -1.0, 1.0))
-    q1 = np.arctan2(x, -z) - np.arctan2(l2 * np.sin(q2), l1 + l2 * np.cos(q2))
+    q1, q2 = ik_scalar(
+        l1, l2, robot.knee_sign, x, z, np.arccos, np.arctan2, np.sin, np.cos,
+        lambda v: np.clip(v, -1.0, 1.0),
+    )  # fmt: skip
     return np.stack([q1, q2], axis=-1)
 
 
@@ -376,35 +389,52 @@ def knee_disc(robot: RobotParams, slope_rad: float) -> tuple[np.ndarray, float]:
     surface at the centre, l_shank behind (backward knee) the foot; the radius adds the knee
     clearance, room for the leg to give at a touchdown."""
     tangent = np.array([math.cos(slope_rad), math.sin(slope_rad)])
-    radius = robot.links.thigh + robot.workspace.knee_clearance
-    return -robot.knee_sign * robot.links.shank * tangent, radius
+    return _knee_centre_along(robot) * tangent, _knee_radius(robot)
 
 
-def workspace_margin(robot: RobotParams, p: np.ndarray, slope_rad: float) -> np.ndarray:
-    """Smallest slack (m, or rad·m for the angle rows) of the paper's (3a)–(3d) at ``p``.
+def _knee_centre_along(robot: RobotParams) -> float:
+    """m, where along the surface's tangent (from the foot) the knee would touch it."""
+    return -robot.knee_sign * robot.links.shank
 
-    ``p`` is the CoM relative to the foot on a surface inclined by ``slope_rad``. Positive means
-    inside Ω. (3d) is used symmetrically, ``θ_ter + θ_off ≤ arg p ≤ θ_ter + π - θ_off``: the
-    printed ``+π`` upper bound would be implied by (3a) and leave the backward lean unbounded.
-    """
-    p = np.asarray(p, dtype=float)
+
+def _knee_radius(robot: RobotParams) -> float:
+    """m, radius of the knee's disc of (3b): the thigh plus the knee clearance."""
+    return robot.links.thigh + robot.workspace.knee_clearance
+
+
+def workspace_rows(robot: RobotParams, px, pz, c, s, sqrt, atan2) -> list:
+    """The six slacks of (3a)–(3d) (m, or rad·m for the angle rows) at p = (px, pz), the CoM
+    relative to the foot on a surface of tangent (c, s) = (cos, sin of its slope): the one
+    formula, with ``sqrt`` and ``atan2`` passed in (numpy's for :func:`workspace_margin`,
+    CasADi's for :mod:`planners.nlp`, whose slope is a variable). Positive means inside Ω."""
     ws = robot.workspace
-    c, s = math.cos(slope_rad), math.sin(slope_rad)
-    tangent = np.array([c, s])
-    normal = np.array([-s, c])
-    r = np.linalg.norm(p, axis=-1)
-    p_c, radius = knee_disc(robot, slope_rad)
-    knee_clear = np.linalg.norm(p - p_c, axis=-1) - radius  # (3b)
-    ang = np.arctan2(p @ normal, p @ tangent)  # arg p measured from the surface
+    along, normal = px * c + pz * s, px * -s + pz * c  # p in the surface's frame
+    r = sqrt(px * px + pz * pz)
+    k = _knee_centre_along(robot)
+    knee_clear = sqrt((px - k * c) ** 2 + (pz - k * s) ** 2) - _knee_radius(robot)  # (3b)
+    ang = atan2(normal, along)  # arg p measured from the surface
     off = math.radians(ws.theta_offset_deg)
-    rows = [
-        p @ normal,  # (3a)
+    return [
+        normal,  # (3a)
         knee_clear,  # (3b)
         r - ws.r_min,  # (3c) lower
         ws.r_max - r,  # (3c) upper
         r * (ang - off),  # (3d) lower, scaled to metres
         r * (math.pi - off - ang),  # (3d) upper
     ]
+
+
+def workspace_margin(robot: RobotParams, p: np.ndarray, slope_rad: float) -> np.ndarray:
+    """Smallest slack (m, or rad·m for the angle rows) of the paper's (3a)–(3d) at ``p``
+    (:func:`workspace_rows`).
+
+    ``p`` is the CoM relative to the foot on a surface inclined by ``slope_rad``. Positive means
+    inside Ω. (3d) is used symmetrically, ``θ_ter + θ_off ≤ arg p ≤ θ_ter + π - θ_off``: the
+    printed ``+π`` upper bound would be implied by (3a) and leave the backward lean unbounded.
+    """
+    p = np.asarray(p, dtype=float)
+    c, s = math.cos(slope_rad), math.sin(slope_rad)
+    rows = workspace_rows(robot, p[..., 0], p[..., 1], c, s, np.sqrt, np.arctan2)
     return np.min(np.stack(rows, axis=-1), axis=-1)
 
 

@@ -9,6 +9,7 @@ Each check names the approximation of the planner it re-verifies.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import json
 import math
@@ -275,6 +276,44 @@ def stance_profile(
     v = np.stack([bezier.evaluate(c, times, t_st) for c in vel], -1)
     p = np.stack([bezier.evaluate(c, times, t_st) for c in pos], -1)
     return p, v, f
+
+
+def integrate_jumps(
+    robot: RobotParams,
+    start: TouchdownState,
+    segments,
+    footholds,
+    grf_x,
+    grf_z,
+    flight_times,
+    shifts=None,
+) -> tuple[PlanJump, ...]:
+    """The jumps of a solution, integrated forward from ``start``: per jump its stance
+    ``segments[j]`` and ``footholds[j]`` (m), its full GRF coefficients ``grf_x[j]``,
+    ``grf_z[j]`` (N, 6 each), flight time (s) and ``flight_shift`` (default none). The states
+    are the dynamics' (:func:`stance_profile`, :meth:`PlanJump.landing_state`), not a solver's
+    columns, so a plan from any planner is rebuilt the same way."""
+    com, vel = np.array(start.com), np.array(start.com_vel)
+    ts, jumps = robot.stance_time, []
+    for j, t_flt in enumerate(flight_times):
+        shift = (0.0,) * 4 if shifts is None else tuple(shifts[j])
+        gx, gz = tuple(grf_x[j]), tuple(grf_z[j])
+        foot = tuple(map(float, footholds[j]))
+        tdn = (tuple(map(float, com)), tuple(map(float, vel)))
+        proto = PlanJump(
+            segments[j], foot, ts, *tdn, gx, gz, (0.0, 0.0), (0.0, 0.0), 0.0, (0.0, 0.0)
+        )
+        p, v, _ = stance_profile(robot, proto, np.array([ts]))
+        flown = dataclasses.replace(
+            proto,
+            com_takeoff=tuple(map(float, p[0])),
+            vel_takeoff=tuple(map(float, v[0])),
+            flight_time=float(t_flt),
+            flight_shift=shift,
+        )
+        com, vel = flown.landing_state()
+        jumps.append(dataclasses.replace(flown, com_landing=tuple(map(float, com))))
+    return tuple(jumps)
 
 
 def ballistic_arc(com, vel, times: np.ndarray) -> np.ndarray:

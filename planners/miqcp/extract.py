@@ -4,15 +4,13 @@ solver's columns), with each flight's shift from θ."""
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 
 from leg_env.config import to_dict
 from planners.miqcp.groups.footholds import goal_footholds
 from planners.miqcp.model import BuiltModel
 from planners.miqcp.problem import PlanningProblem
-from planners.plan import Plan, PlanJump, TouchdownState, stance_profile
+from planners.plan import Plan, TouchdownState, integrate_jumps
 
 
 def plan_of(
@@ -69,33 +67,12 @@ def extract(
     az = np.maximum(values[mdl.cols["grf_z"]], 0.0)
     t_flt = mdl.flight_times[np.argmax(values[mdl.cols["lambda"]], axis=1)]
     segs, footholds = _footholds(prob, mdl, values, start)
-    com, vel = np.array(start.com), np.array(start.com_vel)
-    jumps = []
-    ts = robot.stance_time
-    for j in range(mdl.n_jumps):
-        gx = (0.0, *map(float, ax[j]), 0.0)
-        gz = (robot.weight, *map(float, az[j]), 0.0)
-        proto = PlanJump(
-            segs[j], tuple(footholds[j]), ts, tuple(com), tuple(vel), gx, gz,
-            (0.0, 0.0), (0.0, 0.0), 0.0, (0.0, 0.0),
-        )  # fmt: skip
-        p, v, _ = stance_profile(robot, proto, np.array([ts]))
-        flown = PlanJump(
-            segs[j],
-            tuple(map(float, footholds[j])),
-            ts,
-            tuple(map(float, com)),
-            tuple(map(float, vel)),
-            gx,
-            gz,
-            tuple(map(float, p[0])),
-            tuple(map(float, v[0])),
-            float(t_flt[j]),
-            (0.0, 0.0),
-            tuple(map(float, shift[j, :4])),
-        )
-        com, vel = flown.landing_state()
-        jumps.append(dataclasses.replace(flown, com_landing=tuple(map(float, com))))
+    grf_x = [(0.0, *map(float, ax[j]), 0.0) for j in range(mdl.n_jumps)]
+    grf_z = [(robot.weight, *map(float, az[j]), 0.0) for j in range(mdl.n_jumps)]
+    jumps = integrate_jumps(
+        robot, start, segs[:-1], footholds[:-1], grf_x, grf_z, [float(t) for t in t_flt],
+        [tuple(map(float, shift[j, :4])) for j in range(mdl.n_jumps)],
+    )  # fmt: skip
     final = {"segment": segs[-1], "foothold": [float(v) for v in footholds[-1]]}
     return plan_of(
         prob, "optimal", 0.0, 0.0, rounds, mdl, objective=objective, jumps=tuple(jumps),
