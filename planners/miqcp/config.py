@@ -299,9 +299,14 @@ def _parse_override(value: Any) -> Any:
     return parse_yaml(value) if isinstance(value, str) else value
 
 
+OTHER_CONFIGS = ("policy", "nlp")
+"""Files in ``configs/planner/`` that are not MIQCP configs: the policy's and the NLP's."""
+
+
 def planner_configs() -> list[str]:
-    """Names of the bundled planner configs (``configs/planner/``, without the policy's)."""
-    return [name for name in bundled_names("planner") if name != "policy"]
+    """Names of the bundled MIQCP planner configs (``configs/planner/``, without
+    :data:`OTHER_CONFIGS`)."""
+    return [name for name in bundled_names("planner") if name not in OTHER_CONFIGS]
 
 
 def _read(config: str | Path, seen: tuple[Path, ...] = ()) -> tuple[dict[str, Any], Path]:

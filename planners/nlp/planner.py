@@ -1,0 +1,230 @@
+"""``NlpPlanner``: the paper's canonical NLP (Sec. IV-C) from one of three initial guesses,
+its point turned into a :class:`planners.plan.Plan` and judged by
+:func:`planners.plan.check_plan` like every MIQCP plan.
+
+A plan's ``stats["nlp_status"]`` is one of :data:`NLP_STATUSES`:
+
+* ``local_optimum`` — IPOPT converged and the plan passes ``check_plan``: status ``feasible``
+  (a local optimum, no proof of a global one);
+* ``check_failed`` — IPOPT converged, but the plan breaks a true limit between the samples or a
+  foothold is off the real terrain (the smooth ground differs near edges and over gaps): status
+  ``error``, the jumps kept (to draw), ``stats["check_violations"]`` saying which;
+* ``infeasible`` — IPOPT converged to a point of local infeasibility (not a proof that no plan
+  exists): status ``infeasible``;
+* ``ipopt_failed`` — IPOPT stopped otherwise (iteration or time limit: status ``time_limit``;
+  restoration failure, an evaluation error, ...: status ``error``), its reason in the message;
+* ``no_warm_start`` — init ``miqcp`` and the MIQCP has no plan to start from: status
+  ``infeasible`` with the MIQCP's message.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from leg_env.action import ActionBounds, load_action_bounds
+from leg_env.config import to_dict
+from leg_env.robot import RobotParams
+from leg_env.terrain import Terrain
+from planners.miqcp import MiqcpPlanner
+from planners.nlp.config import NlpConfig, load_nlp_config
+from planners.nlp.initial import INITS, heuristic_guess, plan_guess, zeros_guess
+from planners.nlp.program import NlpSolution, solve_nlp
+from planners.nlp.terrain import SmoothTerrain
+from planners.plan import Plan, TouchdownState, check_plan, integrate_jumps
+
+NLP_STATUSES = ("local_optimum", "check_failed", "infeasible", "ipopt_failed", "no_warm_start")
+SOLVER = "IPOPT"
+TIME_LIMITS = ("Maximum_Iterations_Exceeded", "Maximum_CpuTime_Exceeded", "Maximum_WallTime_Exceeded")
+"""IPOPT return statuses of a run stopped by a limit (plan status ``time_limit``)."""
+
+
+def impulse(plan: Plan) -> float:
+    """The MIQCP's objective of a plan's coefficients (N s): Σ_j (T_st/6)·Σ_i (|a_x,i| + a_z,i)
+    over the free coefficients."""
+    return float(
+        sum(
+            j.stance_time / 6 * (np.abs(j.grf_x[1:5]).sum() + np.sum(j.grf_z[1:5]))
+            for j in plan.jumps
+        )
+    )
+
+
+class NlpPlanner:
+    """Plans N jumps to the goal of ``terrain`` with the NLP from one initialization.
+
+    Args:
+        robot: the leg.
+        terrain: the ground, goal and start.
+        init: ``zeros``, ``heuristic`` or ``miqcp`` (:data:`planners.nlp.initial.INITS`).
+        config: default ``configs/planner/nlp.yaml``.
+        bounds: the env's action box; default ``configs/env/action.yaml``.
+        stand_height: CoM height (m) above the foot of the at-rest start; needed only by
+            :meth:`plan` without a ``start``.
+    """
+
+    def __init__(
+        self,
+        robot: RobotParams,
+        terrain: Terrain,
+        init: str = "heuristic",
+        config: NlpConfig | None = None,
+        bounds: ActionBounds | None = None,
+        stand_height: float | None = None,
+    ) -> None:
+        if init not in INITS:
+            raise ValueError(f"init: expected one of {list(INITS)}, found {init!r}")
+        self.robot, self.terrain, self.init = robot, terrain, init
+        self.config = config or load_nlp_config()
+        self.miqcp_config = self.config.miqcp()
+        self.bounds = bounds or load_action_bounds()
+        self.stand_height = stand_height
+        self.ground = SmoothTerrain(terrain, self.config)
+        self._miqcp: MiqcpPlanner | None = None
+
+    def miqcp(self) -> MiqcpPlanner:
+        """The MIQCP planner of the warm start (``miqcp_config`` with ``miqcp_overrides``)."""
+        if self._miqcp is None:
+            self._miqcp = MiqcpPlanner(
+                self.robot, self.terrain, self.miqcp_config, self.bounds, self.stand_height
+            )
+        return self._miqcp
+
+    def plan(
+        self, start: TouchdownState | None = None, n_jumps: int | None = None, explain: bool = True
+    ) -> Plan:
+        """A plan from ``start`` (default: at rest on ``terrain.start``) with ``n_jumps``
+        jumps; None: fewest jumps, 1..``max_jumps`` (init ``miqcp``: the MIQCP's count), the
+        first whose plan passes ``check_plan``, else the last count's plan. ``explain`` is
+        accepted for :class:`planners.policy.PlannerPolicy` (the messages are always made)."""
+        if start is None:
+            if self.stand_height is None:
+                raise ValueError("start: None needs the planner's stand_height (m), which is None")
+            start = TouchdownState.at_rest(self.terrain, self.stand_height)
+        if n_jumps is not None and not 1 <= n_jumps <= self.miqcp_config.jump_limit:
+            raise ValueError(
+                f"n_jumps must be in [1, {self.miqcp_config.jump_limit}], found {n_jumps}"
+            )
+        if self.init == "miqcp":
+            return self._warm(start, n_jumps)
+        counts = [n_jumps] if n_jumps is not None else range(1, self.config.max_jumps + 1)
+        tried: list[Plan] = []
+        for n in counts:
+            guess = zeros_guess(n) if self.init == "zeros" else self._heuristic(start, n)
+            tried.append(self._solve(start, guess))
+            if tried[-1].feasible:
+                break
+        return self._summary(tried)
+
+    def takes_off(self, start: TouchdownState) -> bool:
+        """Always True: a local method proves no absence of a take-off, so
+        :class:`planners.policy.PlannerPolicy` may always try one jump more."""
+        return True
+
+    def _heuristic(self, start: TouchdownState, n: int):
+        return heuristic_guess(self.robot, self.ground, self.config, self.bounds, start, n)
+
+    def _warm(self, start: TouchdownState, n_jumps: int | None) -> Plan:
+        """The NLP from the MIQCP's plan (its time in ``stats["init_time_s"]``)."""
+        warm = self.miqcp().plan(start, n_jumps, explain=False)
+        init_s = warm.solve_time_s + warm.build_time_s
+        if not warm.feasible:
+            stats = {
+                "nlp_status": "no_warm_start",
+                "init": self.init,
+                "init_time_s": init_s,
+                "message": f"no MIQCP plan to start from ({warm.status}: {warm.message})",
+            }
+            return self._no_plan(stats)
+        plan = self._solve(start, plan_guess(warm))
+        stats = dict(plan.stats, init_time_s=init_s, init_objective=warm.objective)
+        return dataclasses.replace(plan, stats=stats)
+
+    def _no_plan(self, stats: dict, status: str = "infeasible") -> Plan:
+        return Plan(
+            status, SOLVER, 0.0, 0.0, None, to_dict(self.robot), self.terrain.to_dict(),
+            stats=stats,
+        )  # fmt: skip
+
+    def _solve(self, start: TouchdownState, guess) -> Plan:
+        sol = solve_nlp(
+            self.robot, self.ground, self.config, self.miqcp_config, self.bounds, start, guess
+        )
+        stats = {
+            "init": self.init,
+            "n_jumps": guess.n_jumps,
+            "ipopt_status": sol.return_status,
+            "iterations": sol.iterations,
+            "cost": sol.cost,
+            "edge_penalty": sol.edge_penalty,
+        }
+        if not sol.converged:
+            infeasible = sol.return_status == "Infeasible_Problem_Detected"
+            stats["nlp_status"] = "infeasible" if infeasible else "ipopt_failed"
+            what = "converged to a point of local infeasibility" if infeasible else "failed"
+            stats["message"] = f"{guess.n_jumps} jump(s): IPOPT {what} ({sol.return_status})"
+            status = (
+                "infeasible" if infeasible
+                else "time_limit" if sol.return_status in TIME_LIMITS else "error"
+            )  # fmt: skip
+            return dataclasses.replace(
+                self._no_plan(stats, status), solve_time_s=sol.solve_s, build_time_s=sol.build_s
+            )
+        plan = self._plan_of(start, sol, stats)
+        chk = check_plan(
+            dataclasses.replace(plan, status="feasible"), self.robot, self.terrain, self.bounds,
+            start,
+        )  # fmt: skip
+        stats = dict(plan.stats, worst_torque_ratio=chk.worst_torque_ratio)
+        if chk.ok:
+            stats["nlp_status"], stats["message"] = "local_optimum", ""
+            return dataclasses.replace(plan, status="feasible", stats=stats)
+        stats["nlp_status"] = "check_failed"
+        stats["check_violations"] = list(chk.violations)
+        stats["message"] = (
+            f"{guess.n_jumps} jump(s): IPOPT converged ({sol.return_status}) but the plan fails "
+            f"check_plan: {chk.violations[0]}"
+            + (f" (and {len(chk.violations) - 1} more)" if len(chk.violations) > 1 else "")
+        )
+        return dataclasses.replace(plan, stats=stats)
+
+    def _plan_of(self, start: TouchdownState, sol: NlpSolution, stats: dict) -> Plan:
+        """The ``error``-status plan of IPOPT's point, integrated forward from ``start``;
+        footholds on the smooth ground, each on the segment under it (-1 over a gap)."""
+        pt, robot = sol.point, self.robot
+        xs = [float(x) for x in pt.footholds_x]
+        feet = [start.foothold] + [(x, float(self.ground.at(x)[0])) for x in xs]
+        segs = [start.segment] + [self._segment(x) for x in xs]
+        jumps = integrate_jumps(
+            robot, start, segs[:-1], feet[:-1],
+            [(0.0, *map(float, g), 0.0) for g in pt.grf_x],
+            [(robot.weight, *map(float, g), 0.0) for g in pt.grf_z],
+            [float(t) for t in pt.flight_times],
+        )  # fmt: skip
+        final = {"segment": segs[-1], "foothold": list(feet[-1])}
+        plan = Plan(
+            "error", SOLVER, sol.solve_s, sol.build_s, None, to_dict(robot),
+            self.terrain.to_dict(), jumps, final, stats,
+        )  # fmt: skip
+        return dataclasses.replace(plan, objective=impulse(plan))
+
+    def _segment(self, x: float) -> int:
+        i = self.terrain.segment_at(x)
+        return -1 if i is None else i
+
+    def _summary(self, tried: list[Plan]) -> Plan:
+        """The last plan tried, its times the sum over the counts tried, and the message
+        naming each failed count's outcome."""
+        last = tried[-1]
+        solve = math.fsum(p.solve_time_s for p in tried)
+        build = math.fsum(p.build_time_s for p in tried)
+        stats = dict(last.stats)
+        if len(tried) > 1 and not last.feasible:
+            stats["message"] = "; ".join(p.message for p in tried)
+        return dataclasses.replace(last, solve_time_s=solve, build_time_s=build, stats=stats)
+
+
+__all__ = ["NLP_STATUSES", "NlpPlanner", "impulse"]
+
