@@ -1,4 +1,5 @@
-"""``legjump plan``: plan jumps over a terrain with the MIQCP planner.
+"""``legjump plan``: plan jumps over a terrain with the MIQCP planner, or with the paper's NLP
+(``--planner nlp --init zeros|heuristic|miqcp``, :mod:`planners.nlp`).
 
 Exit status: 0 with a plan, 2 when the problem is infeasible (the message says why), 1 on a
 configuration error, a missing solver or a solver failure (such as a model over a free licence's
@@ -39,11 +40,20 @@ def _progress():
 def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Add the ``plan`` subcommand."""
     p = subparsers.add_parser("plan", help="plan jumps to the goal with the MIQCP planner")
+    from planners.nlp.initial import INITS
     p.add_argument("--terrain", required=True, help="terrain YAML path or bundled name")
     group = p.add_mutually_exclusive_group()
     group.add_argument("--jumps", type=int, help="exactly N jumps")
     group.add_argument("--max-jumps", type=int, help="fewest jumps up to N (default: config)")
     p.add_argument("--solver", help="HIGHS, SCIP, GUROBI, CPLEX or MOSEK (default: config)")
+    p.add_argument(
+        "--planner", choices=("miqcp", "nlp"), default="miqcp",
+        help="miqcp (default) or nlp: the paper's NLP of Sec. IV-C, solved by IPOPT",
+    )  # fmt: skip
+    p.add_argument(
+        "--init", choices=INITS, default=None,
+        help="the NLP's initial guess (--planner nlp; default heuristic)",
+    )  # fmt: skip
     p.add_argument("--json", action="store_true", help="print the plan JSON on stdout")
     p.add_argument("--png", help="write a plot of the plan to this file")
     p.add_argument("--robot", default=None, help="robot YAML (default configs/robot/leg.yaml)")
@@ -53,7 +63,8 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     )  # fmt: skip
     p.add_argument(
         "--set", action="append", default=[], metavar="KEY=VALUE",
-        help="override a key of the planner config (repeatable)",
+        help="override a key of the planner config (repeatable; with --planner nlp a key of "
+        "configs/planner/nlp.yaml)",
     )  # fmt: skip
     p.set_defaults(func=run, input_error_exit=1)
     return p
@@ -78,22 +89,39 @@ def run(args: argparse.Namespace) -> int:
         overrides["solver"] = args.solver.upper()
     if args.max_jumps is not None:
         overrides["max_jumps"] = args.max_jumps
+    if args.init is not None and args.planner != "nlp":
+        raise CommandError(f"--init {args.init}: only --planner nlp takes an initial guess")
     png = png_path(args.png) if args.png else None
     robot = load_robot(args.robot)
     terrain = load_terrain(args.terrain)
-    cfg = load_planner_config(args.config, overrides=overrides)
-    print(f"planning {terrain.name} with {cfg.solver} ...", file=sys.stderr, flush=True)
+    stand = load_env_config().stand_height  # the env's robot stands so at the start
+    if args.planner == "nlp":
+        from planners.nlp import NlpPlanner, load_nlp_config
+
+        nlp_overrides = {k: v for k, v in overrides.items() if k != "max_jumps"}
+        if args.max_jumps is not None:
+            nlp_overrides["max_jumps"] = args.max_jumps
+        nlp_cfg = load_nlp_config(nlp_overrides)
+        init = args.init or "heuristic"
+        print(f"planning {terrain.name} with the NLP (IPOPT) from {init} ...", file=sys.stderr,
+              flush=True)  # fmt: skip
+        planner = NlpPlanner(robot, terrain, init, nlp_cfg, stand_height=stand)
+    else:
+        cfg = load_planner_config(args.config, overrides=overrides)
+        print(f"planning {terrain.name} with {cfg.solver} ...", file=sys.stderr, flush=True)
+        planner = MiqcpPlanner(robot, terrain, cfg, stand_height=stand)
     try:
         with stdout_to_stderr(), _progress():
-            stand = load_env_config().stand_height  # the env's robot stands so at the start
-            planner = MiqcpPlanner(robot, terrain, cfg, stand_height=stand)
             plan = planner.plan(n_jumps=args.jumps)
     except (SolverUnavailable, SolverFailed) as exc:
         raise CommandError(str(exc)) from exc
     if args.json:
         print(plan.to_json())
     if not plan.feasible:
-        print(f"{plan.status}: {plan.message}", file=sys.stderr)
+        nlp = f" ({plan.stats['nlp_status']})" if "nlp_status" in plan.stats else ""
+        print(f"{plan.status}{nlp}: {plan.message}", file=sys.stderr)
+        if png is not None and plan.jumps:  # an NLP point that fails check_plan: drawn
+            print(f"wrote {plot_plan(plan, robot, terrain, png)}", file=sys.stderr)
         return EXIT_INFEASIBLE if plan.status == "infeasible" else 1
     chk = check_plan(plan, robot, terrain)
     if not args.json:

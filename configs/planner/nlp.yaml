@@ -24,3 +24,4 @@ ipopt_options:            # IPOPT options (casadi's "ipopt." prefix added)
   tol: 1.0e-8             # IPOPT's convergence tolerance (scaled NLP error)
   constr_viol_tol: 1.0e-9 # largest constraint violation of a converged point
   print_level: 0          # no IPOPT log
+  sb: "yes"               # no IPOPT banner

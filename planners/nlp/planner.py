@@ -37,7 +37,11 @@ from planners.plan import Plan, TouchdownState, check_plan, integrate_jumps
 
 NLP_STATUSES = ("local_optimum", "check_failed", "infeasible", "ipopt_failed", "no_warm_start")
 SOLVER = "IPOPT"
-TIME_LIMITS = ("Maximum_Iterations_Exceeded", "Maximum_CpuTime_Exceeded", "Maximum_WallTime_Exceeded")
+TIME_LIMITS = (
+    "Maximum_Iterations_Exceeded",
+    "Maximum_CpuTime_Exceeded",
+    "Maximum_WallTime_Exceeded",
+)
 """IPOPT return statuses of a run stopped by a limit (plan status ``time_limit``)."""
 
 
