@@ -5,6 +5,8 @@
 * ``random`` — uniform samples from the env's action box (seeded by the episode);
 * ``planner`` / ``planner:replan`` / ``planner:open_loop`` — the MIQCP expert
   (:class:`planners.policy.PlannerPolicy`);
+* ``nlp`` / ``nlp:zeros`` / ``nlp:heuristic`` / ``nlp:miqcp`` — the same policy replanning with
+  the paper's NLP from that initial guess (default heuristic; :mod:`planners.nlp`);
 * ``ppo:PATH.zip``, ``sac:PATH.zip``, ``td3:PATH.zip`` … — a Stable-Baselines3 checkpoint
   trained on :func:`leg_env.wrappers.normalize_action` actions, read by SB3's pickle-based
   ``load``: only with ``trust_pickle=True``;
@@ -125,9 +127,16 @@ def check_policy_spec(spec: str, trust_pickle: bool = False) -> None:
         if sep and arg not in MODES:
             raise ValueError(f"policy {spec!r}: unknown planner mode {arg!r}; use {list(MODES)}")
         return
+    if kind == "nlp":
+        from planners.nlp.initial import INITS
+
+        if sep and arg not in INITS:
+            raise ValueError(f"policy {spec!r}: unknown NLP init {arg!r}; use {list(INITS)}")
+        return
     if not sep or not arg:
         raise ValueError(
             f"policy: unknown spec {spec!r}; use random, planner[:replan|:open_loop], "
+            f"nlp[:zeros|:heuristic|:miqcp], "
             f"ALGO:PATH.zip (with --trust-pickle) or an agent directory (models/ppo)"
         )
     if kind.lower() not in SB3_ALGOS:
@@ -164,6 +173,10 @@ def make_policy(
         from planners.policy import PlannerPolicy
 
         return PlannerPolicy(env, mode=arg or "replan", **options)
+    if kind == "nlp":
+        from planners.policy import PlannerPolicy
+
+        return PlannerPolicy(env, planner="nlp", nlp_init=arg or "heuristic", **options)
     from agents.agent_dir import load_pickled_model
 
     return SB3Policy(env, load_pickled_model(kind.lower(), arg, trust_pickle).policy)

@@ -18,6 +18,11 @@ The planner's point mass is the whole robot, so the policy hands it the whole-ro
 foot target relative to the *base* (leg-mass compensation): without it, the ~6 % of the mass
 in the leg shifts each landing by a centimetre or more. It also aims ``goal_margin`` inside the
 goal and keeps ``foot_target_margin`` inside the action box (``configs/planner/policy.yaml``).
+
+``planner="nlp"`` plans with the paper's NLP instead (:class:`planners.nlp.NlpPlanner`, from
+the initial guess ``nlp_init``) behind the same seam (:meth:`PlannerPolicy.planner`): the
+margins, the start moved into Ω and the leg-mass compensation are the same; a failed replan
+always tries one jump more (a local method proves no absence of a take-off).
 """
 
 from __future__ import annotations
@@ -49,6 +54,8 @@ from planners.miqcp.workspace import boundary_rows
 from planners.plan import Plan, PlanJump, TouchdownState
 
 MODES = ("replan", "open_loop")
+PLANNERS = ("miqcp", "nlp")
+"""The planners a :class:`PlannerPolicy` can plan with."""
 START_INSET = 1e-4
 """m inside Ω that :meth:`PlannerPolicy.planning_start` puts a start it moves."""
 
@@ -131,6 +138,8 @@ class PlannerPolicy:
         config: the planner config: a bundled name (``miqcp``, the default, or
             ``paper-only``), a YAML path, or a :class:`PlannerConfig`.
         policy_config: the margins; default ``configs/planner/policy.yaml``.
+        planner: ``miqcp`` (default) or ``nlp`` (the paper's NLP, ballistic flights only).
+        nlp_init: the NLP's initial guess, ``zeros``, ``heuristic`` (default) or ``miqcp``.
         **planner_options: overrides of that config (e.g. ``solver="SCIP"``).
 
     Attributes:
@@ -150,10 +159,15 @@ class PlannerPolicy:
         effective_mass: float | str | None = None,
         config: str | Path | PlannerConfig | None = None,
         policy_config: PolicyConfig | None = None,
+        planner: str = "miqcp",
+        nlp_init: str = "heuristic",
         **planner_options: Any,
     ) -> None:
         if mode not in MODES:
             raise ValueError(f"mode: expected one of {list(MODES)}, found {mode!r}")
+        if planner not in PLANNERS:
+            raise ValueError(f"planner: expected one of {list(PLANNERS)}, found {planner!r}")
+        self.planner_kind, self.nlp_init = planner, nlp_init
         base = env.unwrapped
         if not isinstance(base, LegJumpEnv):
             raise TypeError(f"PlannerPolicy needs a LegJump-v0 env, found {type(base).__name__}")
@@ -174,7 +188,7 @@ class PlannerPolicy:
                 f"{effective_mass!r}"
             )
         self.effective_mass = effective_mass
-        self._planner: MiqcpPlanner | None = None
+        self._planner: Any = None  # a MiqcpPlanner or an NlpPlanner
         self._terrain: Terrain | None = None
         self._reset_episode()
 
@@ -188,7 +202,7 @@ class PlannerPolicy:
         self.executed: list[PlanJump] = []
         self._step_in_plan = 0
 
-    def planner(self) -> MiqcpPlanner:
+    def planner(self) -> Any:
         """The planner of the env's current terrain (built once per terrain), aiming
         ``goal_margin`` inside the part of the goal open to a foothold (at most a quarter of
         its width; past a step down the planner's ``step_margin`` closes the rest, and a margin
@@ -205,12 +219,28 @@ class PlannerPolicy:
             aim = Terrain(t.name, t.segments, (lo + gm, hi - gm), t.start)
             bounds = _shrunk(env.bounds, self.policy_config.foot_target_margin)
             bounds = _within_reach(bounds, self.foot_reach())
-            self._planner = MiqcpPlanner(
-                self.planning_robot(), aim, self.config, bounds, env.config.stand_height,
-                self.flight_model(),
-            )  # fmt: skip
+            self._planner = self._make_planner(aim, bounds)
             self._terrain = env.terrain
         return self._planner
+
+    def _make_planner(self, aim: Terrain, bounds: ActionBounds) -> Any:
+        """The planner of ``planner_kind`` for the aimed terrain and the shrunk bounds: a
+        :class:`MiqcpPlanner`, or an :class:`planners.nlp.NlpPlanner` (which plans ballistic
+        flights only, so a backend's flight model is refused)."""
+        stand = self.env.config.stand_height
+        if self.planner_kind == "miqcp":
+            return MiqcpPlanner(
+                self.planning_robot(), aim, self.config, bounds, stand, self.flight_model()
+            )
+        if self.flight_model() is not None:
+            raise ValueError(
+                "planner 'nlp' plans ballistic flights only, and the backend has a flight "
+                "model: set backend_flight: false in configs/planner/policy.yaml"
+            )
+        from planners.nlp import NlpPlanner  # CasADi loads only for the NLP
+
+        return NlpPlanner(self.planning_robot(), aim, self.nlp_init, bounds=bounds,
+                          stand_height=stand)  # fmt: skip
 
     def foot_reach(self) -> float | None:
         """m, how far ahead of or behind the CoM the planner may put a touchdown: the backend's

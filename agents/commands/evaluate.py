@@ -19,7 +19,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--policy",
         required=True,
-        help="planner | planner:open_loop | random | an agent directory (models/dagger: its "
+        help="planner | planner:open_loop | nlp[:zeros|:heuristic|:miqcp] | random | an agent "
+        "directory (models/dagger: its "
         "model.zip) | a model in one (models/ppo/best_model.zip) | ALGO:PATH.zip (an SB3 file, "
         "with --trust-pickle)",
     )

@@ -231,4 +231,3 @@ class NlpPlanner:
 
 
 __all__ = ["NLP_STATUSES", "NlpPlanner", "impulse"]
-
