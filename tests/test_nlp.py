@@ -11,6 +11,7 @@ import pytest
 
 import leg_env  # noqa: F401
 from agents.cli import main
+from agents.commands.plan import NLP_INITS
 from agents.policies import check_policy_spec
 from leg_env.env_config import load_env_config
 from leg_env.episode import run_episode
@@ -138,6 +139,7 @@ def test_cli_bad_init_is_a_one_line_usage_error(capfd):
 
 
 def test_policy_spec_names_a_bad_init():
+    assert NLP_INITS == INITS  # the parser's --init choices
     for init in INITS:
         check_policy_spec(f"nlp:{init}")
     with pytest.raises(ValueError, match="unknown NLP init 'ones'"):

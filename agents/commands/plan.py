@@ -18,6 +18,9 @@ from agents.cli import CommandError
 from agents.outputs import png_path
 
 EXIT_INFEASIBLE = 2
+NLP_INITS = ("zeros", "heuristic", "miqcp")
+"""``--init`` choices: :data:`planners.nlp.INITS` (not imported: the parser loads no planner;
+tests/test_nlp.py checks that they agree)."""
 
 
 @contextlib.contextmanager
@@ -40,7 +43,6 @@ def _progress():
 def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Add the ``plan`` subcommand."""
     p = subparsers.add_parser("plan", help="plan jumps to the goal with the MIQCP planner")
-    from planners.nlp.initial import INITS
     p.add_argument("--terrain", required=True, help="terrain YAML path or bundled name")
     group = p.add_mutually_exclusive_group()
     group.add_argument("--jumps", type=int, help="exactly N jumps")
@@ -51,7 +53,7 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
         help="miqcp (default) or nlp: the paper's NLP of Sec. IV-C, solved by IPOPT",
     )  # fmt: skip
     p.add_argument(
-        "--init", choices=INITS, default=None,
+        "--init", choices=NLP_INITS, default=None,
         help="the NLP's initial guess (--planner nlp; default heuristic)",
     )  # fmt: skip
     p.add_argument("--json", action="store_true", help="print the plan JSON on stdout")
