@@ -1,7 +1,12 @@
 """Planner scaling: solve time against the number of workspace cells N_d and against the
 number of jumps (the paper's Fig. 10, with its quadratic regression).
 
-paper-2 with the default solver (HiGHS, polygon MILP), 2 jumps, at several (N_r, N_θ); then
+paper-2 with the default solver (HiGHS, polygon MILP), 2 jumps, at several (N_r, N_θ): the
+paper's resolutions (3 × 4 in Sec. IV-C, 3 × 5 in Sec. III, 3 × 8 in Fig. 2 have 12 to 24
+cells) and beyond, to 6 × 10. Quadratic and linear least-squares fits of the median solve time
+against N_d, each with its R²; the growth is called quadratic when the N_d² coefficient is
+positive and the quadratic fit explains at least :data:`QUADRATIC_R2` of the variance and
+:data:`QUADRATIC_GAIN` more than the line does. Then
 paper-2 at the default resolution with 1, 2 and 3 jumps (1 jump is infeasible there: its time
 is the proof of infeasibility). Solve time is the median of ``--repeats`` ``plan`` calls on the
 built model; N_d counts the cells actually used (clipped slivers dropped).
@@ -13,6 +18,8 @@ their median and 90th percentile. Prints a markdown table, writes
 ``benchmarks/results/planner_scaling.json`` and ``planner_scaling.png``.
 
     python benchmarks/planner_scaling.py [--repeats 3] [--suite mixed] [--suite-terrains 12]
+
+``--suite-terrains 0`` skips the suite sweep.
 """
 
 from __future__ import annotations
@@ -40,7 +47,34 @@ STAND_HEIGHT = load_env_config().stand_height
 """m: the env's standing height, the planner's at-rest start."""
 
 OUT = Path(__file__).parent / "results" / "planner_scaling.json"
-RESOLUTIONS = [(2, 3), (2, 4), (3, 4), (3, 5), (4, 5), (4, 6), (5, 6)]
+RESOLUTIONS = [(2, 3), (2, 4), (3, 4), (3, 5), (4, 5), (3, 8), (4, 6), (5, 6), (5, 8), (6, 8),
+               (6, 10)]  # fmt: skip
+QUADRATIC_R2 = 0.8
+"""Least R² of the quadratic fit for the growth to count as quadratic."""
+QUADRATIC_GAIN = 0.05
+"""Least R² the quadratic fit must add over the linear one for the N_d² term to matter."""
+
+
+def fit(nd: np.ndarray, ts: np.ndarray, degree: int) -> tuple[np.ndarray, float]:
+    """Least-squares polynomial of ``degree`` (highest power first) and its R²."""
+    coef = np.polyfit(nd, ts, degree)
+    resid = ts - np.polyval(coef, nd)
+    total = float(np.sum((ts - ts.mean()) ** 2))
+    return coef, (1.0 - float(np.sum(resid**2)) / total) if total > 0 else 1.0
+
+
+def _fmt_s(v: float) -> str:
+    """s to 3 decimals, – where nothing was measured (no suite sweep)."""
+    return "–" if np.isnan(v) else f"{v:.3f}"
+
+
+def growth(nd: np.ndarray, ts: np.ndarray) -> dict:
+    """The quadratic and linear fits of ``ts`` (s) against ``nd`` and the verdict."""
+    quad, r2_quad = fit(nd, ts, 2)
+    lin, r2_lin = fit(nd, ts, 1)
+    quadratic = bool(quad[0] > 0 and r2_quad >= QUADRATIC_R2 and r2_quad - r2_lin >= QUADRATIC_GAIN)
+    return {"quadratic_fit": quad.tolist(), "r2_quadratic": r2_quad, "linear_fit": lin.tolist(),
+            "r2_linear": r2_lin, "quadratic": quadratic}  # fmt: skip
 
 
 def timed(planner, n_jumps, repeats):
@@ -82,7 +116,7 @@ def main() -> None:
         planner = MiqcpPlanner(robot, terrain, cfg, stand_height=STAND_HEIGHT)
         plan, solve = timed(planner, 2, args.repeats)
         n_d = len(planner.groups[0].workspace.cells)
-        suite_s = suite_times(robot, suite, args.suite_terrains, args.config, cells)
+        suite_s = suite_times(robot, suite, args.suite_terrains, args.config, cells) or [np.nan]
         by_cells.append({"n_r": n_r, "n_theta": n_theta, "n_d": n_d, "solve_s": solve,
                          "build_s": plan.build_time_s, "status": plan.status,
                          "objective": plan.objective, "suite_solve_s": suite_s,
@@ -100,9 +134,12 @@ def main() -> None:
         print(f"{n} jump(s): {solve:.3f} s {plan.status}", flush=True)
     nd = np.array([r["n_d"] for r in by_cells], float)
     ts = np.array([r["solve_s"] for r in by_cells])
-    fit = np.polyfit(nd, ts, 2)
+    terrain_growth = growth(nd, ts)
+    quad_fit = np.array(terrain_growth["quadratic_fit"])
     suite_med = np.array([r["suite_median_s"] for r in by_cells])
-    suite_fit = np.polyfit(nd, suite_med, 2)
+    with_suite = args.suite_terrains > 0
+    suite_growth = growth(nd, suite_med) if with_suite else None
+    suite_fit = np.array(suite_growth["quadratic_fit"]) if suite_growth else None
     suite_head = f"{suite.name} ({args.suite_terrains}) median / p90 s"
     lines = [f"| N_r × N_θ | N_d | build s | solve s | status | objective N s | {suite_head} |",
              "| --- | --- | --- | --- | --- | --- | --- |"]  # fmt: skip
@@ -110,26 +147,37 @@ def main() -> None:
         obj = f"{r['objective']:.4f}" if r["objective"] is not None else "–"
         lines.append(f"| {r['n_r']} × {r['n_theta']} | {r['n_d']} | {r['build_s']:.3f} | "
                      f"{r['solve_s']:.3f} | {r['status']} | {obj} | "
-                     f"{r['suite_median_s']:.3f} / {r['suite_p90_s']:.3f} |")  # fmt: skip
+                     f"{_fmt_s(r['suite_median_s'])} / {_fmt_s(r['suite_p90_s'])} |")  # fmt: skip
     lines += ["", "| jumps | build s | solve s | status |", "| --- | --- | --- | --- |"]
     for r in by_jumps:
         lines.append(
             f"| {r['n_jumps']} | {r['build_s']:.3f} | {r['solve_s']:.3f} | {r['status']} |"
         )
     lines.append("")
-    for name, f in ((args.terrain, fit), (f"{suite.name} median", suite_fit)):
+    fits = [(args.terrain, terrain_growth)]
+    if suite_growth:
+        fits.append((f"{suite.name} median", suite_growth))
+    for name, g in fits:
+        f, lin = g["quadratic_fit"], g["linear_fit"]
+        verdict = "quadratic" if g["quadratic"] else "not quadratic"
         lines.append(
-            f"quadratic fit, {name}: T_solve ≈ {f[0]:.2e}·N_d² + {f[1]:.2e}·N_d + {f[2]:.3f} s"
+            f"quadratic fit, {name}: T_solve ≈ {f[0]:.2e}·N_d² + {f[1]:.2e}·N_d + {f[2]:.3f} s, "
+            f"R² {g['r2_quadratic']:.3f} (linear {lin[0]:.2e}·N_d + {lin[1]:.3f} s, R² "
+            f"{g['r2_linear']:.3f}): {verdict}"
         )
     table = "\n".join(lines)
     print(table)
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
     xs = np.linspace(nd.min(), nd.max(), 100)
     a1.plot(nd, ts, "o", color="C0", label=f"{args.terrain}, 2 jumps (median of {args.repeats})")
-    a1.plot(xs, np.polyval(fit, xs), "-", color="C0", label=f"{args.terrain}, quadratic fit")
-    a1.plot(nd, suite_med, "s", color="C1",
-            label=f"{suite.name}: median of {args.suite_terrains} terrains")  # fmt: skip
-    a1.plot(xs, np.polyval(suite_fit, xs), "--", color="C1", label=f"{suite.name}, quadratic fit")
+    r2 = terrain_growth["r2_quadratic"]
+    a1.plot(xs, np.polyval(quad_fit, xs), "-", color="C0",
+            label=f"{args.terrain}, quadratic fit (R² {r2:.2f})")  # fmt: skip
+    if suite_fit is not None:
+        a1.plot(nd, suite_med, "s", color="C1",
+                label=f"{suite.name}: median of {args.suite_terrains} terrains")  # fmt: skip
+        a1.plot(xs, np.polyval(suite_fit, xs), "--", color="C1",
+                label=f"{suite.name}, quadratic fit")  # fmt: skip
     a1.set_xlabel("number of cells N_d")
     a1.set_ylabel("solve time (s)")
     a1.set_title("HiGHS polygon MILP")
@@ -143,9 +191,11 @@ def main() -> None:
     fig.tight_layout()
     OUT.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(OUT.with_suffix(".png"), dpi=90)
-    data = {"by_cells": by_cells, "by_jumps": by_jumps, "quadratic_fit": fit.tolist(),
+    data = {"by_cells": by_cells, "by_jumps": by_jumps, "repeats": args.repeats,
+            "quadratic_fit": terrain_growth["quadratic_fit"], "growth": terrain_growth,
             "suite": suite.name, "suite_terrains": args.suite_terrains,
-            "suite_quadratic_fit": suite_fit.tolist()}  # fmt: skip
+            "suite_growth": suite_growth,
+            "suite_quadratic_fit": None if suite_fit is None else suite_fit.tolist()}  # fmt: skip
     OUT.write_text(json.dumps({**data, "config": args.config, "table": table}, indent=1))
     print(f"wrote {OUT} and {OUT.with_suffix('.png')}")
 

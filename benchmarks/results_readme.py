@@ -160,6 +160,7 @@ SECTIONS: dict[str, tuple[str, Callable[[dict[str, Any]], str]]] = {
         _own_table,
     ),
     "margin_feasibility": ("Foothold margins against feasibility", _own_table),
+    "paper_nlp": ("The paper's NLP against the MIQCP (Fig. 9)", _own_table),
     "planner_memory": ("Planner memory", _planner_memory),
     "planner_scaling": ("Planner solve time against cells and jumps", _own_table),
     "planner_speed": ("Planner speed", _own_table),
