@@ -20,7 +20,6 @@ import importlib
 import json
 import logging
 import multiprocessing as mp
-import zipfile
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,6 +30,7 @@ from tqdm import tqdm
 
 from agents.curriculum import stream_rng, stream_terrains
 from agents.imitation_config import ImitationConfig
+from leg_env.checked_npz import read_entry, write_entry
 from leg_env.config import to_dict
 from leg_env.env import LegJumpEnv
 from leg_env.terrain import Terrain, generate_terrain
@@ -62,24 +62,10 @@ class LabelledData:
     success: np.ndarray
     planning_time_s: np.ndarray
 
-    def checksum(self) -> str:
-        """SHA-256 over every field's name, dtype, shape and bytes."""
-        h = hashlib.sha256()
-        for name in self.__dataclass_fields__:
-            a = np.ascontiguousarray(getattr(self, name))
-            h.update(f"{name}:{a.dtype.str}:{a.shape}".encode())
-            h.update(a.tobytes())
-        return h.hexdigest()
-
     def save(self, path: Path, key: str) -> None:
-        """A cache entry at ``path``: the arrays with ``key``, the version and the checksum,
-        written to a temporary file renamed into place (no reader sees half a file)."""
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_suffix(".tmp.npz")
+        """A checked cache entry at ``path`` (:func:`leg_env.checked_npz.write_entry`)."""
         arrays = {k: getattr(self, k) for k in self.__dataclass_fields__}
-        meta = {"key": key, "version": DATASET_VERSION, "checksum": self.checksum()}
-        np.savez_compressed(tmp, **arrays, **meta)
-        tmp.replace(path)
+        write_entry(path, key, DATASET_VERSION, arrays, compress=True)
 
     @classmethod
     def load(cls, path: Path, key: str) -> LabelledData:
@@ -89,19 +75,7 @@ class LabelledData:
             ValueError: saying what is wrong with the file (unreadable, a missing array, another
                 key or version, a checksum or row-count mismatch).
         """
-        try:
-            with np.load(path, allow_pickle=False) as f:
-                data = cls(**{k: f[k] for k in cls.__dataclass_fields__})
-                stored_key, version = str(f["key"]), int(f["version"])
-                stored_sum = str(f["checksum"])
-        except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
-            raise ValueError(f"unreadable ({type(exc).__name__}: {exc})") from exc
-        if version != DATASET_VERSION:
-            raise ValueError(f"format version {version}, expected {DATASET_VERSION}")
-        if stored_key != key:
-            raise ValueError(f"key {stored_key!r}, expected {key!r}")
-        if data.checksum() != stored_sum:
-            raise ValueError("checksum mismatch")
+        data = cls(**read_entry(path, key, DATASET_VERSION, tuple(cls.__dataclass_fields__)))
         rows = {len(data.obs), len(data.actions), len(data.has_plan), len(data.episode)}
         if len(rows) != 1 or len(data.success) != len(data.planning_time_s):
             raise ValueError("arrays of different lengths")

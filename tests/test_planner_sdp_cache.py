@@ -6,6 +6,7 @@ import logging
 import numpy as np
 import pytest
 
+from leg_env.checked_npz import checksum
 from leg_env.env_config import load_env_config
 from planners.miqcp import sdp_cache, torque
 from planners.miqcp.workspace import build_workspace
@@ -44,7 +45,7 @@ def _shrink_with_checksum(path):
     with np.load(path) as f:
         data = {k: f[k] for k in f.files}
     data["x"] = data["x"] * 0.5
-    data["checksum"] = sdp_cache.checksum(data["x"])
+    data["checksum"] = checksum({"x": data["x"]})
     with open(path, "wb") as f:
         np.savez(f, **data)
 

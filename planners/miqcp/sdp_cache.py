@@ -12,21 +12,21 @@ entries on disk are read and checked afresh by every model build.
 
 from __future__ import annotations
 
-import hashlib
 import logging
 import os
 import threading
-import zipfile
 from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
+from leg_env.checked_npz import read_entry, write_entry
+
 log = logging.getLogger(__name__)
 
-FORMAT_VERSION = 3
-"""Bumped whenever the cell or SDP construction or the file layout changes (3: checked ``.npz``
-entries)."""
+FORMAT_VERSION = 4
+"""Bumped whenever the cell or SDP construction or the file layout changes (4: the checksum of
+:mod:`leg_env.checked_npz`)."""
 
 LMI_TOLERANCE = 1e-9
 """Largest eigenvalue of G Gᵀ − X_d accepted on load: the solver's X_d is lifted to meet the
@@ -41,11 +41,6 @@ _warned: set[str] = set()
 def cache_dir() -> Path:
     """``$LEGJUMP_CACHE`` (an empty value counts as unset) or ``~/.cache/legjump``."""
     return Path(os.environ.get("LEGJUMP_CACHE") or Path.home() / ".cache" / "legjump")
-
-
-def checksum(x: np.ndarray) -> str:
-    """SHA-256 of the matrices' float64 bytes."""
-    return hashlib.sha256(np.ascontiguousarray(x, dtype=np.float64).tobytes()).hexdigest()
 
 
 def _problem(x: np.ndarray, shape: tuple[int, ...], gram: list[np.ndarray]) -> str | None:
@@ -63,33 +58,11 @@ def _problem(x: np.ndarray, shape: tuple[int, ...], gram: list[np.ndarray]) -> s
 
 def _read(path: Path, key: str, shape: tuple[int, ...], gram: list[np.ndarray]) -> np.ndarray:
     """The entry's matrices; raises ValueError saying what is wrong with it."""
-    try:
-        with np.load(path, allow_pickle=False) as f:
-            x, stored_key = f["x"], str(f["key"])
-            version, stored_sum = int(f["version"]), str(f["checksum"])
-    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
-        raise ValueError(f"unreadable ({type(exc).__name__}: {exc})") from exc
-    if version != FORMAT_VERSION:
-        raise ValueError(f"format version {version}, expected {FORMAT_VERSION}")
-    if stored_key != key:
-        raise ValueError(f"key {stored_key!r}, expected {key!r}")
-    if checksum(x) != stored_sum:
-        raise ValueError("checksum mismatch")
+    x = read_entry(path, key, FORMAT_VERSION, ("x",))["x"]
     problem = _problem(x, shape, gram)
     if problem:
         raise ValueError(problem)
     return x
-
-
-def _write(path: Path, key: str, x: np.ndarray) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.{threading.get_ident()}.tmp")
-    try:
-        with open(tmp, "wb") as f:
-            np.savez(f, x=x, key=key, version=FORMAT_VERSION, checksum=checksum(x))
-        tmp.replace(path)
-    finally:
-        tmp.unlink(missing_ok=True)
 
 
 def _warn_once(message: str) -> None:
@@ -127,7 +100,7 @@ def cached_matrices(
     if x is None:
         x = compute()
         try:
-            _write(path, key, x)
+            write_entry(path, key, FORMAT_VERSION, {"x": x})
         except OSError as exc:
             _warn_once(f"SDP cache {directory} is not usable ({exc}): caching in memory only")
             with _lock:
