@@ -10,7 +10,6 @@ from __future__ import annotations
 import json
 import math
 import multiprocessing as mp
-import signal
 from collections import Counter
 from collections.abc import Iterator
 from dataclasses import asdict, dataclass, field
@@ -22,6 +21,7 @@ from tqdm import tqdm
 
 from agents.policies import make_policy
 from agents.suites import Suite
+from agents.workers import ignore_sigint
 from leg_env.env import LegJumpEnv
 from leg_env.episode import Episode, run_episode
 
@@ -77,7 +77,7 @@ def _init_worker(policy_spec: str, env_kwargs: dict[str, Any], policy_options: d
 
 def _init_pool_worker(*args: Any) -> None:
     """A pool worker leaves Ctrl-C to the main process, which stops the pool."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    ignore_sigint()
     _init_worker(*args)
 
 

@@ -54,6 +54,7 @@ from agents.curriculum import (
 )
 from agents.learning_curve import STEPS, WALL, plot_learning_curve, read_progress, write_progress
 from agents.threads import torch_threads
+from agents.workers import in_worker, terminate_vec_env
 from leg_env.config import ConfigError, from_dict, to_dict
 from leg_env.env import LegJumpEnv
 from leg_env.wrappers import normalize_action
@@ -127,9 +128,10 @@ def _make_eval_env(seed: int, training: TrainingConfig) -> VecEnv:
 def make_vec_env(
     n_envs: int, seed: int, training: TrainingConfig, difficulty: float, start_step: int = 0
 ) -> VecEnv:
-    """``n_envs`` training envs: worker processes when more than one."""
+    """``n_envs`` training envs: worker processes when more than one (ignoring Ctrl-C, which
+    the main process handles: :mod:`agents.workers`)."""
     fns = [_make_env(i, seed, start_step, training, difficulty) for i in range(n_envs)]
-    venv = SubprocVecEnv(fns) if n_envs > 1 else DummyVecEnv(fns)
+    venv = SubprocVecEnv([in_worker(f) for f in fns]) if n_envs > 1 else DummyVecEnv(fns)
     venv.seed(seed)
     return venv
 
@@ -240,7 +242,7 @@ def _run_config(
 def _learn(model, out: Path, steps: int, progress_bar: bool, callback, reset: bool) -> None:
     """``model.learn`` logging to ``out`` (stdout, ``progress.csv``, TensorBoard); whatever
     ends it (the budget, Ctrl-C, SIGTERM), the model and its statistics are saved and the
-    training workers stopped."""
+    training workers stopped (at once when interrupted: :mod:`agents.workers`)."""
     model.set_logger(configure(str(out), ["stdout", "csv", "tensorboard"]))
     try:
         model.learn(
@@ -250,6 +252,9 @@ def _learn(model, out: Path, steps: int, progress_bar: bool, callback, reset: bo
             reset_num_timesteps=reset,
             tb_log_name="tb",
         )
+    except BaseException:
+        terminate_vec_env(model.get_env())  # saving needs no worker
+        raise
     finally:
         model.save(out / MODEL_FILE)
         venv = model.get_vec_normalize_env()
@@ -324,7 +329,7 @@ def train(settings: TrainSettings) -> TrainResult:
                 algo_cfg.policy, venv, seed=settings.seed, device="cpu", verbose=0, **kwargs
             )
     except BaseException:
-        venv.close()
+        terminate_vec_env(venv)
         eval_env.close()
         raise
     callbacks = _callbacks(out, algo_cfg, training, settings.seed, difficulty, eval_env)
@@ -399,7 +404,7 @@ def resume(checkpoint: Path, progress_bar: bool = False) -> TrainResult:
             if buffer.is_file():
                 model.load_replay_buffer(buffer)
     except BaseException:
-        venv.close()
+        terminate_vec_env(venv)
         eval_env.close()
         raise
     cfg.update(resumed_from=str(checkpoint), start_timesteps=steps)
