@@ -9,13 +9,18 @@ the type of its default, so a typo or a bad value is an error naming the file an
 
 from __future__ import annotations
 
+import contextlib
 import inspect
+import itertools
 import os
-from dataclasses import dataclass, field
+import pickle
+import zipfile
+from collections.abc import Iterator
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from leg_env.config import ConfigError, config_dir, load_yaml
+from leg_env.config import ConfigError, as_number, config_dir, load_yaml
 
 ENV_ID = "LegJump-v0"
 ALGOS = ("ppo", "sac", "td3")
@@ -32,7 +37,40 @@ ACTIVATIONS = ("relu", "tanh", "elu", "leaky_relu")
 POLICY_KWARGS = ("net_arch", "activation_fn", "log_std_init", "ortho_init", "n_critics")
 UNIT_INTERVAL = ("gamma", "gae_lambda", "tau")
 """Constructor arguments in (0, 1]."""
-POSITIVE = ("learning_rate", "n_steps", "batch_size", "n_epochs", "buffer_size", "train_freq")
+POSITIVE = (
+    "learning_rate", "n_steps", "batch_size", "n_epochs", "buffer_size", "train_freq",
+    "max_grad_norm", "clip_range", "target_kl", "clip_range_vf",
+)  # fmt: skip
+NUMBER_OR_NULL = ("target_kl", "clip_range_vf")
+"""Constructor arguments whose default is None that a file may set to a number; every other
+None default (a buffer class, its kwargs, the noise object) is code, not data: null only."""
+FLOAT_BYTES = 4
+"""float32: SB3's buffers and torch's parameters."""
+PARAMETER_COPIES = 4
+"""Each trained network parameter is held four times: the weight, its gradient and Adam's two
+moment estimates."""
+
+
+SB3_ERRORS = (
+    AssertionError, TypeError, ValueError, KeyError, EOFError, pickle.UnpicklingError,
+    zipfile.BadZipFile,
+)  # fmt: skip
+"""What Stable-Baselines3 raises on a value it refuses (its assertions, a type error) and on a
+file that is not a model of the algorithm given (truncated, another algorithm's, no zip)."""
+
+
+@contextlib.contextmanager
+def sb3_refusal(what: str) -> Iterator[None]:
+    """SB3's refusal (:data:`SB3_ERRORS`) inside the block as a one-line error ``what: ...``.
+
+    Raises:
+        ConfigError: ``what``, the exception's type and its message on one line.
+    """
+    try:
+        yield
+    except SB3_ERRORS as exc:
+        msg = " ".join(str(exc).split())
+        raise ConfigError(f"{what}: {type(exc).__name__}: {msg}") from exc
 
 
 def algo_class(algo: str) -> type:
@@ -97,7 +135,14 @@ class AlgoConfig:
 
 
 def _check_type(key: str, value: Any, default: Any, where: str) -> Any:
-    """``value`` coerced to the type of the constructor default ``default``."""
+    """``value`` coerced to the type of the constructor default ``default`` (a float finite;
+    a None default: a number for :data:`NUMBER_OR_NULL`, else null)."""
+    if default is None and value is not None:
+        if key not in NUMBER_OR_NULL:
+            raise ConfigError(
+                f"{where}.{key}: expected null (a class or object, not data), found {value!r}"
+            )
+        value = as_number(value, f"{where}.{key}")
     if isinstance(default, bool):
         if not isinstance(value, bool):
             raise ConfigError(f"{where}.{key}: expected true or false, found {value!r}")
@@ -105,11 +150,7 @@ def _check_type(key: str, value: Any, default: Any, where: str) -> Any:
         if isinstance(value, bool) or not isinstance(value, int):
             raise ConfigError(f"{where}.{key}: expected an integer, found {value!r}")
     elif isinstance(default, float):
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ConfigError(f"{where}.{key}: expected a number, found {value!r}")
-        value = float(value)
-    elif isinstance(value, str) and key == "learning_rate":
-        raise ConfigError(f"{where}.{key}: expected a number, found {value!r}")
+        value = as_number(value, f"{where}.{key}")
     if key in POSITIVE and isinstance(value, (int, float)) and value <= 0:
         raise ConfigError(f"{where}.{key}: must be > 0, found {value!r}")
     if key in UNIT_INTERVAL and not 0 < value <= 1:
@@ -203,6 +244,83 @@ def load_algo_config(algo: str, path: str | os.PathLike | None = None) -> AlgoCo
     algo_class(algo)
     path = Path(path) if path is not None else config_dir() / "agents" / f"{algo}.yaml"
     return algo_config_from_dict(algo, load_yaml(path), str(path))
+
+
+def timestep_unit(config: AlgoConfig) -> int:
+    """The jumps that SB3 collects between two checks of the budget: PPO's rollout,
+    ``n_steps`` × ``n_envs``; for SAC and TD3 a step of every env, ``train_freq`` times (its
+    count when given as ``[n, "step"]``)."""
+    h = config.hyperparams
+    if config.algo == "ppo":
+        return h.get("n_steps", constructor_defaults("ppo")["n_steps"]) * config.n_envs
+    freq = h.get("train_freq", 1)
+    return (freq if isinstance(freq, int) else 1) * config.n_envs
+
+
+def rounded_budget(config: AlgoConfig) -> AlgoConfig:
+    """``config`` with ``n_timesteps`` rounded up to a whole :func:`timestep_unit` (what SB3
+    trains anyway)."""
+    unit = timestep_unit(config)
+    return replace(config, n_timesteps=-(-config.n_timesteps // unit) * unit)
+
+
+def _mlp_parameters(sizes: list[int]) -> int:
+    """Weights and biases of a fully connected network with these layer sizes."""
+    return sum((a + 1) * b for a, b in itertools.pairwise(sizes))
+
+
+def memory_bytes(config: AlgoConfig, obs_dim: int, act_dim: int) -> dict[str, int]:
+    """A lower bound on what SB3 allocates for ``config``, in bytes: its buffer (PPO's rollout
+    buffer, ``n_steps`` × ``n_envs`` jumps of observation, action and six scalars; the replay
+    buffer of SAC and TD3, ``buffer_size`` jumps of two observations, action and three
+    scalars) and its trained networks (actor and critics, without target copies)."""
+    arch = config.policy_kwargs.get("net_arch", [64, 64])
+    pi = arch.get("pi", []) if isinstance(arch, dict) else arch
+    qf = (arch.get("vf" if config.algo == "ppo" else "qf", []) if isinstance(arch, dict)
+          else arch)  # fmt: skip
+    h = config.hyperparams
+    if config.algo == "ppo":
+        rows, width = h.get("n_steps", 2048) * config.n_envs, obs_dim + act_dim + 6
+        nets = _mlp_parameters([obs_dim, *pi, act_dim]) + _mlp_parameters([obs_dim, *qf, 1])
+    else:
+        obs = 1 if h.get("optimize_memory_usage", False) else 2
+        rows, width = h.get("buffer_size", 1_000_000), obs * obs_dim + act_dim + 3
+        critics = config.policy_kwargs.get("n_critics", 2)
+        heads = 2 if config.algo == "sac" else 1  # SAC: mean and log std
+        nets = _mlp_parameters([obs_dim, *pi, heads * act_dim])
+        nets += critics * _mlp_parameters([obs_dim + act_dim, *qf, 1])
+    return {"buffer": rows * width * FLOAT_BYTES, "networks": nets * PARAMETER_COPIES * FLOAT_BYTES}
+
+
+def machine_memory() -> int:
+    """This machine's physical memory, in bytes."""
+    return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+
+
+def check_memory(config: AlgoConfig, obs_dim: int, act_dim: int, limit: int | None = None):
+    """Refuse ``config`` before anything is allocated when :func:`memory_bytes` exceeds
+    ``limit`` bytes (default: the machine's memory, where the allocation would fail or the
+    system kill the run).
+
+    Raises:
+        ConfigError: naming the file, the keys that size the memory and the amounts.
+    """
+    limit = machine_memory() if limit is None else limit
+    need = memory_bytes(config, obs_dim, act_dim)
+    if sum(need.values()) <= limit:
+        return
+    size = ("n_steps", "n_envs") if config.algo == "ppo" else ("buffer_size",)
+    given = {k: config.hyperparams.get(k, getattr(config, k, None)) for k in size}
+    raise ConfigError(
+        f"{config.source}: {ENV_ID}: needs at least {_gib(sum(need.values()))} (buffer "
+        f"{_gib(need['buffer'])} from {given}, networks {_gib(need['networks'])} from "
+        f"policy_kwargs.net_arch {config.policy_kwargs.get('net_arch', [64, 64])}), more than "
+        f"{_gib(limit)} of memory"
+    )
+
+
+def _gib(n: int) -> str:
+    return f"{n / 2**30:.3g} GiB"
 
 
 def model_kwargs(config: AlgoConfig, n_actions: int) -> dict[str, Any]:

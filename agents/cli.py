@@ -30,6 +30,21 @@ class CommandError(Exception):
     """An input error a command found: its message names the value and what is wrong."""
 
 
+SEED_MAX = 2**32 - 1
+"""The largest seed: SB3 seeds numpy's legacy generator, which takes 32 bits."""
+
+
+def check_seed(seed: int, flag: str = "--seed") -> int:
+    """``seed`` if it is in [0, :data:`SEED_MAX`].
+
+    Raises:
+        CommandError: naming ``flag`` and the value.
+    """
+    if not 0 <= seed <= SEED_MAX:
+        raise CommandError(f"{flag}: expected an integer in [0, 2**32 - 1], found {seed}")
+    return seed
+
+
 class Terminated(BaseException):
     """SIGTERM, raised in the main thread so that ``finally`` blocks stop workers, as for
     Ctrl-C. A BaseException: ``except Exception`` must not swallow it."""

@@ -3,8 +3,10 @@ lost to an output path that cannot be written at its end."""
 
 from __future__ import annotations
 
+import contextlib
 import os
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 
 from agents.cli import CommandError
@@ -38,3 +40,20 @@ def png_path(path: str | os.PathLike, flag: str = "--png") -> Path:
         raise CommandError(f"{flag} {str(path)!r}: is a folder, not a file")
     output_dir(path.parent, flag)
     return path
+
+
+@contextlib.contextmanager
+def removed_if_failed(path: str | os.PathLike) -> Iterator[None]:
+    """The folders of ``path`` that do not exist yet and that the block creates are removed
+    again if the block fails while they are still empty: a failed run leaves no trace."""
+    path = Path(path)
+    missing = [p for p in (path, *path.parents) if not p.exists()]  # deepest first
+    try:
+        yield
+    except BaseException:
+        for folder in missing:
+            try:
+                folder.rmdir()
+            except OSError:  # not empty (partial results), or never created
+                break
+        raise

@@ -18,19 +18,23 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback, EvalCallback
 from stable_baselines3.common.logger import configure
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecNormalize
 
 from agents.agent_config import (
+    ALGOS,
     OFF_POLICY,
     AlgoConfig,
     algo_class,
     algo_config_from_dict,
+    check_memory,
     load_algo_config,
     model_kwargs,
+    rounded_budget,
+    sb3_refusal,
+    timestep_unit,
 )
 from agents.agent_dir import (
     BEST_MODEL_FILE,
@@ -42,6 +46,7 @@ from agents.agent_dir import (
     read_agent_dir,
     write_config,
 )
+from agents.cli import check_seed
 from agents.critic_warmup import CriticWarmupCallback
 from agents.curriculum import (
     CurriculumCallback,
@@ -53,9 +58,10 @@ from agents.curriculum import (
     stream_terrains,
 )
 from agents.learning_curve import STEPS, WALL, plot_learning_curve, read_progress, write_progress
+from agents.outputs import output_dir, removed_if_failed
 from agents.threads import torch_threads
 from agents.workers import in_worker, terminate_vec_env
-from leg_env.config import ConfigError, from_dict, to_dict
+from leg_env.config import ConfigError, from_dict, load_yaml, to_dict
 from leg_env.env import LegJumpEnv
 from leg_env.wrappers import normalize_action
 
@@ -92,6 +98,7 @@ class TrainSettings:
 
     def __post_init__(self) -> None:
         algo_class(self.algo)
+        check_seed(self.seed)
         if self.timesteps is not None and self.timesteps < 1:
             raise ConfigError(f"--timesteps: expected a budget >= 1 jumps, found {self.timesteps}")
         if self.n_envs is not None and self.n_envs < 1:
@@ -136,6 +143,20 @@ def make_vec_env(
     return venv
 
 
+def _make_envs(
+    algo_cfg: AlgoConfig, seed: int, training: TrainingConfig, difficulty: float, start_step=0
+) -> tuple[VecEnv, VecEnv]:
+    """The training envs (:func:`make_vec_env`) and the evaluation env, the workers started
+    only once the algorithm's memory is known to fit (:func:`check_memory`)."""
+    eval_env = _make_eval_env(seed, training)
+    try:
+        check_memory(algo_cfg, eval_env.observation_space.shape[0], eval_env.action_space.shape[0])
+        return make_vec_env(algo_cfg.n_envs, seed, training, difficulty, start_step), eval_env
+    except BaseException:
+        eval_env.close()
+        raise
+
+
 class SuccessEvalCallback(EvalCallback):
     """SB3's ``EvalCallback`` on the held-out terrains (the same ones at every evaluation),
     keeping ``best_model.zip`` by success rate (``info["is_success"]``) rather than return;
@@ -175,13 +196,23 @@ class SuccessEvalCallback(EvalCallback):
 
 
 def _resolved(settings: TrainSettings) -> tuple[AlgoConfig, TrainingConfig]:
+    """The hyperparameters with the command line's overrides, the budget rounded up to whole
+    rollouts (said on stderr when that changes it), and the training file."""
     algo_cfg = load_algo_config(settings.algo, settings.config)
     over = {}
     if settings.timesteps is not None:
         over["n_timesteps"] = settings.timesteps
     if settings.n_envs is not None:
         over["n_envs"] = settings.n_envs
-    return replace(algo_cfg, **over), load_training_config(settings.training)
+    asked = replace(algo_cfg, **over)
+    algo_cfg = rounded_budget(asked)
+    if algo_cfg.n_timesteps != asked.n_timesteps:
+        print(
+            f"budget: {asked.n_timesteps} jumps rounded up to {algo_cfg.n_timesteps}, a whole "
+            f"number of {settings.algo}'s {timestep_unit(asked)} jumps between budget checks",
+            file=sys.stderr,
+        )
+    return algo_cfg, load_training_config(settings.training)
 
 
 def _wrap_normalize(venv: VecEnv, algo_cfg: AlgoConfig, stats: Path | None, train: bool) -> VecEnv:
@@ -304,34 +335,34 @@ def train(settings: TrainSettings) -> TrainResult:
             f"critic_warmup: {training.critic_warmup} jumps freezes a PPO actor; --algo "
             f"{settings.algo} has none (set it to 0 in --training)"
         )
-    out.mkdir(parents=True, exist_ok=True)
     difficulty = training.curriculum.start
-    cfg = _run_config(settings, algo_cfg, training, start_timesteps=0, resumed_from=None)
-    write_config(out, cfg)
-    venv = make_vec_env(algo_cfg.n_envs, settings.seed, training, difficulty)
-    eval_env = _make_eval_env(settings.seed, training)
-    try:
-        stats = init.path / VECNORMALIZE_FILE if init is not None and init.normalize else None
-        venv = _wrap_normalize(venv, algo_cfg, stats, train=stats is None)
-        eval_env = _wrap_normalize(eval_env, algo_cfg, stats, train=False)
-        cls = algo_class(settings.algo)
-        kwargs = model_kwargs(algo_cfg, venv.action_space.shape[0])
-        if init is not None:
-            kwargs.pop("policy_kwargs")  # the network is the init model's
-            log_std = algo_cfg.policy_kwargs.get("log_std_init")
-            model = cls.load(
-                init.model_path, env=venv, device="cpu", seed=settings.seed, verbose=0, **kwargs
-            )
-            if log_std is not None:  # exploration of the fine-tuning, not of the BC fit
-                model.policy.log_std.data.fill_(float(log_std))
-        else:
-            model = cls(
-                algo_cfg.policy, venv, seed=settings.seed, device="cpu", verbose=0, **kwargs
-            )
-    except BaseException:
-        terminate_vec_env(venv)
-        eval_env.close()
-        raise
+    with removed_if_failed(out):  # built and checked before config.yaml is written
+        output_dir(out, "--out")
+        venv, eval_env = _make_envs(algo_cfg, settings.seed, training, difficulty)
+        try:
+            stats = init.path / VECNORMALIZE_FILE if init is not None and init.normalize else None
+            venv = _wrap_normalize(venv, algo_cfg, stats, train=stats is None)
+            eval_env = _wrap_normalize(eval_env, algo_cfg, stats, train=False)
+            cls = algo_class(settings.algo)
+            kwargs = model_kwargs(algo_cfg, venv.action_space.shape[0])
+            common = dict(env=venv, seed=settings.seed, device="cpu", verbose=0)
+            refused = f"{algo_cfg.source}: Stable-Baselines3 refused the hyperparameters"
+            if init is not None:
+                kwargs.pop("policy_kwargs")  # the network is the init model's
+                log_std = algo_cfg.policy_kwargs.get("log_std_init")
+                with sb3_refusal(refused):
+                    model = cls.load(init.model_path, **common, **kwargs)
+                if log_std is not None:  # exploration of the fine-tuning, not of the BC fit
+                    model.policy.log_std.data.fill_(float(log_std))
+            else:
+                with sb3_refusal(refused):
+                    model = cls(algo_cfg.policy, **common, **kwargs)
+        except BaseException:
+            terminate_vec_env(venv)
+            eval_env.close()
+            raise
+        cfg = _run_config(settings, algo_cfg, training, start_timesteps=0, resumed_from=None)
+        write_config(out, cfg)
     callbacks = _callbacks(out, algo_cfg, training, settings.seed, difficulty, eval_env)
     t0 = time.perf_counter()
     try:
@@ -373,11 +404,19 @@ def resume(checkpoint: Path, progress_bar: bool = False) -> TrainResult:
             f"--resume {str(checkpoint)!r}: not in a training run's {CHECKPOINT_DIR}/ "
             f"(no {cfg_path})"
         )
-    cfg = yaml.safe_load(cfg_path.read_text())
+    cfg = load_yaml(cfg_path)
+    missing = [k for k in ("algo", "seed", "hyperparams", "training") if k not in cfg]
+    if missing:
+        raise ConfigError(f"{cfg_path}: missing key(s) {missing} (not a run of `legjump train`)")
     algo = cfg["algo"]
+    if algo not in ALGOS:
+        raise ConfigError(f"{cfg_path}: algo: expected one of {list(ALGOS)}, found {algo!r}")
     algo_cfg = algo_config_from_dict(algo, {"LegJump-v0": cfg["hyperparams"]}, str(cfg_path))
     training = from_dict(TrainingConfig, cfg["training"], f"{cfg_path}: training")
-    seed = int(cfg["seed"])
+    seed = cfg["seed"]
+    if isinstance(seed, bool) or not isinstance(seed, int):
+        raise ConfigError(f"{cfg_path}: seed: expected an integer, found {seed!r}")
+    check_seed(seed, f"{cfg_path}: seed")
     difficulty = CurriculumCallback.read_state(out / CURRICULUM_FILE, training.curriculum.start)
     remaining = algo_cfg.n_timesteps - steps
     if remaining <= 0:
@@ -385,20 +424,19 @@ def resume(checkpoint: Path, progress_bar: bool = False) -> TrainResult:
             f"--resume {str(checkpoint)!r}: the run's budget of {algo_cfg.n_timesteps} jumps was "
             f"spent at this checkpoint ({steps})"
         )
-    _keep_progress(out, steps)
-    venv = make_vec_env(algo_cfg.n_envs, seed, training, difficulty, start_step=steps)
-    eval_env = _make_eval_env(seed, training)
     ckpt_dir = checkpoint.parent
     stats = out / normalizer_file(str(checkpoint.relative_to(out)))
+    if algo_cfg.normalize and not stats.is_file():
+        raise ConfigError(f"--resume: {stats} is missing (the run normalises observations)")
+    venv, eval_env = _make_envs(algo_cfg, seed, training, difficulty, start_step=steps)
     try:
-        if algo_cfg.normalize and not stats.is_file():
-            raise ConfigError(f"--resume: {stats} is missing (the run normalises observations)")
         frozen = cfg.get("init") is not None  # fine-tuning keeps the init's statistics
         venv = _wrap_normalize(venv, algo_cfg, stats if algo_cfg.normalize else None, not frozen)
         eval_env = _wrap_normalize(eval_env, algo_cfg, stats if algo_cfg.normalize else None, False)
         kwargs = model_kwargs(algo_cfg, venv.action_space.shape[0])
         kwargs = {k: v for k, v in kwargs.items() if k in ("action_noise",)}
-        model = algo_class(algo).load(checkpoint, env=venv, device="cpu", **kwargs)
+        with sb3_refusal(f"--resume {str(checkpoint)!r}: not a {algo} checkpoint of the run"):
+            model = algo_class(algo).load(checkpoint, env=venv, device="cpu", **kwargs)
         if algo in OFF_POLICY:
             buffer = ckpt_dir / f"{CHECKPOINT_PREFIX}_replay_buffer_{steps}_steps.pkl"
             if buffer.is_file():
@@ -407,6 +445,7 @@ def resume(checkpoint: Path, progress_bar: bool = False) -> TrainResult:
         terminate_vec_env(venv)
         eval_env.close()
         raise
+    _keep_progress(out, steps)
     cfg.update(resumed_from=str(checkpoint), start_timesteps=steps)
     callbacks = _callbacks(out, algo_cfg, training, seed, difficulty, eval_env)
     t0 = time.perf_counter()

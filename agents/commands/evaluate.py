@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 
-from agents.cli import CommandError
+from agents.cli import CommandError, check_seed
 from leg_env.config import bundled_names
 
 
@@ -37,13 +37,24 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+def _check_loads(spec: str) -> None:
+    """A trained policy's files load (once, here, not in every worker)."""
+    from agents.agent_config import sb3_refusal
+    from agents.policies import make_policy
+    from leg_env.env import LegJumpEnv
+
+    if spec.partition(":")[0] not in ("random", "planner"):
+        with sb3_refusal(f"--policy {spec!r}: does not load"):
+            make_policy(spec, LegJumpEnv())
+
+
 def run(args: argparse.Namespace) -> int:
-    from agents.evaluate import iter_episodes, markdown_table, summarise, write_results
-    from agents.outputs import output_dir
+    from agents.outputs import output_dir, removed_if_failed
     from agents.policies import check_policy_spec
     from agents.suites import load_suite
     from leg_env.robot import load_robot
 
+    check_seed(args.seed)
     suite = load_suite(args.suite)
     check_policy_spec(args.policy)
     if args.episodes is not None and not 1 <= args.episodes <= suite.n_terrains:
@@ -56,8 +67,16 @@ def run(args: argparse.Namespace) -> int:
             env_kwargs["sim_robot"] = load_robot(args.sim_robot)
         except (OSError, ValueError) as exc:
             raise CommandError(f"--sim-robot {args.sim_robot}: {exc}") from exc
+    _check_loads(args.policy)
     tag = args.policy.replace(":", "-").replace("/", "_")
-    out = output_dir(args.out or f"results/{suite.name}-{tag}", "--out")
+    out_arg = args.out or f"results/{suite.name}-{tag}"
+    with removed_if_failed(out_arg):  # a failed run leaves no empty folder
+        return _evaluate(args, suite, env_kwargs, output_dir(out_arg, "--out"))
+
+
+def _evaluate(args: argparse.Namespace, suite, env_kwargs: dict, out) -> int:
+    from agents.evaluate import iter_episodes, markdown_table, summarise, write_results
+
     results = []
     episodes = iter_episodes(
         args.policy, suite, args.episodes, args.jobs, args.seed, env_kwargs=env_kwargs
