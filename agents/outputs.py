@@ -32,10 +32,17 @@ def output_dir(path: str | os.PathLike, flag: str) -> Path:
 
 def png_path(path: str | os.PathLike, flag: str = "--png") -> Path:
     """``path`` with ``.png`` added where it has no extension (as matplotlib saves it), in a
-    folder the command can write into."""
+    folder the command can write into.
+
+    Raises:
+        CommandError: naming ``flag`` and the path when it has another extension, is a folder
+            or cannot be written.
+    """
     path = Path(path)
     if not path.suffix:
         path = path.with_name(path.name + ".png")
+    if path.suffix.lower() != ".png":
+        raise CommandError(f"{flag} {str(path)!r}: expected a .png file, found {path.suffix!r}")
     if path.is_dir():
         raise CommandError(f"{flag} {str(path)!r}: is a folder, not a file")
     output_dir(path.parent, flag)

@@ -195,9 +195,10 @@ class SuccessEvalCallback(EvalCallback):
                 self.eval_freq = period
 
 
-def _resolved(settings: TrainSettings) -> tuple[AlgoConfig, TrainingConfig]:
-    """The hyperparameters with the command line's overrides, the budget rounded up to whole
-    rollouts (said on stderr when that changes it), and the training file."""
+def _resolved(settings: TrainSettings) -> tuple[AlgoConfig, TrainingConfig, str | None]:
+    """The hyperparameters with the command line's overrides and the budget rounded up to
+    whole rollouts (with the note that says so, None when it did not change), and the
+    training file."""
     algo_cfg = load_algo_config(settings.algo, settings.config)
     over = {}
     if settings.timesteps is not None:
@@ -206,13 +207,13 @@ def _resolved(settings: TrainSettings) -> tuple[AlgoConfig, TrainingConfig]:
         over["n_envs"] = settings.n_envs
     asked = replace(algo_cfg, **over)
     algo_cfg = rounded_budget(asked)
+    note = None
     if algo_cfg.n_timesteps != asked.n_timesteps:
-        print(
+        note = (
             f"budget: {asked.n_timesteps} jumps rounded up to {algo_cfg.n_timesteps}, a whole "
-            f"number of {settings.algo}'s {timestep_unit(asked)} jumps between budget checks",
-            file=sys.stderr,
+            f"number of {settings.algo}'s {timestep_unit(asked)} jumps between budget checks"
         )
-    return algo_cfg, load_training_config(settings.training)
+    return algo_cfg, load_training_config(settings.training), note
 
 
 def _wrap_normalize(venv: VecEnv, algo_cfg: AlgoConfig, stats: Path | None, train: bool) -> VecEnv:
@@ -315,7 +316,7 @@ def _finish(out: Path, cfg: dict[str, Any], model, wall: float, best) -> TrainRe
 
 def train(settings: TrainSettings) -> TrainResult:
     """Train from scratch (or from ``settings.init``) into ``settings.out``."""
-    algo_cfg, training = _resolved(settings)
+    algo_cfg, training, rounded = _resolved(settings)
     out = Path(settings.out)
     if (out / CONFIG_FILE).exists():
         raise ConfigError(
@@ -363,6 +364,8 @@ def train(settings: TrainSettings) -> TrainResult:
             raise
         cfg = _run_config(settings, algo_cfg, training, start_timesteps=0, resumed_from=None)
         write_config(out, cfg)
+    if rounded:
+        print(rounded, file=sys.stderr)
     callbacks = _callbacks(out, algo_cfg, training, settings.seed, difficulty, eval_env)
     t0 = time.perf_counter()
     try:

@@ -72,6 +72,11 @@ class RewardWeights:
     torque_saturation: float
 
 
+OFFSCREEN_PX = (1920, 1080)
+"""px, width and height of the MuJoCo model's offscreen buffer (:func:`leg_env.sim.new_spec`),
+which ``render()`` draws into."""
+
+
 @dataclass(frozen=True)
 class EnvConfig:
     """Everything tunable of :class:`leg_env.env.LegJumpEnv` besides robot and terrain."""
@@ -80,6 +85,7 @@ class EnvConfig:
     max_jumps: int
     settle_time: float
     reset_settle_time: float
+    max_settle_time: float
     stand_height: float
     difficulty: float
     n_obs_segments: int
@@ -93,8 +99,13 @@ class EnvConfig:
             raise ValueError(f"timestep must be in (0, 0.01] s, found {self.timestep}")
         if self.max_jumps < 1:
             raise ValueError(f"max_jumps must be >= 1, found {self.max_jumps}")
-        if self.settle_time < 0 or self.reset_settle_time < 0:
-            raise ValueError("settle_time and reset_settle_time must be >= 0 s")
+        for name in ("settle_time", "reset_settle_time"):
+            value = getattr(self, name)
+            if not 0 <= value <= self.max_settle_time:
+                raise ValueError(
+                    f"{name} must be in [0, max_settle_time = {self.max_settle_time}] s, "
+                    f"found {value}"
+                )
         if self.stand_height <= 0:
             raise ValueError(f"stand_height must be > 0 m, found {self.stand_height}")
         if not 0 <= self.difficulty <= 1:
@@ -103,6 +114,12 @@ class EnvConfig:
             raise ValueError(f"n_obs_segments must be >= 1, found {self.n_obs_segments}")
         if self.render_width < 16 or self.render_height < 16:
             raise ValueError("render_width and render_height must be >= 16 px")
+        width, height = OFFSCREEN_PX
+        if self.render_width > width or self.render_height > height:
+            raise ValueError(
+                f"render_width x render_height must fit the model's {width} x {height} px "
+                f"offscreen buffer, found {self.render_width} x {self.render_height}"
+            )
 
 
 def load_env_config(path: str | Path | None = None, **overrides: Any) -> EnvConfig:

@@ -23,6 +23,7 @@ import mujoco
 import numpy as np
 
 from leg_env.backend import Sensors
+from leg_env.env_config import OFFSCREEN_PX
 from leg_env.robot import GRAVITY, RobotParams, inverse_kinematics
 from leg_env.terrain import Terrain
 
@@ -62,8 +63,7 @@ def new_spec(robot: RobotParams, terrain: Terrain, timestep: float) -> mujoco.Mj
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_EULER
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.impratio = 10.0
-    spec.visual.global_.offwidth = 1920
-    spec.visual.global_.offheight = 1080
+    spec.visual.global_.offwidth, spec.visual.global_.offheight = OFFSCREEN_PX
     return spec
 
 

@@ -20,6 +20,7 @@ import numpy as np
 from leg_env import bezier
 from leg_env.action import ActionBounds, JumpAction, load_action_bounds
 from leg_env.bezier import GRF_ORDER
+from leg_env.config import from_dict
 from leg_env.robot import (
     GRAVITY,
     RobotParams,
@@ -43,8 +44,18 @@ N_COEFFS = GRF_ORDER + 1
 """GRF Bézier coefficients per axis in a plan."""
 
 
-def _vec(v: Any) -> tuple[float, float]:
+def _vec(v: Any, where: str) -> tuple[float, float]:
+    """``[x, z]``, two numbers (m or m/s), as a tuple."""
+    if not isinstance(v, (list, tuple)) or len(v) != 2:
+        raise ValueError(f"{where}: expected [x, z], found {v!r}")
     return (float(v[0]), float(v[1]))
+
+
+def _floats(v: Any, n: int, where: str) -> tuple[float, ...]:
+    """``n`` numbers as a tuple."""
+    if not isinstance(v, (list, tuple)) or len(v) != n:
+        raise ValueError(f"{where}: expected a list of {n} numbers, found {v!r}")
+    return tuple(float(x) for x in v)
 
 
 @dataclass(frozen=True)
@@ -113,20 +124,23 @@ class PlanJump:
         return d
 
     @classmethod
-    def from_dict(cls, d: dict[str, Any]) -> PlanJump:
+    def from_dict(cls, d: dict[str, Any], where: str = "jump") -> PlanJump:
+        """A jump of the plan JSON; ``where`` (``jumps[i]``) prefixes a malformed value's error."""
+        if not isinstance(d, dict):
+            raise ValueError(f"{where}: expected an object, found {d!r}")
         return cls(
             segment=int(d["segment"]),
-            foothold=_vec(d["foothold"]),
+            foothold=_vec(d["foothold"], f"{where}.foothold"),
             stance_time=float(d["stance_time"]),
-            com_touchdown=_vec(d["com_touchdown"]),
-            vel_touchdown=_vec(d["vel_touchdown"]),
-            grf_x=tuple(float(v) for v in d["grf_x"]),
-            grf_z=tuple(float(v) for v in d["grf_z"]),
-            com_takeoff=_vec(d["com_takeoff"]),
-            vel_takeoff=_vec(d["vel_takeoff"]),
+            com_touchdown=_vec(d["com_touchdown"], f"{where}.com_touchdown"),
+            vel_touchdown=_vec(d["vel_touchdown"], f"{where}.vel_touchdown"),
+            grf_x=_floats(d["grf_x"], N_COEFFS, f"{where}.grf_x"),
+            grf_z=_floats(d["grf_z"], N_COEFFS, f"{where}.grf_z"),
+            com_takeoff=_vec(d["com_takeoff"], f"{where}.com_takeoff"),
+            vel_takeoff=_vec(d["vel_takeoff"], f"{where}.vel_takeoff"),
             flight_time=float(d["flight_time"]),
-            com_landing=_vec(d["com_landing"]),
-            flight_shift=tuple(float(v) for v in d.get("flight_shift", (0.0,) * 4)),
+            com_landing=_vec(d["com_landing"], f"{where}.com_landing"),
+            flight_shift=_floats(d.get("flight_shift", (0.0,) * 4), 4, f"{where}.flight_shift"),
         )
 
     def landing_state(self) -> tuple[np.ndarray, np.ndarray]:
@@ -206,7 +220,9 @@ class Plan:
         """Parse the plan JSON of DESIGN.md.
 
         Raises:
-            ValueError: on invalid JSON, a missing key or a value of the wrong kind, naming it.
+            ValueError: on invalid JSON, a missing key or a value of the wrong kind (a terrain
+                or robot that does not load, a vector that is not ``[x, z]``, no final landing
+                after the jumps), naming it.
         """
         d = json.loads(text)
         if not isinstance(d, dict):
@@ -214,7 +230,12 @@ class Plan:
         try:
             final = d.get("final")
             if final is not None:
-                final = {"segment": int(final["segment"]), "foothold": list(final["foothold"])}
+                foothold = _vec(final["foothold"], "final.foothold")
+                final = {"segment": int(final["segment"]), "foothold": list(foothold)}
+            elif d["jumps"]:
+                raise ValueError("final: the last landing is null after jumps")
+            Terrain.from_dict(d["terrain"], "terrain")
+            from_dict(RobotParams, d["robot"], "robot")
             return cls(
                 status=d["status"],
                 solver=d["solver"],
@@ -223,7 +244,7 @@ class Plan:
                 objective=None if d["objective"] is None else float(d["objective"]),
                 robot=d["robot"],
                 terrain=d["terrain"],
-                jumps=tuple(PlanJump.from_dict(j) for j in d["jumps"]),
+                jumps=tuple(PlanJump.from_dict(j, f"jumps[{i}]") for i, j in enumerate(d["jumps"])),
                 final=final,
                 stats=dict(d.get("stats", {})),
             )

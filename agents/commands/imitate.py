@@ -21,8 +21,11 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from agents.cli import check_seed
     from agents.imitation_config import ImitateSettings
+    from agents.outputs import output_dir, removed_if_failed
 
+    check_seed(args.seed)
     settings = ImitateSettings(
         args.method,
         Path(args.out),
@@ -34,7 +37,9 @@ def run(args: argparse.Namespace) -> int:
     )
     from agents.imitation import imitate  # torch and the planner: after the input is checked
 
-    records = imitate(settings)
+    with removed_if_failed(args.out):  # a failed run leaves no empty folder
+        output_dir(args.out, "--out")
+        records = imitate(settings)
     last = records[-1]
     print(
         f"{args.method}: {last['samples']} labelled states from {last['episodes']} episodes; "

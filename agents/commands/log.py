@@ -15,8 +15,10 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     import numpy as np
 
+    from agents.outputs import png_path
     from leg_env.hardware.log import load_log, plot_log
 
+    png = png_path(args.png) if args.png else None
     cols, meta = load_log(args.file)
     t = cols["t"]
     lat = cols["latency_ms"][np.isfinite(cols["latency_ms"])]
@@ -31,6 +33,6 @@ def run(args: argparse.Namespace) -> int:
             f"{int(np.nansum(cols['clamped']))}, latency median "
             f"{np.median(lat) if len(lat) else float('nan'):.3f} ms"
         )
-    if args.png:
-        print(f"plot -> {plot_log(args.file, args.png)}")
+    if png is not None:
+        print(f"plot -> {plot_log(args.file, png)}")
     return 0

@@ -68,20 +68,21 @@ def run(args: argparse.Namespace) -> int:
     from planners.miqcp.solvers import stdout_to_stderr
     from planners.plot import plot_plan
 
-    overrides = {}
+    overrides, given = {}, {}
     for item in args.set:
         if "=" not in item:
             raise CommandError(f"--set {item!r}: expected KEY=VALUE")
         k, v = item.split("=", 1)
-        overrides[k.strip()] = v
+        overrides[k.strip()], given[k.strip()] = v, f"--set {item}"
     if args.solver:
-        overrides["solver"] = args.solver.upper()
+        overrides["solver"], given["solver"] = args.solver.upper(), f"--solver {args.solver}"
     if args.max_jumps is not None:
         overrides["max_jumps"] = args.max_jumps
+        given["max_jumps"] = f"--max-jumps {args.max_jumps}"
     png = png_path(args.png) if args.png else None
     robot = load_robot(args.robot)
     terrain = load_terrain(args.terrain)
-    cfg = load_planner_config(args.config, overrides=overrides)
+    cfg = load_planner_config(args.config, overrides=overrides, given=given)
     print(f"planning {terrain.name} with {cfg.solver} ...", file=sys.stderr, flush=True)
     try:
         with stdout_to_stderr(), _progress():

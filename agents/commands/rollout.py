@@ -36,8 +36,11 @@ def load_actions(path: str | Path) -> list[np.ndarray]:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
         raise ValueError(f"{path}: not valid JSON ({exc})") from exc
+    except RecursionError as exc:
+        raise ValueError(f"{path}: not valid JSON (nested too deep for Python's parser)") from exc
     if isinstance(data, dict) and "jumps" in data:
-        from planners.plan import Plan  # the planner layer is optional here
+        from planners import load_planner_config  # the planner layer is optional here
+        from planners.plan import Plan
 
         try:
             plan = Plan.from_json(text)
@@ -45,6 +48,12 @@ def load_actions(path: str | Path) -> list[np.ndarray]:
             raise ValueError(f"{path}: {exc}") from exc
         if not plan.jumps:
             raise ValueError(f"{path}: the plan has no jumps (status {plan.status!r})")
+        limit = load_planner_config().jump_limit
+        if len(plan.jumps) > limit:
+            raise ValueError(
+                f"{path}: the plan has {len(plan.jumps)} jumps; the planner config's jump_limit "
+                f"is {limit}"
+            )
         return [a.to_array() for a in plan.actions()]
     if not isinstance(data, list) or not data:
         raise ValueError(

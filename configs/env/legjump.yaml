@@ -4,6 +4,8 @@ timestep: 0.001          # s, physics and control tick (1 kHz, the rig's loop ra
 max_jumps: 6             # jumps per episode before truncation
 settle_time: 0.5         # s the robot must stay up on the goal after the last touchdown
 reset_settle_time: 0.2   # s of standing control after reset, before the first jump
+max_settle_time: 10.0    # s, bound of the two above: a reset or step simulates them tick by tick
+                         #   (1e9 s would run for days); 10 s is 20 times the longest in use
 stand_height: 0.25       # m, CoM above the foot when standing (start and settle pose)
 difficulty: 0.5          # random terrains: generate_terrain difficulty in [0, 1]
 n_obs_segments: 4        # terrain segments in the observation, from the current one on

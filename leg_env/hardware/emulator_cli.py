@@ -70,12 +70,12 @@ def stop_process(proc: subprocess.Popen, timeout: float = 5.0) -> int:
 
 
 def add_arguments(parser) -> None:
-    rig = load_rig_config()
+    """The emulator's options; their defaults read no file (``--help`` needs no configs/)."""
     parser.add_argument(
         "--port",
         type=int,
-        default=rig.link.port,
-        help=f"UDP port on 127.0.0.1 (default {rig.link.port}; 0: a free one)",
+        default=None,
+        help="UDP port on 127.0.0.1 (default: the rig YAML's link.port; 0: a free one)",
     )
     parser.add_argument(
         "--lockstep",
@@ -164,7 +164,7 @@ def run(args) -> int:
         rig = load_rig_config(rig, boom=boom)
     emulator = RigEmulator(
         rig=rig,
-        port=args.port,
+        port=rig.link.port if args.port is None else args.port,
         lockstep=args.lockstep,
         boom=not args.no_boom,
         ideal=args.ideal,

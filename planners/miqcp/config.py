@@ -326,14 +326,22 @@ def _read(config: str | Path, seen: tuple[Path, ...] = ()) -> tuple[dict[str, An
 
 
 def load_planner_config(
-    config: str | Path | None = None, overrides: dict[str, Any] | None = None
+    config: str | Path | None = None,
+    overrides: dict[str, Any] | None = None,
+    given: dict[str, str] | None = None,
 ) -> PlannerConfig:
     """A bundled planner config by name (default ``miqcp``) or a YAML path, with
     ``overrides`` applied.
 
+    Args:
+        config: the name or path.
+        overrides: keys and values (text is parsed as YAML) over the file's.
+        given: how each override was given (``{"mip_gap": "--set mip_gap=-1"}``), for the
+            error messages; default ``key=value``.
+
     Raises:
         ConfigError: on an unknown config or key (in the file or the overrides) or a bad
-            value.
+            value; a value error names the file and, where there are overrides, them too.
     """
     data, path = _read("miqcp" if config is None else config)
     for key, value in (overrides or {}).items():
@@ -353,4 +361,8 @@ def load_planner_config(
         data[key] = _parse_override(value)
     if isinstance(data.get("solver"), str):
         data["solver"] = data["solver"].upper()
-    return from_dict(PlannerConfig, data, str(path))
+    source = str(path)
+    if overrides:
+        shown = {k: f"{k}={v}" for k, v in overrides.items()} | (given or {})
+        source += f" with {', '.join(shown[k] for k in overrides)}"
+    return from_dict(PlannerConfig, data, source)
