@@ -68,17 +68,18 @@ def _ppo_run_with_a_sac_checkpoint(d: Path) -> list[str]:
     cfg = yaml.safe_load((MODELS / "ppo" / "config.yaml").read_text())
     cfg["hyperparams"] |= {"n_envs": 1, "n_timesteps": 128}
     ckpt = _run_dir(d, yaml.safe_dump(cfg), MODELS / "sac" / "model.zip")
-    shutil.copy(MODELS / "ppo" / "vecnormalize.pkl", ckpt.with_name("rl_model_vecnormalize_64_steps.pkl"))  # fmt: skip
+    stats = ckpt.with_name("rl_model_vecnormalize_64_steps.pkl")
+    shutil.copy(MODELS / "ppo" / "vecnormalize.pkl", stats)
     return ["train", "--resume", str(ckpt)]
 
 
 @pytest.fixture(scope="module")
 def plan(tmp_path_factory):
     """A one-jump plan JSON of flat (as a dict)."""
-    from planners import MiqcpPlanner, load_planner_config
     from leg_env.env_config import load_env_config
     from leg_env.robot import load_robot
     from leg_env.terrain import load_terrain
+    from planners import MiqcpPlanner, load_planner_config
 
     planner = MiqcpPlanner(
         load_robot(), load_terrain("flat"), load_planner_config(),
@@ -91,6 +92,11 @@ def _rollout(d: Path, data) -> list[str]:
     path = d / "actions.json"
     path.write_text(data if isinstance(data, str) else json.dumps(data))
     return ["rollout", "--terrain", "flat", "--actions", str(path)]
+
+
+def _evaluate(d: Path, policy: str) -> list[str]:
+    return ["evaluate", "--policy", policy, "--suite", "easy", "--episodes", "1", "--out",
+            str(d / "out")]  # fmt: skip
 
 
 def _edit(plan: dict, change) -> dict:
@@ -106,13 +112,11 @@ CASES = {
         "--seed: expected an integer in [0, 2**32 - 1], found -1",
     ),
     "evaluate a truncated vecnormalize.pkl": (
-        lambda d, p: ["evaluate", "--policy", str(_truncated_agent(d)), "--suite", "easy",
-                      "--episodes", "1", "--out", str(d / "out")],  # fmt: skip
+        lambda d, p: _evaluate(d, str(_truncated_agent(d))),
         "does not load: UnpicklingError: pickle data was truncated",
     ),
     "evaluate ppo:models/sac/model.zip": (
-        lambda d, p: ["evaluate", "--policy", f"ppo:{MODELS / 'sac' / 'model.zip'}", "--suite",
-                      "easy", "--episodes", "1", "--out", str(d / "out")],  # fmt: skip
+        lambda d, p: _evaluate(d, f"ppo:{MODELS / 'sac' / 'model.zip'}"),
         "does not load: TypeError",
     ),
     # train: values SB3 refuses, memory, the command line
@@ -282,7 +286,9 @@ def test_a_budget_is_rounded_up_to_the_algorithms_unit_and_said(tmp_path):
     cfg = _ppo(tmp_path, n_steps=32)
     algo_cfg, _, note = _resolved(TrainSettings("ppo", tmp_path, 16, 2, 0, cfg))
     assert algo_cfg.n_timesteps == 64
-    assert note == "budget: 16 jumps rounded up to 64, a whole number of ppo's 64 jumps between budget checks"  # fmt: skip
+    assert note == (
+        "budget: 16 jumps rounded up to 64, a whole number of ppo's 64 jumps between budget checks"
+    )
     assert _resolved(TrainSettings("ppo", tmp_path, 128, 2, 0, cfg))[2] is None
 
 
@@ -291,13 +297,13 @@ def test_a_budget_is_rounded_up_to_the_algorithms_unit_and_said(tmp_path):
     [
         ({"reset_settle_time": 1e9}, "reset_settle_time must be in [0, max_settle_time = 10.0] s"),
         ({"settle_time": 1e9}, "settle_time must be in [0, max_settle_time = 10.0] s"),
-        ({"render_width": 4000}, "must fit the model's 1920 x 1080 px offscreen buffer, found 4000 x 360"),  # fmt: skip
+        ({"render_width": 4000}, "1920 x 1080 px offscreen buffer, found 4000 x 360"),
     ],
 )
 def test_env_settings_that_would_hang_or_fail_later_are_refused_at_construction(override, message):
     with pytest.raises(ConfigError) as exc:
         LegJumpEnv(render_mode="rgb_array", **override)
-    assert message in str(exc.value) and list(override)[0] in str(exc.value)
+    assert message in str(exc.value) and next(iter(override)) in str(exc.value)
 
 
 def test_help_needs_no_config_files(tmp_path, monkeypatch):
