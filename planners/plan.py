@@ -12,7 +12,7 @@ from __future__ import annotations
 import functools
 import json
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -228,15 +228,7 @@ class Plan:
         if not isinstance(d, dict):
             raise ValueError(f"plan JSON: expected an object, found {type(d).__name__}")
         try:
-            final = d.get("final")
-            if final is not None:
-                foothold = _vec(final["foothold"], "final.foothold")
-                final = {"segment": int(final["segment"]), "foothold": list(foothold)}
-            elif d["jumps"]:
-                raise ValueError("final: the last landing is null after jumps")
-            Terrain.from_dict(d["terrain"], "terrain")
-            from_dict(RobotParams, d["robot"], "robot")
-            return cls(
+            plan = cls(
                 status=d["status"],
                 solver=d["solver"],
                 solve_time_s=float(d["solve_time_s"]),
@@ -245,9 +237,18 @@ class Plan:
                 robot=d["robot"],
                 terrain=d["terrain"],
                 jumps=tuple(PlanJump.from_dict(j, f"jumps[{i}]") for i, j in enumerate(d["jumps"])),
-                final=final,
+                final=d.get("final"),
                 stats=dict(d.get("stats", {})),
             )
+            if plan.final is not None:
+                foothold = _vec(plan.final["foothold"], "final.foothold")
+                final = {"segment": int(plan.final["segment"]), "foothold": list(foothold)}
+                plan = replace(plan, final=final)
+            elif plan.jumps:
+                raise ValueError("final: the last landing is null after jumps")
+            Terrain.from_dict(plan.terrain, "terrain")
+            from_dict(RobotParams, plan.robot, "robot")
+            return plan
         except KeyError as exc:
             raise ValueError(f"plan JSON: missing key {exc.args[0]!r}") from exc
         except (TypeError, ValueError) as exc:
