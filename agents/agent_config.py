@@ -248,13 +248,11 @@ def load_algo_config(algo: str, path: str | os.PathLike | None = None) -> AlgoCo
 
 def timestep_unit(config: AlgoConfig) -> int:
     """The jumps that SB3 collects between two checks of the budget: PPO's rollout,
-    ``n_steps`` × ``n_envs``; for SAC and TD3 a step of every env, ``train_freq`` times (its
-    count when given as ``[n, "step"]``)."""
-    h = config.hyperparams
+    ``n_steps`` × ``n_envs``; for SAC and TD3 a step of every env, ``train_freq`` times."""
+    h = constructor_defaults(config.algo) | config.hyperparams
     if config.algo == "ppo":
-        return h.get("n_steps", constructor_defaults("ppo")["n_steps"]) * config.n_envs
-    freq = h.get("train_freq", 1)
-    return (freq if isinstance(freq, int) else 1) * config.n_envs
+        return h["n_steps"] * config.n_envs
+    return h["train_freq"] * config.n_envs  # an integer: the file's is checked as one
 
 
 def rounded_budget(config: AlgoConfig) -> AlgoConfig:
@@ -278,13 +276,13 @@ def memory_bytes(config: AlgoConfig, obs_dim: int, act_dim: int) -> dict[str, in
     pi = arch.get("pi", []) if isinstance(arch, dict) else arch
     qf = (arch.get("vf" if config.algo == "ppo" else "qf", []) if isinstance(arch, dict)
           else arch)  # fmt: skip
-    h = config.hyperparams
+    h = constructor_defaults(config.algo) | config.hyperparams
     if config.algo == "ppo":
-        rows, width = h.get("n_steps", 2048) * config.n_envs, obs_dim + act_dim + 6
+        rows, width = h["n_steps"] * config.n_envs, obs_dim + act_dim + 6
         nets = _mlp_parameters([obs_dim, *pi, act_dim]) + _mlp_parameters([obs_dim, *qf, 1])
     else:
-        obs = 1 if h.get("optimize_memory_usage", False) else 2
-        rows, width = h.get("buffer_size", 1_000_000), obs * obs_dim + act_dim + 3
+        obs = 1 if h["optimize_memory_usage"] else 2
+        rows, width = h["buffer_size"], obs * obs_dim + act_dim + 3
         critics = config.policy_kwargs.get("n_critics", 2)
         heads = 2 if config.algo == "sac" else 1  # SAC: mean and log std
         nets = _mlp_parameters([obs_dim, *pi, heads * act_dim])

@@ -144,7 +144,11 @@ def make_vec_env(
 
 
 def _make_envs(
-    algo_cfg: AlgoConfig, seed: int, training: TrainingConfig, difficulty: float, start_step=0
+    algo_cfg: AlgoConfig,
+    seed: int,
+    training: TrainingConfig,
+    difficulty: float,
+    start_step: int = 0,
 ) -> tuple[VecEnv, VecEnv]:
     """The training envs (:func:`make_vec_env`) and the evaluation env, the workers started
     only once the algorithm's memory is known to fit (:func:`check_memory`)."""
