@@ -5,14 +5,19 @@ One env step is one jump, so every budget here is in jumps. The training envs ru
 (:mod:`agents.curriculum`, disjoint from the evaluation suites); observations go through
 ``VecNormalize`` when the hyperparameter file says ``normalize: true``. The output directory
 (DESIGN.md "Agents' outputs") holds ``model.zip``, ``best_model.zip`` (best success rate on a
-held-out split, with ``best_vecnormalize.pkl``), ``vecnormalize.pkl``, ``config.yaml``,
-``checkpoints/``, the TensorBoard events, ``progress.csv`` and ``learning_curve.png``.
+held-out split, with ``best_vecnormalize.npz``), ``vecnormalize.npz``, ``config.yaml`` (with
+the ``network`` record that rebuilds the policy), ``checkpoints/`` (each model with its
+statistics and, off-policy, its replay buffer as ``.npz``), the TensorBoard events,
+``progress.csv`` and ``learning_curve.png``: nothing in it is a pickle that loading needs
+(:mod:`agents.agent_dir`).
 """
 
 from __future__ import annotations
 
+import json
 import sys
 import time
+import zipfile
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -32,6 +37,7 @@ from agents.agent_config import (
     check_memory,
     load_algo_config,
     model_kwargs,
+    policy_kwargs_objects,
     rounded_budget,
     sb3_refusal,
     timestep_unit,
@@ -42,8 +48,14 @@ from agents.agent_dir import (
     CONFIG_FILE,
     MODEL_FILE,
     VECNORMALIZE_FILE,
-    normalizer_file,
+    ObsStats,
+    load_network,
+    load_obs_normalizer,
+    load_pickled_model,
+    network_of,
     read_agent_dir,
+    save_obs_normalizer,
+    warn_trust_pickle,
     write_config,
 )
 from agents.cli import check_seed
@@ -84,6 +96,7 @@ class TrainSettings:
         training: curriculum/eval/checkpoint file (None: ``configs/agents/training.yaml``).
         init: an agent directory whose PPO policy weights (and normalisation) to start from.
         progress_bar: SB3's progress bar.
+        trust_pickle: let ``init`` be a directory that only SB3's pickle-based load reads.
     """
 
     algo: str
@@ -95,6 +108,7 @@ class TrainSettings:
     training: Path | None = None
     init: Path | None = None
     progress_bar: bool = False
+    trust_pickle: bool = False
 
     def __post_init__(self) -> None:
         algo_class(self.algo)
@@ -185,7 +199,7 @@ class SuccessEvalCallback(EvalCallback):
             self.model.save(self.out / BEST_MODEL_FILE)
             venv = self.model.get_vec_normalize_env()
             if venv is not None:
-                venv.save(str(self.out / BEST_VECNORMALIZE_FILE))
+                save_obs_normalizer(venv, self.out / BEST_VECNORMALIZE_FILE)
         self.logger.record("eval/best_success_rate", self.best[0])
         return keep_going
 
@@ -220,15 +234,51 @@ def _resolved(settings: TrainSettings) -> tuple[AlgoConfig, TrainingConfig, str 
     return algo_cfg, load_training_config(settings.training), note
 
 
-def _wrap_normalize(venv: VecEnv, algo_cfg: AlgoConfig, stats: Path | None, train: bool) -> VecEnv:
+def _wrap_normalize(
+    venv: VecEnv, algo_cfg: AlgoConfig, stats: ObsStats | None, train: bool
+) -> VecEnv:
     if stats is not None:
-        venv = VecNormalize.load(str(stats), venv)
-        venv.training = train
-        venv.norm_reward = False
-        return venv
+        return stats.wrap(venv, train)
     if algo_cfg.normalize:
         return VecNormalize(venv, training=train, norm_obs=True, norm_reward=False)
     return venv
+
+
+REPLAY_FIELDS = ("observations", "next_observations", "actions", "rewards", "dones", "timeouts")
+"""The arrays of SB3's ``ReplayBuffer`` that a checkpoint keeps (their filled rows)."""
+
+
+class Checkpoints(CheckpointCallback):
+    """SB3's ``CheckpointCallback`` for the model, with the observation statistics
+    (``PREFIX_vecnormalize_N_steps.npz``) and an off-policy replay buffer
+    (``PREFIX_replay_buffer_N_steps.npz``) as plain arrays instead of SB3's pickles."""
+
+    def _on_step(self) -> bool:
+        keep_going = super()._on_step()
+        if self.n_calls % self.save_freq == 0:
+            venv = self.model.get_vec_normalize_env()
+            if venv is not None:
+                save_obs_normalizer(venv, self._checkpoint_path("vecnormalize_", extension="npz"))
+            buffer = getattr(self.model, "replay_buffer", None)
+            if buffer is not None:
+                rows = buffer.size()
+                arrays = {k: getattr(buffer, k)[:rows] for k in REPLAY_FIELDS if hasattr(buffer, k)}
+                with open(self._checkpoint_path("replay_buffer_", extension="npz"), "wb") as f:
+                    np.savez(f, pos=buffer.pos, full=buffer.full, **arrays)
+        return keep_going
+
+
+def _load_replay_buffer(model, path: Path) -> None:
+    """Fill ``model``'s replay buffer from a checkpoint's ``.npz`` (``allow_pickle=False``)."""
+    buffer = model.replay_buffer
+    try:
+        with np.load(path, allow_pickle=False) as f:
+            for name in REPLAY_FIELDS:
+                if name in f.files:
+                    getattr(buffer, name)[: len(f[name])] = f[name]
+            buffer.pos, buffer.full = int(f["pos"]), bool(f["full"])
+    except (OSError, ValueError, KeyError, zipfile.BadZipFile) as exc:
+        raise ConfigError(f"--resume: {path}: not a replay buffer ({exc})") from exc
 
 
 def _callbacks(
@@ -240,12 +290,10 @@ def _callbacks(
     eval_env: VecEnv,
 ) -> CallbackList:
     n = algo_cfg.n_envs
-    ckpt = CheckpointCallback(
+    ckpt = Checkpoints(
         save_freq=max(training.checkpoint_freq // n, 1),
         save_path=str(out / CHECKPOINT_DIR),
         name_prefix=CHECKPOINT_PREFIX,
-        save_replay_buffer=algo_cfg.algo in OFF_POLICY,
-        save_vecnormalize=algo_cfg.normalize,
     )
     evaluation = SuccessEvalCallback(
         eval_env,
@@ -295,7 +343,7 @@ def _learn(model, out: Path, steps: int, progress_bar: bool, callback, reset: bo
         model.save(out / MODEL_FILE)
         venv = model.get_vec_normalize_env()
         if venv is not None:
-            venv.save(str(out / VECNORMALIZE_FILE))
+            save_obs_normalizer(venv, out / VECNORMALIZE_FILE)
         model.get_env().close()
 
 
@@ -327,7 +375,8 @@ def train(settings: TrainSettings) -> TrainResult:
             f"--out {str(out)!r} already holds a run ({CONFIG_FILE}); choose another directory "
             f"or continue it with --resume {out}/{CHECKPOINT_DIR}/<checkpoint>.zip"
         )
-    init = read_agent_dir(settings.init) if settings.init is not None else None
+    trust = settings.trust_pickle
+    init = read_agent_dir(settings.init, trust) if settings.init is not None else None
     if init is not None and (settings.algo != "ppo" or init.algo != "ppo"):
         raise ConfigError(
             f"--init {str(settings.init)!r}: fine-tuning starts PPO from a PPO policy (the one "
@@ -341,32 +390,34 @@ def train(settings: TrainSettings) -> TrainResult:
             f"{settings.algo} has none (set it to 0 in --training)"
         )
     difficulty = training.curriculum.start
+    stats = load_obs_normalizer(init, trust) if init is not None and init.normalize else None
+    network, weights = load_network(init, trust) if init is not None else (None, None)
     with removed_if_failed(out):  # built and checked before config.yaml is written
         output_dir(out, "--out")
         venv, eval_env = _make_envs(algo_cfg, settings.seed, training, difficulty)
         try:
-            stats = init.path / VECNORMALIZE_FILE if init is not None and init.normalize else None
             venv = _wrap_normalize(venv, algo_cfg, stats, train=stats is None)
             eval_env = _wrap_normalize(eval_env, algo_cfg, stats, train=False)
             cls = algo_class(settings.algo)
             kwargs = model_kwargs(algo_cfg, venv.action_space.shape[0])
-            common = dict(env=venv, seed=settings.seed, device="cpu", verbose=0)
+            if network is not None:  # the network is the init model's
+                kwargs["policy_kwargs"] = policy_kwargs_objects(network["policy_kwargs"])
             refused = f"{algo_cfg.source}: Stable-Baselines3 refused the hyperparameters"
-            if init is not None:
-                kwargs.pop("policy_kwargs")  # the network is the init model's
+            with sb3_refusal(refused):
+                model = cls(
+                    algo_cfg.policy, venv, seed=settings.seed, device="cpu", verbose=0, **kwargs
+                )
+            if weights is not None:
+                model.policy.load_state_dict(weights)
                 log_std = algo_cfg.policy_kwargs.get("log_std_init")
-                with sb3_refusal(refused):
-                    model = cls.load(init.model_path, **common, **kwargs)
                 if log_std is not None:  # exploration of the fine-tuning, not of the BC fit
                     model.policy.log_std.data.fill_(float(log_std))
-            else:
-                with sb3_refusal(refused):
-                    model = cls(algo_cfg.policy, **common, **kwargs)
         except BaseException:
             terminate_vec_env(venv)
             eval_env.close()
             raise
         cfg = _run_config(settings, algo_cfg, training, start_timesteps=0, resumed_from=None)
+        cfg["network"] = network_of(model)
         write_config(out, cfg)
     if rounded:
         print(rounded, file=sys.stderr)
@@ -398,8 +449,11 @@ def checkpoint_steps(path: Path) -> int:
     return int(parts[-2])
 
 
-def resume(checkpoint: Path, progress_bar: bool = False) -> TrainResult:
-    """Continue the run that wrote ``checkpoint`` up to its budget, with its settings."""
+def resume(checkpoint: Path, progress_bar: bool = False, trust_pickle: bool = False) -> TrainResult:
+    """Continue the run that wrote ``checkpoint`` up to its budget, with its settings: the
+    model rebuilt from ``config.yaml`` and the checkpoint's weights and optimizer states read
+    without unpickling (SB3's ``set_parameters``), its statistics and replay buffer from
+    ``.npz``; a checkpoint of the older pickled layout loads only with ``trust_pickle``."""
     checkpoint = Path(checkpoint)
     if not checkpoint.is_file():
         raise ConfigError(f"--resume {str(checkpoint)!r}: no such checkpoint file")
@@ -431,23 +485,33 @@ def resume(checkpoint: Path, progress_bar: bool = False) -> TrainResult:
             f"--resume {str(checkpoint)!r}: the run's budget of {algo_cfg.n_timesteps} jumps was "
             f"spent at this checkpoint ({steps})"
         )
-    ckpt_dir = checkpoint.parent
-    stats = out / normalizer_file(str(checkpoint.relative_to(out)))
-    if algo_cfg.normalize and not stats.is_file():
-        raise ConfigError(f"--resume: {stats} is missing (the run normalises observations)")
+    agent = read_agent_dir(checkpoint, trust_pickle)  # its statistics there, loadable
+    stats = load_obs_normalizer(agent, trust_pickle) if algo_cfg.normalize else None
+    buffer = checkpoint.parent / f"{CHECKPOINT_PREFIX}_replay_buffer_{steps}_steps.npz"
     venv, eval_env = _make_envs(algo_cfg, seed, training, difficulty, start_step=steps)
     try:
         frozen = cfg.get("init") is not None  # fine-tuning keeps the init's statistics
-        venv = _wrap_normalize(venv, algo_cfg, stats if algo_cfg.normalize else None, not frozen)
-        eval_env = _wrap_normalize(eval_env, algo_cfg, stats if algo_cfg.normalize else None, False)
+        venv = _wrap_normalize(venv, algo_cfg, stats, not frozen)
+        eval_env = _wrap_normalize(eval_env, algo_cfg, stats, False)
         kwargs = model_kwargs(algo_cfg, venv.action_space.shape[0])
-        kwargs = {k: v for k, v in kwargs.items() if k in ("action_noise",)}
-        with sb3_refusal(f"--resume {str(checkpoint)!r}: not a {algo} checkpoint of the run"):
-            model = algo_class(algo).load(checkpoint, env=venv, device="cpu", **kwargs)
+        refused = f"--resume {str(checkpoint)!r}: not a {algo} checkpoint of the run"
+        if agent.network is None:  # the older layout: SB3's load, trusted
+            kwargs = {k: v for k, v in kwargs.items() if k in ("action_noise",)}
+            with sb3_refusal(refused):
+                model = load_pickled_model(algo, checkpoint, trust_pickle, env=venv, **kwargs)
+        else:
+            kwargs["policy_kwargs"] = policy_kwargs_objects(agent.network["policy_kwargs"])
+            with sb3_refusal(f"{cfg_path}: Stable-Baselines3 refused the hyperparameters"):
+                model = algo_class(algo)(
+                    algo_cfg.policy, venv, seed=seed, device="cpu", verbose=0, **kwargs
+                )
+            _restore_training_state(model, checkpoint, refused)
         if algo in OFF_POLICY:
-            buffer = ckpt_dir / f"{CHECKPOINT_PREFIX}_replay_buffer_{steps}_steps.pkl"
             if buffer.is_file():
-                model.load_replay_buffer(buffer)
+                _load_replay_buffer(model, buffer)
+            elif buffer.with_suffix(".pkl").is_file() and trust_pickle:
+                warn_trust_pickle(buffer.with_suffix(".pkl"))
+                model.load_replay_buffer(buffer.with_suffix(".pkl"))
     except BaseException:
         terminate_vec_env(venv)
         eval_env.close()
@@ -465,6 +529,26 @@ def resume(checkpoint: Path, progress_bar: bool = False) -> TrainResult:
         best = callbacks.callbacks[-1].best[0]
         result = _finish(out, cfg, model, time.perf_counter() - t0, best if best >= 0 else None)
     return result
+
+
+def _restore_training_state(model, checkpoint: Path, refused: str) -> None:
+    """Put a checkpoint's training state into a model built from the run's settings: the
+    networks and optimizers (SB3's ``set_parameters``, ``torch.load(weights_only=True)``),
+    the other torch variables (SAC's entropy coefficient) and the step and update counters,
+    which are plain numbers in the zip's JSON ``data`` (nothing in it is unpickled). A file
+    that does not fit the model is the one-line error ``refused: ...``."""
+    from stable_baselines3.common.save_util import load_from_zip_file, recursive_setattr
+
+    with sb3_refusal(refused, RuntimeError):  # (torch: tensors of other shapes)
+        model.set_parameters(str(checkpoint), exact_match=True, device="cpu")
+        _, _, variables = load_from_zip_file(checkpoint, load_data=False, device="cpu")
+        with zipfile.ZipFile(checkpoint) as archive:
+            data = json.loads(archive.read("data"))
+        counters = {k: int(data[k]) for k in ("num_timesteps", "_n_updates")}
+    for name, value in (variables or {}).items():
+        if value is not None:
+            recursive_setattr(model, f"{name}.data", value.data)
+    model.num_timesteps, model._n_updates = counters["num_timesteps"], counters["_n_updates"]
 
 
 PROGRESS_BEFORE = "progress-before-resume.csv"

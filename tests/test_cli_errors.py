@@ -44,10 +44,12 @@ def _train(d: Path, config: Path, *more: str) -> list[str]:
 
 
 def _truncated_agent(d: Path) -> Path:
+    """A copy of ``models/ppo`` whose observation statistics (``vecnormalize.npz``, what the
+    safe loader reads) are cut in half."""
     agent = d / "agent"
     shutil.copytree(MODELS / "ppo", agent)
-    pkl = agent / "vecnormalize.pkl"
-    pkl.write_bytes(pkl.read_bytes()[: pkl.stat().st_size // 2])
+    npz = agent / "vecnormalize.npz"
+    npz.write_bytes(npz.read_bytes()[: npz.stat().st_size // 2])
     return agent
 
 
@@ -68,8 +70,8 @@ def _ppo_run_with_a_sac_checkpoint(d: Path) -> list[str]:
     cfg = yaml.safe_load((MODELS / "ppo" / "config.yaml").read_text())
     cfg["hyperparams"] |= {"n_envs": 1, "n_timesteps": 128}
     ckpt = _run_dir(d, yaml.safe_dump(cfg), MODELS / "sac" / "model.zip")
-    stats = ckpt.with_name("rl_model_vecnormalize_64_steps.pkl")
-    shutil.copy(MODELS / "ppo" / "vecnormalize.pkl", stats)
+    stats = ckpt.with_name("rl_model_vecnormalize_64_steps.npz")
+    shutil.copy(MODELS / "ppo" / "vecnormalize.npz", stats)
     return ["train", "--resume", str(ckpt)]
 
 
@@ -111,13 +113,13 @@ CASES = {
         lambda d, p: ["evaluate", "--policy", "random", "--suite", "easy", "--seed", "-1"],
         "--seed: expected an integer in [0, 2**32 - 1], found -1",
     ),
-    "evaluate a truncated vecnormalize.pkl": (
+    "evaluate a truncated vecnormalize.npz": (
         lambda d, p: _evaluate(d, str(_truncated_agent(d))),
-        "does not load: UnpicklingError: pickle data was truncated",
+        "{d}/agent/vecnormalize.npz: not observation statistics (",
     ),
-    "evaluate ppo:models/sac/model.zip": (
+    "evaluate ppo:models/sac/model.zip without --trust-pickle": (
         lambda d, p: _evaluate(d, f"ppo:{MODELS / 'sac' / 'model.zip'}"),
-        "does not load: TypeError",
+        "SB3's load unpickles the checkpoint, which can run code; pass --trust-pickle",
     ),
     # train: values SB3 refuses, memory, the command line
     "train batch_size: 1": (
@@ -255,6 +257,46 @@ def test_an_input_error_is_one_line_naming_the_value(case, tmp_path, plan, capfd
     assert len(lines) == 1 and lines[0].startswith(f"legjump {argv[0]}: error: "), err
     assert message.replace("{d}", str(tmp_path)) in lines[0]
     assert not (tmp_path / "out").exists(), "the failed run left its output folder"
+
+
+def _trusted_error(argv: list[str], capfd) -> str:
+    """Run ``argv`` (with ``--trust-pickle``): exit 2, the unpickling warning, then one error
+    line (returned), no traceback."""
+    rc = main(argv)
+    err = capfd.readouterr().err
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert rc == 2 and "Traceback" not in err, err
+    assert len(lines) == 2 and lines[0].startswith("legjump: warning: --trust-pickle: "), err
+    assert lines[1].startswith(f"legjump {argv[0]}: error: "), err
+    return lines[1]
+
+
+def test_a_trusted_sb3_zip_of_another_algorithm_is_one_line(tmp_path, capfd):
+    """With --trust-pickle SB3's load reads the SAC zip as PPO and refuses it: said in one
+    line after the warning, and no output folder is left."""
+    argv = [*_evaluate(tmp_path, f"ppo:{MODELS / 'sac' / 'model.zip'}"), "--trust-pickle"]
+    assert "does not load: TypeError" in _trusted_error(argv, capfd)
+    assert not (tmp_path / "out").exists()
+
+
+def test_resuming_an_older_run_of_another_algorithm_needs_trust_and_is_one_line(tmp_path, capfd):
+    """A run without the network record (the older layout) resumes only through SB3's
+    pickle-based load: refused without --trust-pickle; with it, a SAC checkpoint in a PPO run
+    is one line after the warning, which leaves the run's progress.csv as it was."""
+    argv = _ppo_run_with_a_sac_checkpoint(tmp_path)
+    shutil.copy(MODELS / "ppo" / "progress.csv", tmp_path / "run" / "progress.csv")
+    config = tmp_path / "run" / "config.yaml"
+    cfg = yaml.safe_load(config.read_text())
+    del cfg["network"]
+    config.write_text(yaml.safe_dump(cfg))
+    assert main(argv) == 2
+    err = capfd.readouterr().err.strip()
+    assert "\n" not in err and "no network record" in err and "--trust-pickle" in err, err
+    line = _trusted_error([*argv, "--trust-pickle"], capfd)
+    assert "rl_model_64_steps.zip': not a ppo checkpoint of the run: TypeError" in line
+    assert sorted(p.name for p in (tmp_path / "run").iterdir()) == [
+        "checkpoints", "config.yaml", "progress.csv",
+    ]  # fmt: skip
 
 
 def test_train_writes_nothing_before_the_model_is_built(tmp_path, capfd):

@@ -82,7 +82,7 @@ def _stop_training(tmp_path, n_envs: int, group_sigint: bool, delay_s: float) ->
     assert err.splitlines()[-1] == f"legjump train: {line}", err
     assert "Traceback" not in err
     assert elapsed < EXIT_WITHIN_S, f"exit took {elapsed:.2f} s"
-    assert (out / "model.zip").is_file() and (out / "vecnormalize.pkl").is_file()
+    assert (out / "model.zip").is_file() and (out / "vecnormalize.npz").is_file()
     deadline = time.monotonic() + 5  # the forkserver notices its parent's exit
     while time.monotonic() < deadline and any(_alive(p) for p in workers):
         time.sleep(0.1)

@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 
+from agents.agent_dir import TRUST_PICKLE_HELP
 from agents.cli import CommandError, check_seed
 from leg_env.config import bundled_names
 
@@ -18,8 +19,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--policy",
         required=True,
-        help="planner | planner:open_loop | random | ALGO:PATH.zip (e.g. ppo:m.zip) | an agent "
-        "directory (models/dagger: its model.zip) | a model in one (models/ppo/best_model.zip)",
+        help="planner | planner:open_loop | nlp[:zeros|:heuristic|:miqcp] | random | an agent "
+        "directory (models/dagger: its "
+        "model.zip) | a model in one (models/ppo/best_model.zip) | ALGO:PATH.zip (an SB3 file, "
+        "with --trust-pickle)",
     )
     p.add_argument(
         "--suite", required=True, help=f"suite name {bundled_names('suites')} or YAML path"
@@ -34,18 +37,20 @@ def register(sub: argparse._SubParsersAction) -> None:
         "the controller keep the default robot (model error)",
     )
     p.add_argument("--out", default=None, help="output directory (default results/SUITE-POLICY)")
+    p.add_argument("--trust-pickle", action="store_true", help=TRUST_PICKLE_HELP)
     p.set_defaults(func=run)
 
 
-def _check_loads(spec: str) -> None:
-    """A trained policy's files load (once, here, not in every worker)."""
+def _check_loads(spec: str, trust_pickle: bool) -> None:
+    """A trained policy's files load (once, here, not in every worker); pickle-based files
+    only with ``trust_pickle``."""
     from agents.agent_config import sb3_refusal
     from agents.policies import make_policy
     from leg_env.env import LegJumpEnv
 
-    if spec.partition(":")[0] not in ("random", "planner"):
+    if spec.partition(":")[0] not in ("random", "planner", "nlp"):
         with sb3_refusal(f"--policy {spec!r}: does not load"):
-            make_policy(spec, LegJumpEnv())
+            make_policy(spec, LegJumpEnv(), trust_pickle)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -56,7 +61,7 @@ def run(args: argparse.Namespace) -> int:
 
     check_seed(args.seed)
     suite = load_suite(args.suite)
-    check_policy_spec(args.policy)
+    check_policy_spec(args.policy, args.trust_pickle)
     if args.episodes is not None and not 1 <= args.episodes <= suite.n_terrains:
         raise CommandError(f"--episodes must be in [1, {suite.n_terrains}], found {args.episodes}")
     if args.jobs < 1:
@@ -67,7 +72,7 @@ def run(args: argparse.Namespace) -> int:
             env_kwargs["sim_robot"] = load_robot(args.sim_robot)
         except (OSError, ValueError) as exc:
             raise CommandError(f"--sim-robot {args.sim_robot}: {exc}") from exc
-    _check_loads(args.policy)
+    _check_loads(args.policy, args.trust_pickle)
     tag = args.policy.replace(":", "-").replace("/", "_")
     out_arg = args.out or f"results/{suite.name}-{tag}"
     with removed_if_failed(out_arg):  # a failed run leaves no empty folder
@@ -79,7 +84,13 @@ def _evaluate(args: argparse.Namespace, suite, env_kwargs: dict, out) -> int:
 
     results = []
     episodes = iter_episodes(
-        args.policy, suite, args.episodes, args.jobs, args.seed, env_kwargs=env_kwargs
+        args.policy,
+        suite,
+        args.episodes,
+        args.jobs,
+        args.seed,
+        env_kwargs=env_kwargs,
+        policy_options={"trust_pickle": True} if args.trust_pickle else None,
     )
     try:
         with contextlib.closing(episodes):
