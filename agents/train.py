@@ -23,20 +23,24 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback, EvalCallback
 from stable_baselines3.common.logger import configure
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecNormalize
 
 from agents.agent_config import (
+    ALGOS,
     OFF_POLICY,
     AlgoConfig,
     algo_class,
     algo_config_from_dict,
+    check_memory,
     load_algo_config,
     model_kwargs,
     policy_kwargs_objects,
+    rounded_budget,
+    sb3_refusal,
+    timestep_unit,
 )
 from agents.agent_dir import (
     BEST_MODEL_FILE,
@@ -54,6 +58,7 @@ from agents.agent_dir import (
     warn_trust_pickle,
     write_config,
 )
+from agents.cli import check_seed
 from agents.critic_warmup import CriticWarmupCallback
 from agents.curriculum import (
     CurriculumCallback,
@@ -65,8 +70,10 @@ from agents.curriculum import (
     stream_terrains,
 )
 from agents.learning_curve import STEPS, WALL, plot_learning_curve, read_progress, write_progress
+from agents.outputs import output_dir, removed_if_failed
 from agents.threads import torch_threads
-from leg_env.config import ConfigError, from_dict, to_dict
+from agents.workers import in_worker, terminate_vec_env
+from leg_env.config import ConfigError, from_dict, load_yaml, to_dict
 from leg_env.env import LegJumpEnv
 from leg_env.wrappers import normalize_action
 
@@ -105,6 +112,7 @@ class TrainSettings:
 
     def __post_init__(self) -> None:
         algo_class(self.algo)
+        check_seed(self.seed)
         if self.timesteps is not None and self.timesteps < 1:
             raise ConfigError(f"--timesteps: expected a budget >= 1 jumps, found {self.timesteps}")
         if self.n_envs is not None and self.n_envs < 1:
@@ -141,11 +149,30 @@ def _make_eval_env(seed: int, training: TrainingConfig) -> VecEnv:
 def make_vec_env(
     n_envs: int, seed: int, training: TrainingConfig, difficulty: float, start_step: int = 0
 ) -> VecEnv:
-    """``n_envs`` training envs: worker processes when more than one."""
+    """``n_envs`` training envs: worker processes when more than one (ignoring Ctrl-C, which
+    the main process handles: :mod:`agents.workers`)."""
     fns = [_make_env(i, seed, start_step, training, difficulty) for i in range(n_envs)]
-    venv = SubprocVecEnv(fns) if n_envs > 1 else DummyVecEnv(fns)
+    venv = SubprocVecEnv([in_worker(f) for f in fns]) if n_envs > 1 else DummyVecEnv(fns)
     venv.seed(seed)
     return venv
+
+
+def _make_envs(
+    algo_cfg: AlgoConfig,
+    seed: int,
+    training: TrainingConfig,
+    difficulty: float,
+    start_step: int = 0,
+) -> tuple[VecEnv, VecEnv]:
+    """The training envs (:func:`make_vec_env`) and the evaluation env, the workers started
+    only once the algorithm's memory is known to fit (:func:`check_memory`)."""
+    eval_env = _make_eval_env(seed, training)
+    try:
+        check_memory(algo_cfg, eval_env.observation_space.shape[0], eval_env.action_space.shape[0])
+        return make_vec_env(algo_cfg.n_envs, seed, training, difficulty, start_step), eval_env
+    except BaseException:
+        eval_env.close()
+        raise
 
 
 class SuccessEvalCallback(EvalCallback):
@@ -186,14 +213,25 @@ class SuccessEvalCallback(EvalCallback):
                 self.eval_freq = period
 
 
-def _resolved(settings: TrainSettings) -> tuple[AlgoConfig, TrainingConfig]:
+def _resolved(settings: TrainSettings) -> tuple[AlgoConfig, TrainingConfig, str | None]:
+    """The hyperparameters with the command line's overrides and the budget rounded up to
+    whole rollouts (with the note that says so, None when it did not change), and the
+    training file."""
     algo_cfg = load_algo_config(settings.algo, settings.config)
     over = {}
     if settings.timesteps is not None:
         over["n_timesteps"] = settings.timesteps
     if settings.n_envs is not None:
         over["n_envs"] = settings.n_envs
-    return replace(algo_cfg, **over), load_training_config(settings.training)
+    asked = replace(algo_cfg, **over)
+    algo_cfg = rounded_budget(asked)
+    note = None
+    if algo_cfg.n_timesteps != asked.n_timesteps:
+        note = (
+            f"budget: {asked.n_timesteps} jumps rounded up to {algo_cfg.n_timesteps}, a whole "
+            f"number of {settings.algo}'s {timestep_unit(asked)} jumps between budget checks"
+        )
+    return algo_cfg, load_training_config(settings.training), note
 
 
 def _wrap_normalize(
@@ -288,7 +326,7 @@ def _run_config(
 def _learn(model, out: Path, steps: int, progress_bar: bool, callback, reset: bool) -> None:
     """``model.learn`` logging to ``out`` (stdout, ``progress.csv``, TensorBoard); whatever
     ends it (the budget, Ctrl-C, SIGTERM), the model and its statistics are saved and the
-    training workers stopped."""
+    training workers stopped (at once when interrupted: :mod:`agents.workers`)."""
     model.set_logger(configure(str(out), ["stdout", "csv", "tensorboard"]))
     try:
         model.learn(
@@ -298,6 +336,9 @@ def _learn(model, out: Path, steps: int, progress_bar: bool, callback, reset: bo
             reset_num_timesteps=reset,
             tb_log_name="tb",
         )
+    except BaseException:
+        terminate_vec_env(model.get_env())  # saving needs no worker
+        raise
     finally:
         model.save(out / MODEL_FILE)
         venv = model.get_vec_normalize_env()
@@ -327,7 +368,7 @@ def _finish(out: Path, cfg: dict[str, Any], model, wall: float, best) -> TrainRe
 
 def train(settings: TrainSettings) -> TrainResult:
     """Train from scratch (or from ``settings.init``) into ``settings.out``."""
-    algo_cfg, training = _resolved(settings)
+    algo_cfg, training, rounded = _resolved(settings)
     out = Path(settings.out)
     if (out / CONFIG_FILE).exists():
         raise ConfigError(
@@ -348,32 +389,38 @@ def train(settings: TrainSettings) -> TrainResult:
             f"critic_warmup: {training.critic_warmup} jumps freezes a PPO actor; --algo "
             f"{settings.algo} has none (set it to 0 in --training)"
         )
-    out.mkdir(parents=True, exist_ok=True)
     difficulty = training.curriculum.start
-    venv = make_vec_env(algo_cfg.n_envs, settings.seed, training, difficulty)
-    eval_env = _make_eval_env(settings.seed, training)
-    try:
-        stats = load_obs_normalizer(init, trust) if init is not None and init.normalize else None
-        venv = _wrap_normalize(venv, algo_cfg, stats, train=stats is None)
-        eval_env = _wrap_normalize(eval_env, algo_cfg, stats, train=False)
-        cls = algo_class(settings.algo)
-        kwargs = model_kwargs(algo_cfg, venv.action_space.shape[0])
-        if init is not None:
-            network, weights = load_network(init, trust)
-            kwargs["policy_kwargs"] = policy_kwargs_objects(network["policy_kwargs"])
-        model = cls(algo_cfg.policy, venv, seed=settings.seed, device="cpu", verbose=0, **kwargs)
-        if init is not None:
-            model.policy.load_state_dict(weights)
-            log_std = algo_cfg.policy_kwargs.get("log_std_init")
-            if log_std is not None:  # exploration of the fine-tuning, not of the BC fit
-                model.policy.log_std.data.fill_(float(log_std))
-    except BaseException:
-        venv.close()
-        eval_env.close()
-        raise
-    cfg = _run_config(settings, algo_cfg, training, start_timesteps=0, resumed_from=None)
-    cfg["network"] = network_of(model)
-    write_config(out, cfg)
+    stats = load_obs_normalizer(init, trust) if init is not None and init.normalize else None
+    network, weights = load_network(init, trust) if init is not None else (None, None)
+    with removed_if_failed(out):  # built and checked before config.yaml is written
+        output_dir(out, "--out")
+        venv, eval_env = _make_envs(algo_cfg, settings.seed, training, difficulty)
+        try:
+            venv = _wrap_normalize(venv, algo_cfg, stats, train=stats is None)
+            eval_env = _wrap_normalize(eval_env, algo_cfg, stats, train=False)
+            cls = algo_class(settings.algo)
+            kwargs = model_kwargs(algo_cfg, venv.action_space.shape[0])
+            if network is not None:  # the network is the init model's
+                kwargs["policy_kwargs"] = policy_kwargs_objects(network["policy_kwargs"])
+            refused = f"{algo_cfg.source}: Stable-Baselines3 refused the hyperparameters"
+            with sb3_refusal(refused):
+                model = cls(
+                    algo_cfg.policy, venv, seed=settings.seed, device="cpu", verbose=0, **kwargs
+                )
+            if weights is not None:
+                model.policy.load_state_dict(weights)
+                log_std = algo_cfg.policy_kwargs.get("log_std_init")
+                if log_std is not None:  # exploration of the fine-tuning, not of the BC fit
+                    model.policy.log_std.data.fill_(float(log_std))
+        except BaseException:
+            terminate_vec_env(venv)
+            eval_env.close()
+            raise
+        cfg = _run_config(settings, algo_cfg, training, start_timesteps=0, resumed_from=None)
+        cfg["network"] = network_of(model)
+        write_config(out, cfg)
+    if rounded:
+        print(rounded, file=sys.stderr)
     callbacks = _callbacks(out, algo_cfg, training, settings.seed, difficulty, eval_env)
     t0 = time.perf_counter()
     try:
@@ -418,11 +465,19 @@ def resume(checkpoint: Path, progress_bar: bool = False, trust_pickle: bool = Fa
             f"--resume {str(checkpoint)!r}: not in a training run's {CHECKPOINT_DIR}/ "
             f"(no {cfg_path})"
         )
-    cfg = yaml.safe_load(cfg_path.read_text())
+    cfg = load_yaml(cfg_path)
+    missing = [k for k in ("algo", "seed", "hyperparams", "training") if k not in cfg]
+    if missing:
+        raise ConfigError(f"{cfg_path}: missing key(s) {missing} (not a run of `legjump train`)")
     algo = cfg["algo"]
+    if algo not in ALGOS:
+        raise ConfigError(f"{cfg_path}: algo: expected one of {list(ALGOS)}, found {algo!r}")
     algo_cfg = algo_config_from_dict(algo, {"LegJump-v0": cfg["hyperparams"]}, str(cfg_path))
     training = from_dict(TrainingConfig, cfg["training"], f"{cfg_path}: training")
-    seed = int(cfg["seed"])
+    seed = cfg["seed"]
+    if isinstance(seed, bool) or not isinstance(seed, int):
+        raise ConfigError(f"{cfg_path}: seed: expected an integer, found {seed!r}")
+    check_seed(seed, f"{cfg_path}: seed")
     difficulty = CurriculumCallback.read_state(out / CURRICULUM_FILE, training.curriculum.start)
     remaining = algo_cfg.n_timesteps - steps
     if remaining <= 0:
@@ -430,26 +485,27 @@ def resume(checkpoint: Path, progress_bar: bool = False, trust_pickle: bool = Fa
             f"--resume {str(checkpoint)!r}: the run's budget of {algo_cfg.n_timesteps} jumps was "
             f"spent at this checkpoint ({steps})"
         )
-    _keep_progress(out, steps)
-    venv = make_vec_env(algo_cfg.n_envs, seed, training, difficulty, start_step=steps)
-    eval_env = _make_eval_env(seed, training)
+    agent = read_agent_dir(checkpoint, trust_pickle)  # its statistics there, loadable
+    stats = load_obs_normalizer(agent, trust_pickle) if algo_cfg.normalize else None
     buffer = checkpoint.parent / f"{CHECKPOINT_PREFIX}_replay_buffer_{steps}_steps.npz"
+    venv, eval_env = _make_envs(algo_cfg, seed, training, difficulty, start_step=steps)
     try:
-        agent = read_agent_dir(checkpoint, trust_pickle)
-        stats = load_obs_normalizer(agent, trust_pickle) if algo_cfg.normalize else None
         frozen = cfg.get("init") is not None  # fine-tuning keeps the init's statistics
         venv = _wrap_normalize(venv, algo_cfg, stats, not frozen)
         eval_env = _wrap_normalize(eval_env, algo_cfg, stats, False)
         kwargs = model_kwargs(algo_cfg, venv.action_space.shape[0])
+        refused = f"--resume {str(checkpoint)!r}: not a {algo} checkpoint of the run"
         if agent.network is None:  # the older layout: SB3's load, trusted
             kwargs = {k: v for k, v in kwargs.items() if k in ("action_noise",)}
-            model = load_pickled_model(algo, checkpoint, trust_pickle, env=venv, **kwargs)
+            with sb3_refusal(refused):
+                model = load_pickled_model(algo, checkpoint, trust_pickle, env=venv, **kwargs)
         else:
             kwargs["policy_kwargs"] = policy_kwargs_objects(agent.network["policy_kwargs"])
-            model = algo_class(algo)(
-                algo_cfg.policy, venv, seed=seed, device="cpu", verbose=0, **kwargs
-            )
-            _restore_training_state(model, checkpoint)
+            with sb3_refusal(f"{cfg_path}: Stable-Baselines3 refused the hyperparameters"):
+                model = algo_class(algo)(
+                    algo_cfg.policy, venv, seed=seed, device="cpu", verbose=0, **kwargs
+                )
+            _restore_training_state(model, checkpoint, refused)
         if algo in OFF_POLICY:
             if buffer.is_file():
                 _load_replay_buffer(model, buffer)
@@ -457,9 +513,10 @@ def resume(checkpoint: Path, progress_bar: bool = False, trust_pickle: bool = Fa
                 warn_trust_pickle(buffer.with_suffix(".pkl"))
                 model.load_replay_buffer(buffer.with_suffix(".pkl"))
     except BaseException:
-        venv.close()
+        terminate_vec_env(venv)
         eval_env.close()
         raise
+    _keep_progress(out, steps)
     cfg.update(resumed_from=str(checkpoint), start_timesteps=steps)
     callbacks = _callbacks(out, algo_cfg, training, seed, difficulty, eval_env)
     t0 = time.perf_counter()
@@ -474,23 +531,20 @@ def resume(checkpoint: Path, progress_bar: bool = False, trust_pickle: bool = Fa
     return result
 
 
-def _restore_training_state(model, checkpoint: Path) -> None:
+def _restore_training_state(model, checkpoint: Path, refused: str) -> None:
     """Put a checkpoint's training state into a model built from the run's settings: the
     networks and optimizers (SB3's ``set_parameters``, ``torch.load(weights_only=True)``),
     the other torch variables (SAC's entropy coefficient) and the step and update counters,
-    which are plain numbers in the zip's JSON ``data`` (nothing in it is unpickled)."""
+    which are plain numbers in the zip's JSON ``data`` (nothing in it is unpickled). A file
+    that does not fit the model is the one-line error ``refused: ...``."""
     from stable_baselines3.common.save_util import load_from_zip_file, recursive_setattr
 
-    try:
+    with sb3_refusal(refused, RuntimeError):  # (torch: tensors of other shapes)
         model.set_parameters(str(checkpoint), exact_match=True, device="cpu")
         _, _, variables = load_from_zip_file(checkpoint, load_data=False, device="cpu")
         with zipfile.ZipFile(checkpoint) as archive:
             data = json.loads(archive.read("data"))
         counters = {k: int(data[k]) for k in ("num_timesteps", "_n_updates")}
-    except (ValueError, KeyError, RuntimeError, zipfile.BadZipFile) as exc:
-        raise ConfigError(
-            f"--resume {str(checkpoint)!r}: not a checkpoint of this run ({exc})"
-        ) from exc
     for name, value in (variables or {}).items():
         if value is not None:
             recursive_setattr(model, f"{name}.data", value.data)

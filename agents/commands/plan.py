@@ -81,16 +81,17 @@ def run(args: argparse.Namespace) -> int:
     from planners.miqcp.solvers import stdout_to_stderr
     from planners.plot import plot_plan
 
-    overrides = {}
+    overrides, given = {}, {}
     for item in args.set:
         if "=" not in item:
             raise CommandError(f"--set {item!r}: expected KEY=VALUE")
         k, v = item.split("=", 1)
-        overrides[k.strip()] = v
+        overrides[k.strip()], given[k.strip()] = v, f"--set {item}"
     if args.solver:
-        overrides["solver"] = args.solver.upper()
+        overrides["solver"], given["solver"] = args.solver.upper(), f"--solver {args.solver}"
     if args.max_jumps is not None:
         overrides["max_jumps"] = args.max_jumps
+        given["max_jumps"] = f"--max-jumps {args.max_jumps}"
     if args.init is not None and args.planner != "nlp":
         raise CommandError(f"--init {args.init}: only --planner nlp takes an initial guess")
     png = png_path(args.png) if args.png else None
@@ -109,7 +110,7 @@ def run(args: argparse.Namespace) -> int:
               flush=True)  # fmt: skip
         planner = NlpPlanner(robot, terrain, init, nlp_cfg, stand_height=stand)
     else:
-        cfg = load_planner_config(args.config, overrides=overrides)
+        cfg = load_planner_config(args.config, overrides=overrides, given=given)
         print(f"planning {terrain.name} with {cfg.solver} ...", file=sys.stderr, flush=True)
         planner = MiqcpPlanner(robot, terrain, cfg, stand_height=stand)
     try:
