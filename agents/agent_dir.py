@@ -358,6 +358,22 @@ def load_network(agent: AgentDir, trust_pickle: bool = False) -> tuple[dict[str,
     return network_of(model), model.policy.state_dict()
 
 
+def set_weights(policy, weights: dict, source: str | Path) -> None:
+    """Load ``weights`` (a ``state_dict`` read from ``source``) into ``policy``.
+
+    Raises:
+        ConfigError: naming ``source``, when the weights do not fit the policy's network (a
+            ``network`` record that does not match its model file).
+    """
+    try:
+        policy.load_state_dict(weights)
+    except RuntimeError as exc:
+        first = str(exc).strip().splitlines()[0]
+        raise ConfigError(
+            f"{source}: its weights do not fit the network of its config.yaml ({first})"
+        ) from exc
+
+
 def policy_weights(path: str | Path) -> dict:
     """The policy's ``state_dict`` in an SB3 zip, read without its pickled ``data``.
 

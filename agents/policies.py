@@ -158,14 +158,20 @@ def make_policy(
     check_policy_spec(spec, trust_pickle)
     kind, _, arg = spec.partition(":")
     if _is_agent_dir(spec):
-        from agents.agent_dir import build_policy, load_network, load_obs_normalizer, read_agent_dir
+        from agents.agent_dir import (
+            build_policy,
+            load_network,
+            load_obs_normalizer,
+            read_agent_dir,
+            set_weights,
+        )
 
         agent = read_agent_dir(spec, trust_pickle)
         normalizer = load_obs_normalizer(agent, trust_pickle) if agent.normalize else None
         network, weights = load_network(agent, trust_pickle)
         unit = gym.spaces.Box(-1.0, 1.0, env.action_space.shape, np.float32)  # normalize_action's
         policy = build_policy(agent.algo, network, env.observation_space, unit)
-        policy.load_state_dict(weights)
+        set_weights(policy, weights, agent.model_path)
         return SB3Policy(env, policy, normalizer)
     if kind == "random":
         return RandomPolicy(env, **options)

@@ -55,6 +55,7 @@ from agents.agent_dir import (
     network_of,
     read_agent_dir,
     save_obs_normalizer,
+    set_weights,
     warn_trust_pickle,
     write_config,
 )
@@ -408,7 +409,7 @@ def train(settings: TrainSettings) -> TrainResult:
                     algo_cfg.policy, venv, seed=settings.seed, device="cpu", verbose=0, **kwargs
                 )
             if weights is not None:
-                model.policy.load_state_dict(weights)
+                set_weights(model.policy, weights, init.model_path)
                 log_std = algo_cfg.policy_kwargs.get("log_std_init")
                 if log_std is not None:  # exploration of the fine-tuning, not of the BC fit
                     model.policy.log_std.data.fill_(float(log_std))

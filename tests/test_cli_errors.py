@@ -53,6 +53,16 @@ def _truncated_agent(d: Path) -> Path:
     return agent
 
 
+def _misfit_agent(d: Path) -> Path:
+    """A copy of ``models/bc`` whose config.yaml declares another network than its weights."""
+    agent = d / "agent"
+    shutil.copytree(MODELS / "bc", agent)
+    cfg = yaml.safe_load((agent / "config.yaml").read_text())
+    cfg["network"]["policy_kwargs"]["net_arch"] = [8]
+    (agent / "config.yaml").write_text(yaml.safe_dump(cfg))
+    return agent
+
+
 def _run_dir(d: Path, config: str | None, checkpoint: Path | None = None) -> Path:
     """A run folder with ``config.yaml`` text and ``checkpoints/rl_model_64_steps.zip``."""
     ckpt = d / "run" / "checkpoints" / "rl_model_64_steps.zip"
@@ -116,6 +126,10 @@ CASES = {
     "evaluate a truncated vecnormalize.npz": (
         lambda d, p: _evaluate(d, str(_truncated_agent(d))),
         "{d}/agent/vecnormalize.npz: not observation statistics (",
+    ),
+    "evaluate an agent whose weights do not fit its network record": (
+        lambda d, p: _evaluate(d, str(_misfit_agent(d))),
+        "{d}/agent/model.zip: its weights do not fit the network of its config.yaml (",
     ),
     "evaluate ppo:models/sac/model.zip without --trust-pickle": (
         lambda d, p: _evaluate(d, f"ppo:{MODELS / 'sac' / 'model.zip'}"),
