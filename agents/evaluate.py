@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import json
 import math
-import multiprocessing as mp
 from collections import Counter
 from collections.abc import Iterator
 from dataclasses import asdict, dataclass, field
@@ -17,11 +16,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from tqdm import tqdm
 
+from agents.parallel import Backend, Setup, ShippedAgent, landed, run_jobs, ship_agent
 from agents.policies import make_policy
 from agents.suites import Suite
-from agents.workers import ignore_sigint
 from leg_env.env import LegJumpEnv
 from leg_env.episode import Episode, run_episode
 
@@ -69,16 +67,10 @@ def episode_result(index: int, episode: Episode) -> EpisodeResult:
 _WORKER: dict[str, Any] = {}
 
 
-def _init_worker(policy_spec: str, env_kwargs: dict[str, Any], policy_options: dict) -> None:
+def _init_worker(policy: str | ShippedAgent, env_kwargs: dict[str, Any], options: dict) -> None:
     env = LegJumpEnv(**env_kwargs)
     _WORKER["env"] = env
-    _WORKER["policy"] = make_policy(policy_spec, env, **policy_options)
-
-
-def _init_pool_worker(*args: Any) -> None:
-    """A pool worker leaves Ctrl-C to the main process, which stops the pool."""
-    ignore_sigint()
-    _init_worker(*args)
+    _WORKER["policy"] = make_policy(landed(policy), env, **options)
 
 
 def _run_index(args: tuple[Suite, int, int]) -> EpisodeResult:
@@ -96,6 +88,7 @@ def iter_episodes(
     progress: bool = True,
     env_kwargs: dict[str, Any] | None = None,
     policy_options: dict[str, Any] | None = None,
+    ray: str | None = None,
 ) -> Iterator[EpisodeResult]:
     """Run ``policy_spec`` on the first ``episodes`` terrains of ``suite``; yield the episodes
     in suite order as they finish.
@@ -104,42 +97,27 @@ def iter_episodes(
         policy_spec: see :func:`agents.policies.make_policy`.
         suite: the terrains.
         episodes: how many (default: all of the suite).
-        jobs: worker processes, >= 1 (episodes are independent; results do not depend on it).
+        jobs: worker processes, or Ray tasks at once, >= 1 (episodes are independent; results
+            do not depend on it).
         seed: base seed of the env and policy per episode (episode i uses ``seed + i``).
         progress: show a progress bar.
         env_kwargs: extra :class:`LegJumpEnv` arguments.
         policy_options: extra policy constructor arguments.
+        ray: None for local processes, else the Ray to run on (:class:`agents.parallel.Backend`).
 
-    Closing the iterator (or an exception while it waits: Ctrl-C, SIGTERM) terminates the
-    worker processes at once, so a caller can summarise what it has so far.
+    Closing the iterator (or an exception while it waits: Ctrl-C, SIGTERM) stops the workers
+    at once (:func:`agents.parallel.run_jobs`), so a caller can summarise what it has so far.
     """
     n = suite.n_terrains if episodes is None else episodes
     if not 1 <= n <= suite.n_terrains:
         raise ValueError(f"episodes must be in [1, {suite.n_terrains}], found {n}")
-    if jobs < 1:
-        raise ValueError(f"jobs must be >= 1, found {jobs}")
-    env_kwargs = dict(env_kwargs or {})
-    policy_options = dict(policy_options or {})
+    backend = Backend(jobs, ray)
     tasks = [(suite, i, seed + i) for i in range(n)]
-    init = (policy_spec, env_kwargs, policy_options)
-    with tqdm(
-        total=n, desc=f"{policy_spec} on {suite.name}", disable=not progress, unit="ep"
-    ) as bar:
-        if jobs == 1:
-            _init_worker(*init)
-            for task in tasks:
-                yield _run_index(task)
-                bar.update()
-            return
-        pool = mp.get_context("spawn").Pool(jobs, _init_pool_worker, init)
-        try:
-            for result in pool.imap(_run_index, tasks):
-                yield result
-                bar.update()
-            pool.close()
-        finally:
-            pool.terminate()
-            pool.join()
+    setup = Setup(
+        _init_worker, (ship_agent(policy_spec), dict(env_kwargs or {}), dict(policy_options or {}))
+    )
+    desc = f"{policy_spec} on {suite.name}"
+    return run_jobs(_run_index, tasks, setup, backend, progress, desc)
 
 
 def evaluate(policy_spec: str, suite: Suite, *args: Any, **kwargs: Any) -> dict[str, Any]:

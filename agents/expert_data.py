@@ -19,17 +19,15 @@ import hashlib
 import importlib
 import json
 import logging
-import multiprocessing as mp
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-from tqdm import tqdm
 
 from agents.curriculum import stream_rng, stream_terrains
 from agents.imitation_config import ImitationConfig
+from agents.parallel import Backend, Setup, ShippedAgent, landed, run_jobs, ship_agent
 from leg_env.checked_npz import read_entry, write_entry
 from leg_env.config import to_dict
 from leg_env.env import LegJumpEnv
@@ -115,11 +113,16 @@ class EpisodeTask:
 _WORKER: dict[str, Any] = {}
 
 
-def _init_worker(expert_mode: str, planner_options: dict[str, Any]) -> None:
+def _init_worker(
+    expert_mode: str, planner_options: dict[str, Any], learners: dict[str, str | ShippedAgent]
+) -> None:
+    """A worker's env and expert; ``learners`` maps each task's learner directory to what
+    travelled of it (:func:`agents.parallel.ship_agent`)."""
     from planners.policy import PlannerPolicy
 
     env = LegJumpEnv()
-    _WORKER.update(env=env, expert=PlannerPolicy(env, expert_mode, **planner_options), learners={})
+    expert = PlannerPolicy(env, expert_mode, **planner_options)
+    _WORKER.update(env=env, expert=expert, shipped=learners, learners={})
 
 
 def _learner(path: str):
@@ -128,7 +131,7 @@ def _learner(path: str):
     learners = _WORKER["learners"]
     if path not in learners:
         learners.clear()  # one round's learner at a time
-        learners[path] = make_policy(path, _WORKER["env"])
+        learners[path] = make_policy(landed(_WORKER["shipped"][path]), _WORKER["env"])
     return learners[path]
 
 
@@ -173,28 +176,16 @@ def collect(
     expert_mode: str = "replan",
     progress: bool = True,
     desc: str = "episodes",
+    ray: str | None = None,
 ) -> LabelledData:
-    """Run ``tasks`` (in order; the result does not depend on ``jobs``) in ``jobs`` processes."""
-    # more than one process: one solver thread each, or they oversubscribe the cores
-    planner_options = {"workers": 1} if jobs > 1 else {}
-    bar = tqdm(total=len(tasks), desc=desc, disable=not progress, unit="ep")
-    results = []
-    if jobs <= 1:
-        _init_worker(expert_mode, planner_options)
-        for t in tasks:
-            results.append(labelled_episode(t))
-            bar.update()
-    else:
-        pool = ProcessPoolExecutor(
-            jobs, mp.get_context("spawn"), _init_worker, (expert_mode, planner_options)
-        )
-        try:
-            for r in pool.map(labelled_episode, tasks):
-                results.append(r)
-                bar.update()
-        finally:  # Ctrl-C / SIGTERM too: no worker outlives the command
-            pool.shutdown(wait=False, cancel_futures=True)
-    bar.close()
+    """Run ``tasks`` (in order; the result depends on neither ``jobs`` nor ``ray``) in ``jobs``
+    processes or Ray tasks at once (:class:`agents.parallel.Backend`)."""
+    backend = Backend(jobs, ray)
+    # in parallel: one solver thread each, or they oversubscribe the cores
+    planner_options = {"workers": 1} if backend.parallel else {}
+    learners = {t.learner: ship_agent(t.learner) for t in tasks if t.learner is not None}
+    setup = Setup(_init_worker, (expert_mode, planner_options, learners))
+    results = list(run_jobs(labelled_episode, tasks, setup, backend, progress, desc))
     obs, acts, plan, episode = [], [], [], []
     for i, (o, a, p, _, _) in enumerate(results):
         obs += o
@@ -263,7 +254,12 @@ def cache_path(tasks: list[EpisodeTask], expert_mode: str, key: str | None = Non
 
 
 def expert_data(
-    tasks: list[EpisodeTask], jobs: int, expert_mode: str, progress: bool, desc: str
+    tasks: list[EpisodeTask],
+    jobs: int,
+    expert_mode: str,
+    progress: bool,
+    desc: str,
+    ray: str | None = None,
 ) -> tuple[LabelledData, bool]:
     """Expert rollouts of ``tasks``, from a valid cache entry when there, else collected and
     stored (an invalid entry is replaced, with a warning naming it); (data, whether cached)."""
@@ -274,7 +270,7 @@ def expert_data(
             return LabelledData.load(path, key), True
         except ValueError as exc:
             log.warning("expert data cache entry %s is invalid (%s): collecting again", path, exc)
-    data = collect(tasks, jobs, expert_mode, progress, desc)
+    data = collect(tasks, jobs, expert_mode, progress, desc, ray)
     data.save(path, key)
     return data, False
 

@@ -115,9 +115,12 @@ def imitate(settings: ImitateSettings) -> list[dict[str, Any]]:
         raise ConfigError(f"--out {str(out)!r} already holds an agent ({CONFIG_FILE})")
     t0 = time.perf_counter()
     heldout = heldout_tasks(seed, cfg)
-    expert_heldout, _ = expert_data(heldout, jobs, cfg.expert_mode, progress, "expert held-out")
+    ray = settings.ray
+    expert_heldout, _ = expert_data(
+        heldout, jobs, cfg.expert_mode, progress, "expert held-out", ray
+    )
     tasks = generated_tasks("imitation", seed, cfg.episodes, cfg)
-    data, cached = expert_data(tasks, jobs, cfg.expert_mode, progress, "expert episodes")
+    data, cached = expert_data(tasks, jobs, cfg.expert_mode, progress, "expert episodes", ray)
     base = {
         "method": settings.method,
         "seed": seed,
@@ -143,7 +146,8 @@ def imitate(settings: ImitateSettings) -> list[dict[str, Any]]:
                 beta,
                 str(rounds_dir / f"round_{r - 1}"),
             )
-            visited = collect(new_tasks, jobs, cfg.expert_mode, progress, f"DAgger round {r}")
+            desc = f"DAgger round {r}"
+            visited = collect(new_tasks, jobs, cfg.expert_mode, progress, desc, ray)
             data = LabelledData.concatenate([data, visited])
         model, normalizer, losses = fit_bc(data, cfg.bc, seed)
         learner_dir = save_learner(

@@ -117,6 +117,8 @@ class ImitateSettings:
     seed: int = 0
     config: Path | None = None
     progress: bool = True
+    ray: str | None = None
+    """None: ``jobs`` local processes; else the Ray of :class:`agents.parallel.Backend`."""
 
     def __post_init__(self) -> None:
         if self.method not in METHODS:

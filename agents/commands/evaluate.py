@@ -11,6 +11,7 @@ import contextlib
 
 from agents.agent_dir import TRUST_PICKLE_HELP
 from agents.cli import CommandError, check_seed
+from agents.parallel import add_ray_argument
 from leg_env.config import bundled_names
 
 
@@ -28,7 +29,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--suite", required=True, help=f"suite name {bundled_names('suites')} or YAML path"
     )
     p.add_argument("--episodes", type=int, default=None, help="first N terrains (default all)")
-    p.add_argument("--jobs", type=int, default=1, help="worker processes")
+    p.add_argument("--jobs", type=int, default=1, help="worker processes (--ray: tasks at once)")
+    add_ray_argument(p)
     p.add_argument("--seed", type=int, default=0, help="base seed of env and policy")
     p.add_argument(
         "--sim-robot",
@@ -55,6 +57,7 @@ def _check_loads(spec: str, trust_pickle: bool) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from agents.outputs import output_dir, removed_if_failed
+    from agents.parallel import require_ray
     from agents.policies import check_policy_spec
     from agents.suites import load_suite
     from leg_env.robot import load_robot
@@ -66,6 +69,8 @@ def run(args: argparse.Namespace) -> int:
         raise CommandError(f"--episodes must be in [1, {suite.n_terrains}], found {args.episodes}")
     if args.jobs < 1:
         raise CommandError(f"--jobs must be >= 1, found {args.jobs}")
+    if args.ray is not None:
+        require_ray()
     env_kwargs = {}
     if args.sim_robot is not None:
         try:
@@ -91,6 +96,7 @@ def _evaluate(args: argparse.Namespace, suite, env_kwargs: dict, out) -> int:
         args.seed,
         env_kwargs=env_kwargs,
         policy_options={"trust_pickle": True} if args.trust_pickle else None,
+        ray=args.ray,
     )
     try:
         with contextlib.closing(episodes):

@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from agents.imitation_config import METHODS
+from agents.parallel import add_ray_argument
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -15,6 +16,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--episodes", type=int, default=None, help="expert episodes of the BC data")
     p.add_argument("--rounds", type=int, default=None, help="DAgger rounds")
     p.add_argument("--jobs", type=int, default=1, help="worker processes for the rollouts")
+    add_ray_argument(p)
     p.add_argument("--seed", type=int, default=0, help="seed of terrains, mixture and network")
     p.add_argument("--config", default=None, help="imitation YAML (configs/agents/imitation.yaml)")
     p.set_defaults(func=run)
@@ -24,8 +26,11 @@ def run(args: argparse.Namespace) -> int:
     from agents.cli import check_seed
     from agents.imitation_config import ImitateSettings
     from agents.outputs import output_dir, removed_if_failed
+    from agents.parallel import require_ray
 
     check_seed(args.seed)
+    if args.ray is not None:
+        require_ray()
     settings = ImitateSettings(
         args.method,
         Path(args.out),
@@ -34,6 +39,7 @@ def run(args: argparse.Namespace) -> int:
         args.jobs,
         args.seed,
         None if args.config is None else Path(args.config),
+        ray=args.ray,
     )
     from agents.imitation import imitate  # torch and the planner: after the input is checked
 
