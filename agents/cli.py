@@ -17,7 +17,8 @@ import threading
 import traceback
 from collections.abc import Callable
 
-COMMANDS = ("terrain", "rollout", "plan", "demo", "evaluate", "train", "imitate", "rig", "log")
+COMMANDS = ("terrain", "rollout", "plan", "demo", "evaluate", "train", "imitate", "sweep", "rig",
+            "log")  # fmt: skip
 """Subcommand modules in ``agents/commands``; each has ``register(subparsers)``."""
 
 EXIT_USAGE = 2
