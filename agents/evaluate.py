@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 import math
 from collections import Counter
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -112,12 +112,23 @@ def iter_episodes(
     if not 1 <= n <= suite.n_terrains:
         raise ValueError(f"episodes must be in [1, {suite.n_terrains}], found {n}")
     backend = Backend(jobs, ray)
+    fn, tasks, setup = episode_jobs(policy_spec, suite, n, seed, env_kwargs, policy_options)
+    return run_jobs(fn, tasks, setup, backend, progress, f"{policy_spec} on {suite.name}")
+
+
+def episode_jobs(
+    policy_spec: str,
+    suite: Suite,
+    n: int,
+    seed: int = 0,
+    env_kwargs: dict[str, Any] | None = None,
+    policy_options: dict[str, Any] | None = None,
+) -> tuple[Callable[[Any], EpisodeResult], list[tuple[Suite, int, int]], Setup]:
+    """What :func:`iter_episodes` runs (the arguments of :func:`agents.parallel.run_jobs`):
+    the episode function, one task per terrain, and the workers' set-up."""
     tasks = [(suite, i, seed + i) for i in range(n)]
-    setup = Setup(
-        _init_worker, (ship_agent(policy_spec), dict(env_kwargs or {}), dict(policy_options or {}))
-    )
-    desc = f"{policy_spec} on {suite.name}"
-    return run_jobs(_run_index, tasks, setup, backend, progress, desc)
+    args = (ship_agent(policy_spec), dict(env_kwargs or {}), dict(policy_options or {}))
+    return _run_index, tasks, Setup(_init_worker, args)
 
 
 def evaluate(policy_spec: str, suite: Suite, *args: Any, **kwargs: Any) -> dict[str, Any]:
