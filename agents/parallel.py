@@ -26,7 +26,9 @@ import contextlib
 import hashlib
 import multiprocessing as mp
 import os
+import signal
 import tempfile
+import threading
 import uuid
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
@@ -245,6 +247,10 @@ def ray_session(address: str) -> Iterator[bool]:
     if ray.is_initialized():
         yield False
         return
+    # Ray's core installs a C handler that ends the process on SIGTERM: the command's own
+    # handlers (agents.cli.guarded) are put back, so a stop unwinds through the finally blocks
+    in_main = threading.current_thread() is threading.main_thread()
+    handlers = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)} if in_main else {}
     ray.init(
         address=address or None,
         runtime_env=runtime_env(),
@@ -252,6 +258,8 @@ def ray_session(address: str) -> Iterator[bool]:
         log_to_driver=False,
         configure_logging=False,
     )
+    for sig, handler in handlers.items():
+        signal.signal(sig, handler)
     try:
         yield True
     finally:

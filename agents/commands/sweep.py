@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
-from agents.cli import CommandError
+from agents.cli import CommandError, Terminated
 from agents.parallel import Files, Setup, ShippedAgent, add_ray_argument, prepare, ray_session
 
 RESULT_FILE = "sweep_result.json"
@@ -281,7 +281,15 @@ def _fit(command: str, todo: list[Trial], out: Path) -> dict[str, str]:
             verbose=0,
         ),
     )
-    grid = tuner.fit()
+    try:
+        grid = tuner.fit()
+    except SystemError as exc:  # a signal raised inside Ray's Cython wait comes wrapped in one
+        stop = exc.__context__
+        while stop is not None and not isinstance(stop, (KeyboardInterrupt, Terminated)):
+            stop = stop.__context__
+        if stop is None:
+            raise
+        raise stop from None
     errors = {}
     for result in grid:
         if result.error is not None:
