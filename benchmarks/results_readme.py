@@ -167,6 +167,7 @@ SECTIONS: dict[str, tuple[str, Callable[[dict[str, Any]], str]]] = {
     "planner_speed": ("Planner speed", _own_table),
     "policy_eval": ("Planner policy, replanning and open loop", _policy_eval),
     "rig_link": ("Rig link and the planner on the boom", _rig_link),
+    "scale": ("Local processes against Ray, and a projection to more cores", _own_table),
     "suite_fidelity": ("Closed-loop fidelity of the planner policy", _own_table),
     "train_throughput": ("Training throughput", _train_throughput),
 }

@@ -13,7 +13,7 @@ serial part is the 2-worker Ray run's wall − Σ durations / 2, for the DAgger 
 planner episodes) and the comparison benchmark's evaluation (:data:`COMPARISON`), with each
 episode's duration the mean measured here, on 2 loaded cores.
 
-    python benchmarks/scale.py [--planner-episodes 16] [--agent-episodes 200]
+    python benchmarks/scale.py [--planner-episodes 60] [--agent-episodes 200]
 """
 
 from __future__ import annotations
@@ -124,13 +124,13 @@ def table(runs: list[dict[str, Any]], proj: dict[str, Any], ray_start_s: float) 
             f"{r['wall_s']:.1f} | {r['task_sum_s']:.1f} | {r['overhead_s']:.1f} | {vs} |"
         )
     lines += ["", f"Ray start-up (once, not in the runs): {ray_start_s:.1f} s.", ""]
-    lines += ["Projection (Amdahl, from the means above; not measured): wall time (h)", ""]
-    lines += ["| job | serial (s) | work (core-h) | " + " | ".join(f"{n} cores" for n in CORES)
+    lines += ["Projection (Amdahl, from the means above; not measured): wall time (min)", ""]
+    lines += ["| job | serial (s) | work (core-min) | " + " | ".join(f"{n} cores" for n in CORES)
               + " |", "|---|---|---|" + "---|" * len(CORES)]  # fmt: skip
     for job, walls in proj["wall_s"].items():
-        cells = " | ".join(f"{walls[str(n)] / 3600:.2f}" for n in CORES)
+        cells = " | ".join(f"{walls[str(n)] / 60:.2f}" for n in CORES)
         lines.append(
-            f"| {job} | {proj['serial_s'][job]:.1f} | {proj['work_s'][job] / 3600:.2f} | {cells} |"
+            f"| {job} | {proj['serial_s'][job]:.1f} | {proj['work_s'][job] / 60:.1f} | {cells} |"
         )
     return "\n".join(lines)
 
@@ -139,7 +139,7 @@ def main() -> None:
     import ray
 
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--planner-episodes", type=int, default=16)
+    p.add_argument("--planner-episodes", type=int, default=60)
     p.add_argument("--agent-episodes", type=int, default=200)
     args = p.parse_args()
     suites = {
