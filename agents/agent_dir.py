@@ -1,4 +1,4 @@
-"""An agent's output directory (DESIGN.md "Agents' outputs"): writing ``config.yaml`` with
+"""An agent's output directory (docs/design.md "Agent directories"): writing ``config.yaml`` with
 the run's provenance, and reading a directory back as a policy without running code from it.
 
 ``legjump train`` and ``legjump imitate`` both write ``model.zip`` (SB3), ``config.yaml`` and,

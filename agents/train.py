@@ -4,7 +4,7 @@ One env step is one jump, so every budget here is in jumps. The training envs ru
 ``n_envs`` worker processes (``SubprocVecEnv``), each on its own stream of generated terrains
 (:mod:`agents.curriculum`, disjoint from the evaluation suites); observations go through
 ``VecNormalize`` when the hyperparameter file says ``normalize: true``. The output directory
-(DESIGN.md "Agents' outputs") holds ``model.zip``, ``best_model.zip`` (best success rate on a
+(docs/design.md "Agent directories") holds ``model.zip``, ``best_model.zip`` (best success rate on a
 held-out split, with ``best_vecnormalize.npz``), ``vecnormalize.npz``, ``config.yaml`` (with
 the ``network`` record that rebuilds the policy), ``checkpoints/`` (each model with its
 statistics and, off-policy, its replay buffer as ``.npz``), the TensorBoard events,

@@ -1,6 +1,6 @@
 """The jump action shared by the planner, the learned agents and the hardware.
 
-One env step is one jump; its action (DESIGN.md) is, as a flat vector of 10:
+One env step is one jump; its action (docs/design.md) is, as a flat vector of 10:
 
 =====  ============  ====  =====================================================================
 index  part          unit  meaning
@@ -107,7 +107,7 @@ class JumpAction:
         if a.shape != (ACTION_SIZE,):
             raise ValueError(
                 f"action: expected shape ({ACTION_SIZE},), found {a.shape}; layout "
-                f"grf_x[1:5], grf_z[1:5], foot_target (DESIGN.md)"
+                f"grf_x[1:5], grf_z[1:5], foot_target (docs/design.md)"
             )
         finite = np.isfinite(a)
         if not finite.all():

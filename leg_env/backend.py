@@ -1,11 +1,11 @@
 """The IO backend contract between the jump controller and a robot, simulated or real.
 
 A backend gives one reading per control tick and takes one torque command per tick
-(DESIGN.md "IO backends"). :class:`leg_env.sim.MujocoIO` is the simulator;
+(docs/design.md "The IO backend contract"). :class:`leg_env.sim.MujocoIO` is the simulator;
 :class:`leg_env.hardware.rig_io.RigIO` talks to the rig (or its emulator) over UDP. Both
 implement the same methods, so the controller and the env are written once.
 
-The contract (pinned by ``tests/test_backend_contract.py`` over both backends):
+The contract (pinned by ``tests/test_hardware_contract.py`` over the sim and the emulated rig):
 
 * ``reset(qpos)`` returns reading 0, the robot at rest at ``qpos``, ``time`` 0;
 * the reading after the k-th ``advance()`` reflects the state k control periods after the

@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 GRF_ORDER = 5
-"""Order M of the GRF Bézier curves (the paper's M = 5; DESIGN.md: 6 coefficients per axis)."""
+"""Order M of the GRF Bézier curves (the paper's M = 5: 6 coefficients per axis)."""
 
 
 def bernstein(order: int, s: np.ndarray) -> np.ndarray:

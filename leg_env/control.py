@@ -4,7 +4,7 @@ It talks only to an :class:`leg_env.backend.IOBackend`, so the simulator and the
 same code. Per tick it uses scalar ``math`` and preallocated lists: no numpy, no objects beyond
 the backend's ``Sensors`` tuple.
 
-Phases of one jump (DESIGN.md "One jump is one env step"):
+Phases of one jump (docs/design.md "One env step is one jump"):
 
 * **stance** for ``robot.stance_time``: τ = Jᵀ(q)·F(t) (:mod:`leg_env.torques`) with F(t)
   the action's Bézier GRF sampled at each tick's midpoint, clamped to the limits (the count

@@ -1,6 +1,6 @@
 """Robot parameters and the planar two-link kinematics every actor shares.
 
-Frames and signs (DESIGN.md): x forward, z up, the base never rotates. Joint angles are hinges
+Frames and signs (docs/design.md): x forward, z up, the base never rotates. Joint angles are hinges
 about -y, so a positive angle swings the distal link forward (+x):
 
 * the thigh points along ``(sin q_hip, -cos q_hip)`` from the hip,
@@ -135,7 +135,7 @@ class RobotParams:
         armature: reflected motor inertia per joint (kg m²).
         joint_damping: viscous joint damping (N m s/rad).
 
-    The fields after ``boom_radius`` have defaults so that a robot YAML with only DESIGN.md's
+    The fields after ``boom_radius`` have defaults so that a robot YAML with only docs/design.md's
     keys still loads; ``configs/robot/leg.yaml`` states every value and where it comes from.
     """
 

@@ -1,6 +1,6 @@
 """Piecewise-affine terrain: segments, goal region, start, YAML I/O, queries and a generator.
 
-The YAML format is DESIGN.md's "Terrain". Segments are given in ascending x and never overlap;
+The YAML format: docs/design.md "Terrain YAML". Segments are given in ascending x, never overlap;
 between two segments either nothing (a gap: falling in is a failure) or, where the x-ends meet
 at different heights, a vertical wall (a step).
 """

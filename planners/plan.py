@@ -1,4 +1,4 @@
-"""The planner's result (:class:`Plan`), its JSON (DESIGN.md "Plan") and :func:`check_plan`.
+"""The planner's result (:class:`Plan`), its JSON (docs/design.md) and :func:`check_plan`.
 
 ``check_plan`` re-evaluates a plan without the optimizer: it integrates the point-mass dynamics
 from the GRF with :mod:`leg_env.bezier` (the env's integrator), the flights in closed form (the
@@ -85,9 +85,9 @@ class TouchdownState:
 
 @dataclass(frozen=True)
 class PlanJump:
-    """One jump: stance on ``foothold`` then flight (DESIGN.md "Plan" field names).
+    """One jump: stance on ``foothold`` then flight (docs/design.md "Plan JSON" field names).
 
-    ``flight_shift`` (m, m/s; not in DESIGN.md's plan, written only when nonzero): how far the
+    ``flight_shift`` (m, m/s; not in docs/design.md's plan, written only when nonzero): how far the
     landing CoM position and velocity (Δx, Δz, Δvx, Δvz) lie from the ballistic flight's, for a
     robot whose flight is not ballistic in the planar coordinates (the boom rig: x = R·ψ runs
     ahead as the boom pitches up; :class:`planners.miqcp.flight_model.FlightModel`). Zero in
@@ -173,7 +173,9 @@ class Plan:
             fixed flight times), ``sequences`` (foothold-segment sequences), ``pruned`` (of
             them, cut off by a bound), ``workers``, ``worst_torque_ratio``,
             ``refinement_rows`` (rows of the true torque and Ω the refinement added to the
-            plan's sequence), ``message`` (why infeasible, when known).
+            plan's sequence), ``program`` (``samples`` where the search added no refinement
+            row, else ``refined``: docs/planner.md "What optimal means"), ``message`` (why
+            infeasible, when known).
     """
 
     status: str
@@ -218,7 +220,7 @@ class Plan:
 
     @classmethod
     def from_json(cls, text: str) -> Plan:
-        """Parse the plan JSON of DESIGN.md.
+        """Parse the plan JSON (docs/design.md).
 
         Raises:
             ValueError: on invalid JSON, a missing key or a value of the wrong kind (a terrain

@@ -60,7 +60,7 @@ def test_a_plan_lands_where_the_flight_model_flies_from_its_take_off(robot, plan
 
 def test_the_shift_is_in_the_plans_json_only_where_there_is_one(plans):
     _, ballistic, pushed = plans
-    assert "flight_shift" not in ballistic.to_dict()["jumps"][0]  # DESIGN.md's plan, as it is
+    assert "flight_shift" not in ballistic.to_dict()["jumps"][0]  # docs/design.md's plan, as it is
     assert pushed.to_dict()["jumps"][0]["flight_shift"] == list(pushed.jumps[0].flight_shift)
     assert Plan.from_json(pushed.to_json()).jumps == pushed.jumps
 

@@ -22,7 +22,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         required=True,
         help="planner | planner:open_loop | nlp[:zeros|:heuristic|:miqcp] | random | an agent "
         "directory (models/dagger: its "
-        "model.zip) | a model in one (models/ppo/best_model.zip) | ALGO:PATH.zip (an SB3 file, "
+        "model.zip) | a model in one (runs/ppo/best_model.zip) | ALGO:PATH.zip (an SB3 file, "
         "with --trust-pickle)",
     )
     p.add_argument(

@@ -1,4 +1,4 @@
-# Bounds of one jump action (DESIGN.md "One jump is one env step"); dataclass
+# Bounds of one jump action (docs/design.md "One env step is one jump"); dataclass
 # leg_env.action.ActionBounds. The env's action_space and the planner's variable boxes both
 # read this file, so every plan is a valid action.
 f_max: 80.0                     # N, |grf_x| <= f_max, 0 <= grf_z <= f_max (about 9 m g)

@@ -2,10 +2,10 @@
 # Model error for `--sim-robot leg-friction-06`: the simulator builds this robot, the controller
 # and the planner keep leg.yaml. Everything else as in leg.yaml.
 mass: 0.91            # kg, all of it (paper, III-A); the planner lumps it at the base
-links: {thigh: 0.2, shank: 0.2}        # m, hip-knee and knee-foot centre (DESIGN.md)
-torque_limit: {hip: 10.0, knee: 10.0}  # N m peak per joint (DESIGN.md, QDD class)
+links: {thigh: 0.2, shank: 0.2}        # m, hip-knee and knee-foot centre (docs/design.md)
+torque_limit: {hip: 10.0, knee: 10.0}  # N m peak per joint (a quasi-direct-drive leg of this size)
 knee: backward        # IK branch: knee behind (-x of) the foot-hip line, i.e. q_knee > 0
-friction: 0.6         # foot-ground Coulomb coefficient (DESIGN.md)
+friction: 0.6         # foot-ground Coulomb coefficient (docs/design.md)
 workspace: {r_min: 0.12, r_max: 0.36, theta_offset_deg: 30, knee_clearance: 0.04}
   # r_min, r_max, theta_offset_deg: the paper's (3c), (3d). knee_clearance (m), ours: added to the
   # thigh length in (3b) so a touchdown leaves the knee room to give (at 0 it lands 1 cm up)

@@ -1,5 +1,5 @@
 # Shaped like the paper's second experiment (Fig. 6, Fig. 8): a sloped stepping stone, then a
-# goal platform 0.66 m high that one jump cannot reach. The numbers are DESIGN.md's example.
+# goal platform 0.66 m high that one jump cannot reach. The numbers are the design page's example.
 name: paper-2
 segments:
   - [[-0.5, 0.0], [0.35, 0.0]]
