@@ -3,6 +3,12 @@
 The same code runs the planner, the random baseline and SB3 checkpoints (anything with SB3's
 ``predict``). Episodes where the planner finds no plan at all are counted as ``no_plan``: the
 expert defines a suite's feasible subset, and ``success_rate_feasible`` is measured on it.
+
+Each episode also records its costs (:class:`EpisodeResult`): the impulse ∫‖F‖ dt over its
+stances (the planner's objective), the joints' positive mechanical work and the cost of
+transport, each landing's touchdown speed and peak ground force against the robot's
+``landing_limits`` (success with them enforced is ``success_rate_enforced``), the worst torque
+ratio and clamped share, jumps, simulated time and decision times.
 """
 
 from __future__ import annotations
@@ -22,8 +28,10 @@ from tqdm import tqdm
 from agents.policies import make_policy
 from agents.suites import Suite
 from agents.workers import ignore_sigint
+from leg_env.control import Phase, Trajectory
 from leg_env.env import LegJumpEnv
 from leg_env.episode import Episode, run_episode
+from leg_env.robot import GRAVITY
 
 Z_95 = 1.959964
 """Two-sided 95 % normal quantile for the Wilson interval."""
@@ -31,7 +39,27 @@ Z_95 = 1.959964
 
 @dataclass(frozen=True)
 class EpisodeResult:
-    """One episode. Times in s, distances in m."""
+    """One episode. Times in s, distances in m, forces in N, energies in J.
+
+    Attributes:
+        impulse_ns: ∫‖F‖ dt (N s) of the measured ground force over the stance ticks (not the
+            settles): the planner's objective; None where the backend measures no force (the
+            rig) or no trajectory was recorded.
+        work_j: positive mechanical work of the joints, Σ max(τ·Δq, 0) over every tick and
+            joint (J; the torque is held over a tick, so τ·Δq is the tick's work exactly).
+        distance_m: x of the last foothold minus the start's.
+        cost_of_transport: work_j / (m g distance_m) with the simulated robot's mass; None
+            when the robot moved less than :data:`MIN_TRANSPORT_M` forward.
+        touchdown_speeds: CoM speed (m/s) at each touchdown.
+        landing_peak_forces: per touchdown, the peak normal ground force (N) of the contact
+            it begins (the next stance, or the settle on the goal); None where unmeasured.
+        landing_violations: per jump, the ``landing_limits`` it exceeded (the env's
+            ``info["landing_violations"]``).
+        success_enforced: success, and no limit exceeded: the outcome with
+            ``enforce_landing_limits`` (the same episode up to its first violation).
+        sim_time_s: simulated s from the first jump to the last touchdown (to the goal, on
+            success).
+    """
 
     index: int
     terrain: str
@@ -44,11 +72,58 @@ class EpisodeResult:
     clamped_fraction: float
     landing_errors: list[float] = field(default_factory=list)
     decision_times_s: list[float] = field(default_factory=list)
+    impulse_ns: float | None = None
+    work_j: float | None = None
+    distance_m: float = 0.0
+    cost_of_transport: float | None = None
+    touchdown_speeds: list[float] = field(default_factory=list)
+    landing_peak_forces: list[float | None] = field(default_factory=list)
+    landing_violations: list[list[str]] = field(default_factory=list)
+    success_enforced: bool = False
+    sim_time_s: float = 0.0
 
 
-def episode_result(index: int, episode: Episode) -> EpisodeResult:
-    """The summary of ``episode`` (the ``index``-th of its suite) that ``results.json`` keeps."""
+MIN_TRANSPORT_M = 0.05
+"""m: an episode that moved less forward has no cost of transport (it would divide by ~0)."""
+
+
+def tick_length(trajectory: Trajectory) -> float:
+    """The control period (s) of a recorded trajectory (its ticks are uniform)."""
+    return float(np.median(np.diff(trajectory.t))) if len(trajectory.t) > 1 else 0.0
+
+
+def stance_impulse(trajectory: Trajectory) -> float | None:
+    """∫‖F‖ dt (N s) of the measured ground force over the stance ticks; None where the
+    backend measured no force (NaN)."""
+    stance = trajectory.phase == Phase.STANCE
+    grf = trajectory.grf[stance]
+    if np.isnan(grf).any():
+        return None
+    return float(np.linalg.norm(grf, axis=1).sum() * tick_length(trajectory))
+
+
+def positive_work(trajectory: Trajectory) -> float:
+    """Σ max(τ·Δq, 0) (J) over ticks and joints: row k's torque acts from reading k to k+1."""
+    dq = np.diff(trajectory.q, axis=0)
+    return float(np.maximum(trajectory.tau[:-1] * dq, 0.0).sum())
+
+
+def episode_result(index: int, episode: Episode, mass: float | None = None) -> EpisodeResult:
+    """The summary of ``episode`` (the ``index``-th of its suite) that ``results.json`` keeps;
+    ``mass`` (kg, the simulated robot's) gives the cost of transport."""
     jumps = episode.jumps
+    traj = episode.trajectory
+    work = positive_work(traj) if traj is not None else None
+    distance = (jumps[-1].foothold[0] - episode.start_foothold[0]) if jumps else 0.0
+    cot = None
+    if work is not None and mass is not None and distance >= MIN_TRANSPORT_M:
+        cot = work / (mass * GRAVITY * distance)
+    landed = [i for i, j in enumerate(jumps) if j.touchdown_speed is not None]
+    forces = [
+        jumps[i + 1].stance_peak_force if i + 1 < len(jumps) else jumps[i].settle_peak_force
+        for i in landed
+    ]
+    violations = [list(j.landing_violations) for j in jumps]
     return EpisodeResult(
         index,
         episode.terrain.name,
@@ -61,6 +136,15 @@ def episode_result(index: int, episode: Episode) -> EpisodeResult:
         max((j.clamped_fraction for j in jumps), default=0.0),
         episode.landing_errors,
         list(episode.decision_times_s),
+        stance_impulse(traj) if traj is not None else None,
+        work,
+        float(distance),
+        cot,
+        [jumps[i].touchdown_speed for i in landed],
+        forces,
+        violations,
+        episode.success and not any(violations),
+        (jumps[-1].touchdown_time - episode.start_time) if jumps else 0.0,
     )
 
 
@@ -83,8 +167,9 @@ def _init_pool_worker(*args: Any) -> None:
 
 def _run_index(args: tuple[Suite, int, int]) -> EpisodeResult:
     suite, index, seed = args
-    episode = run_episode(_WORKER["env"], _WORKER["policy"], seed, suite.terrain(index))
-    return episode_result(index, episode)
+    env = _WORKER["env"]
+    episode = run_episode(env, _WORKER["policy"], seed, suite.terrain(index))
+    return episode_result(index, episode, env.sim_robot.mass)
 
 
 def iter_episodes(
@@ -107,7 +192,8 @@ def iter_episodes(
         jobs: worker processes, >= 1 (episodes are independent; results do not depend on it).
         seed: base seed of the env and policy per episode (episode i uses ``seed + i``).
         progress: show a progress bar.
-        env_kwargs: extra :class:`LegJumpEnv` arguments.
+        env_kwargs: extra :class:`LegJumpEnv` arguments (``record_trajectory`` defaults to
+            True here: the impulse and the work are measured on the trajectory).
         policy_options: extra policy constructor arguments.
 
     Closing the iterator (or an exception while it waits: Ctrl-C, SIGTERM) terminates the
@@ -118,7 +204,7 @@ def iter_episodes(
         raise ValueError(f"episodes must be in [1, {suite.n_terrains}], found {n}")
     if jobs < 1:
         raise ValueError(f"jobs must be >= 1, found {jobs}")
-    env_kwargs = dict(env_kwargs or {})
+    env_kwargs = {"record_trajectory": True, **(env_kwargs or {})}
     policy_options = dict(policy_options or {})
     tasks = [(suite, i, seed + i) for i in range(n)]
     init = (policy_spec, env_kwargs, policy_options)
@@ -179,8 +265,14 @@ def summarise(
     that was stopped before its last episode."""
     n = len(results)
     successes = sum(r.success for r in results)
+    enforced = sum(r.success_enforced for r in results)
     feasible = [r for r in results if not r.no_plan]
     s_feasible = sum(r.success for r in feasible)
+    done = [r for r in results if r.success]
+
+    def known(values):
+        return [float(v) for v in values if v is not None]
+
     return {
         "policy": policy,
         "suite": suite,
@@ -203,32 +295,54 @@ def summarise(
             [r.decision_times_s[0] for r in feasible if r.decision_times_s]
         ),
         "later_decision_time_s": _stats([t for r in feasible for t in r.decision_times_s[1:]]),
+        # costs: of the successful episodes (a failure's cost is not comparable), landings of
+        # every episode (a hard landing matters where it ends in failure too)
+        "success_rate_enforced": enforced / n if n else 0.0,
+        "success_ci95_enforced": list(wilson_interval(enforced, n)),
+        "hard_landings": sum(any(r.landing_violations) for r in results),
+        "impulse_ns": _stats(known(r.impulse_ns for r in done)),
+        "work_j": _stats(known(r.work_j for r in done)),
+        "cost_of_transport": _stats(known(r.cost_of_transport for r in done)),
+        "sim_time_s": _stats([r.sim_time_s for r in done]),
+        "touchdown_speed": _stats([v for r in results for v in r.touchdown_speeds]),
+        "landing_peak_force": _stats(known(f for r in results for f in r.landing_peak_forces)),
         "failures": dict(Counter(r.failure for r in results if not r.success)),
         "per_episode": [asdict(r) for r in results],
     }
 
 
 def markdown_table(summaries: list[dict[str, Any]]) -> str:
-    """One row per policy: the numbers a reader compares."""
+    """One row per policy: the numbers a reader compares (costs: medians over successful
+    episodes; landings: over every touchdown)."""
 
     def fmt(v, spec=".3f"):
         return "–" if v is None else format(v, spec)
 
     lines = [
-        "| policy | suite | episodes | success | 95 % CI | no plan | success (feasible) | "
-        "jumps (median) | landing error median (m) | torque ratio max | clamped max | "
+        "| policy | suite | episodes | success | 95 % CI | success (landing limits) | no plan | "
+        "success (feasible) | jumps (median) | impulse (N s) | work (J) | CoT | sim time (s) | "
+        "touchdown speed median / max (m/s) | peak force median / max (N) | "
+        "landing error median (m) | torque ratio max | clamped max | "
         "decision median / p95 (s) | first decision median (s) | "
         "later decisions median / max (s) |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for s in summaries:
         lo, hi = s["success_ci95"]
         dt = s["decision_time_s"]
         first, later = s["first_decision_time_s"], s["later_decision_time_s"]
+        speed, force = s["touchdown_speed"], s["landing_peak_force"]
         lines.append(
             f"| {s['policy']} | {s['suite']} | {s['episodes']} | {s['success_rate']:.2f} | "
-            f"[{lo:.2f}, {hi:.2f}] | {s['no_plan']} | {fmt(s['success_rate_feasible'], '.2f')} | "
-            f"{fmt(s['jumps_used']['median'], '.0f')} | {fmt(s['landing_error_m']['median'])} | "
+            f"[{lo:.2f}, {hi:.2f}] | {s['success_rate_enforced']:.2f} | {s['no_plan']} | "
+            f"{fmt(s['success_rate_feasible'], '.2f')} | "
+            f"{fmt(s['jumps_used']['median'], '.0f')} | {fmt(s['impulse_ns']['median'], '.2f')} | "
+            f"{fmt(s['work_j']['median'], '.2f')} | "
+            f"{fmt(s['cost_of_transport']['median'], '.2f')} | "
+            f"{fmt(s['sim_time_s']['median'], '.2f')} | "
+            f"{fmt(speed['median'], '.2f')} / {fmt(speed['max'], '.2f')} | "
+            f"{fmt(force['median'], '.0f')} / {fmt(force['max'], '.0f')} | "
+            f"{fmt(s['landing_error_m']['median'])} | "
             f"{fmt(s['max_torque_ratio']['max'], '.2f')} | "
             f"{fmt(s['clamped_fraction']['max'], '.2f')} | "
             f"{fmt(dt['median'], '.4f')} / {fmt(dt['p95'], '.4f')} | "

@@ -54,6 +54,8 @@ class Failure(enum.Enum):
     OVEREXTENDED = "overextended"
     SLIP = "slip"
     FELL = "fell"
+    # past the robot's landing_limits, with the env's enforce_landing_limits:
+    HARD_LANDING = "hard_landing"
     # raised by a backend (leg_env.backend.BackendStop), the robot already stopped:
     LINK_LOST = "link_lost"
     RIG_FAULT = "rig_fault"
@@ -106,6 +108,9 @@ class JumpResult:
         max_torque_ratio: max over stance ticks of max_i |τ_cmd,i| / τ_max,i (before clamping).
         clamped_fraction: fraction of stance ticks in which a torque was clamped.
         trajectory: the per-tick record, if asked for.
+        peak_force: the largest normal ground force (N) the backend's ``ground_force`` read
+            during the stance (which begins at the previous touchdown, so it holds that
+            landing's impact); None on a backend without one (the rig has a contact switch).
     """
 
     failure: Failure | None
@@ -116,6 +121,24 @@ class JumpResult:
     max_torque_ratio: float
     clamped_fraction: float
     trajectory: Trajectory | None
+    peak_force: float | None = None
+
+
+class _Peak:
+    """The largest normal ground force (N) read so far from a backend's ``ground_force``
+    (None on a backend without one): one call per contact tick, no allocation."""
+
+    __slots__ = ("_read", "value")
+
+    def __init__(self, io: IOBackend) -> None:
+        self._read = getattr(io, "ground_force", None)
+        self.value = None if self._read is None else self._read()
+
+    def update(self) -> None:
+        if self._read is not None:
+            f = self._read()
+            if f > self.value:
+                self.value = f
 
 
 class _Recorder:
@@ -228,25 +251,27 @@ class JumpController:
         clamped = 0
         peak = 0.0
         s = io.sense()
+        force = _Peak(io)
         ref = None
         if self.cfg.stance_kp or self.cfg.stance_kd:
             ref = self.stance_reference(action, s, getattr(io, "effective_mass", self.robot.mass))
         failure, kin = self._stance_check(s, foothold)
         for k in range(self.n_stance):
             if failure is not None:
-                return self._result(failure, s, foothold, None, 0.0, peak, clamped, rec)
+                return self._result(failure, s, foothold, None, 0.0, peak, clamped, rec, force)
             fx, fz = fxs[k], fzs[k]
             if ref is not None:
                 fx, fz = self._stance_feedback(s, kin, fx, fz, roll, ref, k)
             s, failure, kin, ratio, was_clamped = self._stance_tick(
                 io, s, kin, fx, fz, roll, foothold, rec, Phase.STANCE
             )
+            force.update()
             if ratio > peak:
                 peak = ratio
             clamped += was_clamped
         if failure is not None:
-            return self._result(failure, s, foothold, None, 0.0, peak, clamped, rec)
-        return self._flight(io, action, s, peak, clamped, rec)
+            return self._result(failure, s, foothold, None, 0.0, peak, clamped, rec, force)
+        return self._flight(io, action, s, peak, clamped, rec, force)
 
     def stance_reference(
         self, action: JumpAction, s: Sensors, mass: float
@@ -342,7 +367,7 @@ class JumpController:
             return Failure.SLIP, kin
         return self._body_failure(s), kin
 
-    def _flight(self, io, action, s, peak, clamped, rec) -> JumpResult:
+    def _flight(self, io, action, s, peak, clamped, rec, force) -> JumpResult:
         cfg = self.cfg
         l1, l2 = self.robot.links.thigh, self.robot.links.shank
         lim_h, lim_k = self._lim
@@ -357,10 +382,12 @@ class JumpController:
             if takeoff is None and not s.contact:
                 takeoff = s
             elif takeoff is not None and s.contact and s.time - takeoff.time >= cfg.min_flight_time:
-                return self._touchdown(s, takeoff, peak, clamped, rec)
+                return self._touchdown(s, takeoff, peak, clamped, rec, force)
             if s.time > t_end:
                 foot = self.foot_position(s)
-                return self._result(Failure.NO_TOUCHDOWN, s, foot, takeoff, 0.0, peak, clamped, rec)
+                return self._result(
+                    Failure.NO_TOUCHDOWN, s, foot, takeoff, 0.0, peak, clamped, rec, force
+                )
             t_sw = s.time - t_swing0
             tx, tz = swing_target(start, tuck, target, t_sw, times, lift_vx)
             # the set-point's velocity (one tick ahead): damping against the foot's motion
@@ -383,9 +410,9 @@ class JumpController:
                 foot = self.foot_position(s)
                 if self._ground.height(foot[0]) is None:  # the body hit the ground: foot went in
                     failure = Failure.FELL_IN_GAP
-                return self._result(failure, s, foot, takeoff, 0.0, peak, clamped, rec)
+                return self._result(failure, s, foot, takeoff, 0.0, peak, clamped, rec, force)
 
-    def _touchdown(self, s, takeoff, peak, clamped, rec) -> JumpResult:
+    def _touchdown(self, s, takeoff, peak, clamped, rec, force) -> JumpResult:
         foot = self.foot_position(s)
         x_lo, x_hi = self.terrain.x_range
         g = self._ground.height(foot[0])
@@ -397,9 +424,12 @@ class JumpController:
             failure = Failure.HIT_WALL
         else:
             failure = None
-        return self._result(failure, s, foot, takeoff, s.time - takeoff.time, peak, clamped, rec)
+        flight = s.time - takeoff.time
+        return self._result(failure, s, foot, takeoff, flight, peak, clamped, rec, force)
 
-    def _result(self, failure, s, foot, takeoff, flight_time, peak, clamped, rec) -> JumpResult:
+    def _result(
+        self, failure, s, foot, takeoff, flight_time, peak, clamped, rec, force
+    ) -> JumpResult:
         return JumpResult(
             failure=failure,
             sensors=s,
@@ -409,6 +439,7 @@ class JumpController:
             max_torque_ratio=peak,
             clamped_fraction=clamped / self.n_stance,
             trajectory=rec.trajectory() if rec is not None else None,
+            peak_force=force.value,
         )
 
     def stand(
@@ -418,15 +449,20 @@ class JumpController:
         height: float,
         duration: float,
         record: bool = False,
-    ) -> tuple[Failure | None, Sensors, Trajectory | None]:
+    ) -> tuple[Failure | None, Sensors, Trajectory | None, float | None]:
         """Hold the CoM ``height`` (m) above the foot for ``duration`` (s): virtual-force PD
-        plus weight compensation, τ = Jᵀ F. Fails on body contact, slip, or a fall."""
+        plus weight compensation, τ = Jᵀ F. Fails on body contact, slip, or a fall.
+
+        Returns the failure (None), the last reading, the trajectory (if ``record``) and the
+        largest normal ground force (N) read meanwhile (None on a backend without
+        ``ground_force``)."""
         cfg = self.cfg
         weight = self.robot.mass * GRAVITY
         friction = cfg.stand_friction * self.robot.friction
         roll = self.rolling(foothold)
         rec = _Recorder(io) if record else None
         s = io.sense()
+        force = _Peak(io)
         failure, kin = self._stance_check(s, foothold)
         for _ in range(round(duration / self.dt)):
             if failure is None:
@@ -434,7 +470,7 @@ class JumpController:
                 if g is not None and s.z - g < cfg.fall_height:
                     failure = Failure.FELL
             if failure is not None:
-                return failure, s, rec.trajectory() if rec is not None else None
+                return failure, s, rec.trajectory() if rec is not None else None, force.value
             fx = -cfg.stand_kp_x * (s.x - foothold[0]) - cfg.stand_kd_x * s.vx
             fz = weight + cfg.stand_kp_z * (height - s.z + foothold[1]) - cfg.stand_kd_z * s.vz
             if fz < 0.0:
@@ -447,4 +483,5 @@ class JumpController:
             s, failure, kin, _, _ = self._stance_tick(
                 io, s, kin, fx, fz, roll, foothold, rec, Phase.STAND
             )
-        return failure, s, rec.trajectory() if rec is not None else None
+            force.update()
+        return failure, s, rec.trajectory() if rec is not None else None, force.value

@@ -77,7 +77,11 @@ class LegJumpEnv(gym.Env):
 
     **info** keys: ``is_success``, ``failure``, ``foothold`` [x, z], ``segment`` (index or
     None), ``com`` and ``com_vel`` (base at touchdown), ``flight_time`` (s),
-    ``max_torque_ratio``, ``clamped_fraction``, ``jump`` (1-based), the reward terms, and with
+    ``max_torque_ratio``, ``clamped_fraction``, ``jump`` (1-based), the reward terms, the
+    landing against the robot's ``landing_limits`` (``touchdown_speed`` m/s, ``touchdown_time``
+    s since reset, ``stance_peak_force`` and ``settle_peak_force`` N, ``landing_violations``:
+    the limits exceeded; with ``enforce_landing_limits`` one fails the jump as
+    ``hard_landing``), and with
     ``record_trajectory=True`` a :class:`leg_env.control.Trajectory` under ``trajectory``.
     No wall-clock values (the same seed gives the same info) from ``MujocoIO``; a backend with
     ``step_info()`` adds its keys (the rig: ``link_*`` statistics).
@@ -183,7 +187,7 @@ class LegJumpEnv(gym.Env):
         cfg = self.config
         self.io.reset(standing_qpos(self.robot, terrain, cfg.stand_height))
         self.foothold = (terrain.start, terrain.start_height)
-        failure, sensors, _ = self.controller.stand(
+        failure, sensors, _, _ = self.controller.stand(
             self.io, self.foothold, cfg.stand_height, cfg.reset_settle_time
         )
         if failure is not None:  # the terrain's start is no place to stand: bad input
@@ -210,13 +214,14 @@ class LegJumpEnv(gym.Env):
         d_before = self._goal_distance(self.foothold[0])
         failure = result.failure
         success = False
+        settle_force = None
         trajectories = [result.trajectory] if result.trajectory is not None else []
         if failure is None:
             self.foothold = result.foothold
             self.segment = self.terrain.segment_at(result.foothold[0])
             if self.terrain.in_goal(result.foothold[0]):
                 try:
-                    failure, _, settle = self.controller.stand(
+                    failure, _, settle, settle_force = self.controller.stand(
                         self.io,
                         self.foothold,
                         self.config.stand_height,
@@ -228,15 +233,45 @@ class LegJumpEnv(gym.Env):
                 if settle is not None:
                     trajectories.append(settle)
                 success = failure is None
+        landing = self._landing(result, settle_force)
+        if landing["landing_violations"] and self.config.enforce_landing_limits:
+            if failure is None:
+                failure = Failure.HARD_LANDING
+            success = False
         self.sensors = self.io.sense()
         reward, reward_info = self._get_rew(d_before, result, failure, success)
         terminated = success or failure is not None
         truncated = not terminated and self.jumps >= self.config.max_jumps
         self._done = terminated or truncated
         info = self._get_info(result, failure, success, reward_info, trajectories)
+        info.update(landing)
         if self.render_mode == "human":
             self.render()
         return self._get_obs(), reward, terminated, truncated, info
+
+    def _landing(self, result: JumpResult, settle_force: float | None) -> dict[str, Any]:
+        """The ``info`` keys of this step's landing against the robot's ``landing_limits``:
+        the touchdown speed (m/s, None without a touchdown), the peak normal ground forces (N)
+        of the stance and of the settle (None where not run or not measured: the rig), and
+        the names of the limits they exceed."""
+        limits = self.robot.landing_limits
+        s = result.sensors
+        speed = None
+        if result.failure is None and result.takeoff is not None:
+            speed = float(np.hypot(s.vx, s.vz))
+        violations = []
+        if speed is not None and speed > limits.touchdown_speed:
+            violations.append("touchdown_speed")
+        forces = [f for f in (result.peak_force, settle_force) if f is not None]
+        if forces and max(forces) > limits.peak_force:
+            violations.append("peak_force")
+        return {
+            "touchdown_speed": speed,
+            "touchdown_time": float(s.time),
+            "stance_peak_force": result.peak_force,
+            "settle_peak_force": settle_force,
+            "landing_violations": violations,
+        }
 
     def _stopped(self, stop: BackendStop) -> JumpResult:
         """The result of a jump the backend stopped (the robot is already stopped)."""

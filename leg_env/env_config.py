@@ -93,6 +93,9 @@ class EnvConfig:
     render_height: int
     controller: ControllerConfig
     reward: RewardWeights
+    enforce_landing_limits: bool = False
+    """A landing past the robot's ``landing_limits`` fails the jump (``hard_landing``); False
+    reports it in ``info["landing_violations"]`` only (docs/agents.md, "Landing limits")."""
 
     def __post_init__(self) -> None:
         if not 0 < self.timestep <= 0.01:

@@ -57,7 +57,8 @@ class Reseedable(Protocol):
 
 @dataclass(frozen=True)
 class JumpRecord:
-    """One jump of an episode (world frame, SI units)."""
+    """One jump of an episode (world frame, SI units); the landing fields are the env's
+    ``info`` keys of the same names (:class:`leg_env.env.LegJumpEnv`)."""
 
     index: int
     segment: int | None
@@ -69,6 +70,11 @@ class JumpRecord:
     clamped_fraction: float
     failure: str | None
     reward: float
+    touchdown_speed: float | None = None
+    touchdown_time: float | None = None
+    stance_peak_force: float | None = None
+    settle_peak_force: float | None = None
+    landing_violations: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -78,6 +84,7 @@ class Episode:
 
     Attributes:
         decision_times_s: wall time (s) of every ``predict``, including one that found no plan.
+        start_time: backend time (s since reset) when the first jump began.
         failure: the env's failure, ``"no_plan"``, ``"out_of_jumps"`` (truncated), or None on
             success.
     """
@@ -91,6 +98,7 @@ class Episode:
     start_foothold: tuple[float, float]
     trajectory: Trajectory | None = None
     frames: list[np.ndarray] = field(default_factory=list, repr=False)
+    start_time: float = 0.0
 
     @property
     def landing_errors(self) -> list[float]:
@@ -128,6 +136,7 @@ def run_episode(
         policy.reseed(seed)
     expert = policy if isinstance(policy, Expert) else None
     start = tuple(env.foothold)
+    start_time = float(env.sensors.time)
     records: list[JumpRecord] = []
     decisions: list[float] = []
     parts: list[Trajectory] = []
@@ -160,6 +169,11 @@ def run_episode(
                 info["clamped_fraction"],
                 info["failure"],
                 reward,
+                info["touchdown_speed"],
+                info["touchdown_time"],
+                info["stance_peak_force"],
+                info["settle_peak_force"],
+                tuple(info["landing_violations"]),
             )
         )
         if terminated or truncated:
@@ -182,4 +196,5 @@ def run_episode(
         start,
         trajectory,
         frames,
+        start_time,
     )

@@ -102,6 +102,29 @@ class LinkMasses:
 
 
 @dataclass(frozen=True)
+class LandingLimits:
+    """What the rig tolerates at a landing: the env reports each exceedance in ``info`` and,
+    with ``enforce_landing_limits``, fails the jump as ``hard_landing`` (docs/agents.md,
+    "Landing limits").
+
+    Attributes:
+        touchdown_speed: most CoM speed ‖(vx, vz)‖ at a touchdown (m/s).
+        peak_force: most normal ground force during any contact (N): a landing's impact, a
+            stance's push or the settle.
+    """
+
+    touchdown_speed: float = 2.0
+    peak_force: float = 80.0
+
+    def __post_init__(self) -> None:
+        if self.touchdown_speed <= 0 or self.peak_force <= 0:
+            raise ValueError(
+                f"landing_limits need touchdown_speed > 0 m/s and peak_force > 0 N, found "
+                f"{self.touchdown_speed}, {self.peak_force}"
+            )
+
+
+@dataclass(frozen=True)
 class JointLimits:
     """Joint ranges (deg) enforced by the simulation and the hardware backend."""
 
@@ -134,6 +157,7 @@ class RobotParams:
         joint_limits_deg: joint ranges (deg).
         armature: reflected motor inertia per joint (kg m²).
         joint_damping: viscous joint damping (N m s/rad).
+        landing_limits: the touchdown speed (m/s) and ground force (N) the rig tolerates.
 
     The fields after ``boom_radius`` have defaults so that a robot YAML with only DESIGN.md's
     keys still loads; ``configs/robot/leg.yaml`` states every value and where it comes from.
@@ -153,6 +177,7 @@ class RobotParams:
     joint_limits_deg: JointLimits = field(default_factory=JointLimits)
     armature: float = 2e-4
     joint_damping: float = 0.01
+    landing_limits: LandingLimits = field(default_factory=LandingLimits)
 
     def __post_init__(self) -> None:
         if self.mass <= 0:

@@ -348,6 +348,11 @@ class MujocoIO:
         """One control tick: one ``mj_step`` (rebound in ``__init__`` to skip a Python frame)."""
         mujoco.mj_step(self.model, self.data)
 
+    def ground_force(self) -> float:
+        """Normal force (N) of the ground on the foot now: the foot's touch sensor (MuJoCo
+        sums the normal forces of its contacts); cheap, read every contact tick."""
+        return self._sensordata.item(self._touch)
+
     def contact_force(self) -> tuple[float, float]:
         """Force (N) of the ground on the foot, world x and z, summed over contacts.
 

@@ -36,7 +36,7 @@ def standing(terrain_name):
     ctrl = JumpController(robot, terrain, CFG.controller, CFG.timestep)
     io.reset(standing_qpos(robot, terrain, CFG.stand_height))
     foothold = (terrain.start, terrain.start_height)
-    failure, _, _ = ctrl.stand(io, foothold, CFG.stand_height, CFG.reset_settle_time)
+    failure, _, _, _ = ctrl.stand(io, foothold, CFG.stand_height, CFG.reset_settle_time)
     assert failure is None
     return robot, io, ctrl, foothold
 

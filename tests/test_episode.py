@@ -1,5 +1,7 @@
 """The one episode runner (leg_env.episode) and what demo and evaluate make of its episodes."""
 
+import dataclasses
+
 import pytest
 
 from agents.evaluate import EpisodeResult, episode_result
@@ -37,19 +39,26 @@ def test_planner_episode_measures_landing_errors_and_summarises_alike():
     assert len(episode.landing_errors) == len(episode.jumps)
     assert all(j.planned_foothold is not None for j in episode.jumps)
     result = episode_result(7, episode)
-    assert result == EpisodeResult(
-        7,
-        "paper-1",
-        True,
-        False,
-        None,
-        len(episode.jumps),
-        episode.reward,
-        max(j.max_torque_ratio for j in episode.jumps),
-        max(j.clamped_fraction for j in episode.jumps),
-        episode.landing_errors,
-        list(episode.decision_times_s),
+    recorded = {f.name: getattr(result, f.name) for f in dataclasses.fields(result)}
+    assert list(recorded.values())[:11] == list(
+        dataclasses.astuple(
+            EpisodeResult(
+                7,
+                "paper-1",
+                True,
+                False,
+                None,
+                len(episode.jumps),
+                episode.reward,
+                max(j.max_torque_ratio for j in episode.jumps),
+                max(j.clamped_fraction for j in episode.jumps),
+                episode.landing_errors,
+                list(episode.decision_times_s),
+            )
+        )[:11]
     )
+    # every jump of a success touched down: one speed and one contact force per landing
+    assert len(result.touchdown_speeds) == len(result.landing_peak_forces) == len(episode.jumps)
     lines = summary_lines(episode)
     assert lines[-1] == f"outcome: SUCCESS after {len(episode.jumps)} jump(s)"
     assert len(lines) == 3 + len(episode.jumps)

@@ -11,6 +11,9 @@ difficulty: 0.5          # random terrains: generate_terrain difficulty in [0, 1
 n_obs_segments: 4        # terrain segments in the observation, from the current one on
 render_width: 640        # px
 render_height: 360       # px
+enforce_landing_limits: false  # a landing past the robot YAML's landing_limits fails the jump
+                         #   (hard_landing); false: info["landing_violations"] reports it only.
+                         #   Why false: docs/agents.md "Landing limits"
 controller:
   swing_kp: 400.0        # N/m, flight PD on the foot position relative to the base
   swing_kd: 8.0          # N s/m; with ~0.03 kg effective foot mass, slightly over-damped

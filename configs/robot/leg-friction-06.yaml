@@ -19,3 +19,16 @@ base_size: [0.05, 0.04, 0.025]         # m half-extents of the base box (x, y, z
 joint_limits_deg: {hip: [-150, 150], knee: [3, 175]}  # deg; knee stops short of straight
 armature: 2.0e-4      # kg m^2 reflected rotor inertia (small-ratio QDD, ~6:1 gearing)
 joint_damping: 0.01   # N m s/rad, bearing and drive friction
+# What the rig tolerates at a landing (estimates from the leg's own numbers, not measured on a
+# rig; docs/agents.md "Landing limits"). The env reports each exceedance and, with the env's
+# enforce_landing_limits, fails the jump as hard_landing.
+landing_limits:
+  peak_force: 80.0      # N, most normal ground force in any contact: the 10 N m knee holds at
+                        # most 64 N vertical at the 0.25 m stand pose (76 N at 0.30 m); a larger
+                        # force back-drives it towards its stop, so the gearbox and the boom's
+                        # bearings take the rest. 80 N (9 body weights) is that plus a 25 % short
+                        # overload of a quasi-direct drive
+  touchdown_speed: 2.0  # m/s, most CoM speed at touchdown: the settle's damping (stand_kd_z
+                        # 33 N s/m) asks 33 * 2 + m g = 75 N to brake a 2 m/s descent, the most
+                        # the knee holds in the stance range; faster, the torque limit clamps and
+                        # the CoM falls through to r_min
