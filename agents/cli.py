@@ -17,7 +17,18 @@ import threading
 import traceback
 from collections.abc import Callable
 
-COMMANDS = ("terrain", "rollout", "plan", "demo", "evaluate", "train", "imitate", "rig", "log")
+COMMANDS = (
+    "terrain",
+    "rollout",
+    "plan",
+    "demo",
+    "evaluate",
+    "benchmark",
+    "train",
+    "imitate",
+    "rig",
+    "log",
+)
 """Subcommand modules in ``agents/commands``; each has ``register(subparsers)``."""
 
 EXIT_USAGE = 2
