@@ -3,9 +3,13 @@ on every terrain set, the model-error robots and the emulated rig, in three runs
 directory (the episodes per set shrink with the robot's cost; the cells are kept, so a stopped
 run resumes):
 
-* nominal robot ``leg``: the first 20 terrains of each suite (and each one-terrain set);
-* the model-error robots ``leg-*``: the first 10;
-* the emulated rig in lockstep: the first 5.
+* nominal robot ``leg``: every set, the first 20 terrains of each suite;
+* the model-error robots ``leg-*``: ``mixed`` (its first 10), ``paper-1`` and ``paper-2``;
+* the emulated rig in lockstep: ``easy`` and ``mixed`` (the first 3 of each), ``paper-1`` and
+  ``paper-2``.
+
+Those subsets are what 30 minutes of a shared 2-core machine allowed (the planner's cells take
+most of it); ``legjump benchmark`` runs any larger one.
 
 Then moves the report beside the other results: ``benchmarks/results/agents_vs_planner.json``,
 ``.md`` (the full table, every cell), ``.png`` (success against cost) and
@@ -26,16 +30,21 @@ from agents.cli import run_script
 
 RESULTS = Path(__file__).resolve().parent / "results"
 OUT = RESULTS / "agents_vs_planner"
-RUNS = (("leg", 20), (",".join(r for r in robots() if r.startswith("leg-")), 10), ("rig", 5))
-"""(--robots, --episodes) of each run."""
+RUNS = (
+    ("leg", None, 20),
+    (",".join(r for r in robots() if r.startswith("leg-")), "mixed,paper-1,paper-2", 10),
+    ("rig", "easy,mixed,paper-1,paper-2", 3),
+)
+"""(--robots, --suites or None for all, --episodes) of each run."""
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--jobs", type=int, default=1)
     args = parser.parse_args()
-    for robot_list, episodes in RUNS:
+    for robot_list, suites, episodes in RUNS:
         argv = ["benchmark", "--robots", robot_list, "--episodes", str(episodes)]
+        argv += ["--suites", suites] if suites else []
         code = legjump([*argv, "--jobs", str(args.jobs), "--out", str(OUT)])
         if code:
             return code

@@ -44,22 +44,6 @@ def _own_table(d: dict[str, Any]) -> str:
     return d["table"].strip()
 
 
-def _success_by_suite(d: dict[str, Any]) -> str:
-    summaries = d["summaries"]
-    suites = sorted({s["suite"] for s in summaries})
-    policies = list(dict.fromkeys(s["policy"] for s in summaries))
-    rate = {(s["policy"], s["suite"]): s for s in summaries}
-    rows = []
-    for p in policies:
-        cells = []
-        for suite in suites:
-            s = rate.get((p, suite))
-            cells.append("–" if s is None else f"{s['success_rate']:.2f} ({s['episodes']})")
-        rows.append([p, *cells])
-    note = "Success rate per suite (episodes in brackets)."
-    return note + "\n\n" + _table(["policy", *suites], rows)
-
-
 def _policy_eval(d: dict[str, Any]) -> str:
     rows = []
     for s in d["summaries"]:
@@ -148,7 +132,10 @@ def _train_throughput(d: dict[str, Any]) -> str:
 
 SECTIONS: dict[str, tuple[str, Callable[[dict[str, Any]], str]]] = {
     "action_noise": ("A policy's success against noise on its actions", _own_table),
-    "agents_vs_planner": ("Agents against the planner on the evaluation suites", _success_by_suite),
+    "agents_vs_planner": (
+        "Agents against the planner: every terrain set, the model-error robots and the rig",
+        _own_table,
+    ),
     "boom_flight": ("Flights on the boom against the ballistic flight", _own_table),
     "boom_geometry": ("The boom's pitch-axis height and mount against the planner", _own_table),
     "ellipsoid_samples": ("Torque ellipses against sample points per cell", _own_table),

@@ -1,0 +1,107 @@
+"""``legjump benchmark``: cells, resume, provenance, seeds, the report and its input errors."""
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+
+import agents.benchmark as benchmark
+from agents.cli import main
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def run(*argv: str) -> int:
+    return main(["benchmark", *argv])
+
+
+def test_planner_and_td3_on_easy_write_every_output_and_resume(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(ROOT)
+    out = tmp_path / "b"
+    argv = ("--policies", "planner,models/td3", "--suites", "easy", "--episodes", "2")
+    assert run(*argv, "--out", str(out)) == 0
+    for name in ("benchmark.json", "benchmark.md", "pareto.png", "aggregate.png"):
+        assert (out / name).stat().st_size > 0
+    report = json.loads((out / "benchmark.json").read_text())
+    cells = {c["cell"]["policy"]: c for c in report["cells"]}
+    assert sorted(cells) == ["models/td3", "planner"]
+    for c in cells.values():
+        assert c["episodes"] == 2 and len(c["episode_success"]) == 2
+        assert c["provenance"]["versions"]["mujoco"] and c["machine"]["cpu_count"] >= 1
+        assert "git_commit" in c["provenance"]
+        assert c["impulse_ns"]["median"] > 0 and c["landing_peak_force"]["max"] > 0
+    # enforcing the limits can only lose successes
+    for c in cells.values():
+        assert c["success_rate_enforced"] <= c["success_rate"]
+    md = (out / "benchmark.md").read_text()
+    assert "| planner |" in md and "| models/td3 |" in md and "impulse (N s)" in md
+    assert set(report["aggregates"]["success"]) == {"generated"}
+
+    # a second run reads every cell back instead of running it
+    def refuse(*args, **kwargs):
+        raise AssertionError("a kept cell was run again")
+
+    monkeypatch.setattr(benchmark, "iter_episodes", refuse)
+    capsys.readouterr()
+    assert run(*argv, "--out", str(out)) == 0
+    assert "[2/2]" in capsys.readouterr().out
+    # another episode count is another cell
+    with pytest.raises(AssertionError, match="run again"):
+        run("--policies", "models/td3", "--suites", "easy", "--episodes", "3", "--out", str(out))
+
+
+def test_seeds_of_one_learner_are_one_row_with_per_seed_numbers(tmp_path, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    for seed in ("s0", "s1"):
+        shutil.copytree(ROOT / "models" / "td3", tmp_path / "runs" / f"td3-{seed}")
+    out = tmp_path / "b"
+    policies = f"td3={tmp_path}/runs/td3-s*"
+    argv = ("--policies", policies, "--suites", "easy,paper-1", "--episodes", "1")
+    assert run(*argv, "--robots", "leg,leg-mass-110", "--out", str(out)) == 0
+    agg = json.loads((out / "benchmark.json").read_text())["aggregates"]
+    td3 = agg["success"]["generated"]["policies"]["td3"]
+    assert td3["seeds"] == ["td3-s0", "td3-s1"] and len(td3["per_seed_mean"]) == 2
+    assert set(agg["success"]) == {"generated", "hand-made", "model-error"}
+    assert len(agg["success"]["model-error"]["tasks"]) == 2  # leg-mass-110 on both sets
+
+
+def test_terrain_sets_are_every_bundled_suite_and_terrain():
+    sets = benchmark.terrain_sets()
+    from leg_env.config import bundled_names
+
+    assert set(sets) == set(bundled_names("suites")) | set(bundled_names("terrains"))
+    assert sets["paper-2"].n_terrains == 1 and sets["paper-2"].terrain(0).name == "paper-2"
+    robots = benchmark.robots()
+    assert robots[0] == "leg" and robots[-1] == "rig" and "leg-mass-110" in robots
+
+
+def test_the_relaxed_planner_lands_within_the_robots_limit():
+    config = benchmark.load_benchmark_config()
+    ((key, (vx, vz)),) = benchmark.relaxed_options(config)
+    from leg_env.robot import load_robot
+
+    limit = load_robot().landing_limits.touchdown_speed
+    assert key == "final_landing_speed" and (vx**2 + vz**2) ** 0.5 <= limit + 1e-3
+    assert vx > 1.2 and vz > 1.0  # looser than miqcp.yaml's own [1.2, 1.0]
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["--suites", "nowhere"], "--suites: unknown ['nowhere']"),
+        (["--robots", "leg,moon"], "--robots: unknown ['moon']"),
+        (["--episodes", "0"], "--episodes must be >= 1, found 0"),
+        (["--policies", "td3=/nowhere/td3-s*"], "expected LABEL=GLOB matching directories"),
+        (["--policies", "planner,planner"], "['planner'] given twice"),
+    ],
+)
+def test_input_errors_are_one_line_and_exit_2(tmp_path, capsys, argv, message):
+    base = {"--episodes": "1", "--out": str(tmp_path / "b"), "--policies": "planner"}
+    for flag, value in zip(argv[::2], argv[1::2]):
+        base[flag] = value
+    args = [x for kv in base.items() for x in kv]
+    assert run(*args) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("legjump benchmark: error: ") and message in err
+    assert len(err.splitlines()) == 1
