@@ -241,17 +241,17 @@ def run_cell(
             jobs = 1  # one emulator serves one session
         else:
             env_kwargs = {} if robot == NOMINAL else {"sim_robot": load_robot(robot)}
-        results = list(
-            iter_episodes(
-                run.spec,
-                terrain_set,
-                n,
-                jobs,
-                progress=False,
-                env_kwargs=env_kwargs,
-                policy_options=options,
-            )
+        episodes = iter_episodes(
+            run.spec,
+            terrain_set,
+            n,
+            jobs,
+            progress=False,
+            env_kwargs=env_kwargs,
+            policy_options=options,
         )
+        with contextlib.closing(episodes):  # Ctrl-C, SIGTERM: the workers stop here
+            results = list(episodes)
     summary = summarise(run.label, set_name, results)
     summary.update(cell=key, provenance=provenance, machine=machine())
     path.parent.mkdir(parents=True, exist_ok=True)
