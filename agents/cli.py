@@ -17,8 +17,19 @@ import threading
 import traceback
 from collections.abc import Callable
 
-COMMANDS = ("terrain", "rollout", "plan", "demo", "evaluate", "train", "imitate", "sweep", "rig",
-            "log")  # fmt: skip
+COMMANDS = (
+    "terrain",
+    "rollout",
+    "plan",
+    "demo",
+    "evaluate",
+    "benchmark",
+    "train",
+    "imitate",
+    "sweep",
+    "rig",
+    "log",
+)
 """Subcommand modules in ``agents/commands``; each has ``register(subparsers)``."""
 
 EXIT_USAGE = 2
