@@ -119,6 +119,8 @@ def iter_episodes(
     if jobs < 1:
         raise ValueError(f"jobs must be >= 1, found {jobs}")
     env_kwargs = dict(env_kwargs or {})
+    if suite.max_jumps is not None:  # the suite's jump budget, unless the caller sets one
+        env_kwargs.setdefault("max_jumps", suite.max_jumps)
     policy_options = dict(policy_options or {})
     tasks = [(suite, i, seed + i) for i in range(n)]
     init = (policy_spec, env_kwargs, policy_options)

@@ -1,8 +1,11 @@
-"""Evaluation suites: named, seeded lists of generated terrains (``configs/suites/*.yaml``).
+"""Evaluation suites (``configs/suites/*.yaml``): named lists of terrains, either drawn by the
+generator from a seed or listed as terrain files.
 
-Terrain ``i`` of a suite is ``generate_terrain(np.random.default_rng([seed, i]), difficulty,
-features)``, so it depends only on the suite file and ``i`` — the same in every process and
-every run, and independent of how many terrains are evaluated.
+A generated suite's terrain ``i`` is ``generate_terrain(np.random.default_rng([seed, i]),
+difficulty, features)``, so it depends only on the suite file and ``i`` — the same in every
+process and every run, and independent of how many terrains are evaluated. A file suite
+(``terrain_files``) lists bundled terrain names or YAML paths (the gallery); its terrain ``i``
+is the ``i``-th file.
 """
 
 from __future__ import annotations
@@ -13,46 +16,69 @@ from pathlib import Path
 import numpy as np
 
 from leg_env.config import bundled_names, from_dict, load_yaml, resolve_config_file
-from leg_env.terrain import FEATURES, Terrain, generate_terrain
+from leg_env.terrain import FEATURES, Terrain, generate_terrain, load_terrain
+
+_GENERATED = ("seed", "n_terrains", "difficulty", "features")
 
 
 @dataclass(frozen=True)
 class Suite:
-    """A named, seeded terrain list.
+    """A named terrain list: generated from a seed, or listed as terrain files.
 
     Attributes:
         name: suite name (results are labelled with it).
-        seed: base seed; terrain i uses ``default_rng([seed, i])``.
-        n_terrains: number of terrains.
-        difficulty: generator difficulty in [0, 1].
-        features: feature kinds the generator draws from.
+        seed: base seed; terrain i uses ``default_rng([seed, i])`` (generated suites).
+        n_terrains: number of terrains (a file suite: the number of files, set from them).
+        difficulty: generator difficulty in [0, 1] (generated suites).
+        features: feature kinds the generator draws from (generated suites).
+        terrain_files: bundled terrain names or YAML paths, in order (a file suite; then the
+            four generator keys are absent).
+        max_jumps: the env's jump budget per episode on this suite; None: the env's own
+            (``max_jumps``, raised for long courses by ``max_jumps_per_metre``).
     """
 
     name: str
-    seed: int
-    n_terrains: int
-    difficulty: float
-    features: tuple[str, ...]
+    seed: int | None = None
+    n_terrains: int | None = None
+    difficulty: float | None = None
+    features: tuple[str, ...] | None = None
+    terrain_files: tuple[str, ...] = ()
+    max_jumps: int | None = None
 
     def __post_init__(self) -> None:
-        if self.n_terrains < 1:
-            raise ValueError(f"n_terrains must be >= 1, found {self.n_terrains}")
-        if not 0 <= self.difficulty <= 1:
-            raise ValueError(f"difficulty must be in [0, 1], found {self.difficulty}")
-        unknown = sorted(set(self.features) - set(FEATURES))
-        if unknown or not self.features:
-            raise ValueError(f"features: unknown {unknown}; valid are {list(FEATURES)}")
+        given = [k for k in _GENERATED if getattr(self, k) is not None]
+        if self.terrain_files:
+            if given:
+                raise ValueError(
+                    f"terrain_files: a file suite has no generator keys, found {given}"
+                )
+            object.__setattr__(self, "n_terrains", len(self.terrain_files))
+        elif len(given) != len(_GENERATED):
+            missing = [k for k in _GENERATED if k not in given]
+            raise ValueError(f"{missing[0]}: missing (a generated suite needs {list(_GENERATED)})")
+        else:
+            if self.n_terrains < 1:  # type: ignore[operator]
+                raise ValueError(f"n_terrains must be >= 1, found {self.n_terrains}")
+            if not 0 <= self.difficulty <= 1:  # type: ignore[operator]
+                raise ValueError(f"difficulty must be in [0, 1], found {self.difficulty}")
+            unknown = sorted(set(self.features) - set(FEATURES))  # type: ignore[arg-type]
+            if unknown or not self.features:
+                raise ValueError(f"features: unknown {unknown}; valid are {list(FEATURES)}")
+        if self.max_jumps is not None and self.max_jumps < 1:
+            raise ValueError(f"max_jumps must be >= 1 or null, found {self.max_jumps}")
 
     def terrain(self, index: int) -> Terrain:
         """Terrain ``index`` (0-based) of the suite."""
-        if not 0 <= index < self.n_terrains:
+        if not 0 <= index < self.n_terrains:  # type: ignore[operator]
             raise IndexError(f"suite {self.name!r} has {self.n_terrains} terrains, asked {index}")
+        if self.terrain_files:
+            return load_terrain(self.terrain_files[index])
         rng = np.random.default_rng([self.seed, index])
-        t = generate_terrain(rng, self.difficulty, self.features)
+        t = generate_terrain(rng, self.difficulty, self.features)  # type: ignore[arg-type]
         return Terrain(f"{self.name}-{index:03d}", t.segments, t.goal, t.start)
 
     def terrains(self, n: int | None = None) -> list[Terrain]:
-        return [self.terrain(i) for i in range(self.n_terrains if n is None else n)]
+        return [self.terrain(i) for i in range(self.n_terrains if n is None else n)]  # type: ignore[arg-type]
 
 
 def bundled_suites() -> list[str]:

@@ -5,6 +5,7 @@ The class docstring of :class:`LegJumpEnv` is the manual.
 
 from __future__ import annotations
 
+import math
 import os
 from typing import Any, ClassVar
 
@@ -73,7 +74,8 @@ class LegJumpEnv(gym.Env):
     **Episode end**: terminated on success or failure (``info["failure"]`` names it: one of
     :class:`leg_env.control.Failure`; a backend that stops the robot, e.g. the rig's watchdog,
     gives ``link_lost``, ``rig_fault``, ``joint_limit`` or ``boom_limit``); truncated after
-    ``max_jumps`` jumps.
+    :attr:`max_jumps` jumps: the config's ``max_jumps``, raised on a long course to
+    ``ceil(max_jumps_per_metre ·`` the distance from the start to the goal's far end ``)``.
 
     **info** keys: ``is_success``, ``failure``, ``foothold`` [x, z], ``segment`` (index or
     None), ``com`` and ``com_vel`` (base at touchdown), ``flight_time`` (s),
@@ -231,7 +233,7 @@ class LegJumpEnv(gym.Env):
         self.sensors = self.io.sense()
         reward, reward_info = self._get_rew(d_before, result, failure, success)
         terminated = success or failure is not None
-        truncated = not terminated and self.jumps >= self.config.max_jumps
+        truncated = not terminated and self.jumps >= self.max_jumps
         self._done = terminated or truncated
         info = self._get_info(result, failure, success, reward_info, trajectories)
         if self.render_mode == "human":
@@ -348,6 +350,17 @@ class LegJumpEnv(gym.Env):
             info["trajectory"] = Trajectory.concatenate(trajectories)
         return info
 
+    @property
+    def max_jumps(self) -> int:
+        """The jump budget of an episode on the current terrain: at least the config's
+        ``max_jumps``, and ``max_jumps_per_metre`` per m (rounded up) from the start to the
+        goal's far end, so the budget follows the course's length."""
+        cfg = self.config
+        if self.terrain is None:
+            return cfg.max_jumps
+        length = max(0.0, self.terrain.goal[1] - self.terrain.start)
+        return max(cfg.max_jumps, math.ceil(cfg.max_jumps_per_metre * length - 1e-9))
+
     def _current_segment_index(self) -> int:
         """Segment of the foothold, or (after a failure over a gap) the next one ahead."""
         x = self.foothold[0]
@@ -373,7 +386,7 @@ class LegJumpEnv(gym.Env):
                 obs += [0.0, 0.0, 0.0, 0.0, 0.0]
         lo, hi = self.terrain.goal
         goal_z = self.terrain.height_at(lo)
-        obs += [lo - fx, hi - fx, goal_z - fz, 1.0 - self.jumps / self.config.max_jumps]
+        obs += [lo - fx, hi - fx, goal_z - fz, 1.0 - self.jumps / self.max_jumps]
         return np.array(obs, dtype=np.float32)
 
     # -- rendering -------------------------------------------------------------------------

@@ -87,12 +87,17 @@ class EnvConfig:
     render_height: int
     controller: ControllerConfig
     reward: RewardWeights
+    max_jumps_per_metre: float = 0.0
 
     def __post_init__(self) -> None:
         if not 0 < self.timestep <= 0.01:
             raise ValueError(f"timestep must be in (0, 0.01] s, found {self.timestep}")
         if self.max_jumps < 1:
             raise ValueError(f"max_jumps must be >= 1, found {self.max_jumps}")
+        if self.max_jumps_per_metre < 0:
+            raise ValueError(
+                f"max_jumps_per_metre must be >= 0 jumps/m, found {self.max_jumps_per_metre}"
+            )
         if self.settle_time < 0 or self.reset_settle_time < 0:
             raise ValueError("settle_time and reset_settle_time must be >= 0 s")
         if self.stand_height <= 0:

@@ -15,7 +15,8 @@ def test_bundled_suites_have_fifty_terrains_or_more():
     names = bundled_suites()
     assert {"easy", "gaps", "steps", "slopes", "mixed", "hard", "stones"} <= set(names)
     for name in names:
-        assert load_suite(name).n_terrains >= 50
+        suite = load_suite(name)
+        assert suite.terrain_files or suite.n_terrains >= 50  # a file suite lists what it has
 
 
 def test_suite_terrains_are_deterministic_and_distinct():
@@ -95,3 +96,47 @@ def test_stones_are_deterministic_per_seed():
 
     assert draw(3) == draw(3)
     assert len({draw(s).segments for s in range(10)}) == 10
+
+
+def test_gallery_suite_lists_terrain_files_each_with_a_comment():
+    from leg_env.config import config_dir
+    from leg_env.terrain import bundled_terrains
+
+    gallery = load_suite("gallery")
+    assert gallery.terrain_files and gallery.n_terrains == len(gallery.terrain_files)
+    assert set(gallery.terrain_files) == set(bundled_terrains())  # every bundled terrain, once
+    assert len(gallery.terrain_files) == len(set(gallery.terrain_files)) >= 12
+    names = [t.name for t in gallery.terrains()]
+    assert names == list(gallery.terrain_files)
+    for name in names:
+        first = (config_dir() / "terrains" / f"{name}.yaml").read_text().splitlines()[0]
+        assert first.startswith("# ") and len(first) > 20, name
+    long = [t for t in gallery.terrains() if t.goal[1] - t.start > 4.0]
+    assert {t.name for t in long} == {"course-4m", "course-9m"}
+
+
+def test_file_suite_errors_name_the_field(tmp_path):
+    path = tmp_path / "s.yaml"
+    path.write_text("name: x\nseed: 1\nterrain_files: [flat]\n")
+    with pytest.raises(ConfigError, match=r"terrain_files: a file suite has no generator keys"):
+        load_suite(path)
+    path.write_text("name: x\nseed: 1\nn_terrains: 3\nfeatures: [gap]\n")
+    with pytest.raises(ConfigError, match=r"difficulty: missing"):
+        load_suite(path)
+    path.write_text("name: x\nterrain_files: [lava]\n")
+    with pytest.raises(ConfigError, match=r"unknown terrain 'lava'"):
+        load_suite(path).terrain(0)
+
+
+def test_env_jump_budget_follows_the_course_length():
+    from leg_env.env import LegJumpEnv
+
+    short = LegJumpEnv(terrain="paper-2")
+    short.reset(seed=0)
+    assert short.max_jumps == short.config.max_jumps == 6
+    long = LegJumpEnv(terrain="course-9m")
+    long.reset(seed=0)
+    t = long.terrain
+    assert long.max_jumps == int(np.ceil(long.config.max_jumps_per_metre * (t.goal[1] - t.start)))
+    assert long.max_jumps > 6
+    assert LegJumpEnv(terrain="course-9m", max_jumps_per_metre=0.0).max_jumps == 6
