@@ -13,6 +13,12 @@ plan's next :class:`leg_env.action.JumpAction` as the flat action. Two modes:
   last plan. (No fewest-jumps search from one jump: the first stance from that touchdown is the
   same for every count, so where one count fails for want of it, all do.)
 
+On a course whose goal lies beyond ``horizon_jumps`` jumps of the start (by the course graph
+of :mod:`planners.course`), ``replan`` recedes instead: every decision plans at most
+``horizon_jumps`` jumps, to the goal once it is within reach and otherwise to the best
+intermediate landing by the graph's terminal cost (jumps to the goal through it), on the part
+of the terrain from the current segment to that landing's, and executes only the first jump.
+
 The planner's point mass is the whole robot, so the policy hands it the whole-robot CoM
 (:func:`leg_env.robot.com_offset`), not the base, and converts the planned landing back into a
 foot target relative to the *base* (leg-mass compensation): without it, the ~6 % of the mass
@@ -23,6 +29,7 @@ goal and keeps ``foot_target_margin`` inside the action box (``configs/planner/p
 from __future__ import annotations
 
 import dataclasses
+import math
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -42,6 +49,7 @@ from leg_env.robot import (
     workspace_margin,
 )
 from leg_env.terrain import Terrain
+from planners.course import CourseGraph, JumpReach, Target
 from planners.miqcp import MiqcpPlanner, PlannerConfig, load_planner_config
 from planners.miqcp.flight_model import FlightModel
 from planners.miqcp.groups.footholds import goal_footholds
@@ -55,18 +63,32 @@ START_INSET = 1e-4
 
 @dataclass(frozen=True)
 class PolicyConfig:
-    """Margins of :class:`PlannerPolicy` (``configs/planner/policy.yaml``), in m."""
+    """Margins of :class:`PlannerPolicy` (``configs/planner/policy.yaml``), in m, and its
+    receding horizon: ``horizon_jumps`` (most jumps per decision on a course beyond it; None:
+    never recede), ``horizon_candidates`` (intermediate landings tried per decision, best
+    first), ``horizon_cell`` (m, the course graph's landing cells) and ``horizon_reach`` (the
+    graph's bounds of one jump; :mod:`planners.course`)."""
 
     goal_margin: float
     foot_target_margin: float
     compensation_iterations: int
     start_into_workspace: float
+    horizon_jumps: int | None
+    horizon_candidates: int
+    horizon_cell: float
+    horizon_reach: JumpReach
     effective_mass: float | None = None
     backend_effective_mass: bool = True
     backend_foot_slide: float | None = None
     backend_flight: bool = True
 
     def __post_init__(self) -> None:
+        if self.horizon_jumps is not None and self.horizon_jumps < 1:
+            raise ValueError(f"horizon_jumps must be >= 1 or null, found {self.horizon_jumps}")
+        if self.horizon_candidates < 1:
+            raise ValueError(f"horizon_candidates must be >= 1, found {self.horizon_candidates}")
+        if self.horizon_cell <= 0:
+            raise ValueError(f"horizon_cell must be > 0 m, found {self.horizon_cell}")
         if self.effective_mass is not None and self.effective_mass <= 0:
             raise ValueError(f"effective_mass must be > 0 kg or null, found {self.effective_mass}")
         if self.backend_foot_slide is not None and self.backend_foot_slide <= 0:
@@ -141,6 +163,9 @@ class PlannerPolicy:
         decision_times_s: wall time (s) of each ``predict`` in this episode.
         plans: every plan of the episode, in order.
         executed: the planned jump behind each action of the episode, in order.
+        receding: whether this episode plans with the receding horizon (its goal lies beyond
+            ``horizon_jumps`` jumps of the start).
+        targets: the landing each receding decision planned toward, in order.
     """
 
     def __init__(
@@ -176,6 +201,8 @@ class PlannerPolicy:
         self.effective_mass = effective_mass
         self._planner: MiqcpPlanner | None = None
         self._terrain: Terrain | None = None
+        self._graph: CourseGraph | None = None
+        self._windows: dict[tuple[int, Target], MiqcpPlanner] = {}
         self._reset_episode()
 
     def _reset_episode(self) -> None:
@@ -186,6 +213,8 @@ class PlannerPolicy:
         self.decision_times_s: list[float] = []
         self.plans: list[Plan] = []
         self.executed: list[PlanJump] = []
+        self.receding = False
+        self.targets: list[Target] = []
         self._step_in_plan = 0
 
     def planner(self) -> MiqcpPlanner:
@@ -197,20 +226,57 @@ class PlannerPolicy:
         (see :meth:`foot_reach`), and with the backend's flight (see :meth:`flight_model`)."""
         env = self.env
         if self._planner is None or self._terrain != env.terrain:
-            t = env.terrain
-            lo, hi = goal_footholds(t, self.config)  # the goal's part open to a foothold
-            if hi <= lo:  # none of it is: the whole goal, and the planner says why not
-                lo, hi = t.goal
-            gm = min(self.policy_config.goal_margin, 0.25 * (hi - lo))
-            aim = Terrain(t.name, t.segments, (lo + gm, hi - gm), t.start)
-            bounds = _shrunk(env.bounds, self.policy_config.foot_target_margin)
-            bounds = _within_reach(bounds, self.foot_reach())
-            self._planner = MiqcpPlanner(
-                self.planning_robot(), aim, self.config, bounds, env.config.stand_height,
-                self.flight_model(),
-            )  # fmt: skip
+            self._planner = self._make_planner(self.aim(env.terrain))
             self._terrain = env.terrain
+            self._graph = None
+            self._windows = {}
         return self._planner
+
+    def aim(self, terrain: Terrain) -> Terrain:
+        """``terrain`` with its goal narrowed to the part the planner aims at: ``goal_margin``
+        inside the part open to a foothold (at most a quarter of its width)."""
+        lo, hi = goal_footholds(terrain, self.config)  # the goal's part open to a foothold
+        if hi <= lo:  # none of it is: the whole goal, and the planner says why not
+            lo, hi = terrain.goal
+        gm = min(self.policy_config.goal_margin, 0.25 * (hi - lo))
+        return Terrain(terrain.name, terrain.segments, (lo + gm, hi - gm), terrain.start)
+
+    def _make_planner(self, terrain: Terrain) -> MiqcpPlanner:
+        """A planner of ``terrain`` with the policy's robot, action box, reach and flight."""
+        env = self.env
+        bounds = _shrunk(env.bounds, self.policy_config.foot_target_margin)
+        bounds = _within_reach(bounds, self.foot_reach())
+        return MiqcpPlanner(
+            self.planning_robot(), terrain, self.config, bounds, env.config.stand_height,
+            self.flight_model(),
+        )  # fmt: skip
+
+    def course_graph(self) -> CourseGraph:
+        """The course graph of the env's terrain (built once per terrain)."""
+        self.planner()  # drops a graph of an earlier terrain
+        if self._graph is None:
+            pc = self.policy_config
+            self._graph = CourseGraph.build(
+                self.aim(self.env.terrain), self.config, pc.horizon_reach, pc.horizon_cell
+            )
+        return self._graph
+
+    def window_planner(self, segment: int, target: Target) -> tuple[MiqcpPlanner, int]:
+        """The planner from terrain segment ``segment`` to ``target``'s landing, and the
+        index offset of its segments: the terrain's segments from ``segment`` to the target's
+        (nothing behind the foothold nor past the landing opens a foothold sequence), with the
+        target's cell as the goal (the real goal, aimed, where the target is it)."""
+        key = (segment, target)
+        if key not in self._windows:
+            t, cell = self.env.terrain, target.cell
+            goal = self.aim(t).goal if cell.goal else (cell.lo, cell.hi)
+            last = max(cell.segment, segment)
+            seg0 = t.segments[segment]
+            part = Terrain(
+                f"{t.name}-window", t.segments[segment : last + 1], goal, 0.5 * (seg0.x0 + seg0.x1)
+            )
+            self._windows[key] = self._make_planner(part)
+        return self._windows[key], segment
 
     def foot_reach(self) -> float | None:
         """m, how far ahead of or behind the CoM the planner may put a touchdown: the backend's
@@ -302,6 +368,15 @@ class PlannerPolicy:
 
     def _decide(self) -> np.ndarray:
         planner = self.planner()
+        horizon = self.policy_config.horizon_jumps
+        if self.env.jumps == 0 and self.mode == "replan" and horizon is not None:
+            start = self.touchdown_state()
+            graph = self.course_graph()
+            here = graph.from_foothold(start.foothold[0], start.segment)
+            # beyond the horizon; a goal the coarse graph cannot reach is left to the planner
+            self.receding = horizon < graph.goal_jumps(here) < math.inf
+        if self.receding:
+            return self._decide_receding(horizon)  # type: ignore[arg-type]
         fresh = self.plan is None
         if fresh or self.mode == "replan":
             start = self.planning_start(self.touchdown_state())
@@ -327,6 +402,41 @@ class PlannerPolicy:
                 return self._idle_action()
             self.plan, self._step_in_plan = plan, 0
             self.plans.append(plan)
+        return self._play()
+
+    def _decide_receding(self, horizon: int) -> np.ndarray:
+        """Plan at most ``horizon`` jumps toward the best of the course graph's targets that
+        has a plan (up to ``horizon_candidates`` of them, best first; each with its graph
+        jumps, at least two where the target is not the goal and the horizon allows, then more
+        up to ``horizon``) and play its first jump; where none has one, play on the last
+        plan."""
+        start = self.planning_start(self.touchdown_state())
+        graph = self.course_graph()
+        here = graph.from_foothold(start.foothold[0], start.segment)
+        for target in graph.targets(here, horizon)[: self.policy_config.horizon_candidates]:
+            planner, offset = self.window_planner(start.segment, target)
+            local = dataclasses.replace(start, segment=start.segment - offset)
+            # a jump that ends a plan lands in any state: only the goal's may, so toward a
+            # landing on the way the executed jump is never a plan's last
+            fewest = target.jumps if target.cell.goal else max(target.jumps, min(2, horizon))
+            for n in range(min(fewest, horizon), horizon + 1):
+                plan = planner.plan(local, n, explain=False)
+                if plan.feasible:
+                    self.plan, self._step_in_plan = plan, 0
+                    self.plans.append(plan)
+                    self.targets.append(target)
+                    if self.initial_plan is None:
+                        self.initial_plan = plan
+                    return self._play()
+        if self.plan is None:
+            self.no_plan = True
+        if self.plan is None or self._step_in_plan >= len(self.plan.jumps):
+            self.planned_foothold = None
+            return self._idle_action()
+        return self._play()
+
+    def _play(self) -> np.ndarray:
+        """The action of the current plan's next jump (and where it should land)."""
         k = self._step_in_plan
         jump = self.plan.jumps[k]
         nxt = (

@@ -5,7 +5,7 @@ goal_margin: 0.1           # m, the planner aims this far inside the part of the
 foot_target_margin: 0.02   # m, the planned foot target stays this far inside the action box
                            # (room for the leg-mass compensation of the target)
 compensation_iterations: 3 # fixed-point steps of the leg-mass foot-target compensation
-start_into_workspace: 0.01 # m, a touchdown CoM at most this far outside Ω is moved onto Ω before
+start_into_workspace: 0.02 # m, a touchdown CoM at most this far outside Ω is moved onto Ω before
                            # replanning (the planner starts only inside Ω)
 effective_mass: null       # kg the planner lumps at the base; null: as below
 backend_effective_mass: true  # with effective_mass null: the backend's effective mass where it
@@ -18,3 +18,13 @@ backend_foot_slide: 0.009  # m a planted foot may have to slide radially on a ba
 backend_flight: true       # plan each flight with the backend's flight model where it has one
                            # (RigIO on a boom: x = R*yaw runs ahead of the ballistic flight as
                            # the boom pitches up; paper-2's platform jump lands tens of cm past it)
+horizon_jumps: 2           # on a course whose goal lies beyond this many jumps of the start (by
+                           # the course graph, planners/course.py), each decision plans at most
+                           # this many jumps toward the best intermediate landing and executes the
+                           # first; null: always plan to the goal
+horizon_candidates: 4      # intermediate landings tried per decision, best first
+horizon_cell: 0.1          # m, width of the course graph's landing cells
+horizon_reach:             # the course graph's bounds of one jump (m), coarse: the planner decides
+  forward: 1.0             #   the next cell starts at most this far past the current one's end
+  up: 0.5                  #   and lies at most this much higher
+  down: 0.6                #   or this much lower
