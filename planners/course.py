@@ -16,7 +16,8 @@ the whole course needs through it. Candidates are ordered by it, then by the mos
 within the horizon (a plan that looks farther ahead), then by the distance from the middle of
 the cell's segment (a landing error either way stays on it), then by the most progress (the
 cell's centre x); each segment's best candidate comes before the second of any, so a few tries
-span several segments. A cell from which the goal cannot be reached has no cost and is never a target, so a
+span several segments. A cell from which the goal cannot be reached has no cost and is never a
+target, so a
 landing is always one from which the course goes on. Jumps backward (to a cell whose centre
 lies behind the current foothold) are not in the graph.
 """
