@@ -13,8 +13,9 @@ plan's next :class:`leg_env.action.JumpAction` as the flat action. Two modes:
   last plan. (No fewest-jumps search from one jump: the first stance from that touchdown is the
   same for every count, so where one count fails for want of it, all do.)
 
-On a course whose goal lies beyond ``horizon_jumps`` jumps of the start (by the course graph
-of :mod:`planners.course`), ``replan`` recedes instead: every decision plans at most
+On a course whose goal lies beyond the planner's ``max_jumps`` jumps of the start (by the
+course graph of :mod:`planners.course`: fewest-jumps mode would not reach it), ``replan``
+recedes instead: every decision plans at most
 ``horizon_jumps`` jumps, to the goal once it is within reach and otherwise to the best
 intermediate landing by the graph's terminal cost (jumps to the goal through it), on the part
 of the terrain from the current segment to that landing's, and executes only the first jump.
@@ -164,7 +165,7 @@ class PlannerPolicy:
         plans: every plan of the episode, in order.
         executed: the planned jump behind each action of the episode, in order.
         receding: whether this episode plans with the receding horizon (its goal lies beyond
-            ``horizon_jumps`` jumps of the start).
+            the planner's ``max_jumps`` jumps of the start, by the course graph).
         targets: the landing each receding decision planned toward, in order.
     """
 
@@ -373,8 +374,9 @@ class PlannerPolicy:
             start = self.touchdown_state()
             graph = self.course_graph()
             here = graph.from_foothold(start.foothold[0], start.segment)
-            # beyond the horizon; a goal the coarse graph cannot reach is left to the planner
-            self.receding = horizon < graph.goal_jumps(here) < math.inf
+            # beyond fewest-jumps mode's reach; a goal the coarse graph cannot reach is left to
+            # the planner
+            self.receding = planner.config.max_jumps < graph.goal_jumps(here) < math.inf
         if self.receding:
             return self._decide_receding(horizon)  # type: ignore[arg-type]
         fresh = self.plan is None

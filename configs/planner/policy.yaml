@@ -18,10 +18,10 @@ backend_foot_slide: 0.009  # m a planted foot may have to slide radially on a ba
 backend_flight: true       # plan each flight with the backend's flight model where it has one
                            # (RigIO on a boom: x = R*yaw runs ahead of the ballistic flight as
                            # the boom pitches up; paper-2's platform jump lands tens of cm past it)
-horizon_jumps: 2           # on a course whose goal lies beyond this many jumps of the start (by
-                           # the course graph, planners/course.py), each decision plans at most
-                           # this many jumps toward the best intermediate landing and executes the
-                           # first; null: always plan to the goal
+horizon_jumps: 2           # on a course whose goal lies beyond the planner's max_jumps of the
+                           # start (by the course graph, planners/course.py), each decision plans
+                           # at most this many jumps toward the best intermediate landing and
+                           # executes the first; null: always plan to the goal
 horizon_candidates: 4      # intermediate landings tried per decision, best first
 horizon_cell: 0.1          # m, width of the course graph's landing cells
 horizon_reach:             # the course graph's bounds of one jump (m), coarse: the planner decides
