@@ -1,0 +1,112 @@
+"""The course graph (landing cells, cost-to-go, the receding horizon's targets) and the planner
+policy's receding horizon on a course longer than its horizon."""
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import leg_env  # noqa: F401
+from leg_env.config import ConfigError
+from leg_env.episode import run_episode
+from leg_env.terrain import Segment, Terrain, load_terrain
+from planners.course import CourseGraph, JumpReach
+from planners.miqcp import load_planner_config
+from planners.policy import PlannerPolicy, load_policy_config
+
+COURSE = Terrain(
+    "four-platforms",
+    (
+        Segment(-0.5, 0.0, 0.3, 0.0),
+        Segment(0.5, 0.05, 0.95, 0.05),
+        Segment(1.15, 0.0, 1.6, 0.0),
+        Segment(1.8, 0.1, 2.7, 0.1),
+    ),
+    (2.15, 2.45),
+    0.0,
+)
+"""Four platforms between 20 cm gaps, the goal 2.2 m ahead: beyond one jump of the graph."""
+
+
+def _graph(terrain):
+    pc = load_policy_config()
+    return CourseGraph.build(terrain, load_planner_config(), pc.horizon_reach, pc.horizon_cell)
+
+
+def test_cost_to_go_counts_graph_jumps_to_the_goal():
+    g = _graph(load_terrain("course-9m"))
+    goal = [c for c in g.cells if c.goal]
+    assert len(goal) == 1 and g.cost_to_go[g.cells.index(goal[0])] == 0
+    reach = g.reach.forward
+    for cell, cost in zip(g.cells, g.cost_to_go):
+        assert cell.goal or cell.hi - cell.lo <= 0.1 + 1e-9
+        if cost < math.inf and not cell.goal:  # one jump on: a cell one fewer from the goal
+            nxt = [d for d, c in zip(g.cells, g.cost_to_go) if c == cost - 1 and g.links(cell, d)]
+            assert nxt and all(d.lo - cell.hi <= reach for d in nxt)
+    start = g.from_foothold(0.0, 0)
+    # 8 m at most 1 m + a platform per jump: more jumps than fewest-jumps mode tries
+    assert 4 < g.goal_jumps(start) < math.inf
+
+
+def test_targets_rank_by_terminal_cost_and_span_segments():
+    g = _graph(load_terrain("course-9m"))
+    here = g.from_foothold(0.0, 0)
+    targets = g.targets(here, 2)
+    assert targets and all(t.jumps <= 2 and not t.cell.goal for t in targets)
+    costs = [t.cost for t in targets]
+    firsts = {t.cell.segment for t in targets}
+    head = targets[: len(firsts)]
+    assert len({t.cell.segment for t in head}) == len(head)  # each segment's best first
+    assert costs[0] == min(costs) == g.goal_jumps(here)  # the best lies on a shortest path
+    for t in targets:  # the terminal cost: jumps there, then the cell's cost-to-go
+        assert t.cost == t.jumps + g.cost_to_go[g.cells.index(t.cell)]
+    # within reach, the goal is the only best target
+    last = g.from_foothold(7.2, 9)
+    assert g.targets(last, 2)[0].cell.goal
+
+
+def test_an_unreachable_goal_leaves_no_target():
+    high = Terrain(
+        "wall", (Segment(-0.5, 0.0, 0.5, 0.0), Segment(0.5, 2.0, 1.5, 2.0)), (1.0, 1.3), 0.0
+    )
+    g = _graph(high)
+    assert g.goal_jumps(g.from_foothold(0.0, 0)) == math.inf
+    assert g.targets(g.from_foothold(0.0, 0), 3) == []
+    with pytest.raises(ValueError, match="forward must be > 0 m"):
+        JumpReach(0.0, 0.3, 0.3)
+
+
+def test_receding_horizon_reaches_the_goal_of_a_course_beyond_its_horizon():
+    env = gym.make("LegJump-v0", terrain=COURSE)
+    # fewest-jumps mode up to one jump: the graph's two jumps to the goal lie beyond it
+    policy = PlannerPolicy(env, mode="replan", max_jumps=1)
+    result = run_episode(env.unwrapped, policy)
+    assert policy.receding
+    assert result.success, result.failure
+    horizon = policy.policy_config.horizon_jumps
+    assert all(len(p.jumps) <= horizon for p in policy.plans)
+    assert any(not t.cell.goal for t in policy.targets) and policy.targets[-1].cell.goal
+    assert len(result.jumps) >= 2
+    assert np.median(result.landing_errors) < 0.03
+
+
+def test_short_courses_do_not_recede():
+    env = gym.make("LegJump-v0", terrain="paper-1")
+    policy = PlannerPolicy(env, mode="replan")
+    result = run_episode(env.unwrapped, policy)
+    assert result.success and not policy.receding and policy.targets == []
+
+
+def test_bad_horizon_config_names_the_field(tmp_path, monkeypatch):
+    from leg_env.config import config_dir, from_dict, load_yaml
+    from planners.policy import PolicyConfig
+
+    data = load_yaml(config_dir() / "planner" / "policy.yaml")
+    data["horizon_reach"] = {**data["horizon_reach"], "up": -0.1}
+    with pytest.raises(ConfigError, match=r"horizon_reach.*up must be > 0 m, found -0.1"):
+        from_dict(PolicyConfig, data, "policy.yaml")
+    data = load_yaml(config_dir() / "planner" / "policy.yaml")
+    data["horizon_jumps"] = 0
+    with pytest.raises(ConfigError, match=r"horizon_jumps must be >= 1 or null, found 0"):
+        from_dict(PolicyConfig, data, "policy.yaml")
