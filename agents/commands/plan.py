@@ -43,6 +43,11 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     group = p.add_mutually_exclusive_group()
     group.add_argument("--jumps", type=int, help="exactly N jumps")
     group.add_argument("--max-jumps", type=int, help="fewest jumps up to N (default: config)")
+    p.add_argument(
+        "--whole-course", action="store_true",
+        help="choose the footholds inside one MILP per jump count (long courses; see "
+        "docs/planner.md); without it, a course beyond the enumerating search falls back to it",
+    )  # fmt: skip
     p.add_argument("--solver", help="HIGHS, SCIP, GUROBI, CPLEX or MOSEK (default: config)")
     p.add_argument("--json", action="store_true", help="print the plan JSON on stdout")
     p.add_argument("--png", help="write a plot of the plan to this file")
@@ -57,6 +62,40 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     )  # fmt: skip
     p.set_defaults(func=run, input_error_exit=1)
     return p
+
+
+def _plan(planner, args: argparse.Namespace):
+    """The enumerating search (fewest jumps up to ``max_jumps``, or ``--jumps``), or with
+    ``--whole-course`` the one-MILP mode; a fewest-jumps search that is refused by
+    ``max_sequences`` or finds no plan up to ``max_jumps`` (where a take-off exists) goes on
+    with the one-MILP mode up to ``jump_limit``."""
+    from planners.miqcp.planner import ProblemTooLarge
+    from planners.miqcp.whole_course import plan_whole_course
+    from planners.plan import TouchdownState
+
+    if args.whole_course:
+        return plan_whole_course(planner, max_jumps=args.jumps or args.max_jumps)
+    try:
+        plan = planner.plan(n_jumps=args.jumps)
+    except ProblemTooLarge as exc:
+        if args.jumps is not None:
+            raise
+        print(f"  {exc}: planning the whole course in one MILP per count", file=sys.stderr)
+        return plan_whole_course(planner)
+    beyond = planner.config.max_jumps < planner.config.jump_limit
+    if (
+        plan.status == "infeasible"
+        and args.jumps is None
+        and beyond
+        and planner.takes_off(TouchdownState.at_rest(planner.terrain, planner.stand_height))
+    ):
+        print(
+            f"  no plan with 1 to {planner.config.max_jumps} jumps: planning the whole course "
+            f"in one MILP per count up to jump_limit {planner.config.jump_limit}",
+            file=sys.stderr,
+        )
+        return plan_whole_course(planner)
+    return plan
 
 
 def run(args: argparse.Namespace) -> int:
@@ -87,7 +126,7 @@ def run(args: argparse.Namespace) -> int:
         with stdout_to_stderr(), _progress():
             stand = load_env_config().stand_height  # the env's robot stands so at the start
             planner = MiqcpPlanner(robot, terrain, cfg, stand_height=stand)
-            plan = planner.plan(n_jumps=args.jumps)
+            plan = _plan(planner, args)
     except (SolverUnavailable, SolverFailed) as exc:
         raise CommandError(str(exc)) from exc
     if args.json:

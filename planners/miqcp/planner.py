@@ -226,6 +226,37 @@ class MiqcpPlanner:
                 f"(x in [{seg.x0}, {seg.x1}], z = {seg.height_at(x)} m at that x)"
             )
 
+    def plan_sequence(
+        self, start: TouchdownState, segments: tuple[int, ...], explain: bool = False
+    ) -> Plan:
+        """The optimal plan of ``len(segments) + 1`` jumps whose intermediate footholds lie
+        on the terrain segments ``segments``, in order (one foothold sequence of the search, with
+        its relax-and-check and dense refinement): :mod:`.whole_course` refines with it the sequence
+        the one-MILP oracle chose. Not with a ``flight`` model."""
+        if self.flight is not None:
+            raise ValueError("flight: plan_sequence plans ballistic flights only")
+        self._validate_start(start)
+        n = len(segments) + 1
+        if problem := start_problem(self.problem, start):
+            return Plan(
+                "infeasible", self.config.solver, 0.0, 0.0, None, to_dict(self.robot),
+                self.terrain.to_dict(), stats={"mip_gap_tol": self.config.mip_gap,
+                                               "message": problem},
+            )  # fmt: skip
+        g0 = self.problem.group_of_segment(start.segment)
+        t_build = time.perf_counter()
+        built = (n, g0, True) in self._models
+        ids = self.model(n, g0).segment_ids
+        build = 0.0 if built else time.perf_counter() - t_build
+        missing = [s for s in segments if s not in ids]
+        if missing:
+            raise ValueError(f"segments: {missing} open no foothold (candidates are {ids})")
+        only = (tuple(ids.index(s) for s in segments),)
+        plan, why = Search(self.problem, self.sessions(n, g0, 1), start, build, only=only).run()
+        if not plan.feasible and explain and why is not None:
+            plan = dataclasses.replace(plan, stats=dict(plan.stats, message=why()))
+        return plan
+
     def _plan_n(
         self, start: TouchdownState, n: int, to_goal: bool = True
     ) -> tuple[Plan, Callable[[], str] | None]:

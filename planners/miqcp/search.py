@@ -52,8 +52,9 @@ class _Counts:
 class Search:
     """The search of one jump count from ``start`` on the sessions of one model (one per
     worker), with the flights' ``shift`` (θ's ``flight_shift``; None: ballistic) and, where
-    given, their ``flights`` (grid indices) fixed: open and closed sequences and the
-    incumbent."""
+    given, their ``flights`` (grid indices) fixed, over ``only`` the sequences given where they
+    are (each a tuple of indices into the model's segments; :mod:`.whole_course`): open and
+    closed sequences and the incumbent."""
 
     prob: PlanningProblem
     sessions: list[SolverSession]
@@ -61,6 +62,7 @@ class Search:
     build_s: float
     shift: np.ndarray | None = None
     flights: np.ndarray | None = None
+    only: tuple[tuple[int, ...], ...] | None = None  # the sequences to search (None: all)
     open_: list[Sequence] = field(default_factory=list)
     closed: list[Sequence] = field(default_factory=list)  # infeasible, or nothing below
     best: Plan | None = None
@@ -78,7 +80,11 @@ class Search:
         n_pts = len(mdl.points)
         self.open_ = [
             Sequence(seq, self.hull.copy(), self.exact.copy(), np.ones(n_pts), np.zeros(n_pts))
-            for seq in itertools.product(range(len(mdl.segment_ids)), repeat=mdl.n_jumps - 1)
+            for seq in (
+                self.only
+                if self.only is not None
+                else itertools.product(range(len(mdl.segment_ids)), repeat=mdl.n_jumps - 1)
+            )
         ]
         self._t0 = time.perf_counter()
 

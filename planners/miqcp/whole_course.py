@@ -1,0 +1,106 @@
+"""Whole-course planning: the fewest jumps to the goal of a course of any length, with the
+foothold segments chosen inside one MILP (the paper's Ξ) instead of enumerated.
+
+The search of :mod:`.search` enumerates foothold-segment sequences, ``segments ** (jumps − 1)``
+of them, so a long course is beyond it (``max_sequences``). Here each jump count N, from
+one up to ``jump_limit``, is first solved by the oracle (:func:`.oracle.solve_oracle`): the
+program of the samples as ONE MILP with Ξ free and every cell disjunction exact. Its optimum is
+the proved optimum of that program for N jumps, and infeasibility proves that N jumps have no
+plan in it (nor in the refined program, whose rows only add to it). Where it has a plan, the
+segment sequence it chose is planned again by the default planner
+(:meth:`.planner.MiqcpPlanner.plan_sequence`: relax-and-check and the dense refinement, then
+``check_plan``), so the plan returned respects the true torque limits and Ω between the samples.
+
+What is proved: the jump count is the fewest with a plan in the program of the samples, and
+the samples' optimum (``stats["samples_objective"]``, N s) is a lower bound on every plan of
+that count. The refined plan is optimal for its own sequence's refined program; another
+sequence could refine to less, so ``stats["refinement_gap"]`` (the refined objective over the
+bound, minus one) says how far from the bound it may be. Where the chosen sequence cannot be
+refined (its refinement is infeasible), the count is reported as such: the fallback is the
+enumerating search (``legjump plan`` without ``--whole-course``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+
+from leg_env.config import to_dict
+from planners.miqcp.oracle import solve_oracle
+from planners.miqcp.planner import MiqcpPlanner
+from planners.plan import Plan, TouchdownState
+
+
+def plan_whole_course(
+    planner: MiqcpPlanner, start: TouchdownState | None = None, max_jumps: int | None = None
+) -> Plan:
+    """The fewest jumps with a plan from ``start`` (default: at rest on the terrain's start)
+    to the goal of ``planner``'s terrain, up to ``max_jumps`` (default the config's
+    ``jump_limit``), by the oracle's one MILP per count and the refinement of its sequence.
+
+    ``stats`` gets ``whole_course`` (per count tried: ``jumps``, ``status``, ``solve_time_s``
+    of the oracle), ``samples_objective``, ``refinement_gap``, ``oracle_time_s`` (all counts)
+    and ``refine_time_s``."""
+    cfg = planner.config
+    if start is None:
+        if planner.stand_height is None:
+            raise ValueError("start: None needs the planner's stand_height (m), which is None")
+        start = TouchdownState.at_rest(planner.terrain, planner.stand_height)
+    limit = cfg.jump_limit if max_jumps is None else max_jumps
+    if not 1 <= limit <= cfg.jump_limit:
+        raise ValueError(f"max_jumps must be in [1, {cfg.jump_limit}] (jump_limit), found {limit}")
+    samples = MiqcpPlanner(
+        planner.robot, planner.terrain, cfg, planner.bounds, planner.stand_height, refine=False
+    )
+    tried: list[dict] = []
+    oracle_s = 0.0
+    for n in range(1, limit + 1):
+        result = solve_oracle(samples, start, n)
+        oracle_s += result.solve_time_s
+        tried.append({"jumps": n, "status": result.status, "solve_time_s": result.solve_time_s})
+        if result.status == "infeasible":
+            if result.message:  # the start itself: no count can help
+                return _no_plan(planner, oracle_s, tried, result.message)
+            continue
+        if result.plan is None:
+            return _no_plan(
+                planner, oracle_s, tried, f"{n} jump(s): the oracle ended {result.status}",
+                result.status,
+            )  # fmt: skip
+        segments = tuple(j.segment for j in result.plan.jumps[1:])
+        t0 = time.perf_counter()
+        plan = planner.plan_sequence(start, segments)
+        refine_s = time.perf_counter() - t0
+        bound = float(result.objective)  # type: ignore[arg-type]
+        stats = dict(plan.stats, whole_course=tried, samples_objective=bound)
+        stats.update(oracle_time_s=oracle_s, refine_time_s=refine_s)
+        if plan.feasible:
+            stats["refinement_gap"] = float(plan.objective) / bound - 1.0  # type: ignore[arg-type]
+        else:
+            stats["message"] = (
+                f"{n} jump(s): the oracle's sequence {list(segments)} has a plan in the program "
+                f"of the samples but none within the true limits ({plan.message})"
+            )
+        return dataclasses.replace(
+            plan, stats=stats, solve_time_s=oracle_s + refine_s, build_time_s=plan.build_time_s
+        )
+    return _no_plan(planner, oracle_s, tried, f"no plan with 1 to {limit} jumps (proved per count)")
+
+
+def _no_plan(
+    planner: MiqcpPlanner,
+    solve_s: float,
+    tried: list[dict],
+    message: str,
+    status: str = "infeasible",
+) -> Plan:
+    """A plan without jumps: ``status`` and why (``message``), after the counts ``tried``."""
+    cfg = planner.config
+    stats = {"mip_gap_tol": cfg.mip_gap, "message": message, "whole_course": tried}
+    return Plan(
+        status, cfg.solver, solve_s, 0.0, None, to_dict(planner.robot),
+        planner.terrain.to_dict(), stats=stats,
+    )  # fmt: skip
+
+
+__all__ = ["plan_whole_course"]
