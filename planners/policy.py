@@ -369,16 +369,10 @@ class PlannerPolicy:
 
     def _decide(self) -> np.ndarray:
         planner = self.planner()
-        horizon = self.policy_config.horizon_jumps
-        if self.env.jumps == 0 and self.mode == "replan" and horizon is not None:
-            start = self.touchdown_state()
-            graph = self.course_graph()
-            here = graph.from_foothold(start.foothold[0], start.segment)
-            # beyond fewest-jumps mode's reach; a goal the coarse graph cannot reach is left to
-            # the planner
-            self.receding = planner.config.max_jumps < graph.goal_jumps(here) < math.inf
+        if self.env.jumps == 0 and self.mode == "replan":
+            self.receding = self.recedes(self.touchdown_state())
         if self.receding:
-            return self._decide_receding(horizon)  # type: ignore[arg-type]
+            return self._decide_receding()
         fresh = self.plan is None
         if fresh or self.mode == "replan":
             start = self.planning_start(self.touchdown_state())
@@ -406,13 +400,24 @@ class PlannerPolicy:
             self.plans.append(plan)
         return self._play()
 
-    def _decide_receding(self, horizon: int) -> np.ndarray:
-        """Plan at most ``horizon`` jumps toward the best of the course graph's targets that
-        has a plan (up to ``horizon_candidates`` of them, best first; each with its graph
-        jumps, at least two where the target is not the goal and the horizon allows, then more
-        up to ``horizon``) and play its first jump; where none has one, play on the last
-        plan."""
-        start = self.planning_start(self.touchdown_state())
+    def recedes(self, start: TouchdownState) -> bool:
+        """Whether a course is planned with the receding horizon from ``start``: a
+        ``horizon_jumps`` is set and the course graph puts the goal beyond the planner's
+        ``max_jumps`` (fewest-jumps mode would not reach it); a goal the coarse graph cannot
+        reach at all is left to the planner."""
+        if self.policy_config.horizon_jumps is None:
+            return False
+        graph = self.course_graph()
+        here = graph.from_foothold(start.foothold[0], start.segment)
+        return self.config.max_jumps < graph.goal_jumps(here) < math.inf
+
+    def receding_plan(self, start: TouchdownState) -> tuple[Plan, Target, int] | None:
+        """The plan of at most ``horizon_jumps`` jumps from ``start`` toward the best of the
+        course graph's targets that has one (up to ``horizon_candidates`` of them, best first;
+        each with its graph jumps, at least two where the target is not the goal and the
+        horizon allows, then more up to the horizon), its target, and the offset of its
+        window's segment indices; None where no candidate has a plan."""
+        horizon = self.policy_config.horizon_jumps or self.config.max_jumps
         graph = self.course_graph()
         here = graph.from_foothold(start.foothold[0], start.segment)
         for target in graph.targets(here, horizon)[: self.policy_config.horizon_candidates]:
@@ -424,12 +429,48 @@ class PlannerPolicy:
             for n in range(min(fewest, horizon), horizon + 1):
                 plan = planner.plan(local, n, explain=False)
                 if plan.feasible:
-                    self.plan, self._step_in_plan = plan, 0
-                    self.plans.append(plan)
-                    self.targets.append(target)
-                    if self.initial_plan is None:
-                        self.initial_plan = plan
-                    return self._play()
+                    return plan, target, offset
+        return None
+
+    def plan_course(self) -> tuple[list[PlanJump], str]:
+        """The planned jumps from the env's current state to the goal in the planner's own
+        model, and "" or why there are none: with the receding horizon, each decision's first
+        jump, the next decision starting from that jump's planned touchdown (so the jumps
+        chain into one plan of the whole course, each part within the true limits); else the
+        fewest-jumps plan. At most the env's ``max_jumps`` decisions. The suites' feasibility
+        check (:mod:`agents.suite_check`)."""
+        start = self.planning_start(self.touchdown_state())
+        if not self.recedes(start):
+            plan = self.planner().plan(start, explain=True)
+            return (list(plan.jumps), "") if plan.feasible else ([], plan.message)
+        jumps: list[PlanJump] = []
+        for _ in range(self.env.max_jumps):
+            found = self.receding_plan(start)
+            if found is None:
+                x = start.foothold[0]
+                return [], f"no plan from x = {x:.3f} m after {len(jumps)} jump(s)"
+            plan, target, offset = found
+            jumps.append(plan.jumps[0])
+            if target.cell.goal and len(plan.jumps) == 1:
+                return jumps, ""
+            nxt = plan.jumps[1]
+            start = TouchdownState(
+                nxt.foothold, nxt.segment + offset, nxt.com_touchdown, nxt.vel_touchdown
+            )
+        return [], f"the goal not reached within {self.env.max_jumps} jumps"
+
+    def _decide_receding(self) -> np.ndarray:
+        """Plan toward the best target (:meth:`receding_plan`) and play its first jump; where
+        no target has a plan, play on the last plan."""
+        found = self.receding_plan(self.planning_start(self.touchdown_state()))
+        if found is not None:
+            plan, target, _ = found
+            self.plan, self._step_in_plan = plan, 0
+            self.plans.append(plan)
+            self.targets.append(target)
+            if self.initial_plan is None:
+                self.initial_plan = plan
+            return self._play()
         if self.plan is None:
             self.no_plan = True
         if self.plan is None or self._step_in_plan >= len(self.plan.jumps):

@@ -31,7 +31,7 @@ class Sequence:
     The sequence fixes the footholds' segments, so the slope of each sample, and with it
     each of its cuts, is fixed too."""
 
-    segments: tuple[int, ...]
+    segments: tuple[int, ...] | None  # None: Ξ free (every candidate segment allowed)
     hull: np.ndarray
     exact: np.ndarray
     kappa: np.ndarray
@@ -64,7 +64,10 @@ class Sequence:
         )
 
     def label(self, mdl: BuiltModel) -> list[int]:
-        """The terrain segments of this sequence's intermediate footholds, for the log."""
+        """The terrain segments of this sequence's intermediate footholds, for the log
+        (``["free"]``: Ξ is free, :mod:`.whole_course`)."""
+        if self.segments is None:
+            return ["free"]
         return [mdl.segment_ids[i] for i in self.segments]
 
 
