@@ -386,6 +386,9 @@ class PlannerPolicy:
                 self.plans.append(plan)
                 if fresh:
                     self.initial_plan = plan
+            elif fresh and self.mode == "replan" and self.recedes(start, beyond=False):
+                self.receding = True  # fewest-jumps mode has no plan: more jumps, receding
+                return self._decide_receding()
             elif fresh:
                 self.no_plan = True
                 self.planned_foothold = None
@@ -400,16 +403,17 @@ class PlannerPolicy:
             self.plans.append(plan)
         return self._play()
 
-    def recedes(self, start: TouchdownState) -> bool:
-        """Whether a course is planned with the receding horizon from ``start``: a
-        ``horizon_jumps`` is set and the course graph puts the goal beyond the planner's
-        ``max_jumps`` (fewest-jumps mode would not reach it); a goal the coarse graph cannot
-        reach at all is left to the planner."""
+    def recedes(self, start: TouchdownState, beyond: bool = True) -> bool:
+        """Whether a course may be planned with the receding horizon from ``start``: a
+        ``horizon_jumps`` is set and the course graph reaches the goal, with ``beyond`` in more
+        jumps than the planner's ``max_jumps`` (fewest-jumps mode would not reach it; without
+        ``beyond``, asked where fewest-jumps mode found no plan); a goal the coarse graph
+        cannot reach at all is left to the planner."""
         if self.policy_config.horizon_jumps is None:
             return False
         graph = self.course_graph()
-        here = graph.from_foothold(start.foothold[0], start.segment)
-        return self.config.max_jumps < graph.goal_jumps(here) < math.inf
+        jumps = graph.goal_jumps(graph.from_foothold(start.foothold[0], start.segment))
+        return (self.config.max_jumps if beyond else 0) < jumps < math.inf
 
     def receding_plan(self, start: TouchdownState) -> tuple[Plan, Target, int] | None:
         """The plan of at most ``horizon_jumps`` jumps from ``start`` toward the best of the
@@ -437,12 +441,13 @@ class PlannerPolicy:
         model, and "" or why there are none: with the receding horizon, each decision's first
         jump, the next decision starting from that jump's planned touchdown (so the jumps
         chain into one plan of the whole course, each part within the true limits); else the
-        fewest-jumps plan. At most the env's ``max_jumps`` decisions. The suites' feasibility
-        check (:mod:`agents.suite_check`)."""
+        fewest-jumps plan, and where it has none, the receding chain. At most the env's
+        ``max_jumps`` decisions. The suites' feasibility check (:mod:`agents.suite_check`)."""
         start = self.planning_start(self.touchdown_state())
         if not self.recedes(start):
             plan = self.planner().plan(start, explain=True)
-            return (list(plan.jumps), "") if plan.feasible else ([], plan.message)
+            if plan.feasible or not self.recedes(start, beyond=False):
+                return (list(plan.jumps), "") if plan.feasible else ([], plan.message)
         jumps: list[PlanJump] = []
         for _ in range(self.env.max_jumps):
             found = self.receding_plan(start)

@@ -26,5 +26,5 @@ horizon_candidates: 4      # intermediate landings tried per decision, best firs
 horizon_cell: 0.1          # m, width of the course graph's landing cells
 horizon_reach:             # the course graph's bounds of one jump (m), coarse: the planner decides
   forward: 1.0             #   the next cell starts at most this far past the current one's end
-  up: 0.5                  #   and lies at most this much higher
+  up: 0.6                  #   and lies at most this much higher
   down: 0.6                #   or this much lower
