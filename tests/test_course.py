@@ -110,3 +110,32 @@ def test_bad_horizon_config_names_the_field(tmp_path, monkeypatch):
     data["horizon_jumps"] = 0
     with pytest.raises(ConfigError, match=r"horizon_jumps must be >= 1 or null, found 0"):
         from_dict(PolicyConfig, data, "policy.yaml")
+
+
+def test_whole_course_mode_proves_the_fewest_jumps_and_refines_its_sequence():
+    from leg_env.env_config import load_env_config
+    from leg_env.robot import load_robot
+    from planners import MiqcpPlanner, check_plan
+    from planners.miqcp.whole_course import plan_whole_course
+
+    robot, terrain = load_robot(None), load_terrain("paper-2")
+    stand = load_env_config().stand_height
+    cfg = load_planner_config()
+    plan = plan_whole_course(MiqcpPlanner(robot, terrain, cfg, stand_height=stand))
+    fewest = MiqcpPlanner(robot, terrain, cfg, stand_height=stand).plan()
+    assert plan.feasible and len(plan.jumps) == len(fewest.jumps)
+    tried = plan.stats["whole_course"]
+    assert [t["status"] for t in tried[:-1]] == ["infeasible"] * (len(plan.jumps) - 1)
+    bound = plan.stats["samples_objective"]
+    assert bound <= plan.objective * (1 + cfg.mip_gap)  # refinement rows only add
+    assert plan.stats["refinement_gap"] == pytest.approx(plan.objective / bound - 1)
+    assert check_plan(plan, robot, terrain).ok
+
+
+@pytest.mark.parametrize("terrain", ["slope-up", "stone-down", "slope-27-ledge"])
+def test_steep_and_sloped_footholds_hold_in_closed_loop(terrain):
+    # the stance feedback and the settle keep the GRF in the friction cone about the surface's
+    # normal: with the world-vertical cone the foot slid on slope-up's 26.6° ramp
+    env = gym.make("LegJump-v0", terrain=terrain)
+    result = run_episode(env.unwrapped, PlannerPolicy(env, mode="replan"))
+    assert result.success, result.failure
