@@ -63,8 +63,14 @@ class LegJumpEnv(gym.Env):
     4         slope of the current segment (rad)
     5+5k…     segment k from the current one on: x0, z0, x1, z1 (m), 1 if present else 0
     −4…−2     goal region: lower x, upper x, ground z, relative to the foothold (m)
-    −1        fraction of the jump budget left
+    −1        fraction of the jump budget left (of :attr:`max_jumps`)
     ========  ===========================================================================
+
+    The observation sees the next K segments and the goal wherever it lies. K = 4 (the
+    default, which the committed agents were trained with) covers a short course and, on a
+    long course of 0.3–0.7 m platforms between gaps, about the next two jumps; a learner for
+    long courses sets ``n_obs_segments`` to see as far ahead as it should plan (the planner
+    policy's receding horizon plans two jumps, at most the segments up to its target).
 
     **Reward** = sum of named terms, each in ``info["reward_<name>"]``: ``progress`` (weight ×
     decrease of the foothold's x-distance to the goal region, m), ``success`` (once, after the

@@ -139,3 +139,14 @@ def test_steep_and_sloped_footholds_hold_in_closed_loop(terrain):
     env = gym.make("LegJump-v0", terrain=terrain)
     result = run_episode(env.unwrapped, PlannerPolicy(env, mode="replan"))
     assert result.success, result.failure
+
+
+def test_observation_sees_the_course_ahead_as_far_as_configured():
+    env = gym.make("LegJump-v0", terrain="course-9m", n_obs_segments=8)
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == (5 + 5 * 8 + 4,)
+    segs = env.unwrapped.terrain.segments
+    present = obs[5 : 5 + 5 * 8].reshape(8, 5)
+    assert present[:, 4].tolist() == [1.0] * 8  # eight segments ahead of the start
+    assert present[7, 2] == pytest.approx(segs[7].x1 - 0.0)  # the eighth's end, from the foot
+    assert obs[-4] == pytest.approx(env.unwrapped.terrain.goal[0])  # the goal, 7.8 m ahead
