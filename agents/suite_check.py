@@ -26,13 +26,14 @@ from leg_env.terrain import Terrain
 
 
 def why_no_plan(terrain: Terrain) -> str:
-    """"" where the planner policy has a plan of the whole course from its start, else why."""
+    """ "" where the planner policy has a plan of the whole course from its start, else why."""
     from planners.policy import PlannerPolicy
 
     env = LegJumpEnv(terrain=terrain)
     try:
         env.reset(seed=0)
-        return PlannerPolicy(env).plan_course()[1]
+        plan = PlannerPolicy(env).plan_course()
+        return "" if plan.feasible else plan.message
     finally:
         env.close()
 

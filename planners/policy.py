@@ -130,6 +130,11 @@ def _within_reach(bounds: ActionBounds, reach: float | None) -> ActionBounds:
     return dataclasses.replace(bounds, foot_target_x=(max(xl, -reach), min(xh, reach)))
 
 
+def _impulse(jump: PlanJump) -> float:
+    """N s, the GRF impulse of ``jump``: the planner's objective term T_st/6 · Σ (|a_x| + a_z)."""
+    return jump.stance_time / 6.0 * sum(abs(a) + b for a, b in zip(jump.grf_x, jump.grf_z))
+
+
 def _shrunk(bounds: ActionBounds, margin: float) -> ActionBounds:
     (xl, xh), (zl, zh) = bounds.foot_target_x, bounds.foot_target_z
     return dataclasses.replace(
@@ -436,33 +441,47 @@ class PlannerPolicy:
                     return plan, target, offset
         return None
 
-    def plan_course(self) -> tuple[list[PlanJump], str]:
-        """The planned jumps from the env's current state to the goal in the planner's own
-        model, and "" or why there are none: with the receding horizon, each decision's first
-        jump, the next decision starting from that jump's planned touchdown (so the jumps
-        chain into one plan of the whole course, each part within the true limits); else the
-        fewest-jumps plan, and where it has none, the receding chain. At most the env's
-        ``max_jumps`` decisions. The suites' feasibility check (:mod:`agents.suite_check`)."""
-        start = self.planning_start(self.touchdown_state())
+    def plan_course(self, start: TouchdownState | None = None) -> Plan:
+        """A plan from ``start`` (default the env's current state) to the goal in the
+        planner's own model. With the receding horizon it chains each decision's first jump,
+        the next decision starting from that jump's planned touchdown: one plan of the whole
+        course whose every jump meets the true limits (``check_plan`` holds it), with status
+        ``feasible`` (not proved optimal) and ``stats["decisions"]``. Else the fewest-jumps
+        plan, and where that has none, the receding chain. At most the env's ``max_jumps``
+        decisions. The suites' feasibility check (:mod:`agents.suite_check`) and ``legjump
+        plan``'s answer where the one-MILP mode runs out of time."""
+        start = self.planning_start(start or self.touchdown_state())
+        plan = None
         if not self.recedes(start):
-            plan = self.planner().plan(start, explain=True)
+            plan = self.planner().plan(start, explain=False)
             if plan.feasible or not self.recedes(start, beyond=False):
-                return (list(plan.jumps), "") if plan.feasible else ([], plan.message)
+                return plan
+        t0 = time.perf_counter()
         jumps: list[PlanJump] = []
+        terrain = self.env.terrain
+        why = f"the goal not reached within {self.env.max_jumps} jumps"
         for _ in range(self.env.max_jumps):
             found = self.receding_plan(start)
             if found is None:
-                x = start.foothold[0]
-                return [], f"no plan from x = {x:.3f} m after {len(jumps)} jump(s)"
-            plan, target, offset = found
-            jumps.append(plan.jumps[0])
-            if target.cell.goal and len(plan.jumps) == 1:
-                return jumps, ""
-            nxt = plan.jumps[1]
+                why = f"no plan from x = {start.foothold[0]:.3f} m after {len(jumps)} jump(s)"
+                break
+            part, target, offset = found
+            jumps.append(dataclasses.replace(part.jumps[0], segment=part.jumps[0].segment + offset))
+            if target.cell.goal and len(part.jumps) == 1:
+                final = dict(part.final, segment=part.final["segment"] + offset)  # type: ignore[arg-type]
+                return Plan(
+                    "feasible", part.solver, time.perf_counter() - t0, 0.0,
+                    sum(_impulse(j) for j in jumps), part.robot, terrain.to_dict(),
+                    tuple(jumps), final, {"decisions": len(jumps)},
+                )  # fmt: skip
+            nxt = part.jumps[1]
             start = TouchdownState(
                 nxt.foothold, nxt.segment + offset, nxt.com_touchdown, nxt.vel_touchdown
             )
-        return [], f"the goal not reached within {self.env.max_jumps} jumps"
+        return Plan(
+            "infeasible", self.config.solver, time.perf_counter() - t0, 0.0, None,
+            {}, terrain.to_dict(), stats={"message": why},
+        )  # fmt: skip
 
     def _decide_receding(self) -> np.ndarray:
         """Plan toward the best target (:meth:`receding_plan`) and play its first jump; where
