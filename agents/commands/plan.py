@@ -70,18 +70,17 @@ def _plan(planner, args: argparse.Namespace):
     ``max_sequences`` or finds no plan up to ``max_jumps`` (where a take-off exists) goes on
     with the one-MILP mode up to ``jump_limit``."""
     from planners.miqcp.planner import ProblemTooLarge
-    from planners.miqcp.whole_course import plan_whole_course
     from planners.plan import TouchdownState
 
     if args.whole_course:
-        return plan_whole_course(planner, max_jumps=args.jumps or args.max_jumps)
+        return _whole_course(planner, args.jumps or args.max_jumps)
     try:
         plan = planner.plan(n_jumps=args.jumps)
     except ProblemTooLarge as exc:
         if args.jumps is not None:
             raise
         print(f"  {exc}: planning the whole course in one MILP per count", file=sys.stderr)
-        return plan_whole_course(planner)
+        return _whole_course(planner, None)
     beyond = planner.config.max_jumps < planner.config.jump_limit
     if (
         plan.status == "infeasible"
@@ -94,8 +93,41 @@ def _plan(planner, args: argparse.Namespace):
             f"in one MILP per count up to jump_limit {planner.config.jump_limit}",
             file=sys.stderr,
         )
-        return plan_whole_course(planner)
+        return _whole_course(planner, None)
     return plan
+
+
+def _whole_course(planner, max_jumps: int | None):
+    """The one-MILP mode; where a count's MILP ends without a proof either way (its
+    ``time_limit_s``), the planner policy's receding chain: a plan of the whole course, status
+    ``feasible`` (not proved optimal), with what the MILPs proved in ``stats``."""
+    import dataclasses
+
+    from leg_env.env import LegJumpEnv
+    from planners.miqcp.whole_course import plan_whole_course
+    from planners.plan import TouchdownState
+    from planners.policy import PlannerPolicy
+
+    plan = plan_whole_course(planner, max_jumps=max_jumps)
+    if plan.feasible or plan.status == "infeasible":
+        return plan
+    print(
+        f"  {plan.message}: chaining the receding horizon's plans instead (not proved optimal)",
+        file=sys.stderr,
+    )
+    env = LegJumpEnv(terrain=planner.terrain, robot=planner.robot)
+    try:
+        env.reset(seed=0)
+        start = TouchdownState.at_rest(planner.terrain, planner.stand_height)
+        chain = PlannerPolicy(env, config=planner.config).plan_course(start)
+    finally:
+        env.close()
+    stats = dict(chain.stats, whole_course=plan.stats.get("whole_course"))
+    if not chain.feasible:
+        stats["message"] = f"{plan.message}; the receding chain: {chain.message}"
+        return dataclasses.replace(chain, status=plan.status, stats=stats)
+    solve_s = chain.solve_time_s + plan.solve_time_s
+    return dataclasses.replace(chain, solve_time_s=solve_s, stats=stats)
 
 
 def run(args: argparse.Namespace) -> int:
