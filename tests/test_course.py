@@ -1,6 +1,7 @@
 """The course graph (landing cells, cost-to-go, the receding horizon's targets) and the planner
 policy's receding horizon on a course longer than its horizon."""
 
+import json
 import math
 
 import gymnasium as gym
@@ -150,3 +151,19 @@ def test_observation_sees_the_course_ahead_as_far_as_configured():
     assert present[:, 4].tolist() == [1.0] * 8  # eight segments ahead of the start
     assert present[7, 2] == pytest.approx(segs[7].x1 - 0.0)  # the eighth's end, from the foot
     assert obs[-4] == pytest.approx(env.unwrapped.terrain.goal[0])  # the goal, 7.8 m ahead
+
+
+def test_plan_command_goes_on_beyond_fewest_jumps_mode(tmp_path, capfd):
+    from agents.cli import main
+
+    path = tmp_path / "course.yaml"
+    COURSE.save(path)
+    # fewest-jumps mode up to one jump finds nothing: one MILP per count goes on
+    rc = main(["plan", "--terrain", str(path), "--set", "max_jumps=1", "--json"])
+    out, err = capfd.readouterr()
+    assert rc == 0, err
+    assert "planning the whole course in one MILP per count" in err
+    plan = json.loads(out)
+    assert plan["status"] == "optimal" and len(plan["jumps"]) >= 2
+    counts = plan["stats"]["whole_course"]
+    assert counts[0]["status"] == "infeasible" and counts[-1]["status"] == "optimal"
