@@ -150,6 +150,7 @@ SECTIONS: dict[str, tuple[str, Callable[[dict[str, Any]], str]]] = {
     "action_noise": ("A policy's success against noise on its actions", _own_table),
     "agents_vs_planner": ("Agents against the planner on the evaluation suites", _success_by_suite),
     "boom_flight": ("Flights on the boom against the ballistic flight", _own_table),
+    "course_suites": ("Planner policy on the course suites, and the bundled ones", _own_table),
     "boom_geometry": ("The boom's pitch-axis height and mount against the planner", _own_table),
     "ellipsoid_samples": ("Torque ellipses against sample points per cell", _own_table),
     "env_speed": ("Environment speed", _env_speed),
@@ -168,6 +169,7 @@ SECTIONS: dict[str, tuple[str, Callable[[dict[str, Any]], str]]] = {
     "rig_link": ("Rig link and the planner on the boom", _rig_link),
     "suite_fidelity": ("Closed-loop fidelity of the planner policy", _own_table),
     "train_throughput": ("Training throughput", _train_throughput),
+    "whole_course": ("Whole-course planning against course length", _own_table),
 }
 """Per benchmark (its JSON's stem): the section title and its headline table."""
 

@@ -37,14 +37,14 @@ import matplotlib.pyplot as plt
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from leg_env.env import LegJumpEnv  # noqa: E402
-from leg_env.env_config import load_env_config  # noqa: E402
-from leg_env.robot import load_robot  # noqa: E402
-from leg_env.terrain import Terrain, load_terrain  # noqa: E402
-from planners import MiqcpPlanner, load_planner_config  # noqa: E402
-from planners.miqcp.planner import ProblemTooLarge  # noqa: E402
-from planners.miqcp.whole_course import plan_whole_course  # noqa: E402
-from planners.policy import PlannerPolicy  # noqa: E402
+from leg_env.env import LegJumpEnv
+from leg_env.env_config import load_env_config
+from leg_env.robot import load_robot
+from leg_env.terrain import Terrain, load_terrain
+from planners import MiqcpPlanner, load_planner_config
+from planners.miqcp.planner import ProblemTooLarge
+from planners.miqcp.whole_course import plan_whole_course
+from planners.policy import PlannerPolicy
 
 OUT = Path(__file__).parent / "results" / "whole_course.json"
 GOAL_WIDTH = 0.3
@@ -92,7 +92,7 @@ def run(k: int, course: Terrain, time_limit: float) -> dict:
 
 
 def table(rows: list[dict]) -> str:
-    head = "| platforms | length (m) | enumerated | one MILP | receding chain |\n|---|---|---|---|---|"
+    head = "| platforms | length (m) | enumerated | one MILP | receding chain |\n|" + "---|" * 5
 
     def cell(r: dict) -> str:
         n = f"{r['jumps']} jumps, " if r.get("jumps") else ""

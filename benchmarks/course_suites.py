@@ -1,0 +1,70 @@
+"""The planner policy (replanning) on the course suites and the seven bundled suites, before and
+after the receding horizon, the course generator and the slope-frame friction cone.
+
+Summarises the ``legjump evaluate`` outputs kept under ``benchmarks/results/course_suites/``
+(``SUITE--TAG/results.json``), each made by
+
+    legjump evaluate --policy planner --suite SUITE --jobs 1 \
+        --out benchmarks/results/course_suites/SUITE--TAG
+
+at the commit the tag names (``before``: the branch's base, without any of it; ``before-cone``:
+the receding horizon but the world-vertical friction cone; ``after``: this branch). Writes
+``benchmarks/results/course_suites.json`` with one row per run.
+
+    python benchmarks/course_suites.py
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+RESULTS = Path(__file__).parent / "results"
+RUNS = RESULTS / "course_suites"
+OUT = RESULTS / "course_suites.json"
+TAGS = ("before", "before-cone", "after")
+
+
+def row(path: Path) -> dict:
+    """The headline numbers of one ``results.json``."""
+    r = json.loads(path.read_text())
+    suite, tag = path.parent.name.split("--")
+    land, dec = r["landing_error_m"], r["decision_time_s"]
+    return {
+        "suite": suite, "tag": tag, "episodes": r["episodes"], "successes": r["successes"],
+        "success_rate": r["success_rate"], "ci95": r["success_ci95"], "no_plan": r["no_plan"],
+        "success_rate_feasible": r["success_rate_feasible"], "failures": r["failures"],
+        "landing_error_median_m": land["median"], "landing_error_p95_m": land["p95"],
+        "decision_median_s": dec["median"], "decision_p95_s": dec["p95"],
+        "decision_max_s": dec["max"],
+        "failed": [e["terrain"] for e in r["per_episode"] if not e["success"]],
+    }  # fmt: skip
+
+
+def table(rows: list[dict]) -> str:
+    head = (
+        "| suite | run | episodes | success [95 % CI] | no plan | landing error median / p95 (m) "
+        "| decision median / p95 (s) | failed |\n|---|---|---|---|---|---|---|---|"
+    )
+    lines = [
+        f"| {r['suite']} | {r['tag']} | {r['episodes']} | {r['success_rate']:.2f} "
+        f"[{r['ci95'][0]:.2f}, {r['ci95'][1]:.2f}] | {r['no_plan']} | "
+        f"{r['landing_error_median_m']:.4f} / {r['landing_error_p95_m']:.4f} | "
+        f"{r['decision_median_s']:.3f} / {r['decision_p95_s']:.3f} | "
+        f"{', '.join(r['failed']) or '–'} |"
+        for r in rows
+    ]
+    return "\n".join([head, *lines])
+
+
+def main() -> None:
+    rows = sorted(
+        (row(p) for p in RUNS.glob("*/results.json")),
+        key=lambda r: (r["suite"], TAGS.index(r["tag"])),
+    )
+    OUT.write_text(json.dumps({"rows": rows, "table": table(rows)}, indent=1))
+    print(table(rows))
+
+
+if __name__ == "__main__":
+    main()
