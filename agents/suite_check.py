@@ -67,7 +67,8 @@ def main(argv: list[str] | None = None) -> int:
     dropped = build(suite, lambda line: print(line, flush=True))
     text = path.read_text().split("\ndropped:")[0].rstrip("\n") + "\n"
     if dropped:
-        text += yaml.safe_dump({"dropped": dropped}, sort_keys=False, width=1000)
+        listing = {"dropped": dropped}
+        text += yaml.safe_dump(listing, sort_keys=False, width=1000, allow_unicode=True)
     path.write_text(text)
     print(f"{suite.name}: {suite.n_terrains} kept, {len(dropped)} dropped -> {path}")
     return 0

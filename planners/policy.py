@@ -453,7 +453,7 @@ class PlannerPolicy:
         start = self.planning_start(start or self.touchdown_state())
         plan = None
         if not self.recedes(start):
-            plan = self.planner().plan(start, explain=False)
+            plan = self.planner().plan(start, explain=True)  # a failure says why
             if plan.feasible or not self.recedes(start, beyond=False):
                 return plan
         t0 = time.perf_counter()
