@@ -87,7 +87,8 @@ class CourseGraph:
         cls, terrain: Terrain, config: PlannerConfig, reach: JumpReach, cell: float
     ) -> CourseGraph:
         """The graph of ``terrain`` with cells of at most ``cell`` m, within ``config``'s
-        foothold margins."""
+        foothold margins. A goal with no part open to a last foothold is reached from no
+        cell."""
         if cell <= 0:
             raise ValueError(f"horizon_cell must be > 0 m, found {cell}")
         steps = "step_margins" in config.groups
@@ -98,13 +99,14 @@ class CourseGraph:
             width = (hi - lo) / max(n, 1)
             cells += [Cell(i, lo + k * width, lo + (k + 1) * width) for k in range(n)]
         g_lo, g_hi = goal_footholds(terrain, config)
-        if g_hi <= g_lo:
+        closed = g_hi <= g_lo  # no part of the goal is open to a foothold: nothing reaches it
+        if closed:
             g_lo, g_hi = terrain.goal
         cells.append(Cell(terrain.goal_segment, g_lo, g_hi, goal=True))
         graph = cls(terrain, tuple(cells), (), reach)
         cost = [math.inf] * len(cells)
         cost[-1] = 0.0
-        queue = deque([len(cells) - 1])
+        queue = deque([] if closed else [len(cells) - 1])
         while queue:  # breadth-first from the goal over reversed jumps
             b = queue.popleft()
             for a in range(len(cells)):
