@@ -39,7 +39,7 @@ class Suite:
         terrain_files: bundled terrain names or YAML paths, in order (a file suite; then the
             four generator keys are absent).
         max_jumps: the env's jump budget per episode on this suite; None: the env's own
-            (``max_jumps``, raised for long courses by ``max_jumps_per_metre``).
+            (from the course's length: ``min_jumps``, ``jumps_per_metre``).
         length: m, the range of course lengths (a course suite: the course generator's
             features; None: the short generator's).
         dropped: draw index → why it has no plan (a course suite's draws left out, written by

@@ -80,8 +80,9 @@ class LegJumpEnv(gym.Env):
     **Episode end**: terminated on success or failure (``info["failure"]`` names it: one of
     :class:`leg_env.control.Failure`; a backend that stops the robot, e.g. the rig's watchdog,
     gives ``link_lost``, ``rig_fault``, ``joint_limit`` or ``boom_limit``); truncated after
-    :attr:`max_jumps` jumps: the config's ``max_jumps``, raised on a long course to
-    ``ceil(max_jumps_per_metre ·`` the distance from the start to the goal's far end ``)``.
+    :attr:`max_jumps` jumps: the config's ``max_jumps``, or where it is None, from the course:
+    at least ``min_jumps`` and ``ceil(jumps_per_metre ·`` the distance from the start to the
+    goal's far end ``)``.
 
     **info** keys: ``is_success``, ``failure``, ``foothold`` [x, z], ``segment`` (index or
     None), ``com`` and ``com_vel`` (base at touchdown), ``flight_time`` (s),
@@ -358,14 +359,16 @@ class LegJumpEnv(gym.Env):
 
     @property
     def max_jumps(self) -> int:
-        """The jump budget of an episode on the current terrain: at least the config's
-        ``max_jumps``, and ``max_jumps_per_metre`` per m (rounded up) from the start to the
-        goal's far end, so the budget follows the course's length."""
+        """The jump budget of an episode on the current terrain: the config's ``max_jumps``;
+        where that is None, at least ``min_jumps`` and ``jumps_per_metre`` per m (rounded up)
+        from the start to the goal's far end, so the budget follows the course's length."""
         cfg = self.config
-        if self.terrain is None:
+        if cfg.max_jumps is not None:
             return cfg.max_jumps
+        if self.terrain is None:
+            return cfg.min_jumps
         length = max(0.0, self.terrain.goal[1] - self.terrain.start)
-        return max(cfg.max_jumps, math.ceil(cfg.max_jumps_per_metre * length - 1e-9))
+        return max(cfg.min_jumps, math.ceil(cfg.jumps_per_metre * length - 1e-9))
 
     def _current_segment_index(self) -> int:
         """Segment of the foothold, or (after a failure over a gap) the next one ahead."""

@@ -77,7 +77,9 @@ class EnvConfig:
     """Everything tunable of :class:`leg_env.env.LegJumpEnv` besides robot and terrain."""
 
     timestep: float
-    max_jumps: int
+    max_jumps: int | None
+    min_jumps: int
+    jumps_per_metre: float
     settle_time: float
     reset_settle_time: float
     stand_height: float
@@ -87,17 +89,16 @@ class EnvConfig:
     render_height: int
     controller: ControllerConfig
     reward: RewardWeights
-    max_jumps_per_metre: float = 0.0
 
     def __post_init__(self) -> None:
         if not 0 < self.timestep <= 0.01:
             raise ValueError(f"timestep must be in (0, 0.01] s, found {self.timestep}")
-        if self.max_jumps < 1:
-            raise ValueError(f"max_jumps must be >= 1, found {self.max_jumps}")
-        if self.max_jumps_per_metre < 0:
-            raise ValueError(
-                f"max_jumps_per_metre must be >= 0 jumps/m, found {self.max_jumps_per_metre}"
-            )
+        if self.max_jumps is not None and self.max_jumps < 1:
+            raise ValueError(f"max_jumps must be >= 1 or null, found {self.max_jumps}")
+        if self.min_jumps < 1:
+            raise ValueError(f"min_jumps must be >= 1, found {self.min_jumps}")
+        if self.jumps_per_metre < 0:
+            raise ValueError(f"jumps_per_metre must be >= 0 jumps/m, found {self.jumps_per_metre}")
         if self.settle_time < 0 or self.reset_settle_time < 0:
             raise ValueError("settle_time and reset_settle_time must be >= 0 s")
         if self.stand_height <= 0:

@@ -133,10 +133,12 @@ def test_env_jump_budget_follows_the_course_length():
 
     short = LegJumpEnv(terrain="paper-2")
     short.reset(seed=0)
-    assert short.max_jumps == short.config.max_jumps == 6
+    assert short.config.max_jumps is None and short.max_jumps == short.config.min_jumps == 6
     long = LegJumpEnv(terrain="course-9m")
     long.reset(seed=0)
     t = long.terrain
-    assert long.max_jumps == int(np.ceil(long.config.max_jumps_per_metre * (t.goal[1] - t.start)))
+    assert long.max_jumps == int(np.ceil(long.config.jumps_per_metre * (t.goal[1] - t.start)))
     assert long.max_jumps > 6
-    assert LegJumpEnv(terrain="course-9m", max_jumps_per_metre=0.0).max_jumps == 6
+    fixed = LegJumpEnv(terrain="course-9m", max_jumps=4)  # set: it is the budget
+    fixed.reset(seed=0)
+    assert fixed.max_jumps == 4

@@ -1,9 +1,9 @@
 # Settings of LegJumpEnv and its jump controller; dataclass leg_env.env_config.EnvConfig.
 # Every key can be overridden by a keyword argument of the env (gym.make("LegJump-v0", ...)).
 timestep: 0.001          # s, physics and control tick (1 kHz, the rig's loop rate)
-max_jumps: 6             # jumps per episode before truncation, at least (see the next key)
-max_jumps_per_metre: 2.0 # ... and at least this many per m from the start to the goal's far end,
-                         #   so a long course gets the budget it needs (9 m: 17); 0: max_jumps only
+max_jumps: null          # jumps per episode before truncation; null: from the course, at least
+min_jumps: 6             #   this many and jumps_per_metre per m from the start to the goal's far
+jumps_per_metre: 2.0     #   end (rounded up), so a long course gets the budget it needs (9 m: 17)
 settle_time: 0.5         # s the robot must stay up on the goal after the last touchdown
 reset_settle_time: 0.2   # s of standing control after reset, before the first jump
 stand_height: 0.25       # m, CoM above the foot when standing (start and settle pose)
