@@ -44,6 +44,7 @@ from leg_env.terrain import Terrain, load_terrain
 from planners import MiqcpPlanner, load_planner_config
 from planners.miqcp.planner import ProblemTooLarge
 from planners.miqcp.whole_course import plan_whole_course
+from planners.plan import TouchdownState
 from planners.policy import PlannerPolicy
 
 OUT = Path(__file__).parent / "results" / "whole_course.json"
@@ -84,9 +85,10 @@ def run(k: int, course: Terrain, time_limit: float) -> dict:
     env = LegJumpEnv(terrain=terrain)
     env.reset(seed=0)
     t0 = time.perf_counter()
-    jumps, why = PlannerPolicy(env).plan_course()
-    row["receding_chain"] = {"status": "feasible" if not why else "no_plan", "why": why,
-                             "jumps": len(jumps), "time_s": time.perf_counter() - t0}  # fmt: skip
+    chain = PlannerPolicy(env).plan_course(TouchdownState.at_rest(terrain, stand))
+    row["receding_chain"] = {"status": chain.status, "why": chain.message,
+                             "jumps": len(chain.jumps), "objective": chain.objective,
+                             "time_s": time.perf_counter() - t0}  # fmt: skip
     env.close()
     return row
 
