@@ -1,9 +1,8 @@
 """Whole-course planning against course length: the enumerating fewest-jumps search, the
 one-MILP mode (:func:`planners.miqcp.whole_course.plan_whole_course`) and the receding chain.
 
-The courses are prefixes of the gallery's ``course-9m``: the goal on its k-th platform (the
-last 0.3 m of it, 0.2 m before its end, as on the full course), k = ``--platforms``. Per
-prefix:
+The courses are prefixes of the gallery's ``course-9m``: the goal on the middle half of its
+k-th platform (k = ``--platforms``; the whole course, with its own goal, at 11). Per prefix:
 
 * **enumerated** — ``MiqcpPlanner.plan()`` with ``max_jumps`` = ``jump_limit``: fewest jumps,
   one foothold sequence at a time; refused (``max_sequences``) where a count opens too many;
@@ -48,16 +47,17 @@ from planners.plan import TouchdownState
 from planners.policy import PlannerPolicy
 
 OUT = Path(__file__).parent / "results" / "whole_course.json"
-GOAL_WIDTH = 0.3
-"""m, the prefix's goal region, ending ``GOAL_BACK`` before its platform's end."""
-GOAL_BACK = 0.2
 
 
 def prefix(course: Terrain, k: int) -> Terrain:
-    """``course`` up to its k-th platform, the goal on that platform's end."""
+    """``course`` up to its k-th platform, the goal on that platform's middle half (all of
+    ``course``, with its own goal, where k is its number of platforms)."""
+    if k >= len(course.segments):
+        return course
     segs = course.segments[:k]
-    hi = segs[-1].x1 - GOAL_BACK
-    return Terrain(f"{course.name}-{k}", segs, (hi - GOAL_WIDTH, hi), course.start)
+    last = segs[-1]
+    quarter = 0.25 * (last.x1 - last.x0)
+    return Terrain(f"{course.name}-{k}", segs, (last.x0 + quarter, last.x1 - quarter), course.start)
 
 
 def run(k: int, course: Terrain, time_limit: float) -> dict:
