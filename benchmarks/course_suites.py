@@ -41,6 +41,11 @@ def row(path: Path) -> dict:
     }  # fmt: skip
 
 
+def _failed(names: list[str]) -> str:
+    """The failed terrains, or how many where they are more than five (all are in the JSON)."""
+    return (", ".join(names) or "–") if len(names) <= 5 else f"{len(names)} terrains"
+
+
 def table(rows: list[dict]) -> str:
     head = (
         "| suite | run | episodes | success [95 % CI] | no plan | landing error median / p95 (m) "
@@ -51,7 +56,7 @@ def table(rows: list[dict]) -> str:
         f"[{r['ci95'][0]:.2f}, {r['ci95'][1]:.2f}] | {r['no_plan']} | "
         f"{r['landing_error_median_m']:.4f} / {r['landing_error_p95_m']:.4f} | "
         f"{r['decision_median_s']:.3f} / {r['decision_p95_s']:.3f} | "
-        f"{', '.join(r['failed']) or '–'} |"
+        f"{_failed(r['failed'])} |"
         for r in rows
     ]
     return "\n".join([head, *lines])
