@@ -23,6 +23,11 @@ RESULTS = Path(__file__).parent / "results"
 RUNS = RESULTS / "course_suites"
 OUT = RESULTS / "course_suites.json"
 TAGS = ("before", "before-cone", "after")
+NOTE = (
+    "Machine: 2 cores shared. long and wild ran alone; the other runs had a second evaluation "
+    "or build beside them, so their decision times are high by up to about a factor of two "
+    "(success and landing errors do not depend on it: the simulation is deterministic)."
+)
 
 
 def row(path: Path) -> dict:
@@ -67,8 +72,9 @@ def main() -> None:
         (row(p) for p in RUNS.glob("*/results.json")),
         key=lambda r: (r["suite"], TAGS.index(r["tag"])),
     )
-    OUT.write_text(json.dumps({"rows": rows, "table": table(rows)}, indent=1))
-    print(table(rows))
+    text = table(rows) + "\n\n" + NOTE
+    OUT.write_text(json.dumps({"rows": rows, "note": NOTE, "table": text}, indent=1))
+    print(text)
 
 
 if __name__ == "__main__":
