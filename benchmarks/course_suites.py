@@ -24,9 +24,10 @@ RUNS = RESULTS / "course_suites"
 OUT = RESULTS / "course_suites.json"
 TAGS = ("before", "before-cone", "after")
 NOTE = (
-    "Machine: 2 cores shared. long and wild ran alone; the other runs had a second evaluation "
-    "or build beside them, so their decision times are high by up to about a factor of two "
-    "(success and landing errors do not depend on it: the simulation is deterministic)."
+    "Machine: 2 cores, shared with other work. long and wild ran without another of these runs "
+    "beside them; the others had one beside them, so their decision times are higher than alone "
+    "(long's median: 0.70 s beside another run, 0.49 s without). Success and landing errors do "
+    "not depend on it: the simulation is deterministic (long gave the same episodes both times)."
 )
 
 
