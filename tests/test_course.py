@@ -167,3 +167,47 @@ def test_plan_command_goes_on_beyond_fewest_jumps_mode(tmp_path, capfd):
     assert plan["status"] == "optimal" and len(plan["jumps"]) >= 2
     counts = plan["stats"]["whole_course"]
     assert counts[0]["status"] == "infeasible" and counts[-1]["status"] == "optimal"
+
+
+def test_plan_course_chains_a_plan_of_the_whole_course_within_the_limits():
+    from planners import check_plan
+    from planners.plan import TouchdownState
+
+    env = gym.make("LegJump-v0", terrain="course-4m")
+    env.reset(seed=0)
+    base = env.unwrapped
+    policy = PlannerPolicy(env)
+    plan = policy.plan_course(TouchdownState.at_rest(base.terrain, base.config.stand_height))
+    assert plan.status == "feasible" and plan.stats["decisions"] == len(plan.jumps) >= 3
+    assert plan.final["segment"] == base.terrain.goal_segment  # full-terrain indices
+    check = check_plan(plan, base.robot, base.terrain)
+    assert check.ok, check.violations
+
+
+def test_suite_check_drops_draws_without_a_plan_and_says_why(tmp_path, monkeypatch):
+    import yaml
+
+    from agents import suite_check
+    from agents.suites import load_suite
+
+    wall = Terrain(
+        "wall", (Segment(-0.5, 0.0, 0.5, 0.0), Segment(0.5, 2.0, 1.5, 2.0)), (1.0, 1.3), 0.0
+    )
+    assert "no plan" in suite_check.why_no_plan(wall)
+    path = tmp_path / "tiny.yaml"
+    path.write_text("# a tiny course suite\nname: tiny\nseed: 7\nn_terrains: 2\n"
+                    "difficulty: 0.5\nfeatures: [gap]\nlength: [1.0, 2.0]\n")  # fmt: skip
+    drawn = []
+
+    def why(terrain):  # the second draw has no plan, the others do
+        drawn.append(terrain)
+        return "too far" if len(drawn) == 2 else ""
+
+    monkeypatch.setattr(suite_check, "why_no_plan", why)
+    assert suite_check.main([str(path)]) == 0
+    data = yaml.safe_load(path.read_text())
+    assert data["dropped"] == {"1": "too far"}
+    assert path.read_text().startswith("# a tiny course suite")
+    suite = load_suite(path)
+    assert suite.kept() == [0, 2]
+    assert suite.terrain(1).segments == drawn[2].segments  # terrain 1 is draw 2
