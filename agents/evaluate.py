@@ -214,6 +214,8 @@ def episode_jobs(
     the episode function, one task per terrain, and the workers' set-up."""
     tasks = [(suite, i, seed + i) for i in range(n)]
     env_kwargs = {"record_trajectory": True, **(env_kwargs or {})}
+    if suite.max_jumps is not None:  # the suite's jump budget, unless the caller sets one
+        env_kwargs.setdefault("max_jumps", suite.max_jumps)
     args = (ship_agent(policy_spec), env_kwargs, dict(policy_options or {}))
     return _run_index, tasks, Setup(_init_worker, args)
 

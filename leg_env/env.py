@@ -5,6 +5,7 @@ The class docstring of :class:`LegJumpEnv` is the manual.
 
 from __future__ import annotations
 
+import math
 import os
 from typing import Any, ClassVar
 
@@ -62,8 +63,14 @@ class LegJumpEnv(gym.Env):
     4         slope of the current segment (rad)
     5+5k…     segment k from the current one on: x0, z0, x1, z1 (m), 1 if present else 0
     −4…−2     goal region: lower x, upper x, ground z, relative to the foothold (m)
-    −1        fraction of the jump budget left
+    −1        fraction of the jump budget left (of :attr:`max_jumps`)
     ========  ===========================================================================
+
+    The observation sees the next K segments and the goal wherever it lies. K = 4 (the
+    default, which the committed agents were trained with) covers a short course and, on a
+    long course of 0.3–0.7 m platforms between gaps, about the next two jumps; a learner for
+    long courses sets ``n_obs_segments`` to see as far ahead as it should plan (the planner
+    policy's receding horizon plans two jumps, at most the segments up to its target).
 
     **Reward** = sum of named terms, each in ``info["reward_<name>"]``: ``progress`` (weight ×
     decrease of the foothold's x-distance to the goal region, m), ``success`` (once, after the
@@ -73,7 +80,9 @@ class LegJumpEnv(gym.Env):
     **Episode end**: terminated on success or failure (``info["failure"]`` names it: one of
     :class:`leg_env.control.Failure`; a backend that stops the robot, e.g. the rig's watchdog,
     gives ``link_lost``, ``rig_fault``, ``joint_limit`` or ``boom_limit``); truncated after
-    ``max_jumps`` jumps.
+    :attr:`max_jumps` jumps: the config's ``max_jumps``, or where it is None, from the course:
+    at least ``min_jumps`` and ``ceil(jumps_per_metre ·`` the distance from the start to the
+    goal's far end ``)``.
 
     **info** keys: ``is_success``, ``failure``, ``foothold`` [x, z], ``segment`` (index or
     None), ``com`` and ``com_vel`` (base at touchdown), ``flight_time`` (s),
@@ -241,7 +250,7 @@ class LegJumpEnv(gym.Env):
         self.sensors = self.io.sense()
         reward, reward_info = self._get_rew(d_before, result, failure, success)
         terminated = success or failure is not None
-        truncated = not terminated and self.jumps >= self.config.max_jumps
+        truncated = not terminated and self.jumps >= self.max_jumps
         self._done = terminated or truncated
         info = self._get_info(result, failure, success, reward_info, trajectories)
         info.update(landing)
@@ -383,6 +392,19 @@ class LegJumpEnv(gym.Env):
             info["trajectory"] = Trajectory.concatenate(trajectories)
         return info
 
+    @property
+    def max_jumps(self) -> int:
+        """The jump budget of an episode on the current terrain: the config's ``max_jumps``;
+        where that is None, at least ``min_jumps`` and ``jumps_per_metre`` per m (rounded up)
+        from the start to the goal's far end, so the budget follows the course's length."""
+        cfg = self.config
+        if cfg.max_jumps is not None:
+            return cfg.max_jumps
+        if self.terrain is None:
+            return cfg.min_jumps
+        length = max(0.0, self.terrain.goal[1] - self.terrain.start)
+        return max(cfg.min_jumps, math.ceil(cfg.jumps_per_metre * length - 1e-9))
+
     def _current_segment_index(self) -> int:
         """Segment of the foothold, or (after a failure over a gap) the next one ahead."""
         x = self.foothold[0]
@@ -408,7 +430,7 @@ class LegJumpEnv(gym.Env):
                 obs += [0.0, 0.0, 0.0, 0.0, 0.0]
         lo, hi = self.terrain.goal
         goal_z = self.terrain.height_at(lo)
-        obs += [lo - fx, hi - fx, goal_z - fz, 1.0 - self.jumps / self.config.max_jumps]
+        obs += [lo - fx, hi - fx, goal_z - fz, 1.0 - self.jumps / self.max_jumps]
         return np.array(obs, dtype=np.float32)
 
     # -- rendering -------------------------------------------------------------------------

@@ -82,7 +82,9 @@ class EnvConfig:
     """Everything tunable of :class:`leg_env.env.LegJumpEnv` besides robot and terrain."""
 
     timestep: float
-    max_jumps: int
+    max_jumps: int | None
+    min_jumps: int
+    jumps_per_metre: float
     settle_time: float
     reset_settle_time: float
     max_settle_time: float
@@ -100,8 +102,12 @@ class EnvConfig:
     def __post_init__(self) -> None:
         if not 0 < self.timestep <= 0.01:
             raise ValueError(f"timestep must be in (0, 0.01] s, found {self.timestep}")
-        if self.max_jumps < 1:
-            raise ValueError(f"max_jumps must be >= 1, found {self.max_jumps}")
+        if self.max_jumps is not None and self.max_jumps < 1:
+            raise ValueError(f"max_jumps must be >= 1 or null, found {self.max_jumps}")
+        if self.min_jumps < 1:
+            raise ValueError(f"min_jumps must be >= 1, found {self.min_jumps}")
+        if self.jumps_per_metre < 0:
+            raise ValueError(f"jumps_per_metre must be >= 0 jumps/m, found {self.jumps_per_metre}")
         for name in ("settle_time", "reset_settle_time"):
             value = getattr(self, name)
             if not 0 <= value <= self.max_settle_time:

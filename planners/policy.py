@@ -13,6 +13,13 @@ plan's next :class:`leg_env.action.JumpAction` as the flat action. Two modes:
   last plan. (No fewest-jumps search from one jump: the first stance from that touchdown is the
   same for every count, so where one count fails for want of it, all do.)
 
+On a course whose goal lies beyond the planner's ``max_jumps`` jumps of the start (by the
+course graph of :mod:`planners.course`: fewest-jumps mode would not reach it), ``replan``
+recedes instead: every decision plans at most
+``horizon_jumps`` jumps, to the goal once it is within reach and otherwise to the best
+intermediate landing by the graph's terminal cost (jumps to the goal through it), on the part
+of the terrain from the current segment to that landing's, and executes only the first jump.
+
 The planner's point mass is the whole robot, so the policy hands it the whole-robot CoM
 (:func:`leg_env.robot.com_offset`), not the base, and converts the planned landing back into a
 foot target relative to the *base* (leg-mass compensation): without it, the ~6 % of the mass
@@ -28,6 +35,7 @@ always tries one jump more (a local method proves no absence of a take-off).
 from __future__ import annotations
 
 import dataclasses
+import math
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -47,6 +55,7 @@ from leg_env.robot import (
     workspace_margin,
 )
 from leg_env.terrain import Terrain
+from planners.course import CourseGraph, JumpReach, Target
 from planners.miqcp import MiqcpPlanner, PlannerConfig, load_planner_config
 from planners.miqcp.flight_model import FlightModel
 from planners.miqcp.groups.footholds import goal_footholds
@@ -62,18 +71,32 @@ START_INSET = 1e-4
 
 @dataclass(frozen=True)
 class PolicyConfig:
-    """Margins of :class:`PlannerPolicy` (``configs/planner/policy.yaml``), in m."""
+    """Margins of :class:`PlannerPolicy` (``configs/planner/policy.yaml``), in m, and its
+    receding horizon: ``horizon_jumps`` (most jumps per decision on a course beyond it; None:
+    never recede), ``horizon_candidates`` (intermediate landings tried per decision, best
+    first), ``horizon_cell`` (m, the course graph's landing cells) and ``horizon_reach`` (the
+    graph's bounds of one jump; :mod:`planners.course`)."""
 
     goal_margin: float
     foot_target_margin: float
     compensation_iterations: int
     start_into_workspace: float
+    horizon_jumps: int | None
+    horizon_candidates: int
+    horizon_cell: float
+    horizon_reach: JumpReach
     effective_mass: float | None = None
     backend_effective_mass: bool = True
     backend_foot_slide: float | None = None
     backend_flight: bool = True
 
     def __post_init__(self) -> None:
+        if self.horizon_jumps is not None and self.horizon_jumps < 1:
+            raise ValueError(f"horizon_jumps must be >= 1 or null, found {self.horizon_jumps}")
+        if self.horizon_candidates < 1:
+            raise ValueError(f"horizon_candidates must be >= 1, found {self.horizon_candidates}")
+        if self.horizon_cell <= 0:
+            raise ValueError(f"horizon_cell must be > 0 m, found {self.horizon_cell}")
         if self.effective_mass is not None and self.effective_mass <= 0:
             raise ValueError(f"effective_mass must be > 0 kg or null, found {self.effective_mass}")
         if self.backend_foot_slide is not None and self.backend_foot_slide <= 0:
@@ -114,6 +137,11 @@ def _within_reach(bounds: ActionBounds, reach: float | None) -> ActionBounds:
     return dataclasses.replace(bounds, foot_target_x=(max(xl, -reach), min(xh, reach)))
 
 
+def _impulse(jump: PlanJump) -> float:
+    """N s, the GRF impulse of ``jump``: the planner's objective term T_st/6 · Σ (|a_x| + a_z)."""
+    return jump.stance_time / 6.0 * sum(abs(a) + b for a, b in zip(jump.grf_x, jump.grf_z))
+
+
 def _shrunk(bounds: ActionBounds, margin: float) -> ActionBounds:
     (xl, xh), (zl, zh) = bounds.foot_target_x, bounds.foot_target_z
     return dataclasses.replace(
@@ -150,6 +178,9 @@ class PlannerPolicy:
         decision_times_s: wall time (s) of each ``predict`` in this episode.
         plans: every plan of the episode, in order.
         executed: the planned jump behind each action of the episode, in order.
+        receding: whether this episode plans with the receding horizon (its goal lies beyond
+            the planner's ``max_jumps`` jumps of the start, by the course graph).
+        targets: the landing each receding decision planned toward, in order.
     """
 
     def __init__(
@@ -190,6 +221,8 @@ class PlannerPolicy:
         self.effective_mass = effective_mass
         self._planner: Any = None  # a MiqcpPlanner or an NlpPlanner
         self._terrain: Terrain | None = None
+        self._graph: CourseGraph | None = None
+        self._windows: dict[tuple[int, Target], MiqcpPlanner] = {}
         self._reset_episode()
 
     def _reset_episode(self) -> None:
@@ -200,6 +233,8 @@ class PlannerPolicy:
         self.decision_times_s: list[float] = []
         self.plans: list[Plan] = []
         self.executed: list[PlanJump] = []
+        self.receding = False
+        self.targets: list[Target] = []
         self._step_in_plan = 0
 
     def planner(self) -> Any:
@@ -211,26 +246,33 @@ class PlannerPolicy:
         (see :meth:`foot_reach`), and with the backend's flight (see :meth:`flight_model`)."""
         env = self.env
         if self._planner is None or self._terrain != env.terrain:
-            t = env.terrain
-            lo, hi = goal_footholds(t, self.config)  # the goal's part open to a foothold
-            if hi <= lo:  # none of it is: the whole goal, and the planner says why not
-                lo, hi = t.goal
-            gm = min(self.policy_config.goal_margin, 0.25 * (hi - lo))
-            aim = Terrain(t.name, t.segments, (lo + gm, hi - gm), t.start)
-            bounds = _shrunk(env.bounds, self.policy_config.foot_target_margin)
-            bounds = _within_reach(bounds, self.foot_reach())
-            self._planner = self._make_planner(aim, bounds)
+            self._planner = self._make_planner(self.aim(env.terrain), self.planner_kind)
             self._terrain = env.terrain
+            self._graph = None
+            self._windows = {}
         return self._planner
 
-    def _make_planner(self, aim: Terrain, bounds: ActionBounds) -> Any:
-        """The planner of ``planner_kind`` for the aimed terrain and the shrunk bounds: a
-        :class:`MiqcpPlanner`, or an :class:`planners.nlp.NlpPlanner` (which plans ballistic
-        flights only, so a backend's flight model is refused)."""
-        stand = self.env.config.stand_height
-        if self.planner_kind == "miqcp":
+    def aim(self, terrain: Terrain) -> Terrain:
+        """``terrain`` with its goal narrowed to the part the planner aims at: ``goal_margin``
+        inside the part open to a foothold (at most a quarter of its width)."""
+        lo, hi = goal_footholds(terrain, self.config)  # the goal's part open to a foothold
+        if hi <= lo:  # none of it is: the whole goal, and the planner says why not
+            lo, hi = terrain.goal
+        gm = min(self.policy_config.goal_margin, 0.25 * (hi - lo))
+        return Terrain(terrain.name, terrain.segments, (lo + gm, hi - gm), terrain.start)
+
+    def _make_planner(self, terrain: Terrain, kind: str) -> Any:
+        """A planner of ``kind`` (``miqcp`` or ``nlp``) of ``terrain`` with the policy's robot,
+        action box, reach and flight: a :class:`MiqcpPlanner`, or an
+        :class:`planners.nlp.NlpPlanner` (which plans ballistic flights only, so a backend's
+        flight model is refused)."""
+        env = self.env
+        bounds = _shrunk(env.bounds, self.policy_config.foot_target_margin)
+        bounds = _within_reach(bounds, self.foot_reach())
+        stand = env.config.stand_height
+        if kind == "miqcp":
             return MiqcpPlanner(
-                self.planning_robot(), aim, self.config, bounds, stand, self.flight_model()
+                self.planning_robot(), terrain, self.config, bounds, stand, self.flight_model()
             )
         if self.flight_model() is not None:
             raise ValueError(
@@ -239,8 +281,35 @@ class PlannerPolicy:
             )
         from planners.nlp import NlpPlanner  # CasADi loads only for the NLP
 
-        return NlpPlanner(self.planning_robot(), aim, self.nlp_init, bounds=bounds,
+        return NlpPlanner(self.planning_robot(), terrain, self.nlp_init, bounds=bounds,
                           stand_height=stand)  # fmt: skip
+
+    def course_graph(self) -> CourseGraph:
+        """The course graph of the env's terrain (built once per terrain)."""
+        self.planner()  # drops a graph of an earlier terrain
+        if self._graph is None:
+            pc = self.policy_config
+            self._graph = CourseGraph.build(
+                self.aim(self.env.terrain), self.config, pc.horizon_reach, pc.horizon_cell
+            )
+        return self._graph
+
+    def window_planner(self, segment: int, target: Target) -> tuple[MiqcpPlanner, int]:
+        """The planner from terrain segment ``segment`` to ``target``'s landing, and the
+        index offset of its segments: the terrain's segments from ``segment`` to the target's
+        (nothing behind the foothold nor past the landing opens a foothold sequence), with the
+        target's cell as the goal (the real goal, aimed, where the target is it)."""
+        key = (segment, target)
+        if key not in self._windows:
+            t, cell = self.env.terrain, target.cell
+            goal = self.aim(t).goal if cell.goal else (cell.lo, cell.hi)
+            last = max(cell.segment, segment)
+            seg0 = t.segments[segment]
+            part = Terrain(
+                f"{t.name}-window", t.segments[segment : last + 1], goal, 0.5 * (seg0.x0 + seg0.x1)
+            )
+            self._windows[key] = self._make_planner(part, "miqcp")  # windows: the MIQCP's
+        return self._windows[key], segment
 
     def foot_reach(self) -> float | None:
         """m, how far ahead of or behind the CoM the planner may put a touchdown: the backend's
@@ -332,6 +401,10 @@ class PlannerPolicy:
 
     def _decide(self) -> np.ndarray:
         planner = self.planner()
+        if self.env.jumps == 0 and self.mode == "replan":
+            self.receding = self.recedes(self.touchdown_state())
+        if self.receding:
+            return self._decide_receding()
         fresh = self.plan is None
         if fresh or self.mode == "replan":
             start = self.planning_start(self.touchdown_state())
@@ -345,6 +418,9 @@ class PlannerPolicy:
                 self.plans.append(plan)
                 if fresh:
                     self.initial_plan = plan
+            elif fresh and self.mode == "replan" and self.recedes(start, beyond=False):
+                self.receding = True  # fewest-jumps mode has no plan: more jumps, receding
+                return self._decide_receding()
             elif fresh:
                 self.no_plan = True
                 self.planned_foothold = None
@@ -357,6 +433,104 @@ class PlannerPolicy:
                 return self._idle_action()
             self.plan, self._step_in_plan = plan, 0
             self.plans.append(plan)
+        return self._play()
+
+    def recedes(self, start: TouchdownState, beyond: bool = True) -> bool:
+        """Whether a course may be planned with the receding horizon from ``start``: a
+        ``horizon_jumps`` is set and the course graph reaches the goal, with ``beyond`` in more
+        jumps than the planner's ``max_jumps`` (fewest-jumps mode would not reach it; without
+        ``beyond``, asked where fewest-jumps mode found no plan); a goal the coarse graph
+        cannot reach at all is left to the planner."""
+        if self.policy_config.horizon_jumps is None:
+            return False
+        graph = self.course_graph()
+        jumps = graph.goal_jumps(graph.from_foothold(start.foothold[0], start.segment))
+        return (self.config.max_jumps if beyond else 0) < jumps < math.inf
+
+    def receding_plan(self, start: TouchdownState) -> tuple[Plan, Target, int] | None:
+        """The plan of at most ``horizon_jumps`` jumps from ``start`` toward the best of the
+        course graph's targets that has one (up to ``horizon_candidates`` of them, best first;
+        each with its graph jumps, at least two where the target is not the goal and the
+        horizon allows, then more up to the horizon), its target, and the offset of its
+        window's segment indices; None where no candidate has a plan."""
+        horizon = self.policy_config.horizon_jumps or self.config.max_jumps
+        graph = self.course_graph()
+        here = graph.from_foothold(start.foothold[0], start.segment)
+        for target in graph.targets(here, horizon)[: self.policy_config.horizon_candidates]:
+            planner, offset = self.window_planner(start.segment, target)
+            local = dataclasses.replace(start, segment=start.segment - offset)
+            # a jump that ends a plan lands in any state: only the goal's may, so toward a
+            # landing on the way the executed jump is never a plan's last
+            fewest = target.jumps if target.cell.goal else max(target.jumps, min(2, horizon))
+            for n in range(min(fewest, horizon), horizon + 1):
+                plan = planner.plan(local, n, explain=False)
+                if plan.feasible:
+                    return plan, target, offset
+        return None
+
+    def plan_course(self, start: TouchdownState | None = None) -> Plan:
+        """A plan from ``start`` (default the env's current state) to the goal in the
+        planner's own model. With the receding horizon it chains each decision's first jump,
+        the next decision starting from that jump's planned touchdown: one plan of the whole
+        course whose every jump meets the true limits (``check_plan`` holds it), with status
+        ``feasible`` (not proved optimal) and ``stats["decisions"]``. Else the fewest-jumps
+        plan, and where that has none, the receding chain. At most the env's ``max_jumps``
+        decisions. The suites' feasibility check (:mod:`agents.suite_check`) and ``legjump
+        plan``'s answer where the one-MILP mode runs out of time."""
+        start = self.planning_start(start or self.touchdown_state())
+        plan = None
+        if not self.recedes(start):
+            plan = self.planner().plan(start, explain=True)  # a failure says why
+            if plan.feasible or not self.recedes(start, beyond=False):
+                return plan
+        t0 = time.perf_counter()
+        jumps: list[PlanJump] = []
+        terrain = self.env.terrain
+        why = f"the goal not reached within {self.env.max_jumps} jumps"
+        for _ in range(self.env.max_jumps):
+            found = self.receding_plan(start)
+            if found is None:
+                why = f"no plan from x = {start.foothold[0]:.3f} m after {len(jumps)} jump(s)"
+                break
+            part, target, offset = found
+            jumps.append(dataclasses.replace(part.jumps[0], segment=part.jumps[0].segment + offset))
+            if target.cell.goal and len(part.jumps) == 1:
+                final = dict(part.final, segment=part.final["segment"] + offset)  # type: ignore[arg-type]
+                return Plan(
+                    "feasible", part.solver, time.perf_counter() - t0, 0.0,
+                    sum(_impulse(j) for j in jumps), part.robot, terrain.to_dict(),
+                    tuple(jumps), final, {"decisions": len(jumps)},
+                )  # fmt: skip
+            nxt = part.jumps[1]
+            start = TouchdownState(
+                nxt.foothold, nxt.segment + offset, nxt.com_touchdown, nxt.vel_touchdown
+            )
+        return Plan(
+            "infeasible", self.config.solver, time.perf_counter() - t0, 0.0, None,
+            {}, terrain.to_dict(), stats={"message": why},
+        )  # fmt: skip
+
+    def _decide_receding(self) -> np.ndarray:
+        """Plan toward the best target (:meth:`receding_plan`) and play its first jump; where
+        no target has a plan, play on the last plan."""
+        found = self.receding_plan(self.planning_start(self.touchdown_state()))
+        if found is not None:
+            plan, target, _ = found
+            self.plan, self._step_in_plan = plan, 0
+            self.plans.append(plan)
+            self.targets.append(target)
+            if self.initial_plan is None:
+                self.initial_plan = plan
+            return self._play()
+        if self.plan is None:
+            self.no_plan = True
+        if self.plan is None or self._step_in_plan >= len(self.plan.jumps):
+            self.planned_foothold = None
+            return self._idle_action()
+        return self._play()
+
+    def _play(self) -> np.ndarray:
+        """The action of the current plan's next jump (and where it should land)."""
         k = self._step_in_plan
         jump = self.plan.jumps[k]
         nxt = (

@@ -47,6 +47,11 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     group = p.add_mutually_exclusive_group()
     group.add_argument("--jumps", type=int, help="exactly N jumps")
     group.add_argument("--max-jumps", type=int, help="fewest jumps up to N (default: config)")
+    p.add_argument(
+        "--whole-course", action="store_true",
+        help="choose the footholds inside one MILP per jump count (long courses; see "
+        "docs/planner.md); without it, a course beyond the enumerating search falls back to it",
+    )  # fmt: skip
     p.add_argument("--solver", help="HIGHS, SCIP, GUROBI, CPLEX or MOSEK (default: config)")
     p.add_argument(
         "--planner", choices=("miqcp", "nlp"), default="miqcp",
@@ -72,6 +77,72 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     return p
 
 
+def _plan(planner, args: argparse.Namespace):
+    """The enumerating search (fewest jumps up to ``max_jumps``, or ``--jumps``), or with
+    ``--whole-course`` the one-MILP mode; a fewest-jumps search that is refused by
+    ``max_sequences`` or finds no plan up to ``max_jumps`` (where a take-off exists) goes on
+    with the one-MILP mode up to ``jump_limit``."""
+    from planners.miqcp.planner import ProblemTooLarge
+    from planners.plan import TouchdownState
+
+    if args.whole_course:
+        return _whole_course(planner, args.jumps or args.max_jumps)
+    try:
+        plan = planner.plan(n_jumps=args.jumps)
+    except ProblemTooLarge as exc:
+        if args.jumps is not None:
+            raise
+        print(f"  {exc}: planning the whole course in one MILP per count", file=sys.stderr)
+        return _whole_course(planner, None)
+    beyond = planner.config.max_jumps < planner.config.jump_limit
+    if (
+        plan.status == "infeasible"
+        and args.jumps is None
+        and beyond
+        and planner.takes_off(TouchdownState.at_rest(planner.terrain, planner.stand_height))
+    ):
+        print(
+            f"  no plan with 1 to {planner.config.max_jumps} jumps: planning the whole course "
+            f"in one MILP per count up to jump_limit {planner.config.jump_limit}",
+            file=sys.stderr,
+        )
+        return _whole_course(planner, None)
+    return plan
+
+
+def _whole_course(planner, max_jumps: int | None):
+    """The one-MILP mode; where a count's MILP ends without a proof either way (its
+    ``time_limit_s``), the planner policy's receding chain: a plan of the whole course, status
+    ``feasible`` (not proved optimal), with what the MILPs proved in ``stats``."""
+    import dataclasses
+
+    from leg_env.env import LegJumpEnv
+    from planners.miqcp.whole_course import plan_whole_course
+    from planners.plan import TouchdownState
+    from planners.policy import PlannerPolicy
+
+    plan = plan_whole_course(planner, max_jumps=max_jumps)
+    if plan.feasible or plan.status == "infeasible":
+        return plan
+    print(
+        f"  {plan.message}: chaining the receding horizon's plans instead (not proved optimal)",
+        file=sys.stderr,
+    )
+    env = LegJumpEnv(terrain=planner.terrain, robot=planner.robot)
+    try:
+        env.reset(seed=0)
+        start = TouchdownState.at_rest(planner.terrain, planner.stand_height)
+        chain = PlannerPolicy(env, config=planner.config).plan_course(start)
+    finally:
+        env.close()
+    stats = dict(chain.stats, whole_course=plan.stats.get("whole_course"))
+    if not chain.feasible:
+        stats["message"] = f"{plan.message}; the receding chain: {chain.message}"
+        return dataclasses.replace(chain, status=plan.status, stats=stats)
+    solve_s = chain.solve_time_s + plan.solve_time_s
+    return dataclasses.replace(chain, solve_time_s=solve_s, stats=stats)
+
+
 def run(args: argparse.Namespace) -> int:
     from leg_env.env_config import load_env_config
     from leg_env.robot import load_robot
@@ -94,6 +165,8 @@ def run(args: argparse.Namespace) -> int:
         given["max_jumps"] = f"--max-jumps {args.max_jumps}"
     if args.init is not None and args.planner != "nlp":
         raise CommandError(f"--init {args.init}: only --planner nlp takes an initial guess")
+    if args.whole_course and args.planner == "nlp":
+        raise CommandError("--whole-course: the NLP has no foothold binaries; use --planner miqcp")
     png = png_path(args.png) if args.png else None
     robot = load_robot(args.robot)
     terrain = load_terrain(args.terrain)
@@ -115,7 +188,9 @@ def run(args: argparse.Namespace) -> int:
         planner = MiqcpPlanner(robot, terrain, cfg, stand_height=stand)
     try:
         with stdout_to_stderr(), _progress():
-            plan = planner.plan(n_jumps=args.jumps)
+            plan = (
+                planner.plan(n_jumps=args.jumps) if args.planner == "nlp" else _plan(planner, args)
+            )
     except (SolverUnavailable, SolverFailed) as exc:
         raise CommandError(str(exc)) from exc
     if args.json:

@@ -1,7 +1,9 @@
 # Settings of LegJumpEnv and its jump controller; dataclass leg_env.env_config.EnvConfig.
 # Every key can be overridden by a keyword argument of the env (gym.make("LegJump-v0", ...)).
 timestep: 0.001          # s, physics and control tick (1 kHz, the rig's loop rate)
-max_jumps: 6             # jumps per episode before truncation
+max_jumps: null          # jumps per episode before truncation; null: from the course, at least
+min_jumps: 6             #   this many and jumps_per_metre per m from the start to the goal's far
+jumps_per_metre: 2.0     #   end (rounded up), so a long course gets the budget it needs (9 m: 17)
 settle_time: 0.5         # s the robot must stay up on the goal after the last touchdown
 reset_settle_time: 0.2   # s of standing control after reset, before the first jump
 max_settle_time: 10.0    # s, bound of the two above: a reset or step simulates them tick by tick
