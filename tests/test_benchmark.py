@@ -2,9 +2,14 @@
 
 import json
 import shutil
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pytest
+from test_cli import _alive, _children
 
 import agents.benchmark as benchmark
 from agents.cli import main
@@ -105,3 +110,32 @@ def test_input_errors_are_one_line_and_exit_2(tmp_path, capsys, argv, message):
     err = capsys.readouterr().err.strip()
     assert err.startswith("legjump benchmark: error: ") and message in err
     assert len(err.splitlines()) == 1
+
+
+@pytest.mark.parametrize(("sig", "code"), [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
+def test_a_signal_stops_a_benchmark_and_its_workers(tmp_path, sig, code):
+    """SIGTERM or Ctrl-C while a cell's evaluation workers run stops them and exits with one
+    line, well before the cell (60 planner episodes) could finish."""
+    cmd = [sys.executable, "-m", "agents.cli", "benchmark", "--policies", "planner", "--suites",
+           "mixed", "--episodes", "60", "--jobs", "2", "--out", str(tmp_path / "b")]  # fmt: skip
+    log = tmp_path / "stderr.txt"
+    with open(log, "wb") as err:
+        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err)
+    children: set[int] = set()
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and len(children) < 2:
+        time.sleep(0.2)
+        children |= set(_children(proc.pid))
+    assert len(children) >= 2, "workers never started"
+    time.sleep(3.0)  # the workers are planning episodes
+    proc.send_signal(sig)
+    try:
+        assert proc.wait(timeout=30) == code, log.read_text()
+    finally:
+        proc.kill()
+    word = "terminated" if code == 143 else "interrupted"
+    assert log.read_text().splitlines()[-1] == f"legjump benchmark: {word}", log.read_text()
+    deadline = time.monotonic() + 5
+    while time.monotonic() < deadline and any(_alive(c) for c in children):
+        time.sleep(0.1)
+    assert not [c for c in children if _alive(c)], "a worker outlived the command"
