@@ -38,7 +38,7 @@ from agents.agent_config import (
     check_policy_kwargs,
     policy_kwargs_objects,
 )
-from leg_env.config import ConfigError
+from leg_env.config import ConfigError, bundled_dir
 
 CONFIG_FILE = "config.yaml"
 MODEL_FILE = "model.zip"
@@ -181,6 +181,16 @@ def normalizer_file(model_file: str) -> str:
     )
 
 
+def bundled_model(path: Path) -> Path:
+    """``path``, or where it names a committed model (``models/ppo``) that is not there (an
+    installed wheel run from another directory), that model in the package data."""
+    parts = path.parts
+    if path.is_dir() or path.is_absolute() or len(parts) < 2 or parts[0] != "models":
+        return path
+    bundled = bundled_dir("models").joinpath(*parts[1:])
+    return bundled if bundled.is_dir() else path
+
+
 def read_agent_dir(path: str | Path, trust_pickle: bool = False) -> AgentDir:
     """Check that ``path`` is an output directory of ``legjump train`` or ``legjump imitate``,
     or a model file in one (``DIR/best_model.zip``, ``DIR/checkpoints/rl_model_N_steps.zip``),
@@ -198,6 +208,7 @@ def read_agent_dir(path: str | Path, trust_pickle: bool = False) -> AgentDir:
         model_file = str(path.relative_to(root))
         normalizer_file(model_file)  # raises on a name that is none of the three
         path = root
+    path = bundled_model(path)
     if not path.is_dir():
         raise ConfigError(f"policy directory {str(path)!r}: not a directory")
     cfg_path = path / CONFIG_FILE

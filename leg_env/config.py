@@ -13,6 +13,7 @@ import os
 import re
 import types
 import typing
+from importlib import resources
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -56,12 +57,22 @@ def as_number(value: Any, where: str) -> float:
     return value
 
 
+def bundled_dir(name: str) -> Path:
+    """The bundled ``configs`` or ``models`` directory: the package data of an installed wheel
+    (``leg_env/_configs``, ``leg_env/_models``, mapped from the repository by setup.py), else
+    the repository's own (a source checkout or an editable install)."""
+    data = resources.files("leg_env") / f"_{name}"
+    if data.is_dir():
+        return Path(str(data))
+    return Path(__file__).resolve().parent.parent / name
+
+
 def config_dir() -> Path:
     """Directory of the bundled ``configs/`` (override with ``LEGJUMP_CONFIGS``)."""
     env = os.environ.get("LEGJUMP_CONFIGS")
     if env:
         return Path(env)
-    return Path(__file__).resolve().parent.parent / "configs"
+    return bundled_dir("configs")
 
 
 def bundled_names(kind: str) -> list[str]:
