@@ -54,10 +54,11 @@ TRUST_PICKLE_HELP = (
 PACKAGES = ("stable-baselines3", "torch", "gymnasium", "mujoco", "numpy", "legjump")
 
 
-def provenance() -> dict[str, Any]:
-    """Package versions, Python, and the git commit of the source tree (None outside git)."""
+def provenance(packages: tuple[str, ...] = PACKAGES) -> dict[str, Any]:
+    """Versions of ``packages``, Python, and the git commit of the source tree (None outside
+    git)."""
     versions = {}
-    for name in PACKAGES:
+    for name in packages:
         try:
             versions[name] = metadata.version(name)
         except metadata.PackageNotFoundError:

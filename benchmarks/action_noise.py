@@ -15,7 +15,6 @@ on the same terrains for every std. Prints a table and writes
 from __future__ import annotations
 
 import argparse
-import json
 import platform
 import sys
 from pathlib import Path
@@ -27,6 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from agents.cli import run_script
 from agents.evaluate import wilson_interval
 from agents.policies import make_policy
+from agents.stamp import write_result
 from agents.suites import load_suite
 from leg_env.env import LegJumpEnv
 from leg_env.episode import run_episode
@@ -100,8 +100,7 @@ def main() -> None:
         "rows": rows,
         "table": "\n".join(lines),
     }
-    OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text(json.dumps(result, indent=2))
+    write_result(OUT, result, indent=2)
     print(f"-> {OUT}")
 
 

@@ -9,7 +9,6 @@ Prints a table and writes ``benchmarks/results/agent_decision.json``.
 from __future__ import annotations
 
 import argparse
-import json
 import platform
 import sys
 import time
@@ -21,6 +20,7 @@ import numpy as np
 import leg_env  # noqa: F401  (registers LegJump-v0)
 from agents.cli import run_script
 from agents.policies import make_policy
+from agents.stamp import write_result
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "benchmarks" / "results" / "agent_decision.json"
@@ -76,7 +76,7 @@ def main() -> None:
     table = "\n".join(lines)
     print(table)
     result = {"machine": platform.node(), "calls": args.calls, "agents": rows, "table": table}
-    OUT.write_text(json.dumps(result, indent=1) + "\n")
+    write_result(OUT, result)
     print(f"wrote {OUT}")
 
 

@@ -38,6 +38,7 @@ import yaml
 
 from agents.cli import run_script
 from agents.evaluate import evaluate
+from agents.stamp import stamped, write_result
 from agents.suites import bundled_suites, load_suite
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -116,6 +117,7 @@ def run(
     n = None if episodes is None else min(episodes, suite.n_terrains)
     summary = slim(evaluate(spec, suite, n, jobs))
     summary["budget"] = budget(spec)
+    summary = stamped(summary)  # a kept row, merged into later runs' tables
     cache.parent.mkdir(parents=True, exist_ok=True)
     cache.write_text(json.dumps(summary, indent=1))
     return summary
@@ -235,7 +237,7 @@ def main() -> None:
     md = table(summaries) + "\n\nSuccess on the same terrains:\n\n" + same_terrains(summaries)
     print(md)
     (OUT / "agents_vs_planner.md").write_text(md + "\n")
-    (OUT / "agents_vs_planner.json").write_text(json.dumps({"summaries": summaries}, indent=1))
+    write_result(OUT / "agents_vs_planner.json", {"summaries": summaries})
     plot(summaries, policies, suites, OUT / "agents_vs_planner.png")
     print(f"-> {OUT / 'agents_vs_planner.md'}, .json, .png")
 

@@ -26,7 +26,6 @@ the highest pitch of the flight, per model).
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 import tempfile
@@ -38,6 +37,7 @@ from scipy.integrate import cumulative_simpson, solve_ivp
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from agents.cli import run_script
+from agents.stamp import write_result
 from agents.suites import load_suite
 from leg_env.env import LegJumpEnv
 from leg_env.episode import run_episode
@@ -229,8 +229,7 @@ def main() -> None:
               "summary": summary(rows)}  # fmt: skip
     result["table"] = table(result)
     result["flights"] = rows
-    OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text(json.dumps(result, indent=2))
+    write_result(OUT, result, indent=2)
     plot(rows, OUT.with_suffix(".png"))
     print(result["table"])
     print(f"-> {OUT}")

@@ -34,6 +34,7 @@ from typing import NamedTuple
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from agents.cli import run_script
+from agents.stamp import stamped, write_result
 from benchmarks.rig_link import CONFIG, policy_cases, run_policy
 from leg_env.hardware.config import load_rig_config
 from planners.policy import load_policy_config
@@ -153,7 +154,7 @@ def main() -> None:
     path = OUT / "boom_geometry.json"
     rows = json.loads(path.read_text())["setups"] if args.setups and path.is_file() else {}
     for name in names:
-        rows[name] = run_setup(name, cases)
+        rows[name] = stamped(run_setup(name, cases))  # merged beside kept setups
     rows = {n: rows[n] for n in SETUPS if n in rows}
     md = table(rows, len(cases) - 2)
     result = {
@@ -164,8 +165,7 @@ def main() -> None:
         "setups": rows,
         "table": md,
     }
-    OUT.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(result, indent=1))
+    write_result(path, result)
     (OUT / "boom_geometry.md").write_text(md + "\n")
     print("\n" + md + f"\n-> {path}")
 

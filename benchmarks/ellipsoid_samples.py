@@ -18,7 +18,6 @@ table and writes ``benchmarks/results/ellipsoid_samples.json`` and ``ellipsoid_s
 
 from __future__ import annotations
 
-import json
 import sys
 import time
 from pathlib import Path
@@ -30,6 +29,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from agents.cli import run_script
+from agents.stamp import write_result
 from leg_env.robot import load_robot
 from planners import load_planner_config
 from planners.miqcp.torque import (
@@ -118,9 +118,9 @@ def main() -> None:
     fig.tight_layout()
     OUT.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(OUT.with_suffix(".png"), dpi=90)
-    OUT.write_text(json.dumps({"samples": SAMPLES, "relative_area": rel, "sdp_s": times,
+    write_result(OUT, {"samples": SAMPLES, "relative_area": rel, "sdp_s": times,
                                "worst_inside_ratio": worst, "median_inside_ratio": median,
-                               "least_inside_ratio": least, "table": table}, indent=1))  # fmt: skip
+                               "least_inside_ratio": least, "table": table})  # fmt: skip
     print(f"wrote {OUT} and {OUT.with_suffix('.png')}")
 
 

@@ -11,7 +11,6 @@ steps (1 ms here, 2 ms × frame_skip 4 for Hopper) do not bias it. Prints a tabl
 from __future__ import annotations
 
 import argparse
-import json
 import platform
 import time
 from pathlib import Path
@@ -20,6 +19,7 @@ import gymnasium as gym
 import numpy as np
 
 import leg_env  # noqa: F401  (registers LegJump-v0)
+from agents.stamp import write_result
 
 OUT = Path(__file__).parent / "results" / "env_speed.json"
 
@@ -127,20 +127,18 @@ def main() -> None:
     print(f"| {'metric'.ljust(width)} | value |\n|{'-' * (width + 2)}|-------|")
     for name, value in rows:
         print(f"| {name.ljust(width)} | {value} |")
-    OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text(
-        json.dumps(
-            {
-                "legjump": leg,
-                "legjump_feedforward": feedforward,
-                "hopper_v5": hop,
-                "rtf_ratio": ratio,
-                "python": platform.python_version(),
-                "machine": platform.machine(),
-                "seconds_per_env": args.seconds,
-            },
-            indent=2,
-        )
+    write_result(
+        OUT,
+        {
+            "legjump": leg,
+            "legjump_feedforward": feedforward,
+            "hopper_v5": hop,
+            "rtf_ratio": ratio,
+            "python": platform.python_version(),
+            "machine": platform.machine(),
+            "seconds_per_env": args.seconds,
+        },
+        indent=2,
     )
     print(f"-> {OUT}")
 

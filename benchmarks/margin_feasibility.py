@@ -13,11 +13,11 @@ Prints a table and writes ``benchmarks/results/margin_feasibility.json``.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
 from agents.cli import run_script
+from agents.stamp import write_result
 from agents.suites import load_suite
 from leg_env.env_config import load_env_config
 from leg_env.robot import load_robot
@@ -64,12 +64,7 @@ def main() -> None:
     table = "\n".join(lines)
     print(table)
     print("closed by a wider margin:", closed or "none")
-    OUT.write_text(
-        json.dumps(
-            {"margins_m": margins, "suites": rows, "closed": closed, "table": table}, indent=1
-        )
-        + "\n"
-    )
+    write_result(OUT, {"margins_m": margins, "suites": rows, "closed": closed, "table": table})
     print(f"wrote {OUT}")
 
 

@@ -23,7 +23,6 @@ Fig. 9(b)).
 from __future__ import annotations
 
 import argparse
-import json
 import platform
 import statistics
 import sys
@@ -37,6 +36,7 @@ import numpy as np
 
 from agents.cli import run_script
 from agents.evaluate import iter_episodes, summarise
+from agents.stamp import write_result
 from agents.suites import load_suite
 from leg_env.env_config import load_env_config
 from leg_env.robot import load_robot
@@ -221,13 +221,13 @@ def main() -> None:
     bar_chart(rows, OUT.with_suffix(".png"))
     plans_figure(all_plans, OUT.with_name("paper_nlp_plans.png"))
     cfg = load_nlp_config()
-    OUT.write_text(json.dumps({
+    write_result(OUT, {
         "machine": platform.processor() or platform.machine(), "repeats": args.repeats,
         "miqcp_config": cfg.miqcp_config, "miqcp_overrides": cfg.miqcp_overrides,
         "nlp_n_t": cfg.n_t, "rows": rows, "closed_loop": loop,
         "closed_loop_note": f"first {args.episodes} terrains of each suite (2-core machine)",
         "table": text,
-    }, indent=1))  # fmt: skip
+    })  # fmt: skip
     print(f"wrote {OUT}, {OUT.with_suffix('.png')} and paper_nlp_plans.png")
 
 

@@ -176,6 +176,8 @@ def main() -> None:
     if args.worker:
         print(json.dumps(worker(args.worker, args.per_suite)))
         return
+    from agents.stamp import write_result  # not in the worker, which runs revision A's tree
+
     if args.repeats < 1 or args.per_suite < 0:
         parser.error(f"--repeats {args.repeats} / --per-suite {args.per_suite}: too small")
     with tempfile.TemporaryDirectory() as tmp:
@@ -188,7 +190,7 @@ def main() -> None:
             if args.closed_loop:
                 runs = args.runs or Path(tmp)
                 result = {"against": args.against, **closed_loop(old, runs)}
-                OUT_CLOSED.write_text(json.dumps(result, indent=1) + "\n")
+                write_result(OUT_CLOSED, result)
                 print(result["table"] + f"\n\nwrote {OUT_CLOSED}")
                 sys.exit(1 if result["episodes_differ"] else 0)
             result = {"against": args.against, "repeats": args.repeats, "configs": {}}
@@ -225,8 +227,7 @@ def main() -> None:
     result["table"] = "\n".join(lines)
     print(result["table"])
     result["plans_differ"] = differ
-    OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text(json.dumps(result, indent=1) + "\n")
+    write_result(OUT, result)
     print(f"\n{differ} plan(s) differ; wrote {OUT}")
     sys.exit(1 if differ else 0)
 

@@ -11,13 +11,14 @@ markdown table and writes ``benchmarks/results/planner_memory.json``.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
+
+from agents.stamp import write_result
 
 OUT = Path(__file__).parent / "results" / "planner_memory.json"
 
@@ -68,8 +69,7 @@ def main() -> None:
             f"{r['verdict'][:90]} |",
             flush=True,
         )
-    OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text(json.dumps({"terrain": args.terrain, "runs": rows}, indent=2))
+    write_result(OUT, {"terrain": args.terrain, "runs": rows}, indent=2)
     print(f"wrote {OUT}")
 
 

@@ -21,14 +21,13 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 import platform
 import statistics
 import sys
 from pathlib import Path
 
-from agents.agent_dir import provenance
 from agents.cli import run_script
+from agents.stamp import write_result
 from leg_env.env_config import load_env_config
 from leg_env.robot import load_robot
 from leg_env.terrain import bundled_terrains, load_terrain
@@ -103,14 +102,11 @@ def main() -> int:
     )
     configs = {name: load_planner_config(name) for name in CONFIGS}
     rows: list[dict] = []
-    stamp = provenance()
     total = len(terrains) * len(configs) * args.max_jumps
 
     def write() -> None:
-        args.out.parent.mkdir(parents=True, exist_ok=True)
         payload = {
             "machine": platform.processor() or platform.machine(),
-            "provenance": stamp,
             "terrains": len(terrains),
             "generated": args.terrains,
             "seed": args.seed,
@@ -121,7 +117,7 @@ def main() -> int:
             "rows": rows,
             "table": _table(rows) if rows else "",
         }
-        args.out.write_text(json.dumps(payload, indent=1))
+        write_result(args.out, payload)
 
     for terrain in terrains:
         for name, cfg in configs.items():

@@ -25,7 +25,6 @@ their median and 90th percentile. Prints a markdown table, writes
 from __future__ import annotations
 
 import argparse
-import json
 import statistics
 import sys
 from pathlib import Path
@@ -37,6 +36,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from agents.cli import run_script
+from agents.stamp import write_result
 from agents.suites import load_suite
 from leg_env.env_config import load_env_config
 from leg_env.robot import load_robot
@@ -196,7 +196,7 @@ def main() -> None:
             "suite": suite.name, "suite_terrains": args.suite_terrains,
             "suite_growth": suite_growth,
             "suite_quadratic_fit": None if suite_fit is None else suite_fit.tolist()}  # fmt: skip
-    OUT.write_text(json.dumps({**data, "config": args.config, "table": table}, indent=1))
+    write_result(OUT, {**data, "config": args.config, "table": table})
     print(f"wrote {OUT} and {OUT.with_suffix('.png')}")
 
 

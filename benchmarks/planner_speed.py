@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 import platform
 import statistics
 import sys
@@ -35,6 +34,7 @@ import cvxpy as cp
 import numpy as np
 
 from agents.cli import run_script
+from agents.stamp import write_result
 from leg_env.env_config import load_env_config
 from leg_env.robot import load_robot
 from leg_env.terrain import load_terrain
@@ -219,19 +219,16 @@ def main() -> None:
         )
     table = "\n".join(lines)
     print(table)
-    OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text(
-        json.dumps(
-            {
-                "machine": platform.processor() or platform.machine(),
-                "mip_gap": 1e-4,
-                "paper_s": PAPER_S,
-                "target_s": TARGET_S,
-                "rows": rows,
-                "table": table,
-            },
-            indent=1,
-        )
+    write_result(
+        OUT,
+        {
+            "machine": platform.processor() or platform.machine(),
+            "mip_gap": 1e-4,
+            "paper_s": PAPER_S,
+            "target_s": TARGET_S,
+            "rows": rows,
+            "table": table,
+        },
     )
     print(f"wrote {OUT}")
 

@@ -11,7 +11,6 @@ landing error < 3 cm, median decision time < 0.3 s, ``legjump demo`` < 60 s.
 from __future__ import annotations
 
 import argparse
-import json
 import subprocess
 import sys
 import tempfile
@@ -20,6 +19,7 @@ from pathlib import Path
 
 from agents.cli import run_script
 from agents.evaluate import evaluate, markdown_table, write_results
+from agents.stamp import write_result
 from agents.suites import load_suite
 
 OUT = Path(__file__).parent / "results"
@@ -55,18 +55,14 @@ def main() -> None:
     print(f"\nlegjump demo: {demo_s:.1f} s (target < 60 s)")
     for s in summaries:
         print(f"{s['policy']}: failures {s['failures']}")
-    OUT.mkdir(parents=True, exist_ok=True)
-    (OUT / "policy_eval.json").write_text(
-        json.dumps(
-            {
-                "suite": suite.name,
-                "summaries": [
-                    {k: v for k, v in s.items() if k != "per_episode"} for s in summaries
-                ],
-                "demo_wall_s": demo_s,
-            },
-            indent=2,
-        )
+    write_result(
+        OUT / "policy_eval.json",
+        {
+            "suite": suite.name,
+            "summaries": [{k: v for k, v in s.items() if k != "per_episode"} for s in summaries],
+            "demo_wall_s": demo_s,
+        },
+        indent=2,
     )
     print(f"-> {OUT / 'policy_eval.json'}")
 

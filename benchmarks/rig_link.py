@@ -47,6 +47,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import leg_env  # noqa: F401
 from agents.cli import run_script
+from agents.stamp import stamped, write_result
 from leg_env.env import LegJumpEnv
 from leg_env.episode import run_episode
 from leg_env.hardware import protocol as p
@@ -356,8 +357,8 @@ def main() -> None:
     if args.hmac_only:
         kept = json.loads(OUT.read_text()) if OUT.is_file() else {}
         print("hmac ...", flush=True)
-        result = {**kept, **result, "hmac": bench_hmac(args.pings, tmp)}
-        OUT.write_text(json.dumps(result, indent=2))
+        result = {**kept, **result, "hmac": stamped(bench_hmac(args.pings, tmp))}
+        write_result(OUT, result, indent=2)
         print_hmac(result["hmac"])
         print(f"-> {OUT}")
         return
@@ -372,28 +373,27 @@ def main() -> None:
         )
     else:
         print("latency ...", flush=True)
-        result["ping_lockstep"] = bench_ping(True, args.pings)
-        result["ping_real_time"] = bench_ping(False, args.pings)
+        result["ping_lockstep"] = stamped(bench_ping(True, args.pings))
+        result["ping_real_time"] = stamped(bench_ping(False, args.pings))
         print("real-time rate ...", flush=True)
-        result["real_time"] = bench_real_time(3.0, tmp)
+        result["real_time"] = stamped(bench_real_time(3.0, tmp))
         print("speed ...", flush=True)
-        result["speed"] = bench_speed(args.seconds)
+        result["speed"] = stamped(bench_speed(args.seconds))
         print("hmac ...", flush=True)
-        result["hmac"] = bench_hmac(args.pings, tmp)
+        result["hmac"] = stamped(bench_hmac(args.pings, tmp))
     if not args.skip_policy:
         print("policy ...", flush=True)
         only = args.setups.split(",") if args.setups else None
-        policy = bench_policy(args.episodes, only)
+        policy = {k: stamped(v) for k, v in bench_policy(args.episodes, only).items()}
         if not only or "paper2_seeds" in only:
-            policy["paper2_seeds"] = bench_paper2_seeds(args.paper2_seeds)
+            policy["paper2_seeds"] = stamped(bench_paper2_seeds(args.paper2_seeds))
         if only and OUT.is_file():
             kept = json.loads(OUT.read_text()).get("policy", {})
             policy = {**kept, **policy}
         result["policy"] = policy
     elif OUT.is_file() and "policy" in (kept := json.loads(OUT.read_text())):
         result["policy"] = kept["policy"]
-    OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text(json.dumps(result, indent=2))
+    write_result(OUT, result, indent=2)
     print_tables(result)
     print(f"-> {OUT}")
 

@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import argparse
 import functools
-import json
 import os
 import platform
 import time
@@ -32,6 +31,7 @@ import numpy as np
 from agents.cli import run_script
 from agents.evaluate import episode_jobs
 from agents.parallel import Backend, run_jobs, runtime_env
+from agents.stamp import write_result
 from agents.suites import Suite, load_suite
 
 OUT = Path(__file__).parent / "results" / "scale.json"
@@ -169,7 +169,7 @@ def main() -> None:
     text = table(runs, proj, ray_start_s)
     print(text)
     print(f"same successes on every backend: {same}")
-    OUT.write_text(json.dumps({
+    write_result(OUT, {
         "machine": f"{platform.node()}: {os.cpu_count()} cores ({platform.processor() or '?'}),"
                    " shared with other work",
         "planner_suite": f"{PLANNER[0]} on {PLANNER[1]}, first {args.planner_episodes} of 60",
@@ -179,7 +179,7 @@ def main() -> None:
         "runs": runs,
         "projection": proj,
         "table": text,
-    }, indent=2))  # fmt: skip
+    }, indent=2)  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -26,6 +26,7 @@ import numpy as np
 
 from agents.cli import run_script
 from agents.evaluate import iter_episodes, summarise
+from agents.stamp import stamped, write_result
 from agents.suites import load_suite
 from leg_env.robot import load_robot
 from planners import load_planner_config
@@ -129,7 +130,7 @@ def main() -> None:
         path = row_path(*key, gains)
         if path.is_file() and not args.rerun:
             continue
-        row = evaluate_row(*key, gains, args)
+        row = stamped(evaluate_row(*key, gains, args))  # kept, merged with earlier rows
         path.write_text(json.dumps(row, indent=1))
         print(table([row]).splitlines()[-1], flush=True)
     print(write_results())
@@ -150,7 +151,7 @@ def write_results() -> str:
     md = table(rows)
     (OUT / "suite_fidelity.md").write_text(md + "\n")
     slim = [{k: v for k, v in r.items() if k != "landing_errors_m"} for r in rows]
-    (OUT / "suite_fidelity.json").write_text(json.dumps({"rows": slim, "table": md}, indent=1))
+    write_result(OUT / "suite_fidelity.json", {"rows": slim, "table": md})
     return md
 
 

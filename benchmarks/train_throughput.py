@@ -10,7 +10,6 @@ Prints a table and writes ``benchmarks/results/train_throughput.json``.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 import tempfile
@@ -20,6 +19,7 @@ from pathlib import Path
 import yaml
 
 from agents.cli import run_script
+from agents.stamp import write_result
 from agents.train import TrainSettings, train
 from leg_env.config import config_dir
 
@@ -62,9 +62,7 @@ def main() -> None:
             f"| {r['n_envs']} | {r['timesteps']} | {r['learn_wall_s']} | {r['jumps_per_s']} | "
             f"{r['speedup']} |"
         )
-    OUT.write_text(
-        json.dumps({"algo": args.algo, "cpu_count": os.cpu_count(), "rows": rows}, indent=1)
-    )
+    write_result(OUT, {"algo": args.algo, "cpu_count": os.cpu_count(), "rows": rows})
     print(f"-> {OUT}")
 
 
