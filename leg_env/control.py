@@ -30,7 +30,7 @@ import numpy as np
 
 from leg_env import bezier
 from leg_env.action import JumpAction
-from leg_env.backend import IOBackend, Sensors
+from leg_env.backend import IOBackend, Sensors, lumped_mass
 from leg_env.env_config import ControllerConfig
 from leg_env.ground import Ground
 from leg_env.robot import GRAVITY, RobotParams, com_offset_scalar, foot_state_scalar, rolling_offset
@@ -123,10 +123,11 @@ class _Recorder:
 
     def __init__(self, io: IOBackend) -> None:
         self.rows: list[tuple[float, ...]] = []
-        self._force = getattr(io, "contact_force", None)
+        self._io = io
 
     def add(self, s: Sensors, tau: tuple[float, float], cmd: tuple[float, float], phase: Phase):
-        fx, fz = self._force() if self._force is not None else (math.nan, math.nan)
+        force = self._io.contact_force()
+        fx, fz = force if force is not None else (math.nan, math.nan)
         self.rows.append(
             (s.time, s.x, s.z, s.vx, s.vz, s.q_hip, s.q_knee, *tau, fx, fz, *cmd, float(phase))
         )
@@ -219,9 +220,16 @@ class JumpController:
         return fx.tolist(), fz.tolist()
 
     def jump(
-        self, io: IOBackend, action: JumpAction, foothold: tuple[float, float], record: bool = False
+        self,
+        io: IOBackend,
+        action: JumpAction,
+        foothold: tuple[float, float],
+        record: bool = False,
+        mass: float | None = None,
     ) -> JumpResult:
-        """Run one jump from a touchdown (or standing) state with the foot at ``foothold``."""
+        """Run one jump from a touchdown (or standing) state with the foot at ``foothold``;
+        ``mass``: kg of the stance reference (the env's ``effective_mass`` setting, resolved by
+        :func:`leg_env.backend.lumped_mass`; None: the backend's, as its default ``"backend"``)."""
         rec = _Recorder(io) if record else None
         fxs, fzs = self.stance_profile(action)
         roll = self.rolling(foothold)
@@ -230,7 +238,9 @@ class JumpController:
         s = io.sense()
         ref = None
         if self.cfg.stance_kp or self.cfg.stance_kd:
-            ref = self.stance_reference(action, s, getattr(io, "effective_mass", self.robot.mass))
+            if mass is None:
+                mass = lumped_mass("backend", io, self.robot.mass)
+            ref = self.stance_reference(action, s, mass)
         failure, kin = self._stance_check(s, foothold)
         for k in range(self.n_stance):
             if failure is not None:
@@ -253,8 +263,8 @@ class JumpController:
     ) -> tuple[list[float], ...]:
         """The whole-robot CoM (m) and velocity (m/s), (x, z, vx, vz), at the start of each
         stance tick that the action's GRF implies from the reading ``s`` for a point mass of
-        ``mass`` (kg): the planner's model (:func:`leg_env.bezier.com_curves`), with the
-        backend's effective mass where it has one, as the planner policy plans with it."""
+        ``mass`` (kg): the planner's model (:func:`leg_env.bezier.com_curves`), with the mass
+        the planner policy plans with (the env's ``effective_mass`` setting)."""
         ox, oz, ovx, ovz = com_offset_scalar(
             self._l1, self._l2, self._masses, s.q_hip, s.q_knee, s.dq_hip, s.dq_knee
         )

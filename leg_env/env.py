@@ -13,7 +13,7 @@ import mujoco
 import numpy as np
 
 from leg_env.action import ACTION_SIZE, ActionBounds, JumpAction, load_action_bounds
-from leg_env.backend import BackendStop, IOBackend, Sensors
+from leg_env.backend import BackendStop, EffectiveMass, IOBackend, Sensors, lumped_mass
 from leg_env.control import MIN_STANCE_TICKS, Failure, JumpController, JumpResult, Trajectory
 from leg_env.env_config import EnvConfig, load_env_config
 from leg_env.robot import RobotParams, load_robot
@@ -103,6 +103,10 @@ class LegJumpEnv(gym.Env):
     """
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 30}
+    effective_mass: EffectiveMass = "backend"
+    """The mass the controller's stance reference lumps at the base, the one setting the planner
+    policy plans with too (:data:`leg_env.backend.EffectiveMass`; a
+    :class:`planners.policy.PlannerPolicy` sets it from its ``effective_mass``)."""
 
     def __init__(
         self,
@@ -203,7 +207,10 @@ class LegJumpEnv(gym.Env):
             raise RuntimeError("step() called on a finished episode: call reset() first")
         jump = JumpAction.from_array(action, self.bounds)
         try:
-            result = self.controller.jump(self.io, jump, self.foothold, self.record_trajectory)
+            mass = lumped_mass(self.effective_mass, self.io, self.robot.mass)
+            result = self.controller.jump(
+                self.io, jump, self.foothold, self.record_trajectory, mass
+            )
         except BackendStop as stop:
             result = self._stopped(stop)
         self.jumps += 1
@@ -278,9 +285,8 @@ class LegJumpEnv(gym.Env):
         """Close the renderer and viewer, and the backend if it was given (the rig's sends
         torque-off)."""
         self._close_render()
-        closer = getattr(self._backend, "close", None)
-        if closer is not None:
-            closer()
+        if self._backend is not None:
+            self._backend.close()
 
     def _close_render(self) -> None:
         if self._renderer is not None:
@@ -299,9 +305,7 @@ class LegJumpEnv(gym.Env):
         if self._backend is None:
             self.io = MujocoIO(self.sim_robot, terrain, self.config.timestep)
         else:
-            set_terrain = getattr(self._backend, "set_terrain", None)
-            if set_terrain is not None:
-                set_terrain(terrain)
+            self._backend.set_terrain(terrain)
             self.io = self._backend
         self._display = None
         self.controller = JumpController(
@@ -341,9 +345,7 @@ class LegJumpEnv(gym.Env):
             "jump": self.jumps,
         }
         info.update({f"reward_{k}": v for k, v in reward_info.items()})
-        step_info = getattr(self.io, "step_info", None)
-        if step_info is not None:
-            info.update(step_info())
+        info.update(self.io.step_info())
         if trajectories:
             info["trajectory"] = Trajectory.concatenate(trajectories)
         return info
@@ -380,7 +382,7 @@ class LegJumpEnv(gym.Env):
 
     def _render_io(self) -> MujocoIO:
         """The backend if it is a MuJoCo one, else a display model posed at its reading."""
-        if hasattr(self.io, "model"):
+        if isinstance(self.io, MujocoIO):
             return self.io
         if self._display is None:
             self._display = MujocoIO(self.sim_robot, self.terrain, self.config.timestep)

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from leg_env.backend import Sensors
+from leg_env.backend import IOBackend, Sensors
 from leg_env.env_config import OFFSCREEN_PX
 from leg_env.robot import GRAVITY, RobotParams, inverse_kinematics
 from leg_env.terrain import Terrain
@@ -282,7 +282,7 @@ def standing_qpos(robot: RobotParams, terrain: Terrain, height: float) -> np.nda
     return np.array([terrain.start, z0 + height, q[0], q[1]])
 
 
-class MujocoIO:
+class MujocoIO(IOBackend):
     """IO backend on a MuJoCo model: ``sense()``, ``actuate(tau)``, ``advance()``.
 
     The per-tick methods use plain floats and preallocated arrays only.

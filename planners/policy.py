@@ -37,6 +37,7 @@ import gymnasium as gym
 import numpy as np
 
 from leg_env.action import ActionBounds, JumpAction
+from leg_env.backend import EffectiveMass, lumped_mass
 from leg_env.config import config_dir, from_dict, load_yaml
 from leg_env.env import LegJumpEnv
 from leg_env.robot import (
@@ -133,8 +134,10 @@ class PlannerPolicy:
             the boom's inertia over its radius squared; the robot's mass on a backend without
             one, e.g. ``MujocoIO``), ``"robot"`` the robot's mass; None takes
             ``configs/planner/policy.yaml`` (``effective_mass``, else ``"backend"`` if
-            ``backend_effective_mass``). The env keeps the robot's mass (the controller's
-            weight feedforward, the leg-mass compensation).
+            ``backend_effective_mass``, else ``"robot"``). The choice becomes the env's
+            ``effective_mass`` setting, which the controller's stance reference reads too
+            (:data:`leg_env.backend.EffectiveMass`); the env keeps the robot's mass for the
+            rest (the controller's weight feedforward, the leg-mass compensation).
         config: the planner config: a bundled name (``miqcp``, the default, or
             ``paper-only``), a YAML path, or a :class:`PlannerConfig`.
         policy_config: the margins; default ``configs/planner/policy.yaml``.
@@ -180,14 +183,15 @@ class PlannerPolicy:
         self.policy_config = policy_config or load_policy_config()
         if effective_mass is None:
             effective_mass = self.policy_config.effective_mass
-            if effective_mass is None and self.policy_config.backend_effective_mass:
-                effective_mass = "backend"
+            if effective_mass is None:
+                backend = self.policy_config.backend_effective_mass
+                effective_mass = "backend" if backend else "robot"
         if isinstance(effective_mass, str) and effective_mass not in ("backend", "robot"):
             raise ValueError(
                 f"effective_mass: expected a mass in kg, 'backend', 'robot' or None, found "
                 f"{effective_mass!r}"
             )
-        self.effective_mass = effective_mass
+        base.effective_mass = effective_mass  # the env's one setting, the controller's too
         self._planner: Any = None  # a MiqcpPlanner or an NlpPlanner
         self._terrain: Terrain | None = None
         self._reset_episode()
@@ -248,8 +252,7 @@ class PlannerPolicy:
         d off the base slides about d²/(2R) radially as the base passes over it), None where the
         backend has none (``MujocoIO``, the roll mount) or the config sets no slide."""
         slide = self.policy_config.backend_foot_slide
-        reach = getattr(self.env.io, "foot_reach", None)
-        return None if slide is None or reach is None else reach(slide)
+        return None if slide is None else self.env.io.foot_reach(slide)
 
     def flight_model(self) -> FlightModel | None:
         """The backend's ``flight`` where ``backend_flight`` is on: on the boom rig x = R·ψ
@@ -259,18 +262,19 @@ class PlannerPolicy:
         (``MujocoIO``, a planar rig)."""
         if not self.policy_config.backend_flight:
             return None
-        return getattr(self.env.io, "flight", None)
+        return self.env.io.flight
 
     def planning_robot(self) -> RobotParams:
         """The env's robot with the planner's lumped mass (see ``effective_mass``)."""
-        robot, mass = self.env.robot, self.effective_mass
-        if mass == "robot":
-            return robot
-        if mass == "backend":
-            mass = getattr(self.env.io, "effective_mass", None)
-        if mass is None or mass == robot.mass:
-            return robot
-        return dataclasses.replace(robot, mass=float(mass))
+        robot = self.env.robot
+        mass = lumped_mass(self.effective_mass, self.env.io, robot.mass)
+        return robot if mass == robot.mass else dataclasses.replace(robot, mass=mass)
+
+    @property
+    def effective_mass(self) -> EffectiveMass:
+        """The env's ``effective_mass`` setting, which the planner and the controller's stance
+        reference both read (this policy set it from its ``effective_mass`` argument)."""
+        return self.env.effective_mass
 
     def planning_start(self, start: TouchdownState) -> TouchdownState:
         """``start`` with its CoM moved into Ω where a touchdown left it by at most

@@ -5,6 +5,7 @@ from gymnasium.utils.env_checker import check_env
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 import leg_env
+from leg_env.backend import IOBackend
 from leg_env.config import ConfigError
 from leg_env.env import LegJumpEnv
 from leg_env.wrappers import normalize_action
@@ -219,7 +220,7 @@ def test_given_backend_runs_the_same_as_the_default():
         LegJumpEnv(terrain=flat, io=MujocoIO(robot, flat, 0.002))
 
 
-class _StoppingIO:
+class _StoppingIO(IOBackend):
     """A MujocoIO that stops the robot after ``after`` ticks, as the rig's watchdog does."""
 
     def __init__(self, inner, after):

@@ -162,7 +162,7 @@ def run(args: argparse.Namespace) -> int:
                 print("link rejects:", json.dumps(rejects) if rejects else "none")
     finally:
         env.close()
-    last = getattr(base.io, "last_log", None)
+    last = base.io.last_log
     if last is not None:
         print(f"log -> {last}")
         if png is not None:

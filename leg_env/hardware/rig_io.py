@@ -35,7 +35,7 @@ from typing import Any
 
 import numpy as np
 
-from leg_env.backend import BackendStop, Sensors
+from leg_env.backend import BackendStop, IOBackend, Sensors
 from leg_env.hardware import protocol as p
 from leg_env.hardware.boom import BoomFlight, BoomGeometry, reading_to_sensors
 from leg_env.hardware.config import RigConfig, load_rig_config
@@ -54,7 +54,7 @@ def _closer(ref: weakref.ref) -> None:
         io.close()
 
 
-class RigIO:
+class RigIO(IOBackend):
     """The rig's IO backend (see the module docstring).
 
     Args:
