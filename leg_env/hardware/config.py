@@ -111,12 +111,6 @@ class BoomConfig:
         """kg the boom adds to the leg's inertia along the arc: I_yaw / R²."""
         return self.yaw_inertia / self.radius**2
 
-    @property
-    def added_weight(self) -> float:
-        """kg the boom adds to the leg's weight at a level boom: its gravity moment / (g R)."""
-        moment = self.tube_mass * self.radius / 2 - self.counterweight_mass * self.counterweight_arm
-        return moment / self.radius
-
 
 @dataclass(frozen=True)
 class SensorConfig:

@@ -21,7 +21,6 @@ import random
 from leg_env.hardware import protocol as p
 from leg_env.hardware.boom import planar_to_boom
 from leg_env.hardware.config import RigConfig
-from leg_env.hardware.link_stats import NO_LATENCY
 from leg_env.hardware.rig_model import RigPhysics
 from leg_env.robot import RobotParams
 from leg_env.terrain import Terrain
@@ -83,7 +82,7 @@ class EmulatedRig:
         self.faults_on = p.Fault.NONE
         self.off()
         self.command_seq = 0
-        self.command_latency = NO_LATENCY
+        self.command_latency = p.NO_LATENCY
         self._tau = [0.0, 0.0]
         self._frozen: p.SensorMsg | None = None
 

@@ -26,11 +26,11 @@ import threading
 import time
 from typing import Any
 
+from leg_env.env_config import load_env_config
 from leg_env.hardware import protocol as p
 from leg_env.hardware.config import RigConfig, link_key, load_rig_config
 from leg_env.hardware.emulated_rig import EmulatedRig
 from leg_env.hardware.faults import IN, OUT, FaultInjector, FaultSpec
-from leg_env.hardware.link_stats import NO_LATENCY
 from leg_env.robot import RobotParams, load_robot
 from leg_env.sim import standing_qpos
 from leg_env.terrain import Terrain, load_terrain
@@ -43,8 +43,6 @@ LATE_TICKS = 5
 LOCKSTEP_POLL_S = 0.05
 """s a lockstep emulator waits for a packet before looking at its stop flag."""
 LOOPBACK = "127.0.0.1"
-STAND_HEIGHT = 0.25
-"""m, the base height the leg is placed at when a session opens or the terrain changes."""
 
 
 class _Session:
@@ -96,6 +94,9 @@ class RigEmulator:
         exit_on_kill: bool = False,
     ) -> None:
         self.robot = robot or load_robot()
+        # m, the base height the leg is placed at when a session opens or the terrain changes:
+        # the env's standing pose (one value, configs/env/legjump.yaml)
+        self.stand_height = load_env_config().stand_height
         self.rig = load_rig_config(rig)
         self.rig.check_robot(self.robot)
         self.lockstep, self.boom, self.ideal = lockstep, boom, ideal
@@ -140,7 +141,7 @@ class RigEmulator:
         """(wall time, mode) of every command acted on, for tests (bounded)."""
         t = load_terrain(terrain) if isinstance(terrain, str) else terrain
         self.model = EmulatedRig(self.robot, self.rig, t, boom, ideal, self._rng)
-        self._place(standing_qpos(self.robot, t, STAND_HEIGHT))
+        self._place(standing_qpos(self.robot, t, self.stand_height))
 
     @property
     def terrain(self) -> Terrain:
@@ -375,7 +376,7 @@ class RigEmulator:
             s = self.session = _Session(secrets.randbits(32) | 1, addr, hello.nonce, now, seq_in)
             self.stats["sessions"] += 1
             self._seq_out = 0
-            self._place(standing_qpos(self.robot, self.model.terrain, STAND_HEIGHT))
+            self._place(standing_qpos(self.robot, self.model.terrain, self.stand_height))
         flags = p.RigFlag.EMULATED
         if self.lockstep:
             flags |= p.RigFlag.LOCKSTEP
@@ -426,7 +427,7 @@ class RigEmulator:
         self.stats["commands"][mode.name] += 1
         if len(self.mode_log) < 100_000:
             self.mode_log.append((now, int(mode)))
-        latency = NO_LATENCY if sent is None else int((now - sent[0]) * 1e6)
+        latency = p.NO_LATENCY if sent is None else int((now - sent[0]) * 1e6)
         self.model.command_in(cmd, mode, pkt.seq, latency)
         if self.lockstep:
             self._tick(now)
@@ -435,7 +436,7 @@ class RigEmulator:
         try:
             terrain = p.msg_terrain(pkt.msg)
             self.model.set_terrain(terrain)
-            self._place(standing_qpos(self.robot, terrain, STAND_HEIGHT))
+            self._place(standing_qpos(self.robot, terrain, self.stand_height))
             status = 0
         except (ValueError, TypeError):
             status = int(p.RefuseReason.INVALID)

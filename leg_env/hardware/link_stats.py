@@ -13,9 +13,6 @@ from typing import Any
 from leg_env.hardware import protocol as p
 from leg_env.hardware.log import percentile_ms
 
-NO_LATENCY = 0xFFFFFFFF
-"""``latency_us`` of a reading whose answered command is unknown (the rig says none came)."""
-
 
 class LinkStats:
     """Counters since the last :meth:`restart` (a reset); ``drops`` is the link's running
@@ -48,13 +45,13 @@ class LinkStats:
     def reading(self, m: p.SensorMsg) -> None:
         """Count an accepted reading and, once per command, the latency it reports."""
         self.readings += 1
-        if m.latency_us != NO_LATENCY and m.cmd_seq not in (self._lat_cmd, self.skip_latency):
+        if m.latency_us != p.NO_LATENCY and m.cmd_seq not in (self._lat_cmd, self.skip_latency):
             self._lat_cmd = m.cmd_seq
             self.latencies.append(m.latency_us * 1e-6)
 
     def latency_ms(self, m: p.SensorMsg) -> float:
         """The reading's latency (ms) for the log; NaN where it is not the link's."""
-        known = m.latency_us != NO_LATENCY and m.cmd_seq != self.skip_latency
+        known = m.latency_us != p.NO_LATENCY and m.cmd_seq != self.skip_latency
         return m.latency_us * 1e-3 if known else float("nan")
 
     def info(self) -> dict[str, Any]:

@@ -148,6 +148,10 @@ class Bye(NamedTuple):
     pass
 
 
+NO_LATENCY = 0xFFFFFFFF
+"""``latency_us`` of a reading whose answered command is unknown (the rig says none came)."""
+
+
 class SensorMsg(NamedTuple):
     """One reading. Angles rad, velocities rad/s (m, m/s for PLANAR base encoders), torques
     N m, time s; ``boom_roll``: the roll hinge of a ROLL_MOUNT rig (0 on others). ``cmd_seq``:
