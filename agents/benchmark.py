@@ -38,6 +38,7 @@ from typing import Any
 import numpy as np
 
 from agents.evaluate import iter_episodes, summarise
+from agents.stamp import write_result
 from agents.suites import Suite, bundled_suites, load_suite
 from leg_env.config import bundled_names, config_dir, from_dict, load_yaml
 from leg_env.robot import load_robot
@@ -85,6 +86,7 @@ class OneTerrain:
 
     name: str
     n_terrains: int = 1
+    max_jumps: int | None = None  # the env's budget follows the terrain's length
 
     def terrain(self, index: int) -> Terrain:
         if index != 0:
@@ -600,16 +602,12 @@ def write_report(out: Path, config: BenchmarkConfig) -> dict[str, Path]:
         "aggregate": out / "aggregate.png",
     }
     md = markdown(cells, agg, config)
-    paths["json"].write_text(
-        json.dumps(
-            {
-                "cells": [slim(c) for c in cells],
-                "aggregates": agg,
-                "table": markdown(cells, agg, config, full=False),
-            },
-            indent=1,
-        )
-    )
+    report = {
+        "cells": [slim(c) for c in cells],
+        "aggregates": agg,
+        "table": markdown(cells, agg, config, full=False),
+    }
+    write_result(paths["json"], report)  # stamped: this run's commit, versions, machine
     paths["md"].write_text(md)
     plot_pareto(agg["costs"], config.cost_group, paths["pareto"])
     plot_aggregate(agg, paths["aggregate"])

@@ -19,6 +19,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from agents.stamp import write_result
+
 RESULTS = Path(__file__).parent / "results"
 RUNS = RESULTS / "course_suites"
 OUT = RESULTS / "course_suites.json"
@@ -74,7 +76,7 @@ def main() -> None:
         key=lambda r: (r["suite"], TAGS.index(r["tag"])),
     )
     text = table(rows) + "\n\n" + NOTE
-    OUT.write_text(json.dumps({"rows": rows, "note": NOTE, "table": text}, indent=1))
+    write_result(OUT, {"rows": rows, "note": NOTE, "table": text})
     print(text)
 
 

@@ -36,6 +36,7 @@ import matplotlib.pyplot as plt
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+from agents.stamp import write_result
 from leg_env.env import LegJumpEnv
 from leg_env.env_config import load_env_config
 from leg_env.robot import load_robot
@@ -148,7 +149,7 @@ def main() -> None:
         "rows": rows,
         "table": table(rows),
     }
-    OUT.write_text(json.dumps(data, indent=1, default=float))
+    write_result(OUT, json.loads(json.dumps(data, default=float)))
     print(table(rows))
 
 
