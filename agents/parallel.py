@@ -37,6 +37,7 @@ from typing import Any
 
 from tqdm import tqdm
 
+from agents.cli import Terminated
 from agents.workers import ignore_sigint
 from leg_env.config import config_dir
 
@@ -314,13 +315,27 @@ def _pool_results(
         pool.join()
 
 
+@contextlib.contextmanager
+def _signals_through_ray() -> Iterator[None]:
+    """Re-raise a signal's exception (``Terminated``, ``KeyboardInterrupt``) that a Ray call
+    turned into a ``SystemError`` (Ray's Cython wait runs the Python signal handler, and an
+    exception the handler raises comes back as "returned a result with an exception set")."""
+    try:
+        yield
+    except SystemError as exc:
+        cause = exc.__cause__ or exc.__context__
+        if isinstance(cause, (KeyboardInterrupt, Terminated)):
+            raise cause from None
+        raise
+
+
 def _ray_results(
     fn: Callable[[Any], Any], tasks: list[Any], setup: Setup, backend: Backend
 ) -> Iterator[Any]:
     """At most ``backend.jobs`` tasks in flight (one CPU each); results kept until their turn."""
     import ray
 
-    with ray_session(backend.ray):
+    with ray_session(backend.ray) as connected:
         call = ray.remote(num_cpus=1, max_retries=0)(_ray_call)
         setup_ref = ray.put(setup)
         fn_ref = ray.put(fn)
@@ -333,9 +348,15 @@ def _ray_results(
                     while submitted < len(tasks) and len(running) < backend.jobs:
                         running[call.remote(setup_ref, fn_ref, tasks[submitted])] = submitted
                         submitted += 1
-                    ready, _ = ray.wait(list(running), num_returns=1)
-                    done[running.pop(ready[0])] = ray.get(ready[0])
+                    with _signals_through_ray():
+                        ready, _ = ray.wait(list(running), num_returns=1)
+                        done[running.pop(ready[0])] = ray.get(ready[0])
                 yield done.pop(turn)
         finally:
-            for ref in running:  # only this run's tasks
-                ray.cancel(ref, force=True)
+            # a Ray this run connected to ends its tasks when it disconnects (the driver owns
+            # them); force-cancelling them first can race their completion and abort Ray's
+            # core worker ("Tried to complete task that was not pending"), so only a session
+            # that outlives this run (a test's, a sweep's) has this run's tasks cancelled
+            if not connected:
+                for ref in running:
+                    ray.cancel(ref, force=True)

@@ -318,9 +318,10 @@ class JumpController:
         """The GRF (N) of stance tick ``k``: the feedforward ``(fx, fz)`` plus PD on the CoM's
         error from ``ref`` (:meth:`stance_reference`), each axis bounded by
         ``stance_max_correction``, and scaled down (:func:`feedback_share`) so that it leads
-        neither out of the friction cone (``stand_friction`` of it, about the normal of the
-        surface whose ``tangent`` (cos θ, sin θ) is given: on a slope the world-vertical cone
-        lets the correction push the foot along the surface) nor past a torque limit that the
+        neither out of the friction cone about the normal of the surface whose ``tangent``
+        (cos θ, sin θ) is given (on a slope the world-vertical cone lets the correction push the
+        foot along the surface) — ``stand_friction`` of it where the feedforward stays within
+        that, the whole cone where the plan itself uses more — nor past a torque limit that the
         feedforward keeps."""
         cfg = self.cfg
         ox, oz, ovx, ovz = com_offset_scalar(
@@ -332,7 +333,8 @@ class JumpController:
         bound = cfg.stance_max_correction
         dx = min(max(dx, -bound), bound)
         dz = min(max(dz, -bound), bound)
-        mu = cfg.stand_friction * self.robot.friction
+        mu_full = self.robot.friction
+        mu_margin = cfg.stand_friction * mu_full
         damping = self.robot.joint_damping
         th, tk = stance_torques(kin, fx, fz, roll)
         th += damping * s.dq_hip
@@ -342,10 +344,14 @@ class JumpController:
         c, sn = tangent
         ft, fn = c * fx + sn * fz, c * fz - sn * fx  # along the surface and along its normal
         dt, dn = c * dx + sn * dz, c * dz - sn * dx
+        # each side of the cone keeps the stand_friction margin where the feedforward keeps
+        # it; where the plan itself uses more (a steep stone), the correction may use the cone
+        ahead = mu_margin if mu_margin * fn >= ft else mu_full
+        behind = mu_margin if mu_margin * fn >= -ft else mu_full
         share = feedback_share(
             (
-                (mu * fn - ft, mu * dn - dt),
-                (mu * fn + ft, mu * dn + dt),
+                (ahead * fn - ft, ahead * dn - dt),
+                (behind * fn + ft, behind * dn + dt),
                 (lim_h - th, -dth),
                 (lim_h + th, dth),
                 (lim_k - tk, -dtk),

@@ -3,13 +3,12 @@
 import json
 import shutil
 import signal
-import subprocess
 import sys
 import time
 from pathlib import Path
 
 import pytest
-from test_cli import _alive, _children
+from processes import stop_when
 
 import agents.benchmark as benchmark
 from agents.cli import main
@@ -118,24 +117,13 @@ def test_a_signal_stops_a_benchmark_and_its_workers(tmp_path, sig, code):
     line, well before the cell (60 planner episodes) could finish."""
     cmd = [sys.executable, "-m", "agents.cli", "benchmark", "--policies", "planner", "--suites",
            "mixed", "--episodes", "60", "--jobs", "2", "--out", str(tmp_path / "b")]  # fmt: skip
-    log = tmp_path / "stderr.txt"
-    with open(log, "wb") as err:
-        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err)
-    children: set[int] = set()
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and len(children) < 2:
-        time.sleep(0.2)
-        children |= set(_children(proc.pid))
-    assert len(children) >= 2, "workers never started"
-    time.sleep(3.0)  # the workers are planning episodes
-    proc.send_signal(sig)
-    try:
-        assert proc.wait(timeout=30) == code, log.read_text()
-    finally:
-        proc.kill()
+    seen: list[float] = []
+
+    def ready(err: str, started: set[int]) -> bool:
+        if len(started) >= 2 and not seen:
+            seen.append(time.monotonic())
+        return bool(seen) and time.monotonic() - seen[0] > 3.0  # the workers are planning
+
+    log = stop_when(cmd, tmp_path / "stderr.txt", ready, sig, code, wait_s=30)
     word = "terminated" if code == 143 else "interrupted"
-    assert log.read_text().splitlines()[-1] == f"legjump benchmark: {word}", log.read_text()
-    deadline = time.monotonic() + 5
-    while time.monotonic() < deadline and any(_alive(c) for c in children):
-        time.sleep(0.1)
-    assert not [c for c in children if _alive(c)], "a worker outlived the command"
+    assert log.splitlines()[-1] == f"legjump benchmark: {word}", log

@@ -7,9 +7,9 @@ import signal
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import pytest
+from processes import stop_when
 
 from agents.cli import main
 
@@ -113,53 +113,15 @@ def test_debug_shows_the_traceback(capfd):
     assert "Traceback" in capfd.readouterr().err
 
 
-def _children(pid):
-    """PIDs whose parent is ``pid``, from /proc."""
-    out = []
-    for stat in Path("/proc").glob("[0-9]*/stat"):
-        try:
-            fields = stat.read_text().rsplit(")", 1)[1].split()
-        except OSError:
-            continue
-        if int(fields[1]) == pid:
-            out.append(int(stat.parent.name))
-    return out
-
-
-def _alive(pid):
-    try:
-        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
-    except OSError:
-        return False
-    return state != "Z"
-
-
 def _signal_after_an_episode(cmd, tmp_path, sig, code) -> str:
     """Start ``cmd`` (2 evaluation workers on ``mixed``), send it ``sig`` once its progress bar
     shows an episode done; check that it exits ``code`` within 30 s and leaves no worker
     alive. Returns its stderr."""
-    log = tmp_path / "stderr.txt"
-    with open(log, "wb") as err:
-        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err)
-    deadline = time.monotonic() + 120
-    children = set()
-    while time.monotonic() < deadline and not re.search(r"\| *[1-9][0-9]*/60", log.read_text()):
-        time.sleep(0.2)  # until the progress bar shows an episode done
-        children |= set(_children(proc.pid))
-    assert len(children) >= 2, "workers never started"
-    everyone = children | set(_children(proc.pid))
-    proc.send_signal(sig)
-    try:
-        proc.wait(timeout=30)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        raise
-    assert proc.returncode == code, log.read_text()
-    deadline = time.monotonic() + 5
-    while time.monotonic() < deadline and any(_alive(p) for p in everyone):
-        time.sleep(0.1)
-    assert not [p for p in everyone if _alive(p)], "a worker outlived the command"
-    return log.read_text()
+
+    def ready(err: str, started: set[int]) -> bool:
+        return len(started) >= 2 and bool(re.search(r"\| *[1-9][0-9]*/60", err))
+
+    return stop_when(cmd, tmp_path / "stderr.txt", ready, sig, code, wait_s=30)
 
 
 def test_sigterm_stops_a_benchmark_script_and_its_workers(tmp_path):

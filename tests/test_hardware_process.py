@@ -7,10 +7,10 @@ import subprocess
 import sys
 import threading
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
+from processes import alive, descendants
 
 from leg_env.env import LegJumpEnv
 from leg_env.hardware.config import load_rig_config
@@ -25,31 +25,6 @@ BUSY_RIG = load_rig_config(None, link={"watchdog_ms": 40.0})
 """The real-time fault tests' 40 ms watchdog (a busy 2-core machine)."""
 LEGJUMP = [sys.executable, "-m", "agents.cli", "rig", "emulate"]
 CODES = {signal.SIGTERM: 143, signal.SIGINT: 130}
-
-
-def _descendants(pid: int) -> set[int]:
-    """PIDs below ``pid``, from /proc."""
-    parents: dict[int, int] = {}
-    for stat in Path("/proc").glob("[0-9]*/stat"):
-        try:
-            parents[int(stat.parent.name)] = int(stat.read_text().rsplit(")", 1)[1].split()[1])
-        except (OSError, ValueError, IndexError):
-            continue
-    out, todo = set(), [pid]
-    while todo:
-        parent = todo.pop()
-        kids = [c for c, p in parents.items() if p == parent]
-        out.update(kids)
-        todo.extend(kids)
-    return out
-
-
-def _alive(pid: int) -> bool:
-    try:
-        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
-    except OSError:
-        return False
-    return state != "Z"
 
 
 class _Controller:
@@ -74,7 +49,7 @@ class _Controller:
 
 
 def _signal_and_wait(proc: subprocess.Popen, sig: int) -> tuple[int, float]:
-    below = _descendants(proc.pid)
+    below = descendants(proc.pid)
     t0 = time.monotonic()
     proc.send_signal(sig)
     try:
@@ -84,7 +59,7 @@ def _signal_and_wait(proc: subprocess.Popen, sig: int) -> tuple[int, float]:
         raise
     took = time.monotonic() - t0
     stop_process(proc)
-    assert not any(_alive(p) for p in below | {proc.pid})  # nothing left behind
+    assert not any(alive(p) for p in below | {proc.pid})  # nothing left behind
     return proc.returncode, took
 
 

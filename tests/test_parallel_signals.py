@@ -4,66 +4,24 @@ cancelled, partial results are written, the Ray is shut down and no process outl
 import json
 import re
 import signal
-import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
+from processes import stop_when
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def _descendants(pid):
-    """PIDs below ``pid`` in the process tree, from /proc."""
-    parents = {}
-    for stat in Path("/proc").glob("[0-9]*/stat"):
-        try:
-            parents[int(stat.parent.name)] = int(stat.read_text().rsplit(")", 1)[1].split()[1])
-        except (OSError, IndexError, ValueError):
-            continue
-    found, frontier = set(), {pid}
-    while frontier:
-        frontier = {p for p, parent in parents.items() if parent in frontier} - found
-        found |= frontier
-    return found
-
-
-def _alive(pid):
-    try:
-        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
-    except OSError:
-        return False
-    return state != "Z"
-
-
 def _stop_when(cmd, tmp_path, started, sig, code) -> str:
-    """Start ``cmd``, send it ``sig`` once ``started()`` is true; check that it exits ``code``
-    within 60 s and that none of the processes it started (Ray's included) is left alive.
-    Returns its stderr."""
-    log = tmp_path / "stderr.txt"
-    with open(log, "wb") as err:
-        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err, cwd=tmp_path)
-    deadline = time.monotonic() + 180
-    everyone = set()
-    while time.monotonic() < deadline and not started(log.read_text()):
-        assert proc.poll() is None, log.read_text()
-        time.sleep(0.2)
-        everyone |= _descendants(proc.pid)
-    everyone |= _descendants(proc.pid)
-    assert len(everyone) >= 3, "Ray never started"
-    proc.send_signal(sig)
-    try:
-        proc.wait(timeout=60)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        raise
-    assert proc.returncode == code, log.read_text()
-    deadline = time.monotonic() + 15
-    while time.monotonic() < deadline and any(_alive(p) for p in everyone):
-        time.sleep(0.2)
-    assert not [p for p in everyone if _alive(p)], "a process outlived the command"
-    return log.read_text()
+    """Start ``cmd``, send it ``sig`` once ``started()`` is true and Ray runs; check that it
+    exits ``code`` within 60 s and that none of the processes it started (Ray's included) is
+    left alive. Returns its stderr."""
+
+    def ready(err: str, procs: set[int]) -> bool:
+        return started(err) and len(procs) >= 3  # the driver's Ray: raylet, GCS, workers
+
+    return stop_when(cmd, tmp_path / "stderr.txt", ready, sig, code, cwd=tmp_path)
 
 
 @pytest.mark.parametrize(

@@ -9,7 +9,7 @@ import sys
 import time
 
 import pytest
-from test_cli import _alive, _children
+from processes import alive, children
 
 EXIT_WITHIN_S = 3.0
 """The issue's ~2 s from the signal to the exit, with room for a loaded test machine: about
@@ -38,7 +38,7 @@ LegJump-v0:
 
 def _descendants(pid: int) -> set[int]:
     """The processes under ``pid`` (SB3's workers are the forkserver's children)."""
-    found = set(_children(pid))
+    found = children(pid)
     for child in list(found):
         found |= _descendants(child)
     return found
@@ -84,9 +84,9 @@ def _stop_training(tmp_path, n_envs: int, group_sigint: bool, delay_s: float) ->
     assert elapsed < EXIT_WITHIN_S, f"exit took {elapsed:.2f} s"
     assert (out / "model.zip").is_file() and (out / "vecnormalize.npz").is_file()
     deadline = time.monotonic() + 5  # the forkserver notices its parent's exit
-    while time.monotonic() < deadline and any(_alive(p) for p in workers):
+    while time.monotonic() < deadline and any(alive(p) for p in workers):
         time.sleep(0.1)
-    assert not [p for p in workers if _alive(p)], "a worker outlived the command"
+    assert not [p for p in workers if alive(p)], "a worker outlived the command"
 
 
 def test_ctrl_c_stops_training_workers_and_saves_the_model(tmp_path):
