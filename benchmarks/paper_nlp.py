@@ -1,5 +1,6 @@
 """The paper's Fig. 9: its canonical NLP (IPOPT through CasADi, :mod:`planners.nlp`) from three
-initializations against the MIQCP, on paper-1 and paper-2, and both as closed-loop policies.
+initializations against the MIQCP, on paper-1, paper-2 and the gallery, and both as closed-loop
+policies.
 
 Per terrain the MIQCP (the NLP config's ``miqcp_config`` with its ``miqcp_overrides``: the
 paper's groups, N_t = 6, N_r = 3, N_θ = 4) plans with fewest jumps from rest; the NLP from
@@ -9,9 +10,12 @@ reported beside). The objective is the GRF impulse (N s) of the plan's coefficie
 the gap is (NLP − MIQCP) / MIQCP, negative where the NLP's local optimum is below the MIQCP's
 (whose program is more conservative: cells and torque ellipses, a flight-time grid).
 
+The gallery's other terrains get table rows from ``--gallery-repeats`` planners (default one:
+the long courses' fewest-jumps searches take minutes); the figures show the paper's two.
+
 Closed loop: ``legjump evaluate``'s episodes of the MIQCP policy (``planner``) and the NLP
-policy (``nlp:heuristic``) on the first ``--episodes`` terrains of ``mixed`` and ``stones``
-(a subset: the 2-core machine; the JSON says how many of how many).
+policy (``nlp:heuristic``) on every terrain of ``mixed`` and ``stones``, or the first
+``--episodes`` (the JSON says how many of how many).
 
 Writes ``benchmarks/results/paper_nlp.json``, ``paper_nlp.png`` (solve times, Fig. 9(a)) and
 ``paper_nlp_plans.png`` (the plans over the terrain, the smooth ground and the edge penalty,
@@ -40,7 +44,7 @@ from agents.stamp import write_result
 from agents.suites import load_suite
 from leg_env.env_config import load_env_config
 from leg_env.robot import load_robot
-from leg_env.terrain import load_terrain
+from leg_env.terrain import Terrain, load_terrain
 from planners import MiqcpPlanner
 from planners.nlp import INITS, NlpPlanner, load_nlp_config
 from planners.nlp.terrain import SmoothTerrain
@@ -48,6 +52,9 @@ from planners.plan import flight_arc, stance_profile
 
 OUT = Path(__file__).parent / "results" / "paper_nlp.json"
 TERRAINS = ("paper-1", "paper-2")
+"""The paper's terrains: the figures' and the median-of-repeats rows."""
+GALLERY = "gallery"
+"""The suite whose other terrains get rows in the table."""
 SUITES = ("mixed", "stones")
 POLICIES = ("planner", "nlp:heuristic")
 STAND_HEIGHT = load_env_config().stand_height
@@ -76,9 +83,9 @@ def _row(terrain: str, method: str, plans, miqcp_obj: float | None) -> dict:
     return row
 
 
-def compare(terrain_name: str, repeats: int) -> tuple[list[dict], dict]:
+def compare(terrain: Terrain, repeats: int) -> tuple[list[dict], dict]:
     """The MIQCP's row and each init's on one terrain, and the plans (for the figure)."""
-    robot, terrain, cfg = load_robot(), load_terrain(terrain_name), load_nlp_config()
+    robot, cfg, terrain_name = load_robot(), load_nlp_config(), terrain.name
     runs = [
         MiqcpPlanner(robot, terrain, cfg.miqcp(), stand_height=STAND_HEIGHT).plan()
         for _ in range(repeats)
@@ -98,12 +105,12 @@ def compare(terrain_name: str, repeats: int) -> tuple[list[dict], dict]:
     return rows, plans
 
 
-def closed_loop(episodes: int) -> list[dict]:
-    """Success of each policy on the first ``episodes`` terrains of each suite."""
+def closed_loop(episodes: int | None) -> list[dict]:
+    """Success of each policy on the first ``episodes`` terrains of each suite (None: all)."""
     out = []
     for suite_name in SUITES:
         suite = load_suite(suite_name)
-        n = min(episodes, suite.n_terrains)
+        n = suite.n_terrains if episodes is None else min(episodes, suite.n_terrains)
         for spec in POLICIES:
             results = list(iter_episodes(spec, suite, n, 1, 0, progress=False))
             s = summarise(spec, suite.name, results)
@@ -205,15 +212,21 @@ def plans_figure(all_plans: dict, path: Path) -> None:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=3, help="fresh planners per method")
-    ap.add_argument("--episodes", type=int, default=10, help="first N terrains of each suite")
+    ap.add_argument("--episodes", type=int, default=None,
+                    help="first N terrains of each suite (default: all)")  # fmt: skip
+    ap.add_argument("--gallery-repeats", type=int, default=1,
+                    help="fresh planners per method on the gallery's other terrains")  # fmt: skip
     args = ap.parse_args()
-    if args.repeats < 1 or args.episodes < 1:
-        raise ValueError(f"--repeats and --episodes must be >= 1, found {args.repeats}, "
-                         f"{args.episodes}")  # fmt: skip
+    if args.repeats < 1 or args.gallery_repeats < 1 or (args.episodes or 1) < 1:
+        raise ValueError(f"--repeats, --gallery-repeats and --episodes must be >= 1, found "
+                         f"{args.repeats}, {args.gallery_repeats}, {args.episodes}")  # fmt: skip
     rows, all_plans = [], {}
     for name in TERRAINS:
-        r, all_plans[name] = compare(name, args.repeats)
+        r, all_plans[name] = compare(load_terrain(name), args.repeats)
         rows += r
+    for terrain in load_suite(GALLERY).terrains():  # the table only: figures are the paper's
+        if terrain.name not in TERRAINS:
+            rows += compare(terrain, args.gallery_repeats)[0]
     loop = closed_loop(args.episodes)
     text = table(rows, loop)
     print(text)
@@ -225,7 +238,9 @@ def main() -> None:
         "machine": platform.processor() or platform.machine(), "repeats": args.repeats,
         "miqcp_config": cfg.miqcp_config, "miqcp_overrides": cfg.miqcp_overrides,
         "nlp_n_t": cfg.n_t, "rows": rows, "closed_loop": loop,
-        "closed_loop_note": f"first {args.episodes} terrains of each suite (2-core machine)",
+        "gallery_repeats": args.gallery_repeats,
+        "closed_loop_note": "every terrain of each suite" if args.episodes is None
+        else f"first {args.episodes} terrains of each suite (2-core machine)",
         "table": text,
     })  # fmt: skip
     print(f"wrote {OUT}, {OUT.with_suffix('.png')} and paper_nlp_plans.png")

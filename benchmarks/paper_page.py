@@ -19,6 +19,8 @@ from typing import Any
 
 RESULTS = Path(__file__).parent / "results"
 PAGE = Path(__file__).resolve().parents[1] / "docs" / "paper.md"
+PAPER_TERRAINS = ("paper-1", "paper-2")
+"""The paper's two terrains, in its order: its claims are read on these."""
 AREA_TOLERANCE = 1e-3
 """Largest |mean ellipse area ratio − 1| over the sample counts that counts as "the same"."""
 
@@ -77,8 +79,9 @@ def _speed(results: Path) -> list[list[str]]:
 
 def _nlp_rows(results: Path) -> list[list[str]]:
     d = _load(results, "paper_nlp")
-    rows = d["rows"]
-    terrains = list(dict.fromkeys(r["terrain"] for r in rows))
+    every = d["rows"]
+    rows = [r for r in every if r["terrain"] in PAPER_TERRAINS]  # the paper's claims: its two
+    terrains = list(PAPER_TERRAINS)
 
     def runs(terrain: str) -> str:
         parts = []
@@ -90,17 +93,29 @@ def _nlp_rows(results: Path) -> list[list[str]]:
                          f"{gap})")  # fmt: skip
         return f"{terrain}: " + "; ".join(parts)
 
-    nlp = [r for r in rows if r["method"] != "MIQCP"]
-    miqcp = {r["terrain"]: r for r in rows if r["method"] == "MIQCP"}
-    faster = [r for r in nlp if r["time_s"] < miqcp[r["terrain"]]["time_s"]]
-    lower = [r for r in nlp if r.get("gap") is not None and r["gap"] < 0
-             and r["nlp_status"] == "local_optimum"]  # fmt: skip
+    def outcome(sel: list[dict]) -> tuple[int, int, int, int]:
+        """(NLP runs, faster than the MIQCP, checked and cheaper, failing check_plan)."""
+        nlp = [r for r in sel if r["method"] != "MIQCP"]
+        miqcp = {r["terrain"]: r for r in sel if r["method"] == "MIQCP"}
+        faster = [r for r in nlp if r["time_s"] < miqcp[r["terrain"]]["time_s"]]
+        lower = [r for r in nlp if r.get("gap") is not None and r["gap"] < 0
+                 and r["nlp_status"] == "local_optimum"]  # fmt: skip
+        failed = [r for r in nlp if r["nlp_status"] != "local_optimum"]
+        return len(nlp), len(faster), len(lower), len(failed)
+
+    n, faster, lower, _ = outcome(rows)
     if not faster and not lower:
         beats = "yes"
     else:
-        beats = (f"no: the NLP is faster in {len(faster)} of {len(nlp)} runs and its checked plan "
-                 f"costs less in {len(lower)} (see below: the MIQCP's program is more "
+        beats = (f"no: the NLP is faster in {faster} of {n} runs and its checked plan "
+                 f"costs less in {lower} (see below: the MIQCP's program is more "
                  f"conservative)")  # fmt: skip
+    others = sorted({r["terrain"] for r in every} - set(PAPER_TERRAINS))
+    gn, gfaster, glower, gfailed = outcome([r for r in every if r["terrain"] in others])
+    gallery = (f"{len(others)} terrains, {gn} NLP runs: faster than the MIQCP in {gfaster}, "
+               f"checked and cheaper in {glower}, no checked plan in {gfailed} "
+               f"(benchmarks/results/paper_nlp.json)")  # fmt: skip
+    nlp = [r for r in rows if r["method"] != "MIQCP"]
     second = terrains[-1]
     solved = [r["method"] for r in nlp if r["terrain"] == second
               and r["nlp_status"] == "local_optimum"]  # fmt: skip
@@ -121,6 +136,8 @@ def _nlp_rows(results: Path) -> list[list[str]]:
          " <br> ".join(runs(t) for t in terrains), cmd, beats],
         [f"the NLP finds no feasible solution on the second terrain ({second})",
          "no feasible NLP solution", runs(second), cmd, none],
+        ["(not in the paper) the same comparison on the gallery's other terrains", "–",
+         gallery, cmd, "–"],
         ["(not in the paper) the NLP as a closed-loop policy", "–",
          f"success: {loop}", cmd, "–"],
     ]  # fmt: skip
