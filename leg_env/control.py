@@ -221,13 +221,6 @@ class JumpController:
             return Failure.KNEE_CONTACT
         return None
 
-    def tangent(self, foothold: tuple[float, float]) -> tuple[float, float]:
-        """(cos θ, sin θ) of the surface under ``foothold`` (θ its inclination; flat where
-        there is none): the friction cone's axis is the normal (−sin θ, cos θ)."""
-        i = self.terrain.segment_at(foothold[0])
-        angle = self.terrain.slope_angle(i) if i is not None else 0.0
-        return math.cos(angle), math.sin(angle)
-
     def rolling(self, foothold: tuple[float, float]) -> tuple[float, float]:
         """r·t (m) of the surface under ``foothold``: see :func:`stance_torques`."""
         i = self.terrain.segment_at(foothold[0])
@@ -263,7 +256,6 @@ class JumpController:
         rec = _Recorder(io) if record else None
         fxs, fzs = self.stance_profile(action)
         roll = self.rolling(foothold)
-        tangent = self.tangent(foothold)
         clamped = 0
         peak = 0.0
         s = io.sense()
@@ -279,7 +271,7 @@ class JumpController:
                 return self._result(failure, s, foothold, None, 0.0, peak, clamped, rec, force)
             fx, fz = fxs[k], fzs[k]
             if ref is not None:
-                fx, fz = self._stance_feedback(s, kin, fx, fz, roll, tangent, ref, k)
+                fx, fz = self._stance_feedback(s, kin, fx, fz, roll, ref, k)
             s, failure, kin, ratio, was_clamped = self._stance_tick(
                 io, s, kin, fx, fz, roll, foothold, rec, Phase.STANCE
             )
@@ -314,15 +306,12 @@ class JumpController:
         v = self._ref_basis_v @ vel.T
         return p[:, 0].tolist(), p[:, 1].tolist(), v[:, 0].tolist(), v[:, 1].tolist()
 
-    def _stance_feedback(self, s, kin, fx, fz, roll, tangent, ref, k) -> tuple[float, float]:
+    def _stance_feedback(self, s, kin, fx, fz, roll, ref, k) -> tuple[float, float]:
         """The GRF (N) of stance tick ``k``: the feedforward ``(fx, fz)`` plus PD on the CoM's
         error from ``ref`` (:meth:`stance_reference`), each axis bounded by
         ``stance_max_correction``, and scaled down (:func:`feedback_share`) so that it leads
-        neither out of the friction cone about the normal of the surface whose ``tangent``
-        (cos θ, sin θ) is given (on a slope the world-vertical cone lets the correction push the
-        foot along the surface) — ``stand_friction`` of it where the feedforward stays within
-        that, the whole cone where the plan itself uses more — nor past a torque limit that the
-        feedforward keeps."""
+        neither out of the friction cone (``stand_friction`` of it) nor past a torque limit
+        that the feedforward keeps."""
         cfg = self.cfg
         ox, oz, ovx, ovz = com_offset_scalar(
             self._l1, self._l2, self._masses, s.q_hip, s.q_knee, s.dq_hip, s.dq_knee
@@ -333,25 +322,17 @@ class JumpController:
         bound = cfg.stance_max_correction
         dx = min(max(dx, -bound), bound)
         dz = min(max(dz, -bound), bound)
-        mu_full = self.robot.friction
-        mu_margin = cfg.stand_friction * mu_full
+        mu = cfg.stand_friction * self.robot.friction
         damping = self.robot.joint_damping
         th, tk = stance_torques(kin, fx, fz, roll)
         th += damping * s.dq_hip
         tk += damping * s.dq_knee
         dth, dtk = stance_torques(kin, dx, dz, roll)
         lim_h, lim_k = self._lim
-        c, sn = tangent
-        ft, fn = c * fx + sn * fz, c * fz - sn * fx  # along the surface and along its normal
-        dt, dn = c * dx + sn * dz, c * dz - sn * dx
-        # each side of the cone keeps the stand_friction margin where the feedforward keeps
-        # it; where the plan itself uses more (a steep stone), the correction may use the cone
-        ahead = mu_margin if mu_margin * fn >= ft else mu_full
-        behind = mu_margin if mu_margin * fn >= -ft else mu_full
         share = feedback_share(
             (
-                (ahead * fn - ft, ahead * dn - dt),
-                (behind * fn + ft, behind * dn + dt),
+                (mu * fz - fx, mu * dz - dx),
+                (mu * fz + fx, mu * dz + dx),
                 (lim_h - th, -dth),
                 (lim_h + th, dth),
                 (lim_k - tk, -dtk),
@@ -489,12 +470,6 @@ class JumpController:
         weight = self.robot.mass * GRAVITY
         friction = cfg.stand_friction * self.robot.friction
         roll = self.rolling(foothold)
-        # the friction cone about the surface's normal: |F·t| <= μ F·n bounds fx at a given fz
-        # (on flat ground |fx| <= μ fz; on a slope the world-vertical cone would brake along
-        # the surface past what friction holds, and the foot slides)
-        c, sn = self.tangent(foothold)
-        ahead = (friction * c - sn) / (c + friction * sn)
-        behind = (friction * c + sn) / (c - friction * sn)
         rec = _Recorder(io) if record else None
         s = io.sense()
         force = _Peak(io)
@@ -510,11 +485,11 @@ class JumpController:
             fz = weight + cfg.stand_kp_z * (height - s.z + foothold[1]) - cfg.stand_kd_z * s.vz
             if fz < 0.0:
                 fz = 0.0
-            # stay inside the friction cone: braking, not slipping
-            if fx > ahead * fz:
-                fx = ahead * fz
-            elif fx < -behind * fz:
-                fx = -behind * fz
+            limit = friction * fz  # stay inside the friction cone: braking, not slipping
+            if fx > limit:
+                fx = limit
+            elif fx < -limit:
+                fx = -limit
             s, failure, kin, _, _ = self._stance_tick(
                 io, s, kin, fx, fz, roll, foothold, rec, Phase.STAND
             )
