@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import sys
 import tempfile
 from collections.abc import Iterator
 from pathlib import Path
@@ -64,3 +65,16 @@ def removed_if_failed(path: str | os.PathLike) -> Iterator[None]:
             except OSError:  # not empty (partial results), or never created
                 break
         raise
+
+
+def write_generated(path: Path, text: str, script: str, check: bool) -> int:
+    """Write a generated page (``text``) to ``path``, or with ``check`` say whether the file
+    there is stale: 0 when written or current, 1 (and a line naming ``script``) when stale."""
+    if check:
+        if not path.is_file() or path.read_text() != text:
+            print(f"{path} is stale: run python benchmarks/{script}", file=sys.stderr)
+            return 1
+        return 0
+    path.write_text(text)
+    print(f"-> {path}")
+    return 0

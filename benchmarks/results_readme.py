@@ -17,6 +17,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from agents.outputs import write_generated
+
 RESULTS = Path(__file__).parent / "results"
 README = RESULTS / "README.md"
 
@@ -194,14 +196,7 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as exc:
         print(f"results_readme: error: {exc}", file=sys.stderr)
         return 2
-    if args.check:
-        if not README.is_file() or README.read_text() != text:
-            print(f"{README} is stale: run python benchmarks/results_readme.py", file=sys.stderr)
-            return 1
-        return 0
-    README.write_text(text)
-    print(f"-> {README}")
-    return 0
+    return write_generated(README, text, "results_readme.py", args.check)
 
 
 if __name__ == "__main__":

@@ -1,5 +1,5 @@
-"""Process-tree helpers for the signal tests: who a command started, who is still alive, and
-one way to stop a command with a signal and check that it left nothing behind."""
+"""Process-tree helpers for the signal tests: who a command started, who is still alive, one
+way to stop a command with a signal and check that it left nothing behind, and a poll."""
 
 import subprocess
 import time
@@ -40,6 +40,16 @@ def alive(pid: int) -> bool:
     except OSError:
         return False
     return state != "Z"
+
+
+def wait_until(cond: Callable[[], bool], timeout: float = 2.0) -> bool:
+    """Whether ``cond()`` holds within ``timeout`` (s), polled every 5 ms."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if cond():
+            return True
+        time.sleep(0.005)
+    return cond()
 
 
 def stop_when(

@@ -1,21 +1,18 @@
 """``benchmarks/run.py``: it lists every benchmark, fails on an unknown name with one line, and
 the README's Benchmarks section names every benchmark there is; and ``agents.stamp``."""
 
-import importlib.util
 import json
 import re
 from pathlib import Path
 
 import pytest
+from scripts import load_script
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def _runner():
-    spec = importlib.util.spec_from_file_location("bench_run", ROOT / "benchmarks" / "run.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script("run")
 
 
 def test_readme_lists_every_benchmark():

@@ -7,6 +7,7 @@ import time
 import zlib
 
 import pytest
+from processes import wait_until
 
 from leg_env.hardware import protocol as p
 from leg_env.hardware.emulator import RigEmulator
@@ -144,15 +145,6 @@ def _raw_socket():
     return s
 
 
-def _wait(cond, timeout=2.0):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if cond():
-            return True
-        time.sleep(0.005)
-    return cond()
-
-
 def test_every_rule_is_counted_at_the_rig_and_not_acted_on(emulator):
     with RigIO(emulator.address) as io:
         io.reset([0.0, 0.25, -0.9, 1.8])
@@ -177,7 +169,7 @@ def test_every_rule_is_counted_at_the_rig_and_not_acted_on(emulator):
         # sequence rules: an accepted command first (a lockstep tick), then its duplicate,
         # then an older one, then one answering a reading long gone (stale)
         io.link.sock.sendto(good, addr)
-        assert _wait(lambda: emulator.stats["ticks"] == ticks0 + 1)
+        assert wait_until(lambda: emulator.stats["ticks"] == ticks0 + 1)
         io.link.sock.sendto(good, addr)
         io.link.sock.sendto(p.encode(p.MsgType.COMMAND, sid, seq - 1, cmd), addr)
         stale = p.CommandMsg(int(p.Mode.TORQUE), 5.0, 5.0, max(0, answer - 50))
@@ -185,11 +177,11 @@ def test_every_rule_is_counted_at_the_rig_and_not_acted_on(emulator):
             seq += 1
             off = p.CommandMsg(int(p.Mode.OFF), 0.0, 0.0, answer)
             io.link.sock.sendto(p.encode(p.MsgType.COMMAND, sid, seq, off), addr)
-        assert _wait(lambda: emulator.stats["ticks"] == ticks0 + 61)
+        assert wait_until(lambda: emulator.stats["ticks"] == ticks0 + 61)
         seq += 1
         io.link.sock.sendto(p.encode(p.MsgType.COMMAND, sid, seq, stale), addr)
         drops = emulator.stats["drops"]
-        assert _wait(lambda: drops[p.Drop.STALE] == 1)
+        assert wait_until(lambda: drops[p.Drop.STALE] == 1)
         for rule in (
             p.Drop.CRC,
             p.Drop.VERSION,

@@ -10,6 +10,7 @@ import sys
 import time
 
 import pytest
+from processes import wait_until
 
 from leg_env.hardware import protocol as p
 from leg_env.hardware.config import load_rig_config
@@ -27,15 +28,6 @@ def _raw_socket(timeout: float = 0.5) -> socket.socket:
     s.bind(("127.0.0.1", 0))
     s.settimeout(timeout)
     return s
-
-
-def _wait(cond, timeout=2.0) -> bool:
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if cond():
-            return True
-        time.sleep(0.005)
-    return cond()
 
 
 @pytest.fixture
@@ -152,7 +144,7 @@ def test_keyed_rig_takes_tagged_datagrams_and_drops_bad_or_missing_tags(keyed):
             for key in (None, KEY[::-1]):  # untagged, wrong key: same session, next seq
                 data = p.encode(p.MsgType.COMMAND, io.session, seq, cmd, key=key)
                 io.link.sock.sendto(data, emu.address)
-            assert _wait(lambda: emu.stats["drops"][p.Drop.AUTH] == 3)
+            assert wait_until(lambda: emu.stats["drops"][p.Drop.AUTH] == 3)
             assert emu.stats["ticks"] == ticks0  # neither was acted on
             for _ in range(10):  # the tagged session goes on
                 io.actuate(0.0, 0.0)

@@ -1,20 +1,16 @@
 """docs/paper.md is generated from the committed JSON results and matches them."""
 
-import importlib.util
 import json
 import shutil
 from pathlib import Path
+
+from scripts import load_script
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def _generator():
-    spec = importlib.util.spec_from_file_location(
-        "paper_page", ROOT / "benchmarks" / "paper_page.py"
-    )
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script("paper_page")
 
 
 def test_committed_page_is_the_generators_output():

@@ -1,22 +1,17 @@
 """benchmarks/results/README.md is generated from the committed JSON results and matches them."""
 
-import importlib.util
 import json
 import shutil
 from pathlib import Path
 
 import pytest
+from scripts import load_script
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def _generator():
-    spec = importlib.util.spec_from_file_location(
-        "results_readme", ROOT / "benchmarks" / "results_readme.py"
-    )
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script("results_readme")
 
 
 def test_committed_readme_is_the_generators_output():
