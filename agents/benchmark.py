@@ -339,6 +339,19 @@ def score_matrices(
     return out
 
 
+@contextlib.contextmanager
+def _global_seed(seed: int) -> Iterator[None]:
+    """NumPy's global generator seeded for the block, then put back: rliable's stratified
+    bootstrap draws its indices from it (``np.random.choice``), whatever ``random_state`` it
+    is given, so only this makes its intervals reproducible."""
+    state = np.random.get_state()  # noqa: NPY002 (the legacy global is what rliable reads)
+    np.random.seed(seed)  # noqa: NPY002
+    try:
+        yield
+    finally:
+        np.random.set_state(state)  # noqa: NPY002
+
+
 def interval_estimates(
     matrices: dict[str, dict[str, Any]], config: BenchmarkConfig, seed: int = 0
 ) -> dict[str, dict[str, Any]]:
@@ -352,8 +365,8 @@ def interval_estimates(
     out: dict[str, dict[str, Any]] = {}
     for group, g in matrices.items():
         scores = {p: np.asarray(m["scores"], dtype=float) for p, m in g["policies"].items()}
-        with warnings.catch_warnings():  # arch deprecates the seeded RandomState rliable passes
-            warnings.simplefilter("ignore", FutureWarning)
+        with warnings.catch_warnings(), _global_seed(seed):
+            warnings.simplefilter("ignore", FutureWarning)  # arch deprecates random_state
             point, ci = rly.get_interval_estimates(
                 scores,
                 lambda x: np.array([metrics.aggregate_iqm(x)]),
@@ -361,7 +374,7 @@ def interval_estimates(
                 task_bootstrap=True,
                 random_state=np.random.RandomState(seed),
             )
-        profiles, profile_ci = rly.create_performance_profile(scores, taus)
+            profiles, profile_ci = rly.create_performance_profile(scores, taus)
         out[group] = {
             "tasks": g["tasks"],
             "taus": taus.tolist(),

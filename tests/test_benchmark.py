@@ -127,3 +127,23 @@ def test_a_signal_stops_a_benchmark_and_its_workers(tmp_path, sig, code):
     log = stop_when(cmd, tmp_path / "stderr.txt", ready, sig, code, wait_s=30)
     word = "terminated" if code == 143 else "interrupted"
     assert log.splitlines()[-1] == f"legjump benchmark: {word}", log
+
+
+def test_interval_estimates_are_reproducible_and_leave_numpy_alone():
+    """The bootstrap intervals depend on the seed only (rliable draws from NumPy's global
+    generator), and the global generator's state is as it was."""
+    import numpy as np
+
+    rng = np.random.default_rng(3)
+    matrices = {"g": {"tasks": list("abcdef"), "policies": {
+        p: {"seeds": [0, 1], "scores": rng.random((2, 6)).tolist()} for p in ("x", "y")
+    }}}  # fmt: skip
+    config = benchmark.load_benchmark_config()
+    np.random.seed(11)  # noqa: NPY002
+    before = np.random.get_state()[1].copy()  # noqa: NPY002
+    a = benchmark.interval_estimates(matrices, config, seed=5)
+    b = benchmark.interval_estimates(matrices, config, seed=5)
+    c = benchmark.interval_estimates(matrices, config, seed=6)
+    assert a == b
+    assert a["g"]["policies"]["x"]["iqm_ci95"] != c["g"]["policies"]["x"]["iqm_ci95"]
+    assert (np.random.get_state()[1] == before).all()  # noqa: NPY002
