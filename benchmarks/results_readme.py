@@ -1,26 +1,36 @@
 """Write ``benchmarks/results/README.md``: one short section per benchmark with its headline
-table, generated from the JSON files the benchmarks write there (so it cannot go stale).
+table, generated from the JSON files the benchmarks write there (so it cannot go stale); and
+fill every results block of README.md and docs/*.md from the same JSONs.
 
-    python benchmarks/results_readme.py          # rewrite the README
-    python benchmarks/results_readme.py --check  # exit 1 if the README differs from the JSONs
+    python benchmarks/results_readme.py          # rewrite the README and the blocks
+    python benchmarks/results_readme.py --check  # exit 1 if either differs from the JSONs
 
 Each ``benchmarks/results/NAME.json`` is the output of ``benchmarks/NAME.py``; a JSON without a
-section of its own here is an error that names it.
+section of its own here is an error that names it. A results block is the lines between
+``<!-- results:FIGURE -->`` and ``<!-- /results -->`` in a page, replaced by ``FIGURES[FIGURE]``
+(the measured figures a manual shows, so the manual never holds a hand-copied number).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from agents.benchmark import NOMINAL, load_benchmark_config
 from agents.outputs import write_generated
+from leg_env.env_config import load_env_config
 
 RESULTS = Path(__file__).parent / "results"
 README = RESULTS / "README.md"
+ROOT = Path(__file__).resolve().parents[1]
+BLOCK = re.compile(r"<!-- results:(?P<name>\S+) -->\n.*?<!-- /results -->", re.S)
+"""A results block of a page: its figure's name, and the text the generator puts there."""
+OPENING = re.compile(r"<!-- results:")
 
 HEADER = """# Benchmark results
 
@@ -46,15 +56,20 @@ def _own_table(d: dict[str, Any]) -> str:
     return d["table"].strip()
 
 
+def _rate_ci(summary: dict[str, Any]) -> str:
+    """An evaluation summary's success rate with its 95 % interval."""
+    lo, hi = summary["success_ci95"]
+    return f"{summary['success_rate']:.2f} [{lo:.2f}, {hi:.2f}]"
+
+
 def _policy_eval(d: dict[str, Any]) -> str:
     rows = []
     for s in d["summaries"]:
-        lo, hi = s["success_ci95"]
         rows.append(
             [
                 s["policy"],
                 str(s["episodes"]),
-                f"{s['success_rate']:.2f} [{lo:.2f}, {hi:.2f}]",
+                _rate_ci(s),
                 _fmt(s["landing_error_m"]["median"], ".4f"),
                 _fmt(s["first_decision_time_s"]["median"]),
                 _fmt(s["later_decision_time_s"]["median"]),
@@ -187,16 +202,306 @@ def render(results: Path = RESULTS) -> str:
     return "\n".join(parts)
 
 
+def _load(results: Path, stem: str) -> dict[str, Any]:
+    path = results / f"{stem}.json"
+    if not path.is_file():
+        raise ValueError(f"{path}: no such result (run python benchmarks/{stem}.py)")
+    return json.loads(path.read_text())
+
+
+def _planner_speed_figure(results: Path) -> str:
+    """The default planner's solve times on the paper's terrains and its replans."""
+    d = _load(results, "planner_speed")
+    default = "HiGHS polygon (default)"
+    rows = [
+        [
+            r["case"],
+            r["terrain"],
+            f"{r['solve_s_median']:.3f}",
+            _fmt(d["paper_s"].get(r["terrain"]) if r["case"] == default else None, "g"),
+        ]
+        for r in d["rows"]
+        if r["case"].startswith(default)
+    ]
+    table = _table(["case", "terrain", "solve s (median)", "the paper's s (CPLEX)"], rows)
+    return "`planner_speed.json`, wall-clock on the machine that ran it.\n\n" + table
+
+
+def _planner_suites_figure(results: Path) -> str:
+    """The planner policy with the env's default controller, replanning, on every suite."""
+    controller = load_env_config().controller
+    gains = (controller.stance_kp, controller.stance_kd)
+    rows = [
+        r
+        for r in _load(results, "suite_fidelity")["rows"]
+        if r["mode"] == "replan"
+        and r["sim_robot"] == NOMINAL
+        and (r["stance_kp"], r["stance_kd"]) == gains
+    ]
+
+    def cm(r: dict[str, Any], key: str) -> str:
+        return f"{r['landing_error_m'][key] * 100:.1f}"
+
+    header = ["suite", "episodes", "success [95 % CI]", "landing error median / p95 (cm)"]
+    table = _table(
+        header,
+        [
+            [r["suite"], str(r["episodes"]), _rate_ci(r), f"{cm(r, 'median')} / {cm(r, 'p95')}"]
+            for r in rows
+        ],
+    )
+    episodes = sum(r["episodes"] for r in rows)
+    successes = sum(r["successes"] for r in rows)
+    return (
+        f"`suite_fidelity.json`: {successes} of {episodes} episodes over {len(rows)} suites.\n\n"
+        + table
+    )
+
+
+def _agents_figure(results: Path) -> str:
+    """Each committed agent and the planner on the generator's suites, nominal robot."""
+    d = _load(results, "agents_vs_planner")
+    group = load_benchmark_config().cost_group
+    sets = [t.split("/", 1)[1] for t in d["aggregates"]["success"][group]["tasks"]]
+    cells = {(c["policy"], c["suite"]): c for c in d["cells"] if c["cell"]["robot"] == NOMINAL}
+    costs = d["aggregates"]["costs"]
+    header = [
+        "policy",
+        *(f"{s} ({cells[next(iter(costs)), s]['episodes']})" for s in sets),
+        "pooled",
+        "pooled, landing limits enforced",
+        "jumps (median)",
+        "decision median (ms)",
+    ]
+    rows = []
+    for policy in sorted(costs):
+        pooled = costs[policy]["cost_group"]
+        rows.append(
+            [
+                policy,
+                *(f"{cells[policy, s]['success_rate']:.2f}" for s in sets),
+                f"{pooled['success']:.2f}",
+                f"{pooled['success_enforced']:.2f}",
+                f"{pooled['jumps']:g}",
+                f"{pooled['decision_median_s'] * 1e3:.2f}",
+            ]
+        )
+    return (
+        f"`agents_vs_planner.json`: success on the `{group}` suites (episodes in brackets), "
+        "pooled without and with the robot's landing limits.\n\n" + _table(header, rows)
+    )
+
+
+def _training_figure(results: Path) -> str:
+    return "`train_throughput.json`: " + _train_throughput(_load(results, "train_throughput"))
+
+
+RIG_DEFAULTS = ("boom_effective_mass", "boom_effective_mass_seed1", "boom_effective_mass_seed2")
+"""``rig_link.json``'s runs of the planner policy's defaults on rig.yaml's boom, one per noise
+seed."""
+RIG_SETUPS = {
+    "sim": "plain simulation (`MujocoIO`)",
+    "boom": "boom, rigid mount (rig.yaml), robot mass",
+    "boom_effective_mass": "boom, rigid mount, the defaults: effective mass, foot reach, "
+    "the boom's flight",
+    "boom_effective_mass_seed1": "the same, noise seed 1",
+    "boom_effective_mass_seed2": "the same, noise seed 2",
+    "boom_effective_mass_ballistic_flight": "the defaults with ballistic flights "
+    "(`backend_flight: false`)",
+    "boom_effective_mass_no_reach": "the defaults without the foot reach",
+    "boom_effective_mass_no_give": "the defaults without the mount's give "
+    "(`--mount-stiffness none`)",
+    "boom_roll_mount": "boom, roll mount, level, robot mass",
+    "boom_roll_mount_effective_mass": "boom, roll mount, level, effective mass",
+}
+"""What each planner run of ``rig_link.json`` sets up (a run not named here shows its key)."""
+
+
+def _ok(flag: bool) -> str:
+    return "ok" if flag else "fail"
+
+
+def _rig_summary_figure(results: Path) -> str:
+    """One paragraph: the planner's successes on the rig and the real-time link."""
+    d = _load(results, "rig_link")
+    pol, rt = d["policy"], d["real_time"]
+    runs = [pol[k] for k in RIG_DEFAULTS if k in pol]
+    n, q = pol["mixed_episodes"], pol["paper2_seeds"]
+    mixed = ", ".join(str(r["mixed_success"]) for r in runs)
+    p1, p2 = (sum(r[terrain] for r in runs) for terrain in ("paper-1", "paper-2"))
+    return (
+        f"With the defaults on rig.yaml's boom, over {len(runs)} draws of the sensor noise "
+        f"(`rig_link.json`): paper-1 succeeds on {p1} of them, paper-2 on {p2}, and `mixed` "
+        f"on {mixed} of its {n} terrains (the plain sim: {pol['sim']['mixed_success']}); "
+        f"paper-2 alone succeeds on {q['success']} of {q['seeds']} noise seeds. The real-time "
+        f"loop ran at {rt['rate_hz']:.1f} Hz, its period jitter's p99 {rt['jitter_p99_ms']:.2f} "
+        f"ms; the loopback PING round trip's median is {d['ping_real_time']['median_ms']:.2f} ms."
+    )
+
+
+def _rig_policy_figure(results: Path) -> str:
+    """The planner policy through the lockstep emulator per setup, and paper-2 over seeds."""
+    pol = _load(results, "rig_link")["policy"]
+    n = pol["mixed_episodes"]
+    mm = 1000.0
+    rows = [
+        [
+            RIG_SETUPS.get(k, k),
+            _ok(v["paper-1"]),
+            _ok(v["paper-2"]),
+            f"{v['mixed_success']}/{n}",
+            f"{v['landing_error_median_m'] * mm:.1f} mm",
+            ", ".join(f"{f} {c}" for f, c in v["failures"].items()) or "–",
+        ]
+        for k, v in pol.items()
+        if isinstance(v, dict) and "mixed_success" in v
+    ]
+    header = ["setup", "paper-1", "paper-2", "mixed", "landing error (median)", "failures"]
+    q = pol["paper2_seeds"]
+    landed = [e["footholds"][-1][0] for e in q["episodes"]]
+    lo, hi = q["goal"]
+    return (
+        _table(header, rows)
+        + f"\n\npaper-2 alone over {q['seeds']} noise seeds: {q['success']} succeed; the last "
+        f"landing at x = {min(landed):.3f}–{max(landed):.3f} m (goal {lo}–{hi} m)."
+    )
+
+
+RIG_BACKENDS = {
+    "mujoco_io": "`MujocoIO`",
+    "rig_lockstep_no_boom": "`RigIO` → lockstep emulator, no boom, ideal",
+    "rig_lockstep_boom": "`RigIO` → lockstep emulator, boom",
+}
+"""What each speed run of ``rig_link.json`` measures."""
+
+
+def _rig_link_figure(results: Path) -> str:
+    """The link's latencies and the real-time loop's period, the backends' speed, the tag's
+    cost."""
+    d = _load(results, "rig_link")
+    rt = d["real_time"]
+
+    def ms(v: float) -> str:
+        return f"{v:.3f} ms"
+
+    entries = [
+        ("PING round trip, lockstep emulator", d["ping_lockstep"]),
+        ("PING round trip, real-time emulator", d["ping_real_time"]),
+        (
+            "reading → command at the rig (real time, standing)",
+            {"median_ms": rt["rig_latency_median_ms"], "p99_ms": rt["rig_latency_p99_ms"]},
+        ),
+        ("control period (real time)", rt["period"]),
+        (
+            "period jitter, \\|period − target\\|",
+            {"median_ms": rt["jitter_median_ms"], "p99_ms": rt["jitter_p99_ms"]},
+        ),
+    ]
+    link = _table(
+        ["measurement", "median", "p99"],
+        [[label, ms(v["median_ms"]), ms(v["p99_ms"])] for label, v in entries],
+    )
+    loop = (
+        f"The real-time run: {rt['ticks']} ticks at {rt['rate_hz']:.1f} Hz, "
+        f"{rt['skipped_readings']} skipped a reading, {rt['lost']} lost."
+    )
+    speed = _table(
+        ["backend, random hops on `flat`", "jumps/s"],
+        [[RIG_BACKENDS.get(k, k), f"{v['jumps_per_s']:.1f}"] for k, v in d["speed"].items()],
+    )
+    parts = [link, loop, speed]
+    if "hmac" in d:
+        h = d["hmac"]
+        plain, tagged = h["ping_lockstep_plain"], h["ping_lockstep_hmac"]
+        us = h["sensor_encode_decode_us"]
+        parts.append(
+            _table(
+                ["HMAC-SHA256 tag (`--hmac-only`, a run of its own)", "untagged", "tagged"],
+                [
+                    [
+                        "PING round trip, lockstep emulator, median / p99",
+                        f"{plain['median_ms']:.3f} / {plain['p99_ms']:.3f} ms",
+                        f"{tagged['median_ms']:.3f} / {tagged['p99_ms']:.3f} ms",
+                    ],
+                    [
+                        "one SENSOR datagram encoded and decoded",
+                        f"{us['plain']:.1f} µs",
+                        f"{us['hmac']:.1f} µs",
+                    ],
+                ],
+            )
+        )
+        added = us["hmac"] - us["plain"]
+        share = 2 * added * rt["rate_hz"] / 1e6 * 100  # a reading and a command a tick
+        parts.append(
+            f"The tag adds {added:.1f} µs to a datagram's encoding and decoding: at "
+            f"{rt['rate_hz']:.0f} Hz, a reading and a command a tick, {share:.2f} % of a core "
+            "over both ends."
+        )
+    return "\n\n".join(parts)
+
+
+def _own(stem: str) -> Callable[[Path], str]:
+    """The table ``benchmarks/<stem>.py`` printed, from its JSON ``<stem>.json``."""
+    return lambda results: _own_table(_load(results, stem))
+
+
+FIGURES: dict[str, Callable[[Path], str]] = {
+    "planner-speed": _planner_speed_figure,
+    "planner-suites": _planner_suites_figure,
+    "agents": _agents_figure,
+    "training": _training_figure,
+    "rig-summary": _rig_summary_figure,
+    "rig-policy": _rig_policy_figure,
+    "rig-link": _rig_link_figure,
+    "boom-flight": _own("boom_flight"),
+    "boom-geometry": _own("boom_geometry"),
+    "scale": _own("scale"),
+}
+"""Per results block's name: the text it holds, from the results directory's JSONs."""
+
+
+def pages() -> list[Path]:
+    """The manual's pages that may hold results blocks: README.md and docs/*.md."""
+    return [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+
+
+def fill(text: str, results: Path = RESULTS, source: str = "page") -> str:
+    """``text`` with each results block refilled from the JSONs in ``results``.
+
+    Raises:
+        ValueError: naming ``source`` and the block, for a block without its closing line or
+            of an unknown figure, or naming a result JSON that is not there.
+    """
+    if len(OPENING.findall(text)) != len(BLOCK.findall(text)):
+        raise ValueError(
+            f"{source}: a '<!-- results:NAME -->' line without its '<!-- /results -->'"
+        )
+
+    def block(m: re.Match[str]) -> str:
+        name = m["name"]
+        if name not in FIGURES:
+            raise ValueError(f"{source}: unknown results block {name!r} (known: {sorted(FIGURES)})")
+        return f"<!-- results:{name} -->\n{FIGURES[name](results).strip()}\n<!-- /results -->"
+
+    return BLOCK.sub(block, text)
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--check", action="store_true", help="exit 1 if the README is stale")
+    p.add_argument("--check", action="store_true", help="exit 1 if the README or a block is stale")
     args = p.parse_args(argv)
     try:
         text = render()
+        filled = {page: fill(page.read_text(), source=str(page)) for page in pages()}
     except ValueError as exc:
         print(f"results_readme: error: {exc}", file=sys.stderr)
         return 2
-    return write_generated(README, text, "results_readme.py", args.check)
+    codes = [write_generated(README, text, "results_readme.py", args.check)]
+    for page, page_text in filled.items():
+        if BLOCK.search(page_text):
+            codes.append(write_generated(page, page_text, "results_readme.py", args.check))
+    return max(codes)
 
 
 if __name__ == "__main__":
