@@ -1,5 +1,5 @@
-"""The planner policy (replanning) on the course suites and the seven bundled suites, before and
-after the receding horizon, the course generator and the slope-frame friction cone.
+"""The planner policy (replanning) on the course suites and the generator's seven suites, before
+and after the receding horizon, the course generator and the slope-frame friction cone.
 
 Summarises the ``legjump evaluate`` outputs kept under ``benchmarks/results/course_suites/``
 (``SUITE--TAG/results.json``), each made by

@@ -19,5 +19,5 @@ LegJump-v0:
     net_arch: [256, 256]
     activation_fn: tanh
     log_std_init: -0.5     # std 0.6 in [-1, 1] units: wide, so that some untrained jumps land;
-                           # with TD3's 0.1 all fail alike (reward -10 each) and PPO learned
-                           # nothing in 20 k jumps
+                           # with TD3's 0.1 all fail alike (reward -10 each), which leaves PPO
+                           # no advantage to follow

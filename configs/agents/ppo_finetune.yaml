@@ -1,9 +1,8 @@
 # PPO fine-tuning of a distilled planner policy (`legjump train --init DIR`), in the shape of
 # ppo.yaml. The network is the init model's (its net_arch is not read); log_std_init sets the
-# exploration anew. The jumps are narrow targets: models/dagger on 40 `mixed` terrains succeeds
-# on 0.97 without noise, 0.80 with a std of 0.03 in [-1, 1] units, 0.68 with 0.05 and 0.17 with
-# 0.14 (benchmarks/results/action_noise.json), so the std is 0.03, and a smaller learning rate
-# keeps the BC weights from washing out.
+# exploration anew. The jumps are narrow targets: models/dagger's success falls fast with noise
+# on its actions (benchmarks/results/action_noise.json), so the std is small, and a smaller
+# learning rate keeps the BC weights from washing out.
 LegJump-v0:
   n_timesteps: 1000000
   n_envs: auto             # worker processes (SubprocVecEnv): the machine's cores; --n-envs overrides

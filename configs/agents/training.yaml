@@ -1,6 +1,6 @@
 # Settings of `legjump train` around the algorithm (dataclass agents.curriculum.TrainingConfig).
 features: [flat, step_up, step_down, gap, slope_up, slope_down]   # training terrain kinds
-terrain_repeats: 4          # episodes per generated terrain (a new one costs a model compile, ~15 ms)
+terrain_repeats: 4          # episodes per generated terrain (a new one costs a model compile)
 curriculum:                # generator difficulty of the training terrains
   start: 0.0               # difficulty of the first terrains
   step: 0.1                # raised by this ...

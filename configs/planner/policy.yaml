@@ -17,7 +17,7 @@ backend_foot_slide: 0.009  # m a planted foot may have to slide radially on a ba
                            # off the base slides, as on paper-2's 37 deg stone); null: no limit
 backend_flight: true       # plan each flight with the backend's flight model where it has one
                            # (RigIO on a boom: x = R*yaw runs ahead of the ballistic flight as
-                           # the boom pitches up; paper-2's platform jump lands tens of cm past it)
+                           # the boom pitches up: docs/hardware.md, "The boom's flight")
 horizon_jumps: 2           # on a course whose goal lies beyond the planner's max_jumps of the
                            # start (by the course graph, planners/course.py), each decision plans
                            # at most this many jumps toward the best intermediate landing and

@@ -8,9 +8,7 @@ boom:
   pivot_height: -0.012      # m, height of the pitch axis above z = 0: the planted foot's contact
                             # point on flat ground. With the axis at hip height (0.35) a planted
                             # foot lies 0.25-0.36 m below it and must slide radially as the boom
-                            # pitches up: the planner succeeds on 41-53 of mixed's 60 and fails
-                            # paper-2; here on 59, paper-1 and paper-2
-                            # (benchmarks/results/boom_geometry.md)
+                            # pitches up (benchmarks/results/boom_geometry.md)
   upright_height: 0.25      # m, base height at which the leg's plane is vertical: the leg is
                             # mounted on the boom at the pitch that puts the base there,
                             # asin((upright_height - pivot_height) / radius) (12.1 deg here), so
@@ -56,8 +54,7 @@ firmware:
   datagrams_per_tick: 16    # the most datagrams taken from the socket per 1 ms period; the rest
                             # wait in the socket (the kernel drops what overflows it). A
                             # controller sends one command per reading plus a few (3 OFF
-                            # repeats, a PING, a BYE): 16 leaves it room; at about 20 us each
-                            # they cost at most ~0.3 ms of the period, so a flood of any rate
+                            # repeats, a PING, a BYE): 16 leaves it room, and a flood of any rate
                             # cannot starve the loop or delay the watchdog (docs/hardware.md)
 link:
   host: 127.0.0.1           # the rig's address when none is given

@@ -1,7 +1,7 @@
 # Courses of 3-10 m from the course generator (configs/generator/course.yaml): gaps between
 # platforms at different heights, sloped stones, ledges and drops at medium difficulty; the env's
-# jump budget follows each course's length. Draws without a plan are dropped (agents/suite_check;
-# built: each of the first 60 draws has a plan, none dropped).
+# jump budget follows each course's length. Draws without a plan are dropped, and listed under
+# `dropped` with why (agents/suite_check).
 name: long
 seed: 1008
 n_terrains: 60

@@ -1,5 +1,5 @@
-# A 26.6° slope up to a platform holding the goal: the search once returned a worse plan here
-# than an earlier revision (the program of the samples is checked against the oracle on it).
+# A 26.6° slope up to a platform holding the goal: a regression case of the foothold search
+# (the program of the samples is checked against the oracle on it).
 name: slope-up
 segments:
   - [[-0.3, 0.0], [0.3, 0.0]]
