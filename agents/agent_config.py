@@ -20,9 +20,9 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from leg_env import ENV_ID
 from leg_env.config import ConfigError, as_number, config_dir, load_yaml
 
-ENV_ID = "LegJump-v0"
 ALGOS = ("ppo", "sac", "td3")
 OFF_POLICY = ("sac", "td3")
 

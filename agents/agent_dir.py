@@ -5,7 +5,10 @@ the run's provenance, and reading a directory back as a policy without running c
 where observations are normalised, ``vecnormalize.npz``. ``config.yaml`` names the SB3
 algorithm (``algo``), the policy network (``network``: SB3 policy name, ``policy_kwargs`` as
 data, ``use_sde``) and whether the statistics apply (``normalize``); everything else in it is
-the record of how the agent was made.
+the record of how the agent was made, beginning with ``env_id``, the env version it was trained
+on (:data:`leg_env.ENV_ID` at the time). An agent of another version than this code's loads
+with an :class:`EnvVersionWarning` naming both; a ``config.yaml`` without ``env_id`` predates
+the field and counts as ``LegJump-v0``.
 
 Loading is safe by default: the network is rebuilt from ``network`` and only the policy's
 weights are read from ``model.zip`` (its ``.pth`` members, by SB3's ``load_from_zip_file``
@@ -22,6 +25,7 @@ import platform
 import re
 import subprocess
 import sys
+import warnings
 import zipfile
 from dataclasses import dataclass
 from importlib import metadata
@@ -38,6 +42,7 @@ from agents.agent_config import (
     check_policy_kwargs,
     policy_kwargs_objects,
 )
+from leg_env import ENV_ID
 from leg_env.config import ConfigError, bundled_dir
 
 CONFIG_FILE = "config.yaml"
@@ -52,6 +57,44 @@ TRUST_PICKLE_HELP = (
     "vecnormalize.pkl): unpickling can run any code the file holds, so only for files you trust"
 )
 PACKAGES = ("stable-baselines3", "torch", "gymnasium", "mujoco", "numpy", "legjump")
+UNRECORDED_ENV_ID = "LegJump-v0"
+"""The env of a ``config.yaml`` without ``env_id``: written before agent directories kept it."""
+
+
+class EnvVersionWarning(UserWarning):
+    """An agent trained on another version of the env than the one this code runs: its policy
+    acts on dynamics or observations it did not learn."""
+
+
+_VERSION_WARNED: set[str] = set()
+"""The records (``config.yaml`` as data) warned of in this process: an agent is read several
+times on its way to an evaluation (checked, test-loaded, shipped, a copy loaded), once is
+enough; Python's own once-per-location registry forgets whenever a filter is added."""
+
+
+def trained_env_id(cfg: dict[str, Any], where: str) -> str:
+    """The env id an agent's ``config.yaml`` (read from ``where``) records, with an
+    :class:`EnvVersionWarning` (once per record and process) when it is not
+    :data:`leg_env.ENV_ID`.
+
+    Raises:
+        ConfigError: naming ``where`` and the value, if ``env_id`` is not a LegJump id.
+    """
+    env_id = cfg.get("env_id", UNRECORDED_ENV_ID)
+    family = ENV_ID.rpartition("-v")[0]
+    if not (isinstance(env_id, str) and re.fullmatch(rf"{family}-v\d+", env_id)):
+        raise ConfigError(f"{where}: env_id: expected {family}-vN, found {env_id!r}")
+    record = yaml.safe_dump(cfg)
+    if env_id != ENV_ID and record not in _VERSION_WARNED:
+        _VERSION_WARNED.add(record)
+        why = "" if "env_id" in cfg else " (no env_id: written before it was recorded)"
+        warnings.warn(
+            f"{where}: the agent was trained on {env_id}{why}; this is {ENV_ID}, whose "
+            f"dynamics or observations differ (leg_env.env.LegJumpEnv's Version History)",
+            EnvVersionWarning,
+            stacklevel=3,  # at the caller of read_agent_dir
+        )
+    return env_id
 
 
 def provenance(packages: tuple[str, ...] = PACKAGES) -> dict[str, Any]:
@@ -231,6 +274,7 @@ def read_agent_dir(path: str | Path, trust_pickle: bool = False) -> AgentDir:
     if not isinstance(normalize, bool):
         raise ConfigError(f"{cfg_path}: normalize: expected true or false, found {normalize!r}")
     network = _check_network(cfg.get("network"), f"{cfg_path}: network")
+    trained_env_id(cfg, str(cfg_path))
     if not (path / model_file).is_file():
         raise ConfigError(f"policy directory {str(path)!r}: {model_file} is missing")
     if network is None and not trust_pickle:

@@ -25,6 +25,7 @@ from agents.agent_dir import (
 from agents.expert_data import LabelledData
 from agents.imitation_config import BCConfig
 from agents.threads import torch_threads
+from leg_env import ENV_ID
 from leg_env.env import LegJumpEnv
 
 
@@ -135,10 +136,11 @@ def _fit(data: LabelledData, config: BCConfig, seed: int, train_rows, val_rows):
 
 
 def save_learner(out: Path, model, normalizer, config: dict[str, Any]) -> Path:
-    """An agent directory: ``model.zip``, ``vecnormalize.npz``, ``config.yaml`` (with the
-    ``network`` record that rebuilds the policy)."""
+    """An agent directory: ``model.zip``, ``vecnormalize.npz``, ``config.yaml`` (with the env
+    version it learned on and the ``network`` record that rebuilds the policy)."""
     out.mkdir(parents=True, exist_ok=True)
     model.save(out / MODEL_FILE)
     save_obs_normalizer(normalizer, out / VECNORMALIZE_FILE)
-    write_config(out, {"algo": "ppo", "normalize": True, "network": network_of(model), **config})
+    head = {"algo": "ppo", "env_id": ENV_ID, "normalize": True, "network": network_of(model)}
+    write_config(out, {**head, **config})
     return out

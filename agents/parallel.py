@@ -30,6 +30,7 @@ import signal
 import tempfile
 import threading
 import uuid
+import warnings
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -209,7 +210,11 @@ def prepare(setup: Setup) -> None:
     """In a worker: the driver's configs in place and ``setup.init`` run, once per set-up."""
     if _SETUP_DONE["key"] == setup.key:
         return
+    from agents.agent_dir import EnvVersionWarning
+
     os.environ["LEGJUMP_CONFIGS"] = str(setup.configs.materialize())
+    # the driver read every shipped agent and warned of another env version; once is enough
+    warnings.simplefilter("ignore", EnvVersionWarning)
     if setup.init is not None:
         setup.init(*setup.args)
     _SETUP_DONE["key"] = setup.key

@@ -1,4 +1,4 @@
-"""Training of SB3 agents (PPO, SAC, TD3) on ``LegJump-v0`` with a difficulty curriculum.
+"""Training of SB3 agents (PPO, SAC, TD3) on ``LegJump-v1`` with a difficulty curriculum.
 
 One env step is one jump, so every budget here is in jumps. The training envs run in
 ``n_envs`` worker processes (``SubprocVecEnv``), each on its own stream of generated terrains
@@ -74,6 +74,7 @@ from agents.learning_curve import STEPS, WALL, plot_learning_curve, read_progres
 from agents.outputs import output_dir, removed_if_failed
 from agents.threads import torch_threads
 from agents.workers import in_worker, terminate_vec_env
+from leg_env import ENV_ID
 from leg_env.config import ConfigError, from_dict, load_yaml, to_dict
 from leg_env.env import LegJumpEnv
 from leg_env.wrappers import normalize_action
@@ -314,7 +315,7 @@ def _run_config(
 ) -> dict[str, Any]:
     return {
         "algo": algo_cfg.algo,
-        "env_id": "LegJump-v0",
+        "env_id": ENV_ID,
         "seed": settings.seed,
         "normalize": algo_cfg.normalize,
         "hyperparams": algo_cfg.to_zoo(),
@@ -473,7 +474,7 @@ def resume(checkpoint: Path, progress_bar: bool = False, trust_pickle: bool = Fa
     algo = cfg["algo"]
     if algo not in ALGOS:
         raise ConfigError(f"{cfg_path}: algo: expected one of {list(ALGOS)}, found {algo!r}")
-    algo_cfg = algo_config_from_dict(algo, {"LegJump-v0": cfg["hyperparams"]}, str(cfg_path))
+    algo_cfg = algo_config_from_dict(algo, {ENV_ID: cfg["hyperparams"]}, str(cfg_path))
     training = from_dict(TrainingConfig, cfg["training"], f"{cfg_path}: training")
     seed = cfg["seed"]
     if isinstance(seed, bool) or not isinstance(seed, int):

@@ -1,4 +1,4 @@
-"""``LegJump-v0``: a boom-mounted leg jumping across piecewise-affine terrain, one jump a step.
+"""``LegJump-v1``: a boom-mounted leg jumping across piecewise-affine terrain, one jump a step.
 
 The class docstring of :class:`LegJumpEnv` is the manual.
 """
@@ -113,6 +113,23 @@ class LegJumpEnv(gym.Env):
         **overrides: any :class:`EnvConfig` field (``difficulty``, ``max_jumps``,
             ``timestep``, ``settle_time``, ``reward={...}``, ``controller={...}``,
             ``render_width``, ...).
+
+    **Version History** (the id's ``vN``: :data:`leg_env.ENV_ID`; an agent directory records
+    the version it was trained on, and loading one of another version warns, naming both)
+
+    * v1: the jump budget follows the course: with ``max_jumps: null`` (the default) it is at
+      least ``min_jumps`` and ``jumps_per_metre`` per m, so on a course longer than
+      ``min_jumps / jumps_per_metre`` the truncation and the observation's last component (the
+      budget fraction left) differ from v0's fixed ``max_jumps``. ``info`` reports each landing
+      against the robot's ``landing_limits`` (``enforce_landing_limits``, off by default,
+      fails a hard one as ``hard_landing``). A jump runs as in v0's last revision.
+    * v0: the env the committed agents in ``models/`` were trained on. The swing's landing
+      prediction changed within v0, after ``models/bc`` and ``models/dagger`` were trained:
+      the held foot rides on the ballistic whole-robot CoM, a path that peaks within
+      ``landing_reach`` under a surface lands there at its apex, a touchdown must come down,
+      and a foot within ``corner_skim`` of a corner where the ground turns down skims over it.
+      v0 is no longer registered, as its controller is not kept: ``gym.make("LegJump-v0")``
+      raises Gymnasium's ``DeprecatedEnv``.
     """
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 30}

@@ -15,6 +15,7 @@ from agents.evaluate import evaluate
 from agents.policies import make_policy
 from agents.suites import bundled_suites, load_suite
 from agents.train import TrainSettings, checkpoint_steps, resume, train
+from leg_env import ENV_ID
 from leg_env.config import ConfigError
 from leg_env.env import LegJumpEnv
 
@@ -36,7 +37,7 @@ TINY = {
 def tiny_config(tmp_path, algo, n_timesteps=128, n_envs=1, normalize=True):
     path = tmp_path / f"{algo}.yaml"
     path.write_text(
-        f"LegJump-v0:\n  n_timesteps: {n_timesteps}\n  n_envs: {n_envs}\n"
+        f"LegJump-v1:\n  n_timesteps: {n_timesteps}\n  n_envs: {n_envs}\n"
         f"  normalize: {str(normalize).lower()}\n  policy: MlpPolicy\n  {TINY[algo]}"
         "  policy_kwargs: {net_arch: [16, 16]}\n"
     )
@@ -93,7 +94,7 @@ def test_bundled_algo_configs_load():
 )
 def test_bad_ppo_config_names_file_and_key(body, match):
     with pytest.raises(ConfigError, match=match) as err:
-        algo_config_from_dict("ppo", {"LegJump-v0": body}, "ppo.yaml")
+        algo_config_from_dict("ppo", {"LegJump-v1": body}, "ppo.yaml")
     assert "ppo.yaml" in str(err.value)
 
 
@@ -188,6 +189,7 @@ def test_ppo_run_directory_reloads_and_evaluates(ppo_dir, tiny_suite):
     assert sorted(checkpoint_steps(p) for p in (ppo_dir / "checkpoints").glob("*_steps.zip"))
     cfg = yaml.safe_load((ppo_dir / "config.yaml").read_text())
     assert cfg["algo"] == "ppo" and cfg["seed"] == 3 and cfg["normalize"] is True
+    assert cfg["env_id"] == ENV_ID
     assert cfg["budget"]["timesteps"] == 96 and cfg["versions"]["stable-baselines3"]
     from agents.learning_curve import read_progress
 

@@ -4,7 +4,7 @@
 # on 0.97 without noise, 0.80 with a std of 0.03 in [-1, 1] units, 0.68 with 0.05 and 0.17 with
 # 0.14 (benchmarks/results/action_noise.json), so the std is 0.03, and a smaller learning rate
 # keeps the BC weights from washing out.
-LegJump-v0:
+LegJump-v1:
   n_timesteps: 1000000
   n_envs: auto             # worker processes (SubprocVecEnv): the machine's cores; --n-envs overrides
   normalize: true          # the init's statistics, kept fixed

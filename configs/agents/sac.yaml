@@ -1,5 +1,5 @@
-# SAC on LegJump-v0, rl-baselines3-zoo shape (see ppo.yaml).
-LegJump-v0:
+# SAC on LegJump-v1, rl-baselines3-zoo shape (see ppo.yaml).
+LegJump-v1:
   n_timesteps: 1000000
   n_envs: auto             # worker processes (SubprocVecEnv): the machine's cores; --n-envs overrides
   normalize: true

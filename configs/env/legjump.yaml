@@ -1,5 +1,5 @@
 # Settings of LegJumpEnv and its jump controller; dataclass leg_env.env_config.EnvConfig.
-# Every key can be overridden by a keyword argument of the env (gym.make("LegJump-v0", ...)).
+# Every key can be overridden by a keyword argument of the env (gym.make("LegJump-v1", ...)).
 timestep: 0.001          # s, physics and control tick (1 kHz, the rig's loop rate)
 max_jumps: null          # jumps per episode before truncation; null: from the course, at least
 min_jumps: 6             #   this many and jumps_per_metre per m from the start to the goal's far

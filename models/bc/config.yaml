@@ -1,4 +1,5 @@
 algo: ppo
+env_id: LegJump-v0
 normalize: true
 network:
   policy: MlpPolicy
