@@ -14,10 +14,12 @@ statistics and, off-policy, its replay buffer as ``.npz``), the TensorBoard even
 
 from __future__ import annotations
 
+import contextlib
 import json
 import sys
 import time
 import zipfile
+from collections.abc import Iterator
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -284,13 +286,10 @@ def _load_replay_buffer(model, path: Path) -> None:
 
 
 def _callbacks(
-    out: Path,
-    algo_cfg: AlgoConfig,
-    training: TrainingConfig,
-    seed: int,
-    difficulty: float,
-    eval_env: VecEnv,
-) -> CallbackList:
+    out: Path, algo_cfg: AlgoConfig, training: TrainingConfig, difficulty: float, eval_env: VecEnv
+) -> tuple[CallbackList, SuccessEvalCallback]:
+    """The run's callbacks (critic warm-up, curriculum, checkpoints, evaluation), and the
+    evaluation one, which keeps the best success rate."""
     n = algo_cfg.n_envs
     ckpt = Checkpoints(
         save_freq=max(training.checkpoint_freq // n, 1),
@@ -307,7 +306,7 @@ def _callbacks(
     )
     curriculum = CurriculumCallback(training.curriculum, difficulty, out / CURRICULUM_FILE)
     warmup = [CriticWarmupCallback(training.critic_warmup)] if training.critic_warmup else []
-    return CallbackList([*warmup, curriculum, ckpt, evaluation])
+    return CallbackList([*warmup, curriculum, ckpt, evaluation]), evaluation
 
 
 def _run_config(
@@ -347,6 +346,44 @@ def _learn(model, out: Path, steps: int, progress_bar: bool, callback, reset: bo
         if venv is not None:
             save_obs_normalizer(venv, out / VECNORMALIZE_FILE)
         model.get_env().close()
+
+
+@contextlib.contextmanager
+def _stopped_on_failure(venv: VecEnv, eval_env: VecEnv) -> Iterator[None]:
+    """Stop the training workers and close the evaluation env if setting up the model fails."""
+    try:
+        yield
+    except BaseException:
+        terminate_vec_env(venv)
+        eval_env.close()
+        raise
+
+
+def _run(
+    model,
+    out: Path,
+    cfg: dict[str, Any],
+    steps: int,
+    progress_bar: bool,
+    resumed: bool,
+    callbacks: tuple[CallbackList, SuccessEvalCallback],
+    eval_env: VecEnv,
+) -> TrainResult:
+    """Learn ``steps`` jumps (:func:`_learn`); whatever ends it, close the evaluation env, put
+    a resumed run's earlier progress back in front, and record the budget and the best success
+    rate (:func:`_finish`)."""
+    callback, evaluation = callbacks
+    t0 = time.perf_counter()
+    try:
+        with torch_threads():
+            _learn(model, out, steps, progress_bar, callback, reset=not resumed)
+    finally:
+        eval_env.close()
+        if resumed:
+            _merge_progress(out)
+        best = evaluation.best[0]
+        result = _finish(out, cfg, model, time.perf_counter() - t0, best if best >= 0 else None)
+    return result
 
 
 def _finish(out: Path, cfg: dict[str, Any], model, wall: float, best) -> TrainResult:
@@ -397,7 +434,7 @@ def train(settings: TrainSettings) -> TrainResult:
     with removed_if_failed(out):  # built and checked before config.yaml is written
         output_dir(out, "--out")
         venv, eval_env = _make_envs(algo_cfg, settings.seed, training, difficulty)
-        try:
+        with _stopped_on_failure(venv, eval_env):
             venv = _wrap_normalize(venv, algo_cfg, stats, train=stats is None)
             eval_env = _wrap_normalize(eval_env, algo_cfg, stats, train=False)
             cls = algo_class(settings.algo)
@@ -414,25 +451,14 @@ def train(settings: TrainSettings) -> TrainResult:
                 log_std = algo_cfg.policy_kwargs.get("log_std_init")
                 if log_std is not None:  # exploration of the fine-tuning, not of the BC fit
                     model.policy.log_std.data.fill_(float(log_std))
-        except BaseException:
-            terminate_vec_env(venv)
-            eval_env.close()
-            raise
         cfg = _run_config(settings, algo_cfg, training, start_timesteps=0, resumed_from=None)
         cfg["network"] = network_of(model)
         write_config(out, cfg)
     if rounded:
         print(rounded, file=sys.stderr)
-    callbacks = _callbacks(out, algo_cfg, training, settings.seed, difficulty, eval_env)
-    t0 = time.perf_counter()
-    try:
-        with torch_threads():
-            _learn(model, out, algo_cfg.n_timesteps, settings.progress_bar, callbacks, reset=True)
-    finally:
-        eval_env.close()
-        best = callbacks.callbacks[-1].best[0]
-        result = _finish(out, cfg, model, time.perf_counter() - t0, best if best >= 0 else None)
-    return result
+    callbacks = _callbacks(out, algo_cfg, training, difficulty, eval_env)
+    steps = algo_cfg.n_timesteps
+    return _run(model, out, cfg, steps, settings.progress_bar, False, callbacks, eval_env)
 
 
 def checkpoint_steps(path: Path) -> int:
@@ -491,7 +517,7 @@ def resume(checkpoint: Path, progress_bar: bool = False, trust_pickle: bool = Fa
     stats = load_obs_normalizer(agent, trust_pickle) if algo_cfg.normalize else None
     buffer = checkpoint.parent / f"{CHECKPOINT_PREFIX}_replay_buffer_{steps}_steps.npz"
     venv, eval_env = _make_envs(algo_cfg, seed, training, difficulty, start_step=steps)
-    try:
+    with _stopped_on_failure(venv, eval_env):
         frozen = cfg.get("init") is not None  # fine-tuning keeps the init's statistics
         venv = _wrap_normalize(venv, algo_cfg, stats, not frozen)
         eval_env = _wrap_normalize(eval_env, algo_cfg, stats, False)
@@ -514,23 +540,10 @@ def resume(checkpoint: Path, progress_bar: bool = False, trust_pickle: bool = Fa
             elif buffer.with_suffix(".pkl").is_file() and trust_pickle:
                 warn_trust_pickle(buffer.with_suffix(".pkl"))
                 model.load_replay_buffer(buffer.with_suffix(".pkl"))
-    except BaseException:
-        terminate_vec_env(venv)
-        eval_env.close()
-        raise
     _keep_progress(out, steps)
     cfg.update(resumed_from=str(checkpoint), start_timesteps=steps)
-    callbacks = _callbacks(out, algo_cfg, training, seed, difficulty, eval_env)
-    t0 = time.perf_counter()
-    try:
-        with torch_threads():
-            _learn(model, out, remaining, progress_bar, callbacks, reset=False)
-    finally:
-        eval_env.close()
-        _merge_progress(out)
-        best = callbacks.callbacks[-1].best[0]
-        result = _finish(out, cfg, model, time.perf_counter() - t0, best if best >= 0 else None)
-    return result
+    callbacks = _callbacks(out, algo_cfg, training, difficulty, eval_env)
+    return _run(model, out, cfg, remaining, progress_bar, True, callbacks, eval_env)
 
 
 def _restore_training_state(model, checkpoint: Path, refused: str) -> None:
