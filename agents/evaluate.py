@@ -14,7 +14,6 @@ ratio and clamped share, jumps, simulated time and decision times.
 from __future__ import annotations
 
 import json
-import math
 from collections import Counter
 from collections.abc import Callable, Iterator
 from dataclasses import asdict, dataclass, field
@@ -30,9 +29,6 @@ from leg_env.control import Phase, Trajectory
 from leg_env.env import LegJumpEnv
 from leg_env.episode import Episode, run_episode
 from leg_env.robot import GRAVITY
-
-Z_95 = 1.959964
-"""Two-sided 95 % normal quantile for the Wilson interval."""
 
 
 @dataclass(frozen=True)
@@ -228,15 +224,14 @@ def evaluate(policy_spec: str, suite: Suite, *args: Any, **kwargs: Any) -> dict[
 
 
 def wilson_interval(successes: int, n: int) -> tuple[float, float]:
-    """95 % Wilson score interval of a success rate."""
+    """95 % Wilson score interval of a success rate (SciPy's ``binomtest``); (0, 1) without
+    episodes."""
+    from scipy.stats import binomtest
+
     if n == 0:
         return (0.0, 1.0)
-    p = successes / n
-    d = 1 + Z_95**2 / n
-    centre = (p + Z_95**2 / (2 * n)) / d
-    half = Z_95 * math.sqrt(p * (1 - p) / n + Z_95**2 / (4 * n * n)) / d
-    # it contains p; at p = 0 or 1 the rounding of centre ± half can miss it by 1e-16
-    return (min(p, max(0.0, centre - half)), max(p, min(1.0, centre + half)))
+    ci = binomtest(successes, n).proportion_ci(confidence_level=0.95, method="wilson")
+    return (float(ci.low), float(ci.high))
 
 
 def _stats(values: list[float]) -> dict[str, float | None]:

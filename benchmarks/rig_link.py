@@ -39,6 +39,7 @@ import platform
 import secrets
 import sys
 import time
+from collections import Counter
 from pathlib import Path
 
 import numpy as np
@@ -245,7 +246,7 @@ def run_policy(name: str, cases: list, setup: tuple[list[str], str, object] | No
         "paper-2": rows[1]["success"],
         "mixed_success": sum(r["success"] for r in mixed),
         "mixed_rate": sum(r["success"] for r in mixed) / max(1, len(mixed)),
-        "failures": dict(sorted(_count(r["failure"] for r in rows if not r["success"]).items())),
+        "failures": dict(sorted(Counter(r["failure"] for r in rows if not r["success"]).items())),
         "landing_error_median_m": float(np.median(errs)) if errs else math.nan,
         "wall_s": time.perf_counter() - t0,
         "episodes": rows,
@@ -309,13 +310,6 @@ def bench_paper2_seeds(n: int) -> dict:
         "goal": list(load_terrain("paper-2").goal),
         "episodes": rows,
     }
-
-
-def _count(items) -> dict:
-    d: dict = {}
-    for i in items:
-        d[i] = d.get(i, 0) + 1
-    return d
 
 
 def main() -> None:

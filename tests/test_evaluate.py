@@ -1,5 +1,7 @@
 import json
+import math
 
+import numpy as np
 import pytest
 
 from agents.evaluate import evaluate, markdown_table, wilson_interval, write_results
@@ -68,6 +70,29 @@ def test_wilson_interval_and_table():
     assert wilson_interval(50, 50)[1] == 1.0
     with pytest.raises(ValueError, match=r"episodes must be in \[1, 3\], found 9"):
         evaluate("random", _tiny(), episodes=9, progress=False)
+
+
+def _wilson_by_hand(successes: int, n: int, z: float) -> tuple[float, float]:
+    """The score interval written out (what evaluate computed before SciPy's), clamped to hold
+    the rate."""
+    p = successes / n
+    d = 1 + z**2 / n
+    centre = (p + z**2 / (2 * n)) / d
+    half = z * math.sqrt(p * (1 - p) / n + z**2 / (4 * n * n)) / d
+    return (min(p, max(0.0, centre - half)), max(p, min(1.0, centre + half)))
+
+
+def test_wilson_interval_is_the_score_interval_written_out():
+    """SciPy's interval is the formula to 1e-12 at the exact 97.5 % normal quantile; against
+    the former hand-written one, whose quantile was 1.959964 (1.5e-8 off), to 5e-9."""
+    from scipy.stats import norm
+
+    z = float(norm.ppf(0.975))
+    for n in range(1, 101):
+        for s in range(n + 1):
+            new = np.array(wilson_interval(s, n))
+            assert np.abs(new - _wilson_by_hand(s, n, z)).max() < 1e-12, (s, n)
+            assert np.abs(new - _wilson_by_hand(s, n, 1.959964)).max() < 5e-9, (s, n)
 
 
 def _tiny():
