@@ -38,6 +38,7 @@ from typing import Any
 import numpy as np
 
 from agents.evaluate import iter_episodes, summarise
+from agents.markdown import pipe_table
 from agents.stamp import write_result
 from agents.suites import Suite, bundled_suites, load_suite
 from leg_env.config import bundled_names, config_dir, from_dict, load_yaml
@@ -422,11 +423,6 @@ def _f(v: float | None, spec: str) -> str:
     return "–" if v is None or (isinstance(v, float) and math.isnan(v)) else format(v, spec)
 
 
-def _table(header: list[str], rows: list[list[str]]) -> str:
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    return "\n".join(lines + ["| " + " | ".join(r) + " |" for r in rows])
-
-
 def markdown(
     cells: list[dict[str, Any]], agg: dict[str, Any], config: BenchmarkConfig, full: bool = True
 ) -> str:
@@ -451,7 +447,7 @@ def markdown(
     parts = [
         "Success without / with the landing limits (robot YAML `landing_limits`), nominal "
         "robot; episodes per set in the header.",
-        _table(
+        pipe_table(
             [
                 "policy",
                 *[
@@ -489,7 +485,7 @@ def markdown(
         "successful episodes (impulse ∫‖F‖ dt over stances, positive joint work, cost of "
         "transport, simulated time to the goal); touchdown speed and peak normal ground force "
         "over every landing, median / max.",
-        _table(
+        pipe_table(
             [
                 "policy",
                 "episodes",
@@ -523,7 +519,7 @@ def markdown(
         "Success without / with the landing limits per robot, pooled over the sets each ran "
         "(episodes in brackets): the model-error robots (`leg-*`: the simulator builds it, the "
         "controller and the planner keep `leg`) and the emulated rig in lockstep.",
-        _table(["policy", *robot_names], rows),
+        pipe_table(["policy", *robot_names], rows),
     ]
     for name, est in (
         ("success", agg["success"]),
@@ -548,7 +544,9 @@ def markdown(
         parts += [
             f"Interquartile mean of the {name} rate per suite group (rliable; 95 % stratified-"
             "bootstrap interval over seeds and tasks; one seed: the tasks' spread only).",
-            _table(["group", "policy", "seeds", "tasks", "IQM", "95 % CI", "per-seed mean"], rows),
+            pipe_table(
+                ["group", "policy", "seeds", "tasks", "IQM", "95 % CI", "per-seed mean"], rows
+            ),
         ]
     if not full:
         return "\n\n".join(parts) + "\n"
@@ -572,7 +570,7 @@ def markdown(
     ]
     parts += [
         "Every cell (impulse: median of successes; speed, force: max over landings).",
-        _table(
+        pipe_table(
             [
                 "policy",
                 "robot",

@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from agents.markdown import pipe_table
 from agents.parallel import Backend, Setup, ShippedAgent, landed, run_jobs, ship_agent
 from agents.policies import make_policy
 from agents.suites import Suite
@@ -305,38 +306,61 @@ def markdown_table(summaries: list[dict[str, Any]]) -> str:
     def fmt(v, spec=".3f"):
         return "–" if v is None else format(v, spec)
 
-    lines = [
-        "| policy | suite | episodes | success | 95 % CI | success (landing limits) | no plan | "
-        "success (feasible) | jumps (median) | impulse (N s) | work (J) | CoT | sim time (s) | "
-        "touchdown speed median / max (m/s) | peak force median / max (N) | "
-        "landing error median (m) | torque ratio max | clamped max | "
-        "decision median / p95 (s) | first decision median (s) | "
-        "later decisions median / max (s) |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    header = [
+        "policy",
+        "suite",
+        "episodes",
+        "success",
+        "95 % CI",
+        "success (landing limits)",
+        "no plan",
+        "success (feasible)",
+        "jumps (median)",
+        "impulse (N s)",
+        "work (J)",
+        "CoT",
+        "sim time (s)",
+        "touchdown speed median / max (m/s)",
+        "peak force median / max (N)",
+        "landing error median (m)",
+        "torque ratio max",
+        "clamped max",
+        "decision median / p95 (s)",
+        "first decision median (s)",
+        "later decisions median / max (s)",
     ]
+    rows = []
     for s in summaries:
         lo, hi = s["success_ci95"]
         dt = s["decision_time_s"]
         first, later = s["first_decision_time_s"], s["later_decision_time_s"]
         speed, force = s["touchdown_speed"], s["landing_peak_force"]
-        lines.append(
-            f"| {s['policy']} | {s['suite']} | {s['episodes']} | {s['success_rate']:.2f} | "
-            f"[{lo:.2f}, {hi:.2f}] | {s['success_rate_enforced']:.2f} | {s['no_plan']} | "
-            f"{fmt(s['success_rate_feasible'], '.2f')} | "
-            f"{fmt(s['jumps_used']['median'], '.0f')} | {fmt(s['impulse_ns']['median'], '.2f')} | "
-            f"{fmt(s['work_j']['median'], '.2f')} | "
-            f"{fmt(s['cost_of_transport']['median'], '.2f')} | "
-            f"{fmt(s['sim_time_s']['median'], '.2f')} | "
-            f"{fmt(speed['median'], '.2f')} / {fmt(speed['max'], '.2f')} | "
-            f"{fmt(force['median'], '.0f')} / {fmt(force['max'], '.0f')} | "
-            f"{fmt(s['landing_error_m']['median'])} | "
-            f"{fmt(s['max_torque_ratio']['max'], '.2f')} | "
-            f"{fmt(s['clamped_fraction']['max'], '.2f')} | "
-            f"{fmt(dt['median'], '.4f')} / {fmt(dt['p95'], '.4f')} | "
-            f"{fmt(first['median'], '.4f')} | "
-            f"{fmt(later['median'], '.4f')} / {fmt(later['max'], '.4f')} |"
+        rows.append(
+            [
+                s["policy"],
+                s["suite"],
+                s["episodes"],
+                f"{s['success_rate']:.2f}",
+                f"[{lo:.2f}, {hi:.2f}]",
+                f"{s['success_rate_enforced']:.2f}",
+                s["no_plan"],
+                fmt(s["success_rate_feasible"], ".2f"),
+                fmt(s["jumps_used"]["median"], ".0f"),
+                fmt(s["impulse_ns"]["median"], ".2f"),
+                fmt(s["work_j"]["median"], ".2f"),
+                fmt(s["cost_of_transport"]["median"], ".2f"),
+                fmt(s["sim_time_s"]["median"], ".2f"),
+                f"{fmt(speed['median'], '.2f')} / {fmt(speed['max'], '.2f')}",
+                f"{fmt(force['median'], '.0f')} / {fmt(force['max'], '.0f')}",
+                fmt(s["landing_error_m"]["median"]),
+                fmt(s["max_torque_ratio"]["max"], ".2f"),
+                fmt(s["clamped_fraction"]["max"], ".2f"),
+                f"{fmt(dt['median'], '.4f')} / {fmt(dt['p95'], '.4f')}",
+                fmt(first["median"], ".4f"),
+                f"{fmt(later['median'], '.4f')} / {fmt(later['max'], '.4f')}",
+            ]
         )
-    return "\n".join(lines)
+    return pipe_table(header, rows)
 
 
 def write_results(

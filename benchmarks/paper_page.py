@@ -17,6 +17,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from agents.markdown import pipe_table
 from agents.outputs import write_generated
 
 RESULTS = Path(__file__).parent / "results"
@@ -56,10 +57,7 @@ def _load(results: Path, stem: str) -> dict[str, Any]:
     return json.loads((results / f"{stem}.json").read_text())
 
 
-def _table(rows: list[list[str]]) -> str:
-    header = ["claim", "paper", "ours", "measured by", "agree?"]
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    return "\n".join(lines + ["| " + " | ".join(r) + " |" for r in rows])
+COLUMNS = ("claim", "paper", "ours", "measured by", "agree?")
 
 
 def _speed(results: Path) -> list[list[str]]:
@@ -211,7 +209,7 @@ ROWS: tuple[Callable[[Path], list[list[str]]], ...] = (
 def render(results: Path = RESULTS) -> str:
     """The page text of the JSON files in ``results``."""
     rows = [r for make in ROWS for r in make(results)]
-    return f"{HEADER}\n{_table(rows)}\n{FOOTER}"
+    return f"{HEADER}\n{pipe_table(COLUMNS, rows)}\n{FOOTER}"
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -17,6 +17,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from agents.markdown import pipe_table
 from agents.outputs import write_generated
 
 RESULTS = Path(__file__).parent / "results"
@@ -33,12 +34,6 @@ JSON, where it says.
 
 def _fmt(v: Any, spec: str = ".3f") -> str:
     return "–" if v is None else format(v, spec)
-
-
-def _table(header: list[str], rows: list[list[str]]) -> str:
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    lines += ["| " + " | ".join(r) + " |" for r in rows]
-    return "\n".join(lines)
 
 
 def _own_table(d: dict[str, Any]) -> str:
@@ -68,7 +63,7 @@ def _policy_eval(d: dict[str, Any]) -> str:
         "first decision median (s)",
         "later decisions median (s)",
     ]
-    return f"Suite `{d['suite']}`.\n\n" + _table(header, rows)
+    return f"Suite `{d['suite']}`.\n\n" + pipe_table(header, rows)
 
 
 def _env_speed(d: dict[str, Any]) -> str:
@@ -81,7 +76,7 @@ def _env_speed(d: dict[str, Any]) -> str:
         ["Hopper-v5", f"{hop['env_steps_per_s']:.0f} steps", f"{hop['physics_steps_per_s']:.0f}",
          f"{hop['real_time_factor']:.0f}"],
     ]  # fmt: skip
-    table = _table(["env", "per s", "physics steps per s", "real-time factor"], rows)
+    table = pipe_table(["env", "per s", "physics steps per s", "real-time factor"], rows)
     return table + f"\n\nReal-time factor legjump ÷ Hopper-v5: {d['rtf_ratio']:.2f}."
 
 
@@ -90,13 +85,13 @@ def _planner_memory(d: dict[str, Any]) -> str:
         [str(r["jumps"]), f"{r['peak_rss_mib']:.0f}", f"{r['wall_s']:.1f}", r["verdict"]]
         for r in d["runs"]
     ]
-    table = _table(["jumps", "peak RSS (MiB)", "wall (s)", "result"], rows)
+    table = pipe_table(["jumps", "peak RSS (MiB)", "wall (s)", "result"], rows)
     return f"`legjump plan --jumps N` on `{d['terrain']}`.\n\n" + table
 
 
 def _rig_link(d: dict[str, Any]) -> str:
     pl, pr, rt = d["ping_lockstep"], d["ping_real_time"], d["real_time"]
-    link = _table(
+    link = pipe_table(
         ["link", "median (ms)", "p99 (ms)"],
         [
             ["ping, lockstep", f"{pl['median_ms']:.3f}", f"{pl['p99_ms']:.3f}"],
@@ -105,13 +100,13 @@ def _rig_link(d: dict[str, Any]) -> str:
              f"{rt['period']['p99_ms']:.3f}"],
         ],
     )  # fmt: skip
-    speed = _table(
+    speed = pipe_table(
         ["backend", "jumps per s"],
         [[name, f"{v['jumps_per_s']:.1f}"] for name, v in d["speed"].items()],
     )
     runs = {k: v for k, v in d["policy"].items() if isinstance(v, dict) and "paper-1" in v}
     n = d["policy"]["mixed_episodes"]
-    policy = _table(
+    policy = pipe_table(
         ["planner on", "paper-1", "paper-2", f"mixed ({n})", "landing error median (m)"],
         [
             [name, "yes" if v["paper-1"] else "no", "yes" if v["paper-2"] else "no",
@@ -128,7 +123,7 @@ def _rig_link(d: dict[str, Any]) -> str:
 
 def _train_throughput(d: dict[str, Any]) -> str:
     rows = [[str(r["n_envs"]), f"{r['jumps_per_s']:.1f}", f"{r['speedup']:.2f}"] for r in d["rows"]]
-    table = _table(["worker envs", "jumps per s", "speed-up"], rows)
+    table = pipe_table(["worker envs", "jumps per s", "speed-up"], rows)
     return f"`{d['algo']}` on {d['cpu_count']} CPUs.\n\n" + table
 
 

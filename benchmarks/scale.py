@@ -30,6 +30,7 @@ import numpy as np
 
 from agents.cli import run_script
 from agents.evaluate import episode_jobs
+from agents.markdown import pipe_table
 from agents.parallel import Backend, run_jobs, runtime_env
 from agents.stamp import write_result
 from agents.suites import Suite, load_suite
@@ -110,28 +111,50 @@ def projection(runs: list[dict[str, Any]], ray_start_s: float) -> dict[str, Any]
 def table(runs: list[dict[str, Any]], proj: dict[str, Any], ray_start_s: float) -> str:
     """The headline: per run wall and overhead, Ray's overhead against local, the projection."""
     local = {(r["suite"], r["workers"]): r["wall_s"] for r in runs if r["backend"] == "local"}
-    lines = [
-        "| suite | episodes | backend | workers | wall (s) | Σ tasks (s) | scheduling overhead (s)"
-        " | Ray vs local |",
-        "|---|---|---|---|---|---|---|---|",
-    ]
+    rows = []
     for r in runs:
         vs = ""
         if r["backend"] == "ray":
             vs = f"{100 * (r['wall_s'] / local[r['suite'], r['workers']] - 1):+.1f} %"
-        lines.append(
-            f"| {r['suite']} | {len(r['task_s'])} | {r['backend']} | {r['workers']} | "
-            f"{r['wall_s']:.1f} | {r['task_sum_s']:.1f} | {r['overhead_s']:.1f} | {vs} |"
+        rows.append(
+            [
+                r["suite"],
+                len(r["task_s"]),
+                r["backend"],
+                r["workers"],
+                f"{r['wall_s']:.1f}",
+                f"{r['task_sum_s']:.1f}",
+                f"{r['overhead_s']:.1f}",
+                vs,
+            ]
         )
+    header = [
+        "suite",
+        "episodes",
+        "backend",
+        "workers",
+        "wall (s)",
+        "Σ tasks (s)",
+        "scheduling overhead (s)",
+        "Ray vs local",
+    ]
+    lines = [pipe_table(header, rows)]
     lines += ["", f"Ray start-up (once, not in the runs): {ray_start_s:.1f} s.", ""]
     lines += ["Projection (Amdahl, from the means above; not measured): wall time (min)", ""]
-    lines += ["| job | serial (s) | work (core-min) | " + " | ".join(f"{n} cores" for n in CORES)
-              + " |", "|---|---|---|" + "---|" * len(CORES)]  # fmt: skip
-    for job, walls in proj["wall_s"].items():
-        cells = " | ".join(f"{walls[str(n)] / 60:.2f}" for n in CORES)
-        lines.append(
-            f"| {job} | {proj['serial_s'][job]:.1f} | {proj['work_s'][job] / 60:.1f} | {cells} |"
+    projected = [
+        [
+            job,
+            f"{proj['serial_s'][job]:.1f}",
+            f"{proj['work_s'][job] / 60:.1f}",
+            *(f"{walls[str(n)] / 60:.2f}" for n in CORES),
+        ]
+        for job, walls in proj["wall_s"].items()
+    ]
+    lines.append(
+        pipe_table(
+            ["job", "serial (s)", "work (core-min)", *(f"{n} cores" for n in CORES)], projected
         )
+    )
     return "\n".join(lines)
 
 

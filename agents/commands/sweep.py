@@ -30,6 +30,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 from agents.cli import CommandError, Terminated
+from agents.markdown import pipe_table
 from agents.parallel import Files, Setup, ShippedAgent, add_ray_argument, prepare, ray_session
 
 RESULT_FILE = "sweep_result.json"
@@ -213,11 +214,12 @@ def summary_table(s: dict[str, Any]) -> str:
     def fmt(v):
         return "–" if v is None else f"{v:.2f}"
 
-    lines = ["| learner | success per seed | mean | IQR |", "|---|---|---|---|"]
+    rows = []
     for g in s["groups"]:
         seeds = ", ".join(f"{k}: {fmt(v)}" for k, v in g["per_seed"].items())
         iqr = "–" if g["iqr"] is None else f"[{g['iqr'][0]:.2f}, {g['iqr'][1]:.2f}]"
-        lines.append(f"| {g['group']} | {seeds} | {fmt(g['mean'])} | {iqr} |")
+        rows.append([g["group"], seeds, fmt(g["mean"]), iqr])
+    lines = [pipe_table(["learner", "success per seed", "mean", "IQR"], rows)]
     lines += [f"\nfailed: {name}: {err}" for name, err in s["errors"].items()]
     return "\n".join(lines)
 
