@@ -14,7 +14,6 @@ ratio and clamped share, jumps, simulated time and decision times.
 from __future__ import annotations
 
 import json
-import math
 from collections import Counter
 from collections.abc import Callable, Iterator
 from dataclasses import asdict, dataclass, field
@@ -23,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from agents.markdown import pipe_table
 from agents.parallel import Backend, Setup, ShippedAgent, landed, run_jobs, ship_agent
 from agents.policies import make_policy
 from agents.suites import Suite
@@ -30,9 +30,6 @@ from leg_env.control import Phase, Trajectory
 from leg_env.env import LegJumpEnv
 from leg_env.episode import Episode, run_episode
 from leg_env.robot import GRAVITY
-
-Z_95 = 1.959964
-"""Two-sided 95 % normal quantile for the Wilson interval."""
 
 
 @dataclass(frozen=True)
@@ -228,15 +225,14 @@ def evaluate(policy_spec: str, suite: Suite, *args: Any, **kwargs: Any) -> dict[
 
 
 def wilson_interval(successes: int, n: int) -> tuple[float, float]:
-    """95 % Wilson score interval of a success rate."""
+    """95 % Wilson score interval of a success rate (SciPy's ``binomtest``); (0, 1) without
+    episodes."""
+    from scipy.stats import binomtest
+
     if n == 0:
         return (0.0, 1.0)
-    p = successes / n
-    d = 1 + Z_95**2 / n
-    centre = (p + Z_95**2 / (2 * n)) / d
-    half = Z_95 * math.sqrt(p * (1 - p) / n + Z_95**2 / (4 * n * n)) / d
-    # it contains p; at p = 0 or 1 the rounding of centre ± half can miss it by 1e-16
-    return (min(p, max(0.0, centre - half)), max(p, min(1.0, centre + half)))
+    ci = binomtest(successes, n).proportion_ci(confidence_level=0.95, method="wilson")
+    return (float(ci.low), float(ci.high))
 
 
 def _stats(values: list[float]) -> dict[str, float | None]:
@@ -310,38 +306,61 @@ def markdown_table(summaries: list[dict[str, Any]]) -> str:
     def fmt(v, spec=".3f"):
         return "–" if v is None else format(v, spec)
 
-    lines = [
-        "| policy | suite | episodes | success | 95 % CI | success (landing limits) | no plan | "
-        "success (feasible) | jumps (median) | impulse (N s) | work (J) | CoT | sim time (s) | "
-        "touchdown speed median / max (m/s) | peak force median / max (N) | "
-        "landing error median (m) | torque ratio max | clamped max | "
-        "decision median / p95 (s) | first decision median (s) | "
-        "later decisions median / max (s) |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    header = [
+        "policy",
+        "suite",
+        "episodes",
+        "success",
+        "95 % CI",
+        "success (landing limits)",
+        "no plan",
+        "success (feasible)",
+        "jumps (median)",
+        "impulse (N s)",
+        "work (J)",
+        "CoT",
+        "sim time (s)",
+        "touchdown speed median / max (m/s)",
+        "peak force median / max (N)",
+        "landing error median (m)",
+        "torque ratio max",
+        "clamped max",
+        "decision median / p95 (s)",
+        "first decision median (s)",
+        "later decisions median / max (s)",
     ]
+    rows = []
     for s in summaries:
         lo, hi = s["success_ci95"]
         dt = s["decision_time_s"]
         first, later = s["first_decision_time_s"], s["later_decision_time_s"]
         speed, force = s["touchdown_speed"], s["landing_peak_force"]
-        lines.append(
-            f"| {s['policy']} | {s['suite']} | {s['episodes']} | {s['success_rate']:.2f} | "
-            f"[{lo:.2f}, {hi:.2f}] | {s['success_rate_enforced']:.2f} | {s['no_plan']} | "
-            f"{fmt(s['success_rate_feasible'], '.2f')} | "
-            f"{fmt(s['jumps_used']['median'], '.0f')} | {fmt(s['impulse_ns']['median'], '.2f')} | "
-            f"{fmt(s['work_j']['median'], '.2f')} | "
-            f"{fmt(s['cost_of_transport']['median'], '.2f')} | "
-            f"{fmt(s['sim_time_s']['median'], '.2f')} | "
-            f"{fmt(speed['median'], '.2f')} / {fmt(speed['max'], '.2f')} | "
-            f"{fmt(force['median'], '.0f')} / {fmt(force['max'], '.0f')} | "
-            f"{fmt(s['landing_error_m']['median'])} | "
-            f"{fmt(s['max_torque_ratio']['max'], '.2f')} | "
-            f"{fmt(s['clamped_fraction']['max'], '.2f')} | "
-            f"{fmt(dt['median'], '.4f')} / {fmt(dt['p95'], '.4f')} | "
-            f"{fmt(first['median'], '.4f')} | "
-            f"{fmt(later['median'], '.4f')} / {fmt(later['max'], '.4f')} |"
+        rows.append(
+            [
+                s["policy"],
+                s["suite"],
+                s["episodes"],
+                f"{s['success_rate']:.2f}",
+                f"[{lo:.2f}, {hi:.2f}]",
+                f"{s['success_rate_enforced']:.2f}",
+                s["no_plan"],
+                fmt(s["success_rate_feasible"], ".2f"),
+                fmt(s["jumps_used"]["median"], ".0f"),
+                fmt(s["impulse_ns"]["median"], ".2f"),
+                fmt(s["work_j"]["median"], ".2f"),
+                fmt(s["cost_of_transport"]["median"], ".2f"),
+                fmt(s["sim_time_s"]["median"], ".2f"),
+                f"{fmt(speed['median'], '.2f')} / {fmt(speed['max'], '.2f')}",
+                f"{fmt(force['median'], '.0f')} / {fmt(force['max'], '.0f')}",
+                fmt(s["landing_error_m"]["median"]),
+                fmt(s["max_torque_ratio"]["max"], ".2f"),
+                fmt(s["clamped_fraction"]["max"], ".2f"),
+                f"{fmt(dt['median'], '.4f')} / {fmt(dt['p95'], '.4f')}",
+                fmt(first["median"], ".4f"),
+                f"{fmt(later['median'], '.4f')} / {fmt(later['max'], '.4f')}",
+            ]
         )
-    return "\n".join(lines)
+    return pipe_table(header, rows)
 
 
 def write_results(

@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from agents.benchmark import NOMINAL, load_benchmark_config
+from agents.markdown import pipe_table
 from agents.outputs import write_generated
 from leg_env.env_config import load_env_config
 
@@ -43,12 +44,6 @@ JSON, where it says.
 
 def _fmt(v: Any, spec: str = ".3f") -> str:
     return "–" if v is None else format(v, spec)
-
-
-def _table(header: list[str], rows: list[list[str]]) -> str:
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    lines += ["| " + " | ".join(r) + " |" for r in rows]
-    return "\n".join(lines)
 
 
 def _own_table(d: dict[str, Any]) -> str:
@@ -83,7 +78,7 @@ def _policy_eval(d: dict[str, Any]) -> str:
         "first decision median (s)",
         "later decisions median (s)",
     ]
-    return f"Suite `{d['suite']}`.\n\n" + _table(header, rows)
+    return f"Suite `{d['suite']}`.\n\n" + pipe_table(header, rows)
 
 
 def _env_speed(d: dict[str, Any]) -> str:
@@ -96,7 +91,7 @@ def _env_speed(d: dict[str, Any]) -> str:
         ["Hopper-v5", f"{hop['env_steps_per_s']:.0f} steps", f"{hop['physics_steps_per_s']:.0f}",
          f"{hop['real_time_factor']:.0f}"],
     ]  # fmt: skip
-    table = _table(["env", "per s", "physics steps per s", "real-time factor"], rows)
+    table = pipe_table(["env", "per s", "physics steps per s", "real-time factor"], rows)
     return table + f"\n\nReal-time factor legjump ÷ Hopper-v5: {d['rtf_ratio']:.2f}."
 
 
@@ -105,13 +100,13 @@ def _planner_memory(d: dict[str, Any]) -> str:
         [str(r["jumps"]), f"{r['peak_rss_mib']:.0f}", f"{r['wall_s']:.1f}", r["verdict"]]
         for r in d["runs"]
     ]
-    table = _table(["jumps", "peak RSS (MiB)", "wall (s)", "result"], rows)
+    table = pipe_table(["jumps", "peak RSS (MiB)", "wall (s)", "result"], rows)
     return f"`legjump plan --jumps N` on `{d['terrain']}`.\n\n" + table
 
 
 def _rig_link(d: dict[str, Any]) -> str:
     pl, pr, rt = d["ping_lockstep"], d["ping_real_time"], d["real_time"]
-    link = _table(
+    link = pipe_table(
         ["link", "median (ms)", "p99 (ms)"],
         [
             ["ping, lockstep", f"{pl['median_ms']:.3f}", f"{pl['p99_ms']:.3f}"],
@@ -120,13 +115,13 @@ def _rig_link(d: dict[str, Any]) -> str:
              f"{rt['period']['p99_ms']:.3f}"],
         ],
     )  # fmt: skip
-    speed = _table(
+    speed = pipe_table(
         ["backend", "jumps per s"],
         [[name, f"{v['jumps_per_s']:.1f}"] for name, v in d["speed"].items()],
     )
     runs = {k: v for k, v in d["policy"].items() if isinstance(v, dict) and "paper-1" in v}
     n = d["policy"]["mixed_episodes"]
-    policy = _table(
+    policy = pipe_table(
         ["planner on", "paper-1", "paper-2", f"mixed ({n})", "landing error median (m)"],
         [
             [name, "yes" if v["paper-1"] else "no", "yes" if v["paper-2"] else "no",
@@ -143,7 +138,7 @@ def _rig_link(d: dict[str, Any]) -> str:
 
 def _train_throughput(d: dict[str, Any]) -> str:
     rows = [[str(r["n_envs"]), f"{r['jumps_per_s']:.1f}", f"{r['speedup']:.2f}"] for r in d["rows"]]
-    table = _table(["worker envs", "jumps per s", "speed-up"], rows)
+    table = pipe_table(["worker envs", "jumps per s", "speed-up"], rows)
     return f"`{d['algo']}` on {d['cpu_count']} CPUs.\n\n" + table
 
 
@@ -223,7 +218,7 @@ def _planner_speed_figure(results: Path) -> str:
         for r in d["rows"]
         if r["case"].startswith(default)
     ]
-    table = _table(["case", "terrain", "solve s (median)", "the paper's s (CPLEX)"], rows)
+    table = pipe_table(["case", "terrain", "solve s (median)", "the paper's s (CPLEX)"], rows)
     return "`planner_speed.json`, wall-clock on the machine that ran it.\n\n" + table
 
 
@@ -243,7 +238,7 @@ def _planner_suites_figure(results: Path) -> str:
         return f"{r['landing_error_m'][key] * 100:.1f}"
 
     header = ["suite", "episodes", "success [95 % CI]", "landing error median / p95 (cm)"]
-    table = _table(
+    table = pipe_table(
         header,
         [
             [r["suite"], str(r["episodes"]), _rate_ci(r), f"{cm(r, 'median')} / {cm(r, 'p95')}"]
@@ -288,7 +283,7 @@ def _agents_figure(results: Path) -> str:
         )
     return (
         f"`agents_vs_planner.json`: success on the `{group}` suites (episodes in brackets), "
-        "pooled without and with the robot's landing limits.\n\n" + _table(header, rows)
+        "pooled without and with the robot's landing limits.\n\n" + pipe_table(header, rows)
     )
 
 
@@ -361,7 +356,7 @@ def _rig_policy_figure(results: Path) -> str:
     landed = [e["footholds"][-1][0] for e in q["episodes"]]
     lo, hi = q["goal"]
     return (
-        _table(header, rows)
+        pipe_table(header, rows)
         + f"\n\npaper-2 alone over {q['seeds']} noise seeds: {q['success']} succeed; the last "
         f"landing at x = {min(landed):.3f}–{max(landed):.3f} m (goal {lo}–{hi} m)."
     )
@@ -397,7 +392,7 @@ def _rig_link_figure(results: Path) -> str:
             {"median_ms": rt["jitter_median_ms"], "p99_ms": rt["jitter_p99_ms"]},
         ),
     ]
-    link = _table(
+    link = pipe_table(
         ["measurement", "median", "p99"],
         [[label, ms(v["median_ms"]), ms(v["p99_ms"])] for label, v in entries],
     )
@@ -405,7 +400,7 @@ def _rig_link_figure(results: Path) -> str:
         f"The real-time run: {rt['ticks']} ticks at {rt['rate_hz']:.1f} Hz, "
         f"{rt['skipped_readings']} skipped a reading, {rt['lost']} lost."
     )
-    speed = _table(
+    speed = pipe_table(
         ["backend, random hops on `flat`", "jumps/s"],
         [[RIG_BACKENDS.get(k, k), f"{v['jumps_per_s']:.1f}"] for k, v in d["speed"].items()],
     )
@@ -415,7 +410,7 @@ def _rig_link_figure(results: Path) -> str:
         plain, tagged = h["ping_lockstep_plain"], h["ping_lockstep_hmac"]
         us = h["sensor_encode_decode_us"]
         parts.append(
-            _table(
+            pipe_table(
                 ["HMAC-SHA256 tag (`--hmac-only`, a run of its own)", "untagged", "tagged"],
                 [
                     [

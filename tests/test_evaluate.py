@@ -1,5 +1,7 @@
 import json
+import math
 
+import numpy as np
 import pytest
 
 from agents.evaluate import evaluate, markdown_table, wilson_interval, write_results
@@ -70,6 +72,29 @@ def test_wilson_interval_and_table():
         evaluate("random", _tiny(), episodes=9, progress=False)
 
 
+def _wilson_by_hand(successes: int, n: int, z: float) -> tuple[float, float]:
+    """The score interval written out (what evaluate computed before SciPy's), clamped to hold
+    the rate."""
+    p = successes / n
+    d = 1 + z**2 / n
+    centre = (p + z**2 / (2 * n)) / d
+    half = z * math.sqrt(p * (1 - p) / n + z**2 / (4 * n * n)) / d
+    return (min(p, max(0.0, centre - half)), max(p, min(1.0, centre + half)))
+
+
+def test_wilson_interval_is_the_score_interval_written_out():
+    """SciPy's interval is the formula to 1e-12 at the exact 97.5 % normal quantile; against
+    the former hand-written one, whose quantile was 1.959964 (1.5e-8 off), to 5e-9."""
+    from scipy.stats import norm
+
+    z = float(norm.ppf(0.975))
+    for n in range(1, 101):
+        for s in range(n + 1):
+            new = np.array(wilson_interval(s, n))
+            assert np.abs(new - _wilson_by_hand(s, n, z)).max() < 1e-12, (s, n)
+            assert np.abs(new - _wilson_by_hand(s, n, 1.959964)).max() < 5e-9, (s, n)
+
+
 def _tiny():
     from agents.suites import Suite
 
@@ -89,7 +114,7 @@ def test_sb3_checkpoint_policy_runs_on_suite(tmp_path):
 
     from leg_env.wrappers import normalize_action
 
-    env = normalize_action(gym.make("LegJump-v0", terrain="flat"))
+    env = normalize_action(gym.make("LegJump-v1", terrain="flat"))
     model = PPO("MlpPolicy", env, n_steps=32, batch_size=16, n_epochs=1, seed=0, device="cpu")
     model.learn(64)
     path = tmp_path / "ppo.zip"
