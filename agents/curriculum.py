@@ -18,6 +18,9 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
 from leg_env.config import config_dir, from_dict, load_yaml
+from leg_env.course_gen import COURSE_FEATURES, generate_course, load_course_spec
+from leg_env.domain_randomization import DomainRandomization
+from leg_env.robot import load_robot
 from leg_env.terrain import DEFAULT_FEATURES, FEATURES, Terrain, generate_terrain
 
 STREAMS = {"train": 16_001, "heldout": 16_002, "imitation": 16_003, "dagger": 16_004}
@@ -32,14 +35,60 @@ def stream_rng(stream: str, seed: int, worker: int = 0, offset: int = 0) -> np.r
     return np.random.default_rng([STREAMS[stream], seed, worker, offset])
 
 
+@dataclass(frozen=True)
+class CourseMix:
+    """Courses of the course generator (:func:`leg_env.course_gen.generate_course`, ranges in
+    ``configs/generator/course.yaml``) among the training terrains: a ``share`` of them, each of
+    a length drawn uniformly in ``length`` (m) from ``features``, at the curriculum's
+    difficulty; the rest from the short generator."""
+
+    share: float
+    features: tuple[str, ...]
+    length: tuple[float, float]
+
+    def __post_init__(self) -> None:
+        if not 0 <= self.share <= 1:
+            raise ValueError(f"courses.share: expected a share in [0, 1], found {self.share}")
+        unknown = sorted(set(self.features) - set(COURSE_FEATURES))
+        if unknown or not self.features:
+            raise ValueError(
+                f"courses.features: unknown {unknown}; valid are {list(COURSE_FEATURES)}"
+            )
+        if not 0 < self.length[0] <= self.length[1]:
+            raise ValueError(
+                f"courses.length: expected [low, high] m with 0 < low <= high, found "
+                f"{list(self.length)}"
+            )
+
+
+def draw_terrain(
+    rng: np.random.Generator,
+    difficulty: float,
+    features: tuple[str, ...],
+    courses: CourseMix | None = None,
+) -> Terrain:
+    """A training terrain from ``rng``: the short generator's of ``features``, or with
+    ``courses`` a course for its share of the draws (without, the same draws as ever)."""
+    if courses is not None and rng.random() < courses.share:
+        length = float(rng.uniform(*courses.length))
+        return generate_course(rng, length, difficulty, courses.features, load_course_spec())
+    return generate_terrain(rng, difficulty, features)
+
+
 def stream_terrains(
-    stream: str, seed: int, n: int, difficulty: float, features: tuple[str, ...] = DEFAULT_FEATURES
+    stream: str,
+    seed: int,
+    n: int,
+    difficulty: float,
+    features: tuple[str, ...] = DEFAULT_FEATURES,
+    courses: CourseMix | None = None,
 ) -> list[Terrain]:
-    """The first ``n`` terrains of ``stream`` (one worker), named ``<stream>-<i>``."""
+    """The first ``n`` terrains of ``stream`` (one worker, :func:`draw_terrain`), named
+    ``<stream>-<i>``."""
     rng = stream_rng(stream, seed)
     out = []
     for i in range(n):
-        t = generate_terrain(rng, difficulty, features)
+        t = draw_terrain(rng, difficulty, features, courses)
         out.append(Terrain(f"{stream}-{i:03d}", t.segments, t.goal, t.start))
     return out
 
@@ -92,8 +141,15 @@ class TrainingConfig:
     eval: EvalConfig
     checkpoint_freq: int
     critic_warmup: int = 0
+    courses: CourseMix | None = None
+    """Courses among the training and held-out terrains; None: the short generator only."""
+    domain_randomization: DomainRandomization | None = None
+    """The training envs' per-episode robot and sensing errors (the held-out evaluation stays
+    nominal); None: none."""
 
     def __post_init__(self) -> None:
+        if self.domain_randomization is not None:  # the training envs simulate the default robot
+            self.domain_randomization.check_robot(load_robot())
         if self.terrain_repeats < 1:
             raise ValueError(f"terrain_repeats must be >= 1, found {self.terrain_repeats}")
         unknown = sorted(set(self.features) - set(FEATURES))
@@ -111,9 +167,10 @@ def load_training_config(path: str | Path | None = None) -> TrainingConfig:
 
 
 class GeneratedTerrains(gym.Wrapper):
-    """Resets on terrains drawn from ``rng`` at the current difficulty (settable from the
-    vectorised env with ``env_method("set_difficulty", d)``), each for ``repeats`` episodes in
-    a row: a new terrain costs a MuJoCo model compile, several times a one-jump episode."""
+    """Resets on terrains drawn from ``rng`` (:func:`draw_terrain`) at the current difficulty
+    (settable from the vectorised env with ``env_method("set_difficulty", d)``), each for
+    ``repeats`` episodes in a row: a new terrain costs a MuJoCo model compile, several times a
+    one-jump episode."""
 
     def __init__(
         self,
@@ -122,12 +179,14 @@ class GeneratedTerrains(gym.Wrapper):
         difficulty: float,
         features: tuple[str, ...],
         repeats: int = 1,
+        courses: CourseMix | None = None,
     ) -> None:
         super().__init__(env)
         self.rng = rng
         self.difficulty = float(difficulty)
         self.features = tuple(features)
         self.repeats = repeats
+        self.courses = courses
         self._terrain: Terrain | None = None
         self._uses = 0
 
@@ -137,7 +196,7 @@ class GeneratedTerrains(gym.Wrapper):
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         if self._terrain is None or self._uses >= self.repeats:
-            self._terrain = generate_terrain(self.rng, self.difficulty, self.features)
+            self._terrain = draw_terrain(self.rng, self.difficulty, self.features, self.courses)
             self._uses = 0
         self._uses += 1
         return self.env.reset(seed=seed, options={**(options or {}), "terrain": self._terrain})

@@ -134,7 +134,12 @@ def _make_env(rank: int, seed: int, start_step: int, training: TrainingConfig, d
     def init():
         rng = stream_rng("train", seed, rank, start_step)  # resumed: terrains not seen yet
         env = GeneratedTerrains(
-            LegJumpEnv(), rng, difficulty, training.features, training.terrain_repeats
+            LegJumpEnv(domain_randomization=training.domain_randomization),
+            rng,
+            difficulty,
+            training.features,
+            training.terrain_repeats,
+            training.courses,
         )
         return Monitor(normalize_action(env))
 
@@ -143,7 +148,9 @@ def _make_env(rank: int, seed: int, start_step: int, training: TrainingConfig, d
 
 def _make_eval_env(seed: int, training: TrainingConfig) -> VecEnv:
     e = training.eval
-    terrains = stream_terrains("heldout", seed, e.episodes, e.difficulty, training.features)
+    terrains = stream_terrains(
+        "heldout", seed, e.episodes, e.difficulty, training.features, training.courses
+    )
     return DummyVecEnv([lambda: Monitor(normalize_action(FixedTerrains(LegJumpEnv(), terrains)))])
 
 

@@ -16,6 +16,7 @@ import numpy as np
 from leg_env.action import ACTION_SIZE, ActionBounds, JumpAction, load_action_bounds
 from leg_env.backend import BackendStop, EffectiveMass, IOBackend, Sensors, lumped_mass
 from leg_env.control import MIN_STANCE_TICKS, Failure, JumpController, JumpResult, Trajectory
+from leg_env.domain_randomization import EpisodeRandomizer, child_rng
 from leg_env.env_config import EnvConfig, load_env_config
 from leg_env.robot import RobotParams, load_robot
 from leg_env.sim import MujocoIO, standing_qpos
@@ -95,6 +96,12 @@ class LegJumpEnv(gym.Env):
     No wall-clock values (the same seed gives the same info) from ``MujocoIO``; a backend with
     ``step_info()`` adds its keys (the rig: ``link_*`` statistics).
 
+    **Domain randomization** (the config's ``domain_randomization``, default None): each reset
+    draws the simulated robot's mass, link-mass, friction and torque-limit scales and a bias of
+    the observation, reported in the reset's ``info["domain_randomization"]``, and every
+    observation gets the bias and fresh noise (:mod:`leg_env.domain_randomization`); the
+    controller keeps ``robot``.
+
     Args:
         terrain: None for a random terrain per reset (seeded), a bundled name, a YAML path, or
             a :class:`Terrain`.
@@ -153,6 +160,19 @@ class LegJumpEnv(gym.Env):
             self.config = load_env_config(None, **overrides) if overrides else config
         else:
             self.config = load_env_config(config, **overrides)
+        randomization = self.config.domain_randomization
+        if randomization is not None:
+            if io is not None:
+                raise ValueError(
+                    "domain_randomization: only for the built-in simulator, but an io backend "
+                    "is given"
+                )
+            randomization.check_robot(self.sim_robot)
+        self._randomizer = (
+            None
+            if randomization is None
+            else EpisodeRandomizer(randomization, self.config.n_obs_segments)
+        )
         ticks = self.robot.stance_time / self.config.timestep
         if round(ticks) < MIN_STANCE_TICKS:
             raise ValueError(
@@ -198,6 +218,11 @@ class LegJumpEnv(gym.Env):
             terrain = generate_terrain(self.np_random, self.config.difficulty)
         self._load_terrain(terrain)
         cfg = self.config
+        draw = None
+        if self._randomizer is not None:
+            if seed is not None or self._randomizer.rng is None:  # a child of the env's seed
+                self._randomizer.rng = child_rng(self.np_random)
+            draw = self._randomizer.new_episode(self.io)
         self.io.reset(standing_qpos(self.robot, terrain, cfg.stand_height))
         self.foothold = (terrain.start, terrain.start_height)
         failure, sensors, _, _ = self.controller.stand(
@@ -213,7 +238,9 @@ class LegJumpEnv(gym.Env):
         self.jumps = 0
         self._done = False
         info = {"terrain": terrain.name, "foothold": list(self.foothold), "segment": self.segment}
-        return self._get_obs(), info
+        if draw is not None:
+            info["domain_randomization"] = draw.info()
+        return self._observe(), info
 
     def step(self, action: np.ndarray):
         if self._done:
@@ -263,7 +290,7 @@ class LegJumpEnv(gym.Env):
         info.update(landing)
         if self.render_mode == "human":
             self.render()
-        return self._get_obs(), reward, terminated, truncated, info
+        return self._observe(), reward, terminated, truncated, info
 
     def _landing(self, result: JumpResult, settle_force: float | None) -> dict[str, Any]:
         """The ``info`` keys of this step's landing against the robot's ``landing_limits``:
@@ -417,6 +444,12 @@ class LegJumpEnv(gym.Env):
             if seg.x0 > x:
                 return j
         return len(self.terrain.segments) - 1
+
+    def _observe(self) -> np.ndarray:
+        """The observation the agent gets: :meth:`_get_obs`, with the episode's sensing errors
+        under domain randomization."""
+        obs = self._get_obs()
+        return obs if self._randomizer is None else self._randomizer.observe(obs)
 
     def _get_obs(self) -> np.ndarray:
         s: Sensors = self.sensors

@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from leg_env.config import config_dir, from_dict, load_yaml, to_dict
+from leg_env.domain_randomization import DomainRandomization
 
 
 @dataclass(frozen=True)
@@ -98,6 +99,10 @@ class EnvConfig:
     enforce_landing_limits: bool = False
     """A landing past the robot's ``landing_limits`` fails the jump (``hard_landing``); False
     reports it in ``info["landing_violations"]`` only (docs/agents.md, "Landing limits")."""
+    domain_randomization: DomainRandomization | None = None
+    """Per-episode scales of the simulated robot and sensing errors
+    (:mod:`leg_env.domain_randomization`; docs/agents.md, "Domain randomization and the wide
+    distribution"); None: the nominal robot, exact observations."""
 
     def __post_init__(self) -> None:
         if not 0 < self.timestep <= 0.01:

@@ -307,6 +307,13 @@ class MujocoIO(IOBackend):
         self._touch = int(self.ids.touch)
         self.advance = functools.partial(mujoco.mj_step, self.model, self.data)
 
+    def set_torque_limit(self, hip: float, knee: float) -> None:
+        """Make the motors' torque limits ``hip`` and ``knee`` (N m): the clamp of
+        :meth:`actuate` and the model's ctrlrange (domain randomization draws them per
+        episode: :mod:`leg_env.domain_randomization`)."""
+        self._tau_max = (hip, knee)
+        self.model.actuator_ctrlrange[:] = [[-hip, hip], [-knee, knee]]
+
     def reset(self, qpos: np.ndarray) -> Sensors:
         """Put the robot at ``qpos`` [x, z, hip, knee] at rest; time restarts at 0."""
         mujoco.mj_resetData(self.model, self.data)

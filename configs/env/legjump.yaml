@@ -16,6 +16,10 @@ render_height: 360       # px
 enforce_landing_limits: false  # a landing past the robot YAML's landing_limits fails the jump
                          #   (hard_landing); false: info["landing_violations"] reports it only.
                          #   Why false: docs/agents.md "Landing limits"
+domain_randomization: null  # per-episode scales of the simulated robot's mass, link masses,
+                         #   friction and torque limits, and observation noise and bias, for
+                         #   training; null: nominal (docs/agents.md, "Domain randomization
+                         #   and the wide distribution")
 controller:
   swing_kp: 400.0        # N/m, flight PD on the foot position relative to the base
   swing_kd: 8.0          # N s/m; with ~0.03 kg effective foot mass, slightly over-damped
