@@ -22,11 +22,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass, fields
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
 
 from leg_env.robot import RobotParams
+
+if TYPE_CHECKING:  # leg_env.sim imports the env config, which imports this module
+    from leg_env.sim import MujocoIO
 
 _BODIES = ("base", "thigh", "shank")
 """The model's bodies whose mass and inertia are drawn (the shank body carries the foot)."""
@@ -160,9 +164,9 @@ class EpisodeRandomizer:
         self._nominal: dict[str, np.ndarray] = {}
         self.draw: RobotDraw | None = None
 
-    def new_episode(self, io) -> RobotDraw:
-        """Draw this episode's robot and bias and set the robot on ``io`` (a
-        :class:`leg_env.sim.MujocoIO`) from its nominal values, before the env stands it up."""
+    def new_episode(self, io: MujocoIO) -> RobotDraw:
+        """Draw this episode's robot and bias and set the robot on ``io`` from its nominal
+        values, before the env stands it up."""
         c, rng = self.config, self.rng
         self.draw = RobotDraw(
             mass_scale=float(rng.uniform(*c.mass_scale)),
@@ -175,7 +179,7 @@ class EpisodeRandomizer:
         self._apply(io, self.draw)
         return self.draw
 
-    def _apply(self, io, draw: RobotDraw) -> None:
+    def _apply(self, io: MujocoIO, draw: RobotDraw) -> None:
         m = io.model
         if m is not self._model:  # a new terrain's model: its values are the nominal ones
             self._model = m
