@@ -17,6 +17,8 @@ import threading
 import traceback
 from collections.abc import Callable
 
+from leg_env.exit_status import EXIT_SIGINT, EXIT_SIGTERM
+
 COMMANDS = (
     "terrain",
     "rollout",
@@ -34,8 +36,6 @@ COMMANDS = (
 
 EXIT_USAGE = 2
 """Exit status of an input error (argparse's own for a bad command line)."""
-EXIT_SIGINT = 128 + signal.SIGINT
-EXIT_SIGTERM = 128 + signal.SIGTERM
 
 
 class CommandError(Exception):

@@ -20,7 +20,8 @@ import sys
 import threading
 
 from agents.agent_dir import TRUST_PICKLE_HELP
-from agents.cli import EXIT_SIGINT, EXIT_SIGTERM, CommandError
+from agents.cli import CommandError
+from leg_env.exit_status import EXIT_SIGINT, EXIT_SIGTERM
 from leg_env.hardware import emulator_cli
 
 

@@ -17,13 +17,12 @@ import subprocess
 import sys
 import time
 
+from leg_env.exit_status import EXIT_SIGINT, EXIT_SIGTERM
 from leg_env.hardware.config import load_rig_config
 from leg_env.hardware.faults import FaultSpec
 
 READY = "rig emulator listening on"
 """First line the process prints (then the address), which :func:`spawn_emulator` waits for."""
-EXIT_SIGINT = 128 + signal.SIGINT
-EXIT_SIGTERM = 128 + signal.SIGTERM
 
 
 def spawn_emulator(
