@@ -67,12 +67,13 @@ def removed_if_failed(path: str | os.PathLike) -> Iterator[None]:
         raise
 
 
-def write_generated(path: Path, text: str, script: str, check: bool) -> int:
+def write_generated(path: Path, text: str, command: str, check: bool) -> int:
     """Write a generated page (``text``) to ``path``, or with ``check`` say whether the file
-    there is stale: 0 when written or current, 1 (and a line naming ``script``) when stale."""
+    there is stale: 0 when written or current, 1 (and a line naming ``command``, the one that
+    writes it) when stale."""
     if check:
         if not path.is_file() or path.read_text() != text:
-            print(f"{path} is stale: run python benchmarks/{script}", file=sys.stderr)
+            print(f"{path} is stale: run {command}", file=sys.stderr)
             return 1
         return 0
     path.write_text(text)

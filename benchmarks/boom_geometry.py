@@ -16,7 +16,7 @@ the leg plane's), so unless the leg's plane points at the axis the foot must sli
 friction as the leg pushes the boom up. With the axis at the ground's height and the leg
 upright when standing, that slide starts at zero and grows only with the push's own pitch.
 The foot reach (policy.yaml's ``backend_foot_slide``) bounds the other slide, from the plane
-turning with the yaw; the rigid mount's give (rig.yaml's ``mount_stiffness``) lets a planted
+turning with the yaw; the rigid mount's give (emulator.yaml's ``mount_stiffness``) lets a planted
 foot take a little of either without sliding.
 """
 
@@ -88,10 +88,12 @@ def run_setup(name: str, cases: list) -> dict:
     boom = {"mount": mount, "pivot_height": pivot, "upright_height": upright}
     args = ["--lockstep", "--mount", mount, "--pivot-height", str(pivot)]
     args += ["--upright-height", str(upright)]
+    physics = {}
     if stiffness != CONFIG:
-        boom["mount_stiffness"] = stiffness
+        physics["mount_stiffness"] = stiffness
         args += ["--mount-stiffness", "none" if stiffness is None else str(stiffness)]
-    boom = load_rig_config(boom=boom).boom
+    rig = load_rig_config(boom=boom, boom_physics=physics)
+    boom = rig.boom
     load = os.getloadavg()[0]
     if slide == CONFIG:
         slide = load_policy_config().backend_foot_slide
@@ -102,7 +104,7 @@ def run_setup(name: str, cases: list) -> dict:
         "pivot_height_m": pivot,
         "upright_height_m": upright,
         "mount_angle_deg": math.degrees(boom.mount_angle),
-        "mount_stiffness": boom.mount_stiffness if mount == "rigid" else None,
+        "mount_stiffness": rig.boom_physics.mount_stiffness if mount == "rigid" else None,
         "planner_mass": mass,
         "foot_slide_m": slide,
         "foot_reach_m": reach,

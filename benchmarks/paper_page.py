@@ -218,7 +218,7 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--check", action="store_true", help="exit 1 if the page is stale")
     args = p.parse_args(argv)
-    return write_generated(PAGE, render(), "paper_page.py", args.check)
+    return write_generated(PAGE, render(), "python benchmarks/paper_page.py", args.check)
 
 
 if __name__ == "__main__":

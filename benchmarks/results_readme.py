@@ -196,7 +196,7 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as exc:
         print(f"results_readme: error: {exc}", file=sys.stderr)
         return 2
-    return write_generated(README, text, "results_readme.py", args.check)
+    return write_generated(README, text, "python benchmarks/results_readme.py", args.check)
 
 
 if __name__ == "__main__":

@@ -390,9 +390,9 @@ def test_feedback_share():
     assert feedback_share(((-0.1, 5.0),)) == 0.0
 
 
-@pytest.mark.parametrize("key", ["stance_kp", "stance_kd"])
-def test_negative_stance_gain_is_refused(key):
-    with pytest.raises(ValueError, match=f"controller.{key} must be >= 0, found -1.0"):
+@pytest.mark.parametrize(("key", "unit"), [("stance_kp", "N/m"), ("stance_kd", "N s/m")])
+def test_negative_stance_gain_is_refused(key, unit):
+    with pytest.raises(ValueError, match=f"controller.{key} must be >= 0 {unit}, found -1.0"):
         load_env_config(controller={key: -1.0})
 
 

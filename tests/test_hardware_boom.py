@@ -118,18 +118,28 @@ def test_planar_to_boom_inverts_boom_to_planar(alpha):
         ({"pivot_height": 0.0, "upright_height": 1.5}, "boom.upright_height 1.5"),
         ({"pivot_height": float("nan")}, "boom.pivot_height"),
         ({"upright_height": float("inf")}, "boom.upright_height"),
-        (
-            {"mount_stiffness": -600.0},
-            "boom.mount_stiffness must be > 0 N m/rad or null, found -600",
-        ),
-        ({"mount_stiffness": float("nan")}, "boom.mount_stiffness"),
-        ({"mount_damping": -0.5}, "boom.mount_damping must be >= 0, found -0.5"),
         ({"pivot_height": 0.0, "upright_height": 1.2}, "outside boom.pitch_stops_deg"),
     ],
 )
 def test_bad_geometry_is_refused_naming_the_field(boom, field):
     with pytest.raises(ValueError, match=field):
         load_rig_config(boom=boom)
+
+
+@pytest.mark.parametrize(
+    "physics,field",
+    [
+        (
+            {"mount_stiffness": -600.0},
+            "boom_physics.mount_stiffness must be > 0 N m/rad or null, found -600",
+        ),
+        ({"mount_stiffness": float("nan")}, "boom_physics.mount_stiffness"),
+        ({"mount_damping": -0.5}, "boom_physics.mount_damping must be >= 0 N m s/rad, found -0.5"),
+    ],
+)
+def test_bad_boom_physics_is_refused_naming_the_field(physics, field):
+    with pytest.raises(ValueError, match=field):
+        load_rig_config(boom_physics=physics)
 
 
 def test_a_foot_on_flat_ground_pushes_straight_down_anywhere():
@@ -167,12 +177,12 @@ def test_a_foot_off_the_base_lies_farther_from_the_yaw_axis_as_touchdown_reach_s
 
 
 def test_rigid_mount_gives_a_fraction_of_a_degree_and_the_projection_holds():
-    """rig.yaml's rigid mount is a stiff hinge about the tangent (the tube's bending): the leg
-    standing on its PD-held joints flexes it (under its weight and the boom's), by less than a
-    quarter of a degree, the planted foot stays where it is, and the rigid projection, which
-    does not see the flex, still finds the foot within a millimetre."""
+    """The bundled rig's rigid mount is a stiff hinge about the tangent (the tube's bending):
+    the leg standing on its PD-held joints flexes it (under its weight and the boom's), by less
+    than a quarter of a degree, the planted foot stays where it is, and the rigid projection,
+    which does not see the flex, still finds the foot within a millimetre."""
     rig = load_rig_config()
-    assert rig.boom.mount == "rigid" and rig.boom.mount_stiffness is not None
+    assert rig.boom.mount == "rigid" and rig.boom_physics.mount_stiffness is not None
     phys = RigPhysics(ROBOT, rig, TERRAIN, 0.001, boom=True)
     flex = phys.model.joint("mount_flex")
     x, z, hip, knee = standing_qpos(ROBOT, TERRAIN, 0.25)
@@ -187,6 +197,6 @@ def test_rigid_mount_gives_a_fraction_of_a_degree_and_the_projection_holds():
     radial = np.hypot(*phys.data.geom("foot").xpos[:2]) - np.hypot(*foot0[:2])
     assert abs(radial) < 5e-4  # the foot does not slide across the plane
     assert _planar_foot(phys) == pytest.approx(_foot_in_terrain(phys), abs=1e-3)
-    perfectly_rigid = load_rig_config(boom={"mount_stiffness": None})
+    perfectly_rigid = load_rig_config(boom_physics={"mount_stiffness": None})
     model = RigPhysics(ROBOT, perfectly_rigid, TERRAIN, 0.001, boom=True).model
     assert all(model.joint(j).name != "mount_flex" for j in range(model.njnt))

@@ -58,7 +58,7 @@ def test_a_config_file_extends_another_and_overrides_apply_on_top(tmp_path):
         ("extends: miqcp\nflight_model_iterations: 0\n",
          r"flight_model_iterations must be >= 1, found 0"),
         ("extends: miqcp\nflight_model_tolerance: 0.0\n",
-         r"flight_model_tolerance must be > 0 \(m\), found 0.0"),
+         r"flight_model_tolerance must be > 0 m, found 0.0"),
     ],
 )  # fmt: skip
 def test_bad_config_files_are_named(tmp_path, text, message):

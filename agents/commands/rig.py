@@ -32,7 +32,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     emulator_cli.add_arguments(e)
     e.set_defaults(func=emulate)
     r = rig_sub.add_parser("run", help="run a policy on a rig through LegJumpHardware-v0")
-    r.add_argument("--address", default=None, help="the rig, HOST:PORT (default from rig.yaml)")
+    r.add_argument("--address", default=None, help="the rig, HOST:PORT (default from driver.yaml)")
     r.add_argument("--terrain", required=True, help="terrain YAML path or bundled name")
     r.add_argument(
         "--policy",
@@ -59,7 +59,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     r.add_argument(
         "--key-file",
         default=None,
-        help="shared HMAC key file of the rig (default: rig.yaml's link.key_file; needed off "
+        help="shared HMAC key file of the rig (default: driver.yaml's link.key_file; needed off "
         "loopback; docs/hardware.md, 'Threat model')",
     )
     r.add_argument("--seed", type=int, default=0)

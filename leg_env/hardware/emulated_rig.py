@@ -127,7 +127,7 @@ class EmulatedRig:
         if self.mode is p.Mode.TORQUE and self.command is not None:
             want = [self.command.tau_hip, self.command.tau_knee]
         elif self.mode is p.Mode.DAMPING:
-            k = self.rig.motor.damping_gain
+            k = self.rig.firmware.damping_gain
             want = [-k * v[2], -k * v[3]]
         else:
             want = [0.0, 0.0]

@@ -57,8 +57,9 @@ class RigEmulator:
     """The emulated rig on a UDP port of ``host`` (0: a free one; see :attr:`address`).
 
     Args:
-        robot, rig: the leg and ``configs/robot/rig.yaml`` (defaults: the bundled ones); its
-            ``link.key_file`` keys the link (every datagram tagged, untagged ones dropped).
+        robot, rig: the leg and the rig's settings (defaults: the bundled ``leg`` and
+            ``configs/rig/``); its ``link.key_file`` keys the link (every datagram tagged,
+            untagged ones dropped).
         port: UDP port; 0 picks a free one.
         host: the address to listen on; off loopback only with ``link.key_file``.
         lockstep: one physics tick per command instead of 1 kHz real time.

@@ -107,7 +107,11 @@ def add_arguments(parser) -> None:
         "motor_fault_at=0.5,kill_at=0.4 (times: s after a PLACE; delay_ms: added round trip)",
     )
     parser.add_argument("--seed", type=int, default=0, help="noise and fault draws")
-    parser.add_argument("--rig", default=None, help="rig YAML (default configs/robot/rig.yaml)")
+    parser.add_argument(
+        "--rig",
+        default=None,
+        help="directory of the rig's rig.yaml, driver.yaml and emulator.yaml (default configs/rig)",
+    )
     parser.add_argument(
         "--mount",
         choices=["rigid", "roll"],
@@ -149,10 +153,10 @@ def _stiffness(text: str) -> float | None:
     return k
 
 
-def _give(boom) -> str:
-    if boom.mount != "rigid":
+def _give(rig) -> str:
+    if rig.boom.mount != "rigid":
         return ""
-    k = boom.mount_stiffness
+    k = rig.boom_physics.mount_stiffness
     return " (no give)" if k is None else f" (give {k:g} N m/rad)"
 
 
@@ -168,9 +172,9 @@ def run(args) -> int:
         "upright_height": args.upright_height,
     }
     boom = {k: v for k, v in boom.items() if v is not None}
-    if args.mount_stiffness is not False:
-        boom["mount_stiffness"] = args.mount_stiffness
     overrides = {"boom": boom} if boom else {}
+    if args.mount_stiffness is not False:
+        overrides["boom_physics"] = {"mount_stiffness": args.mount_stiffness}
     if args.key_file is not None:
         overrides["link"] = {"key_file": args.key_file}
     if overrides:
@@ -192,7 +196,7 @@ def run(args) -> int:
     model = (
         "planar, no boom"
         if args.no_boom
-        else f"boom, {b.mount} mount{_give(b)}, pivot {b.pivot_height} m, mount angle "
+        else f"boom, {b.mount} mount{_give(rig)}, pivot {b.pivot_height} m, mount angle "
         f"{math.degrees(b.mount_angle):.1f} deg"
     )
     try:  # (a signal right after the first line still stops the emulator)

@@ -29,10 +29,10 @@ class LegJumpHardwareEnv(LegJumpEnv):
     Args:
         terrain: as for ``LegJump-v0``; an emulator is sent it at reset, on a real rig the
             operator builds it.
-        address: the rig, ``"HOST:PORT"`` (default: ``link`` in ``configs/robot/rig.yaml``).
+        address: the rig, ``"HOST:PORT"`` (default: ``link`` in ``configs/rig/driver.yaml``).
         operator: ``"auto"``, ``"prompt"``, ``"emulator"`` or a callable (see :class:`RigIO`).
         log_dir: directory for the per-tick logs (None: none).
-        rig: rig YAML path or :class:`RigConfig` (default ``configs/robot/rig.yaml``).
+        rig: directory of the rig's files or :class:`RigConfig` (default ``configs/rig/``).
         robot, config, render_mode, record_trajectory, **overrides: as for ``LegJump-v0``.
     """
 

@@ -58,7 +58,7 @@ class RigIO(IOBackend):
     """The rig's IO backend (see the module docstring).
 
     Args:
-        address: the rig, ``"HOST:PORT"`` (default from ``configs/robot/rig.yaml``).
+        address: the rig, ``"HOST:PORT"`` (default from ``configs/rig/driver.yaml``).
         robot: the leg (default ``configs/robot/leg.yaml``).
         rig: rig config (path, :class:`RigConfig` or None for the bundled one).
         timestep: the control period the env expects (s); must match the rig's rate.
@@ -179,7 +179,9 @@ class RigIO(IOBackend):
 
     @property
     def effective_mass(self) -> float:
-        """kg the planner may lump at the base on this rig: the leg plus the boom's I/R²."""
+        """kg the planner may lump at the base on this rig: the leg plus the boom's I/R² from the
+        rig's description (``rig.yaml``'s tube and counterweight masses, what the operator
+        declares), whatever the emulator's physics."""
         return self.robot.mass + (0.0 if self.planar else self.rig.boom.added_mass)
 
     @property

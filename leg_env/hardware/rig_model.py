@@ -1,8 +1,8 @@
 """The MuJoCo model of the rig for the emulator: the leg of :mod:`leg_env.sim` rigid at the end
 of a boom with yaw and pitch hinges, the terrain laid along the boom's arc.
 
-"Rigid" is a stiff hinge about the boom's tangent at its end (``boom.mount_stiffness``, the
-tube's bending), unless that is null: a perfectly rigid chain leaves a planted foot no elastic
+"Rigid" is a stiff hinge about the boom's tangent at its end (``boom_physics.mount_stiffness``,
+the tube's bending), unless that is null: a perfectly rigid chain leaves a planted foot no elastic
 give across the leg's plane, so any radial motion the mechanism imposes on it is a slide, and
 Coulomb friction spends itself there (docs/hardware.md, "The rigid mount's give").
 
@@ -43,7 +43,7 @@ def build_rig_spec(
     robot: RobotParams, rig: RigConfig, terrain: Terrain, timestep: float
 ) -> mujoco.MjSpec:
     """MjSpec of the leg on the boom over ``terrain`` laid along the arc."""
-    b = rig.boom
+    b, bp = rig.boom, rig.boom_physics
     spec = new_spec(robot, terrain, timestep)
     spec.modelname = f"legjump-rig-{terrain.name}"
     add_terrain(
@@ -55,9 +55,9 @@ def build_rig_spec(
     boom = hub.add_body()
     boom.name = "boom"
     for body, name, axis, stops, damping, friction in (
-        (hub, "boom_yaw", [0, 0, 1], b.yaw_stops_deg, b.yaw_damping, b.yaw_friction),
+        (hub, "boom_yaw", [0, 0, 1], b.yaw_stops_deg, bp.yaw_damping, bp.yaw_friction),
         # about -x: a positive pitch lifts the end at (0, -R, 0)
-        (boom, "boom_pitch", [-1, 0, 0], b.pitch_stops_deg, b.pitch_damping, b.pitch_friction),
+        (boom, "boom_pitch", [-1, 0, 0], b.pitch_stops_deg, bp.pitch_damping, bp.pitch_friction),
     ):
         j = body.add_joint()
         j.name = name
@@ -95,7 +95,7 @@ def build_rig_spec(
     # pitch), so that its plane is vertical when the boom's pitch is α
     half = b.mount_angle / 2
     mount = (math.cos(half), math.sin(half), 0.0, 0.0)
-    if b.mount == "roll" or b.mount_stiffness is not None:  # a hinge about the tangent
+    if b.mount == "roll" or bp.mount_stiffness is not None:  # a hinge about the tangent
         hinge = boom.add_body()
         hinge.pos = [0.0, -b.radius, 0.0]
         j = hinge.add_joint()
@@ -103,11 +103,11 @@ def build_rig_spec(
         j.axis = [-1, 0, 0]
         if b.mount == "roll":  # passive, read by a fifth encoder
             hinge.name, j.name = "roll_mount", "boom_roll"
-            j.damping = [b.roll_damping, 0.0, 0.0]
+            j.damping = [bp.roll_damping, 0.0, 0.0]
         else:  # the rigid mount's give: the tube's bending at its end, not measured
             hinge.name, j.name = "mount_flex", "mount_flex"
-            j.stiffness = [b.mount_stiffness, 0.0, 0.0]
-            j.damping = [b.mount_damping, 0.0, 0.0]
+            j.stiffness = [bp.mount_stiffness, 0.0, 0.0]
+            j.damping = [bp.mount_damping, 0.0, 0.0]
         add_leg(spec, robot, parent=hinge, quat=mount)
     else:
         add_leg(spec, robot, parent=boom, pos=(0.0, -b.radius, 0.0), quat=mount)

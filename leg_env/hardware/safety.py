@@ -48,7 +48,7 @@ class SafetyLimits:
             deg_to_rad(s.joint_hard_deg.knee),
             deg_to_rad(s.boom_yaw_deg),
             deg_to_rad(s.boom_pitch_deg),
-            rig.motor.damping_gain,
+            rig.firmware.damping_gain,
         )
 
 

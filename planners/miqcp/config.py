@@ -21,260 +21,288 @@ from leg_env.config import (
     parse_yaml,
     resolve_config_file,
 )
+from leg_env.settings import check_settings, setting
 
 SOLVERS = ("HIGHS", "SCIP", "GUROBI", "CPLEX", "MOSEK")
 TORQUE_MODELS = ("polygon", "quadratic")
 
-SIZE_LIMITS = {
-    "n_r": 16,
-    "n_theta": 32,
-    "sdp_points": 64,
-    "n_t": 32,
-    "refine_factor": 32,
-    "refine_factor_one_jump": 32,
-    "dense_check": 10001,
-    "polygon_sides": 256,
-    "workers": 64,
-    "jump_limit": 12,
-    "max_sequences": 100000,
-}
-"""Largest value each resolution may take: the model's rows and binaries grow with them (cells
-n_r·n_theta, samples n_t·refine per stance, and so on), and beyond these a model no longer fits
-a workstation's memory and time. ``flight_time`` / ``flight_time_step`` may give at most
-:data:`MAX_FLIGHT_GRID` grid points."""
 MAX_FLIGHT_GRID = 200
+"""Most points the flight-time grid (``flight_time`` by ``flight_time_step``) may have: one
+binary per point and jump."""
 
 
 @dataclass(frozen=True)
 class PlannerConfig:
-    """Resolutions, ranges and solver of the MIQCP planner.
+    """Resolutions, constraint groups, search and solver of the MIQCP planner: one field per key
+    of ``configs/planner/miqcp.yaml``, each key's meaning, unit and range in docs/settings.md
+    (written from the declarations below by ``python -m agents.settings_page``)."""
 
-    Attributes:
-        n_r: radial cells of Ω. More cells: tighter torque bounds, more binaries.
-        n_theta: angular cells of Ω.
-        sdp_points: points per cell at which X_d ⪰ J Jᵀ is imposed; 0 means the cell's vertices
-            (the paper's choice, Fig. 4), n > vertices adds interior grid points.
-        n_t: CoM/GRF samples per stance at equal phases including touchdown and take-off.
-        refine_factor: candidate samples per interval between two ``n_t`` samples; the torque
-            refinement switches them on only where the dense check fails.
-        refine_factor_one_jump: the same for 1-jump plans (the replans after each landing):
-            their model is small, and a finer grid puts a refined sample next to the violation.
-        dense_check: instants per stance where true torques and Ω are re-checked.
-        flight_time_step: spacing (s) of the flight-time grid (one binary per grid point and
-            jump, exact flight; see :mod:`planners.miqcp.flight`). Finer: closer to the
-            continuous-T optimum, more binaries.
-        flight_time: range (s) of the flight time.
-        takeoff_vx: range (m/s) of the take-off velocity, x (the disaggregation's box).
-        takeoff_vz: range (m/s) of the take-off velocity, z.
-        max_jumps: largest number of jumps the fewest-jumps mode tries.
-        jump_limit: most jumps a plan may be asked for (explicitly or by ``max_jumps``): the
-            model grows with every jump.
-        max_sequences: most foothold-segment sequences one search may open (the standable
-            segments to the power jumps − 1); a bigger problem is refused as beyond the
-            configured size instead of exhausting time and memory.
-        edge_margin: distance (m) footholds keep from segment ends.
-        swing_speed: how fast (m/s, per axis) the flight leg can move the foot relative to the
-            CoM: the foot's move from take-off to landing must fit in swing_speed·T_flt.
-        step_up_margin: distance (m) footholds keep from the start of a segment that rises
-            above the segment it touches (a step up).
-        riser_margin: distance (m) intermediate footholds keep from the end of a segment
-            where a step up follows: the foot lifts clear of the step's wall before it swings
-            forward.
-        landing_descent: least downward speed (m/s) of every touchdown: the env's swing holds
-            the foot target relative to the base until touchdown, so a body still rising
-            carries the foot up with it and lands later and farther than planned.
-        final_landing_speed: largest |v_x| and downward v_z (m/s) of the final touchdown, so
-            the settle on the goal can stop the robot within its torque limits.
-        step_margin: distance (m) footholds keep from the start of a segment that lies below
-            the ground behind it (a step down): the trailing knee clears the edge.
-        step_down_com_margin: distance (m) past such a step-down edge that the CoM lands at
-            (the touchdown onto that segment): the knee, ahead of the hip, then clears the
-            edge too.
-        flight_clearance: heights (m) the CoM keeps above the ground it flies over (the
-            segments between take-off and landing, and the landing segment's near edge) at
-            the matching ``clearance_fractions`` of each flight: room for the tucked, then
-            extending leg. Empty disables it.
-        clearance_fractions: shares of the flight time at which the clearances are imposed.
-        min_normal_force: least normal force (N) of the inner Bézier coefficients 1–3 of each
-            stance GRF (the Bézier stays above it there): keeps the foot loaded until push-off.
-        flight_model_iterations: with a flight model (:mod:`planners.miqcp.flight_model`), the
-            most plans solved per jump count, each with the flights' shifts the model gives
-            at the last one's take-offs, for the shifts to agree.
-        flight_model_tolerance: largest difference (m) between a plan's shifts and the
-            model's at its take-offs at which they agree.
-        solver: HIGHS, SCIP, GUROBI, CPLEX or MOSEK.
-        torque_model: ``polygon`` (inscribed n-gon: a MILP) or ``quadratic`` (the paper's
-            FᵀX_dF ≤ τ²: needs SCIP, Gurobi, CPLEX or MOSEK).
-        polygon_sides: sides of the inscribed n-gon; the bound loses 1 - cos(π/n) of τ_max.
-        relax_cells_min_jumps: plans of at least this many jumps solve with the hull of the
-            cells first and restore the exact cell disjunction only where a sample fails the
-            check (exact, faster there); shorter plans use the exact cells from the start.
-        groups: the constraint groups of the program (:mod:`planners.miqcp.groups`): the
-            paper's and legjump's additions; ``paper-only`` lists the paper's only.
-        max_rounds: cap on relax-and-check and refinement rounds per foothold-segment sequence.
-        torque_tighten: factor on the torque bound of the used samples next to an instant
-            whose true torque exceeds the limit.
-        cell_shrink: m inside Ω that a refinement candidate's rows of Ω's boundary keep it;
-            and m added to the depth of a dense workspace violation between used samples, by
-            which their cells shrink (the paper's samples) or their boundary rows move in
-            (candidates).
-        workers: threads solving foothold-segment sequences in parallel, each with its own copy
-            of the model (HiGHS releases the GIL while it solves).
-        sequence_window: the open foothold-segment sequences whose lower bound is within this
-            share of the lowest take turns, fewest rounds first, so the one that is cheapest
-            to finish gives the incumbent that cuts the others off.
-        repair: re-solve a round whose checks add rows at its flight times first (cheap; the
-            full round follows only when that repair is not within ``mip_gap``).
-        repair_window: share above a sequence's bound within which a repair at the last
-            flight times is looked for before a full round (see ``MiqcpPlanner._repair``).
-        repair_lp_cells: cells tried per exact sample in a repair's LPs (its nearest ones to
-            the last solution; a sample that lies in a cell meeting its bound keeps that one).
-        repair_lp_tries: LPs (every binary fixed) a repair solves before its MILP; 0: none.
-        repair_retries: repairs tried again, with the rows the check then added, at the same
-            flight times when a repair's plan fails the check (0: the full round follows).
-        mip_gap: relative MIP gap accepted as optimal, in [0, 1).
-        time_limit_s: limit (s) per solver call, > 0.
-        highs_options: options passed verbatim to HiGHS.
-    """
-
-    n_r: int
-    n_theta: int
-    sdp_points: int
-    n_t: int
-    refine_factor: int
-    refine_factor_one_jump: int
-    dense_check: int
-    flight_time_step: float
-    flight_time: tuple[float, float]
-    takeoff_vx: tuple[float, float]
-    takeoff_vz: tuple[float, float]
-    max_jumps: int
-    jump_limit: int
-    max_sequences: int
-    edge_margin: float
-    step_margin: float
-    step_up_margin: float
-    riser_margin: float
-    step_down_com_margin: float
-    landing_descent: float
-    final_landing_speed: tuple[float, float]
-    swing_speed: float
-    flight_clearance: tuple[float, ...]
-    clearance_fractions: tuple[float, ...]
-    min_normal_force: float
-    flight_model_iterations: int
-    flight_model_tolerance: float
-    groups: tuple[str, ...]
-    solver: str
-    torque_model: str
-    polygon_sides: int
-    relax_cells_min_jumps: int
-    max_rounds: int
-    torque_tighten: float
-    cell_shrink: float
-    sequence_window: float
-    workers: int
-    repair: bool
-    repair_window: float
-    repair_lp_cells: int
-    repair_lp_tries: int
-    repair_retries: int
-    mip_gap: float
-    time_limit_s: float
-    highs_options: dict[str, Any]
+    n_r: int = setting(
+        "Radial cells of the workspace Ω: more cells give tighter torque bounds and more binaries.",
+        range=">= 1",
+        most=16,
+    )
+    n_theta: int = setting("Angular cells of Ω.", range=">= 1", most=32)
+    sdp_points: int = setting(
+        "Points per cell at which the torque ellipse X_d ⪰ J Jᵀ is imposed: 0 means the cell's "
+        "vertices (the paper's choice, Fig. 4); more than the vertices adds interior grid "
+        "points.",
+        range=">= 0",
+        most=64,
+    )
+    n_t: int = setting(
+        "CoM/GRF samples per stance (the paper's N_t), at equal phases including touchdown and "
+        "take-off.",
+        range=">= 2",
+        most=32,
+    )
+    refine_factor: int = setting(
+        "Candidate samples per interval between two `n_t` samples; the torque refinement "
+        "switches them on only where the dense check fails.",
+        range=">= 1",
+        most=32,
+    )
+    refine_factor_one_jump: int = setting(
+        "The same for 1-jump plans (the replans after each landing): their model is small, and "
+        "a finer grid puts a refined sample next to the violation.",
+        range=">= 1",
+        most=32,
+    )
+    dense_check: int = setting(
+        "Instants per stance at which the true torques and Ω are checked (by the refinement "
+        "and by `check_plan`).",
+        range=">= 3",
+        most=10001,
+    )
+    flight_time_step: float = setting(
+        "Spacing of the flight-time grid: one binary per grid point and jump, the flight exact "
+        "on it (`planners.miqcp.flight`). Finer: closer to the continuous-time optimum, more "
+        "binaries. At most `flight_time`'s width, and at most "
+        f"{MAX_FLIGHT_GRID} grid points.",
+        unit="s",
+    )
+    flight_time: tuple[float, float] = setting(
+        "Range of the flight time.", unit="s", range="> 0", ordered=True
+    )
+    takeoff_vx: tuple[float, float] = setting(
+        "Range of the take-off velocity, x (the box of its disaggregation over the grid).",
+        unit="m/s",
+        ordered=True,
+    )
+    takeoff_vz: tuple[float, float] = setting(
+        "Range of the take-off velocity, z.", unit="m/s", ordered=True
+    )
+    max_jumps: int = setting(
+        "Largest number of jumps the fewest-jumps mode tries (1, 2, … max_jumps); at most "
+        "`jump_limit`.",
+        range=">= 1",
+    )
+    jump_limit: int = setting(
+        "Most jumps a plan may be asked for, explicitly or by `max_jumps`: the model grows with "
+        "every jump.",
+        range=">= 1",
+        most=12,
+    )
+    max_sequences: int = setting(
+        "Most foothold-segment sequences one search may open (the standable segments to the "
+        "power jumps − 1); a bigger problem is refused as beyond the configured size instead "
+        "of exhausting time and memory.",
+        range=">= 1",
+        most=100000,
+    )
+    edge_margin: float = setting(
+        "Distance footholds keep from segment ends: room for the closed loop's landing error.",
+        unit="m",
+        range=">= 0",
+    )
+    step_margin: float = setting(
+        "Distance footholds keep from the start of a segment that lies below the ground behind "
+        "it (a step down), so that the trailing knee clears the edge; at least `edge_margin`.",
+        unit="m",
+    )
+    step_up_margin: float = setting(
+        "Distance footholds keep from the start of a segment that rises above the segment it "
+        "touches (a step up), so that the swinging foot clears its corner.",
+        unit="m",
+    )
+    riser_margin: float = setting(
+        "Distance intermediate footholds keep from the end of a segment where a step up "
+        "follows: the foot lifts clear of the step's wall before it swings forward; at least "
+        "`edge_margin`.",
+        unit="m",
+    )
+    step_down_com_margin: float = setting(
+        "Distance past a step-down edge at which the CoM lands (the touchdown onto that "
+        "segment): the knee, ahead of the hip, then clears the edge too.",
+        unit="m",
+    )
+    landing_descent: float = setting(
+        "Least downward CoM speed at every touchdown: the env's swing holds the foot target "
+        "relative to the base until touchdown, so a body still rising carries the foot up with "
+        "it and lands later and farther than planned.",
+        unit="m/s",
+    )
+    final_landing_speed: tuple[float, float] = setting(
+        "Largest |v_x| and downward v_z of the final touchdown, so that the settle on the goal "
+        "can stop the robot within its torque limits.",
+        unit="m/s",
+    )
+    swing_speed: float = setting(
+        "How fast, per axis, the flight leg can move the foot relative to the CoM: the foot's "
+        "move from take-off to landing must fit in swing_speed · T_flight.",
+        unit="m/s",
+    )
+    flight_clearance: tuple[float, ...] = setting(
+        "Heights the CoM keeps above the ground it flies over (the segments between take-off "
+        "and landing, and the landing segment's near edge) at the matching "
+        "`clearance_fractions` of each flight: room for the tucked, then extending leg below "
+        "the CoM. Empty disables it.",
+        unit="m",
+    )
+    clearance_fractions: tuple[float, ...] = setting(
+        "Shares of the flight time at which the `flight_clearance` heights are imposed, as many "
+        "as heights.",
+        range="(0, 1)",
+    )
+    min_normal_force: float = setting(
+        "Least normal force of the inner Bézier coefficients 1–3 of each stance GRF (the Bézier "
+        "stays above it there): keeps the foot loaded until push-off.",
+        unit="N",
+    )
+    flight_model_iterations: int = setting(
+        "With a flight model (`planners.miqcp.flight_model`, the boom rig's), the most plans "
+        "solved per jump count, each with the flights' shifts the model gives at the last "
+        "one's take-offs, for the shifts to agree.",
+        range=">= 1",
+    )
+    flight_model_tolerance: float = setting(
+        "Largest difference between a plan's flight shifts and the model's at its take-offs at "
+        "which they agree.",
+        unit="m",
+        range="> 0",
+    )
+    groups: tuple[str, ...] = setting(
+        "The constraint groups of the program (`planners/miqcp/groups/`, one module each): the "
+        "paper's `dynamics`, `flight`, `footholds`, `friction`, `cells`, `torque` and "
+        "legjump's `swing_speed`, `step_margins`, `landing_speeds`, `flight_clearance`, "
+        "`normal_force`; `paper-only` lists the paper's only."
+    )
+    solver: str = setting(
+        "The MILP/MIQCP solver; HiGHS through its own API, the others through cvxpy.",
+        choices=SOLVERS,
+    )
+    torque_model: str = setting(
+        "`polygon`: an inscribed n-gon of each torque ellipse (a MILP); `quadratic`: the "
+        "paper's FᵀX_dF ≤ τ² (a MIQCP: needs SCIP, Gurobi, CPLEX or MOSEK).",
+        choices=TORQUE_MODELS,
+    )
+    polygon_sides: int = setting(
+        "Sides of the inscribed n-gon; the bound loses 1 − cos(π/n) of τ_max.",
+        range=">= 3",
+        most=256,
+    )
+    relax_cells_min_jumps: int = setting(
+        "Plans of at least this many jumps solve with the hull of the cells first and restore "
+        "the exact cell disjunction only where a sample fails the check (exact, and faster "
+        "there); shorter plans use the exact cells from the start.",
+        range=">= 1",
+    )
+    max_rounds: int = setting(
+        "Cap on the relax-and-check and refinement rounds per foothold-segment sequence."
+    )
+    torque_tighten: float = setting(
+        "Factor on the torque bound of the used samples next to an instant whose true torque "
+        "exceeds the limit.",
+        range="(0, 1)",
+    )
+    cell_shrink: float = setting(
+        "How far inside Ω a refinement candidate's rows of Ω's boundary keep it; and the "
+        "distance added to the depth of a dense workspace violation between used samples, by "
+        "which their cells shrink (the paper's samples) or their boundary rows move in "
+        "(candidates).",
+        unit="m",
+        range=">= 0",
+    )
+    sequence_window: float = setting(
+        "The open foothold-segment sequences whose lower bound is within this share of the "
+        "lowest take turns, fewest rounds first, so that the one cheapest to finish gives the "
+        "incumbent that cuts the others off.",
+        range=">= 0",
+    )
+    workers: int = setting(
+        "Threads solving foothold-segment sequences in parallel, each with its own copy of the "
+        "model (HiGHS releases the GIL while it solves).",
+        range=">= 1",
+        most=64,
+    )
+    repair: bool = setting(
+        "Re-solve a round whose checks add rows at its flight times first (cheap; the full "
+        "round follows only when that repair is not within `mip_gap`)."
+    )
+    repair_window: float = setting(
+        "Share above a sequence's bound within which a repair's plan at the last flight times "
+        "counts as a plan before the full round (`planners.miqcp.repair`).",
+        range=">= 0",
+    )
+    repair_lp_cells: int = setting(
+        "Cells tried per exact sample in a repair's LPs: its nearest ones to the last solution "
+        "(a sample that lies in a cell meeting its bound keeps that one).",
+        range=">= 1",
+    )
+    repair_lp_tries: int = setting(
+        "LPs (every binary fixed) a repair solves before its MILP; 0: none (HiGHS only).",
+        range=">= 0",
+    )
+    repair_retries: int = setting(
+        "Repairs tried again, with the rows the check then added, at the same flight times when "
+        "a repair's plan fails the check (0: the full round follows).",
+        range=">= 0",
+    )
+    mip_gap: float = setting(
+        "Relative MIP gap accepted as optimal, for every solve and for pruning a sequence.",
+        range="[0, 1)",
+    )
+    time_limit_s: float = setting(
+        "Limit per solver call; a solve that reaches it ends the plan as `time_limit`.",
+        unit="s",
+        range="> 0",
+    )
+    highs_options: dict[str, Any] = setting(
+        "Options passed verbatim to HiGHS (its option names); `threads: 1` because the planner "
+        "runs `workers` solves at once."
+    )
 
     def __post_init__(self) -> None:
         from planners.miqcp.groups import check_groups  # the groups read this module
 
         check_groups(self.groups)
+        check_settings(self)
         if len(self.flight_clearance) != len(self.clearance_fractions):
             raise ValueError(
                 f"flight_clearance {list(self.flight_clearance)} and clearance_fractions "
                 f"{list(self.clearance_fractions)} need the same length"
             )
-        if any(not 0 < a < 1 for a in self.clearance_fractions):
-            raise ValueError(
-                f"clearance_fractions must be in (0, 1), found {list(self.clearance_fractions)}"
-            )
-        for name in ("n_r", "n_theta", "max_jumps", "relax_cells_min_jumps", "workers"):
-            if getattr(self, name) < 1:
-                raise ValueError(f"{name} must be >= 1, found {getattr(self, name)}")
-        if self.flight_model_iterations < 1:
-            raise ValueError(
-                f"flight_model_iterations must be >= 1, found {self.flight_model_iterations}"
-            )
-        if not self.flight_model_tolerance > 0:
-            raise ValueError(
-                f"flight_model_tolerance must be > 0 (m), found {self.flight_model_tolerance}"
-            )
-        for name in ("jump_limit", "max_sequences"):
-            if getattr(self, name) < 1:
-                raise ValueError(f"{name} must be >= 1, found {getattr(self, name)}")
-        for name, limit in SIZE_LIMITS.items():
-            if getattr(self, name) > limit:
-                raise ValueError(f"{name} must be <= {limit}, found {getattr(self, name)}")
         if self.max_jumps > self.jump_limit:
             raise ValueError(
                 f"max_jumps must be <= jump_limit = {self.jump_limit}, found {self.max_jumps}"
             )
-        if not 0 <= self.mip_gap < 1:
-            raise ValueError(f"mip_gap must be in [0, 1), found {self.mip_gap}")
-        if not self.time_limit_s > 0:
-            raise ValueError(f"time_limit_s must be > 0 s, found {self.time_limit_s}")
-        if self.n_t < 2:
-            raise ValueError(f"n_t must be >= 2 (touchdown and take-off), found {self.n_t}")
-        for name in ("refine_factor", "refine_factor_one_jump"):
-            if getattr(self, name) < 1:
-                raise ValueError(f"{name} must be >= 1, found {getattr(self, name)}")
-        if self.sdp_points < 0:
-            raise ValueError(f"sdp_points must be >= 0, found {self.sdp_points}")
-        if self.dense_check < 3:
-            raise ValueError(f"dense_check must be >= 3, found {self.dense_check}")
-        for name in ("flight_time", "takeoff_vx", "takeoff_vz"):
-            lo, hi = getattr(self, name)
-            if not lo < hi:
-                raise ValueError(f"{name} needs lower < upper, found [{lo}, {hi}]")
         if not 0 < self.flight_time_step <= self.flight_time[1] - self.flight_time[0]:
             raise ValueError(
                 f"flight_time_step must be in (0, {self.flight_time[1] - self.flight_time[0]}] s, "
                 f"found {self.flight_time_step}"
             )
-        if self.flight_time[0] <= 0:
-            raise ValueError(f"flight_time must be > 0 s, found {list(self.flight_time)}")
         grid = (self.flight_time[1] - self.flight_time[0]) / self.flight_time_step + 1
         if grid > MAX_FLIGHT_GRID:
             raise ValueError(
                 f"flight_time_step {self.flight_time_step} s gives {int(grid)} grid points over "
                 f"{list(self.flight_time)} s, more than the limit {MAX_FLIGHT_GRID}"
             )
-        if self.solver.upper() not in SOLVERS:
-            raise ValueError(f"solver must be one of {list(SOLVERS)}, found {self.solver!r}")
-        if self.torque_model not in TORQUE_MODELS:
-            raise ValueError(
-                f"torque_model must be one of {list(TORQUE_MODELS)}, found {self.torque_model!r}"
-            )
-        if self.torque_model == "quadratic" and self.solver.upper() == "HIGHS":
+        if self.torque_model == "quadratic" and self.solver == "HIGHS":
             raise ValueError(
                 "torque_model 'quadratic' needs a MIQCP solver (SCIP, GUROBI, CPLEX, MOSEK); "
                 "HIGHS solves the 'polygon' MILP only"
             )
-        if self.cell_shrink < 0:
-            raise ValueError(f"cell_shrink must be >= 0 m, found {self.cell_shrink}")
-        if self.repair_window < 0:
-            raise ValueError(f"repair_window must be >= 0, found {self.repair_window}")
-        if self.repair_lp_cells < 1:
-            raise ValueError(f"repair_lp_cells must be >= 1, found {self.repair_lp_cells}")
-        if self.repair_lp_tries < 0:
-            raise ValueError(f"repair_lp_tries must be >= 0, found {self.repair_lp_tries}")
-        if self.repair_retries < 0:
-            raise ValueError(f"repair_retries must be >= 0, found {self.repair_retries}")
-        if self.sequence_window < 0:
-            raise ValueError(f"sequence_window must be >= 0, found {self.sequence_window}")
-        if self.polygon_sides < 3:
-            raise ValueError(f"polygon_sides must be >= 3, found {self.polygon_sides}")
-        if not 0 < self.torque_tighten < 1:
-            raise ValueError(f"torque_tighten must be in (0, 1), found {self.torque_tighten}")
-        if self.edge_margin < 0 or self.step_margin < self.edge_margin:
+        if self.step_margin < self.edge_margin:
             raise ValueError(
                 f"need 0 <= edge_margin <= step_margin, found {self.edge_margin}, "
                 f"{self.step_margin}"
