@@ -492,10 +492,12 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as exc:
         print(f"results_readme: error: {exc}", file=sys.stderr)
         return 2
-    codes = [write_generated(README, text, "results_readme.py", args.check)]
+    codes = [write_generated(README, text, "python benchmarks/results_readme.py", args.check)]
     for page, page_text in filled.items():
         if BLOCK.search(page_text):
-            codes.append(write_generated(page, page_text, "results_readme.py", args.check))
+            codes.append(
+                write_generated(page, page_text, "python benchmarks/results_readme.py", args.check)
+            )
     return max(codes)
 
 
