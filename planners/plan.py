@@ -29,8 +29,8 @@ from leg_env.robot import (
     workspace_margin,
 )
 from leg_env.terrain import Terrain
+from planners.status import PlanStatus
 
-STATUSES = ("optimal", "feasible", "infeasible", "time_limit", "error")
 TOL_STATE = 1e-6
 """m, m/s: integrated and planned states must agree to this (rounding only)."""
 TOL_SURFACE = 1e-6
@@ -50,6 +50,15 @@ def _vec(v: Any, where: str) -> tuple[float, float]:
     if not isinstance(v, (list, tuple)) or len(v) != 2:
         raise ValueError(f"{where}: expected [x, z], found {v!r}")
     return (float(v[0]), float(v[1]))
+
+
+def _status(v: Any) -> PlanStatus:
+    """The plan status named ``v``."""
+    try:
+        return PlanStatus(v)
+    except ValueError:
+        names = [s.value for s in PlanStatus]
+        raise ValueError(f"status must be one of {names}, found {v!r}") from None
 
 
 def _floats(v: Any, n: int, where: str) -> tuple[float, ...]:
@@ -83,7 +92,7 @@ class TouchdownState:
         return cls((x, z), terrain.segment_at(x), (x, z + standing_height), (0.0, 0.0))  # type: ignore[arg-type]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class PlanJump:
     """One jump: stance on ``foothold`` then flight (docs/design.md "Plan JSON" field names).
 
@@ -154,12 +163,12 @@ class PlanJump:
         return pos, vel
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Plan:
     """A jump plan and how it was obtained.
 
     Attributes:
-        status: one of :data:`STATUSES`; ``infeasible`` plans have no jumps.
+        status: how it was obtained; ``infeasible`` plans have no jumps.
         solver: solver name (``HIGHS``, ``SCIP``, ...).
         solve_time_s: wall time (s) of the search: all solver rounds and their checks.
         build_time_s: wall time (s) building and compiling models (0 when reused).
@@ -168,17 +177,18 @@ class Plan:
         terrain: the terrain as a dict.
         jumps: the jumps in order.
         final: ``{"segment": i, "foothold": [x, z]}`` of the last landing, or None.
+        message: why there is no plan (or why it failed ``check_plan``), when known; empty
+            for a plan. The JSON holds it in ``stats`` (``stats["message"]``).
         stats: solve statistics: ``mip_gap_tol``, ``n_variables``, ``n_binaries``,
             ``n_constraints``, ``rounds`` (solver calls), ``repairs`` (of them, solves at
             fixed flight times), ``sequences`` (foothold-segment sequences), ``pruned`` (of
             them, cut off by a bound), ``workers``, ``worst_torque_ratio``,
             ``refinement_rows`` (rows of the true torque and Ω the refinement added to the
             plan's sequence), ``program`` (``samples`` where the search added no refinement
-            row, else ``refined``: docs/planner.md "What optimal means"), ``message`` (why
-            infeasible, when known).
+            row, else ``refined``: docs/planner.md "What optimal means").
     """
 
-    status: str
+    status: PlanStatus
     solver: str
     solve_time_s: float
     build_time_s: float
@@ -187,19 +197,44 @@ class Plan:
     terrain: dict[str, Any]
     jumps: tuple[PlanJump, ...] = ()
     final: dict[str, Any] | None = None
+    message: str = ""
     stats: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        if self.status not in STATUSES:
-            raise ValueError(f"status must be one of {list(STATUSES)}, found {self.status!r}")
+        if not isinstance(self.status, PlanStatus):
+            names = [s.value for s in PlanStatus]
+            raise ValueError(f"status must be a PlanStatus, one of {names}, found {self.status!r}")
+        if "message" in self.stats:
+            raise ValueError("stats: a plan's message is Plan.message, not stats['message']")
+
+    @classmethod
+    def without_jumps(
+        cls,
+        *,
+        solver: str,
+        robot: dict[str, Any],
+        terrain: dict[str, Any],
+        message: str,
+        status: PlanStatus = PlanStatus.INFEASIBLE,
+        solve_time_s: float = 0.0,
+        stats: dict[str, Any] | None = None,
+    ) -> Plan:
+        """The answer of a planner that has no plan: ``status``, and why (``message``)."""
+        return cls(
+            status=status,
+            solver=solver,
+            solve_time_s=solve_time_s,
+            build_time_s=0.0,
+            objective=None,
+            robot=robot,
+            terrain=terrain,
+            message=message,
+            stats=stats or {},
+        )
 
     @property
     def feasible(self) -> bool:
-        return self.status in ("optimal", "feasible")
-
-    @property
-    def message(self) -> str:
-        return str(self.stats.get("message", ""))
+        return self.status.feasible
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -212,7 +247,7 @@ class Plan:
             "terrain": self.terrain,
             "jumps": [j.to_dict() for j in self.jumps],
             "final": self.final,
-            "stats": self.stats,
+            "stats": {**self.stats, "message": self.message},
         }
 
     def to_json(self, indent: int | None = None) -> str:
@@ -231,8 +266,12 @@ class Plan:
         if not isinstance(d, dict):
             raise ValueError(f"plan JSON: expected an object, found {type(d).__name__}")
         try:
+            stats = dict(d.get("stats", {}))
+            message = stats.pop("message", "")
+            if not isinstance(message, str):
+                raise ValueError(f"stats.message: expected a string, found {message!r}")
             plan = cls(
-                status=d["status"],
+                status=_status(d["status"]),
                 solver=d["solver"],
                 solve_time_s=float(d["solve_time_s"]),
                 build_time_s=float(d["build_time_s"]),
@@ -241,7 +280,8 @@ class Plan:
                 terrain=d["terrain"],
                 jumps=tuple(PlanJump.from_dict(j, f"jumps[{i}]") for i, j in enumerate(d["jumps"])),
                 final=d.get("final"),
-                stats=dict(d.get("stats", {})),
+                message=message,
+                stats=stats,
             )
             if plan.final is not None:
                 foothold = _vec(plan.final["foothold"], "final.foothold")
@@ -321,15 +361,25 @@ def integrate_jumps(
     ts, jumps = robot.stance_time, []
     for j, t_flt in enumerate(flight_times):
         shift = (0.0,) * 4 if shifts is None else tuple(shifts[j])
-        gx, gz = tuple(grf_x[j]), tuple(grf_z[j])
-        foot = tuple(map(float, footholds[j]))
-        tdn = (tuple(map(float, com)), tuple(map(float, vel)))
-        proto = PlanJump(
-            segments[j], foot, ts, *tdn, gx, gz, (0.0, 0.0), (0.0, 0.0), 0.0, (0.0, 0.0)
+        stance = {
+            "segment": segments[j],
+            "foothold": tuple(map(float, footholds[j])),
+            "stance_time": ts,
+            "com_touchdown": tuple(map(float, com)),
+            "vel_touchdown": tuple(map(float, vel)),
+            "grf_x": tuple(grf_x[j]),
+            "grf_z": tuple(grf_z[j]),
+        }
+        unflown = PlanJump(
+            **stance,
+            com_takeoff=(0.0, 0.0),
+            vel_takeoff=(0.0, 0.0),
+            flight_time=0.0,
+            com_landing=(0.0, 0.0),
         )
-        p, v, _ = stance_profile(robot, proto, np.array([ts]))
+        p, v, _ = stance_profile(robot, unflown, np.array([ts]))
         flown = dataclasses.replace(
-            proto,
+            unflown,
             com_takeoff=tuple(map(float, p[0])),
             vel_takeoff=tuple(map(float, v[0])),
             flight_time=float(t_flt),
@@ -396,7 +446,7 @@ def check_plan(
     bounds = bounds or load_action_bounds()
     instants = _dense_check() if instants is None else instants
     if not plan.feasible:
-        return PlanCheck(False, (f"plan status is {plan.status!r}",), math.nan)
+        return PlanCheck(False, (f"plan status is {plan.status.value!r}",), math.nan)
     if not plan.jumps or plan.final is None:
         return PlanCheck(False, ("plan has no jumps or no final foothold",), math.nan)
     bad = _start_violations(plan, start)

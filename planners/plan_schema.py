@@ -6,15 +6,18 @@ the page and validates real plans against it)."""
 from __future__ import annotations
 
 import dataclasses
+import enum
 import json
 import types
 import typing
 from typing import Any
 
-from planners.plan import N_COEFFS, STATUSES, Plan
+from planners.plan import N_COEFFS, Plan
 
 OPTIONAL_FIELDS = {"PlanJump": ("flight_shift",)}
 """Fields written only when nonzero (``PlanJump.to_dict``)."""
+IN_STATS = ("message",)
+"""Fields of :class:`Plan` that the JSON holds in ``stats`` (``Plan.to_dict``)."""
 SIZED = {"grf_x": N_COEFFS, "grf_z": N_COEFFS}
 """Variable-length tuple fields with their fixed length in the JSON."""
 
@@ -38,6 +41,8 @@ def _of(tp: Any, name: str) -> dict[str, Any]:
             "minItems": len(args),
             "maxItems": len(args),
         }
+    if isinstance(tp, type) and issubclass(tp, enum.Enum):
+        return {"enum": [m.value for m in tp]}
     if dataclasses.is_dataclass(tp):
         return _record(tp, OPTIONAL_FIELDS.get(tp.__name__, ()))
     if origin is dict or tp is dict:
@@ -45,9 +50,12 @@ def _of(tp: Any, name: str) -> dict[str, Any]:
     return {int: {"type": "integer"}, float: {"type": "number"}, str: {"type": "string"}}[tp]
 
 
-def _record(cls: type, optional: tuple[str, ...] = ()) -> dict[str, Any]:
+def _record(
+    cls: type, optional: tuple[str, ...] = (), inside: tuple[str, ...] = ()
+) -> dict[str, Any]:
+    """The schema of a dataclass's JSON object; ``inside``: fields written elsewhere."""
     hints = typing.get_type_hints(cls)
-    fields = [f.name for f in dataclasses.fields(cls)]
+    fields = [f.name for f in dataclasses.fields(cls) if f.name not in inside]
     return {
         "type": "object",
         "properties": {name: _of(hints[name], name) for name in fields},
@@ -57,8 +65,7 @@ def _record(cls: type, optional: tuple[str, ...] = ()) -> dict[str, Any]:
 
 def plan_schema() -> dict[str, Any]:
     """The JSON Schema (draft 2020-12) of ``Plan.to_json()``."""
-    schema = _record(Plan)
-    schema["properties"]["status"] = {"enum": list(STATUSES)}
+    schema = _record(Plan, inside=IN_STATS)
     schema["properties"]["final"] = {
         "anyOf": [
             {

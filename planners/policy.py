@@ -62,6 +62,7 @@ from planners.miqcp.flight_model import FlightModel
 from planners.miqcp.groups.footholds import goal_footholds
 from planners.miqcp.workspace import boundary_rows
 from planners.plan import Plan, PlanJump, TouchdownState
+from planners.status import PlanStatus
 
 MODES = ("replan", "open_loop")
 PLANNERS = ("miqcp", "nlp")
@@ -501,18 +502,28 @@ class PlannerPolicy:
             if target.cell.goal and len(part.jumps) == 1:
                 final = dict(part.final, segment=part.final["segment"] + offset)  # type: ignore[arg-type]
                 return Plan(
-                    "feasible", part.solver, time.perf_counter() - t0, 0.0,
-                    sum(_impulse(j) for j in jumps), part.robot, terrain.to_dict(),
-                    tuple(jumps), final, {"decisions": len(jumps)},
-                )  # fmt: skip
+                    status=PlanStatus.FEASIBLE,
+                    solver=part.solver,
+                    solve_time_s=time.perf_counter() - t0,
+                    build_time_s=0.0,
+                    objective=sum(_impulse(j) for j in jumps),
+                    robot=part.robot,
+                    terrain=terrain.to_dict(),
+                    jumps=tuple(jumps),
+                    final=final,
+                    stats={"decisions": len(jumps)},
+                )
             nxt = part.jumps[1]
             start = TouchdownState(
                 nxt.foothold, nxt.segment + offset, nxt.com_touchdown, nxt.vel_touchdown
             )
-        return Plan(
-            "infeasible", self.config.solver, time.perf_counter() - t0, 0.0, None,
-            {}, terrain.to_dict(), stats={"message": why},
-        )  # fmt: skip
+        return Plan.without_jumps(
+            solver=self.config.solver,
+            robot={},
+            terrain=terrain.to_dict(),
+            message=why,
+            solve_time_s=time.perf_counter() - t0,
+        )
 
     def _decide_receding(self) -> np.ndarray:
         """Plan toward the best target (:meth:`receding_plan`) and play its first jump; where

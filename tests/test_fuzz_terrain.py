@@ -12,7 +12,7 @@ from leg_env.env import LegJumpEnv
 from leg_env.env_config import load_env_config
 from leg_env.terrain import generate_terrain, load_terrain
 from planners import MiqcpPlanner, load_planner_config
-from planners.plan import STATUSES
+from planners.status import PlanStatus
 
 STAND_HEIGHT = load_env_config().stand_height
 """m: the env's standing height, the planner's at-rest start."""
@@ -72,7 +72,7 @@ def _case(rng, tmp_path, planner_cfg, robot):
         assert f"cannot stand at the start of terrain {terrain.name!r}" in str(exc)
         return "no stand"
     plan = MiqcpPlanner(robot, terrain, planner_cfg, stand_height=STAND_HEIGHT).plan()
-    assert plan.status in STATUSES
+    assert isinstance(plan.status, PlanStatus)
     return plan.status
 
 

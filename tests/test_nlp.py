@@ -18,9 +18,10 @@ from leg_env.episode import run_episode
 from leg_env.robot import load_robot
 from leg_env.terrain import Segment, Terrain, load_terrain
 from planners import MiqcpPlanner, check_plan
-from planners.nlp import INITS, NLP_STATUSES, NlpPlanner, impulse, load_nlp_config
+from planners.nlp import INITS, NlpPlanner, impulse, load_nlp_config
 from planners.nlp.terrain import SmoothTerrain
 from planners.policy import PlannerPolicy
+from planners.status import NlpStatus, PlanStatus
 
 ROBOT = load_robot()
 STAND = load_env_config().stand_height
@@ -80,10 +81,10 @@ def test_each_init_reports_a_status_that_check_plan_agrees_with(init, terrain):
     t = load_terrain(terrain)
     plan = NlpPlanner(ROBOT, t, init, stand_height=STAND).plan(n_jumps=2)
     status = plan.stats["nlp_status"]
-    assert status in NLP_STATUSES and plan.stats["init"] == init
+    assert isinstance(status, NlpStatus) and plan.stats["init"] == init
     if status in ("local_optimum", "check_failed"):
         assert plan.stats["ipopt_status"] in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
-        check = check_plan(dataclasses.replace(plan, status="feasible"), ROBOT, t)
+        check = check_plan(dataclasses.replace(plan, status=PlanStatus.FEASIBLE), ROBOT, t)
         assert check.ok == (status == "local_optimum") == plan.feasible
         if not check.ok:
             assert plan.status == "error" and plan.stats["check_violations"] == list(

@@ -86,7 +86,7 @@ def test_without_an_agreeing_plan_in_the_iterations_the_count_has_none(robot):
     planner = MiqcpPlanner(robot, terrain, cfg, stand_height=STAND_HEIGHT, flight=pushed_flight)
     plan = planner.plan(n_jumps=1)
     assert plan.status == "infeasible" and not plan.jumps
-    assert plan.stats["message"].startswith(
+    assert plan.message.startswith(
         "1 jump(s): no plan's flights agree with the flight model within 0.005 m after 1 plan(s)"
     )
     assert plan.stats["flight_model_residual"] > cfg.flight_model_tolerance
@@ -107,7 +107,7 @@ def test_a_shift_no_plan_meets_at_the_first_plans_flight_times_leaves_no_plan(ro
     planner = MiqcpPlanner(robot, terrain, stand_height=STAND_HEIGHT, flight=contrary)
     plan = planner.plan(n_jumps=1)
     assert plan.status == "infeasible" and not plan.jumps
-    assert plan.stats["message"].startswith(
+    assert plan.message.startswith(
         "1 jump(s) infeasible (with the flight model's shifts at the first plan's flight times)"
     )
 

@@ -1,4 +1,5 @@
 import dataclasses
+import json
 import re
 
 import numpy as np
@@ -10,6 +11,7 @@ from leg_env.env_config import load_env_config
 from leg_env.terrain import Segment, Terrain, load_terrain
 from planners import MiqcpPlanner, Plan, TouchdownState, check_plan, load_planner_config
 from planners.plan import flight_arc, stance_profile
+from planners.status import PlanStatus
 
 STAND_HEIGHT = load_env_config().stand_height
 """m: the env's standing height, the planner's at-rest start."""
@@ -33,6 +35,24 @@ def test_json_round_trip(plan_flat):
     keys = set(plan.to_dict())
     assert {"status", "solver", "solve_time_s", "build_time_s", "objective", "robot",
             "terrain", "jumps", "final"} <= keys  # fmt: skip
+
+
+def test_json_status_is_its_string_and_the_message_lives_in_stats(plan_flat):
+    _, plan = plan_flat
+    failed = dataclasses.replace(plan, status=PlanStatus.ERROR, message="why it failed")
+    data = json.loads(failed.to_json())
+    assert data["status"] == "error" and data["stats"]["message"] == "why it failed"
+    again = Plan.from_json(failed.to_json())
+    assert again.status is PlanStatus.ERROR and again.message == "why it failed"
+    assert "message" not in again.stats
+    with pytest.raises(ValueError, match=r"malformed value \(status must be one of \['optimal', "):
+        Plan.from_json(json.dumps({**data, "status": "solved"}))
+    with pytest.raises(ValueError, match=r"stats.message: expected a string, found 3"):
+        Plan.from_json(json.dumps({**data, "stats": {**data["stats"], "message": 3}}))
+    with pytest.raises(ValueError, match=r"status must be a PlanStatus, .* found 'optimal'"):
+        dataclasses.replace(plan, status="optimal")
+    with pytest.raises(ValueError, match=r"a plan's message is Plan.message"):
+        dataclasses.replace(plan, stats={"message": "twice"})
 
 
 def test_actions_reproduce_takeoff(robot, plan_flat):
@@ -73,7 +93,7 @@ def _flagged(plan, robot, terrain, pattern, only=True, **kw) -> None:
 
 def test_check_plan_flags_a_plan_without_a_solution(robot, plan_flat):
     terrain, plan = plan_flat
-    infeasible = dataclasses.replace(plan, status="infeasible")
+    infeasible = dataclasses.replace(plan, status=PlanStatus.INFEASIBLE)
     _flagged(infeasible, robot, terrain, r"plan status is 'infeasible'")
     for empty in (dataclasses.replace(plan, jumps=()), dataclasses.replace(plan, final=None)):
         _flagged(empty, robot, terrain, r"plan has no jumps or no final foothold")

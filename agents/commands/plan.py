@@ -84,6 +84,7 @@ def _plan(planner, args: argparse.Namespace):
     with the one-MILP mode up to ``jump_limit``."""
     from planners.miqcp.planner import ProblemTooLarge
     from planners.plan import TouchdownState
+    from planners.status import PlanStatus
 
     if args.whole_course:
         return _whole_course(planner, args.jumps or args.max_jumps)
@@ -96,7 +97,7 @@ def _plan(planner, args: argparse.Namespace):
         return _whole_course(planner, None)
     beyond = planner.config.max_jumps < planner.config.jump_limit
     if (
-        plan.status == "infeasible"
+        plan.status is PlanStatus.INFEASIBLE
         and args.jumps is None
         and beyond
         and planner.takes_off(TouchdownState.at_rest(planner.terrain, planner.stand_height))
@@ -120,9 +121,10 @@ def _whole_course(planner, max_jumps: int | None):
     from planners.miqcp.whole_course import plan_whole_course
     from planners.plan import TouchdownState
     from planners.policy import PlannerPolicy
+    from planners.status import PlanStatus
 
     plan = plan_whole_course(planner, max_jumps=max_jumps)
-    if plan.feasible or plan.status == "infeasible":
+    if plan.feasible or plan.status is PlanStatus.INFEASIBLE:
         return plan
     print(
         f"  {plan.message}: chaining the receding horizon's plans instead (not proved optimal)",
@@ -137,8 +139,8 @@ def _whole_course(planner, max_jumps: int | None):
         env.close()
     stats = dict(chain.stats, whole_course=plan.stats.get("whole_course"))
     if not chain.feasible:
-        stats["message"] = f"{plan.message}; the receding chain: {chain.message}"
-        return dataclasses.replace(chain, status=plan.status, stats=stats)
+        message = f"{plan.message}; the receding chain: {chain.message}"
+        return dataclasses.replace(chain, status=plan.status, message=message, stats=stats)
     solve_s = chain.solve_time_s + plan.solve_time_s
     return dataclasses.replace(chain, solve_time_s=solve_s, stats=stats)
 
@@ -151,6 +153,7 @@ def run(args: argparse.Namespace) -> int:
     from planners.miqcp import SolverFailed, SolverUnavailable
     from planners.miqcp.solvers import stdout_to_stderr
     from planners.plot import plot_plan
+    from planners.status import PlanStatus
 
     overrides, given = {}, {}
     for item in args.set:
@@ -200,7 +203,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"{plan.status}{nlp}: {plan.message}", file=sys.stderr)
         if png is not None and plan.jumps:  # an NLP point that fails check_plan: drawn
             print(f"wrote {plot_plan(plan, robot, terrain, png)}", file=sys.stderr)
-        return EXIT_INFEASIBLE if plan.status == "infeasible" else 1
+        return EXIT_INFEASIBLE if plan.status is PlanStatus.INFEASIBLE else 1
     chk = check_plan(plan, robot, terrain)
     if not args.json:
         segs = [j.segment for j in plan.jumps] + [plan.final["segment"]]  # type: ignore[index]

@@ -11,24 +11,39 @@ from planners.miqcp.groups.footholds import goal_footholds
 from planners.miqcp.model import BuiltModel
 from planners.miqcp.problem import PlanningProblem
 from planners.plan import Plan, TouchdownState, integrate_jumps
+from planners.status import PlanStatus
 
 
 def plan_of(
-    prob: PlanningProblem, status: str, build: float, solve_s: float, rounds: int,
-    mdl: BuiltModel, message: str = "", objective: float | None = None, **fields,
-) -> Plan:  # fmt: skip
-    """A plan of ``status`` with the model's statistics; ``fields``: jumps and final."""
-    stats = {
-        **mdl.stats,
-        "mip_gap_tol": prob.config.mip_gap,
-        "rounds": rounds,
-        "message": message,
-        "n_jumps": mdl.n_jumps,
-    }
+    prob: PlanningProblem,
+    mdl: BuiltModel,
+    status: PlanStatus,
+    *,
+    build_s: float,
+    solve_s: float,
+    rounds: int,
+    objective: float | None = None,
+    **fields,
+) -> Plan:
+    """A plan of ``status`` with the model's statistics, built in ``build_s`` and solved in
+    ``solve_s`` (s) over ``rounds`` solver calls, of ``objective`` (N s); ``fields``: the
+    plan's others (jumps, final, message)."""
     return Plan(
-        status, prob.config.solver, solve_s, build, objective, to_dict(prob.robot),
-        prob.terrain.to_dict(), stats=stats, **fields,
-    )  # fmt: skip
+        status=status,
+        solver=prob.config.solver,
+        solve_time_s=solve_s,
+        build_time_s=build_s,
+        objective=objective,
+        robot=to_dict(prob.robot),
+        terrain=prob.terrain.to_dict(),
+        stats={
+            **mdl.stats,
+            "mip_gap_tol": prob.config.mip_gap,
+            "rounds": rounds,
+            "n_jumps": mdl.n_jumps,
+        },
+        **fields,
+    )
 
 
 def _footholds(prob: PlanningProblem, mdl: BuiltModel, values, start: TouchdownState):
@@ -57,9 +72,14 @@ def _footholds(prob: PlanningProblem, mdl: BuiltModel, values, start: TouchdownS
 
 
 def extract(
-    prob: PlanningProblem, mdl: BuiltModel, values: np.ndarray, objective: float,
-    start: TouchdownState, rounds: int, shift: np.ndarray,
-) -> Plan:  # fmt: skip
+    prob: PlanningProblem,
+    mdl: BuiltModel,
+    values: np.ndarray,
+    objective: float,
+    start: TouchdownState,
+    rounds: int,
+    shift: np.ndarray,
+) -> Plan:
     """The ``optimal`` plan of the solution ``values`` (objective N s) from ``start``, with the
     flights' ``shift`` (θ's ``flight_shift``, jumps × its width)."""
     robot = prob.robot
@@ -70,11 +90,24 @@ def extract(
     grf_x = [(0.0, *map(float, ax[j]), 0.0) for j in range(mdl.n_jumps)]
     grf_z = [(robot.weight, *map(float, az[j]), 0.0) for j in range(mdl.n_jumps)]
     jumps = integrate_jumps(
-        robot, start, segs[:-1], footholds[:-1], grf_x, grf_z, [float(t) for t in t_flt],
+        robot,
+        start,
+        segs[:-1],
+        footholds[:-1],
+        grf_x,
+        grf_z,
+        [float(t) for t in t_flt],
         [tuple(map(float, shift[j, :4])) for j in range(mdl.n_jumps)],
-    )  # fmt: skip
+    )
     final = {"segment": segs[-1], "foothold": [float(v) for v in footholds[-1]]}
     return plan_of(
-        prob, "optimal", 0.0, 0.0, rounds, mdl, objective=objective, jumps=tuple(jumps),
+        prob,
+        mdl,
+        PlanStatus.OPTIMAL,
+        build_s=0.0,
+        solve_s=0.0,
+        rounds=rounds,
+        objective=objective,
+        jumps=jumps,
         final=final,
-    )  # fmt: skip
+    )

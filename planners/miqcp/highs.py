@@ -17,19 +17,21 @@ import highspy
 import numpy as np
 import scipy.sparse as sp
 
+from planners.status import SolveStatus
+
 if TYPE_CHECKING:
     from planners.miqcp.builder import ProgramData
 
 STATUS = {
-    "kOptimal": "optimal",
-    "kInfeasible": "infeasible",
+    "kOptimal": SolveStatus.OPTIMAL,
+    "kInfeasible": SolveStatus.INFEASIBLE,
     # the model is bounded (every column has finite bounds), so this is infeasible
-    "kUnboundedOrInfeasible": "infeasible",
+    "kUnboundedOrInfeasible": SolveStatus.INFEASIBLE,
     # nothing below the objective_bound cutoff: for the search, the same as infeasible
-    "kObjectiveBound": "infeasible",
-    "kTimeLimit": "time_limit",
-    "kIterationLimit": "time_limit",
-    "kSolutionLimit": "time_limit",
+    "kObjectiveBound": SolveStatus.INFEASIBLE,
+    "kTimeLimit": SolveStatus.TIME_LIMIT,
+    "kIterationLimit": SolveStatus.TIME_LIMIT,
+    "kSolutionLimit": SolveStatus.TIME_LIMIT,
 }
 """HiGHS model status → the planner's status; anything else is ``error``."""
 
@@ -107,9 +109,14 @@ class HighsProgram:
             a, upper = cuts
             a = sp.csr_matrix(a)
             h.addRows(
-                a.shape[0], np.full(a.shape[0], -highspy.kHighsInf), upper, a.nnz,
-                a.indptr.astype(np.int32), a.indices.astype(np.int32), a.data,
-            )  # fmt: skip
+                a.shape[0],
+                np.full(a.shape[0], -highspy.kHighsInf),
+                upper,
+                a.nnz,
+                a.indptr.astype(np.int32),
+                a.indices.astype(np.int32),
+                a.data,
+            )
         if start is not None:
             sol = highspy.HighsSolution()
             sol.col_value = start
@@ -119,9 +126,12 @@ class HighsProgram:
             h.cbMipInterrupt.subscribe(lambda event: halt() and event.interrupt())
         h.run()
         if halt is not None and h.getModelStatus().name == "kInterrupt":
-            return "interrupted", None, None
-        status = STATUS.get(h.getModelStatus().name, "error")
+            return SolveStatus.INTERRUPTED, None, None
+        status = STATUS.get(h.getModelStatus().name, SolveStatus.ERROR)
         info = h.getInfo()
-        if status in ("infeasible", "error") or info.primal_solution_status != 2:  # 2: feasible
+        if (
+            status in (SolveStatus.INFEASIBLE, SolveStatus.ERROR)
+            or info.primal_solution_status != 2
+        ):  # 2: feasible
             return status, None, None
         return status, float(info.objective_function_value), np.array(h.getSolution().col_value)

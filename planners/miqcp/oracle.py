@@ -30,6 +30,7 @@ from planners.miqcp.planner import MiqcpPlanner
 from planners.miqcp.sequences import start_levels
 from planners.miqcp.session import SolverSession
 from planners.plan import Plan, TouchdownState, check_plan
+from planners.status import PlanStatus, SolveStatus
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -37,15 +38,15 @@ class OracleResult:
     """The oracle's answer for one jump count.
 
     Attributes:
-        status: the solver's status (``optimal``, ``infeasible``, ``time_limit``, ...), or
-            ``infeasible`` when the start state itself has no plan.
+        status: the solver's status, or ``infeasible`` when the start state itself has no
+            plan.
         objective: the optimum (N s, GRF impulse); None without a solution.
         plan: the solution as a plan (forward-integrated like the search's); None without.
         solve_time_s: wall time of the one solve (s).
         message: why there is no plan, where the start explains it.
     """
 
-    status: str
+    status: SolveStatus
     objective: float | None
     plan: Plan | None
     solve_time_s: float
@@ -57,8 +58,13 @@ def solve_oracle(planner: MiqcpPlanner, start: TouchdownState, n_jumps: int) -> 
     in one solve of its built model with Ξ free and every sample's cells exact."""
     prob = planner.problem
     if why := start_problem(prob, start):
-        return OracleResult(status="infeasible", objective=None, plan=None, solve_time_s=0.0,
-                            message=why)  # fmt: skip
+        return OracleResult(
+            status=SolveStatus.INFEASIBLE,
+            objective=None,
+            plan=None,
+            solve_time_s=0.0,
+            message=why,
+        )
     cfg = prob.config
     mdl = planner.model(n_jumps, prob.group_of_segment(start.segment))
     layout = mdl.layout
@@ -73,8 +79,7 @@ def solve_oracle(planner: MiqcpPlanner, start: TouchdownState, n_jumps: int) -> 
     if not sol.found:
         return OracleResult(status=sol.status, objective=None, plan=None, solve_time_s=solve_s)
     plan = extract(prob, mdl, sol.x, sol.objective, start, 1, layout.flight_shift(base))
-    return OracleResult(status=sol.status, objective=sol.objective, plan=plan,
-                        solve_time_s=solve_s)  # fmt: skip
+    return OracleResult(status=sol.status, objective=sol.objective, plan=plan, solve_time_s=solve_s)
 
 
 DIFFICULTIES = (0.0, 0.25, 0.5, 0.75, 1.0)
@@ -120,15 +125,15 @@ class Agreement:
     terrain: str
     config: str
     n_jumps: int
-    search_status: str
+    search_status: PlanStatus
     search_objective: float | None
     search_time_s: float
-    oracle_status: str
+    oracle_status: SolveStatus
     oracle_objective: float | None
     oracle_time_s: float
     agree: bool
     why: str
-    refined_status: str
+    refined_status: PlanStatus
     refined_objective: float | None
     refined_check_ok: bool | None
     refined_program: str | None
@@ -136,9 +141,9 @@ class Agreement:
 
 def _verdict(search: Plan, oracle: OracleResult, gap: float) -> tuple[bool, str]:
     """Whether the two answers agree, and what differs where they do not."""
-    if search.status == oracle.status == "infeasible":
+    if search.status is PlanStatus.INFEASIBLE and oracle.status is SolveStatus.INFEASIBLE:
         return True, ""
-    if search.status != "optimal" or oracle.status != "optimal":
+    if search.status is not PlanStatus.OPTIMAL or oracle.status is not SolveStatus.OPTIMAL:
         return False, f"search {search.status}, oracle {oracle.status}"
     a, b = float(search.objective), float(oracle.objective)  # type: ignore[arg-type]
     # each side is within the gap of the optimum, and the search prunes within it too
@@ -174,13 +179,22 @@ def compare(
     )
     check = check_plan(refined, robot, terrain, start=start).ok if refined.feasible else None
     return Agreement(
-        terrain=terrain.name, config=config_name, n_jumps=n_jumps,
-        search_status=plan.status, search_objective=plan.objective, search_time_s=search_s,
-        oracle_status=oracle.status, oracle_objective=oracle.objective,
-        oracle_time_s=oracle.solve_time_s, agree=agree, why=why,
-        refined_status=refined.status, refined_objective=refined.objective,
-        refined_check_ok=check, refined_program=refined.stats.get("program"),
-    )  # fmt: skip
+        terrain=terrain.name,
+        config=config_name,
+        n_jumps=n_jumps,
+        search_status=plan.status,
+        search_objective=plan.objective,
+        search_time_s=search_s,
+        oracle_status=oracle.status,
+        oracle_objective=oracle.objective,
+        oracle_time_s=oracle.solve_time_s,
+        agree=agree,
+        why=why,
+        refined_status=refined.status,
+        refined_objective=refined.objective,
+        refined_check_ok=check,
+        refined_program=refined.stats.get("program"),
+    )
 
 
 __all__ = ["Agreement", "OracleResult", "compare", "solve_oracle", "terrain_sample"]

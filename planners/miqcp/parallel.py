@@ -26,6 +26,7 @@ from planners.miqcp.problem import PlanningProblem, log
 from planners.miqcp.refinement import cut_rows
 from planners.miqcp.sequences import Sequence
 from planners.miqcp.session import Rows, Solution, SolverSession
+from planners.status import SolveStatus
 
 
 class Bar:
@@ -129,13 +130,15 @@ def split_solve(
     if half.error is not None:
         raise half.error
     high = half.result
-    if "interrupted" in (low.status, high.status):
-        return Solution("interrupted")
+    if SolveStatus.INTERRUPTED in (low.status, high.status):
+        return Solution(SolveStatus.INTERRUPTED)
     if high.found and (not low.found or high.objective < low.objective):
         result = high
     else:  # a plan or a failure of the lower half's own, else (infeasible) the upper half's
         result = Solution(
-            high.status if low.status == "infeasible" else low.status, low.objective, low.x
+            high.status if low.status is SolveStatus.INFEASIBLE else low.status,
+            low.objective,
+            low.x,
         )
     session.last = result
     return result
@@ -156,7 +159,7 @@ def dominated(
     mdl = session.model
     theta = seq.theta(mdl, base, prob.config.torque_model == "polygon")
     sol = session.solve(theta, bar, cut_rows(mdl, seq), halt, warm=False, keep=False)
-    out = sol.status == "infeasible" or (sol.found and sol.objective >= bar)
+    out = sol.status is SolveStatus.INFEASIBLE or (sol.found and sol.objective >= bar)
     log.info(
         "%s, segments %s, beside the batch: %s (%.2f s)", mdl.name, seq.label(mdl),
         "nothing below the incumbent" if out else "left open", time.perf_counter() - t0,

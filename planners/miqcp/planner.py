@@ -38,6 +38,7 @@ from planners.miqcp.search import Search
 from planners.miqcp.session import SolverSession
 from planners.miqcp.solvers import check_highs_options, check_solver
 from planners.plan import TOL_SURFACE, Plan, TouchdownState
+from planners.status import PlanStatus
 
 
 class ProblemTooLarge(ValueError):
@@ -95,9 +96,15 @@ class MiqcpPlanner:
         key = (n_jumps, start_group, to_goal)
         if key not in self._models:
             self._models[key] = build_model(
-                self.robot, self.terrain, self.config, self.bounds, self.groups, n_jumps,
-                start_group, to_goal,
-            )  # fmt: skip
+                self.robot,
+                self.terrain,
+                self.config,
+                self.bounds,
+                self.groups,
+                n_jumps,
+                start_group,
+                to_goal,
+            )
         return self._models[key]
 
     def sessions(
@@ -128,7 +135,7 @@ class MiqcpPlanner:
                 off; the message then says which jump counts failed, not why.
 
         Returns:
-            A :class:`Plan`; ``status == "infeasible"`` (no jumps, ``stats["message"]`` saying
+            A :class:`Plan`; status ``infeasible`` (no jumps, its ``message`` saying
             so, and why with ``explain``) when no plan exists. A feasible plan has passed
             :func:`check_plan`.
 
@@ -151,11 +158,18 @@ class MiqcpPlanner:
             )
         counts = [n_jumps] if n_jumps is not None else list(range(1, cfg.max_jumps + 1))
         if problem := start_problem(self.problem, start):
-            return Plan(
-                "infeasible", cfg.solver, 0.0, 0.0, None, to_dict(self.robot),
-                self.terrain.to_dict(), stats={"mip_gap_tol": cfg.mip_gap, "message": problem},
-            )  # fmt: skip
+            return self._no_start(problem)
         return self._fewest(start, counts, explain)
+
+    def _no_start(self, problem: str) -> Plan:
+        """The plan of a start state that has none: ``infeasible``, ``problem`` saying why."""
+        return Plan.without_jumps(
+            solver=self.config.solver,
+            robot=to_dict(self.robot),
+            terrain=self.terrain.to_dict(),
+            message=problem,
+            stats={"mip_gap_tol": self.config.mip_gap},
+        )
 
     def _fewest(self, start: TouchdownState, counts: list[int], explain: bool) -> Plan:
         """The first of the jump ``counts`` with a plan, or the reasons none has one."""
@@ -174,11 +188,11 @@ class MiqcpPlanner:
                 takeoff, _ = self._plan_n(start, 1, to_goal=False)
                 total_build += takeoff.build_time_s
                 total_solve += takeoff.solve_time_s
-                if no_takeoff := takeoff.status == "infeasible":  # proved, not timed out
+                if no_takeoff := takeoff.status is PlanStatus.INFEASIBLE:  # proved, not timed out
                     break
         if result is None:  # counts is never empty
             raise RuntimeError("no jump count to try")
-        stats = dict(result.stats)
+        message = result.message
         if not result.feasible:
             # diagnosed only now: fewest-jumps mode skips the diagnosis of the counts that a
             # larger one beats
@@ -192,15 +206,14 @@ class MiqcpPlanner:
                     " and Ω, so more jumps cannot help"
                 )
             total_solve += time.perf_counter() - t0
-            stats["message"] = (
+            message = (
                 f"no plan with 1 to {self.config.max_jumps} jumps: " + "; ".join(messages)
                 if len(counts) > 1
                 else messages[0]
             )
-        return Plan(
-            result.status, result.solver, total_solve, total_build, result.objective,
-            result.robot, result.terrain, result.jumps, result.final, stats,
-        )  # fmt: skip
+        return dataclasses.replace(
+            result, solve_time_s=total_solve, build_time_s=total_build, message=message
+        )
 
     def takes_off(self, start: TouchdownState) -> bool:
         """Whether some first stance from ``start`` takes off within the torque limits and Ω,
@@ -238,11 +251,7 @@ class MiqcpPlanner:
         self._validate_start(start)
         n = len(segments) + 1
         if problem := start_problem(self.problem, start):
-            return Plan(
-                "infeasible", self.config.solver, 0.0, 0.0, None, to_dict(self.robot),
-                self.terrain.to_dict(), stats={"mip_gap_tol": self.config.mip_gap,
-                                               "message": problem},
-            )  # fmt: skip
+            return self._no_start(problem)
         g0 = self.problem.group_of_segment(start.segment)
         t_build = time.perf_counter()
         built = (n, g0, True) in self._models
@@ -254,7 +263,7 @@ class MiqcpPlanner:
         only = (tuple(ids.index(s) for s in segments),)
         plan, why = Search(self.problem, self.sessions(n, g0, 1), start, build, only=only).run()
         if not plan.feasible and explain and why is not None:
-            plan = dataclasses.replace(plan, stats=dict(plan.stats, message=why()))
+            plan = dataclasses.replace(plan, message=why())
         return plan
 
     def _plan_n(
@@ -310,8 +319,7 @@ class MiqcpPlanner:
             if not plan.feasible:
                 if k > 1:
                     note = "with the flight model's shifts at the first plan's flight times"
-                    stats = dict(plan.stats, message=f"{plan.stats['message']} ({note})")
-                    plan = dataclasses.replace(plan, stats=stats)
+                    plan = dataclasses.replace(plan, message=f"{plan.message} ({note})")
                 return dataclasses.replace(plan, solve_time_s=solve_s), why
             flown.append(plan_shift(plan, self.flight, cfg.clearance_fractions))
             residual = float(np.max(np.abs(flown[-1] - tried[-1])))
@@ -330,12 +338,17 @@ class MiqcpPlanner:
             f"{cfg.flight_model_tolerance} m after {k} plan(s) (the closest is off by "
             f"{closest:.4f} m)"
         )
-        stats = dict(plan.stats, message=message, flight_model_iterations=k)
-        stats["flight_model_residual"] = closest
-        no_plan = Plan(
-            "infeasible", plan.solver, solve_s, plan.build_time_s, None, plan.robot,
-            plan.terrain, stats=stats,
-        )  # fmt: skip
+        stats = dict(plan.stats, flight_model_iterations=k, flight_model_residual=closest)
+        no_plan = dataclasses.replace(
+            plan,
+            status=PlanStatus.INFEASIBLE,
+            solve_time_s=solve_s,
+            objective=None,
+            jumps=(),
+            final=None,
+            message=message,
+            stats=stats,
+        )
         return no_plan, None
 
 

@@ -18,6 +18,7 @@ from planners.miqcp.problem import PlanningProblem
 from planners.miqcp.refinement import TOL_CHECK, cut_rows
 from planners.miqcp.sequences import Sequence
 from planners.miqcp.session import Solution, SolverSession
+from planners.status import SolveStatus
 
 TOL_SOLVER = 1e-7
 """Row violation (the rows' units) up to which a solution still meets a row: HiGHS's primal
@@ -141,7 +142,7 @@ def repair(
     if session.highs is not None and cfg.repair_lp_tries:
         for fixed in cell_fixings(prob, session, seq, flights):
             lp = session.solve_lp(theta, rows, fixed)
-            if lp.status == "optimal" and (best is None or lp.objective < best.objective):
+            if lp.status is SolveStatus.OPTIMAL and (best is None or lp.objective < best.objective):
                 best = lp
                 if lp.objective <= exact:
                     session.last = best
@@ -151,7 +152,7 @@ def repair(
             if best.objective < limit:
                 return RepairOutcome.FEASIBLE, "LP"
     milp = session.solve(theta, limit, rows)
-    if milp.status == "optimal" and milp.objective < limit:
+    if milp.status is SolveStatus.OPTIMAL and milp.objective < limit:
         outcome = RepairOutcome.EXACT if milp.objective <= exact else RepairOutcome.FEASIBLE
         return outcome, "MILP"
     if milp.found and milp.x is not None:

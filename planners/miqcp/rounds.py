@@ -23,6 +23,7 @@ from planners.miqcp.repair import RepairOutcome, meets_rows, repair
 from planners.miqcp.sequences import Sequence
 from planners.miqcp.session import SolverSession
 from planners.plan import Plan, TouchdownState
+from planners.status import SolveStatus
 
 
 @dataclass(frozen=True)
@@ -38,7 +39,7 @@ class RoundResult:
         repairs: how many of them were repairs.
     """
 
-    status: str
+    status: SolveStatus
     plan: Plan | None
     final: bool
     solves: int
@@ -156,21 +157,21 @@ def run_rounds(
             sol = split_solve(session, theta, cutoff, rows, batch, halt)
         else:
             sol = session.solve(theta, cutoff, rows, halt)
-        if sol.status == "interrupted":
-            return RoundResult("feasible", kept, False, solves, repairs)
+        if sol.status is SolveStatus.INTERRUPTED:
+            return RoundResult(SolveStatus.FEASIBLE, kept, False, solves, repairs)
         proof = False
         if sol.found:
             outcome = f"{sol.status} {sol.objective:.4f} N s"
         else:
-            cut = sol.status == "infeasible" and cutoff is not None
+            cut = sol.status is SolveStatus.INFEASIBLE and cutoff is not None
             outcome = "nothing below the incumbent" if cut else sol.status
         log.info(
             "%s, segments %s, round %d: %s (%.2f s)", mdl.name, seq.label(mdl), seq.rounds,
             outcome, time.perf_counter() - t0,
         )  # fmt: skip
         if not sol.found:
-            if sol.status == "infeasible" and kept is not None:  # nothing below its own plan
-                return RoundResult("optimal", kept, True, solves, repairs)
+            if sol.status is SolveStatus.INFEASIBLE and kept is not None:  # none below its plan
+                return RoundResult(SolveStatus.OPTIMAL, kept, True, solves, repairs)
             return RoundResult(sol.status, None, False, solves, repairs)
         seq.bound = sol.objective
         if not prob.below(seq.bound, cutoff) or seq.bound >= bar.value:

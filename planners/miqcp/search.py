@@ -18,6 +18,7 @@ refinement ended with, not a lower bound over every refinement.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import itertools
 import time
@@ -35,6 +36,7 @@ from planners.miqcp.sequences import Sequence, next_sequence, start_levels
 from planners.miqcp.session import SolverSession
 from planners.miqcp.solvers import solver_pool, stdout_to_stderr
 from planners.plan import Plan, TouchdownState, check_plan
+from planners.status import PlanStatus, SolveStatus
 
 
 @dataclass
@@ -88,10 +90,17 @@ class Search:
         ]
         self._t0 = time.perf_counter()
 
-    def _stop(self, status: str, message: str) -> Plan:
-        solve_s = time.perf_counter() - self._t0
-        mdl = self.sessions[0].model
-        return plan_of(self.prob, status, self.build_s, solve_s, self.counts.rounds, mdl, message)
+    def _stop(self, status: PlanStatus, message: str) -> Plan:
+        """The search's plan without jumps: ``status`` and why (``message``)."""
+        return plan_of(
+            self.prob,
+            self.sessions[0].model,
+            status,
+            build_s=self.build_s,
+            solve_s=time.perf_counter() - self._t0,
+            rounds=self.counts.rounds,
+            message=message,
+        )
 
     def run(self) -> tuple[Plan, Callable[[], str] | None]:
         """The optimal plan, and, when every sequence is infeasible, the diagnosis saying why
@@ -106,7 +115,7 @@ class Search:
                 batch = self._batch()
                 if any(q.rounds >= cfg.max_rounds for q in batch):
                     msg = f"no torque-feasible plan after {cfg.max_rounds} rounds"
-                    return self._stop("error", msg), None
+                    return self._stop(PlanStatus.ERROR, msg), None
                 cutoff = None if self.best is None else self.best.objective
                 results, dominated = run_batch(
                     self.prob, pool, self.sessions, batch, self.base, cutoff, bar, self.open_,
@@ -124,15 +133,17 @@ class Search:
                 why_infeasible, self.prob, self.sessions[0], self.base, self.hull, self.exact,
                 self.closed,
             )  # fmt: skip
-            return self._stop("infeasible", f"{mdl.n_jumps} jump(s) infeasible"), why
+            return self._stop(PlanStatus.INFEASIBLE, f"{mdl.n_jumps} jump(s) infeasible"), why
         counts = self.counts
         stats = dict(self.best.stats, rounds=counts.rounds, repairs=counts.repairs)
         stats.update(sequences=n_seq, pruned=counts.pruned, closed_beside=counts.beside)
         stats["workers"] = len(self.sessions)
         stats["program"] = "refined" if self.refined else "samples"
         solve_s = time.perf_counter() - self._t0
-        fields = {**self.best.__dict__, "solve_time_s": solve_s, "build_time_s": self.build_s}
-        return Plan(**{**fields, "stats": stats}), None
+        plan = dataclasses.replace(
+            self.best, solve_time_s=solve_s, build_time_s=self.build_s, stats=stats
+        )
+        return plan, None
 
     def _prune(self) -> None:
         """Close the open sequences bounded below by the incumbent (within the MIP gap)."""
@@ -161,12 +172,13 @@ class Search:
         self.counts.rounds += 1 + result.solves
         self.counts.repairs += result.repairs
         self.refined |= seq.refined(mdl, self.prob.config.refinement(mdl.n_jumps))
-        if result.status == "infeasible":  # (or nothing better than the incumbent)
+        if result.status is SolveStatus.INFEASIBLE:  # (or nothing better than the incumbent)
             self._close(seq)
             return None
-        if result.status not in ("optimal", "feasible"):
+        if not result.status.found:
             return self._stop(
-                result.status, f"{mdl.n_jumps} jump(s): solver returned {result.status}"
+                PlanStatus.of(result.status),
+                f"{mdl.n_jumps} jump(s): solver returned {result.status}",
             )
         plan = result.plan
         if plan is None:
@@ -178,7 +190,9 @@ class Search:
                 plan, prob.robot, prob.terrain, prob.bounds, self.start, prob.config.dense_check
             )
             if not chk.ok and prob.refine:
-                return self._stop("error", "plan failed check_plan: " + "; ".join(chk.violations))
+                return self._stop(
+                    PlanStatus.ERROR, "plan failed check_plan: " + "; ".join(chk.violations)
+                )
             worst, violations = chk.worst_torque_ratio, list(chk.violations)
         if result.final:  # the sequence's optimum: it is done
             self.open_.remove(seq)
@@ -187,6 +201,6 @@ class Search:
             stats = dict(plan.stats, worst_torque_ratio=worst, refinement_rows=rows)
             if violations:  # only without the dense refinement (the samples' program)
                 stats["check_violations"] = violations
-            self.best = Plan(**{**plan.__dict__, "stats": stats})
+            self.best = dataclasses.replace(plan, stats=stats)
             log.info("%s: incumbent %.4f N s", mdl.name, self.best.objective)
         return None

@@ -31,6 +31,7 @@ from planners.miqcp.solvers import (
     stdout_to_stderr,
     stopped,
 )
+from planners.status import SolveStatus
 
 Rows = tuple[sp.csr_matrix, np.ndarray]
 """Extra rows (A, u), ``A x <= u`` over the stacked x, for one solve."""
@@ -38,18 +39,17 @@ Rows = tuple[sp.csr_matrix, np.ndarray]
 
 @dataclass(frozen=True)
 class Solution:
-    """A solve's status (``optimal``, ``feasible`` (inaccurate), ``infeasible``,
-    ``time_limit``, ``error`` or ``interrupted``), objective (N s) and column values (None
-    without a feasible solution)."""
+    """A solve's status, objective (N s) and column values (None without a feasible
+    solution)."""
 
-    status: str
+    status: SolveStatus
     objective: float | None = None
     x: np.ndarray | None = None
 
     @property
     def found(self) -> bool:
         """Whether the solve returned a solution it calls optimal or feasible."""
-        return self.status in ("optimal", "feasible")
+        return self.status.found
 
 
 class SolverSession:
@@ -113,7 +113,7 @@ class SolverSession:
                 result = Solution(*self.highs.solve(theta, opts, start, cuts, halt=halt))
         else:
             result = self._solve_cvxpy(theta, opts, cuts)
-        if keep and result.status != "interrupted":
+        if keep and result.status is not SolveStatus.INTERRUPTED:
             self.last = result
         return result
 
@@ -135,7 +135,7 @@ class SolverSession:
                 problem.solve(solver=cvxpy_solver(name), warm_start=True, **opts)
         except cp.SolverError as exc:
             raise SolverFailed(failure_message(name, n_rows(problem), str(exc))) from exc
-        status = STATUS.get(problem.status, "error")
+        status = STATUS.get(problem.status, SolveStatus.ERROR)
         if problem.status not in cp.settings.SOLUTION_PRESENT:
             return Solution(status)
         x = np.concatenate([np.asarray(x_bin.value).ravel(), np.asarray(x_cont.value).ravel()])

@@ -20,6 +20,7 @@ import cvxpy as cp
 from cvxpy.reductions.solvers.conic_solvers.scip_conif import SCIP as CvxpyScip
 
 from planners.miqcp.config import PlannerConfig
+from planners.status import SolveStatus
 
 PACKAGES = {
     "HIGHS": "highspy",
@@ -219,10 +220,10 @@ CUTOFF_OPTIONS = {"HIGHS": "objective_bound", "GUROBI": "Cutoff"}
 
 
 STATUS = {
-    cp.OPTIMAL: "optimal",
-    cp.OPTIMAL_INACCURATE: "feasible",
-    cp.INFEASIBLE: "infeasible",
-    cp.INFEASIBLE_INACCURATE: "infeasible",
-    cp.USER_LIMIT: "time_limit",
+    cp.OPTIMAL: SolveStatus.OPTIMAL,
+    cp.OPTIMAL_INACCURATE: SolveStatus.FEASIBLE,
+    cp.INFEASIBLE: SolveStatus.INFEASIBLE,
+    cp.INFEASIBLE_INACCURATE: SolveStatus.INFEASIBLE,
+    cp.USER_LIMIT: SolveStatus.TIME_LIMIT,
 }
 """cvxpy status → the planner's status; anything else is ``error``."""

@@ -29,6 +29,7 @@ from leg_env.config import to_dict
 from planners.miqcp.oracle import solve_oracle
 from planners.miqcp.planner import MiqcpPlanner
 from planners.plan import Plan, TouchdownState
+from planners.status import PlanStatus, SolveStatus
 
 
 def plan_whole_course(
@@ -58,15 +59,13 @@ def plan_whole_course(
         result = solve_oracle(samples, start, n)
         oracle_s += result.solve_time_s
         tried.append({"jumps": n, "status": result.status, "solve_time_s": result.solve_time_s})
-        if result.status == "infeasible":
+        if result.status is SolveStatus.INFEASIBLE:
             if result.message:  # the start itself: no count can help
                 return _no_plan(planner, oracle_s, tried, result.message)
             continue
         if result.plan is None:
-            return _no_plan(
-                planner, oracle_s, tried, f"{n} jump(s): the oracle ended {result.status}",
-                result.status,
-            )  # fmt: skip
+            why = f"{n} jump(s): the oracle ended {result.status}"
+            return _no_plan(planner, oracle_s, tried, why, PlanStatus.of(result.status))
         segments = tuple(j.segment for j in result.plan.jumps[1:])
         t0 = time.perf_counter()
         plan = planner.plan_sequence(start, segments)
@@ -74,15 +73,16 @@ def plan_whole_course(
         bound = float(result.objective)  # type: ignore[arg-type]
         stats = dict(plan.stats, whole_course=tried, samples_objective=bound)
         stats.update(oracle_time_s=oracle_s, refine_time_s=refine_s)
+        message = plan.message
         if plan.feasible:
             stats["refinement_gap"] = float(plan.objective) / bound - 1.0  # type: ignore[arg-type]
         else:
-            stats["message"] = (
+            message = (
                 f"{n} jump(s): the oracle's sequence {list(segments)} has a plan in the program "
                 f"of the samples but none within the true limits ({plan.message})"
             )
         return dataclasses.replace(
-            plan, stats=stats, solve_time_s=oracle_s + refine_s, build_time_s=plan.build_time_s
+            plan, message=message, stats=stats, solve_time_s=oracle_s + refine_s
         )
     return _no_plan(planner, oracle_s, tried, f"no plan with 1 to {limit} jumps (proved per count)")
 
@@ -92,15 +92,19 @@ def _no_plan(
     solve_s: float,
     tried: list[dict],
     message: str,
-    status: str = "infeasible",
+    status: PlanStatus = PlanStatus.INFEASIBLE,
 ) -> Plan:
     """A plan without jumps: ``status`` and why (``message``), after the counts ``tried``."""
     cfg = planner.config
-    stats = {"mip_gap_tol": cfg.mip_gap, "message": message, "whole_course": tried}
-    return Plan(
-        status, cfg.solver, solve_s, 0.0, None, to_dict(planner.robot),
-        planner.terrain.to_dict(), stats=stats,
-    )  # fmt: skip
+    return Plan.without_jumps(
+        solver=cfg.solver,
+        robot=to_dict(planner.robot),
+        terrain=planner.terrain.to_dict(),
+        message=message,
+        status=status,
+        solve_time_s=solve_s,
+        stats={"mip_gap_tol": cfg.mip_gap, "whole_course": tried},
+    )
 
 
 __all__ = ["plan_whole_course"]

@@ -5,6 +5,6 @@ results beside the MIQCP's."""
 
 from planners.nlp.config import NlpConfig, load_nlp_config
 from planners.nlp.initial import INITS
-from planners.nlp.planner import NLP_STATUSES, NlpPlanner, impulse
+from planners.nlp.planner import NlpPlanner, impulse
 
-__all__ = ["INITS", "NLP_STATUSES", "NlpConfig", "NlpPlanner", "impulse", "load_nlp_config"]
+__all__ = ["INITS", "NlpConfig", "NlpPlanner", "impulse", "load_nlp_config"]

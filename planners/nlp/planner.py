@@ -2,7 +2,7 @@
 its point turned into a :class:`planners.plan.Plan` and judged by
 :func:`planners.plan.check_plan` like every MIQCP plan.
 
-A plan's ``stats["nlp_status"]`` is one of :data:`NLP_STATUSES`:
+A plan's ``stats["nlp_status"]`` is a :class:`planners.status.NlpStatus`:
 
 * ``local_optimum`` — IPOPT converged and the plan passes ``check_plan``: status ``feasible``
   (a local optimum, no proof of a global one);
@@ -34,8 +34,8 @@ from planners.nlp.initial import INITS, heuristic_guess, plan_guess, zeros_guess
 from planners.nlp.program import NlpSolution, solve_nlp
 from planners.nlp.terrain import SmoothTerrain
 from planners.plan import Plan, TouchdownState, check_plan, integrate_jumps
+from planners.status import NlpStatus, PlanStatus
 
-NLP_STATUSES = ("local_optimum", "check_failed", "infeasible", "ipopt_failed", "no_warm_start")
 SOLVER = "IPOPT"
 TIME_LIMITS = (
     "Maximum_Iterations_Exceeded",
@@ -136,21 +136,28 @@ class NlpPlanner:
         init_s = warm.solve_time_s + warm.build_time_s
         if not warm.feasible:
             stats = {
-                "nlp_status": "no_warm_start",
+                "nlp_status": NlpStatus.NO_WARM_START,
                 "init": self.init,
                 "init_time_s": init_s,
-                "message": f"no MIQCP plan to start from ({warm.status}: {warm.message})",
             }
-            return self._no_plan(stats)
+            why = f"no MIQCP plan to start from ({warm.status}: {warm.message})"
+            return self._no_plan(stats, why)
         plan = self._solve(start, plan_guess(warm))
         stats = dict(plan.stats, init_time_s=init_s, init_objective=warm.objective)
         return dataclasses.replace(plan, stats=stats)
 
-    def _no_plan(self, stats: dict, status: str = "infeasible") -> Plan:
-        return Plan(
-            status, SOLVER, 0.0, 0.0, None, to_dict(self.robot), self.terrain.to_dict(),
+    def _no_plan(
+        self, stats: dict, message: str, status: PlanStatus = PlanStatus.INFEASIBLE
+    ) -> Plan:
+        """A plan without jumps: ``status`` and why (``message``)."""
+        return Plan.without_jumps(
+            solver=SOLVER,
+            robot=to_dict(self.robot),
+            terrain=self.terrain.to_dict(),
+            message=message,
+            status=status,
             stats=stats,
-        )  # fmt: skip
+        )
 
     def _solve(self, start: TouchdownState, guess) -> Plan:
         sol = solve_nlp(
@@ -166,33 +173,40 @@ class NlpPlanner:
         }
         if not sol.converged:
             infeasible = sol.return_status == "Infeasible_Problem_Detected"
-            stats["nlp_status"] = "infeasible" if infeasible else "ipopt_failed"
+            stats["nlp_status"] = NlpStatus.INFEASIBLE if infeasible else NlpStatus.IPOPT_FAILED
             what = "converged to a point of local infeasibility" if infeasible else "failed"
-            stats["message"] = f"{guess.n_jumps} jump(s): IPOPT {what} ({sol.return_status})"
-            status = (
-                "infeasible" if infeasible
-                else "time_limit" if sol.return_status in TIME_LIMITS else "error"
-            )  # fmt: skip
+            why = f"{guess.n_jumps} jump(s): IPOPT {what} ({sol.return_status})"
+            if infeasible:
+                status = PlanStatus.INFEASIBLE
+            elif sol.return_status in TIME_LIMITS:
+                status = PlanStatus.TIME_LIMIT
+            else:
+                status = PlanStatus.ERROR
             return dataclasses.replace(
-                self._no_plan(stats, status), solve_time_s=sol.solve_s, build_time_s=sol.build_s
+                self._no_plan(stats, why, status),
+                solve_time_s=sol.solve_s,
+                build_time_s=sol.build_s,
             )
         plan = self._plan_of(start, sol, stats)
         chk = check_plan(
-            dataclasses.replace(plan, status="feasible"), self.robot, self.terrain, self.bounds,
+            dataclasses.replace(plan, status=PlanStatus.FEASIBLE),
+            self.robot,
+            self.terrain,
+            self.bounds,
             start,
-        )  # fmt: skip
+        )
         stats = dict(plan.stats, worst_torque_ratio=chk.worst_torque_ratio)
         if chk.ok:
-            stats["nlp_status"], stats["message"] = "local_optimum", ""
-            return dataclasses.replace(plan, status="feasible", stats=stats)
-        stats["nlp_status"] = "check_failed"
+            stats["nlp_status"] = NlpStatus.LOCAL_OPTIMUM
+            return dataclasses.replace(plan, status=PlanStatus.FEASIBLE, stats=stats)
+        stats["nlp_status"] = NlpStatus.CHECK_FAILED
         stats["check_violations"] = list(chk.violations)
-        stats["message"] = (
+        message = (
             f"{guess.n_jumps} jump(s): IPOPT converged ({sol.return_status}) but the plan fails "
             f"check_plan: {chk.violations[0]}"
             + (f" (and {len(chk.violations) - 1} more)" if len(chk.violations) > 1 else "")
         )
-        return dataclasses.replace(plan, stats=stats)
+        return dataclasses.replace(plan, message=message, stats=stats)
 
     def _plan_of(self, start: TouchdownState, sol: NlpSolution, stats: dict) -> Plan:
         """The ``error``-status plan of IPOPT's point, integrated forward from ``start``;
@@ -202,16 +216,27 @@ class NlpPlanner:
         feet = [start.foothold] + [(x, float(self.ground.at(x)[0])) for x in xs]
         segs = [start.segment] + [self._segment(x) for x in xs]
         jumps = integrate_jumps(
-            robot, start, segs[:-1], feet[:-1],
+            robot,
+            start,
+            segs[:-1],
+            feet[:-1],
             [(0.0, *map(float, g), 0.0) for g in pt.grf_x],
             [(robot.weight, *map(float, g), 0.0) for g in pt.grf_z],
             [float(t) for t in pt.flight_times],
-        )  # fmt: skip
+        )
         final = {"segment": segs[-1], "foothold": list(feet[-1])}
         plan = Plan(
-            "error", SOLVER, sol.solve_s, sol.build_s, None, to_dict(robot),
-            self.terrain.to_dict(), jumps, final, stats,
-        )  # fmt: skip
+            status=PlanStatus.ERROR,
+            solver=SOLVER,
+            solve_time_s=sol.solve_s,
+            build_time_s=sol.build_s,
+            objective=None,
+            robot=to_dict(robot),
+            terrain=self.terrain.to_dict(),
+            jumps=jumps,
+            final=final,
+            stats=stats,
+        )
         return dataclasses.replace(plan, objective=impulse(plan))
 
     def _segment(self, x: float) -> int:
@@ -224,10 +249,10 @@ class NlpPlanner:
         last = tried[-1]
         solve = math.fsum(p.solve_time_s for p in tried)
         build = math.fsum(p.build_time_s for p in tried)
-        stats = dict(last.stats)
+        message = last.message
         if len(tried) > 1 and not last.feasible:
-            stats["message"] = "; ".join(p.message for p in tried)
-        return dataclasses.replace(last, solve_time_s=solve, build_time_s=build, stats=stats)
+            message = "; ".join(p.message for p in tried)
+        return dataclasses.replace(last, solve_time_s=solve, build_time_s=build, message=message)
 
 
-__all__ = ["NLP_STATUSES", "NlpPlanner", "impulse"]
+__all__ = ["NlpPlanner", "impulse"]
