@@ -115,7 +115,7 @@ def main() -> None:
         cfg = load_planner_config(args.config, overrides=cells)
         planner = MiqcpPlanner(robot, terrain, cfg, stand_height=STAND_HEIGHT)
         plan, solve = timed(planner, 2, args.repeats)
-        n_d = len(planner.groups[0].workspace.cells)
+        n_d = len(planner.slope_groups[0].workspace.cells)
         suite_s = suite_times(robot, suite, args.suite_terrains, args.config, cells) or [np.nan]
         by_cells.append({"n_r": n_r, "n_theta": n_theta, "n_d": n_d, "solve_s": solve,
                          "build_s": plan.build_time_s, "status": plan.status,

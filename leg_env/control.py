@@ -95,7 +95,7 @@ class Trajectory:
         )
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class JumpResult:
     """Outcome of one jump.
 

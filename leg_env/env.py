@@ -292,7 +292,16 @@ class LegJumpEnv(gym.Env):
     def _stopped(self, stop: BackendStop) -> JumpResult:
         """The result of a jump the backend stopped (the robot is already stopped)."""
         s = self.io.sense()
-        return JumpResult(Failure(stop.failure), s, self.foothold, None, 0.0, 0.0, 0.0, None)
+        return JumpResult(
+            failure=Failure(stop.failure),
+            sensors=s,
+            foothold=self.foothold,
+            takeoff=None,
+            flight_time=0.0,
+            max_torque_ratio=0.0,
+            clamped_fraction=0.0,
+            trajectory=None,
+        )
 
     def __reduce_ex__(self, protocol):
         """Refuse ``copy.copy``, ``copy.deepcopy`` and pickling: the MuJoCo data, the jump

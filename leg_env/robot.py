@@ -304,9 +304,17 @@ def inverse_kinematics(robot: RobotParams, foot: np.ndarray) -> np.ndarray:
             f"in [{abs(l1 - l2)}, {l1 + l2}]"
         )
     q1, q2 = ik_scalar(
-        l1, l2, robot.knee_sign, x, z, np.arccos, np.arctan2, np.sin, np.cos,
+        l1,
+        l2,
+        robot.knee_sign,
+        x,
+        z,
+        np.arccos,
+        np.arctan2,
+        np.sin,
+        np.cos,
         lambda v: np.clip(v, -1.0, 1.0),
-    )  # fmt: skip
+    )
     return np.stack([q1, q2], axis=-1)
 
 

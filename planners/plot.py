@@ -25,8 +25,9 @@ def plot_plan(plan: Plan, robot: RobotParams, terrain: Terrain, path: str | Path
         3, 1, figsize=(8, 9), gridspec_kw={"height_ratios": [2, 1, 1]}
     )
     for s in terrain.segments:
-        ax_path.fill_between([s.x0, s.x1], [s.z0, s.z1], min(terrain.z_range) - 0.1,
-                             color="0.8", lw=0)  # fmt: skip
+        ax_path.fill_between(
+            [s.x0, s.x1], [s.z0, s.z1], min(terrain.z_range) - 0.1, color="0.8", lw=0
+        )
         ax_path.plot([s.x0, s.x1], [s.z0, s.z1], "k-", lw=1.5)
     goal_z = terrain.height_at(terrain.goal[0])
     ax_path.plot(terrain.goal, [goal_z, goal_z], "g-", lw=5, alpha=0.5, label="goal")

@@ -286,8 +286,9 @@ class PlannerPolicy:
             )
         from planners.nlp import NlpPlanner  # CasADi loads only for the NLP
 
-        return NlpPlanner(self.planning_robot(), terrain, self.nlp_init, bounds=bounds,
-                          stand_height=stand)  # fmt: skip
+        return NlpPlanner(
+            self.planning_robot(), terrain, self.nlp_init, bounds=bounds, stand_height=stand
+        )
 
     def course_graph(self) -> CourseGraph:
         """The course graph of the env's terrain (built once per terrain)."""

@@ -36,11 +36,18 @@ def _foot_in_terrain(phys: RigPhysics) -> tuple[float, float]:
     return phys.rig.boom.radius * math.atan2(px, -py), pz
 
 
+def _planar(geometry, q, v, tilt=None) -> tuple[float, float, float, float]:
+    """boom_to_planar of the encoders (yaw, pitch, hip, knee) ``q`` (rad) and their rates ``v``."""
+    angles = dict(zip(("yaw", "pitch", "q_hip", "q_knee"), map(float, q[:4]), strict=True))
+    rates = dict(zip(("d_yaw", "d_pitch", "dq_hip", "dq_knee"), map(float, v[:4]), strict=True))
+    return boom_to_planar(ROBOT, geometry, **angles, **rates, tilt=tilt)
+
+
 def _planar_foot(phys: RigPhysics) -> tuple[float, float]:
     q, v, _, _ = phys.state()
     b = phys.rig.boom
     tilt = q[1] + q[4] - b.mount_angle if b.mount == "roll" else None
-    x, z, _, _ = boom_to_planar(ROBOT, b.geometry, *q[:4], *v[:4], tilt)
+    x, z, _, _ = _planar(b.geometry, q, v, tilt)
     fx, fz = foot_state_scalar(ROBOT.links.thigh, ROBOT.links.shank, q[2], q[3])[:2]
     return x + fx, z + fz
 
@@ -70,9 +77,7 @@ def test_place_stands_the_leg_where_asked(pivot, upright, mount):
     q, v, _, _ = phys.state()
     b = phys.rig.boom
     tilt = q[1] + q[4] - b.mount_angle if mount == "roll" else None
-    assert boom_to_planar(ROBOT, b.geometry, *q[:4], *v[:4], tilt)[:2] == pytest.approx(
-        (x, z), abs=1e-9
-    )
+    assert _planar(b.geometry, q, v, tilt)[:2] == pytest.approx((x, z), abs=1e-9)
     assert _foot_in_terrain(phys) == pytest.approx((TERRAIN.start, TERRAIN.start_height), abs=1e-9)
     up = phys.data.body("base").xmat.reshape(3, 3)[:, 2]  # the base's z axis in the world
     lean = math.degrees(math.acos(up[2]))
@@ -97,10 +102,10 @@ def test_planar_velocity_is_the_derivative_of_the_position(alpha):
     for _ in range(10):
         q = rng.uniform([-0.5, -0.3, -1.0, 0.3], [1.5, 0.6, 1.0, 2.5])
         dq = rng.uniform(-3.0, 3.0, 4)
-        plus = boom_to_planar(ROBOT, geo, *(q + h * dq), *dq)[:2]
-        minus = boom_to_planar(ROBOT, geo, *(q - h * dq), *dq)[:2]
+        plus = _planar(geo, q + h * dq, dq)[:2]
+        minus = _planar(geo, q - h * dq, dq)[:2]
         numeric = (np.subtract(plus, minus) / (2 * h)).tolist()
-        assert boom_to_planar(ROBOT, geo, *q, *dq)[2:] == pytest.approx(numeric, abs=1e-6)
+        assert _planar(geo, q, dq)[2:] == pytest.approx(numeric, abs=1e-6)
 
 
 @pytest.mark.parametrize("alpha", [0.0, -0.08, 0.2])
@@ -108,7 +113,7 @@ def test_planar_to_boom_inverts_boom_to_planar(alpha):
     geo = BoomGeometry(1.25, 0.0, alpha)
     for x, z, hip, knee in ((0.3, 0.25, 0.3, 1.2), (1.1, 0.8, -0.4, 0.9), (0.0, -0.1, 0.0, 2.0)):
         yaw, pitch = planar_to_boom(ROBOT, geo, x, z, hip, knee)
-        got = boom_to_planar(ROBOT, geo, yaw, pitch, hip, knee, 0.0, 0.0, 0.0, 0.0)[:2]
+        got = _planar(geo, (yaw, pitch, hip, knee), (0.0,) * 4)[:2]
         assert got == pytest.approx((x, z), abs=1e-9)
 
 

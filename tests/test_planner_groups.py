@@ -16,7 +16,7 @@ from planners.miqcp.groups.footholds import goal_footholds, lower_x, upper_x
 
 def _model(planner, cfg, n=2):
     p = planner.problem
-    return build_model(p.robot, p.terrain, cfg, p.bounds, p.groups, n, 0)
+    return build_model(p.robot, p.terrain, cfg, p.bounds, p.slope_groups, n, 0)
 
 
 @pytest.fixture(scope="module")

@@ -87,7 +87,8 @@ def test_start_between_the_cells_and_the_reach_circle_plans(robot):
     had none ("goal out of reach") while it had them."""
     planner = MiqcpPlanner(robot, load_terrain("flat"), stand_height=STAND_HEIGHT)
     p0 = np.array([0.0, 0.355])
-    assert not planner.groups[0].workspace.cell_of(p0) and workspace_margin(robot, p0, 0.0) > 0
+    assert not planner.slope_groups[0].workspace.cell_of(p0)
+    assert workspace_margin(robot, p0, 0.0) > 0
     start = TouchdownState((0.0, 0.0), 0, tuple(p0), (0.0, 0.0))
     plan = planner.plan(start)
     assert plan.feasible, plan.message

@@ -12,7 +12,7 @@ from planners import TouchdownState, check_plan
 from planners.miqcp.extract import extract
 from planners.miqcp.refinement import check_samples, cut_rows, refine, torque_ok
 from planners.miqcp.search import Search
-from planners.miqcp.sequences import Sequence
+from planners.miqcp.sequences import FootholdSequence
 from planners.miqcp.session import SolverSession
 
 
@@ -45,7 +45,7 @@ def test_refinement_candidates_get_rows_of_the_true_model(robot, paper1):
     at its configuration when that torque exceeds the limit, rows of Ω's boundary when it is
     outside Ω, and nothing when it meets both (X_d is conservative)."""
     planner, mdl = paper1
-    grp = mdl.groups[mdl.points[0].groups[0]]
+    grp = mdl.slope_groups[mdl.points[0].slope_groups[0]]
     p, force = _conservative_point(robot, planner, grp)
     r = planner.config.refinement(2)
     index = {(pt.jump, pt.candidate): i for i, pt in enumerate(mdl.points)}
@@ -59,24 +59,24 @@ def test_refinement_candidates_get_rows_of_the_true_model(robot, paper1):
             values[mdl.cols["F"][i]] = force
         hull = np.zeros(n_pts)
         hull[[sample, candidate]] = 1.0
-        seq = Sequence((0,), hull, np.zeros(n_pts), np.ones(n_pts), np.zeros(n_pts))
-        return check_samples(planner.problem, mdl, values, seq), seq
+        sequence = FootholdSequence((0,), hull, np.zeros(n_pts), np.ones(n_pts), np.zeros(n_pts))
+        return check_samples(planner.problem, mdl, values, sequence), sequence
 
-    changed, seq = check(p, force)
-    assert changed and np.flatnonzero(seq.exact).tolist() == [sample] and not seq.cuts
-    changed, seq = check(p, force * 1.02 / 0.99)  # true torque 2 % over the limit
-    (cut,) = seq.cuts
+    changed, sequence = check(p, force)
+    assert changed and np.flatnonzero(sequence.exact).tolist() == [sample] and not sequence.cuts
+    changed, sequence = check(p, force * 1.02 / 0.99)  # true torque 2 % over the limit
+    (cut,) = sequence.cuts
     assert cut.sample == candidate and cut.column == "F"
     assert np.max(cut.a @ (force * 1.02 / 0.99)) == pytest.approx(1.02)  # G F = τ / τ_max
     assert np.max(cut.a @ force) == pytest.approx(0.99)
     # the cut as rows over x: κ·1 − slack at the candidate's F columns
-    a, u = cut_rows(mdl, seq)
+    a, u = cut_rows(mdl, sequence)
     x = np.zeros(mdl.data.n_columns)
     x[mdl.cols["F"][candidate]] = force * 1.02 / 0.99
     assert np.max(a @ x - u) == pytest.approx(0.02, abs=1e-5)
     knee = np.array([-0.2, 0.2])  # 4 cm inside the knee-clearance disc (3b), r = 0.24 m
-    changed, seq = check(knee, force * 0.0)
-    (cut,) = [c for c in seq.cuts if c.sample == candidate]
+    changed, sequence = check(knee, force * 0.0)
+    (cut,) = [c for c in sequence.cuts if c.sample == candidate]
     assert cut.column == "p" and np.all(cut.a @ knee > cut.b)  # cuts the point off
 
 
@@ -93,8 +93,8 @@ def test_dense_check_switches_on_rows_where_a_round_leaves_the_model(robot, make
     start = TouchdownState.at_rest(planner.terrain, planner.stand_height)
     session = SolverSession(mdl, planner.config)
     search = Search(planner.problem, [session], start, 0.0)
-    seq = search.open_[1]  # the foothold on the obstacle
-    sol = session.solve(seq.theta(mdl, search.base, True))
+    sequence = search.open_[1]  # the foothold on the obstacle
+    sol = session.solve(sequence.theta(mdl, search.base, True))
     assert sol.found
     plan = extract(
         planner.problem, mdl, sol.x, sol.objective, start, 1, mdl.layout.flight_shift(search.base)
@@ -102,7 +102,7 @@ def test_dense_check_switches_on_rows_where_a_round_leaves_the_model(robot, make
     assert any(
         "leaves the workspace" in v for v in check_plan(plan, weak, planner.terrain).violations
     )
-    hull, kappa = seq.hull.copy(), seq.kappa.copy()
-    assert refine(planner.problem, mdl, plan, seq, sol.x)
-    assert (seq.hull >= hull).all() and (seq.kappa <= kappa).all()
-    assert (seq.hull > hull).any() or (seq.kappa < kappa).any() or seq.cuts
+    hull, kappa = sequence.hull.copy(), sequence.kappa.copy()
+    assert refine(planner.problem, mdl, plan, sequence, sol.x)
+    assert (sequence.hull >= hull).all() and (sequence.kappa <= kappa).all()
+    assert (sequence.hull > hull).any() or (sequence.kappa < kappa).any() or sequence.cuts

@@ -50,19 +50,19 @@ def test_repair_lps_give_points_of_the_repair_milp(make_planner):
     start = TouchdownState.at_rest(planner.terrain, planner.stand_height)
     session = SolverSession(mdl, prob.config)
     search = Search(prob, [session], start, 0.0)
-    seq, base, seen = search.open_[0], search.base, []
+    sequence, base, seen = search.open_[0], search.base, []
     for _ in range(prob.config.max_rounds):
-        seq.rounds += 1
-        sol = session.solve(seq.theta(mdl, base, True), None, cut_rows(mdl, seq))
+        sequence.rounds += 1
+        sol = session.solve(sequence.theta(mdl, base, True), None, cut_rows(mdl, sequence))
         assert sol.found
-        seq.bound = sol.objective
-        if round_plan(prob, session, seq, start, base) is not None:
+        sequence.bound = sol.objective
+        if round_plan(prob, session, sequence, start, base) is not None:
             break
         last = session.last
-        milp, _ = repair(milp_prob, session, base, seq, None)
+        milp, _ = repair(milp_prob, session, base, sequence, None)
         milp_value = session.last.objective
         session.last = last
-        outcome, how = repair(prob, session, base, seq, None)
+        outcome, how = repair(prob, session, base, sequence, None)
         seen.append((milp, milp_value, outcome, how, session.last.objective))
         session.last = last  # the next full round starts from the round's optimum
     else:
@@ -94,17 +94,17 @@ def test_a_repair_with_nothing_below_its_cutoff_keeps_the_last_solution(make_pla
     start = TouchdownState.at_rest(planner.terrain, planner.stand_height)
     session = SolverSession(mdl, prob.config)
     search = Search(prob, [session], start, 0.0)
-    seq = search.open_[0]
-    seq.rounds = 1
-    sol = session.solve(seq.theta(mdl, search.base, True))
-    seq.bound = sol.objective
-    assert meets_rows(prob, session, search.base, seq)  # the rows it was solved with
-    assert round_plan(prob, session, seq, start, search.base) is None  # the check added rows
-    outcome, how = repair(prob, session, search.base, seq, incumbent=0.5 * sol.objective)
+    sequence = search.open_[0]
+    sequence.rounds = 1
+    sol = session.solve(sequence.theta(mdl, search.base, True))
+    sequence.bound = sol.objective
+    assert meets_rows(prob, session, search.base, sequence)  # the rows it was solved with
+    assert round_plan(prob, session, sequence, start, search.base) is None  # the check added rows
+    outcome, how = repair(prob, session, search.base, sequence, incumbent=0.5 * sol.objective)
     assert how == "MILP" and outcome in (RepairOutcome.NONE, RepairOutcome.POINT)
     if outcome is RepairOutcome.NONE:
         assert session.last is sol and np.array_equal(session.values(), sol.x)
     else:
         assert session.last.objective >= sol.objective - 1e-6  # not below the round's bound
-    seq.cuts.append(Cut(1, "p", np.array([[0.0, 1.0]]), np.array([-1.0])))  # p_z <= -1 m
-    assert not meets_rows(prob, session, search.base, seq)
+    sequence.cuts.append(Cut(1, "p", np.array([[0.0, 1.0]]), np.array([-1.0])))  # p_z <= -1 m
+    assert not meets_rows(prob, session, search.base, sequence)

@@ -3,12 +3,12 @@
 import numpy as np
 
 from leg_env.terrain import load_terrain
-from planners.miqcp.sequences import Sequence, next_sequence, start_levels
+from planners.miqcp.sequences import FootholdSequence, next_sequence, start_levels
 
 
 def _seq(rounds, bound):
     z = np.zeros(3)
-    return Sequence((0,), z, z, z, z, rounds=rounds, bound=bound)
+    return FootholdSequence((0,), z, z, z, z, rounds=rounds, bound=bound)
 
 
 def test_unsolved_sequences_come_first_then_the_fewest_rounds_near_the_lowest_bound():

@@ -74,7 +74,7 @@ def test_cutoff_keeps_the_optimum_and_cell_shrink_holds(paper1):
     sol = session.solve(shrunk)
     assert sol.status == "optimal"
     p = sol.x[mdl.cols["p"]][-1]
-    depth = max(-np.max(c.a @ p - c.b) for c in planner.groups[0].workspace.cells)
+    depth = max(-np.max(c.a @ p - c.b) for c in planner.slope_groups[0].workspace.cells)
     assert depth >= 0.01 - 1e-6
     assert sol.objective >= best * (1 - 2e-4)
 

@@ -110,6 +110,7 @@ class BoomFlight:
 def boom_to_planar(
     robot: RobotParams,
     geometry: BoomGeometry,
+    *,
     yaw: float,
     pitch: float,
     q_hip: float,
@@ -191,16 +192,16 @@ def reading_to_sensors(
         x, z, vx, vz = boom_to_planar(
             robot,
             geometry,
-            m.boom_yaw,
-            m.boom_pitch,
-            m.q_hip,
-            m.q_knee,
-            m.d_boom_yaw,
-            m.d_boom_pitch,
-            m.dq_hip,
-            m.dq_knee,
-            m.boom_pitch + m.boom_roll - geometry.mount_angle if roll else None,
-            m.d_boom_pitch + m.d_boom_roll if roll else 0.0,
+            yaw=m.boom_yaw,
+            pitch=m.boom_pitch,
+            q_hip=m.q_hip,
+            q_knee=m.q_knee,
+            d_yaw=m.d_boom_yaw,
+            d_pitch=m.d_boom_pitch,
+            dq_hip=m.dq_hip,
+            dq_knee=m.dq_knee,
+            tilt=m.boom_pitch + m.boom_roll - geometry.mount_angle if roll else None,
+            d_tilt=m.d_boom_pitch + m.d_boom_roll if roll else 0.0,
         )
     return Sensors(
         m.q_hip, m.q_knee, m.dq_hip, m.dq_knee, x, z, vx, vz, bool(m.contact), m.rig_time - t0

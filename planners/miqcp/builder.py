@@ -44,7 +44,7 @@ def build_model(
     terrain: Terrain,
     cfg: PlannerConfig,
     bounds: ActionBounds,
-    groups: list[SlopeGroup],
+    slope_groups: list[SlopeGroup],
     n_jumps: int,
     start_group: int,
     to_goal: bool = True,
@@ -57,7 +57,7 @@ def build_model(
     it has none, no number of jumps has a plan from that start."""
     if not to_goal and n_jumps != 1:
         raise ValueError(f"n_jumps: a take-off model has 1 jump, found {n_jumps}")
-    ctx = _context(robot, terrain, cfg, bounds, groups, n_jumps, start_group, to_goal)
+    ctx = _context(robot, terrain, cfg, bounds, slope_groups, n_jumps, start_group, to_goal)
     _shared_columns(ctx)
     for name, group in GROUPS.items():
         if name in ctx.enabled:
@@ -66,7 +66,7 @@ def build_model(
     return _finish(ctx)
 
 
-def _context(robot, terrain, cfg, bounds, groups, n, start_group, to_goal) -> ModelContext:
+def _context(robot, terrain, cfg, bounds, slope_groups, n, start_group, to_goal) -> ModelContext:
     """The model's data before any column: candidate segments, sample points, θ's layout."""
     st = stance_matrices(robot.stance_time, np.linspace(0, 1, cfg.n_candidates(n)))
     key = slope_index(terrain)
@@ -87,13 +87,33 @@ def _context(robot, terrain, cfg, bounds, groups, n, start_group, to_goal) -> Mo
     points.append(Point(n, 0.0, 0, (goal_group,)))
     t_grid = flight_grid(cfg)
     layout = ThetaLayout(
-        len(points), len(terrain.segments), len(segs), n, len(t_grid), len(cfg.clearance_fractions)
+        n_points=len(points),
+        n_segments=len(terrain.segments),
+        n_choices=len(segs),
+        n_jumps=n,
+        n_flight=len(t_grid),
+        n_fractions=len(cfg.clearance_fractions),
     )
     return ModelContext(
-        robot, terrain, cfg, bounds, groups, layout, n, to_goal, start_group,
-        frozenset(cfg.groups), points, segs, seg_group, mid_groups, goal_seg, goal_group, st,
-        t_grid,
-    )  # fmt: skip
+        robot=robot,
+        terrain=terrain,
+        cfg=cfg,
+        bounds=bounds,
+        slope_groups=slope_groups,
+        layout=layout,
+        n=n,
+        to_goal=to_goal,
+        start_group=start_group,
+        enabled=frozenset(cfg.groups),
+        points=points,
+        segs=segs,
+        seg_group=seg_group,
+        mid_groups=mid_groups,
+        goal_seg=goal_seg,
+        goal_group=goal_group,
+        st=st,
+        t_grid=t_grid,
+    )
 
 
 def _shared_columns(ctx: ModelContext) -> None:
@@ -175,7 +195,7 @@ def _finish(ctx: ModelContext) -> BuiltModel:
         n_jumps=ctx.n,
         to_goal=ctx.to_goal,
         points=ctx.points,
-        groups=ctx.slope_groups,
+        slope_groups=ctx.slope_groups,
         layout=ctx.layout,
         cols=cols,
         cells={k: perm[v] for k, v in ctx.cells.items()},

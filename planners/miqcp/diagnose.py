@@ -12,7 +12,7 @@ from leg_env.robot import stance_torque_ratio, workspace_margin
 from planners.miqcp.groups import GROUPS
 from planners.miqcp.problem import PlanningProblem
 from planners.miqcp.refinement import TOL_CHECK
-from planners.miqcp.sequences import Sequence
+from planners.miqcp.sequences import FootholdSequence
 from planners.miqcp.session import SolverSession
 from planners.plan import TouchdownState
 
@@ -39,7 +39,7 @@ def why_infeasible(
     base: np.ndarray,
     hull: np.ndarray,
     exact: np.ndarray,
-    closed: list[Sequence],
+    closed: list[FootholdSequence],
 ) -> str:
     """The reason every sequence of ``session``'s model came out infeasible, from ``base``
     (the start's θ) and the sample levels each sequence started with (``hull``, ``exact``).

@@ -72,7 +72,7 @@ class Point:
     jump: int
     phase: float
     candidate: int
-    groups: tuple[int, ...]
+    slope_groups: tuple[int, ...]
 
     def is_candidate(self, n_jumps: int, refinement: int) -> bool:
         """Whether this is a refinement candidate (no cells; rows of the true model are added
@@ -164,7 +164,7 @@ class BuiltModel:
     n_jumps: int
     to_goal: bool
     points: list[Point]
-    groups: list[SlopeGroup]
+    slope_groups: list[SlopeGroup]
     layout: ThetaLayout
     cols: dict[str, np.ndarray | None]
     cells: dict[tuple[int, int], np.ndarray]

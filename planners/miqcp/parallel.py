@@ -24,7 +24,7 @@ import numpy as np
 
 from planners.miqcp.problem import PlanningProblem, log
 from planners.miqcp.refinement import cut_rows
-from planners.miqcp.sequences import Sequence
+from planners.miqcp.sequences import FootholdSequence
 from planners.miqcp.session import Rows, Solution, SolverSession
 from planners.status import SolveStatus
 
@@ -148,26 +148,29 @@ def dominated(
     prob: PlanningProblem,
     session: SolverSession,
     base: np.ndarray,
-    seq: Sequence,
+    sequence: FootholdSequence,
     bar: float,
     halt: Callable[[], bool] | None = None,
 ) -> bool:
-    """Whether the first round of the never-solved ``seq`` has nothing below ``bar`` (an
+    """Whether the first round of the never-solved ``sequence`` has nothing below ``bar`` (an
     objective a worker's plan has reached): then the sequence cannot give the plan. False
     when ``halt`` stops it first. A cold solve: the session keeps its last solution."""
     t0 = time.perf_counter()
     mdl = session.model
-    theta = seq.theta(mdl, base, prob.config.torque_model == "polygon")
-    sol = session.solve(theta, bar, cut_rows(mdl, seq), halt, warm=False, keep=False)
+    theta = sequence.theta(mdl, base, prob.config.torque_model == "polygon")
+    sol = session.solve(theta, bar, cut_rows(mdl, sequence), halt, warm=False, keep=False)
     out = sol.status is SolveStatus.INFEASIBLE or (sol.found and sol.objective >= bar)
     log.info(
-        "%s, segments %s, beside the batch: %s (%.2f s)", mdl.name, seq.label(mdl),
-        "nothing below the incumbent" if out else "left open", time.perf_counter() - t0,
-    )  # fmt: skip
+        "%s, segments %s, beside the batch: %s (%.2f s)",
+        mdl.name,
+        sequence.label(mdl),
+        "nothing below the incumbent" if out else "left open",
+        time.perf_counter() - t0,
+    )
     return out
 
 
-Rounds = Callable[[SolverSession, np.ndarray, Sequence, float | None, Batch], object]
+Rounds = Callable[[SolverSession, np.ndarray, FootholdSequence, float | None, Batch], object]
 """A sequence's rounds on a worker's session (:func:`planners.miqcp.rounds.run_rounds`)."""
 
 
@@ -175,13 +178,13 @@ def run_batch(
     prob: PlanningProblem,
     pool: ThreadPoolExecutor,
     sessions: list[SolverSession],
-    batch: list[Sequence],
+    batch: list[FootholdSequence],
     base: np.ndarray,
     cutoff: float | None,
     bar: Bar,
-    open_: list[Sequence],
+    open_: list[FootholdSequence],
     rounds: Rounds,
-) -> tuple[list, list[Sequence]]:
+) -> tuple[list, list[FootholdSequence]]:
     """Solve a batch: ``rounds`` of each sequence on its worker's session (the i-th sequence
     on the i-th session), returning their results in batch order, and the open sequences not
     in the batch and never solved that a free worker meanwhile showed to be no better than
@@ -195,8 +198,8 @@ def run_batch(
     # workers can try every never-solved sequence beside it; otherwise those take turns first
     shared = Batch(bar, go_on=len(spare) < len(sessions), split=len(sessions) > 1)
     jobs = {
-        pool.submit(rounds, s, base.copy(), seq, cutoff, shared): s
-        for seq, s in zip(batch, sessions, strict=False)
+        pool.submit(rounds, s, base.copy(), sequence, cutoff, shared): s
+        for sequence, s in zip(batch, sessions, strict=False)
     }
     idle = sessions[len(batch) :]
     if sessions[0].highs is None:  # only HiGHS's solves can be stopped when the batch ends
@@ -216,9 +219,9 @@ def run_batch(
             # tries first (short, and what they close needs no batch of its own); a half no
             # free worker takes is solved by its own round's worker after its first half
             while waiting and idle and spare and bar.value < np.inf:
-                seq, s = spare.pop(0), idle.pop()
-                fut = pool.submit(dominated, prob, s, base.copy(), seq, bar.value, halt.is_set)
-                tries[fut] = seq, s
+                sequence, s = spare.pop(0), idle.pop()
+                fut = pool.submit(dominated, prob, s, base.copy(), sequence, bar.value, halt.is_set)
+                tries[fut] = sequence, s
                 running.add(fut)
             while idle and (half := shared.claim()):
                 s = idle.pop()

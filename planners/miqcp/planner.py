@@ -82,10 +82,16 @@ class MiqcpPlanner:
         check_solver(self.config.solver)
         check_highs_options(self.config)
         t0 = time.perf_counter()
-        self.groups = make_slope_groups(robot, terrain, self.config)
+        self.slope_groups = make_slope_groups(robot, terrain, self.config)
         self._setup_time_s = time.perf_counter() - t0
         self.problem = PlanningProblem(
-            robot, terrain, self.config, self.bounds, self.groups, slope_index(terrain), refine
+            robot=robot,
+            terrain=terrain,
+            config=self.config,
+            bounds=self.bounds,
+            slope_groups=self.slope_groups,
+            slope_index=slope_index(terrain),
+            refine=refine,
         )
         self._models: dict[tuple[int, int, bool], BuiltModel] = {}
         self._sessions: dict[tuple[int, int, bool], list[SolverSession]] = {}
@@ -100,7 +106,7 @@ class MiqcpPlanner:
                 self.terrain,
                 self.config,
                 self.bounds,
-                self.groups,
+                self.slope_groups,
                 n_jumps,
                 start_group,
                 to_goal,

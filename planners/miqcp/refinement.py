@@ -14,7 +14,7 @@ model it was solved with, the sequence gets more of its rows for the next round.
    outside Ω, the boundary rows (candidates) or the cells (the paper's samples) move in by the
    depth and ``cell_shrink``. So a returned plan never exceeds τ_max nor leaves Ω.
 
-All functions change only the :class:`planners.miqcp.sequences.Sequence` they are given.
+All functions change only the :class:`planners.miqcp.sequences.FootholdSequence` they are given.
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ from leg_env.robot import com_jacobian, stance_torque_ratio, workspace_margin
 from planners.miqcp.config import PlannerConfig
 from planners.miqcp.model import START_SAMPLE, BuiltModel, SlopeGroup
 from planners.miqcp.problem import PlanningProblem
-from planners.miqcp.sequences import Cut, Sequence
+from planners.miqcp.sequences import Cut, FootholdSequence
 from planners.miqcp.workspace import boundary_rows
 from planners.plan import Plan, stance_profile
 
@@ -52,7 +52,9 @@ def is_candidate(mdl: BuiltModel, cfg: PlannerConfig, idx: int) -> bool:
     return mdl.points[idx].is_candidate(mdl.n_jumps, cfg.refinement(mdl.n_jumps))
 
 
-def check_samples(prob: PlanningProblem, mdl: BuiltModel, values, seq: Sequence) -> bool:
+def check_samples(
+    prob: PlanningProblem, mdl: BuiltModel, values, sequence: FootholdSequence
+) -> bool:
     """Relax-and-check of a solved round (``values``). Each used sample of the paper's outside
     its cells' model (in no cell whose X_d bound it meets) gets its exact cells; each used
     refinement candidate outside Ω gets rows of Ω's boundary, and one whose true torque
@@ -62,27 +64,27 @@ def check_samples(prob: PlanningProblem, mdl: BuiltModel, values, seq: Sequence)
     p_all, f_all = values[mdl.cols["p"]], values[mdl.cols["F"]]
     changed = False
     for idx in range(len(mdl.points)):
-        if seq.hull[idx] == 0:
+        if sequence.hull[idx] == 0:
             continue
-        grp = mdl.groups[prob.point_group(mdl, values, idx)]
+        grp = mdl.slope_groups[prob.point_group(mdl, values, idx)]
         p, force = p_all[idx], f_all[idx]
         if is_candidate(mdl, cfg, idx):
             slope = grp.slope_rad
             if workspace_margin(robot, p, slope) < TOL_REFINE:
-                changed |= add_workspace_cut(prob, seq, idx, p, slope, cfg.cell_shrink)
-            elif stance_torque_ratio(robot, p, force, slope) > seq.kappa[idx] - TOL_REFINE:
-                changed |= add_torque_cut(prob, seq, idx, p, slope)
-        elif seq.exact[idx] == 0 and not any(
-            torque_ok(cfg, grp, d, force, seq.kappa[idx])
+                changed |= add_workspace_cut(prob, sequence, idx, p, slope, cfg.cell_shrink)
+            elif stance_torque_ratio(robot, p, force, slope) > sequence.kappa[idx] - TOL_REFINE:
+                changed |= add_torque_cut(prob, sequence, idx, p, slope)
+        elif sequence.exact[idx] == 0 and not any(
+            torque_ok(cfg, grp, d, force, sequence.kappa[idx])
             for d in grp.workspace.cell_of(p, TOL_CHECK)
         ):
-            seq.exact[idx] = 1.0
+            sequence.exact[idx] = 1.0
             changed = True
     return changed
 
 
 def add_torque_cut(
-    prob: PlanningProblem, seq: Sequence, idx: int, p: np.ndarray, slope: float
+    prob: PlanningProblem, sequence: FootholdSequence, idx: int, p: np.ndarray, slope: float
 ) -> bool:
     """True-torque rows ±G F ≤ κ for sample ``idx`` at CoM offset ``p`` (m), G = Jᵀ/τ_max
     there (IK), unless it has them at that configuration; none outside Ω (the workspace
@@ -92,14 +94,19 @@ def add_torque_cut(
         return False
     g = com_jacobian(robot, p, slope).T / robot.tau_max[:, None]
     a = np.vstack([g, -g])
-    if any(c.sample == idx and c.column == "F" and np.allclose(c.a, a) for c in seq.cuts):
+    if any(c.sample == idx and c.column == "F" and np.allclose(c.a, a) for c in sequence.cuts):
         return False
-    seq.cuts.append(Cut(idx, "F", a, np.ones(len(a))))
+    sequence.cuts.append(Cut(idx, "F", a, np.ones(len(a))))
     return True
 
 
 def add_workspace_cut(
-    prob: PlanningProblem, seq: Sequence, idx: int, p: np.ndarray, slope: float, inset: float
+    prob: PlanningProblem,
+    sequence: FootholdSequence,
+    idx: int,
+    p: np.ndarray,
+    slope: float,
+    inset: float,
 ) -> bool:
     """Rows keeping sample ``idx``'s CoM offset ``inset`` (m) inside each row of Ω that ``p``
     (m) violates (:func:`planners.miqcp.workspace.boundary_rows`). Returns whether rows were
@@ -107,19 +114,24 @@ def add_workspace_cut(
     a, b = boundary_rows(prob.robot, slope, p, inset)
     if not len(b):
         return False
-    seq.cuts.append(Cut(idx, "p", a, b))
+    sequence.cuts.append(Cut(idx, "p", a, b))
     return True
 
 
-def cut_rows(mdl: BuiltModel, seq: Sequence) -> tuple[sp.csr_matrix, np.ndarray]:
-    """(A, u) of ``seq``'s cuts over the stacked x (torque rows scaled by κ)."""
+def cut_rows(mdl: BuiltModel, sequence: FootholdSequence) -> tuple[sp.csr_matrix, np.ndarray]:
+    """(A, u) of ``sequence``'s cuts over the stacked x (torque rows scaled by κ)."""
     n_x = mdl.data.n_columns
-    if not seq.cuts:
+    if not sequence.cuts:
         return sp.csr_matrix((0, n_x)), np.zeros(0)
-    a = np.concatenate([c.a for c in seq.cuts])
-    cols = np.concatenate([np.tile(mdl.cols[c.column][c.sample], (len(c.b), 1)) for c in seq.cuts])
+    a = np.concatenate([c.a for c in sequence.cuts])
+    cols = np.concatenate(
+        [np.tile(mdl.cols[c.column][c.sample], (len(c.b), 1)) for c in sequence.cuts]
+    )
     upper = np.concatenate(
-        [seq.kappa[c.sample] * c.b - CUT_SLACK if c.column == "F" else c.b for c in seq.cuts]
+        [
+            sequence.kappa[c.sample] * c.b - CUT_SLACK if c.column == "F" else c.b
+            for c in sequence.cuts
+        ]
     )
     matrix = sp.csr_matrix(
         (a.ravel(), (np.repeat(np.arange(len(a)), 2), cols.ravel())), shape=(len(a), n_x)
@@ -144,7 +156,9 @@ def _violations(prob: PlanningProblem, plan: Plan):
         yield j, jump, times, rel, margin, ratio, slope
 
 
-def refine(prob: PlanningProblem, mdl: BuiltModel, plan: Plan, seq: Sequence, values) -> bool:
+def refine(
+    prob: PlanningProblem, mdl: BuiltModel, plan: Plan, sequence: FootholdSequence, values
+) -> bool:
     """Dense true-torque and Ω check of ``plan`` (the round's solution ``values``); enforce or
     tighten the samples next to violations, one level per round. Returns whether anything
     changed (then the model is solved again)."""
@@ -152,7 +166,7 @@ def refine(prob: PlanningProblem, mdl: BuiltModel, plan: Plan, seq: Sequence, va
     nc = cfg.n_candidates(mdl.n_jumps)
     index = {(pt.jump, pt.candidate): i for i, pt in enumerate(mdl.points)}
     changed = False
-    hull0, exact0 = seq.hull.copy(), seq.exact.copy()
+    hull0, exact0 = sequence.hull.copy(), sequence.exact.copy()
     candidate = [is_candidate(mdl, cfg, i) for i in range(len(mdl.points))]
     excess: dict[int, float] = {}
     depth: dict[int, tuple[float, np.ndarray, float]] = {}  # worst (depth, p there, slope)
@@ -169,23 +183,23 @@ def refine(prob: PlanningProblem, mdl: BuiltModel, plan: Plan, seq: Sequence, va
             new_hull = [i for i in near if hull0[i] == 0]
             new_exact = [i for i in near if exact0[i] == 0 and not candidate[i]]
             if new_hull:
-                seq.hull[new_hull] = 1.0
+                sequence.hull[new_hull] = 1.0
                 changed = True
             elif over[k]:
                 for i in near:
                     excess[i] = max(excess.get(i, 0.0), float(ratio[k]))
             elif new_exact:
-                seq.exact[new_exact] = 1.0
+                sequence.exact[new_exact] = 1.0
                 changed = True
             else:
                 for i in near:
                     d = TOL_REFINE - float(margin[k])
                     if d > depth.get(i, (0.0,))[0]:
                         depth[i] = (d, rel[k], slope)
-    return _tighten(prob, mdl, seq, values, excess, depth, candidate) or changed
+    return _tighten(prob, mdl, sequence, values, excess, depth, candidate) or changed
 
 
-def _tighten(prob, mdl, seq, values, excess, depth, candidate) -> bool:
+def _tighten(prob, mdl, sequence, values, excess, depth, candidate) -> bool:
     """Used samples next to a torque excess: true-torque rows at each one's configuration
     (unless it has them there), with κ lowered by the worst excess and ``torque_tighten``
     (the rows hold at the samples, the excess is between them). Used samples still next to a
@@ -196,13 +210,13 @@ def _tighten(prob, mdl, seq, values, excess, depth, candidate) -> bool:
     p_all = values[mdl.cols["p"]]
     changed = bool(excess)
     for i, worst in excess.items():
-        slope = mdl.groups[prob.point_group(mdl, values, i)].slope_rad
-        add_torque_cut(prob, seq, i, p_all[i], slope)
-        seq.kappa[i] *= cfg.torque_tighten / max(worst, 1.0)
+        slope = mdl.slope_groups[prob.point_group(mdl, values, i)].slope_rad
+        add_torque_cut(prob, sequence, i, p_all[i], slope)
+        sequence.kappa[i] *= cfg.torque_tighten / max(worst, 1.0)
     for i, (worst, at, slope) in depth.items():
         if candidate[i]:
-            changed |= add_workspace_cut(prob, seq, i, at, slope, worst + cfg.cell_shrink)
+            changed |= add_workspace_cut(prob, sequence, i, at, slope, worst + cfg.cell_shrink)
         else:
-            seq.shrink[i] += worst + cfg.cell_shrink
+            sequence.shrink[i] += worst + cfg.cell_shrink
             changed = True
     return changed

@@ -16,7 +16,7 @@ import numpy as np
 
 from planners.miqcp.problem import PlanningProblem
 from planners.miqcp.refinement import TOL_CHECK, cut_rows
-from planners.miqcp.sequences import Sequence
+from planners.miqcp.sequences import FootholdSequence
 from planners.miqcp.session import Solution, SolverSession
 from planners.status import SolveStatus
 
@@ -71,18 +71,20 @@ def cheapest_combinations(
     return out
 
 
-def meets_rows(prob: PlanningProblem, session: SolverSession, base, seq: Sequence) -> bool:
-    """Whether the session's last solution meets every row of ``seq``'s next round."""
+def meets_rows(
+    prob: PlanningProblem, session: SolverSession, base, sequence: FootholdSequence
+) -> bool:
+    """Whether the session's last solution meets every row of ``sequence``'s next round."""
     mdl = session.model
-    theta = seq.theta(mdl, base, prob.config.torque_model == "polygon")
-    return mdl.data.satisfies(session.values(), theta, cut_rows(mdl, seq), TOL_SOLVER)
+    theta = sequence.theta(mdl, base, prob.config.torque_model == "polygon")
+    return mdl.data.satisfies(session.values(), theta, cut_rows(mdl, sequence), TOL_SOLVER)
 
 
 def cell_fixings(
-    prob: PlanningProblem, session: SolverSession, seq: Sequence, flights: np.ndarray
+    prob: PlanningProblem, session: SolverSession, sequence: FootholdSequence, flights: np.ndarray
 ) -> list[np.ndarray]:
     """Values of every binary for a repair's LPs, near the last solution: the grid indices
-    ``flights`` of the flight times, the segments of ``seq``, and for each exact sample one
+    ``flights`` of the flight times, the segments of ``sequence``, and for each exact sample one
     cell — the one it lies in and whose torque bound its F meets, else one of its
     ``repair_lp_cells`` nearest (by the depth outside the cell, m, plus the excess over the
     cell's torque polygon, normalised). At most ``repair_lp_tries`` combinations, the
@@ -92,18 +94,18 @@ def cell_fixings(
     base = np.zeros(mdl.data.n_binaries)
     base[mdl.cols["lambda"][np.arange(mdl.n_jumps), flights]] = 1.0
     if mdl.cols["xi"] is not None:
-        base[mdl.cols["xi"][np.arange(mdl.n_jumps - 1), list(seq.segments)]] = 1.0
+        base[mdl.cols["xi"][np.arange(mdl.n_jumps - 1), list(sequence.segments)]] = 1.0
     p_all, f_all = values[mdl.cols["p"]], values[mdl.cols["F"]]
     choices = []
     for (idx, grp), columns in mdl.cells.items():
-        if seq.exact[idx] == 0 or grp != prob.point_group(mdl, values, idx):
+        if sequence.exact[idx] == 0 or grp != prob.point_group(mdl, values, idx):
             continue
-        g = mdl.groups[grp]
+        g = mdl.slope_groups[grp]
         ranked = []
         for d, cell in enumerate(g.workspace.cells):
-            outside = np.max(cell.a @ p_all[idx] - cell.b + seq.shrink[idx])
+            outside = np.max(cell.a @ p_all[idx] - cell.b + sequence.shrink[idx])
             c_mat, c0 = g.polygons[d]
-            excess = np.max(c_mat @ f_all[idx] - c0 * seq.kappa[idx])
+            excess = np.max(c_mat @ f_all[idx] - c0 * sequence.kappa[idx])
             ranked.append((max(float(outside), 0.0) + max(float(excess), 0.0), columns[d]))
         ranked.sort()
         choices.append(ranked[: 1 if ranked[0][0] <= TOL_CHECK else cfg.repair_lp_cells])
@@ -119,10 +121,10 @@ def repair(
     prob: PlanningProblem,
     session: SolverSession,
     base: np.ndarray,
-    seq: Sequence,
+    sequence: FootholdSequence,
     incumbent: float | None,
 ) -> tuple[RepairOutcome, str]:
-    """Solve the next round of ``seq`` with the flight times of the last solution fixed.
+    """Solve the next round of ``sequence`` with the flight times of the last solution fixed.
 
     The LPs of :func:`cell_fixings` come first (HiGHS): one within ``mip_gap`` of the bound
     is EXACT without the MILP, and the best of them below the window and the ``incumbent``
@@ -133,14 +135,14 @@ def repair(
     cfg, mdl = prob.config, session.model
     last = session.last
     flights = np.argmax(session.values()[mdl.cols["lambda"]], axis=1)
-    theta = seq.theta(mdl, base, cfg.torque_model == "polygon", flights)
-    window = seq.bound + max(cfg.repair_window, cfg.mip_gap) * abs(seq.bound)
+    theta = sequence.theta(mdl, base, cfg.torque_model == "polygon", flights)
+    window = sequence.bound + max(cfg.repair_window, cfg.mip_gap) * abs(sequence.bound)
     limit = window if incumbent is None else min(window, incumbent)
-    exact = seq.bound + cfg.mip_gap * abs(seq.bound)
-    rows = cut_rows(mdl, seq)
+    exact = sequence.bound + cfg.mip_gap * abs(sequence.bound)
+    rows = cut_rows(mdl, sequence)
     best: Solution | None = None
     if session.highs is not None and cfg.repair_lp_tries:
-        for fixed in cell_fixings(prob, session, seq, flights):
+        for fixed in cell_fixings(prob, session, sequence, flights):
             lp = session.solve_lp(theta, rows, fixed)
             if lp.status is SolveStatus.OPTIMAL and (best is None or lp.objective < best.objective):
                 best = lp

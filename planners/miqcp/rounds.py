@@ -20,7 +20,7 @@ from planners.miqcp.parallel import Bar, Batch, split_solve
 from planners.miqcp.problem import PlanningProblem, log
 from planners.miqcp.refinement import check_samples, cut_rows, refine
 from planners.miqcp.repair import RepairOutcome, meets_rows, repair
-from planners.miqcp.sequences import Sequence
+from planners.miqcp.sequences import FootholdSequence
 from planners.miqcp.session import SolverSession
 from planners.plan import Plan, TouchdownState
 from planners.status import SolveStatus
@@ -61,61 +61,64 @@ class Advance:
 def round_plan(
     prob: PlanningProblem,
     session: SolverSession,
-    seq: Sequence,
+    sequence: FootholdSequence,
     start: TouchdownState,
     base: np.ndarray,
 ) -> Plan | None:
-    """The plan of the session's solved round of ``seq`` (``base``: the search's θ, for the
+    """The plan of the session's solved round of ``sequence`` (``base``: the search's θ, for the
     flights' shift), or None when the check or the dense refinement (where the problem has it)
     switched on more of its rows (then it needs another round)."""
     mdl, values = session.model, session.values()
-    if check_samples(prob, mdl, values, seq):
+    if check_samples(prob, mdl, values, sequence):
         return None
     shift = mdl.layout.flight_shift(base)
-    plan = extract(prob, mdl, values, session.last.objective, start, seq.rounds, shift)
-    return None if prob.refine and refine(prob, mdl, plan, seq, values) else plan
+    plan = extract(prob, mdl, values, session.last.objective, start, sequence.rounds, shift)
+    return None if prob.refine and refine(prob, mdl, plan, sequence, values) else plan
 
 
 def advance(
     prob: PlanningProblem,
     session: SolverSession,
     base: np.ndarray,
-    seq: Sequence,
+    sequence: FootholdSequence,
     start: TouchdownState,
     incumbent: float | None,
     bar: Bar,
 ) -> Advance:
-    """After a solved round of ``seq``: its plan, or (where the checks add rows) the next
+    """After a solved round of ``sequence``: its plan, or (where the checks add rows) the next
     rounds tried as repairs at the same flight times while they stay exact. No repair once
     the sequence's bound reaches the ``bar``. A repair above the bound whose plan the check
     rejects is tried again with the rows it added, up to ``repair_retries`` times."""
     cfg, mdl = prob.config, session.model
-    plan = round_plan(prob, session, seq, start, base)
+    plan = round_plan(prob, session, sequence, start, base)
     solves = retries = 0
-    optimum = True  # the session's last solution is the optimum of seq's last round
-    while plan is None and cfg.repair and seq.rounds < cfg.max_rounds:
-        if seq.bound >= bar.value:
+    optimum = True  # the session's last solution is the optimum of sequence's last round
+    while plan is None and cfg.repair and sequence.rounds < cfg.max_rounds:
+        if sequence.bound >= bar.value:
             return Advance(None, False, solves, False)
         t0 = time.perf_counter()
         # the last solution, a round's optimum, is the next round's optimum when it meets the
         # rows the check added: no solve, the next level follows
-        kept = optimum and meets_rows(prob, session, base, seq)
+        kept = optimum and meets_rows(prob, session, base, sequence)
         if kept:
             outcome, how = RepairOutcome.KEPT, ""
         else:
-            outcome, how = repair(prob, session, base, seq, incumbent)
+            outcome, how = repair(prob, session, base, sequence, incumbent)
         solves += not kept
         if outcome in (RepairOutcome.NONE, RepairOutcome.POINT):
             return Advance(None, False, solves, outcome is RepairOutcome.POINT)
         exact = outcome in (RepairOutcome.EXACT, RepairOutcome.KEPT)
-        seq.rounds += exact
+        sequence.rounds += exact
         log.info(
-            "%s, segments %s, %s: %.4f N s %s (%.2f s)", mdl.name, seq.label(mdl),
-            f"round {seq.rounds}" if exact else "repair", session.last.objective,
+            "%s, segments %s, %s: %.4f N s %s (%.2f s)",
+            mdl.name,
+            sequence.label(mdl),
+            f"round {sequence.rounds}" if exact else "repair",
+            session.last.objective,
             "kept (it meets the new rows)" if kept else f"at the same flight times ({how})",
             time.perf_counter() - t0,
-        )  # fmt: skip
-        plan = round_plan(prob, session, seq, start, base)
+        )
+        plan = round_plan(prob, session, sequence, start, base)
         if not exact:
             if plan is not None or retries == cfg.repair_retries:
                 return Advance(plan, False, solves, False)
@@ -129,11 +132,11 @@ def run_rounds(
     start: TouchdownState,
     session: SolverSession,
     base: np.ndarray,
-    seq: Sequence,
+    sequence: FootholdSequence,
     cutoff: float | None,
     batch: Batch,
 ) -> RoundResult:
-    """Rounds of ``seq`` on a worker's session (a worker thread) while they stay below the
+    """Rounds of ``sequence`` on a worker's session (a worker thread) while they stay below the
     ``cutoff`` and the bar: a round and its repairs, and the next full round at once when a
     repair failed but left a feasible point of it (its warm start), or, with the batch's
     ``go_on``, found a plan above the round's bound (an incumbent: the full round follows
@@ -148,11 +151,11 @@ def run_rounds(
     proof = False  # this round proves `kept` (or finds a better plan)
     while True:
         t0 = time.perf_counter()
-        seq.rounds += 1
-        theta = seq.theta(mdl, base, polygon)
-        rows = cut_rows(mdl, seq)
+        sequence.rounds += 1
+        theta = sequence.theta(mdl, base, polygon)
+        rows = cut_rows(mdl, sequence)
         # another sequence's plan at or below this one's bound ends a proof (HiGHS)
-        halt = functools.partial(bar.beats, seq.bound) if proof else None
+        halt = functools.partial(bar.beats, sequence.bound) if proof else None
         if proof and batch.split:
             sol = split_solve(session, theta, cutoff, rows, batch, halt)
         else:
@@ -166,25 +169,29 @@ def run_rounds(
             cut = sol.status is SolveStatus.INFEASIBLE and cutoff is not None
             outcome = "nothing below the incumbent" if cut else sol.status
         log.info(
-            "%s, segments %s, round %d: %s (%.2f s)", mdl.name, seq.label(mdl), seq.rounds,
-            outcome, time.perf_counter() - t0,
-        )  # fmt: skip
+            "%s, segments %s, round %d: %s (%.2f s)",
+            mdl.name,
+            sequence.label(mdl),
+            sequence.rounds,
+            outcome,
+            time.perf_counter() - t0,
+        )
         if not sol.found:
             if sol.status is SolveStatus.INFEASIBLE and kept is not None:  # none below its plan
                 return RoundResult(SolveStatus.OPTIMAL, kept, True, solves, repairs)
             return RoundResult(sol.status, None, False, solves, repairs)
-        seq.bound = sol.objective
-        if not prob.below(seq.bound, cutoff) or seq.bound >= bar.value:
+        sequence.bound = sol.objective
+        if not prob.below(sequence.bound, cutoff) or sequence.bound >= bar.value:
             # no better than the incumbent; `kept`, when the cutoff, is within the gap
-            final = kept is not None and not prob.below(seq.bound, cutoff)
+            final = kept is not None and not prob.below(sequence.bound, cutoff)
             return RoundResult(sol.status, kept, final, solves, repairs)
-        step = advance(prob, session, base, seq, start, cutoff, bar)
+        step = advance(prob, session, base, sequence, start, cutoff, bar)
         solves, repairs = solves + step.solves, repairs + step.solves
         if step.plan is not None:
             bar.lower(step.plan.objective)
-            if step.final or not batch.go_on or seq.rounds >= cfg.max_rounds:
+            if step.final or not batch.go_on or sequence.rounds >= cfg.max_rounds:
                 return RoundResult(sol.status, step.plan, step.final, solves, repairs)
             kept, cutoff, proof = step.plan, step.plan.objective, True
-        elif not step.warm or seq.rounds >= cfg.max_rounds:
+        elif not step.warm or sequence.rounds >= cfg.max_rounds:
             return RoundResult(sol.status, kept, False, solves, repairs)
         solves += 1

@@ -32,7 +32,7 @@ from planners.miqcp.extract import plan_of
 from planners.miqcp.parallel import Bar, run_batch
 from planners.miqcp.problem import PlanningProblem, log
 from planners.miqcp.rounds import RoundResult, run_rounds
-from planners.miqcp.sequences import Sequence, next_sequence, start_levels
+from planners.miqcp.sequences import FootholdSequence, next_sequence, start_levels
 from planners.miqcp.session import SolverSession
 from planners.miqcp.solvers import solver_pool, stdout_to_stderr
 from planners.plan import Plan, TouchdownState, check_plan
@@ -65,8 +65,8 @@ class Search:
     shift: np.ndarray | None = None
     flights: np.ndarray | None = None
     only: tuple[tuple[int, ...], ...] | None = None  # the sequences to search (None: all)
-    open_: list[Sequence] = field(default_factory=list)
-    closed: list[Sequence] = field(default_factory=list)  # infeasible, or nothing below
+    open_: list[FootholdSequence] = field(default_factory=list)
+    closed: list[FootholdSequence] = field(default_factory=list)  # infeasible, or nothing below
     best: Plan | None = None
     counts: _Counts = field(default_factory=_Counts)
     refined: bool = False  # some sequence got rows of the dense refinement
@@ -74,15 +74,21 @@ class Search:
     def __post_init__(self) -> None:
         mdl, cfg = self.sessions[0].model, self.prob.config
         self.base = mdl.layout.at_start(
-            self.start.com, self.start.com_vel, self.start.foothold, self.start.segment,
-            self.shift, self.flights,
-        )  # fmt: skip
+            self.start.com,
+            self.start.com_vel,
+            self.start.foothold,
+            self.start.segment,
+            self.shift,
+            self.flights,
+        )
         relaxed = mdl.n_jumps >= cfg.relax_cells_min_jumps
         self.hull, self.exact = start_levels(mdl, cfg.refinement(mdl.n_jumps), relaxed)
         n_pts = len(mdl.points)
         self.open_ = [
-            Sequence(seq, self.hull.copy(), self.exact.copy(), np.ones(n_pts), np.zeros(n_pts))
-            for seq in (
+            FootholdSequence(
+                segments, self.hull.copy(), self.exact.copy(), np.ones(n_pts), np.zeros(n_pts)
+            )
+            for segments in (
                 self.only
                 if self.only is not None
                 else itertools.product(range(len(mdl.segment_ids)), repeat=mdl.n_jumps - 1)
@@ -118,21 +124,33 @@ class Search:
                     return self._stop(PlanStatus.ERROR, msg), None
                 cutoff = None if self.best is None else self.best.objective
                 results, dominated = run_batch(
-                    self.prob, pool, self.sessions, batch, self.base, cutoff, bar, self.open_,
+                    self.prob,
+                    pool,
+                    self.sessions,
+                    batch,
+                    self.base,
+                    cutoff,
+                    bar,
+                    self.open_,
                     rounds,
-                )  # fmt: skip
+                )
                 self.counts.rounds += len(dominated)
                 self.counts.beside += len(dominated)
-                for seq in dominated:
-                    self._close(seq)
-                for seq, result in zip(batch, results, strict=True):
-                    if failure := self._take(seq, result):
+                for sequence in dominated:
+                    self._close(sequence)
+                for sequence, result in zip(batch, results, strict=True):
+                    if failure := self._take(sequence, result):
                         return failure, None
         if self.best is None:
             why = functools.partial(
-                why_infeasible, self.prob, self.sessions[0], self.base, self.hull, self.exact,
+                why_infeasible,
+                self.prob,
+                self.sessions[0],
+                self.base,
+                self.hull,
+                self.exact,
                 self.closed,
-            )  # fmt: skip
+            )
             return self._stop(PlanStatus.INFEASIBLE, f"{mdl.n_jumps} jump(s) infeasible"), why
         counts = self.counts
         stats = dict(self.best.stats, rounds=counts.rounds, repairs=counts.repairs)
@@ -152,28 +170,28 @@ class Search:
             self.counts.pruned += len(self.open_) - len(kept)
             self.open_ = kept
 
-    def _batch(self) -> list[Sequence]:
+    def _batch(self) -> list[FootholdSequence]:
         """Up to ``workers`` sequences, in the order :func:`next_sequence` takes them."""
-        batch: list[Sequence] = []
+        batch: list[FootholdSequence] = []
         while len(batch) < len(self.sessions) and (
-            seq := next_sequence(self.open_, batch, self.prob.config.sequence_window)
+            sequence := next_sequence(self.open_, batch, self.prob.config.sequence_window)
         ):
-            batch.append(seq)
+            batch.append(sequence)
         return batch
 
-    def _close(self, seq: Sequence) -> None:
-        self.open_.remove(seq)
-        self.closed.append(seq)
+    def _close(self, sequence: FootholdSequence) -> None:
+        self.open_.remove(sequence)
+        self.closed.append(sequence)
 
-    def _take(self, seq: Sequence, result: RoundResult) -> Plan | None:
+    def _take(self, sequence: FootholdSequence, result: RoundResult) -> Plan | None:
         """Account for one sequence's rounds; a plan that beats the incumbent becomes it.
         Returns the search's failure (a solver status or a plan failing check_plan), if any."""
         mdl = self.sessions[0].model
         self.counts.rounds += 1 + result.solves
         self.counts.repairs += result.repairs
-        self.refined |= seq.refined(mdl, self.prob.config.refinement(mdl.n_jumps))
+        self.refined |= sequence.refined(mdl, self.prob.config.refinement(mdl.n_jumps))
         if result.status is SolveStatus.INFEASIBLE:  # (or nothing better than the incumbent)
-            self._close(seq)
+            self._close(sequence)
             return None
         if not result.status.found:
             return self._stop(
@@ -195,9 +213,9 @@ class Search:
                 )
             worst, violations = chk.worst_torque_ratio, list(chk.violations)
         if result.final:  # the sequence's optimum: it is done
-            self.open_.remove(seq)
+            self.open_.remove(sequence)
         if self.best is None or plan.objective < self.best.objective:
-            rows = sum(len(c.b) for c in seq.cuts)
+            rows = sum(len(c.b) for c in sequence.cuts)
             stats = dict(plan.stats, worst_torque_ratio=worst, refinement_rows=rows)
             if violations:  # only without the dense refinement (the samples' program)
                 stats["check_violations"] = violations

@@ -22,7 +22,7 @@ class Cut:
 
 
 @dataclass
-class Sequence:
+class FootholdSequence:
     """Search state of one foothold-segment sequence (indices into the model's candidate
     segments): its sample levels (``hull``, ``exact``: 1 = on), torque scales κ, cell shrinks
     (m), true-model rows, rounds solved and a lower bound on its final optimum (N s: the last
@@ -87,7 +87,9 @@ def start_levels(mdl: BuiltModel, refinement: int, relaxed: bool) -> tuple[np.nd
     return hull, exact
 
 
-def next_sequence(open_: list[Sequence], taken: list[Sequence], window: float) -> Sequence | None:
+def next_sequence(
+    open_: list[FootholdSequence], taken: list[FootholdSequence], window: float
+) -> FootholdSequence | None:
     """Of the open sequences not ``taken`` that are unsolved or whose bound is within
     ``window`` (a share) of the lowest bound, the one with the fewest rounds (so unsolved ones
     first), then the lowest bound. None when there is none."""

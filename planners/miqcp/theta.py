@@ -30,7 +30,7 @@ START_SIZE = 6
 """θ[0:6] = start CoM, start CoM velocity, start foothold."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class ThetaLayout:
     """Where each part of θ lies, from the model's sizes.
 

@@ -63,10 +63,14 @@ def heuristic_guess(
         gx[j] = np.clip(cx, -bounds.f_max, bounds.f_max)
         gz[j] = np.clip(cz, 0.0, bounds.f_max)
         jump = integrate_jumps(
-            robot, TouchdownState(start.foothold, start.segment, tuple(com), tuple(vel)),
-            [start.segment], [start.foothold], [(0.0, *gx[j], 0.0)],
-            [(robot.weight, *gz[j], 0.0)], [tf],
-        )[0]  # fmt: skip
+            robot,
+            TouchdownState(start.foothold, start.segment, tuple(com), tuple(vel)),
+            [start.segment],
+            [start.foothold],
+            [(0.0, *gx[j], 0.0)],
+            [(robot.weight, *gz[j], 0.0)],
+            [tf],
+        )[0]
         com, vel = jump.landing_state()
     return Guess(gx, gz, np.full(n_jumps, tf), xs)
 

@@ -183,9 +183,15 @@ def solve_nlp(
         value(u).reshape(n),
     )
     return NlpSolution(
-        point, status, status in CONVERGED, iterations, build_s, solve_s,
-        float(value(impulse + penalty)), float(value(penalty)),
-    )  # fmt: skip
+        point,
+        status,
+        status in CONVERGED,
+        iterations,
+        build_s,
+        solve_s,
+        float(value(impulse + penalty)),
+        float(value(penalty)),
+    )
 
 
 def _friction(opti: ca.Opti, robot: RobotParams, cx, cz, tangent, first: bool) -> None:
@@ -211,9 +217,17 @@ def _torque_limit(opti: ca.Opti, robot: RobotParams, px, pz, fx, fz, tangent) ->
     Jᵀ F, J = −(∂foot/∂q + r·t) at q = IK(−p) (:func:`leg_env.robot.joint_torques`)."""
     l1, l2 = robot.links.thigh, robot.links.shank
     q1, q2 = ik_scalar(
-        l1, l2, robot.knee_sign, -px, -pz, ca.acos, ca.atan2, ca.sin, ca.cos,
+        l1,
+        l2,
+        robot.knee_sign,
+        -px,
+        -pz,
+        ca.acos,
+        ca.atan2,
+        ca.sin,
+        ca.cos,
         lambda v: ca.fmin(ca.fmax(v, -1.0 + ACOS_GUARD), 1.0 - ACOS_GUARD),
-    )  # fmt: skip
+    )
     j11, j12, j21, j22 = foot_state_scalar(l1, l2, q1, q2, ca.sin, ca.cos)[2:]
     rx, rz = robot.foot_radius * tangent[0], robot.foot_radius * tangent[1]
     tau_hip = -((j11 + rx) * fx + (j21 + rz) * fz)

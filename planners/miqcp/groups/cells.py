@@ -30,7 +30,7 @@ def sample_points(ctx: ModelContext):
     for idx, pt in enumerate(ctx.points):
         if idx == START_SAMPLE or (idx == fin and not ctx.to_goal):
             continue
-        for grp in pt.groups:
+        for grp in pt.slope_groups:
             yield idx, pt, grp, ctx.selection(pt.jump, grp) if pt.jump < ctx.n else None
 
 

@@ -33,7 +33,7 @@ class Place(enum.IntEnum):
     SAMPLES = 9
 
 
-@dataclass
+@dataclass(kw_only=True)
 class ModelContext:
     """One model under construction: the problem's data, the columns made so far (``x``, by
     name) and the rows (``asm``). Groups add columns and rows; nothing else changes it.

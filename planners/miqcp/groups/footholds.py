@@ -89,11 +89,14 @@ def footholds(ctx: ModelContext) -> None:
             asm.add(at, [(feet[j, 0:1], 1.0), (fx[j][None, :], -1.0)], [0.0], eq=True)
             asm.add(
                 at,
-                [(feet[j, 1:2], 1.0), (fx[j][None, :], -slope_s[None, :]),
-                 (xi[j][None, :], -off_s[None, :])],
+                [
+                    (feet[j, 1:2], 1.0),
+                    (fx[j][None, :], -slope_s[None, :]),
+                    (xi[j][None, :], -off_s[None, :]),
+                ],
                 [0.0],
                 eq=True,
-            )  # fmt: skip
+            )
     if ctx.to_goal:
         goal = terrain.segments[ctx.goal_seg]
         goal_lo, goal_hi = goal_footholds(terrain, cfg)
