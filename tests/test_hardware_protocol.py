@@ -277,7 +277,7 @@ def test_wrong_version_hello_refused_with_a_reason(emulator):
     s.sendto(p.encode(p.MsgType.HELLO, 0, 0, p.Hello(5, b"old"), version=0), emulator.address)
     pkt = p.decode(s.recv(4096))
     assert pkt.type is p.MsgType.REFUSE and pkt.msg.reason == p.RefuseReason.VERSION
-    assert "rig speaks version 1" in p.untext(pkt.msg.text)
+    assert "rig speaks version 1" in p.decoded_text(pkt.msg.text)
     s.close()
 
 

@@ -66,7 +66,7 @@ def test_refuse_names_neither_the_holders_address_nor_its_session(emulator):
         pkt = p.decode(s.recv(4096))
         s.close()
         assert pkt.type is p.MsgType.REFUSE and pkt.msg.reason == p.RefuseReason.BUSY
-        text = p.untext(pkt.msg.text)
+        text = p.decoded_text(pkt.msg.text)
         host, port = io.local_address
         assert text == "busy: another controller holds the rig"
         assert host not in text and str(port) not in text

@@ -1,5 +1,5 @@
-"""planners.miqcp.parallel: the bar, batches and halves, the tries beside a batch, and split
-proof rounds, on paper-2's 2-jump model (sequences: the intermediate foothold on the flat
+"""planners.miqcp.parallel: the best objective, batches and halves, the tries beside a batch, and
+split proof rounds, on paper-2's 2-jump model (sequences: the intermediate foothold on the flat
 ground, the stone, the platform)."""
 
 import threading
@@ -13,7 +13,14 @@ import scipy.sparse as sp
 from leg_env.terrain import load_terrain
 from planners import TouchdownState, load_planner_config
 from planners.miqcp import parallel
-from planners.miqcp.parallel import Bar, Batch, Half, run_batch, solve_half, split_solve
+from planners.miqcp.parallel import (
+    Batch,
+    BestObjective,
+    UpperHalf,
+    run_batch,
+    solve_half,
+    split_solve,
+)
 from planners.miqcp.refinement import cut_rows
 from planners.miqcp.rounds import run_rounds
 from planners.miqcp.search import Search
@@ -48,9 +55,9 @@ def _rounds(planner, start):
 def test_batch_hands_out_each_half_once():
     """Halves offered by two rounds at once: a free worker claims the oldest, a round takes
     back only its own untaken one, and none is handed out twice."""
-    batch = Batch(Bar(), go_on=True, split=True)
+    batch = Batch(BestObjective(), prove_at_once=True, split=True)
     rows = (sp.csr_matrix((0, 3)), np.zeros(0))
-    first, second = (Half(np.zeros(3), rows, 7.0) for _ in range(2))
+    first, second = (UpperHalf(np.zeros(3), rows, 7.0) for _ in range(2))
     batch.offer(first)
     batch.offer(second)
     assert batch.take_back(second) and not batch.take_back(second)
@@ -58,29 +65,28 @@ def test_batch_hands_out_each_half_once():
     assert not batch.take_back(first)
 
 
-def test_bar_only_falls():
-    bar = Bar()
-    assert not bar.beats(1e9)
-    bar.lower(7.2)
-    bar.lower(7.5)
-    assert bar.value == 7.2 and bar.beats(7.2) and not bar.beats(7.1)
+def test_best_objective_only_falls():
+    best = BestObjective()
+    assert not best.beats(1e9)
+    best.lower(7.2)
+    best.lower(7.5)
+    assert best.value == 7.2 and best.beats(7.2) and not best.beats(7.1)
 
 
-def test_free_workers_close_sequences_the_bar_beats(paper2, stand_height, monkeypatch):
-    """A batch of paper-2's flat-ground sequence alone leaves the second worker free. With a
-    bar below every sequence's first round (flat 7.19, stone 7.32, platform 8.26 N s), the
-    flat round stops there without a plan or repair, and the free worker, while the batch
-    runs (held here until it is done), closes the other two, leaving them unsolved and its
-    session's warm start as it was. With no bar at first, the flat round's repair finds the
-    optimum's plan, and its proof round follows at once when the free worker can try every
-    never-solved sequence beside it (one here), not when two are to take turns. A first
-    round above the bar is dominated, one below it is not; a try still running when the
-    batch ends is stopped."""
+def test_free_workers_close_sequences_the_best_objective_beats(paper2, stand_height, monkeypatch):
+    """A batch of paper-2's flat-ground sequence alone leaves the second worker free. With a best
+    objective below every sequence's first round (flat 7.19, stone 7.32, platform 8.26 N s), the
+    flat round stops there without a plan or repair, and the free worker, while the batch runs (held
+    here until it is done), closes the other two, leaving them unsolved and its session's warm start
+    as it was. With no best objective at first, the flat round's repair finds the optimum's plan,
+    and its proof round follows at once when the free worker can try every never-solved sequence
+    beside it (one here), not when two are to take turns. A first round above the best objective is
+    dominated, one below it is not; a try still running when the batch ends is stopped."""
     planner, plan = paper2
     start, sessions, base, seqs = _flat_search(planner, stand_height)
     sessions[1].last = warm = Solution("optimal", 1.0, np.zeros(sessions[1].model.data.n_columns))
-    bar = Bar()
-    bar.lower(7.0)
+    best = BestObjective()
+    best.lower(7.0)
     tried, both_tried = [], threading.Event()
     real = parallel.dominated
 
@@ -97,7 +103,7 @@ def test_free_workers_close_sequences_the_bar_beats(paper2, stand_height, monkey
     monkeypatch.setattr(parallel, "dominated", counted)
     with ThreadPoolExecutor(2) as pool:
         results, dominated = run_batch(
-            planner.problem, pool, sessions, seqs[:1], base, None, bar, seqs, held
+            planner.problem, pool, sessions, seqs[:1], base, None, best, seqs, held
         )
     (result,) = results
     assert (result.status, result.plan, result.final, result.solves) == ("optimal", None, False, 0)
@@ -109,9 +115,16 @@ def test_free_workers_close_sequences_the_bar_beats(paper2, stand_height, monkey
         start, sessions, base, seqs = _flat_search(planner, stand_height)
         with ThreadPoolExecutor(2) as pool:
             results, dominated = run_batch(
-                planner.problem, pool, sessions, seqs[:1], base, None, Bar(), seqs[: 1 + others],
+                planner.problem,
+                pool,
+                sessions,
+                seqs[:1],
+                base,
+                None,
+                BestObjective(),
+                seqs[: 1 + others],
                 _rounds(planner, start),
-            )  # fmt: skip
+            )
         (result,) = results
         assert result.status == "optimal" and result.final == proved
         assert all(q in seqs[1:] for q in dominated)
@@ -131,18 +144,18 @@ def test_free_workers_close_sequences_the_bar_beats(paper2, stand_height, monkey
 def test_proof_round_stops_once_another_plan_beats_the_sequence(paper2, stand_height):
     """paper-2's flat-ground sequence finds its repair's plan (7.192 N s) and goes on to its
     proof round at once. Where another worker's plan reaches the flat sequence's bound
-    (7.1887 N s) meanwhile (a bar that drops to 7.0 when the plan is reported, here), the
+    (7.1887 N s) meanwhile (a best objective that drops to 7.0 when the plan is reported, here), the
     proof stops, whole or in halves: the plan stays an incumbent, not the sequence's optimum,
     and the session keeps it as its last solution (the next round's warm start)."""
 
-    class Beaten(Bar):
+    class Beaten(BestObjective):
         def lower(self, objective):
             super().lower(min(objective, 7.0))
 
     planner, plan = paper2
     for split in (False, True):
         start, sessions, base, seqs = _flat_search(planner, stand_height)
-        batch = Batch(Beaten(), go_on=True, split=split)
+        batch = Batch(Beaten(), prove_at_once=True, split=split)
         result = run_rounds(planner.problem, start, sessions[0], base, seqs[0], None, batch)
         assert result.status == "feasible" and not result.final
         assert result.plan.objective == pytest.approx(plan.objective, rel=2e-4)
@@ -160,7 +173,7 @@ def test_split_proof_rounds_do_not_depend_on_where_halves_run(paper2, stand_heig
     planner, plan = paper2
     start, sessions, base, seqs = _flat_search(planner, stand_height)
     flat, cfg = seqs[0], planner.config
-    batch = Batch(Bar(), go_on=False, split=False)
+    batch = Batch(BestObjective(), prove_at_once=False, split=False)
     kept = run_rounds(planner.problem, start, sessions[0], base, flat, None, batch)
     assert kept.status == "optimal" and not kept.final
     assert kept.plan.objective == pytest.approx(plan.objective, rel=2e-4)
@@ -174,7 +187,7 @@ def test_split_proof_rounds_do_not_depend_on_where_halves_run(paper2, stand_heig
         here.last = warm
         if how == "whole":
             return here.solve(theta, cutoff, rows)
-        batch = Batch(Bar(), go_on=True, split=True)
+        batch = Batch(BestObjective(), prove_at_once=True, split=True)
         if how == "helper":
 
             def take():
@@ -205,7 +218,7 @@ def test_split_proof_rounds_do_not_depend_on_where_halves_run(paper2, stand_heig
         return real(self, *args, **kwargs)
 
     monkeypatch.setattr(type(here), "solve", second_fails)
-    half = Half(theta, rows, cutoff)
+    half = UpperHalf(theta, rows, cutoff)
     calls.append(None)  # this half's solve is the second call
     solve_half(sessions[1], half)
     assert half.done.is_set() and half.error is failed
@@ -213,5 +226,7 @@ def test_split_proof_rounds_do_not_depend_on_where_halves_run(paper2, stand_heig
     calls.clear()  # the lower half solves, the upper (here, on this worker) fails
     here.last = warm
     with pytest.raises(SolverFailed, match="test"):
-        split_solve(here, theta, cutoff, rows, Batch(Bar(), go_on=True, split=True))
+        split_solve(
+            here, theta, cutoff, rows, Batch(BestObjective(), prove_at_once=True, split=True)
+        )
     assert len(calls) == 2

@@ -434,7 +434,7 @@ class RigEmulator:
 
     def _on_terrain(self, pkt: p.Packet, now: float) -> None:
         try:
-            terrain = p.msg_terrain(pkt.msg)
+            terrain = p.terrain_from_msg(pkt.msg)
             self.model.set_terrain(terrain)
             self._place(standing_qpos(self.robot, terrain, self.stand_height))
             status = 0

@@ -129,9 +129,8 @@ class RigLink:
                     continue
                 if pkt.type is p.MsgType.REFUSE and pkt.msg.nonce in (nonce, 0):
                     self.close()
-                    raise RigRefused(
-                        f"the rig at {self.text} refused the session: {p.untext(pkt.msg.text)}"
-                    )
+                    why = p.decoded_text(pkt.msg.text)
+                    raise RigRefused(f"the rig at {self.text} refused the session: {why}")
                 if pkt.type is p.MsgType.WELCOME and pkt.msg.nonce == nonce:
                     self.peer = addr
                     self.session = pkt.msg.session

@@ -207,7 +207,7 @@ class TerrainMsg(NamedTuple):
     segments: tuple[float, ...]  # MAX_SEGMENTS × (x0, z0, x1, z1), unused ones 0
 
 
-def terrain_msg(terrain: Terrain) -> TerrainMsg:
+def terrain_to_msg(terrain: Terrain) -> TerrainMsg:
     """The TERRAIN message of ``terrain``.
 
     Raises:
@@ -226,7 +226,7 @@ def terrain_msg(terrain: Terrain) -> TerrainMsg:
     )
 
 
-def msg_terrain(m: TerrainMsg) -> Terrain:
+def terrain_from_msg(m: TerrainMsg) -> Terrain:
     """The terrain a TERRAIN message carries.
 
     Raises:
@@ -240,7 +240,7 @@ def msg_terrain(m: TerrainMsg) -> Terrain:
     segs = tuple(
         Segment(v[4 * i], v[4 * i + 1], v[4 * i + 2], v[4 * i + 3]) for i in range(m.n_segments)
     )
-    return Terrain(untext(m.name), segs, (m.goal_lo, m.goal_hi), m.start)
+    return Terrain(decoded_text(m.name), segs, (m.goal_lo, m.goal_hi), m.start)
 
 
 class Place(NamedTuple):
@@ -370,7 +370,8 @@ def text(value: str, size: int = TEXT_BYTES) -> bytes:
     return value.encode()[:size]
 
 
-def untext(value: bytes) -> str:
+def decoded_text(value: bytes) -> str:
+    """The string of a NUL-padded text field (:func:`text`'s inverse; bad UTF-8 replaced)."""
     return value.rstrip(b"\0").decode(errors="replace")
 
 

@@ -206,7 +206,7 @@ class RigIO(IOBackend):
             self.terrain = terrain
             if not self.emulated:
                 return
-            self._request(p.MsgType.TERRAIN, p.terrain_msg(terrain))
+            self._request(p.MsgType.TERRAIN, p.terrain_to_msg(terrain))
 
     def reset(self, qpos: np.ndarray) -> Sensors:
         """Torques off, the operator places the leg at ``qpos`` [x, z, hip, knee], and the

@@ -1,15 +1,15 @@
-"""Where the search's threads meet: the bar, batches, the halves of split proof rounds, and
-the tries of never-solved sequences beside a batch.
+"""Where the search's threads meet: the best objective, batches, the halves of split proof rounds,
+and the tries of never-solved sequences beside a batch.
 
 ``workers`` rounds are solved at once on threads, each on its own
-:class:`planners.miqcp.session.SolverSession` (HiGHS releases the GIL). What a worker sees of
-the others is only the **bar**, the least objective of the plans found so far: a sequence whose
-bound reaches it stops, and a worker whose round ends first solves never-solved sequences'
-first rounds with the bar as cutoff, closing those with nothing below it. Both only stop work
-whose plans would lose, so the plan returned does not depend on which solve ends first (the
-rounds solved can). A proof round is solved in two halves split at the kept plan's first
-flight time, the upper one by a free worker when there is one: each half's result depends only
-on its own inputs.
+:class:`planners.miqcp.session.SolverSession` (HiGHS releases the GIL). What a worker sees of the
+others is only the **best objective**, the least objective of the plans found so far: a sequence
+whose bound reaches it stops, and a worker whose round ends first solves never-solved sequences'
+first rounds with the best objective as cutoff, closing those with nothing below it. Both only stop
+work whose plans would lose, so the plan returned does not depend on which solve ends first (the
+rounds solved can). A proof round is solved in two halves split at the kept plan's first flight
+time, the upper one by a free worker when there is one: each half's result depends only on its own
+inputs.
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ from planners.miqcp.session import Rows, Solution, SolverSession
 from planners.status import SolveStatus
 
 
-class Bar:
+class BestObjective:
     """The least objective (N s) of the plans the workers of one search have found so far,
     shared between their threads."""
 
@@ -48,7 +48,7 @@ class Bar:
 
 
 @dataclass(eq=False)  # compared by identity: two rounds may offer halves at once
-class Half:
+class UpperHalf:
     """The upper half of a split proof round (first flight times above the kept plan's): θ,
     extra rows, cutoff and its round's ``halt``, solved by whichever worker takes it first;
     ``result``, or ``error``, what the solve raised (raised again by the round that waits)."""
@@ -63,25 +63,25 @@ class Half:
 
 
 class Batch:
-    """What the workers of one batch share: the search's ``bar``; ``go_on``, whether a
-    repair's plan goes on to its proof round at once; ``split``, whether that proof round is
-    solved as two halves (:func:`split_solve`); and the halves waiting for a free worker."""
+    """What the workers of one batch share: the search's ``best_objective``; ``prove_at_once``,
+    whether a repair's plan goes on to its proof round at once; ``split``, whether that proof round
+    is solved as two halves (:func:`split_solve`); and the halves waiting for a free worker."""
 
-    def __init__(self, bar: Bar, go_on: bool, split: bool) -> None:
-        self.bar, self.go_on, self.split = bar, go_on, split
-        self._halves: list[Half] = []
+    def __init__(self, best_objective: BestObjective, prove_at_once: bool, split: bool) -> None:
+        self.best_objective, self.prove_at_once, self.split = best_objective, prove_at_once, split
+        self._halves: list[UpperHalf] = []
         self._lock = threading.Lock()
 
-    def offer(self, half: Half) -> None:
+    def offer(self, half: UpperHalf) -> None:
         with self._lock:
             self._halves.append(half)
 
-    def claim(self) -> Half | None:
+    def claim(self) -> UpperHalf | None:
         """The oldest half no worker has taken, now taken; None when there is none."""
         with self._lock:
             return self._halves.pop(0) if self._halves else None
 
-    def take_back(self, half: Half) -> bool:
+    def take_back(self, half: UpperHalf) -> bool:
         """Take ``half`` for its own round's worker; False when a free worker has it."""
         with self._lock:
             if half not in self._halves:
@@ -90,7 +90,7 @@ class Batch:
             return True
 
 
-def solve_half(session: SolverSession, half: Half) -> None:
+def solve_half(session: SolverSession, half: UpperHalf) -> None:
     """Solve ``half`` on ``session`` (cold, keeping the session's last solution). Whatever
     happens, ``half.done`` is set: its round waits for it."""
     try:
@@ -119,7 +119,7 @@ def split_solve(
     k0 = int(np.argmax(session.values()[lam[0]]))
     if k0 == lam.shape[1] - 1:  # nothing above it
         return session.solve(theta, cutoff, cuts, halt)
-    half = Half(mdl.layout.flights_only(theta, k0, above=True), cuts, cutoff, halt)
+    half = UpperHalf(mdl.layout.flights_only(theta, k0, above=True), cuts, cutoff, halt)
     batch.offer(half)
     low = session.solve(
         mdl.layout.flights_only(theta, k0, above=False), cutoff, cuts, halt, keep=False
@@ -149,17 +149,19 @@ def dominated(
     session: SolverSession,
     base: np.ndarray,
     sequence: FootholdSequence,
-    bar: float,
+    best_objective: float,
     halt: Callable[[], bool] | None = None,
 ) -> bool:
-    """Whether the first round of the never-solved ``sequence`` has nothing below ``bar`` (an
-    objective a worker's plan has reached): then the sequence cannot give the plan. False
-    when ``halt`` stops it first. A cold solve: the session keeps its last solution."""
+    """Whether the first round of the never-solved ``sequence`` has nothing below ``best_objective``
+    (an objective a worker's plan has reached): then the sequence cannot give the plan. False when
+    ``halt`` stops it first. A cold solve: the session keeps its last solution."""
     t0 = time.perf_counter()
     mdl = session.model
     theta = sequence.theta(mdl, base, prob.config.torque_model == "polygon")
-    sol = session.solve(theta, bar, cut_rows(mdl, sequence), halt, warm=False, keep=False)
-    out = sol.status is SolveStatus.INFEASIBLE or (sol.found and sol.objective >= bar)
+    sol = session.solve(
+        theta, best_objective, cut_rows(mdl, sequence), halt, warm=False, keep=False
+    )
+    out = sol.status is SolveStatus.INFEASIBLE or (sol.found and sol.objective >= best_objective)
     log.info(
         "%s, segments %s, beside the batch: %s (%.2f s)",
         mdl.name,
@@ -181,14 +183,14 @@ def run_batch(
     batch: list[FootholdSequence],
     base: np.ndarray,
     cutoff: float | None,
-    bar: Bar,
+    best_objective: BestObjective,
     open_: list[FootholdSequence],
     rounds: Rounds,
 ) -> tuple[list, list[FootholdSequence]]:
     """Solve a batch: ``rounds`` of each sequence on its worker's session (the i-th sequence
     on the i-th session), returning their results in batch order, and the open sequences not
     in the batch and never solved that a free worker meanwhile showed to be no better than
-    the ``bar`` (:func:`dominated`).
+    the ``best_objective`` (:func:`dominated`).
 
     A worker whose round ends first takes such a sequence while the others still run. Neither
     the sessions' states nor the sequences' change, and a sequence it does not close stays for
@@ -196,7 +198,9 @@ def run_batch(
     spare = [q for q in open_ if q.rounds == 0 and all(q is not b for b in batch)]
     # a round whose repair found a plan goes on to its proof at once only while the other
     # workers can try every never-solved sequence beside it; otherwise those take turns first
-    shared = Batch(bar, go_on=len(spare) < len(sessions), split=len(sessions) > 1)
+    shared = Batch(
+        best_objective, prove_at_once=len(spare) < len(sessions), split=len(sessions) > 1
+    )
     jobs = {
         pool.submit(rounds, s, base.copy(), sequence, cutoff, shared): s
         for sequence, s in zip(batch, sessions, strict=False)
@@ -210,7 +214,9 @@ def run_batch(
     waiting, running = set(jobs), set(jobs)
     try:
         while waiting:
-            poll = 0.005 if idle else None  # a half, or a lower bar, may come while all run
+            poll = (
+                0.005 if idle else None
+            )  # a half, or a lower best objective, may come while all run
             done, _ = wait(running, timeout=poll, return_when=FIRST_COMPLETED)
             for fut in done:
                 running.discard(fut)
@@ -218,9 +224,11 @@ def run_batch(
                 idle.append(jobs.get(fut) or helps.get(fut) or tries[fut][1])
             # tries first (short, and what they close needs no batch of its own); a half no
             # free worker takes is solved by its own round's worker after its first half
-            while waiting and idle and spare and bar.value < np.inf:
+            while waiting and idle and spare and best_objective.value < np.inf:
                 sequence, s = spare.pop(0), idle.pop()
-                fut = pool.submit(dominated, prob, s, base.copy(), sequence, bar.value, halt.is_set)
+                fut = pool.submit(
+                    dominated, prob, s, base.copy(), sequence, best_objective.value, halt.is_set
+                )
                 tries[fut] = sequence, s
                 running.add(fut)
             while idle and (half := shared.claim()):

@@ -296,9 +296,9 @@ class MiqcpPlanner:
         build = 0.0 if built else time.perf_counter() - t_build
         if self.flight is None or not to_goal:  # a take-off model has no landing
             return Search(self.problem, sessions, start, build).run()
-        return self._agreeing(start, sessions, build)
+        return self._plan_agreeing_with_flight(start, sessions, build)
 
-    def _agreeing(
+    def _plan_agreeing_with_flight(
         self, start: TouchdownState, sessions: list[SolverSession], build: float
     ) -> tuple[Plan, Callable[[], str] | None]:
         """The plan whose flights' shifts agree with the flight model: solved with no shift,

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from planners.miqcp.extract import extract
-from planners.miqcp.parallel import Bar, Batch, split_solve
+from planners.miqcp.parallel import Batch, BestObjective, split_solve
 from planners.miqcp.problem import PlanningProblem, log
 from planners.miqcp.refinement import check_samples, cut_rows, refine
 from planners.miqcp.repair import RepairOutcome, meets_rows, repair
@@ -83,18 +83,18 @@ def advance(
     sequence: FootholdSequence,
     start: TouchdownState,
     incumbent: float | None,
-    bar: Bar,
+    best_objective: BestObjective,
 ) -> Advance:
     """After a solved round of ``sequence``: its plan, or (where the checks add rows) the next
-    rounds tried as repairs at the same flight times while they stay exact. No repair once
-    the sequence's bound reaches the ``bar``. A repair above the bound whose plan the check
+    rounds tried as repairs at the same flight times while they stay exact. No repair once the
+    sequence's bound reaches the ``best_objective``. A repair above the bound whose plan the check
     rejects is tried again with the rows it added, up to ``repair_retries`` times."""
     cfg, mdl = prob.config, session.model
     plan = round_plan(prob, session, sequence, start, base)
     solves = retries = 0
     optimum = True  # the session's last solution is the optimum of sequence's last round
     while plan is None and cfg.repair and sequence.rounds < cfg.max_rounds:
-        if sequence.bound >= bar.value:
+        if sequence.bound >= best_objective.value:
             return Advance(None, False, solves, False)
         t0 = time.perf_counter()
         # the last solution, a round's optimum, is the next round's optimum when it meets the
@@ -137,17 +137,17 @@ def run_rounds(
     batch: Batch,
 ) -> RoundResult:
     """Rounds of ``sequence`` on a worker's session (a worker thread) while they stay below the
-    ``cutoff`` and the bar: a round and its repairs, and the next full round at once when a
-    repair failed but left a feasible point of it (its warm start), or, with the batch's
-    ``go_on``, found a plan above the round's bound (an incumbent: the full round follows
-    with it as the cutoff, solved in two halves where the batch has ``split`` on, and
-    stopped once the bar reaches the sequence's bound; the plan then stays an incumbent that
-    cannot win, and the session keeps it as its last solution)."""
+    ``cutoff`` and the best objective: a round and its repairs, and the next full round at once when
+    a repair failed but left a feasible point of it (its warm start), or, with the batch's
+    ``prove_at_once``, found a plan above the round's bound (an incumbent: the full round follows
+    with it as the cutoff, solved in two halves where the batch has ``split`` on, and stopped once
+    the best objective reaches the sequence's bound; the plan then stays an incumbent that cannot
+    win, and the session keeps it as its last solution)."""
     cfg, mdl = prob.config, session.model
     polygon = cfg.torque_model == "polygon"
     solves = repairs = 0
     kept: Plan | None = None  # a repair's plan above the bound: the cutoff from then on
-    bar = batch.bar
+    best_objective = batch.best_objective
     proof = False  # this round proves `kept` (or finds a better plan)
     while True:
         t0 = time.perf_counter()
@@ -155,7 +155,7 @@ def run_rounds(
         theta = sequence.theta(mdl, base, polygon)
         rows = cut_rows(mdl, sequence)
         # another sequence's plan at or below this one's bound ends a proof (HiGHS)
-        halt = functools.partial(bar.beats, sequence.bound) if proof else None
+        halt = functools.partial(best_objective.beats, sequence.bound) if proof else None
         if proof and batch.split:
             sol = split_solve(session, theta, cutoff, rows, batch, halt)
         else:
@@ -181,15 +181,15 @@ def run_rounds(
                 return RoundResult(SolveStatus.OPTIMAL, kept, True, solves, repairs)
             return RoundResult(sol.status, None, False, solves, repairs)
         sequence.bound = sol.objective
-        if not prob.below(sequence.bound, cutoff) or sequence.bound >= bar.value:
+        if not prob.below(sequence.bound, cutoff) or sequence.bound >= best_objective.value:
             # no better than the incumbent; `kept`, when the cutoff, is within the gap
             final = kept is not None and not prob.below(sequence.bound, cutoff)
             return RoundResult(sol.status, kept, final, solves, repairs)
-        step = advance(prob, session, base, sequence, start, cutoff, bar)
+        step = advance(prob, session, base, sequence, start, cutoff, best_objective)
         solves, repairs = solves + step.solves, repairs + step.solves
         if step.plan is not None:
-            bar.lower(step.plan.objective)
-            if step.final or not batch.go_on or sequence.rounds >= cfg.max_rounds:
+            best_objective.lower(step.plan.objective)
+            if step.final or not batch.prove_at_once or sequence.rounds >= cfg.max_rounds:
                 return RoundResult(sol.status, step.plan, step.final, solves, repairs)
             kept, cutoff, proof = step.plan, step.plan.objective, True
         elif not step.warm or sequence.rounds >= cfg.max_rounds:

@@ -29,7 +29,7 @@ import numpy as np
 
 from planners.miqcp.diagnose import why_infeasible
 from planners.miqcp.extract import plan_of
-from planners.miqcp.parallel import Bar, run_batch
+from planners.miqcp.parallel import BestObjective, run_batch
 from planners.miqcp.problem import PlanningProblem, log
 from planners.miqcp.rounds import RoundResult, run_rounds
 from planners.miqcp.sequences import FootholdSequence, next_sequence, start_levels
@@ -41,13 +41,13 @@ from planners.status import PlanStatus, SolveStatus
 
 @dataclass
 class _Counts:
-    """What a search did: solves, repairs, sequences pruned by the incumbent, and closed by a
-    free worker beside a batch."""
+    """What a search did: solves, repairs, sequences pruned by the incumbent, and sequences
+    closed by a free worker beside a batch (:func:`planners.miqcp.parallel.dominated`)."""
 
     rounds: int = 0
     repairs: int = 0
     pruned: int = 0
-    beside: int = 0
+    closed_beside: int = 0
 
 
 @dataclass
@@ -113,7 +113,7 @@ class Search:
         (to call only if that message is wanted)."""
         cfg, mdl = self.prob.config, self.sessions[0].model
         n_seq = len(self.open_)
-        bar = Bar()
+        best_objective = BestObjective()
         rounds = functools.partial(run_rounds, self.prob, self.start)
         with solver_pool(len(self.sessions)) as pool, stdout_to_stderr():
             while self.open_:
@@ -130,12 +130,12 @@ class Search:
                     batch,
                     self.base,
                     cutoff,
-                    bar,
+                    best_objective,
                     self.open_,
                     rounds,
                 )
                 self.counts.rounds += len(dominated)
-                self.counts.beside += len(dominated)
+                self.counts.closed_beside += len(dominated)
                 for sequence in dominated:
                     self._close(sequence)
                 for sequence, result in zip(batch, results, strict=True):
@@ -154,7 +154,7 @@ class Search:
             return self._stop(PlanStatus.INFEASIBLE, f"{mdl.n_jumps} jump(s) infeasible"), why
         counts = self.counts
         stats = dict(self.best.stats, rounds=counts.rounds, repairs=counts.repairs)
-        stats.update(sequences=n_seq, pruned=counts.pruned, closed_beside=counts.beside)
+        stats.update(sequences=n_seq, pruned=counts.pruned, closed_beside=counts.closed_beside)
         stats["workers"] = len(self.sessions)
         stats["program"] = "refined" if self.refined else "samples"
         solve_s = time.perf_counter() - self._t0
