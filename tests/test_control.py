@@ -219,8 +219,9 @@ def test_a_foot_coming_down_at_a_corner_skims_over_it():
     q = inverse_kinematics(robot, np.array(target))
     s = Sensors(q[0], q[1], 0.0, 0.0, 0.1252, 0.3429, 1.185, 0.368, False, 0.0)  # CoM = base
     slope = Segment(0.16, 0.0, 0.432, -0.153)
-    terrain = Terrain("corner", (flat_to(0.16), slope, Segment(0.432, -0.153, 1.0, -0.153)),
-                      (0.6, 0.9), 0.0)  # fmt: skip
+    terrain = Terrain(
+        "corner", (flat_to(0.16), slope, Segment(0.432, -0.153, 1.0, -0.153)), (0.6, 0.9), 0.0
+    )
     x0, z0 = s.x + target[0], s.z + target[1]
     t_flat = 2 * s.vz / GRAVITY + 2 * z0 / s.vz  # back at z = 0 (z0 ~ 0)
     assert 0.15 < x0 + s.vx * t_flat < 0.16  # onto the flat, within corner_skim of its end

@@ -193,8 +193,10 @@ def test_suite_check_drops_draws_without_a_plan_and_says_why(tmp_path, monkeypat
     )
     assert "no plan" in suite_check.why_no_plan(wall)
     path = tmp_path / "tiny.yaml"
-    path.write_text("# a tiny course suite\nname: tiny\nseed: 7\nn_terrains: 2\n"
-                    "difficulty: 0.5\nfeatures: [gap]\nlength: [1.0, 2.0]\n")  # fmt: skip
+    path.write_text(
+        "# a tiny course suite\nname: tiny\nseed: 7\nn_terrains: 2\n"
+        "difficulty: 0.5\nfeatures: [gap]\nlength: [1.0, 2.0]\n"
+    )
     drawn = []
 
     def why(terrain):  # the second draw has no plan, the others do

@@ -92,8 +92,11 @@ def test_the_env_reports_a_landing_past_the_limits_and_enforces_them_when_asked(
     soft = dataclasses.replace(robot, landing_limits=LandingLimits(4.0, 1000.0))
     strict = dataclasses.replace(robot, landing_limits=LandingLimits(1.0, 1000.0))
     infos = {}
-    for name, r, enforce in (("soft", soft, False), ("strict", strict, False),
-                             ("enforced", strict, True)):  # fmt: skip
+    for name, r, enforce in (
+        ("soft", soft, False),
+        ("strict", strict, False),
+        ("enforced", strict, True),
+    ):
         env = LegJumpEnv(terrain="flat", robot=r, enforce_landing_limits=enforce)
         env.reset(seed=0)
         _, _, terminated, _, info = env.step(hop_array())

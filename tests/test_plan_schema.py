@@ -11,8 +11,11 @@ DESIGN = Path(__file__).resolve().parents[1] / "docs" / "design.md"
 
 
 def test_the_design_page_holds_the_generated_schema():
-    block = re.search(r"<!-- plan-schema -->\n```json\n(.*?)\n```\n<!-- /plan-schema -->",
-                      DESIGN.read_text(), re.S)  # fmt: skip
+    block = re.search(
+        r"<!-- plan-schema -->\n```json\n(.*?)\n```\n<!-- /plan-schema -->",
+        DESIGN.read_text(),
+        re.S,
+    )
     assert block, "docs/design.md has no plan-schema block"
     assert json.loads(block.group(1)) == plan_schema(), (
         "docs/design.md's plan schema is stale: paste python -m planners.plan_schema"

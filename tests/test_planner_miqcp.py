@@ -397,11 +397,13 @@ def test_repairs_at_fixed_flight_times_keep_the_optimum(robot, paper2):
     terrain = paper2[0].terrain
     repaired, full = (
         MiqcpPlanner(
-            robot, terrain, load_planner_config(overrides={**o, "edge_margin": 0.03}),
+            robot,
+            terrain,
+            load_planner_config(overrides={**o, "edge_margin": 0.03}),
             stand_height=STAND_HEIGHT,
         ).plan(n_jumps=2)
         for o in ({"repair_lp_tries": 0}, {"repair": False})
-    )  # fmt: skip
+    )
     assert repaired.feasible and full.feasible
     assert repaired.stats["repairs"] > 0 and full.stats["repairs"] == 0
     assert repaired.stats["rounds"] - repaired.stats["repairs"] < full.stats["rounds"]

@@ -33,8 +33,17 @@ def test_json_round_trip(plan_flat):
     assert again == plan or again.to_json() == text
     assert again.to_json() == text
     keys = set(plan.to_dict())
-    assert {"status", "solver", "solve_time_s", "build_time_s", "objective", "robot",
-            "terrain", "jumps", "final"} <= keys  # fmt: skip
+    assert {
+        "status",
+        "solver",
+        "solve_time_s",
+        "build_time_s",
+        "objective",
+        "robot",
+        "terrain",
+        "jumps",
+        "final",
+    } <= keys
 
 
 def test_json_status_is_its_string_and_the_message_lives_in_stats(plan_flat):
@@ -133,9 +142,11 @@ def test_check_plan_flags_wrong_grf_coefficients(robot, plan_flat):
     terrain, plan = plan_flat
     j = plan.jumps[1]
     _flagged(
-        _jump(plan, 1, grf_x=j.grf_x[:5]), robot, terrain,
+        _jump(plan, 1, grf_x=j.grf_x[:5]),
+        robot,
+        terrain,
         r"jump 1: expected 6 GRF coefficients per axis",
-    )  # fmt: skip
+    )
     fixed = _jump(plan, 1, grf_x=(*j.grf_x[:5], 1.0))
     pattern = r"jump 1: fixed coefficients grf_x\[0\], grf_x\[5\], grf_z\[5\] must be 0"
     _flagged(fixed, robot, terrain, pattern, only=False)  # the take-off moves too
@@ -224,9 +235,12 @@ def test_check_plan_flags_forces_off_the_ground_and_out_of_the_cone(robot, plan_
     p, v, _ = stance_profile(robot, pull, np.array([j.stance_time]))
     pull = dataclasses.replace(pull, com_takeoff=tuple(p[0]), vel_takeoff=tuple(v[0]))
     land = flight_arc(pull, np.array([j.flight_time]))[0]
-    pulled = _jump(plan, 1, **{
-        k: getattr(pull, k) for k in ("grf_z", "com_takeoff", "vel_takeoff")
-    }, com_landing=(float(land[0]), float(land[1])))  # fmt: skip
+    pulled = _jump(
+        plan,
+        1,
+        **{k: getattr(pull, k) for k in ("grf_z", "com_takeoff", "vel_takeoff")},
+        com_landing=(float(land[0]), float(land[1])),
+    )
     _flagged(pulled, robot, terrain, r"jump 1: normal force -.* N < 0", only=False)
 
 

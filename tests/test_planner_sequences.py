@@ -13,8 +13,11 @@ def _seq(rounds, bound):
 
 def test_unsolved_sequences_come_first_then_the_fewest_rounds_near_the_lowest_bound():
     solved_low, solved_high, solved_near, fresh = (
-        _seq(3, 7.0), _seq(1, 9.0), _seq(2, 7.2), _seq(0, -np.inf),
-    )  # fmt: skip
+        _seq(3, 7.0),
+        _seq(1, 9.0),
+        _seq(2, 7.2),
+        _seq(0, -np.inf),
+    )
     open_ = [solved_low, solved_high, solved_near, fresh]
     assert next_sequence(open_, [], 0.05) is fresh
     assert next_sequence(open_, [fresh], 0.05) is solved_near  # within 5 % of 7.0, 2 rounds

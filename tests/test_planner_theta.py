@@ -5,8 +5,17 @@ import numpy as np
 from planners.miqcp.theta import START_SIZE, ThetaLayout
 
 LAYOUT = ThetaLayout(n_points=7, n_segments=4, n_choices=3, n_jumps=2, n_flight=5, n_fractions=2)
-PARTS = ("start", "hull_off", "exact_off", "kappa", "shrink", "start_segment", "segment_off",
-         "flight_off", "flight_shift")  # fmt: skip
+PARTS = (
+    "start",
+    "hull_off",
+    "exact_off",
+    "kappa",
+    "shrink",
+    "start_segment",
+    "segment_off",
+    "flight_off",
+    "flight_shift",
+)
 
 
 def test_parts_lie_end_to_end_and_fill_theta():

@@ -48,31 +48,41 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     group.add_argument("--jumps", type=int, help="exactly N jumps")
     group.add_argument("--max-jumps", type=int, help="fewest jumps up to N (default: config)")
     p.add_argument(
-        "--whole-course", action="store_true",
+        "--whole-course",
+        action="store_true",
         help="choose the footholds inside one MILP per jump count (long courses; see "
         "docs/planner.md); without it, a course beyond the enumerating search falls back to it",
-    )  # fmt: skip
+    )
     p.add_argument("--solver", help="HIGHS, SCIP, GUROBI, CPLEX or MOSEK (default: config)")
     p.add_argument(
-        "--planner", choices=("miqcp", "nlp"), default="miqcp",
+        "--planner",
+        choices=("miqcp", "nlp"),
+        default="miqcp",
         help="miqcp (default) or nlp: the paper's NLP of Sec. IV-C, solved by IPOPT",
-    )  # fmt: skip
+    )
     p.add_argument(
-        "--init", choices=NLP_INITS, default=None,
+        "--init",
+        choices=NLP_INITS,
+        default=None,
         help="the NLP's initial guess (--planner nlp; default heuristic)",
-    )  # fmt: skip
+    )
     p.add_argument("--json", action="store_true", help="print the plan JSON on stdout")
     p.add_argument("--png", help="write a plot of the plan to this file")
     p.add_argument("--robot", default=None, help="robot YAML (default configs/robot/leg.yaml)")
     p.add_argument(
-        "--config", default="miqcp", metavar="NAME|PATH",
+        "--config",
+        default="miqcp",
+        metavar="NAME|PATH",
         help="planner config: a bundled name (miqcp, paper-only) or a YAML path (default miqcp)",
-    )  # fmt: skip
+    )
     p.add_argument(
-        "--set", action="append", default=[], metavar="KEY=VALUE",
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
         help="override a key of the planner config (repeatable; with --planner nlp a key of "
         "configs/planner/nlp.yaml)",
-    )  # fmt: skip
+    )
     p.set_defaults(func=run, input_error_exit=1)
     return p
 
@@ -182,8 +192,11 @@ def run(args: argparse.Namespace) -> int:
             nlp_overrides["max_jumps"] = args.max_jumps
         nlp_cfg = load_nlp_config(nlp_overrides)
         init = args.init or "heuristic"
-        print(f"planning {terrain.name} with the NLP (IPOPT) from {init} ...", file=sys.stderr,
-              flush=True)  # fmt: skip
+        print(
+            f"planning {terrain.name} with the NLP (IPOPT) from {init} ...",
+            file=sys.stderr,
+            flush=True,
+        )
         planner = NlpPlanner(robot, terrain, init, nlp_cfg, stand_height=stand)
     else:
         cfg = load_planner_config(args.config, overrides=overrides, given=given)
