@@ -87,7 +87,8 @@ def test_start_between_the_cells_and_the_reach_circle_plans(robot):
     had none ("goal out of reach") while it had them."""
     planner = MiqcpPlanner(robot, load_terrain("flat"), stand_height=STAND_HEIGHT)
     p0 = np.array([0.0, 0.355])
-    assert not planner.groups[0].workspace.cell_of(p0) and workspace_margin(robot, p0, 0.0) > 0
+    assert not planner.slope_groups[0].workspace.cell_of(p0)
+    assert workspace_margin(robot, p0, 0.0) > 0
     start = TouchdownState((0.0, 0.0), 0, tuple(p0), (0.0, 0.0))
     plan = planner.plan(start)
     assert plan.feasible, plan.message
@@ -396,11 +397,13 @@ def test_repairs_at_fixed_flight_times_keep_the_optimum(robot, paper2):
     terrain = paper2[0].terrain
     repaired, full = (
         MiqcpPlanner(
-            robot, terrain, load_planner_config(overrides={**o, "edge_margin": 0.03}),
+            robot,
+            terrain,
+            load_planner_config(overrides={**o, "edge_margin": 0.03}),
             stand_height=STAND_HEIGHT,
         ).plan(n_jumps=2)
         for o in ({"repair_lp_tries": 0}, {"repair": False})
-    )  # fmt: skip
+    )
     assert repaired.feasible and full.feasible
     assert repaired.stats["repairs"] > 0 and full.stats["repairs"] == 0
     assert repaired.stats["rounds"] - repaired.stats["repairs"] < full.stats["rounds"]

@@ -1,4 +1,5 @@
 import dataclasses
+import json
 import re
 
 import numpy as np
@@ -10,6 +11,7 @@ from leg_env.env_config import load_env_config
 from leg_env.terrain import Segment, Terrain, load_terrain
 from planners import MiqcpPlanner, Plan, TouchdownState, check_plan, load_planner_config
 from planners.plan import flight_arc, stance_profile
+from planners.status import PlanStatus
 
 STAND_HEIGHT = load_env_config().stand_height
 """m: the env's standing height, the planner's at-rest start."""
@@ -31,8 +33,35 @@ def test_json_round_trip(plan_flat):
     assert again == plan or again.to_json() == text
     assert again.to_json() == text
     keys = set(plan.to_dict())
-    assert {"status", "solver", "solve_time_s", "build_time_s", "objective", "robot",
-            "terrain", "jumps", "final"} <= keys  # fmt: skip
+    assert {
+        "status",
+        "solver",
+        "solve_time_s",
+        "build_time_s",
+        "objective",
+        "robot",
+        "terrain",
+        "jumps",
+        "final",
+    } <= keys
+
+
+def test_json_status_is_its_string_and_the_message_lives_in_stats(plan_flat):
+    _, plan = plan_flat
+    failed = dataclasses.replace(plan, status=PlanStatus.ERROR, message="why it failed")
+    data = json.loads(failed.to_json())
+    assert data["status"] == "error" and data["stats"]["message"] == "why it failed"
+    again = Plan.from_json(failed.to_json())
+    assert again.status is PlanStatus.ERROR and again.message == "why it failed"
+    assert "message" not in again.stats
+    with pytest.raises(ValueError, match=r"malformed value \(status must be one of \['optimal', "):
+        Plan.from_json(json.dumps({**data, "status": "solved"}))
+    with pytest.raises(ValueError, match=r"stats.message: expected a string, found 3"):
+        Plan.from_json(json.dumps({**data, "stats": {**data["stats"], "message": 3}}))
+    with pytest.raises(ValueError, match=r"status must be a PlanStatus, .* found 'optimal'"):
+        dataclasses.replace(plan, status="optimal")
+    with pytest.raises(ValueError, match=r"a plan's message is Plan.message"):
+        dataclasses.replace(plan, stats={"message": "twice"})
 
 
 def test_actions_reproduce_takeoff(robot, plan_flat):
@@ -73,7 +102,7 @@ def _flagged(plan, robot, terrain, pattern, only=True, **kw) -> None:
 
 def test_check_plan_flags_a_plan_without_a_solution(robot, plan_flat):
     terrain, plan = plan_flat
-    infeasible = dataclasses.replace(plan, status="infeasible")
+    infeasible = dataclasses.replace(plan, status=PlanStatus.INFEASIBLE)
     _flagged(infeasible, robot, terrain, r"plan status is 'infeasible'")
     for empty in (dataclasses.replace(plan, jumps=()), dataclasses.replace(plan, final=None)):
         _flagged(empty, robot, terrain, r"plan has no jumps or no final foothold")
@@ -113,9 +142,11 @@ def test_check_plan_flags_wrong_grf_coefficients(robot, plan_flat):
     terrain, plan = plan_flat
     j = plan.jumps[1]
     _flagged(
-        _jump(plan, 1, grf_x=j.grf_x[:5]), robot, terrain,
+        _jump(plan, 1, grf_x=j.grf_x[:5]),
+        robot,
+        terrain,
         r"jump 1: expected 6 GRF coefficients per axis",
-    )  # fmt: skip
+    )
     fixed = _jump(plan, 1, grf_x=(*j.grf_x[:5], 1.0))
     pattern = r"jump 1: fixed coefficients grf_x\[0\], grf_x\[5\], grf_z\[5\] must be 0"
     _flagged(fixed, robot, terrain, pattern, only=False)  # the take-off moves too
@@ -204,9 +235,12 @@ def test_check_plan_flags_forces_off_the_ground_and_out_of_the_cone(robot, plan_
     p, v, _ = stance_profile(robot, pull, np.array([j.stance_time]))
     pull = dataclasses.replace(pull, com_takeoff=tuple(p[0]), vel_takeoff=tuple(v[0]))
     land = flight_arc(pull, np.array([j.flight_time]))[0]
-    pulled = _jump(plan, 1, **{
-        k: getattr(pull, k) for k in ("grf_z", "com_takeoff", "vel_takeoff")
-    }, com_landing=(float(land[0]), float(land[1])))  # fmt: skip
+    pulled = _jump(
+        plan,
+        1,
+        **{k: getattr(pull, k) for k in ("grf_z", "com_takeoff", "vel_takeoff")},
+        com_landing=(float(land[0]), float(land[1])),
+    )
     _flagged(pulled, robot, terrain, r"jump 1: normal force -.* N < 0", only=False)
 
 

@@ -3,18 +3,21 @@
 import numpy as np
 
 from leg_env.terrain import load_terrain
-from planners.miqcp.sequences import Sequence, next_sequence, start_levels
+from planners.miqcp.sequences import FootholdSequence, next_sequence, start_levels
 
 
 def _seq(rounds, bound):
     z = np.zeros(3)
-    return Sequence((0,), z, z, z, z, rounds=rounds, bound=bound)
+    return FootholdSequence((0,), z, z, z, z, rounds=rounds, bound=bound)
 
 
 def test_unsolved_sequences_come_first_then_the_fewest_rounds_near_the_lowest_bound():
     solved_low, solved_high, solved_near, fresh = (
-        _seq(3, 7.0), _seq(1, 9.0), _seq(2, 7.2), _seq(0, -np.inf),
-    )  # fmt: skip
+        _seq(3, 7.0),
+        _seq(1, 9.0),
+        _seq(2, 7.2),
+        _seq(0, -np.inf),
+    )
     open_ = [solved_low, solved_high, solved_near, fresh]
     assert next_sequence(open_, [], 0.05) is fresh
     assert next_sequence(open_, [fresh], 0.05) is solved_near  # within 5 % of 7.0, 2 rounds

@@ -48,31 +48,41 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     group.add_argument("--jumps", type=int, help="exactly N jumps")
     group.add_argument("--max-jumps", type=int, help="fewest jumps up to N (default: config)")
     p.add_argument(
-        "--whole-course", action="store_true",
+        "--whole-course",
+        action="store_true",
         help="choose the footholds inside one MILP per jump count (long courses; see "
         "docs/planner.md); without it, a course beyond the enumerating search falls back to it",
-    )  # fmt: skip
+    )
     p.add_argument("--solver", help="HIGHS, SCIP, GUROBI, CPLEX or MOSEK (default: config)")
     p.add_argument(
-        "--planner", choices=("miqcp", "nlp"), default="miqcp",
+        "--planner",
+        choices=("miqcp", "nlp"),
+        default="miqcp",
         help="miqcp (default) or nlp: the paper's NLP of Sec. IV-C, solved by IPOPT",
-    )  # fmt: skip
+    )
     p.add_argument(
-        "--init", choices=NLP_INITS, default=None,
+        "--init",
+        choices=NLP_INITS,
+        default=None,
         help="the NLP's initial guess (--planner nlp; default heuristic)",
-    )  # fmt: skip
+    )
     p.add_argument("--json", action="store_true", help="print the plan JSON on stdout")
     p.add_argument("--png", help="write a plot of the plan to this file")
     p.add_argument("--robot", default=None, help="robot YAML (default configs/robot/leg.yaml)")
     p.add_argument(
-        "--config", default="miqcp", metavar="NAME|PATH",
+        "--config",
+        default="miqcp",
+        metavar="NAME|PATH",
         help="planner config: a bundled name (miqcp, paper-only) or a YAML path (default miqcp)",
-    )  # fmt: skip
+    )
     p.add_argument(
-        "--set", action="append", default=[], metavar="KEY=VALUE",
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
         help="override a key of the planner config (repeatable; with --planner nlp a key of "
         "configs/planner/nlp.yaml)",
-    )  # fmt: skip
+    )
     p.set_defaults(func=run, input_error_exit=1)
     return p
 
@@ -84,6 +94,7 @@ def _plan(planner, args: argparse.Namespace):
     with the one-MILP mode up to ``jump_limit``."""
     from planners.miqcp.planner import ProblemTooLarge
     from planners.plan import TouchdownState
+    from planners.status import PlanStatus
 
     if args.whole_course:
         return _whole_course(planner, args.jumps or args.max_jumps)
@@ -96,7 +107,7 @@ def _plan(planner, args: argparse.Namespace):
         return _whole_course(planner, None)
     beyond = planner.config.max_jumps < planner.config.jump_limit
     if (
-        plan.status == "infeasible"
+        plan.status is PlanStatus.INFEASIBLE
         and args.jumps is None
         and beyond
         and planner.takes_off(TouchdownState.at_rest(planner.terrain, planner.stand_height))
@@ -120,9 +131,10 @@ def _whole_course(planner, max_jumps: int | None):
     from planners.miqcp.whole_course import plan_whole_course
     from planners.plan import TouchdownState
     from planners.policy import PlannerPolicy
+    from planners.status import PlanStatus
 
     plan = plan_whole_course(planner, max_jumps=max_jumps)
-    if plan.feasible or plan.status == "infeasible":
+    if plan.feasible or plan.status is PlanStatus.INFEASIBLE:
         return plan
     print(
         f"  {plan.message}: chaining the receding horizon's plans instead (not proved optimal)",
@@ -137,8 +149,8 @@ def _whole_course(planner, max_jumps: int | None):
         env.close()
     stats = dict(chain.stats, whole_course=plan.stats.get("whole_course"))
     if not chain.feasible:
-        stats["message"] = f"{plan.message}; the receding chain: {chain.message}"
-        return dataclasses.replace(chain, status=plan.status, stats=stats)
+        message = f"{plan.message}; the receding chain: {chain.message}"
+        return dataclasses.replace(chain, status=plan.status, message=message, stats=stats)
     solve_s = chain.solve_time_s + plan.solve_time_s
     return dataclasses.replace(chain, solve_time_s=solve_s, stats=stats)
 
@@ -151,6 +163,7 @@ def run(args: argparse.Namespace) -> int:
     from planners.miqcp import SolverFailed, SolverUnavailable
     from planners.miqcp.solvers import stdout_to_stderr
     from planners.plot import plot_plan
+    from planners.status import PlanStatus
 
     overrides, given = {}, {}
     for item in args.set:
@@ -179,8 +192,11 @@ def run(args: argparse.Namespace) -> int:
             nlp_overrides["max_jumps"] = args.max_jumps
         nlp_cfg = load_nlp_config(nlp_overrides)
         init = args.init or "heuristic"
-        print(f"planning {terrain.name} with the NLP (IPOPT) from {init} ...", file=sys.stderr,
-              flush=True)  # fmt: skip
+        print(
+            f"planning {terrain.name} with the NLP (IPOPT) from {init} ...",
+            file=sys.stderr,
+            flush=True,
+        )
         planner = NlpPlanner(robot, terrain, init, nlp_cfg, stand_height=stand)
     else:
         cfg = load_planner_config(args.config, overrides=overrides, given=given)
@@ -200,7 +216,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"{plan.status}{nlp}: {plan.message}", file=sys.stderr)
         if png is not None and plan.jumps:  # an NLP point that fails check_plan: drawn
             print(f"wrote {plot_plan(plan, robot, terrain, png)}", file=sys.stderr)
-        return EXIT_INFEASIBLE if plan.status == "infeasible" else 1
+        return EXIT_INFEASIBLE if plan.status is PlanStatus.INFEASIBLE else 1
     chk = check_plan(plan, robot, terrain)
     if not args.json:
         segs = [j.segment for j in plan.jumps] + [plan.final["segment"]]  # type: ignore[index]

@@ -18,6 +18,7 @@ refinement ended with, not a lower bound over every refinement.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import itertools
 import time
@@ -28,24 +29,25 @@ import numpy as np
 
 from planners.miqcp.diagnose import why_infeasible
 from planners.miqcp.extract import plan_of
-from planners.miqcp.parallel import Bar, run_batch
+from planners.miqcp.parallel import BestObjective, run_batch
 from planners.miqcp.problem import PlanningProblem, log
 from planners.miqcp.rounds import RoundResult, run_rounds
-from planners.miqcp.sequences import Sequence, next_sequence, start_levels
+from planners.miqcp.sequences import FootholdSequence, next_sequence, start_levels
 from planners.miqcp.session import SolverSession
 from planners.miqcp.solvers import solver_pool, stdout_to_stderr
 from planners.plan import Plan, TouchdownState, check_plan
+from planners.status import PlanStatus, SolveStatus
 
 
 @dataclass
 class _Counts:
-    """What a search did: solves, repairs, sequences pruned by the incumbent, and closed by a
-    free worker beside a batch."""
+    """What a search did: solves, repairs, sequences pruned by the incumbent, and sequences
+    closed by a free worker beside a batch (:func:`planners.miqcp.parallel.dominated`)."""
 
     rounds: int = 0
     repairs: int = 0
     pruned: int = 0
-    beside: int = 0
+    closed_beside: int = 0
 
 
 @dataclass
@@ -63,8 +65,8 @@ class Search:
     shift: np.ndarray | None = None
     flights: np.ndarray | None = None
     only: tuple[tuple[int, ...], ...] | None = None  # the sequences to search (None: all)
-    open_: list[Sequence] = field(default_factory=list)
-    closed: list[Sequence] = field(default_factory=list)  # infeasible, or nothing below
+    open_: list[FootholdSequence] = field(default_factory=list)
+    closed: list[FootholdSequence] = field(default_factory=list)  # infeasible, or nothing below
     best: Plan | None = None
     counts: _Counts = field(default_factory=_Counts)
     refined: bool = False  # some sequence got rows of the dense refinement
@@ -72,15 +74,21 @@ class Search:
     def __post_init__(self) -> None:
         mdl, cfg = self.sessions[0].model, self.prob.config
         self.base = mdl.layout.at_start(
-            self.start.com, self.start.com_vel, self.start.foothold, self.start.segment,
-            self.shift, self.flights,
-        )  # fmt: skip
+            self.start.com,
+            self.start.com_vel,
+            self.start.foothold,
+            self.start.segment,
+            self.shift,
+            self.flights,
+        )
         relaxed = mdl.n_jumps >= cfg.relax_cells_min_jumps
         self.hull, self.exact = start_levels(mdl, cfg.refinement(mdl.n_jumps), relaxed)
         n_pts = len(mdl.points)
         self.open_ = [
-            Sequence(seq, self.hull.copy(), self.exact.copy(), np.ones(n_pts), np.zeros(n_pts))
-            for seq in (
+            FootholdSequence(
+                segments, self.hull.copy(), self.exact.copy(), np.ones(n_pts), np.zeros(n_pts)
+            )
+            for segments in (
                 self.only
                 if self.only is not None
                 else itertools.product(range(len(mdl.segment_ids)), repeat=mdl.n_jumps - 1)
@@ -88,17 +96,24 @@ class Search:
         ]
         self._t0 = time.perf_counter()
 
-    def _stop(self, status: str, message: str) -> Plan:
-        solve_s = time.perf_counter() - self._t0
-        mdl = self.sessions[0].model
-        return plan_of(self.prob, status, self.build_s, solve_s, self.counts.rounds, mdl, message)
+    def _stop(self, status: PlanStatus, message: str) -> Plan:
+        """The search's plan without jumps: ``status`` and why (``message``)."""
+        return plan_of(
+            self.prob,
+            self.sessions[0].model,
+            status,
+            build_s=self.build_s,
+            solve_s=time.perf_counter() - self._t0,
+            rounds=self.counts.rounds,
+            message=message,
+        )
 
     def run(self) -> tuple[Plan, Callable[[], str] | None]:
         """The optimal plan, and, when every sequence is infeasible, the diagnosis saying why
         (to call only if that message is wanted)."""
         cfg, mdl = self.prob.config, self.sessions[0].model
         n_seq = len(self.open_)
-        bar = Bar()
+        best_objective = BestObjective()
         rounds = functools.partial(run_rounds, self.prob, self.start)
         with solver_pool(len(self.sessions)) as pool, stdout_to_stderr():
             while self.open_:
@@ -106,33 +121,47 @@ class Search:
                 batch = self._batch()
                 if any(q.rounds >= cfg.max_rounds for q in batch):
                     msg = f"no torque-feasible plan after {cfg.max_rounds} rounds"
-                    return self._stop("error", msg), None
+                    return self._stop(PlanStatus.ERROR, msg), None
                 cutoff = None if self.best is None else self.best.objective
                 results, dominated = run_batch(
-                    self.prob, pool, self.sessions, batch, self.base, cutoff, bar, self.open_,
+                    self.prob,
+                    pool,
+                    self.sessions,
+                    batch,
+                    self.base,
+                    cutoff,
+                    best_objective,
+                    self.open_,
                     rounds,
-                )  # fmt: skip
+                )
                 self.counts.rounds += len(dominated)
-                self.counts.beside += len(dominated)
-                for seq in dominated:
-                    self._close(seq)
-                for seq, result in zip(batch, results, strict=True):
-                    if failure := self._take(seq, result):
+                self.counts.closed_beside += len(dominated)
+                for sequence in dominated:
+                    self._close(sequence)
+                for sequence, result in zip(batch, results, strict=True):
+                    if failure := self._take(sequence, result):
                         return failure, None
         if self.best is None:
             why = functools.partial(
-                why_infeasible, self.prob, self.sessions[0], self.base, self.hull, self.exact,
+                why_infeasible,
+                self.prob,
+                self.sessions[0],
+                self.base,
+                self.hull,
+                self.exact,
                 self.closed,
-            )  # fmt: skip
-            return self._stop("infeasible", f"{mdl.n_jumps} jump(s) infeasible"), why
+            )
+            return self._stop(PlanStatus.INFEASIBLE, f"{mdl.n_jumps} jump(s) infeasible"), why
         counts = self.counts
         stats = dict(self.best.stats, rounds=counts.rounds, repairs=counts.repairs)
-        stats.update(sequences=n_seq, pruned=counts.pruned, closed_beside=counts.beside)
+        stats.update(sequences=n_seq, pruned=counts.pruned, closed_beside=counts.closed_beside)
         stats["workers"] = len(self.sessions)
         stats["program"] = "refined" if self.refined else "samples"
         solve_s = time.perf_counter() - self._t0
-        fields = {**self.best.__dict__, "solve_time_s": solve_s, "build_time_s": self.build_s}
-        return Plan(**{**fields, "stats": stats}), None
+        plan = dataclasses.replace(
+            self.best, solve_time_s=solve_s, build_time_s=self.build_s, stats=stats
+        )
+        return plan, None
 
     def _prune(self) -> None:
         """Close the open sequences bounded below by the incumbent (within the MIP gap)."""
@@ -141,32 +170,33 @@ class Search:
             self.counts.pruned += len(self.open_) - len(kept)
             self.open_ = kept
 
-    def _batch(self) -> list[Sequence]:
+    def _batch(self) -> list[FootholdSequence]:
         """Up to ``workers`` sequences, in the order :func:`next_sequence` takes them."""
-        batch: list[Sequence] = []
+        batch: list[FootholdSequence] = []
         while len(batch) < len(self.sessions) and (
-            seq := next_sequence(self.open_, batch, self.prob.config.sequence_window)
+            sequence := next_sequence(self.open_, batch, self.prob.config.sequence_window)
         ):
-            batch.append(seq)
+            batch.append(sequence)
         return batch
 
-    def _close(self, seq: Sequence) -> None:
-        self.open_.remove(seq)
-        self.closed.append(seq)
+    def _close(self, sequence: FootholdSequence) -> None:
+        self.open_.remove(sequence)
+        self.closed.append(sequence)
 
-    def _take(self, seq: Sequence, result: RoundResult) -> Plan | None:
+    def _take(self, sequence: FootholdSequence, result: RoundResult) -> Plan | None:
         """Account for one sequence's rounds; a plan that beats the incumbent becomes it.
         Returns the search's failure (a solver status or a plan failing check_plan), if any."""
         mdl = self.sessions[0].model
         self.counts.rounds += 1 + result.solves
         self.counts.repairs += result.repairs
-        self.refined |= seq.refined(mdl, self.prob.config.refinement(mdl.n_jumps))
-        if result.status == "infeasible":  # (or nothing better than the incumbent)
-            self._close(seq)
+        self.refined |= sequence.refined(mdl, self.prob.config.refinement(mdl.n_jumps))
+        if result.status is SolveStatus.INFEASIBLE:  # (or nothing better than the incumbent)
+            self._close(sequence)
             return None
-        if result.status not in ("optimal", "feasible"):
+        if not result.status.found:
             return self._stop(
-                result.status, f"{mdl.n_jumps} jump(s): solver returned {result.status}"
+                PlanStatus.of(result.status),
+                f"{mdl.n_jumps} jump(s): solver returned {result.status}",
             )
         plan = result.plan
         if plan is None:
@@ -178,15 +208,17 @@ class Search:
                 plan, prob.robot, prob.terrain, prob.bounds, self.start, prob.config.dense_check
             )
             if not chk.ok and prob.refine:
-                return self._stop("error", "plan failed check_plan: " + "; ".join(chk.violations))
+                return self._stop(
+                    PlanStatus.ERROR, "plan failed check_plan: " + "; ".join(chk.violations)
+                )
             worst, violations = chk.worst_torque_ratio, list(chk.violations)
         if result.final:  # the sequence's optimum: it is done
-            self.open_.remove(seq)
+            self.open_.remove(sequence)
         if self.best is None or plan.objective < self.best.objective:
-            rows = sum(len(c.b) for c in seq.cuts)
+            rows = sum(len(c.b) for c in sequence.cuts)
             stats = dict(plan.stats, worst_torque_ratio=worst, refinement_rows=rows)
             if violations:  # only without the dense refinement (the samples' program)
                 stats["check_violations"] = violations
-            self.best = Plan(**{**plan.__dict__, "stats": stats})
+            self.best = dataclasses.replace(plan, stats=stats)
             log.info("%s: incumbent %.4f N s", mdl.name, self.best.objective)
         return None
