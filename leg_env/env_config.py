@@ -214,8 +214,8 @@ class EnvConfig:
     )
     domain_randomization: DomainRandomization | None = setting(
         "Per-episode scales of the simulated robot and sensing errors, for training "
-        "(`leg_env.domain_randomization`; docs/agents.md, \"Domain randomization and the wide "
-        "distribution\"); null: the nominal robot, exact observations.",
+        '(`leg_env.domain_randomization`; docs/agents.md, "Domain randomization and the wide '
+        'distribution"); null: the nominal robot, exact observations.',
         default=None,
     )
 
