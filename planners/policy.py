@@ -303,13 +303,19 @@ class PlannerPolicy:
     def window_planner(self, segment: int, target: Target) -> tuple[MiqcpPlanner, int]:
         """The planner from terrain segment ``segment`` to ``target``'s landing, and the
         index offset of its segments: the terrain's segments from ``segment`` to the target's
-        (nothing behind the foothold nor past the landing opens a foothold sequence), with the
-        target's cell as the goal (the real goal, aimed, where the target is it)."""
+        (nothing behind the foothold opens a foothold sequence, and the planner puts none past
+        its goal's segment), with the target's cell as the goal (the real goal, aimed, where
+        the target is it), and the ground within the robot's reach past the target's segment:
+        the riser just ahead of a landing is what the stance there must clear."""
         key = (segment, target)
         if key not in self._windows:
             t, cell = self.env.terrain, target.cell
             goal = self.aim(t).goal if cell.goal else (cell.lo, cell.hi)
             last = max(cell.segment, segment)
+            robot = self.planning_robot()
+            ahead = t.segments[last].x1 + robot.workspace.r_max + robot.base_size[0]
+            while last + 1 < len(t.segments) and t.segments[last + 1].x0 <= ahead:
+                last += 1
             seg0 = t.segments[segment]
             part = Terrain(
                 f"{t.name}-window", t.segments[segment : last + 1], goal, 0.5 * (seg0.x0 + seg0.x1)

@@ -26,9 +26,9 @@ def paper2(make_planner):
 
 def test_every_row_belongs_to_one_named_group(make_planner):
     """The rows the groups name partition the program's rows; every group of the default
-    config writes some on mixed-030 (a step down before the goal: step margins too), and the
-    objective's epigraph rows are the builder's own."""
-    mdl = make_planner(load_suite("mixed").terrain(30)).model(2, 0)
+    config writes some on mixed-025 (a step down: step margins too; a step up: base
+    clearance), and the objective's epigraph rows are the builder's own."""
+    mdl = make_planner(load_suite("mixed").terrain(25)).model(2, 0)
     for sense, (a, _, _) in enumerate((mdl.data.ineq, mdl.data.eq)):
         named = np.concatenate([rows[sense] for rows in mdl.rows.values()])
         assert np.array_equal(np.sort(named), np.arange(a.shape[0]))

@@ -26,6 +26,8 @@ riser_margin: 0.08        # m
 step_down_com_margin: 0.15  # m
 flight_clearance: [0.15, 0.2]  # m
 clearance_fractions: [0.5, 0.75]
+base_clearance: 0.02      # m
+base_clearance_fractions: [0.1, 0.2, 0.3, 0.4]
 min_normal_force: 2.0     # N
 flight_model_iterations: 8
 flight_model_tolerance: 0.005  # m
@@ -40,6 +42,7 @@ groups:
   - step_margins
   - landing_speeds
   - flight_clearance
+  - base_clearance
   - normal_force
 solver: HIGHS
 torque_model: polygon

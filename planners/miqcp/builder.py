@@ -70,9 +70,10 @@ def _context(robot, terrain, cfg, bounds, slope_groups, n, start_group, to_goal)
     """The model's data before any column: candidate segments, sample points, θ's layout."""
     st = stance_matrices(robot.stance_time, np.linspace(0, 1, cfg.n_candidates(n)))
     key = slope_index(terrain)
+    # a plan never passes its goal's segment to come back: the ground beyond is only flown over
     segs = [
         i
-        for i, s in enumerate(terrain.segments)
+        for i, s in enumerate(terrain.segments[: terrain.goal_segment + 1])
         if standable(s, robot.friction, robot.weight) and s.x1 - s.x0 > 2 * cfg.edge_margin
     ]
     seg_group = {i: key[round(terrain.segments[i].angle, SLOPE_DECIMALS)] for i in segs}

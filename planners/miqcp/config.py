@@ -164,6 +164,18 @@ class PlannerConfig:
         "as heights.",
         range="(0, 1)",
     )
+    base_clearance: float = setting(
+        "Distance the base box keeps from a step-up corner: behind it, or above it once past "
+        "(`planners.miqcp.groups.base_clearance`): the stance tracks the planned CoM to about "
+        "a centimetre, and the rule is checked at the model's moments only.",
+        unit="m",
+        range=">= 0",
+    )
+    base_clearance_fractions: tuple[float, ...] = setting(
+        "Shares of each flight at which the base is checked against the corners, after every "
+        "stance sample, before `flight_clearance` takes over at mid-flight; increasing.",
+        range="(0, 1)",
+    )
     min_normal_force: float = setting(
         "Least normal force of the inner Bézier coefficients 1–3 of each stance GRF (the Bézier "
         "stays above it there): keeps the foot loaded until push-off.",
@@ -281,6 +293,11 @@ class PlannerConfig:
             raise ValueError(
                 f"flight_clearance {list(self.flight_clearance)} and clearance_fractions "
                 f"{list(self.clearance_fractions)} need the same length"
+            )
+        if list(self.base_clearance_fractions) != sorted(set(self.base_clearance_fractions)):
+            raise ValueError(
+                "base_clearance_fractions must be increasing, found "
+                f"{list(self.base_clearance_fractions)}"
             )
         if self.max_jumps > self.jump_limit:
             raise ValueError(

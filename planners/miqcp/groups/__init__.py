@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from planners.miqcp.groups.base_clearance import base_clearance
 from planners.miqcp.groups.cells import cells
 from planners.miqcp.groups.clearance import flight_clearance
 from planners.miqcp.groups.context import ModelContext
@@ -42,6 +43,7 @@ GROUPS: dict[str, Group] = {
     "step_margins": Group(step_margins, paper=False, needs=("footholds",)),
     "landing_speeds": Group(landing_speeds, paper=False),
     "flight_clearance": Group(flight_clearance, paper=False, needs=("flight", "footholds")),
+    "base_clearance": Group(base_clearance, paper=False, needs=("flight", "footholds")),
     "dynamics": Group(dynamics, paper=True),
     "friction": Group(friction, paper=True, needs=("footholds",)),
     "normal_force": Group(normal_force, paper=False, needs=("friction",)),
