@@ -430,8 +430,10 @@ class PlannerPolicy:
                 self.plans.append(plan)
                 if fresh:
                     self.initial_plan = plan
-            elif fresh and self.mode == "replan" and self.recedes(start, beyond=False):
-                self.receding = True  # fewest-jumps mode has no plan: more jumps, receding
+            elif self.mode == "replan" and self.recedes(start, beyond=False):
+                # no plan to the goal from here (at the start, or a replan after a landing off
+                # the plan): more jumps toward intermediate landings, not the stale plan's jump
+                self.receding = True
                 return self._decide_receding()
             elif fresh:
                 self.no_plan = True
