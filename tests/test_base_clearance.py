@@ -108,11 +108,11 @@ def test_footholds_never_lie_past_the_goals_segment(robot):
         ({"base_clearance": -0.01}, "base_clearance must be >= 0 m, found -0.01"),
         (
             {"base_clearance_fractions": [0.3, 0.2]},
-            "base_clearance_fractions must be increasing, in (0, 1), found [0.3, 0.2]",
+            "base_clearance_fractions must be increasing, found [0.3, 0.2]",
         ),
         (
             {"base_clearance_fractions": [0.1, 1.0]},
-            "base_clearance_fractions must be increasing, in (0, 1), found [0.1, 1.0]",
+            "base_clearance_fractions must be in (0, 1), found [0.1, 1.0]",
         ),
     ],
 )
