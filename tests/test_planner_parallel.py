@@ -9,9 +9,10 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 import pytest
 import scipy.sparse as sp
+from pinned import pinned_config
 
 from leg_env.terrain import load_terrain
-from planners import TouchdownState, load_planner_config
+from planners import TouchdownState
 from planners.miqcp import parallel
 from planners.miqcp.parallel import (
     Batch,
@@ -27,8 +28,8 @@ from planners.miqcp.search import Search
 from planners.miqcp.session import Solution, SolverSession
 from planners.miqcp.solvers import SolverFailed
 
-PINNED = load_planner_config(overrides={"edge_margin": 0.035})
-"""The default program at a 3.5 cm edge margin: the paper-2 objectives below are its."""
+PINNED = pinned_config(edge_margin=0.035)
+"""The pinned program at a 3.5 cm edge margin: the paper-2 objectives below are its."""
 
 
 @pytest.fixture(scope="module")

@@ -6,6 +6,7 @@ import itertools
 
 import numpy as np
 import pytest
+from pinned import pinned_config
 
 from leg_env.terrain import load_terrain
 from planners import TouchdownState
@@ -41,7 +42,7 @@ def test_repair_lps_give_points_of_the_repair_milp(make_planner):
     the same state, its LPs (every binary fixed near the last solution) and the MILP in the
     cell binaries. An LP's point is a point of the MILP, so it is never below the MILP's
     optimum, and it is EXACT only where the MILP is; the LPs do repair some rounds."""
-    planner = make_planner(load_terrain("paper-2"))
+    planner = make_planner(load_terrain("paper-2"), pinned_config())
     prob = planner.problem
     milp_prob = dataclasses.replace(
         prob, config=dataclasses.replace(prob.config, repair_lp_tries=0)
@@ -86,7 +87,7 @@ def test_a_repair_with_nothing_below_its_cutoff_keeps_the_last_solution(make_pla
     NONE, the session's last solution the round's as before, or POINT, a feasible point of the
     next round above the cutoff as its warm start (HiGHS 1.16 reports one from a MILP whose
     cutoff is below its optimum; 1.15 did not)."""
-    planner = make_planner(load_terrain("paper-2"))
+    planner = make_planner(load_terrain("paper-2"), pinned_config())
     prob = dataclasses.replace(
         planner.problem, config=dataclasses.replace(planner.config, repair_lp_tries=0)
     )

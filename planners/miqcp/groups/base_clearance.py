@@ -9,7 +9,9 @@ then ``base_clearance_fractions`` of the flight) get a monotone chain of binarie
 base is past the corner's height from moment k on):
 
 * y_k = 0: the base's front stays ``base_clearance`` (m) behind the corner until the moment
-  after the first y_k = 1 (the front of the box, x + half-width ≤ x_c − margin);
+  after the first y_k = 1 (the front of the box, x + half-width ≤ x_c − margin); a base
+  above the corner at the touchdown may be anywhere (the flight that brought it there is the
+  previous jump's);
 * y_k = 1: the base's bottom (z − half-height) is ``base_clearance`` above the corner.
 
 Between two moments the base moves along a chord (stance, sampled) or an arc that is concave
@@ -94,7 +96,9 @@ def base_clearance(ctx: ModelContext) -> None:
                 if k:
                     asm.add(at, [(y[k - 1 : k], 1.0), (y[k : k + 1], -1.0)], [0.0])
                 # front behind the corner unless the base was above it at the moment before
-                terms = list(xt) + ([(y[k - 1 : k], -big_x)] if k else [])
+                # (at the touchdown, where this stance's path begins: unless it is above now)
+                before = max(k - 1, 0)
+                terms = [*xt, (y[before : before + 1], -big_x)]
                 theta = list(xth) + [(idx, coef * big_x) for idx, coef in off]
                 if j == 0:
                     asm.add(at, terms, [xc - margin - hx - x0], theta)
@@ -183,7 +187,7 @@ def corner_violations(plan, terrain: Terrain, robot, cfg, phases: np.ndarray) ->
             above = base[:, 1] - hz >= zc + margin - tol
             behind = base[:, 0] + hx <= xc - margin + tol
             first = int(np.argmax(above)) if above.any() else len(base)
-            ok = behind[: first + 1].all() and above[first:].all()
+            ok = (first == 0 or behind[: first + 1].all()) and above[first:].all()
             if not ok:
                 out.append(f"jump {j}: the base passes the corner of segment {b} below its top")
     return out
