@@ -68,16 +68,16 @@ def _row(terrain: str, method: str, plans, miqcp_obj: float | None) -> dict:
         "method": method,
         "time_s": statistics.median(q.solve_time_s + q.build_time_s for q in plans),
         "status": p.status,
-        "nlp_status": p.stats.get("nlp_status"),
-        "ipopt_status": p.stats.get("ipopt_status"),
-        "iterations": p.stats.get("iterations"),
+        "nlp_status": p.stats.nlp_status,
+        "ipopt_status": p.stats.ipopt_status,
+        "iterations": p.stats.iterations,
         "jumps": len(p.jumps),
         "segments": [j.segment for j in p.jumps] + ([p.final["segment"]] if p.final else []),
         "objective": p.objective,
         "message": p.message,
     }
-    if "init_time_s" in p.stats:
-        row["init_time_s"] = statistics.median(q.stats["init_time_s"] for q in plans)
+    if p.stats.init_time_s is not None:
+        row["init_time_s"] = statistics.median(q.stats.init_time_s for q in plans)
     if p.objective is not None and miqcp_obj is not None:
         row["gap"] = (p.objective - miqcp_obj) / miqcp_obj
     return row
@@ -196,7 +196,7 @@ def plans_figure(all_plans: dict, path: Path) -> None:
                 p = stance_profile(robot, j, np.linspace(0, j.stance_time, 40))[0]
                 path_pts += [p, flight_arc(j, np.linspace(0, j.flight_time, 40))]
             pts = np.concatenate(path_pts)
-            ok = "" if plan.feasible else f" ({plan.stats.get('nlp_status', plan.status)})"
+            ok = "" if plan.feasible else f" ({plan.stats.nlp_status or plan.status})"
             ax.plot(pts[:, 0], pts[:, 1], "-", color=colour, lw=1.5, label=f"{label}{ok}")
             feet = [j.foothold for j in plan.jumps] + [tuple(plan.final["foothold"])]
             ax.plot(*np.array(feet).T, "o", color=colour, ms=5)

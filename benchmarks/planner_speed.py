@@ -75,13 +75,13 @@ def run_case(robot, terrain_name, overrides, repeats, label, n_jumps=2, config="
         "segments": [j.segment for j in first.jumps] + [first.final["segment"]]
         if first.final
         else [],
-        "rounds": first.stats.get("rounds"),
-        "sequences": first.stats.get("sequences"),
-        "workers": first.stats.get("workers"),
+        "rounds": first.stats.rounds,
+        "sequences": first.stats.sequences,
+        "workers": first.stats.workers,
         "worst_torque_ratio": chk.worst_torque_ratio if chk else None,
         "check_ok": chk.ok if chk else None,
-        "n_binaries": first.stats.get("n_binaries"),
-        "n_constraints": first.stats.get("n_constraints"),
+        "n_binaries": first.stats.n_binaries,
+        "n_constraints": first.stats.n_constraints,
     }
     if terrain_name in PAPER_S:
         row["ratio_vs_paper"] = row["solve_s_median"] / PAPER_S[terrain_name]

@@ -37,6 +37,7 @@ import matplotlib.pyplot as plt
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from agents.stamp import write_result
+from leg_env.config import to_dict
 from leg_env.env import LegJumpEnv
 from leg_env.env_config import load_env_config
 from leg_env.robot import load_robot
@@ -80,8 +81,8 @@ def run(k: int, course: Terrain, time_limit: float) -> dict:
     plan = plan_whole_course(MiqcpPlanner(robot, terrain, milp_cfg, stand_height=stand))
     row["one_milp"] = {
         "status": plan.status, "jumps": len(plan.jumps), "objective": plan.objective,
-        "samples_objective": plan.stats.get("samples_objective"),
-        "counts": plan.stats.get("whole_course"), "time_s": time.perf_counter() - t0,
+        "samples_objective": plan.stats.samples_objective,
+        "counts": to_dict(plan.stats.whole_course), "time_s": time.perf_counter() - t0,
     }  # fmt: skip
     env = LegJumpEnv(terrain=terrain)
     env.reset(seed=0)

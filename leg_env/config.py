@@ -8,6 +8,7 @@ coerces numbers, so every config loader shares one set of rules and one error st
 from __future__ import annotations
 
 import dataclasses
+import enum
 import math
 import os
 import re
@@ -170,6 +171,12 @@ def _coerce(value: Any, hint: Any, where: str) -> Any:
         if not isinstance(value, dict):
             raise ConfigError(f"{where}: expected a mapping, found {value!r}")
         return {str(k): _coerce(v, args[1], f"{where}.{k}") for k, v in value.items()}
+    if isinstance(hint, type) and issubclass(hint, enum.Enum):
+        try:
+            return hint(value)
+        except ValueError:
+            names = [m.value for m in hint]
+            raise ConfigError(f"{where}: expected one of {names}, found {value!r}") from None
     if typing.get_origin(hint) is typing.Literal:
         if value not in args:
             raise ConfigError(f"{where}: expected one of {list(args)}, found {value!r}")

@@ -1,7 +1,7 @@
 """Planners: the MIQCP planner, Plan and its checks, the outcomes (``status``), plots."""
 
 from planners.miqcp import MiqcpPlanner, PlannerConfig, load_planner_config
-from planners.plan import Plan, PlanCheck, PlanJump, TouchdownState, check_plan
+from planners.plan import Plan, PlanCheck, PlanJump, PlanStats, TouchdownState, check_plan
 from planners.status import PlanStatus
 
 __all__ = [
@@ -9,6 +9,7 @@ __all__ = [
     "Plan",
     "PlanCheck",
     "PlanJump",
+    "PlanStats",
     "PlanStatus",
     "PlannerConfig",
     "TouchdownState",

@@ -21,7 +21,7 @@ import numpy as np
 from leg_env import bezier
 from leg_env.action import ActionBounds, JumpAction, load_action_bounds
 from leg_env.bezier import GRF_ORDER
-from leg_env.config import from_dict
+from leg_env.config import from_dict, to_dict
 from leg_env.robot import (
     GRAVITY,
     RobotParams,
@@ -29,7 +29,7 @@ from leg_env.robot import (
     workspace_margin,
 )
 from leg_env.terrain import Terrain
-from planners.status import PlanStatus
+from planners.status import NlpStatus, PlanStatus, SolveStatus
 
 TOL_STATE = 1e-6
 """m, m/s: integrated and planned states must agree to this (rounding only)."""
@@ -164,6 +164,107 @@ class PlanJump:
 
 
 @dataclass(frozen=True, kw_only=True)
+class WholeCourseCount:
+    """One jump count the whole-course mode tried (:mod:`planners.miqcp.whole_course`): the
+    oracle's one MILP on it, its ``status`` and ``solve_time_s`` (s)."""
+
+    jumps: int
+    status: SolveStatus
+    solve_time_s: float
+
+
+@dataclass(frozen=True, kw_only=True)
+class PlanStats:
+    """How a plan was obtained, its solve statistics: the plan JSON's ``stats`` (with
+    :attr:`Plan.message` beside them). Each planner sets the fields it knows: the MIQCP's model
+    and search (:mod:`planners.miqcp`), the whole-course mode (:mod:`planners.miqcp.whole_course`),
+    the receding chain (:meth:`planners.policy.PlannerPolicy.plan_course`), the NLP
+    (:mod:`planners.nlp.planner`). A field left None is not written (:meth:`to_dict`), so a
+    plan's JSON holds the keys its planner set."""
+
+    n_variables: int | None = None
+    """MIQCP: columns of the program solved."""
+    n_binaries: int | None = None
+    """MIQCP: of them, binaries."""
+    n_constraints: int | None = None
+    """MIQCP: rows (linear and quadratic)."""
+    n_nonzeros: int | None = None
+    """MIQCP: nonzeros of the linear rows."""
+    mip_gap_tol: float | None = None
+    """MIQCP: the relative MIP gap the solver stops at."""
+    rounds: int | None = None
+    """MIQCP: solver calls."""
+    n_jumps: int | None = None
+    """MIQCP, NLP: the jump count planned."""
+    worst_torque_ratio: float | None = None
+    """MIQCP, NLP: ``check_plan``'s max |τ_i|/τ_max,i over the stances."""
+    refinement_rows: int | None = None
+    """MIQCP: rows of the true torque and Ω the refinement added to the plan's sequence."""
+    check_violations: tuple[str, ...] | None = None
+    """MIQCP (the samples' program), NLP: ``check_plan``'s violations, where there are some."""
+    repairs: int | None = None
+    """MIQCP: of the rounds, solves at fixed flight times."""
+    sequences: int | None = None
+    """MIQCP: foothold-segment sequences searched."""
+    pruned: int | None = None
+    """MIQCP: of them, cut off by the incumbent's bound."""
+    closed_beside: int | None = None
+    """MIQCP: of them, closed by a free worker beside a batch
+    (:func:`planners.miqcp.parallel.dominated`)."""
+    workers: int | None = None
+    """MIQCP: solver sessions searching in parallel."""
+    program: str | None = None
+    """MIQCP: ``samples`` where the search added no refinement row, else ``refined``
+    (docs/planner.md "What optimal means")."""
+    flight_model_iterations: int | None = None
+    """MIQCP with a flight model: plans solved until the model's shifts agreed."""
+    flight_model_residual: float | None = None
+    """MIQCP with a flight model: how far (m) the last plan's shifts were from the model's."""
+    decisions: int | None = None
+    """Receding chain: the decisions chained."""
+    whole_course: tuple[WholeCourseCount, ...] | None = None
+    """Whole course: the jump counts tried."""
+    samples_objective: float | None = None
+    """Whole course: the samples' optimum (N s), a lower bound on every plan of the count."""
+    oracle_time_s: float | None = None
+    """Whole course: the oracle's time (s) over all counts."""
+    refine_time_s: float | None = None
+    """Whole course: the refinement's time (s)."""
+    refinement_gap: float | None = None
+    """Whole course: the refined objective over ``samples_objective``, minus one."""
+    init: str | None = None
+    """NLP: its initial guess (``zeros``, ``heuristic``, ``miqcp``)."""
+    ipopt_status: str | None = None
+    """NLP: IPOPT's return status."""
+    iterations: int | None = None
+    """NLP: IPOPT's iterations."""
+    cost: float | None = None
+    """NLP: its cost (N s), the impulse plus the edge penalty."""
+    edge_penalty: float | None = None
+    """NLP: the edge-penalty part of ``cost`` (N s)."""
+    nlp_status: NlpStatus | None = None
+    """NLP: how it ended."""
+    init_time_s: float | None = None
+    """NLP from ``miqcp``: the time (s) of the MIQCP plan it started from."""
+    init_objective: float | None = None
+    """NLP from ``miqcp``: that plan's objective (N s)."""
+
+    def to_dict(self) -> dict[str, Any]:
+        """The fields set (not None), in declaration order, as JSON values."""
+        return {
+            f.name: to_dict(getattr(self, f.name))
+            for f in dataclasses.fields(self)
+            if getattr(self, f.name) is not None
+        }
+
+    @classmethod
+    def from_dict(cls, d: Any, where: str = "stats") -> PlanStats:
+        """The plan JSON's ``stats`` without its ``message``; an unknown key or a value of the
+        wrong kind raises ValueError naming it."""
+        return from_dict(cls, d, where)
+
+
+@dataclass(frozen=True, kw_only=True)
 class Plan:
     """A jump plan and how it was obtained.
 
@@ -179,13 +280,7 @@ class Plan:
         final: ``{"segment": i, "foothold": [x, z]}`` of the last landing, or None.
         message: why there is no plan (or why it failed ``check_plan``), when known; empty
             for a plan. The JSON holds it in ``stats`` (``stats["message"]``).
-        stats: solve statistics: ``mip_gap_tol``, ``n_variables``, ``n_binaries``,
-            ``n_constraints``, ``rounds`` (solver calls), ``repairs`` (of them, solves at
-            fixed flight times), ``sequences`` (foothold-segment sequences), ``pruned`` (of
-            them, cut off by a bound), ``workers``, ``worst_torque_ratio``,
-            ``refinement_rows`` (rows of the true torque and Ω the refinement added to the
-            plan's sequence), ``program`` (``samples`` where the search added no refinement
-            row, else ``refined``: docs/planner.md "What optimal means").
+        stats: how it was obtained: the solve statistics (:class:`PlanStats`).
     """
 
     status: PlanStatus
@@ -198,14 +293,14 @@ class Plan:
     jumps: tuple[PlanJump, ...] = ()
     final: dict[str, Any] | None = None
     message: str = ""
-    stats: dict[str, Any] = field(default_factory=dict)
+    stats: PlanStats = field(default_factory=PlanStats)
 
     def __post_init__(self) -> None:
         if not isinstance(self.status, PlanStatus):
             names = [s.value for s in PlanStatus]
             raise ValueError(f"status must be a PlanStatus, one of {names}, found {self.status!r}")
-        if "message" in self.stats:
-            raise ValueError("stats: a plan's message is Plan.message, not stats['message']")
+        if not isinstance(self.stats, PlanStats):
+            raise ValueError(f"stats must be a PlanStats, found {self.stats!r}")
 
     @classmethod
     def without_jumps(
@@ -217,7 +312,7 @@ class Plan:
         message: str,
         status: PlanStatus = PlanStatus.INFEASIBLE,
         solve_time_s: float = 0.0,
-        stats: dict[str, Any] | None = None,
+        stats: PlanStats | None = None,
     ) -> Plan:
         """The answer of a planner that has no plan: ``status``, and why (``message``)."""
         return cls(
@@ -229,7 +324,7 @@ class Plan:
             robot=robot,
             terrain=terrain,
             message=message,
-            stats=stats or {},
+            stats=stats or PlanStats(),
         )
 
     @property
@@ -247,7 +342,7 @@ class Plan:
             "terrain": self.terrain,
             "jumps": [j.to_dict() for j in self.jumps],
             "final": self.final,
-            "stats": {**self.stats, "message": self.message},
+            "stats": {**self.stats.to_dict(), "message": self.message},
         }
 
     def to_json(self, indent: int | None = None) -> str:
@@ -266,7 +361,10 @@ class Plan:
         if not isinstance(d, dict):
             raise ValueError(f"plan JSON: expected an object, found {type(d).__name__}")
         try:
-            stats = dict(d.get("stats", {}))
+            stats = d.get("stats", {})
+            if not isinstance(stats, dict):
+                raise ValueError(f"stats: expected an object, found {stats!r}")
+            stats = dict(stats)
             message = stats.pop("message", "")
             if not isinstance(message, str):
                 raise ValueError(f"stats.message: expected a string, found {message!r}")
@@ -281,7 +379,7 @@ class Plan:
                 jumps=tuple(PlanJump.from_dict(j, f"jumps[{i}]") for i, j in enumerate(d["jumps"])),
                 final=d.get("final"),
                 message=message,
-                stats=stats,
+                stats=PlanStats.from_dict(stats),
             )
             if plan.final is not None:
                 foothold = _vec(plan.final["foothold"], "final.foothold")

@@ -1,7 +1,7 @@
-"""The JSON Schema of the plan JSON, generated from :class:`planners.plan.Plan` and
-:class:`planners.plan.PlanJump`, so that the schema in ``docs/design.md`` cannot drift from the
-dataclasses (``python -m planners.plan_schema`` prints it; ``tests/test_plan_schema.py`` checks
-the page and validates real plans against it)."""
+"""The JSON Schema of the plan JSON, generated from :class:`planners.plan.Plan`,
+:class:`planners.plan.PlanJump` and :class:`planners.plan.PlanStats`, so that the schema in
+``docs/design.md`` cannot drift from the dataclasses (``python -m planners.plan_schema`` prints
+it; ``tests/test_plan_schema.py`` checks the page and validates real plans against it)."""
 
 from __future__ import annotations
 
@@ -12,10 +12,14 @@ import types
 import typing
 from typing import Any
 
-from planners.plan import N_COEFFS, Plan
+from planners.plan import N_COEFFS, Plan, PlanStats
 
-OPTIONAL_FIELDS = {"PlanJump": ("flight_shift",)}
-"""Fields written only when nonzero (``PlanJump.to_dict``)."""
+OPTIONAL_FIELDS = {
+    "PlanJump": ("flight_shift",),
+    "PlanStats": tuple(f.name for f in dataclasses.fields(PlanStats)),
+}
+"""Fields written only when set: ``flight_shift`` when nonzero (``PlanJump.to_dict``), a
+statistic when not None (``PlanStats.to_dict``: never written as null)."""
 IN_STATS = ("message",)
 """Fields of :class:`Plan` that the JSON holds in ``stats`` (``Plan.to_dict``)."""
 SIZED = {"grf_x": N_COEFFS, "grf_z": N_COEFFS}
@@ -50,6 +54,13 @@ def _of(tp: Any, name: str) -> dict[str, Any]:
     return {int: {"type": "integer"}, float: {"type": "number"}, str: {"type": "string"}}[tp]
 
 
+def _written(tp: Any) -> Any:
+    """``tp`` without None (``X | None`` → ``X``): an optional field's type where written."""
+    if typing.get_origin(tp) in (typing.Union, types.UnionType):
+        (tp,) = [a for a in typing.get_args(tp) if a is not type(None)]
+    return tp
+
+
 def _record(
     cls: type, optional: tuple[str, ...] = (), inside: tuple[str, ...] = ()
 ) -> dict[str, Any]:
@@ -58,7 +69,10 @@ def _record(
     fields = [f.name for f in dataclasses.fields(cls) if f.name not in inside]
     return {
         "type": "object",
-        "properties": {name: _of(hints[name], name) for name in fields},
+        "properties": {
+            name: _of(_written(hints[name]) if name in optional else hints[name], name)
+            for name in fields
+        },
         "required": [name for name in fields if name not in optional],
     }
 
@@ -66,6 +80,11 @@ def _record(
 def plan_schema() -> dict[str, Any]:
     """The JSON Schema (draft 2020-12) of ``Plan.to_json()``."""
     schema = _record(Plan, inside=IN_STATS)
+    stats, hints = schema["properties"]["stats"], typing.get_type_hints(Plan)
+    for name in IN_STATS:
+        stats["properties"][name] = _of(hints[name], name)
+        stats["required"].append(name)
+    stats["additionalProperties"] = False  # Plan.from_json refuses an unknown key
     schema["properties"]["final"] = {
         "anyOf": [
             {

@@ -61,7 +61,7 @@ from planners.miqcp import MiqcpPlanner, PlannerConfig, load_planner_config
 from planners.miqcp.flight_model import FlightModel
 from planners.miqcp.groups.footholds import goal_footholds
 from planners.miqcp.workspace import boundary_rows
-from planners.plan import Plan, PlanJump, TouchdownState
+from planners.plan import Plan, PlanJump, PlanStats, TouchdownState
 from planners.status import PlanStatus
 
 MODES = ("replan", "open_loop")
@@ -479,7 +479,7 @@ class PlannerPolicy:
         planner's own model. With the receding horizon it chains each decision's first jump,
         the next decision starting from that jump's planned touchdown: one plan of the whole
         course whose every jump meets the true limits (``check_plan`` holds it), with status
-        ``feasible`` (not proved optimal) and ``stats["decisions"]``. Else the fewest-jumps
+        ``feasible`` (not proved optimal) and ``stats.decisions``. Else the fewest-jumps
         plan, and where that has none, the receding chain. At most the env's ``max_jumps``
         decisions. The suites' feasibility check (:mod:`agents.suite_check`) and ``legjump
         plan``'s answer where the one-MILP mode runs out of time."""
@@ -512,7 +512,7 @@ class PlannerPolicy:
                     terrain=terrain.to_dict(),
                     jumps=tuple(jumps),
                     final=final,
-                    stats={"decisions": len(jumps)},
+                    stats=PlanStats(decisions=len(jumps)),
                 )
             nxt = part.jumps[1]
             start = TouchdownState(

@@ -63,7 +63,7 @@ class PlanStatus(_Named):
 
 
 class NlpStatus(_Named):
-    """How the NLP of a plan ended, its ``stats["nlp_status"]`` (:mod:`planners.nlp.planner`
+    """How the NLP of a plan ended, its ``stats.nlp_status`` (:mod:`planners.nlp.planner`
     says what each means and the plan status each gives)."""
 
     LOCAL_OPTIMUM = "local_optimum"

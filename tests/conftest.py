@@ -48,3 +48,30 @@ def make_planner(robot, stand_height):
         return MiqcpPlanner(robot_ or robot, terrain, config, stand_height=stand_height, **kwargs)
 
     return make
+
+
+@pytest.fixture(scope="session")
+def every_stat():
+    """A ``PlanStats`` with every statistic set (a plan of no one planner), to round-trip."""
+    import dataclasses
+    import typing
+
+    from planners.plan import PlanStats, WholeCourseCount
+    from planners.status import NlpStatus, SolveStatus
+
+    hints = typing.get_type_hints(PlanStats)
+    stats = PlanStats(
+        **{name: 3 for name, hint in hints.items() if hint == int | None},
+        **{name: 0.25 for name, hint in hints.items() if hint == float | None},
+        check_violations=("jump 0: torque ratio 1.060 > 1 at t=0.111 s",),
+        program="refined",
+        whole_course=(
+            WholeCourseCount(jumps=1, status=SolveStatus.INFEASIBLE, solve_time_s=0.5),
+            WholeCourseCount(jumps=2, status=SolveStatus.OPTIMAL, solve_time_s=1.5),
+        ),
+        init="miqcp",
+        ipopt_status="Solve_Succeeded",
+        nlp_status=NlpStatus.CHECK_FAILED,
+    )
+    assert None not in [getattr(stats, f.name) for f in dataclasses.fields(PlanStats)]
+    return stats

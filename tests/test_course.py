@@ -125,11 +125,11 @@ def test_whole_course_mode_proves_the_fewest_jumps_and_refines_its_sequence():
     plan = plan_whole_course(MiqcpPlanner(robot, terrain, cfg, stand_height=stand))
     fewest = MiqcpPlanner(robot, terrain, cfg, stand_height=stand).plan()
     assert plan.feasible and len(plan.jumps) == len(fewest.jumps)
-    tried = plan.stats["whole_course"]
-    assert [t["status"] for t in tried[:-1]] == ["infeasible"] * (len(plan.jumps) - 1)
-    bound = plan.stats["samples_objective"]
+    tried = plan.stats.whole_course
+    assert [t.status for t in tried[:-1]] == ["infeasible"] * (len(plan.jumps) - 1)
+    bound = plan.stats.samples_objective
     assert bound <= plan.objective * (1 + cfg.mip_gap)  # refinement rows only add
-    assert plan.stats["refinement_gap"] == pytest.approx(plan.objective / bound - 1)
+    assert plan.stats.refinement_gap == pytest.approx(plan.objective / bound - 1)
     assert check_plan(plan, robot, terrain).ok
 
 
@@ -176,7 +176,7 @@ def test_plan_course_chains_a_plan_of_the_whole_course_within_the_limits():
     base = env.unwrapped
     policy = PlannerPolicy(env)
     plan = policy.plan_course(TouchdownState.at_rest(base.terrain, base.config.stand_height))
-    assert plan.status == "feasible" and plan.stats["decisions"] == len(plan.jumps) >= 3
+    assert plan.status == "feasible" and plan.stats.decisions == len(plan.jumps) >= 3
     assert plan.final["segment"] == base.terrain.goal_segment  # full-terrain indices
     check = check_plan(plan, base.robot, base.terrain)
     assert check.ok, check.violations

@@ -65,14 +65,14 @@ def test_nlp_from_the_miqcp_plan_on_paper_1_is_checked_and_at_least_as_good():
     nlp = NlpPlanner(ROBOT, terrain, "miqcp", stand_height=STAND)
     plan = nlp.plan(n_jumps=2)
     warm = nlp.miqcp().plan(n_jumps=2)
-    assert plan.stats["init_objective"] == pytest.approx(warm.objective)
-    assert plan.stats["ipopt_status"] == "Solve_Succeeded"
-    assert plan.stats["nlp_status"] == "local_optimum" and plan.status == "feasible"
+    assert plan.stats.init_objective == pytest.approx(warm.objective)
+    assert plan.stats.ipopt_status == "Solve_Succeeded"
+    assert plan.stats.nlp_status == "local_optimum" and plan.status == "feasible"
     check = check_plan(plan, ROBOT, terrain, start=None)
     assert check.ok, check.violations
     assert plan.objective == pytest.approx(impulse(plan))
     assert plan.objective <= warm.objective * 1.01  # the target: within 1 % of the MIQCP or better
-    assert plan.stats["cost"] >= plan.objective - 1e-9  # cost = impulse + edge penalty
+    assert plan.stats.cost >= plan.objective - 1e-9  # cost = impulse + edge penalty
 
 
 @pytest.mark.parametrize("init", ["zeros", "heuristic"])
@@ -80,19 +80,17 @@ def test_nlp_from_the_miqcp_plan_on_paper_1_is_checked_and_at_least_as_good():
 def test_each_init_reports_a_status_that_check_plan_agrees_with(init, terrain):
     t = load_terrain(terrain)
     plan = NlpPlanner(ROBOT, t, init, stand_height=STAND).plan(n_jumps=2)
-    status = plan.stats["nlp_status"]
-    assert isinstance(status, NlpStatus) and plan.stats["init"] == init
+    status = plan.stats.nlp_status
+    assert isinstance(status, NlpStatus) and plan.stats.init == init
     if status in ("local_optimum", "check_failed"):
-        assert plan.stats["ipopt_status"] in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+        assert plan.stats.ipopt_status in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
         check = check_plan(dataclasses.replace(plan, status=PlanStatus.FEASIBLE), ROBOT, t)
         assert check.ok == (status == "local_optimum") == plan.feasible
         if not check.ok:
-            assert plan.status == "error" and plan.stats["check_violations"] == list(
-                check.violations
-            )
+            assert plan.status == "error" and plan.stats.check_violations == check.violations
             assert "fails check_plan" in plan.message
     else:
-        assert not plan.feasible and not plan.jumps and plan.stats["ipopt_status"] in plan.message
+        assert not plan.feasible and not plan.jumps and plan.stats.ipopt_status in plan.message
 
 
 def test_ipopt_stopped_by_its_limit_is_named_not_success():
@@ -100,21 +98,21 @@ def test_ipopt_stopped_by_its_limit_is_named_not_success():
     plan = NlpPlanner(ROBOT, load_terrain("paper-1"), "zeros", cfg, stand_height=STAND).plan(
         n_jumps=2
     )
-    assert plan.status == "time_limit" and plan.stats["nlp_status"] == "ipopt_failed"
+    assert plan.status == "time_limit" and plan.stats.nlp_status == "ipopt_failed"
     assert "Maximum_Iterations_Exceeded" in plan.message and not plan.feasible
 
 
 def test_a_goal_out_of_reach_is_infeasible():
     far = Terrain("far", (Segment(-0.5, 0.0, 2.5, 0.0),), (2.3, 2.45), 0.0)
     plan = NlpPlanner(ROBOT, far, "heuristic", stand_height=STAND).plan(n_jumps=1)
-    assert plan.status == "infeasible" and plan.stats["nlp_status"] == "infeasible"
+    assert plan.status == "infeasible" and plan.stats.nlp_status == "infeasible"
     assert "Infeasible_Problem_Detected" in plan.message and plan.objective is None
 
 
 def test_no_warm_start_without_an_miqcp_plan():
     far = Terrain("far", (Segment(-0.5, 0.0, 2.5, 0.0),), (2.3, 2.45), 0.0)
     plan = NlpPlanner(ROBOT, far, "miqcp", stand_height=STAND).plan(n_jumps=1)
-    assert plan.status == "infeasible" and plan.stats["nlp_status"] == "no_warm_start"
+    assert plan.status == "infeasible" and plan.stats.nlp_status == "no_warm_start"
     assert "no MIQCP plan" in plan.message
     assert MiqcpPlanner(ROBOT, far, stand_height=STAND).plan(n_jumps=1).status == "infeasible"
 

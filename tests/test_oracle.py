@@ -85,4 +85,4 @@ def test_search_without_refinement_reports_the_check(robot, make_planner, stand_
     planner = make_planner(terrain, load_planner_config("paper-only"), refine=False)
     plan = planner.plan(n_jumps=2)
     assert plan.status == "optimal"
-    assert any("torque" in v for v in plan.stats["check_violations"])
+    assert any("torque" in v for v in plan.stats.check_violations)

@@ -47,7 +47,7 @@ def test_a_plan_lands_where_the_flight_model_flies_from_its_take_off(robot, plan
     terrain, ballistic, pushed = plans
     cfg = load_planner_config()
     assert pushed.feasible and check_plan(pushed, robot, terrain).ok
-    assert pushed.stats["flight_model_residual"] <= cfg.flight_model_tolerance
+    assert pushed.stats.flight_model_residual <= cfg.flight_model_tolerance
     j = pushed.jumps[0]
     pos, _ = pushed_flight(j.com_takeoff, j.vel_takeoff, [j.flight_time])
     np.testing.assert_allclose(j.com_landing, pos[0], atol=cfg.flight_model_tolerance)
@@ -55,7 +55,7 @@ def test_a_plan_lands_where_the_flight_model_flies_from_its_take_off(robot, plan
     # the push carries the CoM forward, so the planner takes off slower than without it
     assert j.vel_takeoff[0] < ballistic.jumps[0].vel_takeoff[0] - 0.05
     assert ballistic.jumps[0].flight_shift == (0.0, 0.0, 0.0, 0.0)
-    assert "flight_model_iterations" not in ballistic.stats
+    assert ballistic.stats.flight_model_iterations is None
 
 
 def test_the_shift_is_in_the_plans_json_only_where_there_is_one(plans):
@@ -89,7 +89,7 @@ def test_without_an_agreeing_plan_in_the_iterations_the_count_has_none(robot):
     assert plan.message.startswith(
         "1 jump(s): no plan's flights agree with the flight model within 0.005 m after 1 plan(s)"
     )
-    assert plan.stats["flight_model_residual"] > cfg.flight_model_tolerance
+    assert plan.stats.flight_model_residual > cfg.flight_model_tolerance
 
 
 def test_a_shift_no_plan_meets_at_the_first_plans_flight_times_leaves_no_plan(robot, plans):

@@ -31,7 +31,7 @@ def paper2(robot):
 def test_paper2_solves_and_passes_check(robot, paper2):
     planner, plan = paper2
     assert plan.status == "optimal"
-    assert plan.stats["refinement_rows"] > 0  # the dense check added rows of the true model
+    assert plan.stats.refinement_rows > 0  # the dense check added rows of the true model
     assert plan.final["segment"] == 2
     chk = check_plan(plan, robot, planner.terrain)
     assert chk.ok, chk.violations
@@ -64,7 +64,7 @@ def test_replans_from_perturbed_touchdowns_on_the_stone(robot, paper2):
         start = TouchdownState((0.58, 0.2225), 1, com, vel)
         plan = planner.plan(start, n_jumps=1)
         assert plan.feasible, plan.message
-        assert plan.stats["refinement_rows"] > 0
+        assert plan.stats.refinement_rows > 0
         assert check_plan(plan, robot, planner.terrain, start=start).ok
 
 
@@ -77,7 +77,7 @@ def test_true_model_rows_reach_scip_through_cvxpy(robot, paper2, torque_model):
     planner = MiqcpPlanner(robot, paper2[0].terrain, cfg, stand_height=STAND_HEIGHT)
     start = TouchdownState((0.58, 0.2225), 1, (0.323, 0.3643), (1.166, -0.718))
     plan = planner.plan(start, n_jumps=1)
-    assert plan.feasible and plan.stats["refinement_rows"] > 0
+    assert plan.feasible and plan.stats.refinement_rows > 0
     assert check_plan(plan, robot, planner.terrain, start=start).ok
 
 
@@ -159,7 +159,7 @@ def test_sequence_search_order_does_not_change_the_optimum(robot, paper2):
         stand_height=STAND_HEIGHT,
     ).plan(n_jumps=2)
     assert turns.feasible and check_plan(turns, robot, planner.terrain).ok
-    assert plan.stats["sequences"] == turns.stats["sequences"] == 3
+    assert plan.stats.sequences == turns.stats.sequences == 3
     assert turns.objective == pytest.approx(plan.objective, rel=2e-4)
     with pytest.raises(ValueError, match="sequence_window"):
         load_planner_config(overrides={"sequence_window": -0.1})
@@ -180,9 +180,9 @@ def test_parallel_workers_are_deterministic(robot, monkeypatch):
     first, again, one = plans(2, 2, 1)
     monkeypatch.setattr(parallel, "dominated", lambda *args: False)
     (no_beside,) = plans(2)
-    assert [p.stats["workers"] for p in (first, again, one)] == [2, 2, 1]
+    assert [p.stats.workers for p in (first, again, one)] == [2, 2, 1]
     assert first.jumps == again.jumps == no_beside.jumps
-    assert no_beside.stats["closed_beside"] == 0
+    assert no_beside.stats.closed_beside == 0
     assert one.objective == pytest.approx(first.objective, rel=2e-4)
     with pytest.raises(ValueError, match="workers"):
         load_planner_config(overrides={"workers": 0})
@@ -405,8 +405,8 @@ def test_repairs_at_fixed_flight_times_keep_the_optimum(robot, paper2):
         for o in ({"repair_lp_tries": 0}, {"repair": False})
     )
     assert repaired.feasible and full.feasible
-    assert repaired.stats["repairs"] > 0 and full.stats["repairs"] == 0
-    assert repaired.stats["rounds"] - repaired.stats["repairs"] < full.stats["rounds"]
+    assert repaired.stats.repairs > 0 and full.stats.repairs == 0
+    assert repaired.stats.rounds - repaired.stats.repairs < full.stats.rounds
     assert abs(repaired.objective - full.objective) <= 0.02 * full.objective
     assert check_plan(repaired, robot, terrain).ok
     with pytest.raises(ValueError, match=r"repair_window must be >= 0, found -0\.5"):
@@ -428,7 +428,7 @@ def test_repair_retries_keep_the_optimum_with_fewer_full_rounds(robot, paper2):
         for o in ({"workers": 1}, {"workers": 1, "repair_retries": 0})
     )
     assert retried.feasible and once.feasible
-    full_rounds = [p.stats["rounds"] - p.stats["repairs"] for p in (retried, once)]
+    full_rounds = [p.stats.rounds - p.stats.repairs for p in (retried, once)]
     assert full_rounds[0] < full_rounds[1]
     assert abs(retried.objective - once.objective) <= 1e-4 * once.objective
     assert check_plan(retried, robot, planner.terrain, start=start).ok

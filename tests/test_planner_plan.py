@@ -10,8 +10,8 @@ from leg_env.action import load_action_bounds
 from leg_env.env_config import load_env_config
 from leg_env.terrain import Segment, Terrain, load_terrain
 from planners import MiqcpPlanner, Plan, TouchdownState, check_plan, load_planner_config
-from planners.plan import flight_arc, stance_profile
-from planners.status import PlanStatus
+from planners.plan import PlanStats, flight_arc, stance_profile
+from planners.status import NlpStatus, PlanStatus, SolveStatus
 
 STAND_HEIGHT = load_env_config().stand_height
 """m: the env's standing height, the planner's at-rest start."""
@@ -53,15 +53,77 @@ def test_json_status_is_its_string_and_the_message_lives_in_stats(plan_flat):
     assert data["status"] == "error" and data["stats"]["message"] == "why it failed"
     again = Plan.from_json(failed.to_json())
     assert again.status is PlanStatus.ERROR and again.message == "why it failed"
-    assert "message" not in again.stats
+    assert again.stats == plan.stats
     with pytest.raises(ValueError, match=r"malformed value \(status must be one of \['optimal', "):
         Plan.from_json(json.dumps({**data, "status": "solved"}))
     with pytest.raises(ValueError, match=r"stats.message: expected a string, found 3"):
         Plan.from_json(json.dumps({**data, "stats": {**data["stats"], "message": 3}}))
     with pytest.raises(ValueError, match=r"status must be a PlanStatus, .* found 'optimal'"):
         dataclasses.replace(plan, status="optimal")
-    with pytest.raises(ValueError, match=r"a plan's message is Plan.message"):
+    with pytest.raises(ValueError, match=r"stats must be a PlanStats, found \{'message'"):
         dataclasses.replace(plan, stats={"message": "twice"})
+
+
+def test_every_statistic_round_trips_through_the_json_typed(plan_flat, every_stat):
+    _, plan = plan_flat
+    full = dataclasses.replace(plan, stats=every_stat, message="why")
+    data = json.loads(full.to_json())
+    names = [f.name for f in dataclasses.fields(PlanStats)]
+    assert list(data["stats"]) == [*names, "message"]  # declaration order, the message last
+    assert data["stats"]["whole_course"][1] == {
+        "jumps": 2,
+        "status": "optimal",
+        "solve_time_s": 1.5,
+    }
+    again = Plan.from_json(full.to_json())
+    assert again == full
+    assert again.stats.nlp_status is NlpStatus.CHECK_FAILED
+    assert again.stats.whole_course[0].status is SolveStatus.INFEASIBLE
+    assert again.stats.check_violations == every_stat.check_violations  # a tuple, as written
+
+
+def test_only_the_statistics_a_planner_set_are_written(plan_flat):
+    _, plan = plan_flat
+    data = json.loads(plan.to_json())
+    assert None not in data["stats"].values()
+    assert "nlp_status" not in data["stats"] and plan.stats.nlp_status is None
+    assert data["stats"]["n_jumps"] == 2 and data["stats"]["program"] == plan.stats.program
+    assert PlanStats(decisions=4).to_dict() == {"decisions": 4}
+
+
+def test_a_stats_object_in_another_key_order_reads_the_same(plan_flat):
+    """The NLP wrote its statistics in an order of its own before they were a PlanStats."""
+    _, plan = plan_flat
+    data = json.loads(plan.to_json())
+    data["stats"] = {
+        "nlp_status": "no_warm_start",
+        "init": "miqcp",
+        "init_time_s": 2.0,
+        "message": "no MIQCP plan to start from",
+    }
+    again = Plan.from_json(json.dumps(data))
+    assert again.stats == PlanStats(
+        nlp_status=NlpStatus.NO_WARM_START, init="miqcp", init_time_s=2.0
+    )
+    assert again.message == "no MIQCP plan to start from"
+    assert json.loads(again.to_json())["stats"] == data["stats"]
+
+
+@pytest.mark.parametrize(
+    "stats, error",
+    [
+        ({"rounds": 1, "sequnces": 2}, r"stats: unknown key\(s\) \['sequnces'\]; valid keys are "),
+        ({"rounds": "4"}, r"stats.rounds: expected an integer, found '4'"),
+        ({"nlp_status": "solved"}, r"stats.nlp_status: expected one of \['local_optimum', "),
+        ({"whole_course": [{"jumps": 1}]}, r"stats.whole_course\[0\]: missing key 'status'"),
+        ([1, 2], r"stats: expected an object, found \[1, 2\]"),
+    ],
+)
+def test_a_malformed_statistic_is_named(plan_flat, stats, error):
+    _, plan = plan_flat
+    data = {**json.loads(plan.to_json()), "stats": stats}
+    with pytest.raises(ValueError, match=r"plan JSON: malformed value \(" + error):
+        Plan.from_json(json.dumps(data))
 
 
 def test_actions_reproduce_takeoff(robot, plan_flat):

@@ -147,7 +147,7 @@ def _whole_course(planner, max_jumps: int | None):
         chain = PlannerPolicy(env, config=planner.config).plan_course(start)
     finally:
         env.close()
-    stats = dict(chain.stats, whole_course=plan.stats.get("whole_course"))
+    stats = dataclasses.replace(chain.stats, whole_course=plan.stats.whole_course)
     if not chain.feasible:
         message = f"{plan.message}; the receding chain: {chain.message}"
         return dataclasses.replace(chain, status=plan.status, message=message, stats=stats)
@@ -212,7 +212,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(plan.to_json())
     if not plan.feasible:
-        nlp = f" ({plan.stats['nlp_status']})" if "nlp_status" in plan.stats else ""
+        nlp = f" ({plan.stats.nlp_status})" if plan.stats.nlp_status is not None else ""
         print(f"{plan.status}{nlp}: {plan.message}", file=sys.stderr)
         if png is not None and plan.jumps:  # an NLP point that fails check_plan: drawn
             print(f"wrote {plot_plan(plan, robot, terrain, png)}", file=sys.stderr)

@@ -10,7 +10,7 @@ from leg_env.config import to_dict
 from planners.miqcp.groups.footholds import goal_footholds
 from planners.miqcp.model import BuiltModel
 from planners.miqcp.problem import PlanningProblem
-from planners.plan import Plan, TouchdownState, integrate_jumps
+from planners.plan import Plan, PlanStats, TouchdownState, integrate_jumps
 from planners.status import PlanStatus
 
 
@@ -36,12 +36,9 @@ def plan_of(
         objective=objective,
         robot=to_dict(prob.robot),
         terrain=prob.terrain.to_dict(),
-        stats={
-            **mdl.stats,
-            "mip_gap_tol": prob.config.mip_gap,
-            "rounds": rounds,
-            "n_jumps": mdl.n_jumps,
-        },
+        stats=PlanStats(
+            **mdl.stats, mip_gap_tol=prob.config.mip_gap, rounds=rounds, n_jumps=mdl.n_jumps
+        ),
         **fields,
     )
 

@@ -117,7 +117,7 @@ class Agreement:
             refinement) on the same case; its optimum is never below the samples' (its
             rows only add to them), and its plan passes ``check_plan``.
         refined_check_ok: whether that plan passes ``check_plan`` (None without a plan).
-        refined_program: its ``stats["program"]``: ``samples`` where no refinement row was
+        refined_program: its ``stats.program``: ``samples`` where no refinement row was
             added anywhere in its search (then it is the samples' optimum too), else
             ``refined``; None without a plan.
     """
@@ -193,7 +193,7 @@ def compare(
         refined_status=refined.status,
         refined_objective=refined.objective,
         refined_check_ok=check,
-        refined_program=refined.stats.get("program"),
+        refined_program=refined.stats.program,
     )
 
 

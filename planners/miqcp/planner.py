@@ -37,7 +37,7 @@ from planners.miqcp.problem import PlanningProblem
 from planners.miqcp.search import Search
 from planners.miqcp.session import SolverSession
 from planners.miqcp.solvers import check_highs_options, check_solver
-from planners.plan import TOL_SURFACE, Plan, TouchdownState
+from planners.plan import TOL_SURFACE, Plan, PlanStats, TouchdownState
 from planners.status import PlanStatus
 
 
@@ -59,7 +59,7 @@ class MiqcpPlanner:
             boom rig's, :meth:`leg_env.hardware.rig_io.RigIO.flight`); None: ballistic.
         refine: False plans on the program of the samples alone, without the dense
             refinement, so plans are not held to ``check_plan`` (its violations are in
-            ``stats["check_violations"]``): the program whose optimum
+            ``stats.check_violations``): the program whose optimum
             :func:`planners.miqcp.oracle.solve_oracle` proves in one MILP.
     """
 
@@ -174,7 +174,7 @@ class MiqcpPlanner:
             robot=to_dict(self.robot),
             terrain=self.terrain.to_dict(),
             message=problem,
-            stats={"mip_gap_tol": self.config.mip_gap},
+            stats=PlanStats(mip_gap_tol=self.config.mip_gap),
         )
 
     def _fewest(self, start: TouchdownState, counts: list[int], explain: bool) -> Plan:
@@ -330,7 +330,9 @@ class MiqcpPlanner:
             flown.append(plan_shift(plan, self.flight, cfg.clearance_fractions))
             residual = float(np.max(np.abs(flown[-1] - tried[-1])))
             if residual <= cfg.flight_model_tolerance:
-                stats = dict(plan.stats, flight_model_iterations=k, flight_model_residual=residual)
+                stats = dataclasses.replace(
+                    plan.stats, flight_model_iterations=k, flight_model_residual=residual
+                )
                 return dataclasses.replace(plan, solve_time_s=solve_s, stats=stats), why
             closest = min(closest, residual)
             if flights is None:
@@ -344,7 +346,9 @@ class MiqcpPlanner:
             f"{cfg.flight_model_tolerance} m after {k} plan(s) (the closest is off by "
             f"{closest:.4f} m)"
         )
-        stats = dict(plan.stats, flight_model_iterations=k, flight_model_residual=closest)
+        stats = dataclasses.replace(
+            plan.stats, flight_model_iterations=k, flight_model_residual=closest
+        )
         no_plan = dataclasses.replace(
             plan,
             status=PlanStatus.INFEASIBLE,

@@ -153,10 +153,16 @@ class Search:
             )
             return self._stop(PlanStatus.INFEASIBLE, f"{mdl.n_jumps} jump(s) infeasible"), why
         counts = self.counts
-        stats = dict(self.best.stats, rounds=counts.rounds, repairs=counts.repairs)
-        stats.update(sequences=n_seq, pruned=counts.pruned, closed_beside=counts.closed_beside)
-        stats["workers"] = len(self.sessions)
-        stats["program"] = "refined" if self.refined else "samples"
+        stats = dataclasses.replace(
+            self.best.stats,
+            rounds=counts.rounds,
+            repairs=counts.repairs,
+            sequences=n_seq,
+            pruned=counts.pruned,
+            closed_beside=counts.closed_beside,
+            workers=len(self.sessions),
+            program="refined" if self.refined else "samples",
+        )
         solve_s = time.perf_counter() - self._t0
         plan = dataclasses.replace(
             self.best, solve_time_s=solve_s, build_time_s=self.build_s, stats=stats
@@ -216,9 +222,13 @@ class Search:
             self.open_.remove(sequence)
         if self.best is None or plan.objective < self.best.objective:
             rows = sum(len(c.b) for c in sequence.cuts)
-            stats = dict(plan.stats, worst_torque_ratio=worst, refinement_rows=rows)
-            if violations:  # only without the dense refinement (the samples' program)
-                stats["check_violations"] = violations
+            stats = dataclasses.replace(
+                plan.stats,
+                worst_torque_ratio=worst,
+                refinement_rows=rows,
+                # only without the dense refinement (the samples' program)
+                check_violations=tuple(violations) or None,
+            )
             self.best = dataclasses.replace(plan, stats=stats)
             log.info("%s: incumbent %.4f N s", mdl.name, self.best.objective)
         return None

@@ -12,9 +12,9 @@ segment sequence it chose is planned again by the default planner
 ``check_plan``), so the plan returned respects the true torque limits and Ω between the samples.
 
 What is proved: the jump count is the fewest with a plan in the program of the samples, and
-the samples' optimum (``stats["samples_objective"]``, N s) is a lower bound on every plan of
+the samples' optimum (``stats.samples_objective``, N s) is a lower bound on every plan of
 that count. The refined plan is optimal for its own sequence's refined program; another
-sequence could refine to less, so ``stats["refinement_gap"]`` (the refined objective over the
+sequence could refine to less, so ``stats.refinement_gap`` (the refined objective over the
 bound, minus one) says how far from the bound it may be. Where the chosen sequence cannot be
 refined (its refinement is infeasible), the count is reported as such: the fallback is the
 enumerating search (``legjump plan`` without ``--whole-course``).
@@ -28,7 +28,7 @@ import time
 from leg_env.config import to_dict
 from planners.miqcp.oracle import solve_oracle
 from planners.miqcp.planner import MiqcpPlanner
-from planners.plan import Plan, TouchdownState
+from planners.plan import Plan, PlanStats, TouchdownState, WholeCourseCount
 from planners.status import PlanStatus, SolveStatus
 
 
@@ -39,9 +39,9 @@ def plan_whole_course(
     to the goal of ``planner``'s terrain, up to ``max_jumps`` (default the config's
     ``jump_limit``), by the oracle's one MILP per count and the refinement of its sequence.
 
-    ``stats`` gets ``whole_course`` (per count tried: ``jumps``, ``status``, ``solve_time_s``
-    of the oracle), ``samples_objective``, ``refinement_gap``, ``oracle_time_s`` (all counts)
-    and ``refine_time_s``."""
+    ``stats`` gets ``whole_course`` (the counts tried, the oracle's status and time on each),
+    ``samples_objective``, ``refinement_gap``, ``oracle_time_s`` (all counts) and
+    ``refine_time_s``."""
     cfg = planner.config
     if start is None:
         if planner.stand_height is None:
@@ -53,12 +53,14 @@ def plan_whole_course(
     samples = MiqcpPlanner(
         planner.robot, planner.terrain, cfg, planner.bounds, planner.stand_height, refine=False
     )
-    tried: list[dict] = []
+    tried: list[WholeCourseCount] = []
     oracle_s = 0.0
     for n in range(1, limit + 1):
         result = solve_oracle(samples, start, n)
         oracle_s += result.solve_time_s
-        tried.append({"jumps": n, "status": result.status, "solve_time_s": result.solve_time_s})
+        tried.append(
+            WholeCourseCount(jumps=n, status=result.status, solve_time_s=result.solve_time_s)
+        )
         if result.status is SolveStatus.INFEASIBLE:
             if result.message:  # the start itself: no count can help
                 return _no_plan(planner, oracle_s, tried, result.message)
@@ -71,11 +73,17 @@ def plan_whole_course(
         plan = planner.plan_sequence(start, segments)
         refine_s = time.perf_counter() - t0
         bound = float(result.objective)  # type: ignore[arg-type]
-        stats = dict(plan.stats, whole_course=tried, samples_objective=bound)
-        stats.update(oracle_time_s=oracle_s, refine_time_s=refine_s)
+        stats = dataclasses.replace(
+            plan.stats,
+            whole_course=tuple(tried),
+            samples_objective=bound,
+            oracle_time_s=oracle_s,
+            refine_time_s=refine_s,
+        )
         message = plan.message
         if plan.feasible:
-            stats["refinement_gap"] = float(plan.objective) / bound - 1.0  # type: ignore[arg-type]
+            gap = float(plan.objective) / bound - 1.0  # type: ignore[arg-type]
+            stats = dataclasses.replace(stats, refinement_gap=gap)
         else:
             message = (
                 f"{n} jump(s): the oracle's sequence {list(segments)} has a plan in the program "
@@ -90,7 +98,7 @@ def plan_whole_course(
 def _no_plan(
     planner: MiqcpPlanner,
     solve_s: float,
-    tried: list[dict],
+    tried: list[WholeCourseCount],
     message: str,
     status: PlanStatus = PlanStatus.INFEASIBLE,
 ) -> Plan:
@@ -103,7 +111,7 @@ def _no_plan(
         message=message,
         status=status,
         solve_time_s=solve_s,
-        stats={"mip_gap_tol": cfg.mip_gap, "whole_course": tried},
+        stats=PlanStats(mip_gap_tol=cfg.mip_gap, whole_course=tuple(tried)),
     )
 
 

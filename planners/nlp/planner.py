@@ -2,13 +2,13 @@
 its point turned into a :class:`planners.plan.Plan` and judged by
 :func:`planners.plan.check_plan` like every MIQCP plan.
 
-A plan's ``stats["nlp_status"]`` is a :class:`planners.status.NlpStatus`:
+A plan's ``stats.nlp_status`` is a :class:`planners.status.NlpStatus`:
 
 * ``local_optimum`` — IPOPT converged and the plan passes ``check_plan``: status ``feasible``
   (a local optimum, no proof of a global one);
 * ``check_failed`` — IPOPT converged, but the plan breaks a true limit between the samples or a
   foothold is off the real terrain (the smooth ground differs near edges and over gaps): status
-  ``error``, the jumps kept (to draw), ``stats["check_violations"]`` saying which;
+  ``error``, the jumps kept (to draw), ``stats.check_violations`` saying which;
 * ``infeasible`` — IPOPT converged to a point of local infeasibility (not a proof that no plan
   exists): status ``infeasible``;
 * ``ipopt_failed`` — IPOPT stopped otherwise (iteration or time limit: status ``time_limit``;
@@ -33,7 +33,7 @@ from planners.nlp.config import NlpConfig, load_nlp_config
 from planners.nlp.initial import INITS, heuristic_guess, plan_guess, zeros_guess
 from planners.nlp.program import NlpSolution, solve_nlp
 from planners.nlp.terrain import SmoothTerrain
-from planners.plan import Plan, TouchdownState, check_plan, integrate_jumps
+from planners.plan import Plan, PlanStats, TouchdownState, check_plan, integrate_jumps
 from planners.status import NlpStatus, PlanStatus
 
 SOLVER = "IPOPT"
@@ -131,23 +131,21 @@ class NlpPlanner:
         return heuristic_guess(self.robot, self.ground, self.config, self.bounds, start, n)
 
     def _warm(self, start: TouchdownState, n_jumps: int | None) -> Plan:
-        """The NLP from the MIQCP's plan (its time in ``stats["init_time_s"]``)."""
+        """The NLP from the MIQCP's plan (its time in ``stats.init_time_s``)."""
         warm = self.miqcp().plan(start, n_jumps, explain=False)
         init_s = warm.solve_time_s + warm.build_time_s
         if not warm.feasible:
-            stats = {
-                "nlp_status": NlpStatus.NO_WARM_START,
-                "init": self.init,
-                "init_time_s": init_s,
-            }
+            stats = PlanStats(
+                nlp_status=NlpStatus.NO_WARM_START, init=self.init, init_time_s=init_s
+            )
             why = f"no MIQCP plan to start from ({warm.status}: {warm.message})"
             return self._no_plan(stats, why)
         plan = self._solve(start, plan_guess(warm))
-        stats = dict(plan.stats, init_time_s=init_s, init_objective=warm.objective)
+        stats = dataclasses.replace(plan.stats, init_time_s=init_s, init_objective=warm.objective)
         return dataclasses.replace(plan, stats=stats)
 
     def _no_plan(
-        self, stats: dict, message: str, status: PlanStatus = PlanStatus.INFEASIBLE
+        self, stats: PlanStats, message: str, status: PlanStatus = PlanStatus.INFEASIBLE
     ) -> Plan:
         """A plan without jumps: ``status`` and why (``message``)."""
         return Plan.without_jumps(
@@ -163,17 +161,18 @@ class NlpPlanner:
         sol = solve_nlp(
             self.robot, self.ground, self.config, self.miqcp_config, self.bounds, start, guess
         )
-        stats = {
-            "init": self.init,
-            "n_jumps": guess.n_jumps,
-            "ipopt_status": sol.return_status,
-            "iterations": sol.iterations,
-            "cost": sol.cost,
-            "edge_penalty": sol.edge_penalty,
-        }
+        stats = PlanStats(
+            init=self.init,
+            n_jumps=guess.n_jumps,
+            ipopt_status=sol.return_status,
+            iterations=sol.iterations,
+            cost=sol.cost,
+            edge_penalty=sol.edge_penalty,
+        )
         if not sol.converged:
             infeasible = sol.return_status == "Infeasible_Problem_Detected"
-            stats["nlp_status"] = NlpStatus.INFEASIBLE if infeasible else NlpStatus.IPOPT_FAILED
+            nlp_status = NlpStatus.INFEASIBLE if infeasible else NlpStatus.IPOPT_FAILED
+            stats = dataclasses.replace(stats, nlp_status=nlp_status)
             what = "converged to a point of local infeasibility" if infeasible else "failed"
             why = f"{guess.n_jumps} jump(s): IPOPT {what} ({sol.return_status})"
             if infeasible:
@@ -195,12 +194,13 @@ class NlpPlanner:
             self.bounds,
             start,
         )
-        stats = dict(plan.stats, worst_torque_ratio=chk.worst_torque_ratio)
+        stats = dataclasses.replace(plan.stats, worst_torque_ratio=chk.worst_torque_ratio)
         if chk.ok:
-            stats["nlp_status"] = NlpStatus.LOCAL_OPTIMUM
+            stats = dataclasses.replace(stats, nlp_status=NlpStatus.LOCAL_OPTIMUM)
             return dataclasses.replace(plan, status=PlanStatus.FEASIBLE, stats=stats)
-        stats["nlp_status"] = NlpStatus.CHECK_FAILED
-        stats["check_violations"] = list(chk.violations)
+        stats = dataclasses.replace(
+            stats, nlp_status=NlpStatus.CHECK_FAILED, check_violations=chk.violations
+        )
         message = (
             f"{guess.n_jumps} jump(s): IPOPT converged ({sol.return_status}) but the plan fails "
             f"check_plan: {chk.violations[0]}"
@@ -208,7 +208,7 @@ class NlpPlanner:
         )
         return dataclasses.replace(plan, message=message, stats=stats)
 
-    def _plan_of(self, start: TouchdownState, sol: NlpSolution, stats: dict) -> Plan:
+    def _plan_of(self, start: TouchdownState, sol: NlpSolution, stats: PlanStats) -> Plan:
         """The ``error``-status plan of IPOPT's point, integrated forward from ``start``;
         footholds on the smooth ground, each on the segment under it (-1 over a gap)."""
         pt, robot = sol.point, self.robot
