@@ -15,6 +15,7 @@ import sys
 import typing
 from pathlib import Path
 
+from agents.markdown import pipe_table
 from agents.outputs import write_generated
 from leg_env.env_config import EnvConfig
 from leg_env.hardware.config import RIG_FILES, RigConfig
@@ -78,10 +79,10 @@ def _tables(cls: type, prefix: str, depth: int) -> list[str]:
             continue
         unit = f.metadata["unit"] or ""
         row = [f"`{prefix}{f.name}`", _type(f), unit, _values(f), f.metadata["doc"]]
-        rows.append("| " + " | ".join(_cell(c) for c in row) + " |")
+        rows.append([_cell(c) for c in row])
     out = []
     if rows:
-        out += ["| key | type | unit | values | meaning |", "|---|---|---|---|---|", *rows, ""]
+        out += [pipe_table(["key", "type", "unit", "values", "meaning"], rows), ""]
     for f in nested:
         sub = _dataclass(cls, f)
         out += [f"{'#' * depth} `{prefix}{f.name}`", "", f.metadata["doc"], ""]

@@ -25,6 +25,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from agents.cli import run_script
 from agents.evaluate import wilson_interval
+from agents.markdown import pipe_table
 from agents.policies import make_policy
 from agents.stamp import write_result
 from agents.suites import load_suite
@@ -79,18 +80,12 @@ def main() -> None:
     env = LegJumpEnv()
     policy = make_policy(args.policy, env)
     rows = []
-    lines = [
-        f"| noise std ([-1, 1] units) | {args.policy} on {suite.name} [95 % CI] |",
-        "|---|---|",
-    ]
-    print("\n".join(lines))
     for std in stds:
         noisy = NoisyPolicy(policy, env, std, args.seed)
         wins = sum(run_episode(env, noisy, i, suite.terrain(i)).success for i in range(episodes))
         lo, hi = wilson_interval(wins, episodes)
         rows.append({"std": std, "successes": wins, "episodes": episodes, "ci95": [lo, hi]})
-        lines.append(f"| {std:g} | {wins / episodes:.2f} [{lo:.2f}, {hi:.2f}] |")
-        print(lines[-1], flush=True)
+        print(f"std {std:g}: {wins} of {episodes}", flush=True)
     env.close()
     result = {
         "python": platform.python_version(),
@@ -98,10 +93,24 @@ def main() -> None:
         "suite": suite.name,
         "seed": args.seed,
         "rows": rows,
-        "table": "\n".join(lines),
     }
+    result["table"] = table(result)
     write_result(OUT, result, indent=2)
+    print(result["table"])
     print(f"-> {OUT}")
+
+
+def table(result: dict) -> str:
+    """The headline table (markdown): the success rate and its 95 % interval per noise std."""
+    header = ["noise std ([-1, 1] units)", f"{result['policy']} on {result['suite']} [95 % CI]"]
+    rows = [
+        [
+            f"{r['std']:g}",
+            f"{r['successes'] / r['episodes']:.2f} [{r['ci95'][0]:.2f}, {r['ci95'][1]:.2f}]",
+        ]
+        for r in result["rows"]
+    ]
+    return pipe_table(header, rows)
 
 
 if __name__ == "__main__":

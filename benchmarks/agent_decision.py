@@ -19,6 +19,7 @@ import numpy as np
 
 import leg_env  # noqa: F401  (registers LegJump-v1)
 from agents.cli import run_script
+from agents.markdown import pipe_table
 from agents.policies import make_policy
 from agents.stamp import write_result
 
@@ -60,24 +61,30 @@ def main() -> None:
             "torch_ms_p95": 1e3 * float(np.percentile(slow, 95)),
             "max_action_difference": float(np.max(np.abs(a_fast - a_slow))),
         })  # fmt: skip
-    lines = [
-        "One predict (ms), median / p95, same run; action difference in the env's units.",
-        "",
-        "| agent | numpy | torch | torch / numpy | max action difference |",
-        "|---|---|---|---|---|",
-    ]
-    for r in rows:
-        lines.append(
-            f"| {r['agent']} | {r['numpy_ms_median']:.3f} / {r['numpy_ms_p95']:.3f} | "
-            f"{r['torch_ms_median']:.3f} / {r['torch_ms_p95']:.3f} | "
-            f"{r['torch_ms_median'] / r['numpy_ms_median']:.1f} | "
-            f"{r['max_action_difference']:.1e} |"
-        )
-    table = "\n".join(lines)
-    print(table)
-    result = {"machine": platform.node(), "calls": args.calls, "agents": rows, "table": table}
+    result = {"machine": platform.node(), "calls": args.calls, "agents": rows}
+    result["table"] = table(rows)
+    print(result["table"])
     write_result(OUT, result)
     print(f"wrote {OUT}")
+
+
+def table(rows: list[dict]) -> str:
+    """The headline table (markdown): each agent's predict time on both paths (ms)."""
+    header = ["agent", "numpy", "torch", "torch / numpy", "max action difference"]
+    cells = [
+        [
+            r["agent"],
+            f"{r['numpy_ms_median']:.3f} / {r['numpy_ms_p95']:.3f}",
+            f"{r['torch_ms_median']:.3f} / {r['torch_ms_p95']:.3f}",
+            f"{r['torch_ms_median'] / r['numpy_ms_median']:.1f}",
+            f"{r['max_action_difference']:.1e}",
+        ]
+        for r in rows
+    ]
+    return (
+        "One predict (ms), median / p95, same run; action difference in the env's units.\n\n"
+        + pipe_table(header, cells)
+    )
 
 
 if __name__ == "__main__":

@@ -37,6 +37,7 @@ from scipy.integrate import cumulative_simpson, solve_ivp
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from agents.cli import run_script
+from agents.markdown import pipe_table
 from agents.stamp import write_result
 from agents.suites import load_suite
 from leg_env.env import LegJumpEnv
@@ -238,22 +239,22 @@ def main() -> None:
 def table(result: dict) -> str:
     """The headline table (markdown): each model's landing-x and flight-time errors."""
     s = result["summary"]
-    lines = [
-        "| flights | model | landing x error, median | largest | flight time error, median "
-        "| largest |",
-        "|---|---|---|---|---|---|",
+    header = ["flights", "model", "landing x error, median", "largest"]
+    header += ["flight time error, median", "largest"]
+    rows = [
+        [
+            f"{label} ({s[part]['flights']})",
+            model,
+            f"{m['x_error_median_m']:.3f} m",
+            f"{m['x_error_max_m']:.3f} m",
+            f"{m['t_error_median_s']:.3f} s",
+            f"{m['t_error_max_s']:.3f} s",
+        ]
+        for part, label in (("all", "all"), ("high", f"pitch over {HIGH_PITCH_DEG:g} deg"))
+        for model in MODELS
+        if (m := s[part][model])["x_error_median_m"] is not None
     ]
-    for part, label in (("all", "all"), ("high", f"pitch over {HIGH_PITCH_DEG:g} deg")):
-        for model in MODELS:
-            m = s[part][model]
-            if m["x_error_median_m"] is None:
-                continue
-            lines.append(
-                f"| {label} ({s[part]['flights']}) | {model} | {m['x_error_median_m']:.3f} m "
-                f"| {m['x_error_max_m']:.3f} m | {m['t_error_median_s']:.3f} s "
-                f"| {m['t_error_max_s']:.3f} s |"
-            )
-    return "\n".join(lines)
+    return pipe_table(header, rows)
 
 
 if __name__ == "__main__":

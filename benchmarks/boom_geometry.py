@@ -34,6 +34,7 @@ from typing import NamedTuple
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from agents.cli import run_script
+from agents.markdown import pipe_table
 from agents.stamp import stamped, write_result
 from benchmarks.rig_link import CONFIG, policy_cases, run_policy
 from leg_env.hardware.config import load_rig_config
@@ -126,21 +127,26 @@ def _reach(row: dict) -> str:
 
 
 def table(rows: dict, n_mixed: int) -> str:
-    lines = [
-        "| setup | pitch axis | mount angle | give | planner mass | foot reach | paper-1 | "
-        f"paper-2 | mixed ({n_mixed}) | landing error median | failures |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+    """The headline table (markdown): each setup's geometry and the planner policy on it."""
+    header = ["setup", "pitch axis", "mount angle", "give", "planner mass", "foot reach"]
+    header += ["paper-1", "paper-2", f"mixed ({n_mixed})", "landing error median", "failures"]
+    cells = [
+        [
+            f"{name} ({r['mount']})",
+            f"{r['pivot_height_m']:.3f} m",
+            f"{r['mount_angle_deg']:.1f}°",
+            _give(r),
+            r["planner_mass"],
+            _reach(r),
+            "ok" if r["paper-1"] else "fail",
+            "ok" if r["paper-2"] else "fail",
+            f"{r['mixed_success']}/{n_mixed}",
+            f"{1e3 * r['landing_error_median_m']:.1f} mm",
+            ", ".join(f"{k} {v}" for k, v in r["failures"].items()) or "–",
+        ]
+        for name, r in rows.items()
     ]
-    for name, r in rows.items():
-        fails = ", ".join(f"{k} {v}" for k, v in r["failures"].items()) or "–"
-        lines.append(
-            f"| {name} ({r['mount']}) | {r['pivot_height_m']:.3f} m | "
-            f"{r['mount_angle_deg']:.1f}° | {_give(r)} | "
-            f"{r['planner_mass']} | {_reach(r)} | {'ok' if r['paper-1'] else 'fail'} | "
-            f"{'ok' if r['paper-2'] else 'fail'} | {r['mixed_success']}/{n_mixed} | "
-            f"{1e3 * r['landing_error_median_m']:.1f} mm | {fails} |"
-        )
-    return "\n".join(lines)
+    return pipe_table(header, cells)
 
 
 def main() -> None:

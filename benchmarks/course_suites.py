@@ -19,6 +19,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from agents.markdown import pipe_table
 from agents.stamp import write_result
 
 RESULTS = Path(__file__).parent / "results"
@@ -55,19 +56,23 @@ def _failed(names: list[str]) -> str:
 
 
 def table(rows: list[dict]) -> str:
-    head = (
-        "| suite | run | episodes | success [95 % CI] | no plan | landing error median / p95 (m) "
-        "| decision median / p95 (s) | failed |\n|---|---|---|---|---|---|---|---|"
-    )
-    lines = [
-        f"| {r['suite']} | {r['tag']} | {r['episodes']} | {r['success_rate']:.2f} "
-        f"[{r['ci95'][0]:.2f}, {r['ci95'][1]:.2f}] | {r['no_plan']} | "
-        f"{r['landing_error_median_m']:.4f} / {r['landing_error_p95_m']:.4f} | "
-        f"{r['decision_median_s']:.3f} / {r['decision_p95_s']:.3f} | "
-        f"{_failed(r['failed'])} |"
+    """The headline table (markdown): one row per suite and run."""
+    header = ["suite", "run", "episodes", "success [95 % CI]", "no plan"]
+    header += ["landing error median / p95 (m)", "decision median / p95 (s)", "failed"]
+    cells = [
+        [
+            r["suite"],
+            r["tag"],
+            r["episodes"],
+            f"{r['success_rate']:.2f} [{r['ci95'][0]:.2f}, {r['ci95'][1]:.2f}]",
+            r["no_plan"],
+            f"{r['landing_error_median_m']:.4f} / {r['landing_error_p95_m']:.4f}",
+            f"{r['decision_median_s']:.3f} / {r['decision_p95_s']:.3f}",
+            _failed(r["failed"]),
+        ]
         for r in rows
     ]
-    return "\n".join([head, *lines])
+    return pipe_table(header, cells)
 
 
 def main() -> None:

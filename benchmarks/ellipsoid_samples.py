@@ -29,6 +29,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from agents.cli import run_script
+from agents.markdown import pipe_table
 from agents.stamp import write_result
 from leg_env.robot import load_robot
 from planners import load_planner_config
@@ -76,29 +77,16 @@ def main() -> None:
         worst.append(float(ratio.max()))
         median.append(float(np.median(ratio)))
         least.append(float(ratio.min()))
-    lines = ["| N_n | mean area / vertex-only | min | max | SDP s (all cells) |",
-             "| --- | --- | --- | --- | --- |"]  # fmt: skip
-    for n in SAMPLES:
-        r = np.array(rel[n])
-        label = "vertices" if n == 0 else str(n)
-        lines.append(
-            f"| {label} | {r.mean():.4f} | {r.min():.4f} | {r.max():.4f} | {times[n]:.3f} |"
-        )
-    lines += [
-        "",
-        "| cell | true torque ratio inside, F on the X_d boundary: worst | median | least |",
-        "| --- | --- | --- | --- |",
-    ]
-    lines += [
-        f"| {d} | {w:.3f} | {m:.3f} | {lo:.3f} |"
-        for d, (w, m, lo) in enumerate(zip(worst, median, least, strict=True))
-    ]
-    lines.append(
-        f"\nworst over all cells: {max(worst):.3f} (1 = the bound is exact at the worst point); "
-        f"least: {min(least):.3f} (the share of the true capacity the bound allows there)"
-    )
-    table = "\n".join(lines)
-    print(table)
+    result = {
+        "samples": SAMPLES,
+        "relative_area": rel,
+        "sdp_s": times,
+        "worst_inside_ratio": worst,
+        "median_inside_ratio": median,
+        "least_inside_ratio": least,
+    }
+    result["table"] = table(result)
+    print(result["table"])
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
     xs_n = [4.5 if n == 0 else n for n in SAMPLES]
     a1.plot(xs_n, [np.mean(rel[n]) for n in SAMPLES], "o-", label="mean over cells")
@@ -118,10 +106,51 @@ def main() -> None:
     fig.tight_layout()
     OUT.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(OUT.with_suffix(".png"), dpi=90)
-    write_result(OUT, {"samples": SAMPLES, "relative_area": rel, "sdp_s": times,
-                               "worst_inside_ratio": worst, "median_inside_ratio": median,
-                               "least_inside_ratio": least, "table": table})  # fmt: skip
+    write_result(OUT, result)
     print(f"wrote {OUT} and {OUT.with_suffix('.png')}")
+
+
+def table(result: dict) -> str:
+    """The headline tables (markdown): the ellipse areas per sample count, and the true torque
+    ratio inside each cell under the vertex-only bound."""
+    areas = [
+        [
+            "vertices" if n == 0 else str(n),
+            f"{np.mean(r):.4f}",
+            f"{np.min(r):.4f}",
+            f"{np.max(r):.4f}",
+            f"{t:.3f}",
+        ]
+        for n, r, t in zip(
+            result["samples"],
+            result["relative_area"].values(),
+            result["sdp_s"].values(),
+            strict=True,
+        )
+    ]
+    worst, median, least = (result[f"{k}_inside_ratio"] for k in ("worst", "median", "least"))
+    inside = [
+        [str(d), f"{w:.3f}", f"{m:.3f}", f"{lo:.3f}"]
+        for d, (w, m, lo) in enumerate(zip(worst, median, least, strict=True))
+    ]
+    return "\n\n".join(
+        [
+            pipe_table(
+                ["N_n", "mean area / vertex-only", "min", "max", "SDP s (all cells)"], areas
+            ),
+            pipe_table(
+                [
+                    "cell",
+                    "true torque ratio inside, F on the X_d boundary: worst",
+                    "median",
+                    "least",
+                ],
+                inside,
+            ),
+            f"worst over all cells: {max(worst):.3f} (1 = the bound is exact at the worst point); "
+            f"least: {min(least):.3f} (the share of the true capacity the bound allows there)",
+        ]
+    )
 
 
 if __name__ == "__main__":

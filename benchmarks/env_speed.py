@@ -19,6 +19,7 @@ import gymnasium as gym
 import numpy as np
 
 import leg_env  # noqa: F401  (registers LegJump-v1)
+from agents.markdown import pipe_table
 from agents.stamp import write_result
 
 OUT = Path(__file__).parent / "results" / "env_speed.json"
@@ -101,16 +102,9 @@ def bench_hopper(seconds: float, seed: int) -> dict:
     }
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seconds", type=float, default=10.0, help="wall time per env (s)")
-    parser.add_argument("--seed", type=int, default=0)
-    args = parser.parse_args()
-    print(f"measuring LegJump-v1 and Hopper-v5, {args.seconds:.0f} s each ...", flush=True)
-    leg = bench_legjump(args.seconds, args.seed)
-    feedforward = bench_legjump(args.seconds, args.seed, {"stance_kp": 0.0, "stance_kd": 0.0})
-    hop = bench_hopper(args.seconds, args.seed)
-    rebuild = bench_rebuild(50, args.seed)
+def table(leg: dict, feedforward: dict, hop: dict, rebuild: dict) -> str:
+    """The measurements (markdown): LegJump-v1 with and without its stance feedback, Hopper-v5,
+    and the model rebuild of :func:`bench_rebuild`."""
     ratio = leg["real_time_factor"] / hop["real_time_factor"]
     rows = [
         ("LegJump-v1 jumps/s", f"{leg['jumps_per_s']:.0f}"),
@@ -123,10 +117,21 @@ def main() -> None:
         ("RTF ratio LegJump / Hopper (target >= 2)", f"{ratio:.2f}"),
         ("model rebuild for a new terrain, median ms", f"{rebuild['median_ms']:.1f}"),
     ]
-    width = max(len(r[0]) for r in rows)
-    print(f"| {'metric'.ljust(width)} | value |\n|{'-' * (width + 2)}|-------|")
-    for name, value in rows:
-        print(f"| {name.ljust(width)} | {value} |")
+    return pipe_table(["metric", "value"], rows)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seconds", type=float, default=10.0, help="wall time per env (s)")
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args()
+    print(f"measuring LegJump-v1 and Hopper-v5, {args.seconds:.0f} s each ...", flush=True)
+    leg = bench_legjump(args.seconds, args.seed)
+    feedforward = bench_legjump(args.seconds, args.seed, {"stance_kp": 0.0, "stance_kd": 0.0})
+    hop = bench_hopper(args.seconds, args.seed)
+    rebuild = bench_rebuild(50, args.seed)
+    ratio = leg["real_time_factor"] / hop["real_time_factor"]
+    print(table(leg, feedforward, hop, rebuild))
     write_result(
         OUT,
         {

@@ -17,6 +17,7 @@ import sys
 from pathlib import Path
 
 from agents.cli import run_script
+from agents.markdown import pipe_table
 from agents.stamp import write_result
 from agents.suites import load_suite
 from leg_env.env_config import load_env_config
@@ -55,17 +56,17 @@ def main() -> None:
                 closed[terrain.name] = [m for m, o in zip(margins, ok, strict=True) if not o]
             print(f"{terrain.name}: {ok}", file=sys.stderr, flush=True)
         rows.append({"suite": name, "terrains": suite.n_terrains, "feasible": counts})
-    head = " | ".join(f"feasible at {m * 100:g} cm" for m in margins)
-    lines = [f"| suite | terrains | {head} |", "|---|---|" + "---|" * len(margins)]
-    for r in rows:
-        lines.append(
-            f"| {r['suite']} | {r['terrains']} | " + " | ".join(map(str, r["feasible"])) + " |"
-        )
-    table = "\n".join(lines)
-    print(table)
+    text = table(margins, rows)
+    print(text)
     print("closed by a wider margin:", closed or "none")
-    write_result(OUT, {"margins_m": margins, "suites": rows, "closed": closed, "table": table})
+    write_result(OUT, {"margins_m": margins, "suites": rows, "closed": closed, "table": text})
     print(f"wrote {OUT}")
+
+
+def table(margins: list[float], rows: list[dict]) -> str:
+    """The headline table (markdown): per suite, the terrains with a plan at each margin (m)."""
+    header = ["suite", "terrains", *(f"feasible at {m * 100:g} cm" for m in margins)]
+    return pipe_table(header, [[r["suite"], r["terrains"], *r["feasible"]] for r in rows])
 
 
 if __name__ == "__main__":

@@ -40,6 +40,7 @@ import numpy as np
 
 from agents.cli import run_script
 from agents.evaluate import iter_episodes, summarise
+from agents.markdown import pipe_table
 from agents.stamp import write_result
 from agents.suites import load_suite
 from leg_env.env_config import load_env_config
@@ -126,24 +127,35 @@ def _fmt(v, spec: str) -> str:
 
 
 def table(rows: list[dict], loop: list[dict]) -> str:
-    lines = [
-        "| terrain | method | time s | status | NLP status | IPOPT | objective N s | gap |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- |",
+    """The headline tables (markdown): each method per terrain, and each policy per suite."""
+    header = ["terrain", "method", "time s", "status", "NLP status", "IPOPT", "objective N s"]
+    methods = [
+        [
+            r["terrain"],
+            r["method"],
+            f"{r['time_s']:.3f}",
+            r["status"],
+            r["nlp_status"] or "–",
+            r["ipopt_status"] or "–",
+            _fmt(r["objective"], ".4f"),
+            "–" if "gap" not in r else f"{100 * r['gap']:+.2f} %",
+        ]
+        for r in rows
     ]
-    for r in rows:
-        gap = "–" if "gap" not in r else f"{100 * r['gap']:+.2f} %"
-        lines.append(
-            f"| {r['terrain']} | {r['method']} | {r['time_s']:.3f} | {r['status']} | "
-            f"{r['nlp_status'] or '–'} | {r['ipopt_status'] or '–'} | "
-            f"{_fmt(r['objective'], '.4f')} | {gap} |"
-        )
-    lines += ["", "| policy | suite | episodes | success |", "| --- | --- | --- | --- |"]
-    for c in loop:
-        lines.append(
-            f"| {c['policy']} | {c['suite']} | {c['episodes']} of {c['suite_terrains']} | "
-            f"{c['success_rate']:.2f} |"
-        )
-    return "\n".join(lines)
+    policies = [
+        [
+            c["policy"],
+            c["suite"],
+            f"{c['episodes']} of {c['suite_terrains']}",
+            f"{c['success_rate']:.2f}",
+        ]
+        for c in loop
+    ]
+    return (
+        pipe_table([*header, "gap"], methods)
+        + "\n\n"
+        + pipe_table(["policy", "suite", "episodes", "success"], policies)
+    )
 
 
 def bar_chart(rows: list[dict], path: Path) -> None:

@@ -135,10 +135,6 @@ def compare(a: list[list[dict]], b: list[list[dict]], tol: float) -> list[dict]:
 
 def closed_loop(old: Path, out: Path) -> dict:
     """Episode-by-episode comparison of the planner policy on the five suites, A vs B."""
-    table = [
-        "| suite | episodes | A success | B success | episodes that differ |",
-        "|---|---|---|---|---|",
-    ]
     suites, differ = {}, 0
     for suite in SUITES:
         runs = {}
@@ -157,8 +153,47 @@ def closed_loop(old: Path, out: Path) -> dict:
         differ += len(bad)
         rates = [runs[s]["success_rate"] for s in ("a", "b")]
         suites[suite] = {"episodes": len(eps[0]), "success": rates, "differ": bad, "fields": keys}
-        table.append(f"| {suite} | {len(eps[0])} | {rates[0]:.3f} | {rates[1]:.3f} | {len(bad)} |")
-    return {"suites": suites, "episodes_differ": differ, "table": "\n".join(table)}
+    return {"suites": suites, "episodes_differ": differ, "table": closed_loop_table(suites)}
+
+
+def closed_loop_table(suites: dict) -> str:
+    """The closed-loop table (markdown): per suite, both sides' success and the episodes that
+    differ."""
+    from agents.markdown import pipe_table  # here: the worker runs revision A's tree
+
+    header = ["suite", "episodes", "A success", "B success", "episodes that differ"]
+    rows = [
+        [suite, s["episodes"], f"{s['success'][0]:.3f}", f"{s['success'][1]:.3f}", len(s["differ"])]
+        for suite, s in suites.items()
+    ]
+    return pipe_table(header, rows)
+
+
+def table(result: dict) -> str:
+    """The plans table (markdown): per config and case, whether the plans are the same and
+    both sides' median solve times (s), then each config's total."""
+    from agents.markdown import pipe_table  # here: the worker runs revision A's tree
+
+    rows = []
+    for config, c in result["configs"].items():
+        for row in c["cases"]:
+            ratio = row["b_solve_s"] / row["a_solve_s"] if row["a_solve_s"] else float("nan")
+            rows.append(
+                [
+                    config,
+                    row["case"],
+                    "yes" if row["same"] else "NO",
+                    f"{row['a_solve_s']:.3f}",
+                    f"{row['b_solve_s']:.3f}",
+                    f"{ratio:.2f}",
+                ]
+            )
+        total_a, total_b = c["total_a_s"], c["total_b_s"]
+        rows.append(
+            [config, "total", "", f"{total_a:.2f}", f"{total_b:.2f}", f"{total_b / total_a:.2f}"]
+        )
+    head = f"A = {result['against']}, B = this checkout; median solve s of {result['repeats']} runs"
+    return head + "\n\n" + pipe_table(["config", "case", "same plan", "A s", "B s", "B / A"], rows)
 
 
 def main() -> None:
@@ -204,27 +239,12 @@ def main() -> None:
         finally:
             subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(old)])
     differ = 0
-    lines = [
-        f"A = {args.against}, B = this checkout; median solve s of {args.repeats} runs",
-        "",
-        "| config | case | same plan | A s | B s | B / A |",
-        "|---|---|---|---|---|---|",
-    ]
     for config, rows in result["configs"].items():
-        for row in rows:
-            differ += not row["same"]
-            ratio = row["b_solve_s"] / row["a_solve_s"] if row["a_solve_s"] else float("nan")
-            lines.append(
-                f"| {config} | {row['case']} | {'yes' if row['same'] else 'NO'} | "
-                f"{row['a_solve_s']:.3f} | {row['b_solve_s']:.3f} | {ratio:.2f} |"
-            )
+        differ += sum(not row["same"] for row in rows)
         total_a = sum(r["a_solve_s"] for r in rows)
         total_b = sum(r["b_solve_s"] for r in rows)
         result["configs"][config] = {"cases": rows, "total_a_s": total_a, "total_b_s": total_b}
-        lines.append(
-            f"| {config} | total | | {total_a:.2f} | {total_b:.2f} | {total_b / total_a:.2f} |"
-        )
-    result["table"] = "\n".join(lines)
+    result["table"] = table(result)
     print(result["table"])
     result["plans_differ"] = differ
     write_result(OUT, result)

@@ -18,6 +18,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from agents.markdown import pipe_table
 from agents.stamp import write_result
 
 OUT = Path(__file__).parent / "results" / "planner_memory.json"
@@ -59,18 +60,23 @@ def main() -> None:
     ap.add_argument("--jumps", type=int, nargs="+", default=[1, 2, 3, 4, 5, 6, 9])
     args = ap.parse_args()
     rows = []
-    print("| jumps | exit | wall (s) | peak RSS (MiB) | verdict |")
-    print("|---|---|---|---|---|")
     for n in args.jumps:
-        r = measure(args.terrain, n)
-        rows.append(r)
-        print(
-            f"| {n} | {r['rc']} | {r['wall_s']:.1f} | {r['peak_rss_mib']:.0f} | "
-            f"{r['verdict'][:90]} |",
-            flush=True,
-        )
+        rows.append(measure(args.terrain, n))
+        print(f"{n} jump(s): exit {rows[-1]['rc']}", flush=True)
+    print(table(rows))
     write_result(OUT, {"terrain": args.terrain, "runs": rows}, indent=2)
     print(f"wrote {OUT}")
+
+
+def table(runs: list[dict]) -> str:
+    """The runs (markdown): per jump count, the exit status, wall time (s), peak RSS (MiB) and
+    the verdict's first 90 characters."""
+    header = ["jumps", "exit", "wall (s)", "peak RSS (MiB)", "verdict"]
+    rows = [
+        [r["jumps"], r["rc"], f"{r['wall_s']:.1f}", f"{r['peak_rss_mib']:.0f}", r["verdict"][:90]]
+        for r in runs
+    ]
+    return pipe_table(header, rows)
 
 
 if __name__ == "__main__":

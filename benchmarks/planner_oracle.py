@@ -27,6 +27,7 @@ import sys
 from pathlib import Path
 
 from agents.cli import run_script
+from agents.markdown import pipe_table
 from agents.stamp import write_result
 from leg_env.env_config import load_env_config
 from leg_env.robot import load_robot
@@ -59,28 +60,34 @@ def refined_consistent(row: dict) -> bool:
 
 
 def _table(rows: list[dict]) -> str:
-    lines = [
-        "| config | jumps | cases | agree | both infeasible | search median (s) | "
-        "oracle median (s) | oracle / search (total) | refined: plans, consistent | "
-        "refinement gap median, max |",
-        "|---|---|---|---|---|---|---|---|---|---|",
-    ]
-    keys = sorted({(r["config"], r["n_jumps"]) for r in rows})
-    for config, n in keys:
+    """The headline table (markdown): per config and jump count, the cases where the search
+    and the oracle agree, their times (s), and the refined plans against the samples'."""
+    header = ["config", "jumps", "cases", "agree", "both infeasible", "search median (s)"]
+    header += ["oracle median (s)", "oracle / search (total)", "refined: plans, consistent"]
+    header += ["refinement gap median, max"]
+    cells = []
+    for config, n in sorted({(r["config"], r["n_jumps"]) for r in rows}):
         sel = [r for r in rows if r["config"] == config and r["n_jumps"] == n]
         s = [r["search_time_s"] for r in sel]
         o = [r["oracle_time_s"] for r in sel]
         infeasible = sum(r["search_status"] == r["oracle_status"] == "infeasible" for r in sel)
         plans = sum(r["refined_objective"] is not None for r in sel)
         gaps = [g for r in sel if (g := refinement_gap(r)) is not None]
-        gap = f"{statistics.median(gaps):.2%}, {max(gaps):.2%}" if gaps else "–"
-        lines.append(
-            f"| {config} | {n} | {len(sel)} | {sum(r['agree'] for r in sel)} | {infeasible} | "
-            f"{statistics.median(s):.3f} | {statistics.median(o):.3f} | "
-            f"{sum(o) / max(sum(s), 1e-9):.2f} | {plans}, "
-            f"{sum(refined_consistent(r) for r in sel)} | {gap} |"
+        cells.append(
+            [
+                config,
+                n,
+                len(sel),
+                sum(r["agree"] for r in sel),
+                infeasible,
+                f"{statistics.median(s):.3f}",
+                f"{statistics.median(o):.3f}",
+                f"{sum(o) / max(sum(s), 1e-9):.2f}",
+                f"{plans}, {sum(refined_consistent(r) for r in sel)}",
+                f"{statistics.median(gaps):.2%}, {max(gaps):.2%}" if gaps else "–",
+            ]
         )
-    return "\n".join(lines)
+    return pipe_table(header, cells)
 
 
 def main() -> int:

@@ -36,6 +36,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from agents.cli import run_script
+from agents.markdown import pipe_table
 from agents.stamp import write_result
 from agents.suites import load_suite
 from leg_env.env_config import load_env_config
@@ -140,33 +141,13 @@ def main() -> None:
     with_suite = args.suite_terrains > 0
     suite_growth = growth(nd, suite_med) if with_suite else None
     suite_fit = np.array(suite_growth["quadratic_fit"]) if suite_growth else None
-    suite_head = f"{suite.name} ({args.suite_terrains}) median / p90 s"
-    lines = [f"| N_r × N_θ | N_d | build s | solve s | status | objective N s | {suite_head} |",
-             "| --- | --- | --- | --- | --- | --- | --- |"]  # fmt: skip
-    for r in by_cells:
-        obj = f"{r['objective']:.4f}" if r["objective"] is not None else "–"
-        lines.append(f"| {r['n_r']} × {r['n_theta']} | {r['n_d']} | {r['build_s']:.3f} | "
-                     f"{r['solve_s']:.3f} | {r['status']} | {obj} | "
-                     f"{_fmt_s(r['suite_median_s'])} / {_fmt_s(r['suite_p90_s'])} |")  # fmt: skip
-    lines += ["", "| jumps | build s | solve s | status |", "| --- | --- | --- | --- |"]
-    for r in by_jumps:
-        lines.append(
-            f"| {r['n_jumps']} | {r['build_s']:.3f} | {r['solve_s']:.3f} | {r['status']} |"
-        )
-    lines.append("")
-    fits = [(args.terrain, terrain_growth)]
-    if suite_growth:
-        fits.append((f"{suite.name} median", suite_growth))
-    for name, g in fits:
-        f, lin = g["quadratic_fit"], g["linear_fit"]
-        verdict = "quadratic" if g["quadratic"] else "not quadratic"
-        lines.append(
-            f"quadratic fit, {name}: T_solve ≈ {f[0]:.2e}·N_d² + {f[1]:.2e}·N_d + {f[2]:.3f} s, "
-            f"R² {g['r2_quadratic']:.3f} (linear {lin[0]:.2e}·N_d + {lin[1]:.3f} s, R² "
-            f"{g['r2_linear']:.3f}): {verdict}"
-        )
-    table = "\n".join(lines)
-    print(table)
+    data = {"by_cells": by_cells, "by_jumps": by_jumps, "repeats": args.repeats,
+            "quadratic_fit": terrain_growth["quadratic_fit"], "growth": terrain_growth,
+            "suite": suite.name, "suite_terrains": args.suite_terrains,
+            "suite_growth": suite_growth,
+            "suite_quadratic_fit": None if suite_fit is None else suite_fit.tolist()}  # fmt: skip
+    text = table(data, args.terrain)
+    print(text)
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
     xs = np.linspace(nd.min(), nd.max(), 100)
     a1.plot(nd, ts, "o", color="C0", label=f"{args.terrain}, 2 jumps (median of {args.repeats})")
@@ -191,13 +172,50 @@ def main() -> None:
     fig.tight_layout()
     OUT.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(OUT.with_suffix(".png"), dpi=90)
-    data = {"by_cells": by_cells, "by_jumps": by_jumps, "repeats": args.repeats,
-            "quadratic_fit": terrain_growth["quadratic_fit"], "growth": terrain_growth,
-            "suite": suite.name, "suite_terrains": args.suite_terrains,
-            "suite_growth": suite_growth,
-            "suite_quadratic_fit": None if suite_fit is None else suite_fit.tolist()}  # fmt: skip
-    write_result(OUT, {**data, "config": args.config, "table": table})
+    write_result(OUT, {**data, "config": args.config, "table": text})
     print(f"wrote {OUT} and {OUT.with_suffix('.png')}")
+
+
+def table(data: dict, terrain: str) -> str:
+    """The headline tables (markdown): the 2-jump solve on ``terrain`` (and the suite's median)
+    per cell count, the solve per jump count, and the growth fits of the solve time (s)."""
+    suite_head = f"{data['suite']} ({data['suite_terrains']}) median / p90 s"
+    by_cells = [
+        [
+            f"{r['n_r']} × {r['n_theta']}",
+            r["n_d"],
+            f"{r['build_s']:.3f}",
+            f"{r['solve_s']:.3f}",
+            r["status"],
+            f"{r['objective']:.4f}" if r["objective"] is not None else "–",
+            f"{_fmt_s(r['suite_median_s'])} / {_fmt_s(r['suite_p90_s'])}",
+        ]
+        for r in data["by_cells"]
+    ]
+    by_jumps = [
+        [r["n_jumps"], f"{r['build_s']:.3f}", f"{r['solve_s']:.3f}", r["status"]]
+        for r in data["by_jumps"]
+    ]
+    fits = [(terrain, data["growth"])]
+    if data["suite_growth"]:
+        fits.append((f"{data['suite']} median", data["suite_growth"]))
+    lines = []
+    for name, g in fits:
+        f, lin = g["quadratic_fit"], g["linear_fit"]
+        verdict = "quadratic" if g["quadratic"] else "not quadratic"
+        lines.append(
+            f"quadratic fit, {name}: T_solve ≈ {f[0]:.2e}·N_d² + {f[1]:.2e}·N_d + {f[2]:.3f} s, "
+            f"R² {g['r2_quadratic']:.3f} (linear {lin[0]:.2e}·N_d + {lin[1]:.3f} s, R² "
+            f"{g['r2_linear']:.3f}): {verdict}"
+        )
+    header = ["N_r × N_θ", "N_d", "build s", "solve s", "status", "objective N s", suite_head]
+    return "\n\n".join(
+        [
+            pipe_table(header, by_cells),
+            pipe_table(["jumps", "build s", "solve s", "status"], by_jumps),
+            "\n".join(lines),
+        ]
+    )
 
 
 if __name__ == "__main__":

@@ -34,6 +34,7 @@ import cvxpy as cp
 import numpy as np
 
 from agents.cli import run_script
+from agents.markdown import pipe_table
 from agents.stamp import write_result
 from leg_env.env_config import load_env_config
 from leg_env.robot import load_robot
@@ -200,25 +201,8 @@ def main() -> None:
     )
     row, _, _ = run_case(weak, "paper-1", {}, 1, "HiGHS polygon, τ_max = 6 N m (binding)")
     rows.append(row)
-    lines = [
-        "| case | terrain | build s | solve s (median) | ÷ paper | ÷ target | objective N s "
-        "| segments | rounds | workers | worst τ ratio | plans | max s | answers max s |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
-    ]
-    for r in rows:
-
-        def f(k, fmt="{:.3f}", r=r):
-            return fmt.format(r[k]) if r.get(k) is not None else "–"
-
-        lines.append(
-            f"| {r['case']} | {r['terrain']} | {f('build_s')} | {f('solve_s_median')} | "
-            f"{f('ratio_vs_paper', '{:.2f}')} | {f('ratio_vs_target', '{:.2f}')} | "
-            f"{f('objective', '{:.4f}')} | {r.get('segments', '–')} | {r.get('rounds', '–')} | "
-            f"{r.get('workers', '–')} | {f('worst_torque_ratio', '{:.3f}')} | "
-            f"{r.get('plans', '–')} | {f('solve_s_max')} | {f('answer_s_max')} |"
-        )
-    table = "\n".join(lines)
-    print(table)
+    text = table(rows)
+    print(text)
     write_result(
         OUT,
         {
@@ -227,10 +211,41 @@ def main() -> None:
             "paper_s": PAPER_S,
             "target_s": TARGET_S,
             "rows": rows,
-            "table": table,
+            "table": text,
         },
     )
     print(f"wrote {OUT}")
+
+
+def table(rows: list[dict]) -> str:
+    """The headline table (markdown): per case its times (s), against the paper's and the
+    target, and its plan; – where a case has no such value."""
+    header = ["case", "terrain", "build s", "solve s (median)", "÷ paper", "÷ target"]
+    header += ["objective N s", "segments", "rounds", "workers", "worst τ ratio", "plans"]
+    header += ["max s", "answers max s"]
+
+    def cells(r: dict) -> list[str]:
+        def f(k, fmt="{:.3f}"):
+            return fmt.format(r[k]) if r.get(k) is not None else "–"
+
+        return [
+            r["case"],
+            r["terrain"],
+            f("build_s"),
+            f("solve_s_median"),
+            f("ratio_vs_paper", "{:.2f}"),
+            f("ratio_vs_target", "{:.2f}"),
+            f("objective", "{:.4f}"),
+            r.get("segments", "–"),
+            r.get("rounds", "–"),
+            r.get("workers", "–"),
+            f("worst_torque_ratio", "{:.3f}"),
+            r.get("plans", "–"),
+            f("solve_s_max"),
+            f("answer_s_max"),
+        ]
+
+    return pipe_table(header, [cells(r) for r in rows])
 
 
 if __name__ == "__main__":

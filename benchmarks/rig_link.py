@@ -48,6 +48,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import leg_env  # noqa: F401
 from agents.cli import run_script
+from agents.markdown import pipe_table
 from agents.stamp import stamped, write_result
 from leg_env.env import LegJumpEnv
 from leg_env.episode import run_episode
@@ -353,7 +354,7 @@ def main() -> None:
         print("hmac ...", flush=True)
         result = {**kept, **result, "hmac": stamped(bench_hmac(args.pings, tmp))}
         write_result(OUT, result, indent=2)
-        print_hmac(result["hmac"])
+        print(hmac_table(result["hmac"]))
         print(f"-> {OUT}")
         return
     if args.policy_only and OUT.is_file():
@@ -388,82 +389,91 @@ def main() -> None:
     elif OUT.is_file() and "policy" in (kept := json.loads(OUT.read_text())):
         result["policy"] = kept["policy"]
     write_result(OUT, result, indent=2)
-    print_tables(result)
+    print(tables(result))
     print(f"-> {OUT}")
 
 
-def print_hmac(h: dict) -> None:
+def hmac_table(h: dict) -> str:
+    """The HMAC tag's cost (markdown): the lockstep PING round trip and one SENSOR datagram,
+    untagged and tagged."""
     a, b = h["ping_lockstep_plain"], h["ping_lockstep_hmac"]
     e = h["sensor_encode_decode_us"]
-    print("\n| HMAC-SHA256 tag (link.key_file) | untagged | tagged |")
-    print("| --- | --- | --- |")
-    print(
-        f"| PING round trip, lockstep, median / p99 | {a['median_ms']:.3f} / {a['p99_ms']:.3f} ms "
-        f"| {b['median_ms']:.3f} / {b['p99_ms']:.3f} ms |"
-    )
-    print(f"| SENSOR datagram encoded + decoded | {e['plain']:.2f} us | {e['hmac']:.2f} us |")
+    rows = [
+        [
+            "PING round trip, lockstep, median / p99",
+            f"{a['median_ms']:.3f} / {a['p99_ms']:.3f} ms",
+            f"{b['median_ms']:.3f} / {b['p99_ms']:.3f} ms",
+        ],
+        ["SENSOR datagram encoded + decoded", f"{e['plain']:.2f} us", f"{e['hmac']:.2f} us"],
+    ]
+    return pipe_table(["HMAC-SHA256 tag (link.key_file)", "untagged", "tagged"], rows)
 
 
-def print_tables(r: dict) -> None:
+def _ms(v: float) -> str:
+    return f"{v:.3f} ms"
+
+
+def tables(r: dict) -> str:
+    """A result's tables (markdown): the link's latencies and the real-time loop, the HMAC
+    tag's cost where measured, the backends' speed, and the planner policy per setup."""
     pl, pr, rt, sp = r["ping_lockstep"], r["ping_real_time"], r["real_time"], r["speed"]
-    print("\n| link (loopback, 127.0.0.1) | median | p99 |")
-    print("| --- | --- | --- |")
-    print(
-        f"| PING round trip, lockstep emulator | {pl['median_ms']:.3f} ms | {pl['p99_ms']:.3f} ms |"
-    )
-    print(
-        f"| PING round trip, real-time emulator | {pr['median_ms']:.3f} ms | "
-        f"{pr['p99_ms']:.3f} ms |"
-    )
-    print(
-        f"| reading → command at the rig (real time) | {rt['rig_latency_median_ms']:.3f} ms | "
-        f"{rt['rig_latency_p99_ms']:.3f} ms |"
-    )
-    print(
-        f"| control period (real time, target 1 ms) | {rt['period']['median_ms']:.3f} ms | "
-        f"{rt['period']['p99_ms']:.3f} ms |"
-    )
-    print(
-        f"| period jitter, abs(period - 1 ms) (aim p99 < 0.5 ms) | "
-        f"{rt['jitter_median_ms']:.3f} ms | "
-        f"{rt['jitter_p99_ms']:.3f} ms |"
-    )
-    print(
-        f"\nreal-time rate achieved: {rt['rate_hz']:.1f} Hz over {rt['ticks']} ticks, "
-        f"{rt['skipped_readings']} ticks that skipped a reading, {rt['lost']} lost"
-    )
+    link = [
+        ["PING round trip, lockstep emulator", _ms(pl["median_ms"]), _ms(pl["p99_ms"])],
+        ["PING round trip, real-time emulator", _ms(pr["median_ms"]), _ms(pr["p99_ms"])],
+        [
+            "reading → command at the rig (real time)",
+            _ms(rt["rig_latency_median_ms"]),
+            _ms(rt["rig_latency_p99_ms"]),
+        ],
+        [
+            "control period (real time, target 1 ms)",
+            _ms(rt["period"]["median_ms"]),
+            _ms(rt["period"]["p99_ms"]),
+        ],
+        [
+            "period jitter, abs(period - 1 ms) (aim p99 < 0.5 ms)",
+            _ms(rt["jitter_median_ms"]),
+            _ms(rt["jitter_p99_ms"]),
+        ],
+    ]
+    parts = [
+        pipe_table(["link (loopback, 127.0.0.1)", "median", "p99"], link),
+        f"real-time rate achieved: {rt['rate_hz']:.1f} Hz over {rt['ticks']} ticks, "
+        f"{rt['skipped_readings']} ticks that skipped a reading, {rt['lost']} lost",
+    ]
     if "hmac" in r:
-        print_hmac(r["hmac"])
-    print("\n| backend (random hops on flat) | jumps/s |")
-    print("| --- | --- |")
-    for k, v in sp.items():
-        print(f"| {k} | {v['jumps_per_s']:.1f} |")
+        parts.append(hmac_table(r["hmac"]))
+    speed = [[k, f"{v['jumps_per_s']:.1f}"] for k, v in sp.items()]
+    parts.append(pipe_table(["backend (random hops on flat)", "jumps/s"], speed))
     if "policy" in r:
         p = r["policy"]
-        print(
-            f"\n| planner policy (replan) | paper-1 | paper-2 | mixed ({p['mixed_episodes']}) | "
-            "landing error median | failures |"
-        )
-        print("| --- | --- | --- | --- | --- | --- |")
-        for k, v in p.items():
-            if not isinstance(v, dict) or "paper-1" not in v:
-                continue
-            print(
-                f"| {k} | {'ok' if v['paper-1'] else 'fail'} | {'ok' if v['paper-2'] else 'fail'} "
-                f"| {v['mixed_success']}/{p['mixed_episodes']} | "
-                f"{1e3 * v['landing_error_median_m']:.1f} mm | {v['failures'] or '-'} |"
-            )
+        header = ["planner policy (replan)", "paper-1", "paper-2", f"mixed ({p['mixed_episodes']})"]
+        header += ["landing error median", "failures"]
+        rows = [
+            [
+                k,
+                "ok" if v["paper-1"] else "fail",
+                "ok" if v["paper-2"] else "fail",
+                f"{v['mixed_success']}/{p['mixed_episodes']}",
+                f"{1e3 * v['landing_error_median_m']:.1f} mm",
+                v["failures"] or "-",
+            ]
+            for k, v in p.items()
+            if isinstance(v, dict) and "paper-1" in v
+        ]
+        parts.append(pipe_table(header, rows))
         if "paper2_seeds" in p:
             q = p["paper2_seeds"]
             lo, hi = q["goal"]
             first = [  # the first landing in the goal's range: where the platform jump ended
                 next((f[0] for f in e["footholds"] if f[0] >= lo), math.nan) for e in q["episodes"]
             ]
-            print(
-                f"\npaper-2 over {q['seeds']} noise seeds (the defaults): {q['success']} ok; "
+            parts.append(
+                f"paper-2 over {q['seeds']} noise seeds (the defaults): {q['success']} ok; "
                 f"the platform landing at x {min(first):.3f}-{max(first):.3f} m, the goal "
                 f"{lo}-{hi} m"
             )
+    return "\n\n".join(parts)
 
 
 if __name__ == "__main__":

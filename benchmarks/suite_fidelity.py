@@ -26,6 +26,7 @@ import numpy as np
 
 from agents.cli import run_script
 from agents.evaluate import iter_episodes, summarise
+from agents.markdown import pipe_table
 from agents.stamp import stamped, write_result
 from agents.suites import load_suite
 from leg_env.robot import load_robot
@@ -77,27 +78,32 @@ def fmt(v: float | None, spec: str) -> str:
     return "–" if v is None else format(v, spec)
 
 
-def table(rows: list[dict[str, Any]]) -> str:
-    lines = [
-        "| suite | mode | feedback (kp, kd) | edge margin (cm) | sim robot | episodes | "
-        "success [95 % CI] | failures | landing error median / p95 / p99 (cm) |",
-        "|---|---|---|---|---|---|---|---|---|",
+def _cells(r: dict[str, Any]) -> list[str]:
+    """One row of :func:`table`."""
+    lo, hi = r["success_ci95"]
+    e = r["landing_error_m"]
+    cm = " / ".join(
+        fmt(None if v is None else 100 * v, ".1f")
+        for v in (e["median"], e["p95"], r["landing_error_p99_m"])
+    )
+    return [
+        r["suite"],
+        r["mode"],
+        "off" if r["feedback"] == "off" else f"on ({r['stance_kp']:g}, {r['stance_kd']:g})",
+        f"{100 * r['edge_margin_m']:g}",
+        r["sim_robot"],
+        r["episodes"],
+        f"{r['success_rate']:.3f} [{lo:.2f}, {hi:.2f}]",
+        ", ".join(f"{k} {v}" for k, v in r["failures"].items()) or "none",
+        cm,
     ]
-    for r in rows:
-        lo, hi = r["success_ci95"]
-        e = r["landing_error_m"]
-        cm = " / ".join(
-            fmt(None if v is None else 100 * v, ".1f")
-            for v in (e["median"], e["p95"], r["landing_error_p99_m"])
-        )
-        fb = "off" if r["feedback"] == "off" else f"on ({r['stance_kp']:g}, {r['stance_kd']:g})"
-        fails = ", ".join(f"{k} {v}" for k, v in r["failures"].items()) or "none"
-        lines.append(
-            f"| {r['suite']} | {r['mode']} | {fb} | {100 * r['edge_margin_m']:g} | "
-            f"{r['sim_robot']} | {r['episodes']} | "
-            f"{r['success_rate']:.3f} [{lo:.2f}, {hi:.2f}] | {fails} | {cm} |"
-        )
-    return "\n".join(lines)
+
+
+def table(rows: list[dict[str, Any]]) -> str:
+    """The headline table (markdown): one row per suite, mode, feedback, margin and robot."""
+    header = ["suite", "mode", "feedback (kp, kd)", "edge margin (cm)", "sim robot", "episodes"]
+    header += ["success [95 % CI]", "failures", "landing error median / p95 / p99 (cm)"]
+    return pipe_table(header, [_cells(r) for r in rows])
 
 
 def main() -> None:

@@ -19,6 +19,7 @@ from pathlib import Path
 import yaml
 
 from agents.cli import run_script
+from agents.markdown import pipe_table
 from agents.stamp import write_result
 from agents.train import TrainSettings, train
 from leg_env.config import config_dir
@@ -54,16 +55,19 @@ def main() -> None:
                 }
             )
     base = rows[0]["jumps_per_s"]
-    print(f"| n_envs | jumps | learn wall (s) | jumps/s | speed-up | ({os.cpu_count()} cores)")
-    print("|---|---|---|---|---|")
     for r in rows:
         r["speedup"] = round(r["jumps_per_s"] / base, 2)
-        print(
-            f"| {r['n_envs']} | {r['timesteps']} | {r['learn_wall_s']} | {r['jumps_per_s']} | "
-            f"{r['speedup']} |"
-        )
+    print(f"{os.cpu_count()} cores:\n{table(rows)}")
     write_result(OUT, {"algo": args.algo, "cpu_count": os.cpu_count(), "rows": rows})
     print(f"-> {OUT}")
+
+
+def table(rows: list[dict]) -> str:
+    """The runs (markdown): per worker count, the jumps, the learning's wall time (s), jumps
+    per second and the speed-up over the first."""
+    header = ["n_envs", "jumps", "learn wall (s)", "jumps/s", "speed-up"]
+    keys = ("n_envs", "timesteps", "learn_wall_s", "jumps_per_s", "speedup")
+    return pipe_table(header, [[r[k] for k in keys] for r in rows])
 
 
 if __name__ == "__main__":

@@ -36,6 +36,7 @@ import matplotlib.pyplot as plt
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+from agents.markdown import pipe_table
 from agents.stamp import write_result
 from leg_env.config import to_dict
 from leg_env.env import LegJumpEnv
@@ -96,18 +97,19 @@ def run(k: int, course: Terrain, time_limit: float) -> dict:
 
 
 def table(rows: list[dict]) -> str:
-    head = "| platforms | length (m) | enumerated | one MILP | receding chain |\n|" + "---|" * 5
+    """The headline table (markdown): per course, each mode's answer and time (s)."""
 
     def cell(r: dict) -> str:
         n = f"{r['jumps']} jumps, " if r.get("jumps") else ""
         return f"{r['status']}: {n}{r['time_s']:.1f} s"
 
-    lines = [
-        f"| {r['platforms']} | {r['length_m']:.2f} | {cell(r['enumerated'])} | "
-        f"{cell(r['one_milp'])} | {cell(r['receding_chain'])} |"
+    header = ["platforms", "length (m)", "enumerated", "one MILP", "receding chain"]
+    cells = [
+        [r["platforms"], f"{r['length_m']:.2f}"]
+        + [cell(r[k]) for k in ("enumerated", "one_milp", "receding_chain")]
         for r in rows
     ]
-    return "\n".join([head, *lines])
+    return pipe_table(header, cells)
 
 
 def plot(rows: list[dict], path: Path) -> None:
