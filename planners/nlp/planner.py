@@ -161,18 +161,18 @@ class NlpPlanner:
         sol = solve_nlp(
             self.robot, self.ground, self.config, self.miqcp_config, self.bounds, start, guess
         )
+        infeasible = sol.return_status == "Infeasible_Problem_Detected"
+        failed = NlpStatus.INFEASIBLE if infeasible else NlpStatus.IPOPT_FAILED
         stats = PlanStats(
             init=self.init,
             n_jumps=guess.n_jumps,
+            nlp_status=None if sol.converged else failed,  # a converged one's: check_plan's
             ipopt_status=sol.return_status,
             iterations=sol.iterations,
             cost=sol.cost,
             edge_penalty=sol.edge_penalty,
         )
         if not sol.converged:
-            infeasible = sol.return_status == "Infeasible_Problem_Detected"
-            nlp_status = NlpStatus.INFEASIBLE if infeasible else NlpStatus.IPOPT_FAILED
-            stats = dataclasses.replace(stats, nlp_status=nlp_status)
             what = "converged to a point of local infeasibility" if infeasible else "failed"
             why = f"{guess.n_jumps} jump(s): IPOPT {what} ({sol.return_status})"
             if infeasible:
