@@ -40,6 +40,7 @@ import numpy as np
 
 from agents.cli import run_script
 from agents.evaluate import iter_episodes, summarise
+from agents.markdown import pipe_table
 from agents.stamp import write_result
 from agents.suites import load_suite
 from leg_env.env_config import load_env_config
@@ -68,16 +69,16 @@ def _row(terrain: str, method: str, plans, miqcp_obj: float | None) -> dict:
         "method": method,
         "time_s": statistics.median(q.solve_time_s + q.build_time_s for q in plans),
         "status": p.status,
-        "nlp_status": p.stats.get("nlp_status"),
-        "ipopt_status": p.stats.get("ipopt_status"),
-        "iterations": p.stats.get("iterations"),
+        "nlp_status": p.stats.nlp_status,
+        "ipopt_status": p.stats.ipopt_status,
+        "iterations": p.stats.iterations,
         "jumps": len(p.jumps),
         "segments": [j.segment for j in p.jumps] + ([p.final["segment"]] if p.final else []),
         "objective": p.objective,
         "message": p.message,
     }
-    if "init_time_s" in p.stats:
-        row["init_time_s"] = statistics.median(q.stats["init_time_s"] for q in plans)
+    if p.stats.init_time_s is not None:
+        row["init_time_s"] = statistics.median(q.stats.init_time_s for q in plans)
     if p.objective is not None and miqcp_obj is not None:
         row["gap"] = (p.objective - miqcp_obj) / miqcp_obj
     return row
@@ -126,24 +127,35 @@ def _fmt(v, spec: str) -> str:
 
 
 def table(rows: list[dict], loop: list[dict]) -> str:
-    lines = [
-        "| terrain | method | time s | status | NLP status | IPOPT | objective N s | gap |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- |",
+    """The headline tables (markdown): each method per terrain, and each policy per suite."""
+    header = ["terrain", "method", "time s", "status", "NLP status", "IPOPT", "objective N s"]
+    methods = [
+        [
+            r["terrain"],
+            r["method"],
+            f"{r['time_s']:.3f}",
+            r["status"],
+            r["nlp_status"] or "–",
+            r["ipopt_status"] or "–",
+            _fmt(r["objective"], ".4f"),
+            "–" if "gap" not in r else f"{100 * r['gap']:+.2f} %",
+        ]
+        for r in rows
     ]
-    for r in rows:
-        gap = "–" if "gap" not in r else f"{100 * r['gap']:+.2f} %"
-        lines.append(
-            f"| {r['terrain']} | {r['method']} | {r['time_s']:.3f} | {r['status']} | "
-            f"{r['nlp_status'] or '–'} | {r['ipopt_status'] or '–'} | "
-            f"{_fmt(r['objective'], '.4f')} | {gap} |"
-        )
-    lines += ["", "| policy | suite | episodes | success |", "| --- | --- | --- | --- |"]
-    for c in loop:
-        lines.append(
-            f"| {c['policy']} | {c['suite']} | {c['episodes']} of {c['suite_terrains']} | "
-            f"{c['success_rate']:.2f} |"
-        )
-    return "\n".join(lines)
+    policies = [
+        [
+            c["policy"],
+            c["suite"],
+            f"{c['episodes']} of {c['suite_terrains']}",
+            f"{c['success_rate']:.2f}",
+        ]
+        for c in loop
+    ]
+    return (
+        pipe_table([*header, "gap"], methods)
+        + "\n\n"
+        + pipe_table(["policy", "suite", "episodes", "success"], policies)
+    )
 
 
 def bar_chart(rows: list[dict], path: Path) -> None:
@@ -196,7 +208,7 @@ def plans_figure(all_plans: dict, path: Path) -> None:
                 p = stance_profile(robot, j, np.linspace(0, j.stance_time, 40))[0]
                 path_pts += [p, flight_arc(j, np.linspace(0, j.flight_time, 40))]
             pts = np.concatenate(path_pts)
-            ok = "" if plan.feasible else f" ({plan.stats.get('nlp_status', plan.status)})"
+            ok = "" if plan.feasible else f" ({plan.stats.nlp_status or plan.status})"
             ax.plot(pts[:, 0], pts[:, 1], "-", color=colour, lw=1.5, label=f"{label}{ok}")
             feet = [j.foothold for j in plan.jumps] + [tuple(plan.final["foothold"])]
             ax.plot(*np.array(feet).T, "o", color=colour, ms=5)

@@ -36,7 +36,9 @@ import matplotlib.pyplot as plt
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+from agents.markdown import pipe_table
 from agents.stamp import write_result
+from leg_env.config import to_dict
 from leg_env.env import LegJumpEnv
 from leg_env.env_config import load_env_config
 from leg_env.robot import load_robot
@@ -80,8 +82,8 @@ def run(k: int, course: Terrain, time_limit: float) -> dict:
     plan = plan_whole_course(MiqcpPlanner(robot, terrain, milp_cfg, stand_height=stand))
     row["one_milp"] = {
         "status": plan.status, "jumps": len(plan.jumps), "objective": plan.objective,
-        "samples_objective": plan.stats.get("samples_objective"),
-        "counts": plan.stats.get("whole_course"), "time_s": time.perf_counter() - t0,
+        "samples_objective": plan.stats.samples_objective,
+        "counts": to_dict(plan.stats.whole_course), "time_s": time.perf_counter() - t0,
     }  # fmt: skip
     env = LegJumpEnv(terrain=terrain)
     env.reset(seed=0)
@@ -95,18 +97,19 @@ def run(k: int, course: Terrain, time_limit: float) -> dict:
 
 
 def table(rows: list[dict]) -> str:
-    head = "| platforms | length (m) | enumerated | one MILP | receding chain |\n|" + "---|" * 5
+    """The headline table (markdown): per course, each mode's answer and time (s)."""
 
     def cell(r: dict) -> str:
         n = f"{r['jumps']} jumps, " if r.get("jumps") else ""
         return f"{r['status']}: {n}{r['time_s']:.1f} s"
 
-    lines = [
-        f"| {r['platforms']} | {r['length_m']:.2f} | {cell(r['enumerated'])} | "
-        f"{cell(r['one_milp'])} | {cell(r['receding_chain'])} |"
+    header = ["platforms", "length (m)", "enumerated", "one MILP", "receding chain"]
+    cells = [
+        [r["platforms"], f"{r['length_m']:.2f}"]
+        + [cell(r[k]) for k in ("enumerated", "one_milp", "receding_chain")]
         for r in rows
     ]
-    return "\n".join([head, *lines])
+    return pipe_table(header, cells)
 
 
 def plot(rows: list[dict], path: Path) -> None:
