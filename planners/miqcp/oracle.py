@@ -53,12 +53,9 @@ class OracleResult:
     message: str = ""
 
 
-def solve_oracle(
-    planner: MiqcpPlanner, start: TouchdownState, n_jumps: int, dense: bool = False
-) -> OracleResult:
-    """The optimum of ``n_jumps`` jumps from ``start`` on ``planner``'s program of the samples
-    (``dense``: the dense program, the cells at every refinement candidate too), in one solve
-    of its built model with Ξ free and every such point's cells exact."""
+def solve_oracle(planner: MiqcpPlanner, start: TouchdownState, n_jumps: int) -> OracleResult:
+    """The optimum of ``n_jumps`` jumps from ``start`` on ``planner``'s program of the samples,
+    in one solve of its built model with Ξ free and every sample's cells exact."""
     prob = planner.problem
     if why := start_problem(prob, start):
         return OracleResult(
@@ -72,8 +69,7 @@ def solve_oracle(
     mdl = planner.model(n_jumps, prob.group_of_segment(start.segment))
     layout = mdl.layout
     base = layout.at_start(start.com, start.com_vel, start.foothold, start.segment)
-    # every point is a sample of the paper's at a refinement of 1
-    hull, exact = start_levels(mdl, 1 if dense else cfg.refinement(n_jumps), relaxed=False)
+    hull, exact = start_levels(mdl, cfg.refinement(n_jumps), relaxed=False)
     n_pts = len(mdl.points)
     theta = layout.for_round(base, hull, exact, np.ones(n_pts), np.zeros(n_pts), None)
     session = SolverSession(mdl, cfg)

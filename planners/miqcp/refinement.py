@@ -1,25 +1,18 @@
 """Relax-and-check and the dense refinement of a solved round: where the solution leaves the
 model it was solved with, the sequence gets more of its rows for the next round.
 
-The **dense program** is the samples' program with the exact cell disjunction (and its torque
-bound) at every sample point: the paper's ``n_t`` samples and the ``refine_factor``
-refinement candidates between each two of them.
-
-1. **Relax-and-check** (:func:`check_samples`): each point of the program (with the dense
-   refinement: every point; without it: the paper's samples) must lie in a cell whose torque
-   bound its GRF meets, else its hull rows and exact cell disjunction are switched on. Exact:
-   the reduced model relaxes the full one, so its optimum, once every point checks, is the full
-   model's (path-independent up to ties).
-2. **Dense check** (:func:`refine`): the true torques (by IK) and Ω are checked at
-   ``dense_check`` instants of each stance. A solution that passes relax-and-check keeps every
-   point inside a cell, so a violation lies between points the dense program holds, where it
-   is too coarse: the neighbouring points get their exact cells (a no-op for the solution),
-   and the **fallback** rows: around a torque excess, true-torque rows ±Jᵀ(p) F / τ_max ≤ κ
-   at each neighbour's configuration with κ lowered by ``torque_tighten``; outside Ω, the
-   neighbours' cells move in by the depth and ``cell_shrink``. Those rows depend on the
-   solution they were made at (the path); the sequence records the bound it had when it first
-   got one (:attr:`planners.miqcp.sequences.FootholdSequence.dense_bound`). A returned plan
-   never exceeds τ_max nor leaves Ω at the dense instants.
+1. **Relax-and-check** (:func:`check_samples`): each used sample of the paper's (the
+   ``n_t``) must lie in a cell whose torque bound its GRF meets, else its exact cell
+   disjunction is switched on. Exact: the reduced model relaxes the full one, so its optimum,
+   once every sample checks, is the full model's.
+2. **Dense refinement** (:func:`refine`): the true torques (by IK) and Ω are checked at
+   ``dense_check`` instants of each stance. The refinement candidates between the ``n_t``
+   samples are not the paper's model: a violation switches on the neighbouring candidates'
+   hull rows, and a used candidate that leaves Ω or exceeds the limit gets rows of the true
+   model at its configuration (the boundary of the Ω rows it crosses; ±Jᵀ(p) F / τ_max ≤ κ).
+   Where a violation lies between used samples, their κ is lowered by ``torque_tighten`` and,
+   outside Ω, the boundary rows (candidates) or the cells (the paper's samples) move in by the
+   depth and ``cell_shrink``. So a returned plan never exceeds τ_max nor leaves Ω.
 
 All functions change only the :class:`planners.miqcp.sequences.FootholdSequence` they are given.
 """
@@ -34,6 +27,7 @@ from planners.miqcp.config import PlannerConfig
 from planners.miqcp.model import START_SAMPLE, BuiltModel, SlopeGroup
 from planners.miqcp.problem import PlanningProblem
 from planners.miqcp.sequences import Cut, FootholdSequence
+from planners.miqcp.workspace import boundary_rows
 from planners.plan import Plan, stance_profile
 
 TOL_CHECK = 1e-7
@@ -53,27 +47,38 @@ def torque_ok(cfg: PlannerConfig, grp: SlopeGroup, d: int, force: np.ndarray, ka
     return float(force @ grp.x[d] @ force) <= kappa**2 + TOL_CHECK
 
 
+def is_candidate(mdl: BuiltModel, cfg: PlannerConfig, idx: int) -> bool:
+    """Whether sample point ``idx`` is a refinement candidate (not one of the paper's)."""
+    return mdl.points[idx].is_candidate(mdl.n_jumps, cfg.refinement(mdl.n_jumps))
+
+
 def check_samples(
     prob: PlanningProblem, mdl: BuiltModel, values, sequence: FootholdSequence
 ) -> bool:
-    """Relax-and-check of a solved round (``values``): each point of the program (every point
-    with cells where the problem has the dense refinement, else those whose hull is on: the
-    paper's samples) without its exact cells, outside its cells' model (in no cell whose
-    torque bound its GRF meets), gets its hull and exact cells. Returns whether anything was
+    """Relax-and-check of a solved round (``values``). Each used sample of the paper's outside
+    its cells' model (in no cell whose X_d bound it meets) gets its exact cells; each used
+    refinement candidate outside Ω gets rows of Ω's boundary, and one whose true torque
+    exceeds κ true-torque rows, both at its configuration. Returns whether anything was
     added."""
-    cfg = prob.config
+    robot, cfg = prob.robot, prob.config
     p_all, f_all = values[mdl.cols["p"]], values[mdl.cols["F"]]
     changed = False
-    for idx in sorted({i for i, _ in mdl.cells}):
-        if sequence.exact[idx] == 1 or not (prob.refine or sequence.hull[idx] == 1):
+    for idx in range(len(mdl.points)):
+        if sequence.hull[idx] == 0:
             continue
         grp = mdl.slope_groups[prob.point_group(mdl, values, idx)]
         p, force = p_all[idx], f_all[idx]
-        if not any(
+        if is_candidate(mdl, cfg, idx):
+            slope = grp.slope_rad
+            if workspace_margin(robot, p, slope) < TOL_REFINE:
+                changed |= add_workspace_cut(prob, sequence, idx, p, slope, cfg.cell_shrink)
+            elif stance_torque_ratio(robot, p, force, slope) > sequence.kappa[idx] - TOL_REFINE:
+                changed |= add_torque_cut(prob, sequence, idx, p, slope)
+        elif sequence.exact[idx] == 0 and not any(
             torque_ok(cfg, grp, d, force, sequence.kappa[idx])
             for d in grp.workspace.cell_of(p, TOL_CHECK)
         ):
-            sequence.hull[idx] = sequence.exact[idx] = 1.0
+            sequence.exact[idx] = 1.0
             changed = True
     return changed
 
@@ -92,6 +97,24 @@ def add_torque_cut(
     if any(c.sample == idx and c.column == "F" and np.allclose(c.a, a) for c in sequence.cuts):
         return False
     sequence.cuts.append(Cut(idx, "F", a, np.ones(len(a))))
+    return True
+
+
+def add_workspace_cut(
+    prob: PlanningProblem,
+    sequence: FootholdSequence,
+    idx: int,
+    p: np.ndarray,
+    slope: float,
+    inset: float,
+) -> bool:
+    """Rows keeping sample ``idx``'s CoM offset ``inset`` (m) inside each row of Ω that ``p``
+    (m) violates (:func:`planners.miqcp.workspace.boundary_rows`). Returns whether rows were
+    added."""
+    a, b = boundary_rows(prob.robot, slope, p, inset)
+    if not len(b):
+        return False
+    sequence.cuts.append(Cut(idx, "p", a, b))
     return True
 
 
@@ -136,45 +159,64 @@ def _violations(prob: PlanningProblem, plan: Plan):
 def refine(
     prob: PlanningProblem, mdl: BuiltModel, plan: Plan, sequence: FootholdSequence, values
 ) -> bool:
-    """Dense true-torque and Ω check of ``plan`` (the round's solution ``values``, which passed
-    :func:`check_samples`): the points next to a violation get their exact cells and the
-    fallback rows (:func:`_tighten`). Returns whether anything changed (then the model is
-    solved again)."""
+    """Dense true-torque and Ω check of ``plan`` (the round's solution ``values``); enforce or
+    tighten the samples next to violations, one level per round. Returns whether anything
+    changed (then the model is solved again)."""
     cfg = prob.config
     nc = cfg.n_candidates(mdl.n_jumps)
     index = {(pt.jump, pt.candidate): i for i, pt in enumerate(mdl.points)}
+    changed = False
+    hull0, exact0 = sequence.hull.copy(), sequence.exact.copy()
+    candidate = [is_candidate(mdl, cfg, i) for i in range(len(mdl.points))]
     excess: dict[int, float] = {}
-    depth: dict[int, float] = {}  # worst depth outside Ω (m)
-    for j, jump, times, _, margin, ratio, _ in _violations(prob, plan):
+    depth: dict[int, tuple[float, np.ndarray, float]] = {}  # worst (depth, p there, slope)
+    for j, jump, times, rel, margin, ratio, slope in _violations(prob, plan):
         outside, over = margin < TOL_REFINE, ratio > 1.0 - TOL_REFINE
         for k in np.flatnonzero(outside | over):
             phase = times[k] / jump.stance_time * (nc - 1)
             near = sorted({int(np.floor(phase)), int(np.ceil(phase))})
             near = [index[(j, c)] for c in near if 0 <= c < nc]
             near = [i for i in near if i != START_SAMPLE]  # fixed by the start
-            sequence.hull[near] = sequence.exact[near] = 1.0
-            for i in near:
-                if over[k]:
+            # one level up per round (levels as they were when the round started): unused
+            # candidates get their workspace rows; around a torque excess, used samples get
+            # true-torque rows; outside Ω, their exact cells
+            new_hull = [i for i in near if hull0[i] == 0]
+            new_exact = [i for i in near if exact0[i] == 0 and not candidate[i]]
+            if new_hull:
+                sequence.hull[new_hull] = 1.0
+                changed = True
+            elif over[k]:
+                for i in near:
                     excess[i] = max(excess.get(i, 0.0), float(ratio[k]))
-                else:
-                    depth[i] = max(depth.get(i, 0.0), TOL_REFINE - float(margin[k]))
-    if (excess or depth) and sequence.dense_bound is None:
-        sequence.dense_bound = sequence.bound
-    return _tighten(prob, mdl, sequence, values, excess, depth)
+            elif new_exact:
+                sequence.exact[new_exact] = 1.0
+                changed = True
+            else:
+                for i in near:
+                    d = TOL_REFINE - float(margin[k])
+                    if d > depth.get(i, (0.0,))[0]:
+                        depth[i] = (d, rel[k], slope)
+    return _tighten(prob, mdl, sequence, values, excess, depth, candidate) or changed
 
 
-def _tighten(prob, mdl, sequence, values, excess, depth) -> bool:
-    """The fallback rows. Points next to a torque excess: true-torque rows at each one's
-    configuration (unless it has them there), with κ lowered by the worst excess and
-    ``torque_tighten`` (the rows hold at the points, the excess is between them). Points next
-    to an instant outside Ω, where the path bulges out between them: their cells move in by
-    the worst depth and ``cell_shrink``. Returns whether anything changed."""
+def _tighten(prob, mdl, sequence, values, excess, depth, candidate) -> bool:
+    """Used samples next to a torque excess: true-torque rows at each one's configuration
+    (unless it has them there), with κ lowered by the worst excess and ``torque_tighten``
+    (the rows hold at the samples, the excess is between them). Used samples still next to a
+    point outside Ω, where the path bulges out between them: candidates get rows of the
+    boundary crossed there, that far inside; the paper's samples' cells shrink. Returns
+    whether anything changed."""
     cfg = prob.config
     p_all = values[mdl.cols["p"]]
+    changed = bool(excess)
     for i, worst in excess.items():
         slope = mdl.slope_groups[prob.point_group(mdl, values, i)].slope_rad
         add_torque_cut(prob, sequence, i, p_all[i], slope)
         sequence.kappa[i] *= cfg.torque_tighten / max(worst, 1.0)
-    for i, worst in depth.items():
-        sequence.shrink[i] += worst + cfg.cell_shrink
-    return bool(excess or depth)
+    for i, (worst, at, slope) in depth.items():
+        if candidate[i]:
+            changed |= add_workspace_cut(prob, sequence, i, at, slope, worst + cfg.cell_shrink)
+        else:
+            sequence.shrink[i] += worst + cfg.cell_shrink
+            changed = True
+    return changed

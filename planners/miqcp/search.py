@@ -69,8 +69,7 @@ class Search:
     closed: list[FootholdSequence] = field(default_factory=list)  # infeasible, or nothing below
     best: Plan | None = None
     counts: _Counts = field(default_factory=_Counts)
-    beyond_samples: bool = False  # some sequence got a candidate or fallback rows
-    fallback: list[FootholdSequence] = field(default_factory=list)  # got fallback rows
+    refined: bool = False  # some sequence got rows of the dense refinement
 
     def __post_init__(self) -> None:
         mdl, cfg = self.sessions[0].model, self.prob.config
@@ -157,22 +156,12 @@ class Search:
         stats = dict(self.best.stats, rounds=counts.rounds, repairs=counts.repairs)
         stats.update(sequences=n_seq, pruned=counts.pruned, closed_beside=counts.closed_beside)
         stats["workers"] = len(self.sessions)
-        stats["program"] = self._program(self.best.objective)
+        stats["program"] = "refined" if self.refined else "samples"
         solve_s = time.perf_counter() - self._t0
         plan = dataclasses.replace(
             self.best, solve_time_s=solve_s, build_time_s=self.build_s, stats=stats
         )
         return plan, None
-
-    def _program(self, objective: float) -> str:
-        """Which program ``objective`` (N s) is the optimum of: ``samples`` where no sequence
-        got rows beyond the samples' program; ``dense`` where no sequence with fallback rows
-        had a bound below it then (the sequences without them relax the dense program, so it
-        is the dense program's optimum within the gap); else ``refined``."""
-        if not self.beyond_samples:
-            return "samples"
-        below = any(self.prob.below(q.dense_bound, objective) for q in self.fallback)
-        return "refined" if below else "dense"
 
     def _prune(self) -> None:
         """Close the open sequences bounded below by the incumbent (within the MIP gap)."""
@@ -200,10 +189,7 @@ class Search:
         mdl = self.sessions[0].model
         self.counts.rounds += 1 + result.solves
         self.counts.repairs += result.repairs
-        refinement = self.prob.config.refinement(mdl.n_jumps)
-        self.beyond_samples |= sequence.beyond_samples(mdl, refinement)
-        if sequence.dense_bound is not None and all(q is not sequence for q in self.fallback):
-            self.fallback.append(sequence)
+        self.refined |= sequence.refined(mdl, self.prob.config.refinement(mdl.n_jumps))
         if result.status is SolveStatus.INFEASIBLE:  # (or nothing better than the incumbent)
             self._close(sequence)
             return None

@@ -25,10 +25,8 @@ class Cut:
 class FootholdSequence:
     """Search state of one foothold-segment sequence (indices into the model's candidate
     segments): its sample levels (``hull``, ``exact``: 1 = on), torque scales κ, cell shrinks
-    (m), true-model rows, rounds solved, a lower bound on its final optimum (N s: the last
-    round's optimum; rounds only add rows), and ``dense_bound``: the bound when the dense
-    check first gave it fallback rows (κ, shrink, true-torque rows; None: never), a lower bound
-    on its optimum of the dense program, since until then its rounds relaxed that program.
+    (m), true-model rows, rounds solved and a lower bound on its final optimum (N s: the last
+    round's optimum; rounds only add rows).
 
     The sequence fixes the footholds' segments, so the slope of each sample, and with it
     each of its cuts, is fixed too."""
@@ -41,7 +39,6 @@ class FootholdSequence:
     cuts: list[Cut] = field(default_factory=list)
     rounds: int = 0
     bound: float = -np.inf
-    dense_bound: float | None = None
 
     def theta(
         self, mdl: BuiltModel, base: np.ndarray, polygon: bool, flights: np.ndarray | None = None
@@ -53,13 +50,18 @@ class FootholdSequence:
             base, self.hull, self.exact, kappa, self.shrink, self.segments, flights
         )
 
-    def beyond_samples(self, mdl: BuiltModel, refinement: int) -> bool:
-        """Whether this sequence got rows beyond the samples' program: a refinement candidate
-        switched on, or fallback rows."""
+    def refined(self, mdl: BuiltModel, refinement: int) -> bool:
+        """Whether the dense refinement gave this sequence rows beyond the samples' program:
+        a candidate switched on, a true-model row, a lowered κ or a shrunk cell."""
         candidates = [
             i for i, p in enumerate(mdl.points) if p.is_candidate(mdl.n_jumps, refinement)
         ]
-        return bool(self.hull[candidates].any() or self.dense_bound is not None)
+        return bool(
+            self.cuts
+            or self.hull[candidates].any()
+            or (self.kappa < 1).any()
+            or (self.shrink > 0).any()
+        )
 
     def label(self, mdl: BuiltModel) -> list[int]:
         """The terrain segments of this sequence's intermediate footholds, for the log

@@ -1,13 +1,13 @@
 """Workspace cells (the paper's (5)–(6)): at every sample point the CoM offset p lies in the
 workspace Ω of its foothold's slope, as the disjunction of Ω's cells (binaries H).
 
-Every sample point has them, the paper's ``n_t`` samples and the refinement candidates
-between alike (the dense program). Each point's rows are switched by θ: ``hull_off`` turns its
-convex-hull rows off (a candidate not yet used), ``exact_off`` fixes its H at 0, leaving the
-hull of the cells (relax-and-check: exact once the check restores the disjunction where a
-point fails), and ``shrink`` moves its cells in (m). The cells are polygons inside Ω:
-conservative where Ω's boundary is curved. Big-M values are per row, from the union of the
-slopes' cells and the offset box."""
+Each sample's rows are switched by θ: ``hull_off`` turns its convex-hull rows off (a
+refinement candidate not yet used), ``exact_off`` fixes its H at 0, leaving the hull of the
+cells (relax-and-check: exact once the check restores the disjunction where a sample fails),
+and ``shrink`` moves its cells in (m). The refinement candidates get no cells: the planner
+adds rows of the true Ω and torque there (:mod:`planners.miqcp.refinement`). The cells are
+polygons inside Ω: conservative where Ω's boundary is curved. Big-M values are per row, from
+the union of the slopes' cells and the offset box."""
 
 from __future__ import annotations
 
@@ -34,9 +34,14 @@ def sample_points(ctx: ModelContext):
             yield idx, pt, grp, ctx.selection(pt.jump, grp) if pt.jump < ctx.n else None
 
 
+def is_candidate(ctx: ModelContext, pt) -> bool:
+    """Whether ``pt`` is a refinement candidate (no cells), not one of the paper's samples."""
+    return pt.is_candidate(ctx.n, ctx.cfg.refinement(ctx.n))
+
+
 def cells(ctx: ModelContext) -> None:
-    """At every sample point: hull rows, H, Σ H = 1 (or the selected slope's Ξ) and each
-    cell's rows."""
+    """Hull rows at every sample; H, Σ H = 1 (or the selected slope's Ξ) and each cell's
+    rows at the paper's samples and the final touchdown."""
     asm, x, layout = ctx.asm, ctx.x, ctx.layout
     hull_off, exact_off, shrink = (layout.index(k) for k in ("hull_off", "exact_off", "shrink"))
     r = ctx.robot.workspace.r_max
@@ -56,6 +61,8 @@ def cells(ctx: ModelContext) -> None:
             terms.append((np.repeat(sel[None, :], nh, 0), m_u[:, None]))
             rhs = rhs + m_u
         asm.add(at, terms, rhs, [(np.full(nh, hull_off[idx]), m_box)])
+        if is_candidate(ctx, pt):
+            continue
         nd = len(ws.cells)
         h = ctx.cells[idx, grp] = asm.var(nd, 0.0, 1.0, binary=True)
         asm.add(at, [(h, 1.0)], np.ones(nd), [(np.full(nd, exact_off[idx]), -1.0)])

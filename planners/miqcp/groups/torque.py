@@ -11,16 +11,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from planners.miqcp.groups.cells import box_corners, sample_points
+from planners.miqcp.groups.cells import box_corners, is_candidate, sample_points
 from planners.miqcp.groups.context import ModelContext, Place
 
 
 def torque(ctx: ModelContext) -> None:
-    """Each sample point's cells' torque rows, active with the cell's H."""
+    """Each exact sample's cells' torque rows, active with the cell's H."""
     f, w = ctx.bounds.f_max, ctx.robot.weight
     fbox = box_corners(np.array([-f, 0.0]), np.array([f, max(f, w)]))
     kappa = ctx.layout.index("kappa")
-    for idx, _, grp, _ in sample_points(ctx):
+    for idx, pt, grp, _ in sample_points(ctx):
+        if is_candidate(ctx, pt):
+            continue
         force, h, group = ctx.x["F"][idx], ctx.cells[idx, grp], ctx.slope_groups[grp]
         for d, xd in enumerate(group.x):
             if ctx.cfg.torque_model == "polygon":
