@@ -1,15 +1,17 @@
-"""The planner policy (replanning) on the course suites and the generator's seven suites, before
-and after the receding horizon, the course generator and the slope-frame friction cone.
+"""The planner policy (replanning) on the course suites (long, wild, the gallery) and the
+generator's seven suites, before and after the base clearance.
 
 Summarises the ``legjump evaluate`` outputs kept under ``benchmarks/results/course_suites/``
 (``SUITE--TAG/results.json``), each made by
 
-    legjump evaluate --policy planner --suite SUITE --jobs 1 \
+    legjump evaluate --policy planner --suite SUITE --jobs 2 \
         --out benchmarks/results/course_suites/SUITE--TAG
 
-at the commit the tag names (``before``: the branch's base, without any of it; ``before-cone``:
-the receding horizon but the world-vertical friction cone; ``after``: this branch). Writes
-``benchmarks/results/course_suites.json`` with one row per run.
+at the commit the tag names: ``before`` is 70315c1 (no base clearance; receding windows end at
+their target's segment; a replan without a plan plays the last plan's next jump), ``after`` is
+1361217 (the base clearance group, windows that hold the ground within reach past their target,
+a failed replan goes on receding). Writes ``benchmarks/results/course_suites.json`` with one
+row per run.
 
     python benchmarks/course_suites.py
 """
@@ -25,12 +27,12 @@ from agents.stamp import write_result
 RESULTS = Path(__file__).parent / "results"
 RUNS = RESULTS / "course_suites"
 OUT = RESULTS / "course_suites.json"
-TAGS = ("before", "before-cone", "after")
+TAGS = ("before", "after")
 NOTE = (
-    "Machine: 2 cores, shared with other work. long and wild ran without another of these runs "
-    "beside them; the others had one beside them, so their decision times are higher than alone "
-    "(long's median: 0.70 s beside another run, 0.49 s without). Success and landing errors do "
-    "not depend on it: the simulation is deterministic (long gave the same episodes both times)."
+    "Machine: 2 cores, with other work beside several of these runs (tests, planner A/Bs), so the "
+    "decision times are not comparable between runs; `benchmarks/planner_ab.py` times the "
+    "planner alone. Success and landing errors do not depend on it: the simulation and the "
+    "planner are deterministic."
 )
 
 
