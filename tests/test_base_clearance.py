@@ -152,3 +152,44 @@ def test_the_receding_window_holds_the_riser_past_its_landing():
     assert [s.x0 for s in window.segments] == [-0.4, 0.8, 1.1, 1.4]  # reach ahead: 2 risers
     assert window.goal == (0.9, 1.0) and window.goal_segment == 1
     env.close()
+
+
+@pytest.mark.parametrize("height", [0.4, 0.46])
+def test_the_tucked_foot_clears_a_ledge_the_base_clears(robot, make_planner, height):
+    """Before a 40–46 cm ledge the base alone may pass its corner just above it while the foot,
+    tucked under the hip, meets the wall: without the foot's fractions the optimum does so
+    (the case binds), with them every moment of base and foot keeps the rule."""
+    terrain = Terrain.from_dict(
+        {
+            "name": "ledge",
+            "segments": [
+                [[-0.4, 0.0], [0.75, 0.0]],
+                [[0.75, height], [1.2, height]],
+                [[1.45, height - 0.15], [2.2, height - 0.15]],
+            ],
+            "goal": [1.6, 2.0],
+            "start": 0.39,
+        }
+    )
+    cfg = load_planner_config()
+    base_only = make_planner(terrain, dataclasses.replace(cfg, tucked_foot_fractions=())).plan()
+    plan = make_planner(terrain, cfg).plan()
+    assert base_only.feasible and plan.feasible
+    phases = np.linspace(0, 1, cfg.n_candidates(len(base_only.jumps)))
+    found = corner_violations(base_only, terrain, robot, cfg, phases)
+    assert found and all("tucked foot" in line for line in found)
+    phases = np.linspace(0, 1, cfg.n_candidates(len(plan.jumps)))
+    assert corner_violations(plan, terrain, robot, cfg, phases) == []
+    assert plan.objective >= base_only.objective - 1e-6
+
+
+def test_the_tucked_foot_depth_is_the_controllers_tuck_and_the_foots_radius(robot):
+    """The planner's tucked foot is where the env's swing puts it (leg_env.swing): its
+    ``swing_tuck_depth`` under the hip, to the foot's bottom, over the tucked part of the
+    flight."""
+    from leg_env.env_config import load_env_config
+
+    ctrl, cfg = load_env_config().controller, load_planner_config()
+    assert cfg.tucked_foot_depth == pytest.approx(ctrl.swing_tuck_depth + robot.foot_radius)
+    assert cfg.tucked_foot_fractions[0] == pytest.approx(ctrl.swing_retract)
+    assert cfg.tucked_foot_fractions[-1] == pytest.approx(ctrl.swing_end - ctrl.swing_extend)

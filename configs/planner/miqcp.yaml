@@ -28,6 +28,8 @@ flight_clearance: [0.15, 0.2]  # m
 clearance_fractions: [0.5, 0.75]
 base_clearance: 0.02      # m
 base_clearance_fractions: [0.1, 0.2, 0.3, 0.4]
+tucked_foot_depth: 0.152  # m: configs/env/legjump.yaml's swing_tuck_depth + the foot's radius
+tucked_foot_fractions: [0.3, 0.4, 0.5]  # swing_retract .. swing_end - swing_extend
 min_normal_force: 2.0     # N
 flight_model_iterations: 8
 flight_model_tolerance: 0.005  # m

@@ -176,6 +176,19 @@ class PlannerConfig:
         "stance sample, before `flight_clearance` takes over at mid-flight; increasing.",
         range="(0, 1)",
     )
+    tucked_foot_depth: float = setting(
+        "How far below the CoM the tucked foot's bottom hangs during a flight: the env "
+        "controller's `swing_tuck_depth` plus the foot's radius (`base_clearance` holds the "
+        "tucked foot clear of step-up corners too).",
+        unit="m",
+        range="> 0",
+    )
+    tucked_foot_fractions: tuple[float, ...] = setting(
+        "Shares of each flight at which the tucked foot is checked against the corners: from "
+        "the controller's tuck (`swing_retract`) to the start of its extension (`swing_end` − "
+        "`swing_extend`); increasing; empty: the foot is not checked.",
+        range="(0, 1)",
+    )
     min_normal_force: float = setting(
         "Least normal force of the inner Bézier coefficients 1–3 of each stance GRF (the Bézier "
         "stays above it there): keeps the foot loaded until push-off.",
@@ -294,11 +307,10 @@ class PlannerConfig:
                 f"flight_clearance {list(self.flight_clearance)} and clearance_fractions "
                 f"{list(self.clearance_fractions)} need the same length"
             )
-        if list(self.base_clearance_fractions) != sorted(set(self.base_clearance_fractions)):
-            raise ValueError(
-                "base_clearance_fractions must be increasing, found "
-                f"{list(self.base_clearance_fractions)}"
-            )
+        for name in ("base_clearance_fractions", "tucked_foot_fractions"):
+            shares = list(getattr(self, name))
+            if shares != sorted(set(shares)):
+                raise ValueError(f"{name} must be increasing, found {shares}")
         if self.max_jumps > self.jump_limit:
             raise ValueError(
                 f"max_jumps must be <= jump_limit = {self.jump_limit}, found {self.max_jumps}"

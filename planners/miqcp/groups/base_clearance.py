@@ -16,6 +16,12 @@ base is past the corner's height from moment k on):
 
 Between two moments the base moves along a chord (stance, sampled) or an arc that is concave
 (flight), so a box behind the corner at one moment and above it at the next does not cut it.
+
+The tucked foot gets the same chain over its take-off foothold and ``tucked_foot_fractions``
+of the flight: the env's swing lifts the foot straight up in the world, tucks it
+``tucked_foot_depth`` (m, to its bottom) under the hip by 30 % of the flight and keeps it
+there until the hip is past the edge (:mod:`leg_env.swing`), so a base that clears a corner
+can still carry the hanging foot into the riser's wall.
 The rows are switched off (big-M) when the stance's foothold lies at or past the corner (Ξ,
 or θ's start segment for the first stance). After the last fraction the flight is
 :mod:`.clearance`'s. Checked at the moments only; a non-ballistic flight's shift (the rig's)
@@ -23,6 +29,8 @@ is not applied at these fractions.
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -48,146 +56,159 @@ def step_up_corners(terrain: Terrain) -> list[tuple[int, float, float]]:
 def _reach(ctx: ModelContext) -> float:
     """Farthest (m) the base's front can be ahead of the stance foothold at a listed moment."""
     cfg = ctx.cfg
-    travel = max(cfg.base_clearance_fractions) * cfg.flight_time[1] * cfg.takeoff_vx[1]
+    last = max((*cfg.base_clearance_fractions, *cfg.tucked_foot_fractions), default=0.0)
+    travel = last * cfg.flight_time[1] * cfg.takeoff_vx[1]
     return ctx.robot.workspace.r_max + ctx.robot.base_size[0] + max(travel, 0.0)
 
 
 def base_clearance(ctx: ModelContext) -> None:
-    """One chain of binaries per jump and step-up corner within reach of its stance."""
+    """Per jump and step-up corner within reach of its stance, one chain of binaries for the
+    base box and one for the tucked foot."""
     asm, cfg, terrain, n, segs = ctx.asm, ctx.cfg, ctx.terrain, ctx.n, ctx.segs
-    x, t_grid, g = ctx.x, ctx.t_grid, GRAVITY
+    x, g = ctx.x, GRAVITY
     hx, hz = ctx.robot.base_size[0], ctx.robot.base_size[2]
-    margin = cfg.base_clearance
+    r_foot = ctx.robot.foot_radius
     feet, xi = x["feet"], x["xi"]
-    com_to, vk, lam = x["com_takeoff"], x["vk"], x["lambda"]
     start_th = ctx.layout.index("start_segment")
+    start = ctx.layout.index("start")
     x_lo, x_hi = terrain.x_range
     z_lo, _ = terrain.z_range
     reach = _reach(ctx)
-    # the largest |x| and depth any moment's base can have, for the big-M of each row
+    # the largest x and depth any moment's point can have, for the big-M of each row
     x_far = x_hi + 2 * reach
     t_max = cfg.flight_time[1]
-    z_deep = z_lo - reach - abs(cfg.takeoff_vz[0]) * t_max - g * t_max**2
+    z_deep = z_lo - reach - cfg.tucked_foot_depth - abs(cfg.takeoff_vz[0]) * t_max - g * t_max**2
     corners = step_up_corners(terrain)
-    at = (Place.CLEARANCE,)
     for j in range(n):
-        stance = [i for i, pt in enumerate(ctx.points) if pt.jump == j]
-        stance.sort(key=lambda i: ctx.points[i].phase)
+        stance = sorted(
+            (i for i, pt in enumerate(ctx.points) if pt.jump == j),
+            key=lambda i: ctx.points[i].phase,
+        )
         if j == 0:
             near = [c for c in corners if c[1] > x_lo]
-            foot_x = foot_z = None  # θ's start foothold (indices 4, 5)
+            foot = Moment([], [], [(start[4:5], -1.0)], [(start[5:6], -1.0)])  # θ's foothold
         else:
             lo = min(terrain.segments[s].x0 for s in segs)
             hi = max(terrain.segments[s].x1 for s in segs)
             near = [c for c in corners if lo < c[1] <= hi + reach]
-            foot_x, foot_z = feet[j - 1, 0:1], feet[j - 1, 1:2]
+            foot = Moment([(feet[j - 1, 0:1], 1.0)], [(feet[j - 1, 1:2], 1.0)], [], [])
+        base = [_stance_moment(ctx, i, foot) for i in stance]
+        base += [_flight_moment(ctx, j, a) for a in cfg.base_clearance_fractions]
+        tucked = [foot] + [_flight_moment(ctx, j, a) for a in cfg.tucked_foot_fractions]
         for b, xc, zc in near:
             # off: the stance's foothold is on segment b or later (the corner is behind it)
             if j == 0:
-                off = [(start_th[s : s + 1], 1.0) for s in range(b, len(terrain.segments))]
+                off = Off([(start_th[s : s + 1], 1.0) for s in range(b, len(terrain.segments))])
             else:
-                off_cols = [segs.index(s) for s in segs if s >= b]
-                off = [(xi[j - 1, off_cols][None, :], 1.0)] if off_cols else []
-            moments = _moments(ctx, j, stance, foot_x, foot_z, com_to, vk, lam, t_grid, g)
-            y = asm.var(len(moments), 0.0, 1.0, binary=True)
-            big_x = x_far - (xc - margin - hx)
-            big_z = (zc + margin + hz) - z_deep
-            for k, (xt, zt, xth, zth, x0, z0) in enumerate(moments):
-                if k:
-                    asm.add(at, [(y[k - 1 : k], 1.0), (y[k : k + 1], -1.0)], [0.0])
-                # front behind the corner unless the base was above it at the moment before
-                # (at the touchdown, where this stance's path begins: unless it is above now)
-                before = max(k - 1, 0)
-                terms = [*xt, (y[before : before + 1], -big_x)]
-                theta = list(xth) + [(idx, coef * big_x) for idx, coef in off]
-                if j == 0:
-                    asm.add(at, terms, [xc - margin - hx - x0], theta)
-                else:
-                    terms += [(idx, -coef * big_x) for idx, coef in off]
-                    asm.add(at, terms, [xc - margin - hx - x0], xth)
-                # bottom above the corner once y_k = 1
-                terms = [(idx, -coef) for idx, coef in zt] + [(y[k : k + 1], big_z)]
-                theta = [(idx, -coef) for idx, coef in zth]
-                rhs = big_z - (zc + margin + hz) + z0
-                if j == 0:
-                    theta += [(idx, coef * big_z) for idx, coef in off]
-                else:
-                    terms += [(idx, -coef * big_z) for idx, coef in off]
-                asm.add(at, terms, [rhs], theta)
+                cols = [segs.index(s) for s in segs if s >= b]
+                off = Off([], [(xi[j - 1, cols][None, :], 1.0)] if cols else [])
+            corner = (xc, zc, x_far, z_deep)
+            _chain(asm, base, corner, hx, hz, cfg.base_clearance, off)
+            if tucked[1:]:
+                _chain(asm, tucked, corner, r_foot, cfg.tucked_foot_depth, cfg.base_clearance, off)
 
 
-def _moments(ctx, j, stance, foot_x, foot_z, com_to, vk, lam, t_grid, g):
-    """The base's (x terms, z terms, x θ-terms, z θ-terms, x constant, z constant) at each of
-    jump ``j``'s moments in time order: its stance samples (foothold + p), then the flight
-    fractions (take-off + α Σ t_k v_k − g α²/2 Σ t_k² λ_k)."""
-    pts = ctx.x["p"]
-    start = ctx.layout.index("start")
-    out = []
-    for i in stance:
-        if foot_x is None:
-            out.append(
-                (
-                    [(pts[i, 0:1], 1.0)],
-                    [(pts[i, 1:2], 1.0)],
-                    [(start[4:5], -1.0)],
-                    [(start[5:6], -1.0)],
-                    0.0,
-                    0.0,
-                )
-            )
-        else:
-            out.append(
-                (
-                    [(pts[i, 0:1], 1.0), (foot_x, 1.0)],
-                    [(pts[i, 1:2], 1.0), (foot_z, 1.0)],
-                    [],
-                    [],
-                    0.0,
-                    0.0,
-                )
-            )
-    for alpha in ctx.cfg.base_clearance_fractions:
-        out.append(
-            (
-                [(com_to[j, 0:1], 1.0), (vk[j, 0][None, :], alpha * t_grid[None, :])],
-                [
-                    (com_to[j, 1:2], 1.0),
-                    (vk[j, 1][None, :], alpha * t_grid[None, :]),
-                    (lam[j][None, :], -g * alpha**2 / 2 * t_grid[None, :] ** 2),
-                ],
-                [],
-                [],
-                0.0,
-                0.0,
-            )
-        )
-    return out
+@dataclass(frozen=True)
+class Moment:
+    """A point of the robot at one moment, linear in the columns and θ: x = Σ ``x`` terms −
+    Σ ``x_theta`` terms (θ's side of a row), likewise z."""
+
+    x: list
+    z: list
+    x_theta: list
+    z_theta: list
+
+
+@dataclass(frozen=True)
+class Off:
+    """The θ terms (first stance) or columns (later stances) whose sum is 1 where the
+    stance's foothold lies at or past a corner (its rows then hold for any values)."""
+
+    theta: list
+    columns: list = field(default_factory=list)
+
+
+def _stance_moment(ctx: ModelContext, i: int, foot: Moment) -> Moment:
+    """The CoM at stance sample ``i``: the foothold plus the sample's offset p."""
+    p = ctx.x["p"]
+    return Moment(
+        [(p[i, 0:1], 1.0), *foot.x], [(p[i, 1:2], 1.0), *foot.z], foot.x_theta, foot.z_theta
+    )
+
+
+def _flight_moment(ctx: ModelContext, j: int, alpha: float) -> Moment:
+    """The CoM at share ``alpha`` of flight ``j``: take-off + α Σ t_k v_k − g α²/2 Σ t_k² λ_k."""
+    com_to, vk, lam, t = ctx.x["com_takeoff"], ctx.x["vk"], ctx.x["lambda"], ctx.t_grid
+    return Moment(
+        [(com_to[j, 0:1], 1.0), (vk[j, 0][None, :], alpha * t[None, :])],
+        [
+            (com_to[j, 1:2], 1.0),
+            (vk[j, 1][None, :], alpha * t[None, :]),
+            (lam[j][None, :], -GRAVITY * alpha**2 / 2 * t[None, :] ** 2),
+        ],
+        [],
+        [],
+    )
+
+
+def _chain(asm, moments, corner, front, depth, margin, off) -> None:
+    """The monotone chain y_k over ``moments`` for one point set: its front (``front`` m
+    ahead of the moment's x) stays ``margin`` behind the corner until the moment after the
+    first y_k = 1 (at the first moment: unless y_0 = 1), and its bottom (``depth`` m under
+    the moment's z) is ``margin`` above the corner from y_k = 1 on."""
+    xc, zc, x_far, z_deep = corner
+    at = (Place.CLEARANCE,)
+    y = asm.var(len(moments), 0.0, 1.0, binary=True)
+    x_max, z_min = xc - margin - front, zc + margin + depth
+    big_x, big_z = x_far - x_max, z_min - z_deep
+    for k, m in enumerate(moments):
+        if k:
+            asm.add(at, [(y[k - 1 : k], 1.0), (y[k : k + 1], -1.0)], [0.0])
+        before = max(k - 1, 0)
+        terms = [*m.x, (y[before : before + 1], -big_x)]
+        terms += [(idx, -coef * big_x) for idx, coef in off.columns]
+        theta = [*m.x_theta, *((idx, coef * big_x) for idx, coef in off.theta)]
+        asm.add(at, terms, [x_max], theta)
+        terms = [(idx, -coef) for idx, coef in m.z] + [(y[k : k + 1], big_z)]
+        terms += [(idx, -coef * big_z) for idx, coef in off.columns]
+        theta = [(idx, -coef) for idx, coef in m.z_theta]
+        theta += [(idx, coef * big_z) for idx, coef in off.theta]
+        asm.add(at, terms, [big_z - z_min], theta)
 
 
 def corner_violations(plan, terrain: Terrain, robot, cfg, phases: np.ndarray) -> list[str]:
-    """Where ``plan``'s base breaks the rule at its moments: the stance at ``phases`` (shares
-    of the stance, e.g. the model's sample phases), then the flight at
-    ``base_clearance_fractions``. One line per (jump, corner) that the base passes below its
-    top; empty when it keeps the rule (within 1e-6 m)."""
+    """Where ``plan`` breaks the rule at its moments: the base at the stance's ``phases``
+    (shares of the stance, e.g. the model's sample phases) and at
+    ``base_clearance_fractions`` of the flight, the tucked foot at ``tucked_foot_fractions``
+    after the take-off. One line per (jump, corner, body) that passes the corner below its
+    top; empty when the plan keeps the rule (within 1e-6 m)."""
     from planners.plan import stance_profile
 
     hx, hz, margin, tol = robot.base_size[0], robot.base_size[2], cfg.base_clearance, 1e-6
     out = []
+
+    def flown(jump, fractions):
+        t = np.asarray(fractions, float) * jump.flight_time
+        (x0, z0), (vx, vz) = jump.com_takeoff, jump.vel_takeoff
+        return np.stack([x0 + vx * t, z0 + vz * t - GRAVITY * t**2 / 2], -1).reshape(-1, 2)
+
     for j, jump in enumerate(plan.jumps):
         p, _, _ = stance_profile(robot, jump, np.asarray(phases) * jump.stance_time)
-        vx, vz = jump.vel_takeoff
-        t = np.asarray(cfg.base_clearance_fractions) * jump.flight_time
-        fly = np.stack(
-            [jump.com_takeoff[0] + vx * t, jump.com_takeoff[1] + vz * t - GRAVITY * t**2 / 2], -1
-        )
-        base = np.concatenate([p, fly])
+        base = np.concatenate([p, flown(jump, cfg.base_clearance_fractions)])
+        foot = np.concatenate([[jump.foothold], flown(jump, cfg.tucked_foot_fractions)])
+        bodies = (("base", base, hx, hz), ("tucked foot", foot, robot.foot_radius, None))
         for b, xc, zc in step_up_corners(terrain):
             if terrain.segments[jump.segment].x0 >= xc:
                 continue  # the corner lies behind this stance
-            above = base[:, 1] - hz >= zc + margin - tol
-            behind = base[:, 0] + hx <= xc - margin + tol
-            first = int(np.argmax(above)) if above.any() else len(base)
-            ok = (first == 0 or behind[: first + 1].all()) and above[first:].all()
-            if not ok:
-                out.append(f"jump {j}: the base passes the corner of segment {b} below its top")
+            for name, pts, front, depth in bodies:
+                if name == "tucked foot" and len(pts) == 1:
+                    continue
+                depth = cfg.tucked_foot_depth if depth is None else depth
+                above = pts[:, 1] - depth >= zc + margin - tol
+                behind = pts[:, 0] + front <= xc - margin + tol
+                first = int(np.argmax(above)) if above.any() else len(pts)
+                if not ((first == 0 or behind[: first + 1].all()) and above[first:].all()):
+                    out.append(
+                        f"jump {j}: the {name} passes the corner of segment {b} below its top"
+                    )
     return out
