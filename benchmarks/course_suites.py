@@ -10,8 +10,8 @@ Summarises the ``legjump evaluate`` outputs kept under ``benchmarks/results/cour
 at the commit the tag names: ``before`` is 70315c1 (no base clearance; receding windows end at
 their target's segment; a replan without a plan plays the last plan's next jump), ``after`` is
 5550fb6 (the base clearance group for the base box and the tucked foot, windows that hold the
-ground within reach past their target, a failed replan goes on receding). Writes ``benchmarks/results/course_suites.json`` with one
-row per run.
+ground within reach past their target, a failed replan goes on receding). Writes
+``benchmarks/results/course_suites.json`` with one row per run.
 
     python benchmarks/course_suites.py
 """

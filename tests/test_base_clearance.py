@@ -6,13 +6,18 @@ import dataclasses
 import numpy as np
 import pytest
 
+from agents.suites import load_suite
 from leg_env.action import load_action_bounds
-from leg_env.terrain import Terrain
+from leg_env.env import LegJumpEnv
+from leg_env.episode import run_episode
+from leg_env.terrain import Terrain, load_terrain
 from planners.miqcp.builder import build_model
 from planners.miqcp.config import load_planner_config
 from planners.miqcp.groups.base_clearance import corner_violations, step_up_corners
 from planners.miqcp.model import make_slope_groups
 from planners.plan import TouchdownState, check_plan
+from planners.policy import PlannerPolicy
+from planners.rollout import summary_lines
 
 
 def _riser(height: float) -> Terrain:
@@ -126,9 +131,7 @@ def test_the_receding_window_holds_the_riser_past_its_landing():
     """A window toward a cell on the tread before a riser also holds the riser's segment (the
     robot's reach past the tread), so the tread's footholds keep ``riser_margin`` and the
     stance there clears the corner; nothing past the target opens a foothold."""
-    from leg_env.env import LegJumpEnv
     from planners.course import Cell, Target
-    from planners.policy import PlannerPolicy
 
     terrain = Terrain.from_dict(
         {
@@ -193,3 +196,25 @@ def test_the_tucked_foot_depth_is_the_controllers_tuck_and_the_foots_radius(robo
     assert cfg.tucked_foot_depth == pytest.approx(ctrl.swing_tuck_depth + robot.foot_radius)
     assert cfg.tucked_foot_fractions[0] == pytest.approx(ctrl.swing_retract)
     assert cfg.tucked_foot_fractions[-1] == pytest.approx(ctrl.swing_end - ctrl.swing_extend)
+
+
+@pytest.mark.parametrize(
+    "where",
+    [
+        "stairs-narrow",  # the base box on a 0.2 m tread's riser in the stance
+        ("wild", 8),  # the tucked foot against a 46 cm ledge's wall, the base above its corner
+        ("wild", 20),  # the base box met a riser's corner
+    ],
+)
+def test_courses_the_base_and_foot_once_hit_now_succeed_in_closed_loop(where):
+    """Closed loop, planner policy (replanning): terrains where the base box or the tucked foot
+    met a step's corner before the base clearance (each failed so at 70315c1)."""
+    if isinstance(where, str):
+        terrain, seed = load_terrain(where), 0
+    else:
+        suite = load_suite(where[0])
+        terrain, seed = suite.terrain(where[1]), where[1]
+    env = LegJumpEnv(terrain=terrain)
+    result = run_episode(env, PlannerPolicy(env, mode="replan"), seed=seed)
+    env.close()
+    assert result.success, "\n".join(summary_lines(result))
