@@ -2,6 +2,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from pinned import pinned_config
 
 from agents.suites import load_suite
 from leg_env.env_config import load_env_config
@@ -229,12 +230,14 @@ def test_landing_after_a_step_down_passes_its_edge(robot):
 
 def test_footholds_keep_the_riser_margin_before_a_step_up(robot):
     """steps-014: the intermediate foothold on the 16 cm step stays ``riser_margin`` before the
-    8.7 cm step up that ends it; with the plain ``edge_margin`` there the optimum goes closer."""
+    8.7 cm step up that ends it; with the plain ``edge_margin`` there the optimum goes closer
+    (the footholds' rows alone: without the base clearance, which also keeps the body off that
+    riser and moves this optimum onto the next step)."""
     terrain = load_suite("steps").terrain(14)
     riser = terrain.segments[2].x0
     edge = load_planner_config().edge_margin
     for margin in (0.08, edge):
-        cfg = load_planner_config(overrides={"riser_margin": margin})
+        cfg = pinned_config(riser_margin=margin)
         plan = MiqcpPlanner(robot, terrain, cfg, stand_height=STAND_HEIGHT).plan(n_jumps=2)
         assert plan.feasible and check_plan(plan, robot, terrain).ok
         assert plan.jumps[1].segment == 1
