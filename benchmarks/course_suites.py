@@ -28,12 +28,6 @@ RESULTS = Path(__file__).parent / "results"
 RUNS = RESULTS / "course_suites"
 OUT = RESULTS / "course_suites.json"
 TAGS = ("before", "after")
-NOTE = (
-    "Machine: 2 cores, with other work beside several of these runs (tests, planner A/Bs), so the "
-    "decision times are not comparable between runs; `benchmarks/planner_ab.py` times the "
-    "planner alone. Success and landing errors do not depend on it: the simulation and the "
-    "planner are deterministic."
-)
 
 
 def row(path: Path) -> dict:
@@ -82,8 +76,8 @@ def main() -> None:
         (row(p) for p in RUNS.glob("*/results.json")),
         key=lambda r: (r["suite"], TAGS.index(r["tag"])),
     )
-    text = table(rows) + "\n\n" + NOTE
-    write_result(OUT, {"rows": rows, "note": NOTE, "table": text})
+    text = table(rows)
+    write_result(OUT, {"rows": rows, "table": text})
     print(text)
 
 

@@ -5,6 +5,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from pinned import pinned_config
 
 from agents.suites import load_suite
 from leg_env.action import load_action_bounds
@@ -30,10 +31,6 @@ def _riser(height: float) -> Terrain:
             "start": 0.0,
         }
     )
-
-
-def _without(cfg, name):
-    return dataclasses.replace(cfg, groups=tuple(g for g in cfg.groups if g != name))
 
 
 def test_step_up_corners_are_the_starts_of_higher_segments():
@@ -64,7 +61,7 @@ def test_a_landing_before_a_riser_plans_its_base_over_the_corner(robot, make_pla
     start = TouchdownState((0.9, 0.0), 0, (0.85, 0.22), (1.2, -0.6))
     cfg = load_planner_config()
     phases = np.linspace(0, 1, cfg.n_candidates(1))
-    without = make_planner(terrain, _without(cfg, "base_clearance")).plan(start, 1)
+    without = make_planner(terrain, pinned_config()).plan(start, 1)
     assert without.feasible
     assert corner_violations(without, terrain, robot, cfg, phases)  # the case binds
     plan = make_planner(terrain, cfg).plan(start, 1)
@@ -81,7 +78,7 @@ def test_a_corner_behind_the_stance_adds_no_constraint(robot, make_planner):
     start = TouchdownState((1.1, 0.2), 1, (1.08, 0.42), (0.3, -0.3))
     cfg = load_planner_config()
     with_ = make_planner(terrain, cfg).plan(start, 1)
-    without = make_planner(terrain, _without(cfg, "base_clearance")).plan(start, 1)
+    without = make_planner(terrain, pinned_config()).plan(start, 1)
     assert with_.feasible and without.feasible
     assert with_.objective == pytest.approx(without.objective, rel=1e-6)
 

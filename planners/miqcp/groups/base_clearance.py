@@ -37,6 +37,7 @@ import numpy as np
 from leg_env.robot import GRAVITY
 from leg_env.terrain import Terrain
 from planners.miqcp.groups.context import ModelContext, Place
+from planners.plan import ballistic_arc, stance_profile
 
 CORNER_TOL = 1e-6
 """m a segment's start must rise above the ground before it to count as a step-up corner."""
@@ -182,28 +183,28 @@ def corner_violations(plan, terrain: Terrain, robot, cfg, phases: np.ndarray) ->
     ``base_clearance_fractions`` of the flight, the tucked foot at ``tucked_foot_fractions``
     after the take-off. One line per (jump, corner, body) that passes the corner below its
     top; empty when the plan keeps the rule (within 1e-6 m)."""
-    from planners.plan import stance_profile
-
     hx, hz, margin, tol = robot.base_size[0], robot.base_size[2], cfg.base_clearance, 1e-6
     out = []
 
     def flown(jump, fractions):
-        t = np.asarray(fractions, float) * jump.flight_time
-        (x0, z0), (vx, vz) = jump.com_takeoff, jump.vel_takeoff
-        return np.stack([x0 + vx * t, z0 + vz * t - GRAVITY * t**2 / 2], -1).reshape(-1, 2)
+        """The CoM at ``fractions`` of the flight, ballistic as in the model's rows."""
+        times = np.asarray(fractions, float) * jump.flight_time
+        return ballistic_arc(jump.com_takeoff, jump.vel_takeoff, times).reshape(-1, 2)
 
     for j, jump in enumerate(plan.jumps):
         p, _, _ = stance_profile(robot, jump, np.asarray(phases) * jump.stance_time)
         base = np.concatenate([p, flown(jump, cfg.base_clearance_fractions)])
         foot = np.concatenate([[jump.foothold], flown(jump, cfg.tucked_foot_fractions)])
-        bodies = (("base", base, hx, hz), ("tucked foot", foot, robot.foot_radius, None))
+        bodies = (
+            ("base", base, hx, hz),
+            ("tucked foot", foot, robot.foot_radius, cfg.tucked_foot_depth),
+        )
         for b, xc, zc in step_up_corners(terrain):
             if terrain.segments[jump.segment].x0 >= xc:
                 continue  # the corner lies behind this stance
             for name, pts, front, depth in bodies:
-                if name == "tucked foot" and len(pts) == 1:
-                    continue
-                depth = cfg.tucked_foot_depth if depth is None else depth
+                if len(pts) == 1:
+                    continue  # no fractions: the model has no chain for it
                 above = pts[:, 1] - depth >= zc + margin - tol
                 behind = pts[:, 0] + front <= xc - margin + tol
                 first = int(np.argmax(above)) if above.any() else len(pts)
