@@ -1,7 +1,8 @@
 """Planners: the MIQCP planner, Plan and its checks, the outcomes (``status``), plots."""
 
 from planners.miqcp import MiqcpPlanner, PlannerConfig, load_planner_config
-from planners.plan import Plan, PlanCheck, PlanJump, PlanStats, TouchdownState, check_plan
+from planners.plan import Plan, PlanJump, PlanStats, TouchdownState
+from planners.plan_check import PlanCheck, check_plan
 from planners.status import PlanStatus
 
 __all__ = [

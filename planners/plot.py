@@ -13,7 +13,8 @@ import numpy as np
 
 from leg_env.robot import RobotParams
 from leg_env.terrain import Terrain
-from planners.plan import Plan, check_plan, flight_arc, stance_profile
+from planners.plan import Plan, flight_arc, stance_profile
+from planners.plan_check import check_plan
 
 FLIGHT_POINTS = 60
 """Instants drawn per flight arc."""

@@ -16,7 +16,8 @@ from planners.miqcp.builder import build_model
 from planners.miqcp.config import load_planner_config
 from planners.miqcp.groups.base_clearance import corner_violations, step_up_corners
 from planners.miqcp.model import make_slope_groups
-from planners.plan import TouchdownState, check_plan
+from planners.plan import TouchdownState
+from planners.plan_check import check_plan
 from planners.policy import PlannerPolicy
 from planners.rollout import summary_lines
 

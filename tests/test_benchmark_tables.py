@@ -19,7 +19,7 @@ REBUILT = {
     "agent_decision": ("agent_decision", lambda m, d: m.table(d["agents"])),
     "boom_flight": ("boom_flight", lambda m, d: m.table(d)),
     "boom_geometry": ("boom_geometry", lambda m, d: m.table(d["setups"], d["mixed_episodes"])),
-    "course_suites": ("course_suites", lambda m, d: f"{m.table(d['rows'])}\n\n{d['note']}"),
+    "course_suites": ("course_suites", lambda m, d: m.table(d["rows"])),
     "ellipsoid_samples": ("ellipsoid_samples", lambda m, d: m.table(d)),
     "margin_feasibility": ("margin_feasibility", lambda m, d: m.table(d["margins_m"], d["suites"])),
     "paper_nlp": ("paper_nlp", lambda m, d: m.table(d["rows"], d["closed_loop"])),

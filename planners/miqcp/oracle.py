@@ -29,7 +29,8 @@ from planners.miqcp.extract import extract
 from planners.miqcp.planner import MiqcpPlanner
 from planners.miqcp.sequences import start_levels
 from planners.miqcp.session import SolverSession
-from planners.plan import Plan, TouchdownState, check_plan
+from planners.plan import Plan, TouchdownState
+from planners.plan_check import check_plan
 from planners.status import PlanStatus, SolveStatus
 
 

@@ -6,7 +6,7 @@ foothold-segment sequence at a time (:mod:`.search`). Each sequence's rounds (:m
 relax the cell disjunction and switch it on where the solution fails the check, refine the
 true torque and Ω densely (:mod:`.refinement`), and try repairs first (:mod:`.repair`);
 ``workers`` threads solve sequences at once (:mod:`.parallel`). A plan is rebuilt by forward
-integration (:mod:`.extract`) and must pass :func:`planners.plan.check_plan`; without one,
+integration (:mod:`.extract`) and must pass :func:`planners.plan_check.check_plan`; without one,
 :mod:`.diagnose` says why. The method: ``docs/planner.md``.
 
 Models are built once per (N, start slope) and solved again with a new θ (touchdown state,
@@ -37,7 +37,8 @@ from planners.miqcp.problem import PlanningProblem
 from planners.miqcp.search import Search
 from planners.miqcp.session import SolverSession
 from planners.miqcp.solvers import check_highs_options, check_solver
-from planners.plan import TOL_SURFACE, Plan, PlanStats, TouchdownState
+from planners.plan import Plan, PlanStats, TouchdownState
+from planners.plan_check import TOL_SURFACE
 from planners.status import PlanStatus
 
 

@@ -35,7 +35,8 @@ from planners.miqcp.rounds import RoundResult, run_rounds
 from planners.miqcp.sequences import FootholdSequence, next_sequence, start_levels
 from planners.miqcp.session import SolverSession
 from planners.miqcp.solvers import solver_pool, stdout_to_stderr
-from planners.plan import Plan, TouchdownState, check_plan
+from planners.plan import Plan, TouchdownState
+from planners.plan_check import check_plan
 from planners.status import PlanStatus, SolveStatus
 
 

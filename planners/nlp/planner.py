@@ -1,6 +1,6 @@
 """``NlpPlanner``: the paper's canonical NLP (Sec. IV-C) from one of three initial guesses,
 its point turned into a :class:`planners.plan.Plan` and judged by
-:func:`planners.plan.check_plan` like every MIQCP plan.
+:func:`planners.plan_check.check_plan` like every MIQCP plan.
 
 A plan's ``stats.nlp_status`` is a :class:`planners.status.NlpStatus`:
 
@@ -33,7 +33,8 @@ from planners.nlp.config import NlpConfig, load_nlp_config
 from planners.nlp.initial import INITS, heuristic_guess, plan_guess, zeros_guess
 from planners.nlp.program import NlpSolution, solve_nlp
 from planners.nlp.terrain import SmoothTerrain
-from planners.plan import Plan, PlanStats, TouchdownState, check_plan, integrate_jumps
+from planners.plan import Plan, PlanStats, TouchdownState, integrate_jumps
+from planners.plan_check import check_plan
 from planners.status import NlpStatus, PlanStatus
 
 SOLVER = "IPOPT"
