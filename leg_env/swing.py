@@ -117,34 +117,11 @@ def plan_swing(
     the hip is past it; otherwise it is the midpoint of start and target lifted by
     ``swing_lift``, so a short hop is not delayed by a deep tuck (no drift).
     """
-    dt = FLIGHT_PREDICTION_STEP
-    t = dt
-    above = False  # the target point starts inside an obstacle ahead: wait till it is out
     # the foot held at the target, where the ballistic whole-robot CoM carries it: the base
     # is not ballistic (the leg's momentum at take-off slows it, ~2 cm of apex on a high jump)
     x0, z0, vx, vz = landing_origin(robot, s, target)
-    x_prev, z_prev = x0, z0
-    t_apex = vz / GRAVITY
-    apex, lift = False, 0.0
-    while t < cfg.max_flight_time:
-        x = x0 + vx * t
-        z = z0 + vz * t - 0.5 * GRAVITY * t * t
-        g = ground.height(x)
-        if g is not None and z <= g:
-            if not above and t - dt < t_apex <= t:  # it peaked inside: just under the top,
-                xa, za = x0 + vx * t_apex, z0 + 0.5 * vz * t_apex  # it lands there
-                ga = ground.height(xa)
-                if ga is not None and 0.0 <= ga - za <= cfg.landing_reach:
-                    t, apex, lift = t_apex, True, ga - za
-                    break
-            if z >= z_prev or ground.through_riser(x_prev, z_prev, x):
-                above = False  # rising into a slope or a step's wall: wait till it is out
-            elif above and not ground.near_corner(x, cfg.corner_skim):
-                break  # down onto a surface: the landing (not one skimming over a corner)
-        else:
-            above = True
-        x_prev, z_prev = x, z
-        t += dt
+    touchdown = predict_touchdown(ground, cfg, (x0, z0, vx, vz))
+    t, apex, lift = touchdown.time, touchdown.apex, touchdown.lift
     # the foot arrives early and is held while the path comes down, or, at an apex landing,
     # arrives at the apex: held early under the surface it would touch down short
     t_end = t if apex else cfg.swing_end * t
@@ -168,3 +145,55 @@ def plan_swing(
     t_tucked = min(cfg.swing_retract * t, 0.5 * t_extend)
     times = (t_tucked, max(t_extend, t_tucked), t_end)
     return SwingPlan(via, times, drift, (target[0], target[1] + lift))
+
+
+@dataclass(frozen=True)
+class Touchdown:
+    """Where a held foot comes down (:func:`predict_touchdown`).
+
+    Attributes:
+        time: s after take-off (``max_flight_time`` where it never does).
+        apex: True for a landing at the path's apex, just under a surface it is inside.
+        lift: m the foot is lifted onto that surface at an apex landing (0 otherwise).
+    """
+
+    time: float
+    apex: bool
+    lift: float
+
+
+def predict_touchdown(
+    ground: Ground, cfg: ControllerConfig, foot: tuple[float, float, float, float]
+) -> Touchdown:
+    """When a foot at ``foot`` (x, z, vx, vz; world m, m/s) at take-off, flying ballistically,
+    touches down: the first time it comes down onto a surface after being above the ground
+    (a path rising into a slope or through a step's wall waits till it is out; one skimming
+    over a corner within ``corner_skim`` flies on), or, for a path that peaks within
+    ``landing_reach`` under a surface it is inside (a jump planned to land at its apex, flown
+    a little low), at its apex. The controller times the swing by it, and a planning policy
+    checks with it that a jump lands where the plan says."""
+    x0, z0, vx, vz = foot
+    dt = FLIGHT_PREDICTION_STEP
+    t = dt
+    above = False  # the target point starts inside an obstacle ahead: wait till it is out
+    x_prev, z_prev = x0, z0
+    t_apex = vz / GRAVITY
+    while t < cfg.max_flight_time:
+        x = x0 + vx * t
+        z = z0 + vz * t - 0.5 * GRAVITY * t * t
+        g = ground.height(x)
+        if g is not None and z <= g:
+            if not above and t - dt < t_apex <= t:  # it peaked inside: just under the top,
+                xa, za = x0 + vx * t_apex, z0 + 0.5 * vz * t_apex  # it lands there
+                ga = ground.height(xa)
+                if ga is not None and 0.0 <= ga - za <= cfg.landing_reach:
+                    return Touchdown(t_apex, True, ga - za)
+            if z >= z_prev or ground.through_riser(x_prev, z_prev, x):
+                above = False  # rising into a slope or a step's wall: wait till it is out
+            elif above and not ground.near_corner(x, cfg.corner_skim):
+                break  # down onto a surface: the landing (not one skimming over a corner)
+        else:
+            above = True
+        x_prev, z_prev = x, z
+        t += dt
+    return Touchdown(t, False, 0.0)

@@ -48,6 +48,7 @@ from leg_env.action import ActionBounds, JumpAction
 from leg_env.backend import EffectiveMass, lumped_mass
 from leg_env.config import config_dir, from_dict, load_yaml
 from leg_env.env import LegJumpEnv
+from leg_env.ground import Ground
 from leg_env.robot import (
     RobotParams,
     com_offset,
@@ -55,6 +56,7 @@ from leg_env.robot import (
     inverse_kinematics,
     workspace_margin,
 )
+from leg_env.swing import predict_touchdown
 from leg_env.terrain import Terrain
 from planners.course import CourseGraph, JumpReach, Target
 from planners.miqcp import MiqcpPlanner, PlannerConfig, load_planner_config
@@ -228,6 +230,7 @@ class PlannerPolicy:
         self._terrain: Terrain | None = None
         self._graph: CourseGraph | None = None
         self._windows: dict[tuple[int, Target], MiqcpPlanner] = {}
+        self._ground: tuple[Terrain, Ground] | None = None  # the terrain's, for lands_as_planned
         self._reset_episode()
 
     def _reset_episode(self) -> None:
@@ -425,6 +428,12 @@ class PlannerPolicy:
             retry = not plan.feasible and left is not None and left < planner.config.max_jumps
             if retry and planner.takes_off(start):
                 plan = planner.plan(start, left + 1, explain=False)
+            astray = plan.feasible and not self.lands_as_planned(plan)
+            if astray and self.mode == "replan" and self.recedes(start, beyond=False):
+                # the controller would put the first jump down elsewhere: toward intermediate
+                # landings instead, each checked alike
+                self.receding = True
+                return self._decide_receding()
             if plan.feasible:
                 self.plan, self._step_in_plan = plan, 0
                 self.plans.append(plan)
@@ -461,6 +470,30 @@ class PlannerPolicy:
         jumps = graph.goal_jumps(graph.from_foothold(start.foothold[0], start.segment))
         return (self.config.max_jumps if beyond else 0) < jumps < math.inf
 
+    def lands_as_planned(self, plan: Plan) -> bool:
+        """Whether the env's controller puts the first jump of ``plan`` down where the plan
+        does: the foot held at the jump's target, riding the plan's ballistic CoM, comes down
+        (:func:`leg_env.swing.predict_touchdown`, which times the swing) within the planner's
+        ``edge_margin`` of the next foothold. A plan that flies the tucked foot over a
+        platform on which the held foot's path comes down is one the controller lands on the
+        platform instead. Also True where the prediction finds no touchdown (it then says
+        nothing about this plan)."""
+        jump = plan.jumps[0]
+        nxt = plan.jumps[1].foothold if len(plan.jumps) > 1 else plan.final["foothold"]
+        if self._ground is None or self._ground[0] is not self.env.terrain:
+            self._ground = (self.env.terrain, Ground(self.env.terrain, 0.0))
+        cfg = self.env.config.controller
+        foot = (
+            nxt[0] + jump.com_takeoff[0] - jump.com_landing[0],
+            nxt[1] + jump.com_takeoff[1] - jump.com_landing[1],
+            *jump.vel_takeoff,
+        )
+        touchdown = predict_touchdown(self._ground[1], cfg, foot)
+        if touchdown.time >= cfg.max_flight_time:
+            return True
+        x = foot[0] + foot[2] * touchdown.time
+        return abs(x - nxt[0]) <= self.config.edge_margin
+
     def receding_plan(self, start: TouchdownState) -> tuple[Plan, Target, int] | None:
         """The plan of at most ``horizon_jumps`` jumps from ``start`` toward the best of the
         course graph's targets that has one (up to ``horizon_candidates`` of them, best first;
@@ -470,6 +503,7 @@ class PlannerPolicy:
         horizon = self.policy_config.horizon_jumps or self.config.max_jumps
         graph = self.course_graph()
         here = graph.from_foothold(start.foothold[0], start.segment)
+        first = None  # the best plan the controller would not land as planned
         for target in graph.targets(here, horizon)[: self.policy_config.horizon_candidates]:
             planner, offset = self.window_planner(start.segment, target)
             local = dataclasses.replace(start, segment=start.segment - offset)
@@ -479,8 +513,11 @@ class PlannerPolicy:
             for n in range(min(fewest, horizon), horizon + 1):
                 plan = planner.plan(local, n, explain=False)
                 if plan.feasible:
-                    return plan, target, offset
-        return None
+                    if self.lands_as_planned(plan):
+                        return plan, target, offset
+                    first = first or (plan, target, offset)
+                    break  # more jumps toward this target fly its first jump alike
+        return first
 
     def plan_course(self, start: TouchdownState | None = None) -> Plan:
         """A plan from ``start`` (default the env's current state) to the goal in the
