@@ -430,9 +430,8 @@ class PlannerPolicy:
                 plan = planner.plan(start, left + 1, explain=False)
             astray = plan.feasible and not self.lands_as_planned(plan)
             if astray and self.mode == "replan" and self.recedes(start, beyond=False):
-                # the controller would put the first jump down elsewhere: toward intermediate
-                # landings instead, each checked alike
-                self.receding = True
+                # the controller would put the first jump down elsewhere: this decision
+                # toward intermediate landings instead, each checked alike
                 return self._decide_receding()
             if plan.feasible:
                 self.plan, self._step_in_plan = plan, 0
