@@ -497,8 +497,9 @@ class PlannerPolicy:
         """The plan of at most ``horizon_jumps`` jumps from ``start`` toward the best of the
         course graph's targets that has one (up to ``horizon_candidates`` of them, best first;
         each with its graph jumps, at least two where the target is not the goal and the
-        horizon allows, then more up to the horizon), its target, and the offset of its
-        window's segment indices; None where no candidate has a plan."""
+        horizon allows, then more up to the horizon) whose first jump the controller lands as
+        planned (:meth:`lands_as_planned`), else the best with a plan; its target, and the
+        offset of its window's segment indices; None where no candidate has a plan."""
         horizon = self.policy_config.horizon_jumps or self.config.max_jumps
         graph = self.course_graph()
         here = graph.from_foothold(start.foothold[0], start.segment)

@@ -4,11 +4,16 @@ does (``PlannerPolicy.lands_as_planned``), on a hand-made flight over a platform
 from __future__ import annotations
 
 import gymnasium as gym
+import pytest
 
+from agents.suites import load_suite
+from leg_env.env import LegJumpEnv
+from leg_env.episode import run_episode
 from leg_env.robot import GRAVITY
 from leg_env.terrain import Segment, Terrain
 from planners.plan import Plan, PlanJump
 from planners.policy import PlannerPolicy
+from planners.rollout import summary_lines
 from planners.status import PlanStatus
 
 TAKEOFF = (0.05, 0.32)  # CoM (m) at take-off
@@ -85,3 +90,19 @@ def test_a_flight_through_a_platform_it_never_tops_lands_as_planned():
     """Under the top of a 0.3 m platform all along (the controller's foot is tucked there and
     the held path is never above it), the held foot first comes down at the foothold."""
     assert _policy(_terrain(0.9, 0.3)).lands_as_planned(_plan())
+
+
+@pytest.mark.slow
+def test_a_course_the_controller_once_landed_short_on_a_platform_now_succeeds():
+    """long-023 in closed loop (planner policy, replanning): without the check its fourth jump
+    flew the tucked foot over a 0.35 m platform toward a landing 0.25 m lower, the controller
+    came down on the platform 0.59 m short and the leg overextended in the next stance (so at
+    15df176). With it every landing is within the planner's ``edge_margin`` of its plan."""
+    suite = load_suite("long")
+    env = LegJumpEnv(terrain=suite.terrain(23))
+    policy = PlannerPolicy(env, mode="replan")
+    result = run_episode(env, policy, seed=23)
+    env.close()
+    assert result.success, "\n".join(summary_lines(result))
+    errors = [j.landing_error_m for j in result.jumps if j.landing_error_m is not None]
+    assert max(errors) <= policy.config.edge_margin
