@@ -169,11 +169,9 @@ def predict_touchdown(
     touches down: the first time it comes down onto a surface after being above the ground
     (a path rising into a slope or through a step's wall waits till it is out; one skimming
     over a corner within ``corner_skim`` flies on), or, for a path that peaks within
-    ``landing_reach`` under a surface it entered through a wall (a jump planned to land at its
-    apex, flown a little low), at its apex; a path that starts and peaks inside the surface it
-    takes off from (a target more extended than the take-off's leg) flies on. The controller
-    times the swing by it, and a planning policy checks with it that a jump lands where the
-    plan says."""
+    ``landing_reach`` under a surface it is inside (a jump planned to land at its apex, flown
+    a little low), at its apex. The controller times the swing by it, and a planning policy
+    checks with it that a jump lands where the plan says."""
     x0, z0, vx, vz = foot
     dt = FLIGHT_PREDICTION_STEP
     t = dt
@@ -188,9 +186,7 @@ def predict_touchdown(
             if not above and t - dt < t_apex <= t:  # it peaked inside: just under the top,
                 xa, za = x0 + vx * t_apex, z0 + 0.5 * vz * t_apex  # it lands there
                 ga = ground.height(xa)
-                # (of a surface it entered through a wall, not the one it took off inside)
-                inside = ga is not None and 0.0 <= ga - za <= cfg.landing_reach
-                if inside and not ground.same_segment(x0, xa):
+                if ga is not None and 0.0 <= ga - za <= cfg.landing_reach:
                     return Touchdown(t_apex, True, ga - za)
             if z >= z_prev or ground.through_riser(x_prev, z_prev, x):
                 above = False  # rising into a slope or a step's wall: wait till it is out

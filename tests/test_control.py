@@ -22,13 +22,7 @@ from leg_env.robot import (
     load_robot,
 )
 from leg_env.sim import MujocoIO, standing_qpos
-from leg_env.swing import (
-    FLIGHT_PREDICTION_STEP,
-    landing_origin,
-    plan_swing,
-    predict_touchdown,
-    swing_target,
-)
+from leg_env.swing import FLIGHT_PREDICTION_STEP, landing_origin, plan_swing, swing_target
 from leg_env.terrain import Segment, Terrain, load_terrain
 from leg_env.torques import clamp_torques, feedback_share, scale_torques, stance_torques
 
@@ -415,25 +409,3 @@ def test_swing_foot_is_at_its_target_at_touchdown_after_a_late_extension():
     rel = ctrl.foot_position(s)
     err = np.subtract((rel[0] - s.x, rel[1] - s.z), action.foot_target)
     assert np.all(np.abs(err) < 0.003), err
-
-
-def test_a_foot_peaking_inside_its_own_take_off_surface_flies_on_to_its_landing():
-    """slopes-019's first plan: a hop down a -28 deg slope whose landing pose is more extended
-    than the take-off's, so the held foot starts 8 mm inside the take-off platform and peaks
-    1.6 mm under its top. That is no apex landing (it entered no wall): the foot comes down on
-    the slope, where the plan lands (before, the prediction landed it at the apex, 9 cm short)."""
-    terrain = Terrain(
-        "hop-down-a-slope",
-        (
-            Segment(-0.5, 0.0, 0.218, 0.0),
-            Segment(0.218, 0.0, 0.409, -0.103),
-            Segment(0.409, -0.103, 1.145, -0.103),
-        ),
-        (0.6, 0.8),
-        0.0,
-    )
-    foot = (0.138, -0.008, 1.188, 0.367)
-    touchdown = predict_touchdown(Ground(terrain, 0.0), CFG.controller, foot)
-    assert not touchdown.apex
-    x = foot[0] + foot[2] * touchdown.time
-    assert x == pytest.approx(0.268, abs=0.01)  # the plan's foothold: 0.2677 m; the apex: 0.18
