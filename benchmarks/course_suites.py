@@ -1,6 +1,5 @@
 """The planner policy (replanning) on the course suites (long, wild, the gallery) and the
-generator's seven suites: before and after the base clearance, and with the policy's check
-that the controller lands each planned jump where the plan does.
+generator's seven suites, before and after the base clearance.
 
 Summarises the ``legjump evaluate`` outputs kept under ``benchmarks/results/course_suites/``
 (``SUITE--TAG/results.json``), each made by
@@ -11,9 +10,7 @@ Summarises the ``legjump evaluate`` outputs kept under ``benchmarks/results/cour
 at the commit the tag names: ``before`` is 70315c1 (no base clearance; receding windows end at
 their target's segment; a replan without a plan plays the last plan's next jump), ``after`` is
 5550fb6 (the base clearance group for the base box and the tucked foot, windows that hold the
-ground within reach past their target, a failed replan goes on receding), ``checked`` is
-9a88db3 (``PlannerPolicy.lands_as_planned``: a plan whose first jump the controller would put
-down elsewhere sends that decision to the receding horizon). Writes
+ground within reach past their target, a failed replan goes on receding). Writes
 ``benchmarks/results/course_suites.json`` with one row per run.
 
     python benchmarks/course_suites.py
@@ -30,7 +27,7 @@ from agents.stamp import write_result
 RESULTS = Path(__file__).parent / "results"
 RUNS = RESULTS / "course_suites"
 OUT = RESULTS / "course_suites.json"
-TAGS = ("before", "after", "checked")
+TAGS = ("before", "after")
 
 
 def row(path: Path) -> dict:

@@ -46,13 +46,6 @@ class Ground:
             return None
         return z0 + slope * (x - x0)
 
-    def same_segment(self, xa: float, xb: float) -> bool:
-        """Whether x = ``xa`` and x = ``xb`` lie over the same segment (not over a gap)."""
-        i = bisect.bisect_right(self._x0, xa) - 1
-        return (
-            i >= 0 and i == bisect.bisect_right(self._x0, xb) - 1 and max(xa, xb) <= self._seg[i][1]
-        )
-
     def top_near(self, x: float) -> float:
         """The highest ground (m) within the reach of x's bin; +inf off the table."""
         i = int((x - self._bins_x0) / BIN_WIDTH)
