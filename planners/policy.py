@@ -475,10 +475,8 @@ class PlannerPolicy:
         (:func:`leg_env.swing.predict_touchdown`, which times the swing) within the planner's
         ``edge_margin`` of the next foothold. A plan that flies the tucked foot over a
         platform on which the held foot's path comes down is one the controller lands on the
-        platform instead. Also True where the prediction finds no touchdown or one at the
-        path's apex (the controller's rule for a flight flown low, which the planned flight is
-        not: where the landing pose is more extended than the take-off's, the held path starts
-        millimetres inside the take-off surface and may peak there on the plan's flight)."""
+        platform instead. Also True where the prediction finds no touchdown (it then says
+        nothing about this plan)."""
         jump = plan.jumps[0]
         nxt = plan.jumps[1].foothold if len(plan.jumps) > 1 else plan.final["foothold"]
         if self._ground is None or self._ground[0] is not self.env.terrain:
@@ -490,7 +488,7 @@ class PlannerPolicy:
             *jump.vel_takeoff,
         )
         touchdown = predict_touchdown(self._ground[1], cfg, foot)
-        if touchdown.apex or touchdown.time >= cfg.max_flight_time:
+        if touchdown.time >= cfg.max_flight_time:
             return True
         x = foot[0] + foot[2] * touchdown.time
         return abs(x - nxt[0]) <= self.config.edge_margin

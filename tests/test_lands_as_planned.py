@@ -9,9 +9,7 @@ import pytest
 from agents.suites import load_suite
 from leg_env.env import LegJumpEnv
 from leg_env.episode import run_episode
-from leg_env.ground import Ground
 from leg_env.robot import GRAVITY
-from leg_env.swing import predict_touchdown
 from leg_env.terrain import Segment, Terrain
 from planners.plan import Plan, PlanJump
 from planners.policy import PlannerPolicy
@@ -39,10 +37,10 @@ def _terrain(platform_end: float, top: float) -> Terrain:
     )
 
 
-def _plan(takeoff=TAKEOFF, vel=VEL, t=T, foothold=FOOTHOLD) -> Plan:
+def _plan() -> Plan:
     landing = (
-        takeoff[0] + vel[0] * t,
-        takeoff[1] + vel[1] * t - 0.5 * GRAVITY * t * t,
+        TAKEOFF[0] + VEL[0] * T,
+        TAKEOFF[1] + VEL[1] * T - 0.5 * GRAVITY * T * T,
     )
     jump = PlanJump(
         segment=0,
@@ -52,9 +50,9 @@ def _plan(takeoff=TAKEOFF, vel=VEL, t=T, foothold=FOOTHOLD) -> Plan:
         vel_touchdown=(0.0, 0.0),
         grf_x=(0.0,) * 6,
         grf_z=(0.0,) * 6,
-        com_takeoff=takeoff,
-        vel_takeoff=vel,
-        flight_time=t,
+        com_takeoff=TAKEOFF,
+        vel_takeoff=VEL,
+        flight_time=T,
         com_landing=landing,
     )
     return Plan(
@@ -66,7 +64,7 @@ def _plan(takeoff=TAKEOFF, vel=VEL, t=T, foothold=FOOTHOLD) -> Plan:
         robot={},
         terrain={},
         jumps=(jump,),
-        final={"segment": 2, "foothold": list(foothold)},
+        final={"segment": 2, "foothold": list(FOOTHOLD)},
     )
 
 
@@ -92,34 +90,6 @@ def test_a_flight_through_a_platform_it_never_tops_lands_as_planned():
     """Under the top of a 0.3 m platform all along (the controller's foot is tucked there and
     the held path is never above it), the held foot first comes down at the foothold."""
     assert _policy(_terrain(0.9, 0.3)).lands_as_planned(_plan())
-
-
-def test_a_hop_whose_held_foot_peaks_inside_its_take_off_surface_lands_as_planned():
-    """slopes-019's first plan, a hop down a -28 deg slope: its landing pose is more extended
-    than the take-off's, so on the plan's flight the held foot starts 8 mm inside the take-off
-    platform and peaks 1.6 mm under its top, which the controller's prediction takes for an
-    apex landing 9 cm short. The planned flight is not one flown low: the check ignores it
-    (counted astray, the policy went receding and slipped on the slope)."""
-    terrain = Terrain(
-        "hop-down-a-slope",
-        (
-            Segment(-0.5, 0.0, 0.218, 0.0),
-            Segment(0.218, 0.0, 0.409, -0.103),
-            Segment(0.409, -0.103, 1.145, -0.103),
-        ),
-        (0.6, 0.8),
-        0.0,
-    )
-    plan = _plan((0.121, 0.332), (1.19, 0.37), 0.1092, (0.2677, -0.0269))
-    policy = _policy(terrain)
-    jump = plan.jumps[0]
-    foot = (
-        0.2677 + jump.com_takeoff[0] - jump.com_landing[0],
-        -0.0269 + jump.com_takeoff[1] - jump.com_landing[1],
-        *jump.vel_takeoff,
-    )
-    assert predict_touchdown(Ground(terrain, 0.0), policy.env.config.controller, foot).apex
-    assert policy.lands_as_planned(plan)
 
 
 @pytest.mark.slow
