@@ -1,5 +1,6 @@
 """The planner policy (replanning) on the course suites (long, wild, the gallery) and the
-generator's seven suites, before and after the base clearance.
+generator's seven suites: before and after the base clearance, and with the policy's check
+that the controller lands each planned jump where the plan does.
 
 Summarises the ``legjump evaluate`` outputs kept under ``benchmarks/results/course_suites/``
 (``SUITE--TAG/results.json``), each made by
@@ -10,7 +11,9 @@ Summarises the ``legjump evaluate`` outputs kept under ``benchmarks/results/cour
 at the commit the tag names: ``before`` is 70315c1 (no base clearance; receding windows end at
 their target's segment; a replan without a plan plays the last plan's next jump), ``after`` is
 5550fb6 (the base clearance group for the base box and the tucked foot, windows that hold the
-ground within reach past their target, a failed replan goes on receding). Writes
+ground within reach past their target, a failed replan goes on receding), ``checked`` is
+644ea70 (``PlannerPolicy.lands_as_planned``: a plan whose first jump the controller would put
+down elsewhere sends that decision to the receding horizon). Writes
 ``benchmarks/results/course_suites.json`` with one row per run.
 
     python benchmarks/course_suites.py
@@ -27,7 +30,7 @@ from agents.stamp import write_result
 RESULTS = Path(__file__).parent / "results"
 RUNS = RESULTS / "course_suites"
 OUT = RESULTS / "course_suites.json"
-TAGS = ("before", "after")
+TAGS = ("before", "after", "checked")
 
 
 def row(path: Path) -> dict:
