@@ -50,6 +50,7 @@ from leg_env.config import config_dir, from_dict, load_yaml
 from leg_env.env import LegJumpEnv
 from leg_env.ground import Ground
 from leg_env.robot import (
+    GRAVITY,
     RobotParams,
     com_offset,
     com_state,
@@ -471,7 +472,8 @@ class PlannerPolicy:
 
     def lands_as_planned(self, plan: Plan) -> bool:
         """Whether the env's controller puts the first jump of ``plan`` down where the plan
-        does: the foot held at the jump's target, riding the plan's ballistic CoM, comes down
+        does: the foot held at the jump's target, riding the plan's take-off on a ballistic
+        flight (as the controller predicts it), comes down
         (:func:`leg_env.swing.predict_touchdown`, which times the swing) within the planner's
         ``edge_margin`` of the next foothold. A plan that flies the tucked foot over a
         platform on which the held foot's path comes down is one the controller lands on the
@@ -482,11 +484,11 @@ class PlannerPolicy:
         if self._ground is None or self._ground[0] is not self.env.terrain:
             self._ground = (self.env.terrain, Ground(self.env.terrain, 0.0))
         cfg = self.env.config.controller
-        foot = (
-            nxt[0] + jump.com_takeoff[0] - jump.com_landing[0],
-            nxt[1] + jump.com_takeoff[1] - jump.com_landing[1],
-            *jump.vel_takeoff,
-        )
+        # held so that the ballistic flight ends at the foothold: where the flight is not
+        # ballistic (the boom rig's flight_shift) the controller's prediction is not either
+        vx, vz = jump.vel_takeoff
+        t = jump.flight_time
+        foot = (nxt[0] - vx * t, nxt[1] - vz * t + 0.5 * GRAVITY * t * t, vx, vz)
         touchdown = predict_touchdown(self._ground[1], cfg, foot)
         if touchdown.time >= cfg.max_flight_time:
             return True
