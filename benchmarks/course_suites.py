@@ -30,7 +30,8 @@ from agents.stamp import write_result
 RESULTS = Path(__file__).parent / "results"
 RUNS = RESULTS / "course_suites"
 OUT = RESULTS / "course_suites.json"
-TAGS = ("before", "after", "checked")
+TAGS = {"before": "70315c1", "after": "5550fb6", "checked": "644ea70"}
+"""Each run's tag and the commit it was measured at (the docstring says what each holds)."""
 
 
 def row(path: Path) -> dict:
@@ -39,7 +40,8 @@ def row(path: Path) -> dict:
     suite, tag = path.parent.name.split("--")
     land, dec = r["landing_error_m"], r["decision_time_s"]
     return {
-        "suite": suite, "tag": tag, "episodes": r["episodes"], "successes": r["successes"],
+        "suite": suite, "tag": tag, "commit": TAGS[tag],
+        "episodes": r["episodes"], "successes": r["successes"],
         "success_rate": r["success_rate"], "ci95": r["success_ci95"], "no_plan": r["no_plan"],
         "success_rate_feasible": r["success_rate_feasible"], "failures": r["failures"],
         "landing_error_median_m": land["median"], "landing_error_p95_m": land["p95"],
@@ -61,7 +63,7 @@ def table(rows: list[dict]) -> str:
     cells = [
         [
             r["suite"],
-            r["tag"],
+            f"{r['tag']} ({r['commit']})",
             r["episodes"],
             f"{r['success_rate']:.2f} [{r['ci95'][0]:.2f}, {r['ci95'][1]:.2f}]",
             r["no_plan"],
@@ -77,7 +79,7 @@ def table(rows: list[dict]) -> str:
 def main() -> None:
     rows = sorted(
         (row(p) for p in RUNS.glob("*/results.json")),
-        key=lambda r: (r["suite"], TAGS.index(r["tag"])),
+        key=lambda r: (r["suite"], list(TAGS).index(r["tag"])),
     )
     text = table(rows)
     write_result(OUT, {"rows": rows, "table": text})

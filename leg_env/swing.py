@@ -121,14 +121,13 @@ def plan_swing(
     # is not ballistic (the leg's momentum at take-off slows it, ~2 cm of apex on a high jump)
     x0, z0, vx, vz = landing_origin(robot, s, target)
     touchdown = predict_touchdown(ground, cfg, (x0, z0, vx, vz))
-    t, apex, lift = touchdown.time, touchdown.apex, touchdown.lift
+    t, apex, lift, x_land = touchdown.time, touchdown.apex, touchdown.lift, touchdown.x
     # the foot arrives early and is held while the path comes down, or, at an apex landing,
     # arrives at the apex: held early under the surface it would touch down short
     t_end = t if apex else cfg.swing_end * t
     t_extend = t_end - cfg.swing_extend * t
     # ground higher than the landing between here and there (a step or an edge flown
     # over): the leg stays tucked until the hip is past it, then extends quickly
-    x_land = x0 + vx * t
     z_land = ground.height(x_land)
     z_here = ground.height(s.x + start[0])
     z_ref = z_land if z_here is None or z_land is None else min(z_here, z_land)
@@ -153,11 +152,13 @@ class Touchdown:
 
     Attributes:
         time: s after take-off (``max_flight_time`` where it never does).
+        x: m, world, where the foot is then.
         apex: True for a landing at the path's apex, just under a surface it is inside.
         lift: m the foot is lifted onto that surface at an apex landing (0 otherwise).
     """
 
     time: float
+    x: float
     apex: bool
     lift: float
 
@@ -187,7 +188,7 @@ def predict_touchdown(
                 xa, za = x0 + vx * t_apex, z0 + 0.5 * vz * t_apex  # it lands there
                 ga = ground.height(xa)
                 if ga is not None and 0.0 <= ga - za <= cfg.landing_reach:
-                    return Touchdown(t_apex, True, ga - za)
+                    return Touchdown(t_apex, xa, True, ga - za)
             if z >= z_prev or ground.through_riser(x_prev, z_prev, x):
                 above = False  # rising into a slope or a step's wall: wait till it is out
             elif above and not ground.near_corner(x, cfg.corner_skim):
@@ -196,4 +197,4 @@ def predict_touchdown(
             above = True
         x_prev, z_prev = x, z
         t += dt
-    return Touchdown(t, False, 0.0)
+    return Touchdown(t, x0 + vx * t, False, 0.0)

@@ -50,7 +50,6 @@ from leg_env.config import config_dir, from_dict, load_yaml
 from leg_env.env import LegJumpEnv
 from leg_env.ground import Ground
 from leg_env.robot import (
-    GRAVITY,
     RobotParams,
     com_offset,
     com_state,
@@ -64,7 +63,7 @@ from planners.miqcp import MiqcpPlanner, PlannerConfig, load_planner_config
 from planners.miqcp.flight_model import FlightModel
 from planners.miqcp.groups.footholds import goal_footholds
 from planners.miqcp.workspace import boundary_rows
-from planners.plan import Plan, PlanJump, PlanStats, TouchdownState
+from planners.plan import Plan, PlanJump, PlanStats, TouchdownState, ballistic_arc
 from planners.status import PlanStatus
 
 MODES = ("replan", "open_loop")
@@ -231,7 +230,7 @@ class PlannerPolicy:
         self._terrain: Terrain | None = None
         self._graph: CourseGraph | None = None
         self._windows: dict[tuple[int, Target], MiqcpPlanner] = {}
-        self._ground: tuple[Terrain, Ground] | None = None  # the terrain's, for lands_as_planned
+        self._ground: Ground | None = None
         self._reset_episode()
 
     def _reset_episode(self) -> None:
@@ -258,6 +257,7 @@ class PlannerPolicy:
             self._planner = self._make_planner(self.aim(env.terrain), self.planner_kind)
             self._terrain = env.terrain
             self._graph = None
+            self._ground = None
             self._windows = {}
         return self._planner
 
@@ -293,6 +293,13 @@ class PlannerPolicy:
         return NlpPlanner(
             self.planning_robot(), terrain, self.nlp_init, bounds=bounds, stand_height=stand
         )
+
+    def ground(self) -> Ground:
+        """Height queries on the env's terrain (built once per terrain)."""
+        self.planner()  # drops the ground of an earlier terrain
+        if self._ground is None:
+            self._ground = Ground(self.env.terrain, 0.0)
+        return self._ground
 
     def course_graph(self) -> CourseGraph:
         """The course graph of the env's terrain (built once per terrain)."""
@@ -481,19 +488,15 @@ class PlannerPolicy:
         nothing about this plan)."""
         jump = plan.jumps[0]
         nxt = plan.jumps[1].foothold if len(plan.jumps) > 1 else plan.final["foothold"]
-        if self._ground is None or self._ground[0] is not self.env.terrain:
-            self._ground = (self.env.terrain, Ground(self.env.terrain, 0.0))
         cfg = self.env.config.controller
         # held so that the ballistic flight ends at the foothold: where the flight is not
         # ballistic (the boom rig's flight_shift) the controller's prediction is not either
-        vx, vz = jump.vel_takeoff
-        t = jump.flight_time
-        foot = (nxt[0] - vx * t, nxt[1] - vz * t + 0.5 * GRAVITY * t * t, vx, vz)
-        touchdown = predict_touchdown(self._ground[1], cfg, foot)
+        flown = ballistic_arc((0.0, 0.0), jump.vel_takeoff, [jump.flight_time])[0]
+        foot = (nxt[0] - flown[0], nxt[1] - flown[1], *jump.vel_takeoff)
+        touchdown = predict_touchdown(self.ground(), cfg, foot)
         if touchdown.time >= cfg.max_flight_time:
             return True
-        x = foot[0] + foot[2] * touchdown.time
-        return abs(x - nxt[0]) <= self.config.edge_margin
+        return abs(touchdown.x - nxt[0]) <= self.config.edge_margin
 
     def receding_plan(self, start: TouchdownState) -> tuple[Plan, Target, int] | None:
         """The plan of at most ``horizon_jumps`` jumps from ``start`` toward the best of the
