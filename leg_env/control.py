@@ -33,6 +33,7 @@ from leg_env.action import JumpAction
 from leg_env.backend import IOBackend, Sensors, lumped_mass
 from leg_env.env_config import ControllerConfig
 from leg_env.ground import Ground
+from leg_env.leg_dynamics import inertial_torques, leg_inertia
 from leg_env.robot import GRAVITY, RobotParams, com_offset_scalar, foot_state_scalar, rolling_offset
 from leg_env.swing import plan_swing, swing_target
 from leg_env.terrain import Terrain
@@ -197,6 +198,7 @@ class JumpController:
         self._l1 = robot.links.thigh
         self._l2 = robot.links.shank
         self._masses = robot.com_masses
+        self._leg = leg_inertia(robot) if config.stance_inverse_dynamics else None
         self._hx, _, self._hz = robot.base_size
         # Bernstein bases of the CoM's velocity and position curves at each tick's start
         start = np.arange(self.n_stance) / self.n_stance
@@ -260,10 +262,10 @@ class JumpController:
         peak = 0.0
         s = io.sense()
         force = _Peak(io)
+        if mass is None:
+            mass = lumped_mass("backend", io, self.robot.mass)
         ref = None
         if self.cfg.stance_kp or self.cfg.stance_kd:
-            if mass is None:
-                mass = lumped_mass("backend", io, self.robot.mass)
             ref = self.stance_reference(action, s, mass)
         failure, kin = self._stance_check(s, foothold)
         for k in range(self.n_stance):
@@ -271,9 +273,9 @@ class JumpController:
                 return self._result(failure, s, foothold, None, 0.0, peak, clamped, rec, force)
             fx, fz = fxs[k], fzs[k]
             if ref is not None:
-                fx, fz = self._stance_feedback(s, kin, fx, fz, roll, ref, k)
+                fx, fz = self._stance_feedback(s, kin, fx, fz, roll, ref, k, mass)
             s, failure, kin, ratio, was_clamped = self._stance_tick(
-                io, s, kin, fx, fz, roll, foothold, rec, Phase.STANCE
+                io, s, kin, fx, fz, roll, foothold, rec, Phase.STANCE, mass
             )
             force.update()
             if ratio > peak:
@@ -306,12 +308,13 @@ class JumpController:
         v = self._ref_basis_v @ vel.T
         return p[:, 0].tolist(), p[:, 1].tolist(), v[:, 0].tolist(), v[:, 1].tolist()
 
-    def _stance_feedback(self, s, kin, fx, fz, roll, ref, k) -> tuple[float, float]:
+    def _stance_feedback(self, s, kin, fx, fz, roll, ref, k, mass) -> tuple[float, float]:
         """The GRF (N) of stance tick ``k``: the feedforward ``(fx, fz)`` plus PD on the CoM's
         error from ``ref`` (:meth:`stance_reference`), each axis bounded by
         ``stance_max_correction``, and scaled down (:func:`feedback_share`) so that it leads
         neither out of the friction cone (``stand_friction`` of it) nor past a torque limit
-        that the feedforward keeps."""
+        that the feedforward keeps (with the leg's inertia, :meth:`_joint_torques`, for a CoM of
+        ``mass`` kg)."""
         cfg = self.cfg
         ox, oz, ovx, ovz = com_offset_scalar(
             self._l1, self._l2, self._masses, s.q_hip, s.q_knee, s.dq_hip, s.dq_knee
@@ -323,10 +326,7 @@ class JumpController:
         dx = min(max(dx, -bound), bound)
         dz = min(max(dz, -bound), bound)
         mu = cfg.stand_friction * self.robot.friction
-        damping = self.robot.joint_damping
-        th, tk = stance_torques(kin, fx, fz, roll)
-        th += damping * s.dq_hip
-        tk += damping * s.dq_knee
+        th, tk = self._joint_torques(s, kin, fx, fz, roll, mass)
         dth, dtk = stance_torques(kin, dx, dz, roll)
         lim_h, lim_k = self._lim
         share = feedback_share(
@@ -341,16 +341,28 @@ class JumpController:
         )
         return fx + share * dx, fz + share * dz
 
-    def _stance_tick(self, io, s, kin, fx, fz, roll, foothold, rec, phase):
-        """One tick with the foot on the ground: τ = Jᵀ F for the GRF ``(fx, fz)`` (N) plus the
-        compensation of the joints' viscous friction, clamped to the limits, applied. Returns
-        the next reading, its :meth:`_stance_check`, the torque ratio before the clamp and
-        whether it clamped."""
-        lim_h, lim_k = self._lim
+    def _joint_torques(self, s, kin, fx, fz, roll, mass) -> tuple[float, float]:
+        """τ (N m) for the GRF ``(fx, fz)`` (N): Jᵀ F, the compensation of the joints' viscous
+        friction and, with ``stance_inverse_dynamics`` and a ``mass`` (kg) whose CoM follows F,
+        the torques the leg's own inertia takes (:mod:`leg_env.leg_dynamics`)."""
         damping = self.robot.joint_damping
         th, tk = stance_torques(kin, fx, fz, roll)
         th += damping * s.dq_hip
         tk += damping * s.dq_knee
+        if self._leg is not None and mass is not None:
+            ih, ik = inertial_torques(
+                self._leg, s.q_hip, s.q_knee, s.dq_hip, s.dq_knee, fx / mass, fz / mass - GRAVITY
+            )
+            th += ih
+            tk += ik
+        return th, tk
+
+    def _stance_tick(self, io, s, kin, fx, fz, roll, foothold, rec, phase, mass=None):
+        """One tick with the foot on the ground: :meth:`_joint_torques` for the GRF
+        ``(fx, fz)`` (N), clamped to the limits, applied. Returns the next reading, its
+        :meth:`_stance_check`, the torque ratio before the clamp and whether it clamped."""
+        lim_h, lim_k = self._lim
+        th, tk = self._joint_torques(s, kin, fx, fz, roll, mass)
         ratio = abs(th) / lim_h
         r2 = abs(tk) / lim_k
         if r2 > ratio:

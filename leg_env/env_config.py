@@ -91,6 +91,11 @@ class ControllerConfig:
     stance_max_correction: float = setting(
         "Bound on each axis of the stance feedback force.", unit="N", range="> 0"
     )
+    stance_inverse_dynamics: bool = setting(
+        "Add to τ = Jᵀ F the torques the leg's links and rotors take as the CoM follows F "
+        "(`leg_env.leg_dynamics`), so that the ground pushes with the commanded GRF; false: "
+        "the massless-leg torques of the paper.",
+    )
     min_flight_time: float = setting(
         "Time without contact before a new contact counts as a touchdown.",
         unit="s",

@@ -35,6 +35,7 @@ controller:
   stance_kp: 300.0       # N/m
   stance_kd: 30.0        # N s/m (0, 0 against the feedforward: benchmarks/results/suite_fidelity.md)
   stance_max_correction: 5.0  # N
+  stance_inverse_dynamics: true
   min_flight_time: 0.02  # s
   max_flight_time: 1.5   # s
   slip_limit: 0.03       # m
