@@ -7,12 +7,13 @@ the backend's ``Sensors`` tuple.
 Phases of one jump (docs/design.md "One env step is one jump"):
 
 * **stance** for ``robot.stance_time``: τ = Jᵀ(q)·F(t) (:mod:`leg_env.torques`) with F(t)
-  the action's Bézier GRF sampled at each tick's midpoint, clamped to the limits (the count
-  of clamped ticks is reported); with stance gains, plus bounded PD on the whole-robot CoM's
-  error from the trajectory that GRF implies from the touchdown reading
-  (:meth:`JumpController.stance_reference`) — the paper's stance is feedforward, and a leg's
-  inertia, its rotors and a landing's transient make the real CoM drift from that point-mass
-  trajectory;
+  the action's Bézier GRF sampled at each tick's midpoint, plus the torques the leg's own
+  inertia takes (:mod:`leg_env.leg_dynamics`, ``stance_inverse_dynamics``), clamped to the
+  limits (the count of clamped ticks is reported); with stance gains, plus bounded PD on the
+  whole-robot CoM's error from the trajectory that GRF implies from the touchdown reading
+  (:meth:`JumpController.stance_reference`) — the paper's stance is feedforward, and a
+  landing's transient, the soft contact and a robot unlike its model make the real CoM drift
+  from that point-mass trajectory;
 * **flight**: PD on the foot position relative to the base along a swing path that lifts the
   foot and ends at ``foot_target`` (:mod:`leg_env.swing`);
 * **touchdown**: the first contact after ``min_flight_time`` without one.

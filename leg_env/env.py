@@ -1,4 +1,4 @@
-"""``LegJump-v1``: a boom-mounted leg jumping across piecewise-affine terrain, one jump a step.
+"""``LegJump-v2``: a boom-mounted leg jumping across piecewise-affine terrain, one jump a step.
 
 The class docstring of :class:`LegJumpEnv` is the manual.
 """
@@ -124,6 +124,11 @@ class LegJumpEnv(gym.Env):
     **Version History** (the id's ``vN``: :data:`leg_env.ENV_ID`; an agent directory records
     the version it was trained on, and loading one of another version warns, naming both)
 
+    * v2: the stance torques add the leg's own inertia (``stance_inverse_dynamics``,
+      :mod:`leg_env.leg_dynamics`): the links' and rotors' share of τ = Jᵀ F, so the ground
+      pushes with the commanded GRF and a take-off reaches the velocity the action's GRF implies
+      (without it, 2 % short in the vertical on long courses). Every rollout changes; the rig's
+      ``LegJumpHardware-v0`` runs the same controller.
     * v1: the jump budget follows the course: with ``max_jumps: null`` (the default) it is at
       least ``min_jumps`` and ``jumps_per_metre`` per m, so on a course longer than
       ``min_jumps / jumps_per_metre`` the truncation and the observation's last component (the

@@ -1,4 +1,4 @@
-"""The MIQCP planner as a policy for ``LegJump-v1``, with SB3's ``predict`` convention.
+"""The MIQCP planner as a policy for ``LegJump-v2``, with SB3's ``predict`` convention.
 
 It is an *expert*: it reads the env's terrain and the robot's touchdown state directly (the
 observation is ignored), plans with :class:`planners.miqcp.MiqcpPlanner`, and returns the
@@ -157,7 +157,7 @@ class PlannerPolicy:
     """Expert policy around the MIQCP planner.
 
     Args:
-        env: the env made by ``gym.make("LegJump-v1", ...)`` (wrappers allowed; the planner
+        env: the env made by ``gym.make("LegJump-v2", ...)`` (wrappers allowed; the planner
             acts in physical units, so give it the env without ``normalize_action``).
         mode: ``replan`` or ``open_loop``.
         effective_mass: the mass (kg) the planner lumps at the base: a number is that mass,
@@ -207,7 +207,7 @@ class PlannerPolicy:
         self.planner_kind, self.nlp_init = planner, nlp_init
         base = env.unwrapped
         if not isinstance(base, LegJumpEnv):
-            raise TypeError(f"PlannerPolicy needs a LegJump-v1 env, found {type(base).__name__}")
+            raise TypeError(f"PlannerPolicy needs a LegJump-v2 env, found {type(base).__name__}")
         self.env: LegJumpEnv = base
         self.mode = mode
         if isinstance(config, PlannerConfig):

@@ -363,8 +363,11 @@ def test_stance_without_feedback_commands_the_feedforward_grf_exactly():
 
 
 def test_stance_feedback_takes_off_closer_to_the_implied_velocity():
-    *_, v_off, implied, _, _ = _landing_then_jump({"stance_kp": 0.0, "stance_kd": 0.0})
-    *_, v_on, implied_on, _, _ = _landing_then_jump({"stance_kp": 300.0, "stance_kd": 30.0})
+    # the model error to correct: the leg's inertia left to the feedback (test_leg_dynamics)
+    off = {"stance_inverse_dynamics": False, "stance_kp": 0.0, "stance_kd": 0.0}
+    on = {"stance_inverse_dynamics": False, "stance_kp": 300.0, "stance_kd": 30.0}
+    *_, v_off, implied, _, _ = _landing_then_jump(off)
+    *_, v_on, implied_on, _, _ = _landing_then_jump(on)
     err_off = np.linalg.norm(v_off - implied)
     err_on = np.linalg.norm(v_on - implied_on)
     assert err_off > 0.05  # the landing's transient and the leg's inertia: ~0.1 m/s

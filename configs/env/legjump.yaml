@@ -1,6 +1,6 @@
 # Settings of LegJumpEnv and its jump controller (leg_env.env_config.EnvConfig). Each key's
 # meaning, unit and range: docs/settings.md. Every key can be overridden by a keyword argument
-# of the env (gym.make("LegJump-v1", ...)).
+# of the env (gym.make("LegJump-v2", ...)).
 timestep: 0.001          # s
 max_jumps: null
 min_jumps: 6
