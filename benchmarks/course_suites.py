@@ -1,6 +1,7 @@
 """The planner policy (replanning) on the course suites (long, wild, the gallery) and the
-generator's seven suites: before and after the base clearance, and with the policy's check
-that the controller lands each planned jump where the plan does.
+generator's seven suites: before and after the base clearance, with the policy's check
+that the controller lands each planned jump where the plan does, and with the stance torques
+that take the leg's own inertia into account.
 
 Summarises the ``legjump evaluate`` outputs kept under ``benchmarks/results/course_suites/``
 (``SUITE--TAG/results.json``), each made by
@@ -13,7 +14,8 @@ their target's segment; a replan without a plan plays the last plan's next jump)
 5550fb6 (the base clearance group for the base box and the tucked foot, windows that hold the
 ground within reach past their target, a failed replan goes on receding), ``checked`` is
 644ea70 (``PlannerPolicy.lands_as_planned``: a plan whose first jump the controller would put
-down elsewhere sends that decision to the receding horizon). Writes
+down elsewhere sends that decision to the receding horizon), ``inertia`` is bf224e1 (the stance
+adds the torques the leg's links and rotors take, :mod:`leg_env.leg_dynamics`). Writes
 ``benchmarks/results/course_suites.json`` with one row per run.
 
     python benchmarks/course_suites.py
@@ -30,7 +32,7 @@ from agents.stamp import write_result
 RESULTS = Path(__file__).parent / "results"
 RUNS = RESULTS / "course_suites"
 OUT = RESULTS / "course_suites.json"
-TAGS = {"before": "70315c1", "after": "5550fb6", "checked": "644ea70"}
+TAGS = {"before": "70315c1", "after": "5550fb6", "checked": "644ea70", "inertia": "bf224e1"}
 """Each run's tag and the commit it was measured at (the docstring says what each holds)."""
 
 
