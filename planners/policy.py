@@ -18,7 +18,8 @@ course graph of :mod:`planners.course`: fewest-jumps mode would not reach it), `
 recedes instead: every decision plans at most
 ``horizon_jumps`` jumps, to the goal once it is within reach and otherwise to the best
 intermediate landing by the graph's terminal cost (jumps to the goal through it), on the part
-of the terrain from the current segment to that landing's, and executes only the first jump.
+of the terrain from the current segment to that landing's, and executes only the first jump
+(:mod:`planners.receding`).
 
 The planner's point mass is the whole robot, so the policy hands it the whole-robot CoM
 (:func:`leg_env.robot.com_offset`), not the base, and converts the planned landing back into a
@@ -35,7 +36,6 @@ always tries one jump more (a local method proves no absence of a take-off).
 from __future__ import annotations
 
 import dataclasses
-import math
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -63,8 +63,8 @@ from planners.miqcp import MiqcpPlanner, PlannerConfig, load_planner_config
 from planners.miqcp.flight_model import FlightModel
 from planners.miqcp.groups.footholds import goal_footholds
 from planners.miqcp.workspace import boundary_rows
-from planners.plan import Plan, PlanJump, PlanStats, TouchdownState, ballistic_arc
-from planners.status import PlanStatus
+from planners.plan import Plan, PlanJump, TouchdownState, ballistic_arc
+from planners.receding import RecedingHorizon
 
 MODES = ("replan", "open_loop")
 PLANNERS = ("miqcp", "nlp")
@@ -139,11 +139,6 @@ def _within_reach(bounds: ActionBounds, reach: float | None) -> ActionBounds:
         return bounds
     xl, xh = bounds.foot_target_x
     return dataclasses.replace(bounds, foot_target_x=(max(xl, -reach), min(xh, reach)))
-
-
-def _impulse(jump: PlanJump) -> float:
-    """N s, the GRF impulse of ``jump``: the planner's objective term T_st/6 · Σ (|a_x| + a_z)."""
-    return jump.stance_time / 6.0 * sum(abs(a) + b for a, b in zip(jump.grf_x, jump.grf_z))
 
 
 def _shrunk(bounds: ActionBounds, margin: float) -> ActionBounds:
@@ -228,8 +223,7 @@ class PlannerPolicy:
         base.effective_mass = effective_mass  # the env's one setting, the controller's too
         self._planner: Any = None  # a MiqcpPlanner or an NlpPlanner
         self._terrain: Terrain | None = None
-        self._graph: CourseGraph | None = None
-        self._windows: dict[tuple[int, Target], MiqcpPlanner] = {}
+        self._horizon: RecedingHorizon | None = None
         self._ground: Ground | None = None
         self._reset_episode()
 
@@ -256,9 +250,8 @@ class PlannerPolicy:
         if self._planner is None or self._terrain != env.terrain:
             self._planner = self._make_planner(self.aim(env.terrain), self.planner_kind)
             self._terrain = env.terrain
-            self._graph = None
+            self._horizon = None
             self._ground = None
-            self._windows = {}
         return self._planner
 
     def aim(self, terrain: Terrain) -> Terrain:
@@ -301,38 +294,25 @@ class PlannerPolicy:
             self._ground = Ground(self.env.terrain, 0.0)
         return self._ground
 
-    def course_graph(self) -> CourseGraph:
-        """The course graph of the env's terrain (built once per terrain)."""
-        self.planner()  # drops a graph of an earlier terrain
-        if self._graph is None:
-            pc = self.policy_config
-            self._graph = CourseGraph.build(
-                self.aim(self.env.terrain), self.config, pc.horizon_reach, pc.horizon_cell
+    def horizon(self) -> RecedingHorizon:
+        """The receding horizon of the env's terrain (:mod:`planners.receding`, built once per
+        terrain): its course graph of the aimed terrain, window planners made like the
+        policy's MIQCP planner, and :meth:`lands_as_planned` as its check."""
+        self.planner()  # drops the horizon of an earlier terrain
+        if self._horizon is None:
+            pc, aimed = self.policy_config, self.aim(self.env.terrain)
+            self._horizon = RecedingHorizon(
+                self.env.terrain,
+                aimed,
+                self.config,
+                pc.horizon_jumps,
+                pc.horizon_candidates,
+                CourseGraph.build(aimed, self.config, pc.horizon_reach, pc.horizon_cell),
+                self.planning_robot(),
+                lambda terrain: self._make_planner(terrain, "miqcp"),  # windows: the MIQCP's
+                self.lands_as_planned,
             )
-        return self._graph
-
-    def window_planner(self, segment: int, target: Target) -> tuple[MiqcpPlanner, int]:
-        """The planner from terrain segment ``segment`` to ``target``'s landing, and the
-        index offset of its segments: the terrain's segments from ``segment`` to the target's
-        (nothing behind the foothold opens a foothold sequence, and the planner puts none past
-        its goal's segment), with the target's cell as the goal (the real goal, aimed, where
-        the target is it), and the ground within the robot's reach past the target's segment:
-        the riser just ahead of a landing is what the stance there must clear."""
-        key = (segment, target)
-        if key not in self._windows:
-            t, cell = self.env.terrain, target.cell
-            goal = self.aim(t).goal if cell.goal else (cell.lo, cell.hi)
-            last = max(cell.segment, segment)
-            robot = self.planning_robot()
-            ahead = t.segments[last].x1 + robot.workspace.r_max + robot.base_size[0]
-            while last + 1 < len(t.segments) and t.segments[last + 1].x0 <= ahead:
-                last += 1
-            seg0 = t.segments[segment]
-            part = Terrain(
-                f"{t.name}-window", t.segments[segment : last + 1], goal, 0.5 * (seg0.x0 + seg0.x1)
-            )
-            self._windows[key] = self._make_planner(part, "miqcp")  # windows: the MIQCP's
-        return self._windows[key], segment
+        return self._horizon
 
     def foot_reach(self) -> float | None:
         """m, how far ahead of or behind the CoM the planner may put a touchdown: the backend's
@@ -425,7 +405,7 @@ class PlannerPolicy:
     def _decide(self) -> np.ndarray:
         planner = self.planner()
         if self.env.jumps == 0 and self.mode == "replan":
-            self.receding = self.recedes(self.touchdown_state())
+            self.receding = self.horizon().recedes(self.touchdown_state())
         if self.receding:
             return self._decide_receding()
         fresh = self.plan is None
@@ -437,7 +417,7 @@ class PlannerPolicy:
             if retry and planner.takes_off(start):
                 plan = planner.plan(start, left + 1, explain=False)
             astray = plan.feasible and not self.lands_as_planned(plan)
-            if astray and self.mode == "replan" and self.recedes(start, beyond=False):
+            if astray and self.mode == "replan" and self.horizon().recedes(start, beyond=False):
                 # the controller would put the first jump down elsewhere: this decision
                 # toward intermediate landings instead, each checked alike
                 return self._decide_receding()
@@ -446,7 +426,7 @@ class PlannerPolicy:
                 self.plans.append(plan)
                 if fresh:
                     self.initial_plan = plan
-            elif self.mode == "replan" and self.recedes(start, beyond=False):
+            elif self.mode == "replan" and self.horizon().recedes(start, beyond=False):
                 # no plan to the goal from here (at the start, or a replan after a landing off
                 # the plan): more jumps toward intermediate landings, not the stale plan's jump
                 self.receding = True
@@ -464,18 +444,6 @@ class PlannerPolicy:
             self.plan, self._step_in_plan = plan, 0
             self.plans.append(plan)
         return self._play()
-
-    def recedes(self, start: TouchdownState, beyond: bool = True) -> bool:
-        """Whether a course may be planned with the receding horizon from ``start``: a
-        ``horizon_jumps`` is set and the course graph reaches the goal, with ``beyond`` in more
-        jumps than the planner's ``max_jumps`` (fewest-jumps mode would not reach it; without
-        ``beyond``, asked where fewest-jumps mode found no plan); a goal the coarse graph
-        cannot reach at all is left to the planner."""
-        if self.policy_config.horizon_jumps is None:
-            return False
-        graph = self.course_graph()
-        jumps = graph.goal_jumps(graph.from_foothold(start.foothold[0], start.segment))
-        return (self.config.max_jumps if beyond else 0) < jumps < math.inf
 
     def lands_as_planned(self, plan: Plan) -> bool:
         """Whether the env's controller puts the first jump of ``plan`` down where the plan
@@ -498,32 +466,6 @@ class PlannerPolicy:
             return True
         return abs(touchdown.x - nxt[0]) <= self.config.edge_margin
 
-    def receding_plan(self, start: TouchdownState) -> tuple[Plan, Target, int] | None:
-        """The plan of at most ``horizon_jumps`` jumps from ``start`` toward the best of the
-        course graph's targets that has one (up to ``horizon_candidates`` of them, best first;
-        each with its graph jumps, at least two where the target is not the goal and the
-        horizon allows, then more up to the horizon) whose first jump the controller lands as
-        planned (:meth:`lands_as_planned`), else the best with a plan; its target, and the
-        offset of its window's segment indices; None where no candidate has a plan."""
-        horizon = self.policy_config.horizon_jumps or self.config.max_jumps
-        graph = self.course_graph()
-        here = graph.from_foothold(start.foothold[0], start.segment)
-        first = None  # the best plan the controller would not land as planned
-        for target in graph.targets(here, horizon)[: self.policy_config.horizon_candidates]:
-            planner, offset = self.window_planner(start.segment, target)
-            local = dataclasses.replace(start, segment=start.segment - offset)
-            # a jump that ends a plan lands in any state: only the goal's may, so toward a
-            # landing on the way the executed jump is never a plan's last
-            fewest = target.jumps if target.cell.goal else max(target.jumps, min(2, horizon))
-            for n in range(min(fewest, horizon), horizon + 1):
-                plan = planner.plan(local, n, explain=False)
-                if plan.feasible:
-                    if self.lands_as_planned(plan):
-                        return plan, target, offset
-                    first = first or (plan, target, offset)
-                    break  # more jumps toward this target fly its first jump alike
-        return first
-
     def plan_course(self, start: TouchdownState | None = None) -> Plan:
         """A plan from ``start`` (default the env's current state) to the goal in the
         planner's own model. With the receding horizon it chains each decision's first jump,
@@ -534,52 +476,16 @@ class PlannerPolicy:
         decisions. The suites' feasibility check (:mod:`agents.suite_check`) and ``legjump
         plan``'s answer where the one-MILP mode runs out of time."""
         start = self.planning_start(start or self.touchdown_state())
-        plan = None
-        if not self.recedes(start):
+        if not self.horizon().recedes(start):
             plan = self.planner().plan(start, explain=True)  # a failure says why
-            if plan.feasible or not self.recedes(start, beyond=False):
+            if plan.feasible or not self.horizon().recedes(start, beyond=False):
                 return plan
-        t0 = time.perf_counter()
-        jumps: list[PlanJump] = []
-        terrain = self.env.terrain
-        why = f"the goal not reached within {self.env.max_jumps} jumps"
-        for _ in range(self.env.max_jumps):
-            found = self.receding_plan(start)
-            if found is None:
-                why = f"no plan from x = {start.foothold[0]:.3f} m after {len(jumps)} jump(s)"
-                break
-            part, target, offset = found
-            jumps.append(dataclasses.replace(part.jumps[0], segment=part.jumps[0].segment + offset))
-            if target.cell.goal and len(part.jumps) == 1:
-                final = dict(part.final, segment=part.final["segment"] + offset)  # type: ignore[arg-type]
-                return Plan(
-                    status=PlanStatus.FEASIBLE,
-                    solver=part.solver,
-                    solve_time_s=time.perf_counter() - t0,
-                    build_time_s=0.0,
-                    objective=sum(_impulse(j) for j in jumps),
-                    robot=part.robot,
-                    terrain=terrain.to_dict(),
-                    jumps=tuple(jumps),
-                    final=final,
-                    stats=PlanStats(decisions=len(jumps)),
-                )
-            nxt = part.jumps[1]
-            start = TouchdownState(
-                nxt.foothold, nxt.segment + offset, nxt.com_touchdown, nxt.vel_touchdown
-            )
-        return Plan.without_jumps(
-            solver=self.config.solver,
-            robot={},
-            terrain=terrain.to_dict(),
-            message=why,
-            solve_time_s=time.perf_counter() - t0,
-        )
+        return self.horizon().chain(start, self.env.max_jumps)
 
     def _decide_receding(self) -> np.ndarray:
-        """Plan toward the best target (:meth:`receding_plan`) and play its first jump; where
-        no target has a plan, play on the last plan."""
-        found = self.receding_plan(self.planning_start(self.touchdown_state()))
+        """Plan toward the best target (:meth:`RecedingHorizon.plan`) and play its first jump;
+        where no target has a plan, play on the last plan."""
+        found = self.horizon().plan(self.planning_start(self.touchdown_state()))
         if found is not None:
             plan, target, _ = found
             self.plan, self._step_in_plan = plan, 0

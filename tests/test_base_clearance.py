@@ -147,7 +147,7 @@ def test_the_receding_window_holds_the_riser_past_its_landing():
     env = LegJumpEnv(terrain=terrain)
     env.reset(seed=0)
     policy = PlannerPolicy(env)
-    planner, offset = policy.window_planner(0, Target(Cell(1, 0.9, 1.0), 1, 1))
+    planner, offset = policy.horizon().window_planner(0, Target(Cell(1, 0.9, 1.0), 1, 1))
     window = planner.problem.terrain
     assert offset == 0
     assert [s.x0 for s in window.segments] == [-0.4, 0.8, 1.1, 1.4]  # reach ahead: 2 risers

@@ -29,14 +29,16 @@ from leg_env.torques import clamp_torques, feedback_share, scale_torques, stance
 CFG = load_env_config()
 
 
-def standing(terrain_name):
+def standing(terrain_name, controller=None):
+    """The robot settled on ``terrain_name``'s start, with ``controller`` overrides."""
+    cfg = CFG if controller is None else load_env_config(controller=controller)
     robot = load_robot()
     terrain = load_terrain(terrain_name)
-    io = MujocoIO(robot, terrain, CFG.timestep)
-    ctrl = JumpController(robot, terrain, CFG.controller, CFG.timestep)
-    io.reset(standing_qpos(robot, terrain, CFG.stand_height))
+    io = MujocoIO(robot, terrain, cfg.timestep)
+    ctrl = JumpController(robot, terrain, cfg.controller, cfg.timestep)
+    io.reset(standing_qpos(robot, terrain, cfg.stand_height))
     foothold = (terrain.start, terrain.start_height)
-    failure, _, _, _ = ctrl.stand(io, foothold, CFG.stand_height, CFG.reset_settle_time)
+    failure, _, _, _ = ctrl.stand(io, foothold, cfg.stand_height, cfg.reset_settle_time)
     assert failure is None
     return robot, io, ctrl, foothold
 
@@ -324,13 +326,7 @@ def _landing_then_jump(controller: dict):
     """Hop forward, then jump again from that landing (a touchdown state the action was not
     made for: the CoM still moving down and forward); the second jump's take-off CoM velocity
     and the one its GRF implies from the measured touchdown state (m/s)."""
-    cfg = load_env_config(controller=controller)
-    robot, terrain = load_robot(), load_terrain("flat")
-    io = MujocoIO(robot, terrain, cfg.timestep)
-    ctrl = JumpController(robot, terrain, cfg.controller, cfg.timestep)
-    io.reset(standing_qpos(robot, terrain, cfg.stand_height))
-    foothold = (terrain.start, terrain.start_height)
-    assert ctrl.stand(io, foothold, cfg.stand_height, cfg.reset_settle_time)[0] is None
+    robot, io, ctrl, foothold = standing("flat", controller)
     action = JumpAction((4.0,) * 4, (20.0,) * 4, (0.08, -0.27))
     first = ctrl.jump(io, action, foothold, record=True)
     assert first.failure is None

@@ -4,13 +4,11 @@ changes in closed loop: the ground pushes with the commanded GRF."""
 import mujoco
 import numpy as np
 import pytest
-from test_control import _landing_then_jump, vertical
+from test_control import _landing_then_jump, standing, vertical
 
-from leg_env.control import JumpController
-from leg_env.env_config import load_env_config
 from leg_env.leg_dynamics import inertial_torques, leg_inertia
-from leg_env.robot import GRAVITY, foot_state_scalar, load_robot
-from leg_env.sim import MujocoIO, build_spec, standing_qpos
+from leg_env.robot import GRAVITY, foot_state_scalar
+from leg_env.sim import build_spec
 from leg_env.terrain import load_terrain
 from leg_env.torques import stance_torques
 
@@ -97,15 +95,8 @@ def test_inverse_dynamics_takes_off_at_the_velocity_the_grf_implies():
 
 @pytest.mark.parametrize("inverse_dynamics", [False, True])
 def test_measured_grf_follows_the_command_from_standing(inverse_dynamics):
-    cfg = load_env_config(
-        controller={"stance_kp": 0.0, "stance_kd": 0.0, "stance_inverse_dynamics": inverse_dynamics}
-    )
-    robot, terrain = load_robot(), load_terrain("flat")
-    io = MujocoIO(robot, terrain, cfg.timestep)
-    ctrl = JumpController(robot, terrain, cfg.controller, cfg.timestep)
-    io.reset(standing_qpos(robot, terrain, cfg.stand_height))
-    foothold = (terrain.start, terrain.start_height)
-    assert ctrl.stand(io, foothold, cfg.stand_height, cfg.reset_settle_time)[0] is None
+    off = {"stance_kp": 0.0, "stance_kd": 0.0, "stance_inverse_dynamics": inverse_dynamics}
+    _, io, ctrl, foothold = standing("flat", off)
     tr = ctrl.jump(io, vertical(20.0), foothold, record=True).trajectory
     stance = tr.phase == 0
     mean_error = np.mean(tr.grf[stance, 1] - tr.grf_cmd[stance, 1])  # N
