@@ -127,7 +127,9 @@ class LegJumpEnv(gym.Env):
     * v2: the stance torques add the leg's own inertia (``stance_inverse_dynamics``,
       :mod:`leg_env.leg_dynamics`): the links' and rotors' share of τ = Jᵀ F, so the ground
       pushes with the commanded GRF and a take-off reaches the velocity the action's GRF implies
-      (without it, 2 % short in the vertical on long courses). Every rollout changes; the rig's
+      (without it, 2 % short in the vertical on long courses). A fast take-off over an edge
+      lifts the trailing foot only as far back as the workspace's ``r_max`` (out of reach,
+      the leg straightened and swung forward low). Every rollout changes; the rig's
       ``LegJumpHardware-v0`` runs the same controller.
     * v1: the jump budget follows the course: with ``max_jumps: null`` (the default) it is at
       least ``min_jumps`` and ``jumps_per_metre`` per m, so on a course longer than

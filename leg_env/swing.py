@@ -113,9 +113,12 @@ def plan_swing(
     lands there at its apex, with the target lifted onto the surface. Over ground
     higher than the landing (a step or an edge) the via point is the tuck under the hip,
     reached by lifting the foot straight up in the world first (the drift is the base's
-    vx: a step's wall may stand just ahead of the foot), and the leg stays tucked until
-    the hip is past it; otherwise it is the midpoint of start and target lifted by
-    ``swing_lift``, so a short hop is not delayed by a deep tuck (no drift).
+    vx: a step's wall may stand just ahead of the foot; less where the lifted foot would
+    trail beyond the workspace's ``r_max``: a set-point out of reach straightens the leg,
+    whose knee then cannot fold it, and the straight leg swings forward low, into the ground
+    it was to fly over), and the leg stays tucked until the hip is past it; otherwise it is
+    the midpoint of start and target lifted by ``swing_lift``, so a short hop is not delayed
+    by a deep tuck (no drift).
     """
     # the foot held at the target, where the ballistic whole-robot CoM carries it: the base
     # is not ballistic (the leg's momentum at take-off slows it, ~2 cm of apex on a high jump)
@@ -143,6 +146,13 @@ def plan_swing(
                 t_extend = min(t_past, t_end - cfg.min_extend_time)
     t_tucked = min(cfg.swing_retract * t, 0.5 * t_extend)
     times = (t_tucked, max(t_extend, t_tucked), t_end)
+    if drift != 0.0 and t_tucked > 0.0:
+        # the lifted foot (start[0] - drift * t_tucked / 2 at the tuck's depth) within r_max
+        r_max, depth = robot.workspace.r_max, cfg.swing_tuck_depth
+        reach = math.sqrt(max(r_max * r_max - depth * depth, 0.0))
+        sign = 1.0 if drift > 0 else -1.0
+        most = (sign * start[0] + reach) / (0.5 * t_tucked)
+        drift = sign * min(abs(drift), max(most, 0.0))
     return SwingPlan(via, times, drift, (target[0], target[1] + lift))
 
 

@@ -113,6 +113,39 @@ def test_swing_is_timed_by_the_landing_on_a_step_not_its_wall():
     assert t_end == pytest.approx(CFG.controller.swing_end * t_land, abs=FLIGHT_PREDICTION_STEP)
 
 
+@pytest.mark.parametrize(("vx", "binds"), [(2.8, True), (1.0, False)])
+def test_the_lift_keeps_the_trailing_foot_within_reach(vx, binds):
+    """A fast take-off over an edge (long-025's third jump: the leg trailing 0.26 m behind the
+    base, a drop ahead): lifted straight up in the world at 2.8 m/s the foot would end
+    0.38 m from the hip, beyond r_max (the leg straightened, it swung forward low and landed
+    on the take-off platform); the drift stops where the lifted foot is at r_max. At 1 m/s
+    it stays within reach and the lift is straight up."""
+    robot, cfg = load_robot(), CFG.controller
+    terrain = Terrain(
+        "drop-ahead",
+        (Segment(2.475, 0.039, 3.165, 0.039), Segment(3.365, -0.003, 3.973, -0.003),
+         Segment(3.973, -0.17, 4.495, -0.17)),
+        (4.2, 4.4),
+        2.8,
+    )  # fmt: skip
+    start, target = (-0.261, -0.193), (0.14, -0.33)
+    q = inverse_kinematics(robot, np.array(start))
+    s = Sensors(q[0], q[1], 0.0, 0.0, 3.058, 0.232, vx, 1.66, False, 0.0)
+    swing = plan_swing(Ground(terrain, 0.0), robot, cfg, s, start, target)
+    assert swing.via == (0.0, -cfg.swing_tuck_depth)  # over the edge: the tuck
+    half = 0.5 * swing.times[0]
+    lifted = swing_target(start, swing.via, target, half, swing.times, swing.drift)
+    r = math.hypot(*lifted)
+    if binds:
+        vertical = (start[0] - vx * half, swing.via[1])  # straight up in the world: too far
+        assert math.hypot(*vertical) > robot.workspace.r_max
+        assert r == pytest.approx(robot.workspace.r_max, abs=1e-9)
+        assert 0.0 < swing.drift < vx
+    else:
+        assert r < robot.workspace.r_max
+        assert swing.drift == vx
+
+
 def test_held_foot_rides_on_the_ballistic_com():
     """In flight the whole-robot CoM is ballistic, not the base: the foot held at the target
     sits at the CoM minus the landing pose's CoM offset, and moves with the CoM's velocity
