@@ -1,7 +1,7 @@
 """The planner policy (replanning) on the course suites (long, wild, the gallery) and the
 generator's seven suites: before and after the base clearance, with the policy's check
-that the controller lands each planned jump where the plan does, and with the stance torques
-that take the leg's own inertia into account.
+that the controller lands each planned jump where the plan does, with the stance torques that
+take the leg's own inertia into account, and with the swing's lift kept within reach.
 
 Summarises the ``legjump evaluate`` outputs kept under ``benchmarks/results/course_suites/``
 (``SUITE--TAG/results.json``), each made by
@@ -15,7 +15,10 @@ their target's segment; a replan without a plan plays the last plan's next jump)
 ground within reach past their target, a failed replan goes on receding), ``checked`` is
 644ea70 (``PlannerPolicy.lands_as_planned``: a plan whose first jump the controller would put
 down elsewhere sends that decision to the receding horizon), ``inertia`` is bf224e1 (the stance
-adds the torques the leg's links and rotors take, :mod:`leg_env.leg_dynamics`). Writes
+adds the torques the leg's links and rotors take, :mod:`leg_env.leg_dynamics`), ``swing`` is
+b30450e (the swing's lift keeps the trailing foot within ``r_max``; measured at 9fe465d on
+branch ``swing-only``, the same controller and policy with a take-off tolerance check at 0,
+which checks the nominal prediction only). Writes
 ``benchmarks/results/course_suites.json`` with one row per run.
 
     python benchmarks/course_suites.py
@@ -32,7 +35,13 @@ from agents.stamp import write_result
 RESULTS = Path(__file__).parent / "results"
 RUNS = RESULTS / "course_suites"
 OUT = RESULTS / "course_suites.json"
-TAGS = {"before": "70315c1", "after": "5550fb6", "checked": "644ea70", "inertia": "bf224e1"}
+TAGS = {
+    "before": "70315c1",
+    "after": "5550fb6",
+    "checked": "644ea70",
+    "inertia": "bf224e1",
+    "swing": "b30450e",
+}
 """Each run's tag and the commit it was measured at (the docstring says what each holds)."""
 
 
