@@ -9,13 +9,15 @@ run resumes):
   ``paper-2``.
 
 Those subsets are what 30 minutes of a shared 2-core machine allowed (the planner's cells take
-most of it); ``legjump benchmark`` runs any larger one.
+most of it); ``legjump benchmark`` runs any larger one. ``--seeds LABEL=GLOB`` (repeatable) adds
+a learner trained from several seeds to every run as one row (``td3-v2=runs/td3-v2-s*``: the
+commands in ``models/README.md``); the committed report was made with it.
 
 Then moves the report beside the other results: ``benchmarks/results/agents_vs_planner.json``,
 ``.md`` (the full table, every cell), ``.png`` (success against cost) and
 ``agents_vs_planner_aggregate.png`` (IQM with intervals, performance profiles).
 
-    python benchmarks/agents_vs_planner.py [--jobs 1]
+    python benchmarks/agents_vs_planner.py [--jobs 1] [--seeds LABEL=GLOB ...]
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from agents.benchmark import robots
+from agents.benchmark import default_policies, robots
 from agents.cli import main as legjump
 from agents.cli import run_script
 
@@ -41,9 +43,12 @@ RUNS = (
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--jobs", type=int, default=1)
+    parser.add_argument("--seeds", action="append", default=[], metavar="LABEL=GLOB")
     args = parser.parse_args()
+    policies = ",".join([*default_policies(), *args.seeds])
     for robot_list, suites, episodes in RUNS:
-        argv = ["benchmark", "--robots", robot_list, "--episodes", str(episodes)]
+        argv = ["benchmark", "--policies", policies, "--robots", robot_list]
+        argv += ["--episodes", str(episodes)]
         argv += ["--suites", suites] if suites else []
         code = legjump([*argv, "--jobs", str(args.jobs), "--out", str(OUT)])
         if code:
