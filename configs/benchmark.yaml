@@ -4,7 +4,12 @@
 # the group "other", so a new suite or terrain is benchmarked as soon as its YAML exists.
 groups:
   generated: [easy, gaps, hard, mixed, slopes, steps, stones]   # the generator's suites
-  hand-made: [flat, gap, paper-1, paper-2, slope, slope-up, stairs]
+  hand-made: [flat, gap, paper-1, paper-2, slope, slope-up, stairs]   # the first terrains
+  gallery: [course-4m, course-9m, drop, gap-wide, ledge-high, pit, slope-27-ledge,
+    slope-down-30, stairs-narrow, steps-down, stone-down, stones-tilted]  # the hand-made kinds
+                                # the generator never draws (configs/suites/gallery.yaml)
+  courses: [long, wild, gallery]  # the course suites: 3-10 m courses, every feature at full
+                                # difficulty, and the gallery as one suite
 cost_group: generated   # the Pareto plot's costs and success: pooled over this group's sets on
                         # the nominal robot (the sets every policy was built for)
 bootstrap_reps: 2000    # stratified-bootstrap resamples of each interquartile-mean interval
