@@ -85,6 +85,7 @@ class PolicyConfig:
     foot_target_margin: float
     compensation_iterations: int
     start_into_workspace: float
+    recovery_hop_speed: float
     horizon_jumps: int | None
     horizon_candidates: int
     horizon_cell: float
@@ -111,6 +112,10 @@ class PolicyConfig:
             raise ValueError("goal_margin and foot_target_margin must be >= 0 m")
         if self.compensation_iterations < 0:
             raise ValueError("compensation_iterations must be >= 0")
+        if self.recovery_hop_speed < 0:
+            raise ValueError(
+                f"recovery_hop_speed must be >= 0 m/s, found {self.recovery_hop_speed}"
+            )
         if self.start_into_workspace < 0:
             raise ValueError(
                 f"start_into_workspace must be >= 0 m, found {self.start_into_workspace}"
@@ -434,13 +439,13 @@ class PlannerPolicy:
             elif fresh:
                 self.no_plan = True
                 self.planned_foothold = None
-                return self._idle_action()
+                return self.recovery_action()
         if self._step_in_plan >= len(self.plan.jumps):
             # the last plan is played out but the episode goes on: plan anew (fewest jumps)
             plan = planner.plan(self.planning_start(self.touchdown_state()), explain=False)
             if not plan.feasible:
                 self.planned_foothold = None
-                return self._idle_action()
+                return self.recovery_action()
             self.plan, self._step_in_plan = plan, 0
             self.plans.append(plan)
         return self._play()
@@ -498,7 +503,7 @@ class PlannerPolicy:
             self.no_plan = True
         if self.plan is None or self._step_in_plan >= len(self.plan.jumps):
             self.planned_foothold = None
-            return self._idle_action()
+            return self.recovery_action()
         return self._play()
 
     def _play(self) -> np.ndarray:
@@ -522,12 +527,26 @@ class PlannerPolicy:
         action = JumpAction(tuple(jump.grf_x[1:5]), tuple(jump.grf_z[1:5]), tuple(target))
         return action.to_array().astype(np.float32)
 
-    def _idle_action(self) -> np.ndarray:
-        """A small in-place hop, returned only when there is no plan to follow."""
-        low = self.env.action_space.low
-        high = self.env.action_space.high
+    def recovery_action(self) -> np.ndarray:
+        """The action where there is no plan to follow: a hop in place that brakes the
+        touchdown's CoM velocity to ``recovery_hop_speed`` straight up (the stance's GRF
+        impulse: a Bézier curve's mean is its coefficients' mean), so the next touchdown comes
+        near rest over the same foothold and is planned afresh; a GRF of the weight alone would
+        let a landing's descent fold the leg until the knee or the base hits the ground. The
+        horizontal force stays within the controller's ``stand_friction`` share of the cone
+        (where the braking would leave it, it brakes less), the whole within the action box."""
+        env = self.env
+        robot, low, high = env.robot, env.action_space.low, env.action_space.high
+        vx, vz = self.touchdown_state().com_vel
+        mass, stance, weight = robot.mass, robot.stance_time, robot.weight
+        # grf_z = [m g, c, c, c, c, 0]: mean (m g + 4 c) / 6; grf_x = [0, c, c, c, c, 0]: 4 c / 6
+        up = self.policy_config.recovery_hop_speed - vz
+        cz = (6.0 * (mass * up / stance + weight) - weight) / 4.0
+        cx = -1.5 * mass * vx / stance
+        mu = env.config.controller.stand_friction * robot.friction
+        cx = max(-mu * cz, min(cx, mu * cz))
         a = np.zeros(10, np.float32)
-        a[4:8] = self.env.robot.weight
+        a[0:4], a[4:8] = cx, cz
         a[8] = 0.0
         a[9] = 0.5 * (low[9] + high[9])
         return np.clip(a, low, high)

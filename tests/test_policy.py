@@ -221,3 +221,27 @@ def test_touchdown_just_outside_the_workspace_is_moved_in_to_replan():
     assert policy.planning_start(far) is far
     inside = dataclasses.replace(start, com=(start.com[0], start.com[1] + 0.02))
     assert policy.planning_start(inside) is inside
+
+
+def test_recovery_hop_brakes_a_landing_to_a_hop_in_place():
+    """Without a plan the policy hops in place: from a landing coming down at ~1 m/s and
+    moving forward, the stance's impulse brakes the CoM to ``recovery_hop_speed`` straight up,
+    and the robot lands again next to its foothold (a GRF of the weight alone let such a
+    descent fold the leg onto the ground: long-035)."""
+    env = gym.make("LegJump-v2", terrain="flat")
+    base = env.unwrapped
+    policy = PlannerPolicy(env)
+    env.reset(seed=0)
+    forward = np.array([4.0] * 4 + [20.0] * 4 + [0.08, -0.27], np.float32)
+    _, _, terminated, _, info = env.step(forward)
+    assert not terminated
+    vx, vz = policy.touchdown_state().com_vel
+    assert vx > 0.3 and vz < -0.5  # a real landing: forward and down
+    foothold = base.foothold[0]
+    _, _, terminated, _, info = env.step(policy.recovery_action())
+    assert not terminated, info
+    assert abs(base.foothold[0] - foothold) < 0.02  # m: in place
+    # braked to rest horizontally; it comes down from a hop of millimetres onto the leg held
+    # at the middle of the action's height range, slower than it landed
+    vx2, vz2 = policy.touchdown_state().com_vel
+    assert abs(vx2) < 0.1 and -0.9 < vz2 < 0.0 and abs(vz2) < abs(vz)

@@ -7,6 +7,8 @@ foot_target_margin: 0.02   # m, the planned foot target stays this far inside th
 compensation_iterations: 3 # fixed-point steps of the leg-mass foot-target compensation
 start_into_workspace: 0.02 # m, a touchdown CoM at most this far outside Ω is moved onto Ω before
                            # replanning (the planner starts only inside Ω)
+recovery_hop_speed: 0.3   # m/s, where no plan is found the robot hops in place, its CoM braked to
+                           # this speed straight up (a 5 mm hop): the next touchdown near rest
 effective_mass: null       # kg the planner lumps at the base; null: as below
 backend_effective_mass: true  # with effective_mass null: the backend's effective mass where it
                            # has one (RigIO on the boom: the leg plus the boom's I/R²), else the
