@@ -1,7 +1,8 @@
 """The planner policy (replanning) on the course suites (long, wild, the gallery) and the
 generator's seven suites: before and after the base clearance, with the policy's check
 that the controller lands each planned jump where the plan does, with the stance torques that
-take the leg's own inertia into account, and with the swing's lift kept within reach.
+take the leg's own inertia into account, with the swing's lift kept within reach, and with
+the hop that brakes a touchdown where no plan is found.
 
 Summarises the ``legjump evaluate`` outputs kept under ``benchmarks/results/course_suites/``
 (``SUITE--TAG/results.json``), each made by
@@ -18,7 +19,8 @@ down elsewhere sends that decision to the receding horizon), ``inertia`` is bf22
 adds the torques the leg's links and rotors take, :mod:`leg_env.leg_dynamics`), ``swing`` is
 b30450e (the swing's lift keeps the trailing foot within ``r_max``; measured at 9fe465d on
 branch ``swing-only``, the same controller and policy with a take-off tolerance check at 0,
-which checks the nominal prediction only). Writes
+which checks the nominal prediction only), ``recovery`` is 5cd9eaf (where no plan is found, the
+hop brakes the touchdown: ``PlannerPolicy.recovery_action``). Writes
 ``benchmarks/results/course_suites.json`` with one row per run.
 
     python benchmarks/course_suites.py
@@ -41,6 +43,7 @@ TAGS = {
     "checked": "644ea70",
     "inertia": "bf224e1",
     "swing": "b30450e",
+    "recovery": "5cd9eaf",
 }
 """Each run's tag and the commit it was measured at (the docstring says what each holds)."""
 
