@@ -253,16 +253,24 @@ def _planner_suites_figure(results: Path) -> str:
     )
 
 
+def _mean_success(cells: list[dict[str, Any]]) -> float:
+    """The mean success of a set's cells: one per seed of a learner."""
+    return sum(c["success_rate"] for c in cells) / len(cells)
+
+
 def _agents_figure(results: Path) -> str:
     """Each committed agent and the planner on the generator's suites, nominal robot."""
     d = _load(results, "agents_vs_planner")
     group = load_benchmark_config().cost_group
     sets = [t.split("/", 1)[1] for t in d["aggregates"]["success"][group]["tasks"]]
-    cells = {(c["policy"], c["suite"]): c for c in d["cells"] if c["cell"]["robot"] == NOMINAL}
+    cells: dict[tuple[str, str], list[dict[str, Any]]] = {}  # a learner's seeds: one list
+    for c in d["cells"]:
+        if c["cell"]["robot"] == NOMINAL:
+            cells.setdefault((c["policy"], c["suite"]), []).append(c)
     costs = d["aggregates"]["costs"]
     header = [
         "policy",
-        *(f"{s} ({cells[next(iter(costs)), s]['episodes']})" for s in sets),
+        *(f"{s} ({cells[next(iter(costs)), s][0]['episodes']})" for s in sets),
         "pooled",
         "pooled, landing limits enforced",
         "jumps (median)",
@@ -274,16 +282,29 @@ def _agents_figure(results: Path) -> str:
         rows.append(
             [
                 policy,
-                *(f"{cells[policy, s]['success_rate']:.2f}" for s in sets),
+                *(f"{_mean_success(cells[policy, s]):.2f}" for s in sets),
                 f"{pooled['success']:.2f}",
                 f"{pooled['success_enforced']:.2f}",
                 f"{pooled['jumps']:g}",
                 f"{pooled['decision_median_s'] * 1e3:.2f}",
             ]
         )
+    success = d["aggregates"]["success"]
+    groups = list(success)
+    iqm_rows = []
+    for policy in sorted({p for g in groups for p in success[g]["policies"]}):
+        entries = [success[g]["policies"].get(policy) for g in groups]
+        seeds = len(next(e for e in entries if e is not None)["seeds"])
+        iqm = ["–" if e is None else f"{e['iqm']:.2f}" for e in entries]
+        iqm_rows.append([policy, str(seeds), *iqm])
+    per_group = pipe_table(["policy", "seeds", *groups], iqm_rows)
     return (
-        f"`agents_vs_planner.json`: success on the `{group}` suites (episodes in brackets), "
-        "pooled without and with the robot's landing limits.\n\n" + pipe_table(header, rows)
+        f"`agents_vs_planner.json`: success on the `{group}` suites (episodes in brackets; a "
+        "learner's seeds averaged), pooled without and with the robot's landing limits.\n\n"
+        + pipe_table(header, rows)
+        + "\n\nInterquartile mean of success over each group's terrain sets and a learner's "
+        "seeds (no landing limits; groups: `configs/benchmark.yaml`, `model-error` the `leg-*` "
+        "robots, `rig` the emulated rig):\n\n" + per_group
     )
 
 
