@@ -98,6 +98,13 @@ class PlanJump:
     com_landing: tuple[float, float]
     flight_shift: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
 
+    @property
+    def impulse(self) -> float:
+        """N s, the jump's term of the planner's objective: T_st/6 · Σ (|a_x,i| + a_z,i) over the
+        free coefficients (i = 1…4; the fixed ends, 0 and m·g, are the same for every plan)."""
+        free = zip(self.grf_x[1:5], self.grf_z[1:5], strict=True)
+        return self.stance_time / 6.0 * sum(abs(a) + b for a, b in free)
+
     def to_dict(self) -> dict[str, Any]:
         d = {
             "segment": self.segment,

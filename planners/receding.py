@@ -25,11 +25,6 @@ from planners.plan import Plan, PlanJump, PlanStats, TouchdownState
 from planners.status import PlanStatus
 
 
-def impulse(jump: PlanJump) -> float:
-    """N s, the GRF impulse of ``jump``: the planner's objective term T_st/6 · Σ (|a_x| + a_z)."""
-    return jump.stance_time / 6.0 * sum(abs(a) + b for a, b in zip(jump.grf_x, jump.grf_z))
-
-
 class RecedingHorizon:
     """The receding horizon of ``terrain``; window planners are built once, on first use.
 
@@ -144,7 +139,7 @@ class RecedingHorizon:
                     solver=part.solver,
                     solve_time_s=time.perf_counter() - t0,
                     build_time_s=0.0,
-                    objective=sum(impulse(j) for j in jumps),
+                    objective=sum(j.impulse for j in jumps),
                     robot=part.robot,
                     terrain=self.terrain.to_dict(),
                     jumps=tuple(jumps),

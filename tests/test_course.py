@@ -178,6 +178,8 @@ def test_plan_course_chains_a_plan_of_the_whole_course_within_the_limits():
     plan = policy.plan_course(TouchdownState.at_rest(base.terrain, base.config.stand_height))
     assert plan.status == "feasible" and plan.stats.decisions == len(plan.jumps) >= 3
     assert plan.final["segment"] == base.terrain.goal_segment  # full-terrain indices
+    # its objective is the program's, summed over the chained jumps
+    assert plan.objective == pytest.approx(sum(j.impulse for j in plan.jumps))
     check = check_plan(plan, base.robot, base.terrain)
     assert check.ok, check.violations
 

@@ -341,3 +341,12 @@ def test_check_plan_evaluates_the_planners_dense_instants(robot, plan_flat):
     assert times[0] == 0 and times[-1] == plan.jumps[0].stance_time
     times, _ = check_plan(plan, robot, terrain, instants=11).torque_ratio[0]
     np.testing.assert_allclose(times, np.linspace(0, plan.jumps[0].stance_time, 11))
+
+
+@pytest.mark.parametrize("terrain", ["paper-1", "paper-2"])
+def test_the_jumps_impulse_terms_sum_to_the_programs_objective(terrain, make_planner):
+    """PlanJump.impulse is the MIQCP's objective term (the receding chain and the NLP report
+    their objective through it): summed over an optimal plan it is the solver's objective."""
+    plan = make_planner(load_terrain(terrain)).plan()
+    assert plan.status is PlanStatus.OPTIMAL
+    assert sum(j.impulse for j in plan.jumps) == pytest.approx(plan.objective, rel=1e-6)

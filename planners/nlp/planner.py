@@ -22,8 +22,6 @@ from __future__ import annotations
 import dataclasses
 import math
 
-import numpy as np
-
 from leg_env.action import ActionBounds, load_action_bounds
 from leg_env.config import to_dict
 from leg_env.robot import RobotParams
@@ -47,14 +45,9 @@ TIME_LIMITS = (
 
 
 def impulse(plan: Plan) -> float:
-    """The MIQCP's objective of a plan's coefficients (N s): Σ_j (T_st/6)·Σ_i (|a_x,i| + a_z,i)
-    over the free coefficients."""
-    return float(
-        sum(
-            j.stance_time / 6 * (np.abs(j.grf_x[1:5]).sum() + np.sum(j.grf_z[1:5]))
-            for j in plan.jumps
-        )
-    )
+    """The MIQCP's objective of a plan's coefficients (N s): the sum of its jumps'
+    :attr:`planners.plan.PlanJump.impulse`."""
+    return float(sum(j.impulse for j in plan.jumps))
 
 
 class NlpPlanner:
