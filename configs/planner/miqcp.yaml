@@ -30,6 +30,9 @@ base_clearance: 0.02      # m
 base_clearance_fractions: [0.1, 0.2, 0.3, 0.4]
 tucked_foot_depth: 0.152  # m: configs/env/legjump.yaml's swing_tuck_depth + the foot's radius
 tucked_foot_fractions: [0.3, 0.4, 0.5]  # swing_retract .. swing_end - swing_extend
+knee_clearance: 0.02      # m
+swing_extension: [0.5, 0.85]  # configs/env/legjump.yaml's swing_end - swing_extend, swing_end
+min_extend_time: 0.04     # s: configs/env/legjump.yaml's min_extend_time
 min_normal_force: 2.0     # N
 flight_model_iterations: 8
 flight_model_tolerance: 0.005  # m
@@ -45,6 +48,7 @@ groups:
   - landing_speeds
   - flight_clearance
   - base_clearance
+  - knee_clearance
   - normal_force
 solver: HIGHS
 torque_model: polygon

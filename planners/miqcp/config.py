@@ -189,6 +189,25 @@ class PlannerConfig:
         "`swing_extend`); increasing; empty: the foot is not checked.",
         range="(0, 1)",
     )
+    knee_clearance: float = setting(
+        "Distance the CoM keeps, beyond a thigh, past or above a step-down corner a flight "
+        "passes, when the env's swing extends the leg (`planners.miqcp.groups.knee_clearance`): "
+        "the extending knee trails the hip by up to a thigh and drops up to a thigh under it.",
+        unit="m",
+        range=">= 0",
+    )
+    swing_extension: tuple[float, float] = setting(
+        "Shares of a flight at which the env's swing starts extending the leg at the earliest "
+        "(its `swing_end` − `swing_extend`) and has it extended (`swing_end`).",
+        range="(0, 1]",
+        ordered=True,
+    )
+    min_extend_time: float = setting(
+        "Least time the env's swing takes to extend the leg (its `min_extend_time`): with "
+        "`swing_extension`, the latest start of the extension.",
+        unit="s",
+        range="> 0",
+    )
     min_normal_force: float = setting(
         "Least normal force of the inner Bézier coefficients 1–3 of each stance GRF (the Bézier "
         "stays above it there): keeps the foot loaded until push-off.",
@@ -210,7 +229,7 @@ class PlannerConfig:
         "The constraint groups of the program (`planners/miqcp/groups/`, one module each): the "
         "paper's `dynamics`, `flight`, `footholds`, `friction`, `cells`, `torque` and "
         "legjump's `swing_speed`, `step_margins`, `landing_speeds`, `flight_clearance`, "
-        "`normal_force`; `paper-only` lists the paper's only."
+        "`base_clearance`, `knee_clearance`, `normal_force`; `paper-only` lists the paper's only."
     )
     solver: str = setting(
         "The MILP/MIQCP solver; HiGHS through its own API, the others through cvxpy.",

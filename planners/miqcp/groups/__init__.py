@@ -19,6 +19,7 @@ from planners.miqcp.groups.dynamics import dynamics
 from planners.miqcp.groups.flight import flight
 from planners.miqcp.groups.footholds import footholds
 from planners.miqcp.groups.friction import friction
+from planners.miqcp.groups.knee_clearance import knee_clearance
 from planners.miqcp.groups.landing import landing_speeds
 from planners.miqcp.groups.normal_force import normal_force
 from planners.miqcp.groups.steps import step_margins
@@ -44,6 +45,7 @@ GROUPS: dict[str, Group] = {
     "landing_speeds": Group(landing_speeds, paper=False),
     "flight_clearance": Group(flight_clearance, paper=False, needs=("flight", "footholds")),
     "base_clearance": Group(base_clearance, paper=False, needs=("flight", "footholds")),
+    "knee_clearance": Group(knee_clearance, paper=False, needs=("flight", "footholds")),
     "dynamics": Group(dynamics, paper=True),
     "friction": Group(friction, paper=True, needs=("footholds",)),
     "normal_force": Group(normal_force, paper=False, needs=("friction",)),
