@@ -14,6 +14,7 @@ from leg_env.episode import run_episode
 from leg_env.terrain import Segment, Terrain, load_terrain
 from planners.course import CourseGraph, JumpReach
 from planners.miqcp import load_planner_config
+from planners.plan import TouchdownState
 from planners.policy import PlannerPolicy, load_policy_config
 
 COURSE = Terrain(
@@ -151,6 +152,25 @@ def test_observation_sees_the_course_ahead_as_far_as_configured():
     assert obs[-4] == pytest.approx(env.unwrapped.terrain.goal[0])  # the goal, 7.8 m ahead
 
 
+def test_whole_course_mode_goes_on_where_a_count_has_no_plan_within_the_true_limits():
+    """On the four platforms two jumps have a plan in the samples' program but none within
+    the true limits (the enumerating search says so too): the mode goes on to three jumps,
+    the fewest the enumerating search finds."""
+    from leg_env.env_config import load_env_config
+    from leg_env.robot import load_robot
+    from planners import MiqcpPlanner, check_plan
+    from planners.miqcp.whole_course import plan_whole_course
+
+    robot, stand, cfg = load_robot(None), load_env_config().stand_height, load_planner_config()
+    planner = MiqcpPlanner(robot, COURSE, cfg, stand_height=stand)
+    start = TouchdownState.at_rest(COURSE, stand)
+    assert not planner.plan(start, 2).feasible
+    plan = plan_whole_course(planner)
+    assert plan.feasible and len(plan.jumps) == len(planner.plan(start).jumps) == 3
+    assert [t.status for t in plan.stats.whole_course] == ["infeasible", "optimal", "optimal"]
+    assert check_plan(plan, robot, COURSE).ok
+
+
 def test_plan_command_goes_on_beyond_fewest_jumps_mode(tmp_path, capfd):
     from agents.cli import main
 
@@ -169,7 +189,6 @@ def test_plan_command_goes_on_beyond_fewest_jumps_mode(tmp_path, capfd):
 
 def test_plan_course_chains_a_plan_of_the_whole_course_within_the_limits():
     from planners import check_plan
-    from planners.plan import TouchdownState
 
     env = gym.make("LegJump-v2", terrain="course-4m")
     env.reset(seed=0)

@@ -28,9 +28,9 @@ def test_infeasible_exit_code(tmp_path, capfd):
 
 
 def test_search_without_a_proof_is_not_called_infeasible(capfd):
-    """A refinement that runs out of rounds (max_rounds 1: paper-1's first round adds rows)
+    """A refinement that runs out of rounds (max_rounds 1: paper-2's first round adds rows)
     ends with status error: exit 1 and that status, not "infeasible"."""
-    rc = main(["plan", "--terrain", "paper-1", "--jumps", "2", "--json", "--set", "max_rounds=1"])
+    rc = main(["plan", "--terrain", "paper-2", "--jumps", "2", "--json", "--set", "max_rounds=1"])
     cap = capfd.readouterr()
     assert rc == 1
     assert json.loads(cap.out)["status"] == "error"

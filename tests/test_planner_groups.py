@@ -26,13 +26,17 @@ def paper2(make_planner):
 
 def test_every_row_belongs_to_one_named_group(make_planner):
     """The rows the groups name partition the program's rows; every group of the default
-    config writes some on mixed-025 (a step down: step margins too; a step up: base
-    clearance), and the objective's epigraph rows are the builder's own."""
-    mdl = make_planner(load_suite("mixed").terrain(25)).model(2, 0)
-    for sense, (a, _, _) in enumerate((mdl.data.ineq, mdl.data.eq)):
-        named = np.concatenate([rows[sense] for rows in mdl.rows.values()])
-        assert np.array_equal(np.sort(named), np.arange(a.shape[0]))
-    assert set(mdl.rows) == set(GROUPS) | {"objective"}
+    config writes some on mixed-025 (a slope down: step margins too; a step up: base
+    clearance) or mixed-017 (steps down: knee clearance), and the objective's epigraph rows
+    are the builder's own."""
+    written = set()
+    for index in (25, 17):
+        mdl = make_planner(load_suite("mixed").terrain(index)).model(2, 0)
+        for sense, (a, _, _) in enumerate((mdl.data.ineq, mdl.data.eq)):
+            named = np.concatenate([rows[sense] for rows in mdl.rows.values()])
+            assert np.array_equal(np.sort(named), np.arange(a.shape[0]))
+        written |= set(mdl.rows)
+    assert written == set(GROUPS) | {"objective"}
 
 
 def test_paper_only_is_the_papers_groups_and_a_subset_of_the_default(paper2):

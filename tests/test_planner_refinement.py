@@ -5,6 +5,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from pinned import pinned_config
 
 from leg_env.robot import inverse_kinematics, joint_torques, torque_ratio
 from leg_env.terrain import load_terrain
@@ -88,7 +89,7 @@ def test_dense_check_switches_on_rows_where_a_round_leaves_the_model(robot, make
     weak = dataclasses.replace(
         robot, torque_limit=dataclasses.replace(robot.torque_limit, hip=5.0, knee=5.0)
     )
-    planner = make_planner(load_terrain("paper-1"), robot_=weak)
+    planner = make_planner(load_terrain("paper-1"), pinned_config(), robot_=weak)
     mdl = planner.model(2, 0)
     start = TouchdownState.at_rest(planner.terrain, planner.stand_height)
     session = SolverSession(mdl, planner.config)

@@ -16,8 +16,11 @@ the samples' optimum (``stats.samples_objective``, N s) is a lower bound on ever
 that count. The refined plan is optimal for its own sequence's refined program; another
 sequence could refine to less, so ``stats.refinement_gap`` (the refined objective over the
 bound, minus one) says how far from the bound it may be. Where the chosen sequence cannot be
-refined (its refinement is infeasible), the count is reported as such: the fallback is the
-enumerating search (``legjump plan`` without ``--whole-course``).
+refined (its refinement is infeasible), the count is planned by the enumerating search
+where its sequences fit ``max_sequences`` (its plan is then the count's optimum in the refined
+program); where that finds none either, the next count is tried. A plan's count is then the
+fewest with a refined plan among the counts searched whole, not proved fewest where a count's
+sequences were beyond ``max_sequences``.
 """
 
 from __future__ import annotations
@@ -27,7 +30,7 @@ import time
 
 from leg_env.config import to_dict
 from planners.miqcp.oracle import solve_oracle
-from planners.miqcp.planner import MiqcpPlanner
+from planners.miqcp.planner import MiqcpPlanner, ProblemTooLarge
 from planners.plan import Plan, PlanStats, TouchdownState, WholeCourseCount
 from planners.status import PlanStatus, SolveStatus
 
@@ -54,7 +57,8 @@ def plan_whole_course(
         planner.robot, planner.terrain, cfg, planner.bounds, planner.stand_height, refine=False
     )
     tried: list[WholeCourseCount] = []
-    oracle_s = 0.0
+    oracle_s = refine_s = 0.0
+    unrefined = None  # why the last count the oracle had a plan for has none within the limits
     for n in range(1, limit + 1):
         result = solve_oracle(samples, start, n)
         oracle_s += result.solve_time_s
@@ -71,7 +75,15 @@ def plan_whole_course(
         segments = tuple(j.segment for j in result.plan.jumps[1:])
         t0 = time.perf_counter()
         plan = planner.plan_sequence(start, segments)
-        refine_s = time.perf_counter() - t0
+        if not plan.feasible:
+            plan = _enumerated(planner, start, n) or plan
+        refine_s += time.perf_counter() - t0
+        if not plan.feasible:  # none of this count within the true limits: one more jump
+            unrefined = (
+                f"{n} jump(s): the oracle's sequence {list(segments)} has a plan in the program "
+                f"of the samples but none within the true limits ({plan.message})"
+            )
+            continue
         bound = float(result.objective)  # type: ignore[arg-type]
         stats = dataclasses.replace(
             plan.stats,
@@ -79,20 +91,22 @@ def plan_whole_course(
             samples_objective=bound,
             oracle_time_s=oracle_s,
             refine_time_s=refine_s,
+            refinement_gap=float(plan.objective) / bound - 1.0,  # type: ignore[arg-type]
         )
-        message = plan.message
-        if plan.feasible:
-            gap = float(plan.objective) / bound - 1.0  # type: ignore[arg-type]
-            stats = dataclasses.replace(stats, refinement_gap=gap)
-        else:
-            message = (
-                f"{n} jump(s): the oracle's sequence {list(segments)} has a plan in the program "
-                f"of the samples but none within the true limits ({plan.message})"
-            )
-        return dataclasses.replace(
-            plan, message=message, stats=stats, solve_time_s=oracle_s + refine_s
-        )
+        return dataclasses.replace(plan, stats=stats, solve_time_s=oracle_s + refine_s)
+    if unrefined is not None:
+        return _no_plan(planner, oracle_s, tried, unrefined)
     return _no_plan(planner, oracle_s, tried, f"no plan with 1 to {limit} jumps (proved per count)")
+
+
+def _enumerated(planner: MiqcpPlanner, start: TouchdownState, n: int) -> Plan | None:
+    """The enumerating search's plan of exactly ``n`` jumps where it has one and its sequences
+    fit ``max_sequences``, else None."""
+    try:
+        plan = planner.plan(start, n)
+    except ProblemTooLarge:
+        return None
+    return plan if plan.feasible else None
 
 
 def _no_plan(
