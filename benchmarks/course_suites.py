@@ -2,7 +2,7 @@
 generator's seven suites: before and after the base clearance, with the policy's check
 that the controller lands each planned jump where the plan does, with the stance torques that
 take the leg's own inertia into account, with the swing's lift kept within reach, and with
-the hop that brakes a touchdown where no plan is found.
+the hop that brakes a touchdown where no plan is found, and with the knee clearance.
 
 Summarises the ``legjump evaluate`` outputs kept under ``benchmarks/results/course_suites/``
 (``SUITE--TAG/results.json``), each made by
@@ -20,7 +20,9 @@ adds the torques the leg's links and rotors take, :mod:`leg_env.leg_dynamics`), 
 b30450e (the swing's lift keeps the trailing foot within ``r_max``; measured at 9fe465d on
 branch ``swing-only``, the same controller and policy with a take-off tolerance check at 0,
 which checks the nominal prediction only), ``recovery`` is 5cd9eaf (where no plan is found, the
-hop brakes the touchdown: ``PlannerPolicy.recovery_action``). Writes
+hop brakes the touchdown: ``PlannerPolicy.recovery_action``), ``knee`` is 042c774 (the
+``knee_clearance`` group: a flight past a step-down corner lets the leg extend only where its
+trailing knee cannot reach the corner). Writes
 ``benchmarks/results/course_suites.json`` with one row per run.
 
     python benchmarks/course_suites.py
@@ -44,6 +46,7 @@ TAGS = {
     "inertia": "bf224e1",
     "swing": "b30450e",
     "recovery": "5cd9eaf",
+    "knee": "042c774",
 }
 """Each run's tag and the commit it was measured at (the docstring says what each holds)."""
 
