@@ -94,8 +94,9 @@ def base_clearance(ctx: ModelContext) -> None:
             near = [c for c in corners if lo < c[1] <= hi + reach]
             foot = Moment([(feet[j - 1, 0:1], 1.0)], [(feet[j - 1, 1:2], 1.0)], [], [])
         base = [_stance_moment(ctx, i, foot) for i in stance]
-        base += [_flight_moment(ctx, j, a) for a in cfg.base_clearance_fractions]
-        tucked = [foot] + [_flight_moment(ctx, j, a) for a in cfg.tucked_foot_fractions]
+        base += [flight_moment(ctx, j, a * ctx.t_grid) for a in cfg.base_clearance_fractions]
+        tucked = [foot]
+        tucked += [flight_moment(ctx, j, a * ctx.t_grid) for a in cfg.tucked_foot_fractions]
         for b, xc, zc in near:
             # off: the stance's foothold is on segment b or later (the corner is behind it)
             if j == 0:
@@ -137,15 +138,18 @@ def _stance_moment(ctx: ModelContext, i: int, foot: Moment) -> Moment:
     )
 
 
-def _flight_moment(ctx: ModelContext, j: int, alpha: float) -> Moment:
-    """The CoM at share ``alpha`` of flight ``j``: take-off + α Σ t_k v_k − g α²/2 Σ t_k² λ_k."""
-    com_to, vk, lam, t = ctx.x["com_takeoff"], ctx.x["vk"], ctx.x["lambda"], ctx.t_grid
+def flight_moment(ctx: ModelContext, j: int, times: np.ndarray) -> Moment:
+    """The CoM of flight ``j`` at ``times`` (s after take-off, one per flight-time grid point,
+    e.g. α·t_k): take-off + Σ τ_k v_k − g/2 Σ τ_k² λ_k (v_k, λ_k disaggregated by grid point,
+    so only the chosen flight time's τ counts)."""
+    com_to, vk, lam = ctx.x["com_takeoff"], ctx.x["vk"], ctx.x["lambda"]
+    tau = np.asarray(times, dtype=float)[None, :]
     return Moment(
-        [(com_to[j, 0:1], 1.0), (vk[j, 0][None, :], alpha * t[None, :])],
+        [(com_to[j, 0:1], 1.0), (vk[j, 0][None, :], tau)],
         [
             (com_to[j, 1:2], 1.0),
-            (vk[j, 1][None, :], alpha * t[None, :]),
-            (lam[j][None, :], -GRAVITY * alpha**2 / 2 * t[None, :] ** 2),
+            (vk[j, 1][None, :], tau),
+            (lam[j][None, :], -GRAVITY / 2 * tau**2),
         ],
         [],
         [],

@@ -30,6 +30,7 @@ import numpy as np
 from leg_env.robot import GRAVITY
 from leg_env.terrain import STEP_HEIGHT, Terrain
 from planners.miqcp.config import PlannerConfig
+from planners.miqcp.groups.base_clearance import flight_moment
 from planners.miqcp.groups.context import ModelContext, Place
 from planners.plan import Plan, ballistic_arc
 
@@ -57,7 +58,7 @@ def knee_clearance(ctx: ModelContext) -> None:
     """Per jump with a landing and step-down corner it may pass, one binary δ and three rows."""
     asm, cfg, terrain, n, segs = ctx.asm, ctx.cfg, ctx.terrain, ctx.n, ctx.segs
     x, t_grid, g = ctx.x, ctx.t_grid, GRAVITY
-    xi, lam, vk, com_to = x["xi"], x["lambda"], x["vk"], x["com_takeoff"]
+    xi = x["xi"]
     start_th = ctx.layout.index("start_segment")
     n_all = len(terrain.segments)
     tau = extension_start(cfg, t_grid)
@@ -91,23 +92,14 @@ def knee_clearance(ctx: ModelContext) -> None:
             x_need, z_need = xc + reach, zc + reach
             big_x, big_z = x_need - x_min, z_need - z_floor
             # δ = 0: x(τ_e) >= x_c + a thigh + margin
-            terms = [
-                (com_to[j, 0:1], -1.0),
-                (vk[j, 0][None, :], -tau[None, :]),
-                (delta, -big_x),
-                *((idx, -coef * big_x) for idx, coef in off_cols),
-            ]
+            terms = [(idx, -coef) for idx, coef in flight_moment(ctx, j, tau).x]
+            terms += [(delta, -big_x), *((idx, -coef * big_x) for idx, coef in off_cols)]
             theta = [(idx, coef * big_x) for idx, coef in off_theta]
             asm.add(at, terms, [-x_need], theta)
             # δ = 1: z(τ_e) and z(T) >= z_c + a thigh + margin
             for when in (tau, t_grid):
-                terms = [
-                    (com_to[j, 1:2], -1.0),
-                    (vk[j, 1][None, :], -when[None, :]),
-                    (lam[j][None, :], g / 2 * when[None, :] ** 2),
-                    (delta, big_z),
-                    *((idx, -coef * big_z) for idx, coef in off_cols),
-                ]
+                terms = [(idx, -coef) for idx, coef in flight_moment(ctx, j, when).z]
+                terms += [(delta, big_z), *((idx, -coef * big_z) for idx, coef in off_cols)]
                 theta = [(idx, coef * big_z) for idx, coef in off_theta]
                 asm.add(at, terms, [big_z - z_need], theta)
 
