@@ -167,7 +167,8 @@ def test_proof_round_stops_once_another_plan_beats_the_sequence(paper2, stand_he
 def test_split_proof_rounds_do_not_depend_on_where_halves_run(paper2, stand_height, monkeypatch):
     """paper-2's flat-ground sequence up to its repair's plan (not yet proved), then its proof
     round three ways: whole, in two halves both on its own worker, and with the upper half
-    taken by a free worker's session. The halves give the same status, objective and solution
+    taken by a free worker's session. With the plan's objective as the cutoff nothing lies
+    below; with a cutoff above it the halves give the same status, objective and solution
     wherever they ran, the whole round's optimum within the MIP gap, and the free worker's
     session keeps its warm start. A half whose solver fails hands the error to its round,
     which raises it."""
@@ -184,7 +185,7 @@ def test_split_proof_rounds_do_not_depend_on_where_halves_run(paper2, stand_heig
     rows = cut_rows(here.model, flat)
     cutoff = kept.plan.objective
 
-    def proof(how):
+    def proof(how, cutoff=cutoff):
         here.last = warm
         if how == "whole":
             return here.solve(theta, cutoff, rows)
@@ -203,7 +204,10 @@ def test_split_proof_rounds_do_not_depend_on_where_halves_run(paper2, stand_heig
             helper.join()
         return result
 
-    whole, alone, helped = proof("whole"), proof("here"), proof("helper")
+    # nothing below the kept plan (by more than the gap), proved whole or in halves
+    assert proof("whole").status == proof("here").status == "infeasible"
+    loose = cutoff * 1.01  # the optimum, found whole or in halves wherever they ran
+    whole, alone, helped = proof("whole", loose), proof("here", loose), proof("helper", loose)
     assert alone.status == helped.status == whole.status == "optimal"
     assert alone.objective == helped.objective and np.array_equal(alone.x, helped.x)
     assert alone.objective == pytest.approx(whole.objective, rel=cfg.mip_gap)

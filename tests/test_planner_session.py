@@ -4,14 +4,13 @@ starts kept or not, and the solver errors."""
 import dataclasses
 
 import cvxpy as cp
+import highspy
 import numpy as np
 import pytest
 import scipy.sparse as sp
 
 from leg_env.terrain import load_terrain
 from planners import TouchdownState
-from planners.miqcp.highs import HighsProgram
-from planners.miqcp.model import ProgramData
 from planners.miqcp.sequences import start_levels
 from planners.miqcp.session import SolverSession
 from planners.miqcp.solvers import SIZE_LIMITS, SolverFailed, n_rows, solver_options
@@ -98,31 +97,25 @@ def test_lps_fix_every_binary(paper1):
     assert other.status == "infeasible" or other.objective > milp.objective
 
 
-def test_highs_default_cutoff_keeps_a_solution_at_the_objectives_largest_value():
-    """Without a cutoff, HighsProgram sets its own (it keeps HiGHS's root feasibility pump
-    off): the objective's largest value over the column bounds, plus 1, so it cuts off
-    nothing. A program whose one solution sits at that largest value still solves to it, and
-    a column without cost may be unbounded."""
-    # x = [binary b, x1 in [-1, 2], x2 in [-3, 0.5], x3 >= 0 without cost]; rows -b <= θ0,
-    # x1 <= θ1, x2 <= θ2
-    a = sp.csr_matrix(np.array([[-1.0, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]]))
-    data = ProgramData(
-        n_binaries=1,
-        lb=np.array([-1.0, -3.0, 0.0]),
-        ub=np.array([2.0, 0.5, np.inf]),
-        c=np.array([1.0, -2.0, -1.0, 0.0]),
-        ineq=(a, sp.csr_matrix(np.eye(3)), np.zeros(3)),
-        eq=(sp.csr_matrix((0, 4)), sp.csr_matrix((0, 3)), np.zeros(0)),
-        quad=None,
-        n_theta=3,
-    )
-    program, options = HighsProgram(data), {"output_flag": False, "mip_rel_gap": 0.0}
-    # b = 1, x1 = -1, x2 = -3: every column where its cost is largest, 1 + 2 + 3
-    status, objective, x = program.solve(np.array([-1.0, -1.0, -3.0]), options, None)
-    assert status == "optimal" and objective == pytest.approx(6.0)
-    assert x[:3] == pytest.approx([1.0, -1.0, -3.0])
-    status, objective, x = program.solve(np.array([-1.0, -1.0, -4.0]), options, None)
-    assert status == "infeasible" and x is None  # x2 <= -4 < its lower bound
+def test_a_cutoff_below_the_optimum_stops_the_milp_with_nothing_below(paper1, monkeypatch):
+    """A cutoff under the optimum ends the MILP once its dual bound reaches it (HiGHS's
+    interrupt callback: HiGHS itself ignores ``objective_bound`` for a MIP): ``infeasible``,
+    in fewer simplex iterations than the solve to the optimum. The session keeps it."""
+    planner, mdl, theta = paper1
+    session = SolverSession(mdl, planner.config)
+    iterations = []
+    run = highspy.Highs.run
+
+    def counted(h):
+        status = run(h)
+        iterations.append(h.getInfo().simplex_iteration_count)
+        return status
+
+    monkeypatch.setattr(highspy.Highs, "run", counted)
+    best = session.solve(theta, warm=False).objective
+    cut = session.solve(theta, cutoff=best * 0.97, warm=False)
+    assert cut.status == "infeasible" and cut.x is None and session.last is cut
+    assert iterations[1] < iterations[0]
 
 
 def test_solver_over_a_free_licence_limit_is_named(make_planner, monkeypatch):

@@ -27,8 +27,6 @@ STATUS = {
     "kInfeasible": SolveStatus.INFEASIBLE,
     # the model is bounded (every column has finite bounds), so this is infeasible
     "kUnboundedOrInfeasible": SolveStatus.INFEASIBLE,
-    # nothing below the objective_bound cutoff: for the search, the same as infeasible
-    "kObjectiveBound": SolveStatus.INFEASIBLE,
     "kTimeLimit": SolveStatus.TIME_LIMIT,
     "kIterationLimit": SolveStatus.TIME_LIMIT,
     "kSolutionLimit": SolveStatus.TIME_LIMIT,
@@ -65,9 +63,6 @@ class HighsProgram:
             highspy.HighsVarType.kContinuous
         ] * (n - nb)
         self._lp = lp
-        cost = data.c != 0
-        c = data.c[cost]
-        self._ceiling = float(np.maximum(c * lower[cost], c * upper[cost]).sum()) + 1.0
 
     def solve(
         self,
@@ -77,6 +72,7 @@ class HighsProgram:
         cuts: tuple[sp.csr_matrix, np.ndarray] | None = None,
         fixed: np.ndarray | None = None,
         halt: Callable[[], bool] | None = None,
+        cutoff: float | None = None,
     ) -> tuple[str, float | None, np.ndarray | None]:
         """Status, objective and column values (None without a feasible solution) at θ, with
         the extra rows ``cuts`` = (A, u), ``A x <= u``, for this solve only. ``fixed``: a value
@@ -85,11 +81,11 @@ class HighsProgram:
         interrupt callback, which takes the GIL at every node, so only where it is wanted):
         status ``interrupted``.
 
-        Without a cutoff in ``options`` (``objective_bound``), the objective's largest value over
-        the column bounds, plus 1, is the cutoff: it cuts off no solution, and HiGHS runs its
-        root feasibility pump only while its cutoff is infinite. The pump found nothing the
-        search did not, and took most of the time of proving that a touchdown has no plan."""
-        options = {"objective_bound": self._ceiling, **options}
+        ``cutoff`` (N s): the MILP stops as soon as its dual bound is within ``options``'
+        ``mip_rel_gap`` below it, through the same callback: status ``infeasible``, nothing
+        below it by more than the gap (a solve that ends before, e.g. in presolve, returns its
+        optimum, which may lie above the cutoff). HiGHS's own ``objective_bound`` option
+        would not do: HiGHS resets it to infinity for a MIP (and says so in its log)."""
         rhs = self._r + self._b @ theta
         lower = rhs.copy()
         lower[self._n_eq :] = -highspy.kHighsInf
@@ -122,11 +118,24 @@ class HighsProgram:
             sol.col_value = start
             sol.value_valid = True
             h.setSolution(sol)
-        if halt is not None:
+        bounded: list[bool] = []  # the dual bound reached the cutoff
+        if cutoff is not None:
+            floor = cutoff - options.get("mip_rel_gap", 0.0) * abs(cutoff)
+
+            def stop(event) -> None:
+                if halt is not None and halt():
+                    event.interrupt()
+                elif event.data_out.mip_dual_bound >= floor:
+                    bounded.append(True)
+                    event.interrupt()
+
+            h.cbMipInterrupt.subscribe(stop)
+        elif halt is not None:
             h.cbMipInterrupt.subscribe(lambda event: halt() and event.interrupt())
         h.run()
-        if halt is not None and h.getModelStatus().name == "kInterrupt":
-            return SolveStatus.INTERRUPTED, None, None
+        if h.getModelStatus().name == "kInterrupt":
+            # with the bound at the cutoff less the gap, no solution lies further below it
+            return (SolveStatus.INFEASIBLE if bounded else SolveStatus.INTERRUPTED), None, None
         status = STATUS.get(h.getModelStatus().name, SolveStatus.ERROR)
         info = h.getInfo()
         if (

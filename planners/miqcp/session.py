@@ -105,13 +105,15 @@ class SolverSession:
             with solver_pool(1) as pool:
                 return pool.submit(self.solve, theta, cutoff, cuts, halt, warm, keep).result()
         opts = solver_options(self.config)
-        if cutoff is not None and self.config.solver in CUTOFF_OPTIONS:
-            opts[CUTOFF_OPTIONS[self.config.solver]] = cutoff
         if self.highs is not None:
             start = self.last.x if warm and self.last is not None else None
             with stdout_to_stderr():
-                result = Solution(*self.highs.solve(theta, opts, start, cuts, halt=halt))
+                result = Solution(
+                    *self.highs.solve(theta, opts, start, cuts, halt=halt, cutoff=cutoff)
+                )
         else:
+            if cutoff is not None and self.config.solver in CUTOFF_OPTIONS:
+                opts[CUTOFF_OPTIONS[self.config.solver]] = cutoff
             result = self._solve_cvxpy(theta, opts, cuts)
         if keep and result.status is not SolveStatus.INTERRUPTED:
             self.last = result

@@ -215,8 +215,9 @@ def _flush() -> None:
         sys.stdout.flush()
 
 
-CUTOFF_OPTIONS = {"HIGHS": "objective_bound", "GUROBI": "Cutoff"}
-"""Solver options that prune every node whose bound is not below a given objective."""
+CUTOFF_OPTIONS = {"GUROBI": "Cutoff"}
+"""Solver options, through cvxpy, that prune every node whose bound is not below a given
+objective (HiGHS takes its cutoff in :meth:`planners.miqcp.highs.HighsProgram.solve`)."""
 
 
 STATUS = {
