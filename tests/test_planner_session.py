@@ -100,7 +100,8 @@ def test_lps_fix_every_binary(paper1):
 def test_a_cutoff_below_the_optimum_stops_the_milp_with_nothing_below(paper1, monkeypatch):
     """A cutoff under the optimum ends the MILP once its dual bound reaches it (HiGHS's
     interrupt callback: HiGHS itself ignores ``objective_bound`` for a MIP): ``infeasible``,
-    in fewer simplex iterations than the solve to the optimum. The session keeps it."""
+    in fewer simplex iterations than the solve to the optimum. The session keeps the optimum
+    as its warm start."""
     planner, mdl, theta = paper1
     session = SolverSession(mdl, planner.config)
     iterations = []
@@ -114,7 +115,7 @@ def test_a_cutoff_below_the_optimum_stops_the_milp_with_nothing_below(paper1, mo
     monkeypatch.setattr(highspy.Highs, "run", counted)
     best = session.solve(theta, warm=False).objective
     cut = session.solve(theta, cutoff=best * 0.97, warm=False)
-    assert cut.status == "infeasible" and cut.x is None and session.last is cut
+    assert cut.status == "infeasible" and cut.x is None and session.last.objective == best
     assert iterations[1] < iterations[0]
 
 

@@ -93,7 +93,8 @@ class SolverSession:
         below it (HiGHS keeps a worse one its heuristics found), so callers compare the
         objective. ``warm``: start from the last solution kept (HiGHS; cvxpy's other solvers
         start from their own last result); HiGHS repairs an infeasible start with a small
-        sub-MIP. ``keep``: the result becomes the last solution (not when ``interrupted``).
+        sub-MIP. ``keep``: the result becomes the last solution (not when ``interrupted``, nor
+        when the cutoff left nothing below it: the last solution stays the next warm start).
         ``halt`` (HiGHS only): stops the solve once it returns True (``interrupted``).
 
         Raises :class:`SolverFailed` (with the model size) when a solver fails, and
@@ -115,7 +116,9 @@ class SolverSession:
             if cutoff is not None and self.config.solver in CUTOFF_OPTIONS:
                 opts[CUTOFF_OPTIONS[self.config.solver]] = cutoff
             result = self._solve_cvxpy(theta, opts, cuts)
-        if keep and result.status is not SolveStatus.INTERRUPTED:
+        # a cutoff that left nothing below it keeps the last solution as the next warm start
+        cut = cutoff is not None and result.status is SolveStatus.INFEASIBLE
+        if keep and result.status is not SolveStatus.INTERRUPTED and not cut:
             self.last = result
         return result
 
