@@ -2,7 +2,8 @@
 generator's seven suites: before and after the base clearance, with the policy's check
 that the controller lands each planned jump where the plan does, with the stance torques that
 take the leg's own inertia into account, with the swing's lift kept within reach, and with
-the hop that brakes a touchdown where no plan is found, and with the knee clearance.
+the hop that brakes a touchdown where no plan is found, with the knee clearance, and with the
+swing-leg retraction (off by default).
 
 Summarises the ``legjump evaluate`` outputs kept under ``benchmarks/results/course_suites/``
 (``SUITE--TAG/results.json``), each made by
@@ -22,7 +23,9 @@ branch ``swing-only``, the same controller and policy with a take-off tolerance 
 which checks the nominal prediction only), ``recovery`` is 5cd9eaf (where no plan is found, the
 hop brakes the touchdown: ``PlannerPolicy.recovery_action``), ``knee`` is 042c774 (the
 ``knee_clearance`` group: a flight past a step-down corner lets the leg extend only where its
-trailing knee cannot reach the corner). Writes
+trailing knee cannot reach the corner), ``retraction`` is 9eb6148 (branch ``retract``: 6b12828,
+the knee row's planner refactored without a plan changing, with the swing's
+``touchdown_retraction`` on, which main keeps off; long and wild only). Writes
 ``benchmarks/results/course_suites.json`` with one row per run.
 
     python benchmarks/course_suites.py
@@ -47,6 +50,7 @@ TAGS = {
     "swing": "b30450e",
     "recovery": "5cd9eaf",
     "knee": "042c774",
+    "retraction": "9eb6148",
 }
 """Each run's tag and the commit it was measured at (the docstring says what each holds)."""
 

@@ -400,6 +400,7 @@ class JumpController:
         t_swing0 = s.time
         swing = plan_swing(self._ground, self.robot, cfg, s, start, action.foot_target)
         tuck, times, lift_vx, target = swing.via, swing.times, swing.drift, swing.target
+        sweep, t_land = swing.sweep, swing.t_land
         takeoff: Sensors | None = None
         while True:
             if takeoff is None and not s.contact:
@@ -412,11 +413,13 @@ class JumpController:
                     Failure.NO_TOUCHDOWN, s, foot, takeoff, 0.0, peak, clamped, rec, force
                 )
             t_sw = s.time - t_swing0
-            tx, tz = swing_target(start, tuck, target, t_sw, times, lift_vx)
+            tx, tz = swing_target(start, tuck, target, t_sw, times, lift_vx, sweep, t_land)
             # the set-point's velocity (one tick ahead): damping against the foot's motion
             # relative to it, not to the base, so the foot keeps up and is at the target when
             # it lands (with -kd·v alone it trails by kd/kp · its speed, centimetres)
-            nx, nz = swing_target(start, tuck, target, t_sw + self.dt, times, lift_vx)
+            nx, nz = swing_target(
+                start, tuck, target, t_sw + self.dt, times, lift_vx, sweep, t_land
+            )
             fx, fz, j11, j12, j21, j22 = foot_state_scalar(l1, l2, s.q_hip, s.q_knee)
             vx = j11 * s.dq_hip + j12 * s.dq_knee - (nx - tx) / self.dt
             vz = j21 * s.dq_hip + j22 * s.dq_knee - (nz - tz) / self.dt

@@ -47,6 +47,13 @@ class ControllerConfig:
         "touchdown; swing_retract < swing_end − swing_extend < swing_end <= 1.",
         range="> 0",
     )
+    touchdown_retraction: bool = setting(
+        "Whether the swing sweeps the leg back about the hip (leg length held) at the predicted "
+        "touchdown just enough that the foot's velocity relative to the ground then lies "
+        "inside the friction cone (`stand_friction` of the robot's μ): a foot meeting the "
+        "ground at a glancing angle, as at a landing near the flight's apex, otherwise slides "
+        "at the impact, whose normal impulse is small."
+    )
     min_extend_time: float = setting(
         "Shortest extension (when the leg stays tucked over a step).", unit="s", range="> 0"
     )

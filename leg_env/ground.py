@@ -46,6 +46,13 @@ class Ground:
             return None
         return z0 + slope * (x - x0)
 
+    def slope(self, x: float) -> float | None:
+        """dz/dx of the ground under x, None over a gap or off the terrain."""
+        i = bisect.bisect_right(self._x0, x) - 1
+        if i < 0 or x > self._seg[i][1]:
+            return None
+        return self._seg[i][3]
+
     def top_near(self, x: float) -> float:
         """The highest ground (m) within the reach of x's bin; +inf off the table."""
         i = int((x - self._bins_x0) / BIN_WIDTH)

@@ -1,7 +1,10 @@
 """The flight's foot path: where the swing foot goes relative to the base, and when.
 
 The foot retracts, stays tucked over what the body flies over, and extends to the action's
-``foot_target`` before the predicted touchdown (:func:`swing_target`). The touchdown is
+``foot_target`` before the predicted touchdown (:func:`swing_target`), which it reaches at
+the predicted touchdown sweeping back about the hip, so that it meets the ground with little
+horizontal speed (swing-leg retraction: a foot carried at the base's speed slides at the
+impact of a flat landing, whose normal impulse is small). The touchdown is
 predicted once, at take-off (:func:`plan_swing`): the foot held at the target rides on the
 whole-robot CoM's ballistic flight until it comes down onto the ground.
 """
@@ -35,6 +38,8 @@ def swing_target(
     t: float,
     times: tuple[float, float, float],
     vx: float,
+    sweep: float = 0.0,
+    t_land: float = 0.0,
 ) -> tuple[float, float]:
     """Foot set-point relative to the base, ``t`` s after take-off.
 
@@ -43,9 +48,14 @@ def swing_target(
     edge or the wall of a step just ahead; with ``vx`` (m/s, the base's) the lift moves back
     against the base, straight up in the world (0: straight up from the base) — stays
     tucked, clear of steps and edges the body flies over, until ``times[1]``, then extends to
-    ``target``, arriving at ``times[2]`` before touchdown.
+    ``target``, arriving at ``times[2]`` before touchdown. With a ``sweep`` (rad/s, the leg's
+    rotation about the hip, positive forward) the target rotates about the hip so that the
+    foot passes through ``target`` at ``t_land`` (the predicted touchdown): ahead of it before,
+    behind it after, never past the vertical under the hip nor the horizontal ahead of it.
     """
     t_tucked, t_extend, t_end = times
+    if sweep != 0.0:
+        target = _swept(target, sweep * (t - t_land))
     if t >= t_end:
         return target
     if t >= t_extend:
@@ -59,6 +69,41 @@ def swing_target(
     return _ease(lifted, tuck, (t - half) / half)
 
 
+def _swept(target: tuple[float, float], angle: float) -> tuple[float, float]:
+    """``target`` (relative to the hip) rotated forward by ``angle`` (rad) about the hip, the
+    angle from the vertical under the hip kept between 0 and its horizontal on the target's
+    side."""
+    r = math.hypot(*target)
+    phi = math.atan2(target[0], -target[1])  # from the vertical under the hip, + ahead
+    turned = phi + angle
+    turned = (
+        min(max(turned, 0.0), 0.5 * math.pi) if phi >= 0 else min(max(turned, -0.5 * math.pi), 0.0)
+    )
+    return r * math.sin(turned), -r * math.cos(turned)
+
+
+def retraction_sweep(
+    target: tuple[float, float],
+    velocity: tuple[float, float],
+    normal: tuple[float, float],
+    mu: float,
+) -> float:
+    """The slowest rotation of the leg about the hip (rad/s, positive forward) that brings a
+    foot at ``target`` (relative to the hip) moving at ``velocity`` (m/s, world) onto the
+    friction cone about the ground's unit ``normal`` (friction coefficient ``mu``): its speed
+    along the surface at most ``mu`` times its speed into it. 0 where it is inside already."""
+    tan = (normal[1], -normal[0])
+    along = velocity[0] * tan[0] + velocity[1] * tan[1]
+    into = -(velocity[0] * normal[0] + velocity[1] * normal[1])
+    if abs(along) <= mu * into:
+        return 0.0
+    sign = 1.0 if along > 0 else -1.0
+    w = (-target[1], target[0])  # the foot's velocity about the hip per rad/s
+    # sign·(along + r·w·tan) = mu·(into - r·w·normal): r is linear, the root is the slowest
+    k = sign * (w[0] * tan[0] + w[1] * tan[1]) + mu * (w[0] * normal[0] + w[1] * normal[1])
+    return 0.0 if k == 0.0 else (mu * into - sign * along) / k
+
+
 @dataclass(frozen=True)
 class SwingPlan:
     """The flight's foot path (:func:`swing_target`), relative to the base.
@@ -69,12 +114,17 @@ class SwingPlan:
         drift: m/s of the lift against the base (straight up in the world), or 0.
         target: where the foot ends (m): the action's ``foot_target``, lifted onto the surface
             when the path peaks just under it.
+        sweep: rad/s of the leg's rotation about the hip through ``target``
+            (:func:`retraction_sweep`), 0 for a held target.
+        t_land: the predicted touchdown, s after take-off: the foot is at ``target`` then.
     """
 
     via: tuple[float, float]
     times: tuple[float, float, float]
     drift: float
     target: tuple[float, float]
+    sweep: float = 0.0
+    t_land: float = 0.0
 
 
 def landing_origin(
@@ -153,7 +203,14 @@ def plan_swing(
         sign = 1.0 if drift > 0 else -1.0
         most = (sign * start[0] + reach) / (0.5 * t_tucked)
         drift = sign * min(abs(drift), max(most, 0.0))
-    return SwingPlan(via, times, drift, (target[0], target[1] + lift))
+    target = (target[0], target[1] + lift)
+    sweep = 0.0
+    slope = ground.slope(x_land)
+    if cfg.touchdown_retraction and slope is not None:
+        n = math.hypot(1.0, slope)
+        mu = cfg.stand_friction * robot.friction
+        sweep = retraction_sweep(target, (vx, vz - GRAVITY * t), (-slope / n, 1.0 / n), mu)
+    return SwingPlan(via, times, drift, target, sweep, t)
 
 
 @dataclass(frozen=True)

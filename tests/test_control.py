@@ -17,12 +17,19 @@ from leg_env.robot import (
     com_offset,
     com_state,
     foot_jacobian,
+    foot_state_scalar,
     inverse_kinematics,
     joint_torques,
     load_robot,
 )
 from leg_env.sim import MujocoIO, standing_qpos
-from leg_env.swing import FLIGHT_PREDICTION_STEP, landing_origin, plan_swing, swing_target
+from leg_env.swing import (
+    FLIGHT_PREDICTION_STEP,
+    landing_origin,
+    plan_swing,
+    retraction_sweep,
+    swing_target,
+)
 from leg_env.terrain import Segment, Terrain, load_terrain
 from leg_env.torques import clamp_torques, feedback_share, scale_torques, stance_torques
 
@@ -432,8 +439,10 @@ def test_negative_stance_gain_is_refused(key, unit):
 def test_swing_foot_is_at_its_target_at_touchdown_after_a_late_extension():
     """Onto the stairs' first step the leg stays tucked and extends late and fast; damping
     relative to the moving set-point keeps the foot up with it (damping against the foot's
-    speed alone left it 7 mm short, touching down late)."""
-    _, io, ctrl, foothold = standing("stairs")
+    speed alone left it 7 mm short, touching down late). Without the retraction, whose sweep
+    puts the foot on its arc rather than at the target when the touchdown is off the
+    prediction."""
+    _, io, ctrl, foothold = standing("stairs", {"touchdown_retraction": False})
     action = JumpAction((4.0,) * 4, (22.0,) * 4, (0.1, -0.25))
     res = ctrl.jump(io, action, foothold)
     assert res.failure is None
@@ -441,3 +450,72 @@ def test_swing_foot_is_at_its_target_at_touchdown_after_a_late_extension():
     rel = ctrl.foot_position(s)
     err = np.subtract((rel[0] - s.x, rel[1] - s.z), action.foot_target)
     assert np.all(np.abs(err) < 0.003), err
+
+
+def test_retraction_brings_a_glancing_touchdown_onto_the_friction_cone():
+    """A foot meeting flat ground at 1.8 m/s forward and 0.05 m/s down (a landing near the
+    apex) is swept back about the hip just enough that, at the predicted touchdown, its world
+    velocity lies on the friction cone: it passes through its target then, moving back and
+    down relative to the base, and is ahead of it on the same circle before."""
+    target, v, mu, t_land = (0.12, -0.28), (1.8, -0.05), 0.8, 0.3
+    times = (0.05, 0.1, 0.25)
+    sweep = retraction_sweep(target, v, (0.0, 1.0), mu)
+    assert sweep < 0.0
+
+    def at(t):
+        return np.array(
+            swing_target((0.0, -0.3), (0.0, -0.14), target, t, times, 0.0, sweep, t_land)
+        )
+
+    assert at(t_land) == pytest.approx(target)
+    h = 1e-6
+    rel = (at(t_land + h) - at(t_land - h)) / (2 * h)
+    foot = np.add(v, rel)
+    assert rel[0] < 0.0 and rel[1] < 0.0
+    assert abs(foot[0]) == pytest.approx(-mu * foot[1], rel=1e-4)
+    early = at(times[2])
+    assert early[0] > target[0] and early[1] > target[1]
+    assert math.hypot(*early) == pytest.approx(math.hypot(*target))
+
+
+def test_retraction_follows_the_slope_and_leaves_a_steep_touchdown_alone():
+    """Inside the cone (a landing coming down steeply) there is no sweep; on a slope the
+    cone is about its normal, so the same velocity needs a sweep landing on a 30° downhill
+    (where it runs along the surface) and none uphill (where it runs into it)."""
+    target, v, mu = (0.12, -0.28), (1.0, -1.5), 0.8
+    assert retraction_sweep(target, v, (0.0, 1.0), mu) == 0.0
+    c, s = math.cos(math.radians(30)), math.sin(math.radians(30))
+    assert retraction_sweep(target, v, (s, c), mu) < 0.0  # downhill ahead: normal leans forward
+    assert retraction_sweep(target, v, (-s, c), mu) == 0.0
+
+
+def test_a_late_touchdown_retracts_no_further_than_under_the_hip():
+    target, times = (0.05, -0.3), (0.05, 0.1, 0.25)
+    sweep = retraction_sweep(target, (3.0, 0.0), (0.0, 1.0), 0.8)
+    late = swing_target((0.0, -0.3), (0.0, -0.14), target, 2.0, times, 0.0, sweep, 0.3)
+    assert late == pytest.approx((0.0, -math.hypot(*target)))
+
+
+@pytest.mark.parametrize("retract", [False, True])
+def test_retraction_stops_the_slide_of_a_landing_at_the_apex(retract):
+    """A fast hop onto a 0.2 m ledge that lands near its apex (vertical speed under 0.3 m/s): the
+    foot carried at the base's 1.3 m/s slides about 4 mm at the impact, whose normal impulse
+    is small; swept back into the friction cone it stays where it touched down."""
+    cfg = load_env_config(controller={"touchdown_retraction": retract})
+    robot = load_robot()
+    ledge = Terrain(
+        "ledge", (Segment(-0.5, 0.0, 0.35, 0.0), Segment(0.35, 0.2, 2.5, 0.2)), (2.0, 2.2), 0.0
+    )
+    io = MujocoIO(robot, ledge, cfg.timestep)
+    ctrl = JumpController(robot, ledge, cfg.controller, cfg.timestep)
+    io.reset(standing_qpos(robot, ledge, cfg.stand_height))
+    foothold = (ledge.start, ledge.start_height)
+    ctrl.stand(io, foothold, cfg.stand_height, cfg.reset_settle_time)
+    hop = ctrl.jump(io, JumpAction((12.0,) * 4, (24.0,) * 4, (0.14, -0.27)), foothold)
+    assert hop.failure is None and abs(io.sense().vz) < 0.3  # near its apex
+    stay = ctrl.jump(io, vertical(9.0), hop.foothold, record=True)
+    l1, l2 = robot.links.thigh, robot.links.shank
+    tr = stay.trajectory
+    feet = [tr.base[k][0] + foot_state_scalar(l1, l2, *tr.q[k])[0] for k in range(25)]
+    slide = max(feet) - hop.foothold[0]
+    assert (abs(slide) < 0.0005) if retract else (slide > 0.002), slide

@@ -24,6 +24,7 @@ controller:
   swing_retract: 0.3
   swing_extend: 0.35
   swing_end: 0.85
+  touchdown_retraction: false  # why false: docs/design.md, "Swing-leg retraction"
   min_extend_time: 0.04  # s
   landing_reach: 0.02    # m
   corner_skim: 0.01      # m
