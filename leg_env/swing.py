@@ -1,10 +1,11 @@
 """The flight's foot path: where the swing foot goes relative to the base, and when.
 
 The foot retracts, stays tucked over what the body flies over, and extends to the action's
-``foot_target`` before the predicted touchdown (:func:`swing_target`), which it reaches at
-the predicted touchdown sweeping back about the hip, so that it meets the ground with little
-horizontal speed (swing-leg retraction: a foot carried at the base's speed slides at the
-impact of a flat landing, whose normal impulse is small). The touchdown is
+``foot_target`` before the predicted touchdown (:func:`swing_target`); with the controller's
+``touchdown_retraction`` it passes through the target at the predicted touchdown sweeping back
+about the hip, so that it meets the ground inside the friction cone (a foot carried at the
+base's speed slides at the impact of a glancing landing, whose normal impulse is small). The
+touchdown is
 predicted once, at take-off (:func:`plan_swing`): the foot held at the target rides on the
 whole-robot CoM's ballistic flight until it comes down onto the ground.
 """
