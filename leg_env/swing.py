@@ -5,9 +5,8 @@ The foot retracts, stays tucked over what the body flies over, and extends to th
 ``touchdown_retraction`` it passes through the target at the predicted touchdown sweeping back
 about the hip, so that it meets the ground inside the friction cone (a foot carried at the
 base's speed slides at the impact of a glancing landing, whose normal impulse is small). The
-touchdown is
-predicted once, at take-off (:func:`plan_swing`): the foot held at the target rides on the
-whole-robot CoM's ballistic flight until it comes down onto the ground.
+touchdown is predicted once, at take-off (:func:`plan_swing`): the foot held at the target
+rides on the whole-robot CoM's ballistic flight until it comes down onto the ground.
 """
 
 from __future__ import annotations
