@@ -36,22 +36,22 @@ class Ground:
         self._top = np.where(near, seg[None, :, 2], -math.inf).max(axis=1).tolist()
         self._bins_x0 = lo
 
-    def height(self, x: float) -> float | None:
-        """Ground height (m) under x, None over a gap or off the terrain."""
-        i = bisect.bisect_right(self._x0, x) - 1
-        if i < 0:
-            return None
-        x0, x1, z0, slope = self._seg[i]
-        if x > x1:
-            return None
-        return z0 + slope * (x - x0)
-
-    def slope(self, x: float) -> float | None:
-        """dz/dx of the ground under x, None over a gap or off the terrain."""
+    def _segment(self, x: float) -> tuple[float, float, float, float] | None:
+        """(x0, x1, z0, slope) of the segment under x, None over a gap or off the terrain."""
         i = bisect.bisect_right(self._x0, x) - 1
         if i < 0 or x > self._seg[i][1]:
             return None
-        return self._seg[i][3]
+        return self._seg[i]
+
+    def height(self, x: float) -> float | None:
+        """Ground height (m) under x, None over a gap or off the terrain."""
+        seg = self._segment(x)
+        return None if seg is None else seg[2] + seg[3] * (x - seg[0])
+
+    def slope(self, x: float) -> float | None:
+        """dz/dx of the ground under x, None over a gap or off the terrain."""
+        seg = self._segment(x)
+        return None if seg is None else seg[3]
 
     def top_near(self, x: float) -> float:
         """The highest ground (m) within the reach of x's bin; +inf off the table."""

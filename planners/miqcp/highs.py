@@ -118,20 +118,18 @@ class HighsProgram:
             sol.col_value = start
             sol.value_valid = True
             h.setSolution(sol)
+        floor = None if cutoff is None else cutoff - options.get("mip_rel_gap", 0.0) * abs(cutoff)
         bounded: list[bool] = []  # the dual bound reached the cutoff
-        if cutoff is not None:
-            floor = cutoff - options.get("mip_rel_gap", 0.0) * abs(cutoff)
+        if floor is not None or halt is not None:
 
             def stop(event) -> None:
                 if halt is not None and halt():
                     event.interrupt()
-                elif event.data_out.mip_dual_bound >= floor:
+                elif floor is not None and event.data_out.mip_dual_bound >= floor:
                     bounded.append(True)
                     event.interrupt()
 
             h.cbMipInterrupt.subscribe(stop)
-        elif halt is not None:
-            h.cbMipInterrupt.subscribe(lambda event: halt() and event.interrupt())
         h.run()
         if h.getModelStatus().name == "kInterrupt":
             # with the bound at the cutoff less the gap, no solution lies further below it
