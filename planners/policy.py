@@ -76,6 +76,7 @@ START_INSET = 1e-4
 @dataclass(frozen=True)
 class PolicyConfig:
     """Margins of :class:`PlannerPolicy` (``configs/planner/policy.yaml``), in m, and its
+    rescue planner's ``rescue_knee_clearance`` (m; None: no rescue), and its
     receding horizon: ``horizon_jumps`` (most jumps per decision on a course beyond it; None:
     never recede), ``horizon_candidates`` (intermediate landings tried per decision, best
     first), ``horizon_cell`` (m, the course graph's landing cells) and ``horizon_reach`` (the
@@ -86,6 +87,7 @@ class PolicyConfig:
     compensation_iterations: int
     start_into_workspace: float
     recovery_hop_speed: float
+    rescue_knee_clearance: float | None
     horizon_jumps: int | None
     horizon_candidates: int
     horizon_cell: float
@@ -115,6 +117,10 @@ class PolicyConfig:
         if self.recovery_hop_speed < 0:
             raise ValueError(
                 f"recovery_hop_speed must be >= 0 m/s, found {self.recovery_hop_speed}"
+            )
+        if self.rescue_knee_clearance is not None and self.rescue_knee_clearance < 0:
+            raise ValueError(
+                f"rescue_knee_clearance must be >= 0 m or null, found {self.rescue_knee_clearance}"
             )
         if self.start_into_workspace < 0:
             raise ValueError(
@@ -229,6 +235,7 @@ class PlannerPolicy:
         self._planner: Any = None  # a MiqcpPlanner or an NlpPlanner
         self._terrain: Terrain | None = None
         self._horizon: RecedingHorizon | None = None
+        self._rescue: RecedingHorizon | None = None
         self._ground: Ground | None = None
         self._reset_episode()
 
@@ -242,6 +249,7 @@ class PlannerPolicy:
         self.executed: list[PlanJump] = []
         self.receding = False
         self.targets: list[Target] = []
+        self.rescues = 0
         self._step_in_plan = 0
 
     def planner(self) -> Any:
@@ -256,6 +264,7 @@ class PlannerPolicy:
             self._planner = self._make_planner(self.aim(env.terrain), self.planner_kind)
             self._terrain = env.terrain
             self._horizon = None
+            self._rescue = None
             self._ground = None
         return self._planner
 
@@ -268,9 +277,9 @@ class PlannerPolicy:
         gm = min(self.policy_config.goal_margin, 0.25 * (hi - lo))
         return Terrain(terrain.name, terrain.segments, (lo + gm, hi - gm), terrain.start)
 
-    def _make_planner(self, terrain: Terrain, kind: str) -> Any:
-        """A planner of ``kind`` (``miqcp`` or ``nlp``) of ``terrain`` with the policy's robot,
-        action box, reach and flight: a :class:`MiqcpPlanner`, or an
+    def _make_planner(self, terrain: Terrain, kind: str, robot: RobotParams | None = None) -> Any:
+        """A planner of ``kind`` (``miqcp`` or ``nlp``) of ``terrain`` with the policy's robot
+        (or ``robot``), action box, reach and flight: a :class:`MiqcpPlanner`, or an
         :class:`planners.nlp.NlpPlanner` (which plans ballistic flights only, so a backend's
         flight model is refused)."""
         env = self.env
@@ -279,7 +288,12 @@ class PlannerPolicy:
         stand = env.config.stand_height
         if kind == "miqcp":
             return MiqcpPlanner(
-                self.planning_robot(), terrain, self.config, bounds, stand, self.flight_model()
+                robot or self.planning_robot(),
+                terrain,
+                self.config,
+                bounds,
+                stand,
+                self.flight_model(),
             )
         if self.flight_model() is not None:
             raise ValueError(
@@ -306,18 +320,39 @@ class PlannerPolicy:
         self.planner()  # drops the horizon of an earlier terrain
         if self._horizon is None:
             pc, aimed = self.policy_config, self.aim(self.env.terrain)
-            self._horizon = RecedingHorizon(
-                self.env.terrain,
-                aimed,
-                self.config,
-                pc.horizon_jumps,
-                pc.horizon_candidates,
-                CourseGraph.build(aimed, self.config, pc.horizon_reach, pc.horizon_cell),
-                self.planning_robot(),
-                lambda terrain: self._make_planner(terrain, "miqcp"),  # windows: the MIQCP's
-                self.lands_as_planned,
-            )
+            graph = CourseGraph.build(aimed, self.config, pc.horizon_reach, pc.horizon_cell)
+            self._horizon = self._receding(graph, self.planning_robot())
         return self._horizon
+
+    def _receding(self, graph: CourseGraph, robot: RobotParams) -> RecedingHorizon:
+        """A receding horizon on the env's terrain over ``graph`` whose windows are MIQCP
+        planners of ``robot``."""
+        pc = self.policy_config
+        return RecedingHorizon(
+            self.env.terrain,
+            self.aim(self.env.terrain),
+            self.config,
+            pc.horizon_jumps,
+            pc.horizon_candidates,
+            graph,
+            robot,
+            lambda terrain: self._make_planner(terrain, "miqcp", robot),
+            self.lands_as_planned,
+        )
+
+    def rescue_horizon(self) -> RecedingHorizon:
+        """The receding horizon of the rescue planner (built once per terrain, on first use):
+        the policy's, with Ω's knee disc only ``rescue_knee_clearance`` wider than the thigh
+        (:func:`leg_env.robot.knee_disc`), so the knee may come down to the ground's edge of
+        what the leg can do rather than to the robot's margin above it."""
+        graph = self.horizon().graph
+        if self._rescue is None:
+            robot = self.planning_robot()
+            ws = dataclasses.replace(
+                robot.workspace, knee_clearance=self.policy_config.rescue_knee_clearance
+            )
+            self._rescue = self._receding(graph, dataclasses.replace(robot, workspace=ws))
+        return self._rescue
 
     def foot_reach(self) -> float | None:
         """m, how far ahead of or behind the CoM the planner may put a touchdown: the backend's
@@ -440,10 +475,14 @@ class PlannerPolicy:
                 self.no_plan = True
                 self.planned_foothold = None
                 return self.recovery_action()
+            elif (rescued := self._rescued()) is not None:
+                return rescued
         if self._step_in_plan >= len(self.plan.jumps):
             # the last plan is played out but the episode goes on: plan anew (fewest jumps)
             plan = planner.plan(self.planning_start(self.touchdown_state()), explain=False)
             if not plan.feasible:
+                if (rescued := self._rescued()) is not None:
+                    return rescued
                 self.planned_foothold = None
                 return self.recovery_action()
             self.plan, self._step_in_plan = plan, 0
@@ -499,11 +538,30 @@ class PlannerPolicy:
             if self.initial_plan is None:
                 self.initial_plan = plan
             return self._play()
+        if (rescued := self._rescued()) is not None:
+            return rescued
         if self.plan is None:
             self.no_plan = True
         if self.plan is None or self._step_in_plan >= len(self.plan.jumps):
             self.planned_foothold = None
             return self.recovery_action()
+        return self._play()
+
+    def _rescued(self) -> np.ndarray | None:
+        """After a touchdown from which the planner has no plan: the first jump of the rescue
+        planner's (:meth:`rescue_horizon`), or None where it has none either, where the rescue
+        is off (``rescue_knee_clearance`` null) or before the first jump (a start without a
+        plan is the planner's ``no_plan``). The plan's landings go to the robot's own margin
+        again: the next touchdown plans with the policy's planner first."""
+        if self.policy_config.rescue_knee_clearance is None or self.env.jumps == 0:
+            return None
+        found = self.rescue_horizon().plan(self.planning_start(self.touchdown_state()))
+        if found is None:
+            return None
+        self.plan, self._step_in_plan = found[0], 0
+        self.plans.append(found[0])
+        self.targets.append(found[1])
+        self.rescues += 1
         return self._play()
 
     def _play(self) -> np.ndarray:

@@ -9,6 +9,10 @@ start_into_workspace: 0.02 # m, a touchdown CoM at most this far outside Ω is m
                            # replanning (the planner starts only inside Ω)
 recovery_hop_speed: 0.3   # m/s, where no plan is found the robot hops in place, its CoM braked to
                            # this speed straight up (a 5 mm hop): the next touchdown near rest
+rescue_knee_clearance: 0.0 # m: before that hop, a touchdown without a plan is planned once more
+                           # with Ω's knee disc this much wider than the thigh instead of
+                           # the robot's knee_clearance (0: the knee may come down to about 1 cm
+                           # over the ground, the leg's own limit); null: straight to the hop
 effective_mass: null       # kg the planner lumps at the base; null: as below
 backend_effective_mass: true  # with effective_mass null: the backend's effective mass where it
                            # has one (RigIO on the boom: the leg plus the boom's I/R²), else the
