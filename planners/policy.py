@@ -9,9 +9,11 @@ plan's next :class:`leg_env.action.JumpAction` as the flat action. Two modes:
   plan had left, on the already built problem (only its Parameters change); where that has no
   solution it tries one jump more (up to the planner's ``max_jumps``: a landing short of the
   plan may need it) unless no take-off from that touchdown is feasible at all
-  (:meth:`planners.miqcp.MiqcpPlanner.takes_off`), and where nothing is found it plays on the
-  last plan. (No fewest-jumps search from one jump: the first stance from that touchdown is the
-  same for every count, so where one count fails for want of it, all do.)
+  (:meth:`planners.miqcp.MiqcpPlanner.takes_off`); where nothing is found it plans with the
+  *rescue planner* (Ω's knee disc at ``rescue_knee_clearance``, the leg's own limit, rather
+  than the robot's margin) and plays that plan's first jump, and where that has none either
+  it plays on the last plan. (No fewest-jumps search from one jump: the first stance from that
+  touchdown is the same for every count, so where one count fails for want of it, all do.)
 
 On a course whose goal lies beyond the planner's ``max_jumps`` jumps of the start (by the
 course graph of :mod:`planners.course`: fewest-jumps mode would not reach it), ``replan``

@@ -223,6 +223,46 @@ def test_touchdown_just_outside_the_workspace_is_moved_in_to_replan():
     assert policy.planning_start(inside) is inside
 
 
+def test_a_landing_without_a_plan_is_rescued_within_the_knee_s_own_limit():
+    """The touchdown the receding horizon's plans favour on long courses (the CoM 0.234 m
+    behind the foot, on the edge of Ω's knee disc, coming down at 1 m/s), met a few mm off:
+    from there Ω with the robot's knee clearance has no plan, and the recovery hop folded the
+    leg onto the knee (long-039 with the swing's retraction). The rescue planner, whose knee
+    disc is the thigh alone, has one; the policy plays its first jump. Off, the policy hops."""
+    env = gym.make("LegJump-v2", terrain="flat")
+    base = env.unwrapped
+    obs, _ = env.reset(seed=0)
+    forward = np.array([4.0] * 4 + [20.0] * 4 + [0.08, -0.27], np.float32)
+    obs, _, terminated, _, _ = env.step(forward)
+    assert not terminated
+    x = base.foothold[0]
+    start = TouchdownState((x, 0.0), 0, (x - 0.234, 0.237), (1.16, -1.0))
+    policy = PlannerPolicy(env)
+    policy.touchdown_state = lambda: start
+    assert not policy.planner().plan(start, explain=False).feasible
+    assert policy.horizon().plan(start) is None
+    action, _ = policy.predict(obs)
+    assert policy.rescues == 1 and not policy.no_plan
+    plan = policy.plans[-1]
+    knee = policy.policy_config.rescue_knee_clearance
+    rescue_robot = dataclasses.replace(
+        base.robot, workspace=dataclasses.replace(base.robot.workspace, knee_clearance=knee)
+    )
+    planned = policy.planning_start(start)  # moved into Ω: it lay 0.6 mm outside
+    assert check_plan(plan, rescue_robot, base.terrain, start=planned).ok
+    own = check_plan(plan, base.robot, base.terrain, start=planned)
+    assert not own.ok and any("Ω" in v or "workspace" in v for v in own.violations), own
+    assert not np.allclose(action, policy.recovery_action())
+
+    off = PlannerPolicy(
+        env, policy_config=dataclasses.replace(policy.policy_config, rescue_knee_clearance=None)
+    )
+    off.touchdown_state = lambda: start
+    action, _ = off.predict(obs)
+    assert off.rescues == 0
+    np.testing.assert_array_equal(action, off.recovery_action())
+
+
 def test_recovery_hop_brakes_a_landing_to_a_hop_in_place():
     """Without a plan the policy hops in place: from a landing coming down at ~1 m/s and
     moving forward, the stance's impulse brakes the CoM to ``recovery_hop_speed`` straight up,
