@@ -74,7 +74,7 @@ class SB3Policy:
         shape = self.policy.observation_space.shape
         if observation.shape != shape:
             raise ValueError(
-                f"observation: the agent expects shape {shape} (one LegJump-v2 observation), "
+                f"observation: the agent expects shape {shape} (one LegJump-v3 observation), "
                 f"found {observation.shape}"
             )
         if self.normalizer is not None:

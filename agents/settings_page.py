@@ -109,7 +109,7 @@ def render() -> str:
         "## The env: `configs/env/legjump.yaml`",
         "",
         "`leg_env.env_config.EnvConfig`; every key is also a keyword argument of "
-        '`gym.make("LegJump-v2", ...)`.',
+        '`gym.make("LegJump-v3", ...)`.',
         "",
         *_tables(EnvConfig, "", 3),
         "## The rig: `configs/rig/`",

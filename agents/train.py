@@ -1,4 +1,4 @@
-"""Training of SB3 agents (PPO, SAC, TD3) on ``LegJump-v2`` with a difficulty curriculum.
+"""Training of SB3 agents (PPO, SAC, TD3) on ``LegJump-v3`` with a difficulty curriculum.
 
 One env step is one jump, so every budget here is in jumps. The training envs run in
 ``n_envs`` worker processes (``SubprocVecEnv``), each on its own stream of generated terrains

@@ -17,7 +17,7 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 
-import leg_env  # noqa: F401  (registers LegJump-v2)
+import leg_env  # noqa: F401  (registers LegJump-v3)
 from agents.cli import run_script
 from agents.markdown import pipe_table
 from agents.policies import make_policy
@@ -42,7 +42,7 @@ def main() -> None:
     args = parser.parse_args()
     if args.calls < 10:
         parser.error(f"--calls {args.calls}: at least 10")
-    env = gym.make("LegJump-v2")
+    env = gym.make("LegJump-v3")
     obs, _ = env.reset(seed=0)
     rows = []
     for agent in sorted(p for p in (ROOT / "models").iterdir() if (p / "config.yaml").is_file()):

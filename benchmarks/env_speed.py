@@ -1,4 +1,4 @@
-"""Env speed: jumps/s and physics ticks/s of LegJump-v2 next to Gymnasium's Hopper-v5.
+"""Env speed: jumps/s and physics ticks/s of LegJump-v3 next to Gymnasium's Hopper-v5.
 
 Both run in this process, one after the other, with valid random actions; the comparison is
 the real-time factor (simulated seconds per wall-clock second), so the different physics
@@ -18,7 +18,7 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 
-import leg_env  # noqa: F401  (registers LegJump-v2)
+import leg_env  # noqa: F401  (registers LegJump-v3)
 from agents.markdown import pipe_table
 from agents.stamp import write_result
 
@@ -29,7 +29,7 @@ def bench_legjump(seconds: float, seed: int, controller: dict | None = None) -> 
     """Random valid jumps on flat ground; ``controller``: overrides of the env's controller
     settings (the stance feedback's gains, for its cost)."""
     extra = {} if controller is None else {"controller": controller}
-    env = gym.make("LegJump-v2", terrain="flat", **extra).unwrapped
+    env = gym.make("LegJump-v3", terrain="flat", **extra).unwrapped
     rng = np.random.default_rng(seed)
     low, high = env.action_space.low, env.action_space.high
     # a valid random jump: modest forces so most jumps land and episodes continue
@@ -103,15 +103,15 @@ def bench_hopper(seconds: float, seed: int) -> dict:
 
 
 def table(leg: dict, feedforward: dict, hop: dict, rebuild: dict) -> str:
-    """The measurements (markdown): LegJump-v2 with and without its stance feedback, Hopper-v5,
+    """The measurements (markdown): LegJump-v3 with and without its stance feedback, Hopper-v5,
     and the model rebuild of :func:`bench_rebuild`."""
     ratio = leg["real_time_factor"] / hop["real_time_factor"]
     rows = [
-        ("LegJump-v2 jumps/s", f"{leg['jumps_per_s']:.0f}"),
-        ("LegJump-v2 jumps/s, stance feedback off (gain 0)", f"{feedforward['jumps_per_s']:.0f}"),
-        ("LegJump-v2 physics ticks/s (1 kHz)", f"{leg['ticks_per_s']:.0f}"),
-        ("LegJump-v2 µs per tick", f"{leg['us_per_tick']:.1f}"),
-        ("LegJump-v2 real-time factor", f"{leg['real_time_factor']:.1f}"),
+        ("LegJump-v3 jumps/s", f"{leg['jumps_per_s']:.0f}"),
+        ("LegJump-v3 jumps/s, stance feedback off (gain 0)", f"{feedforward['jumps_per_s']:.0f}"),
+        ("LegJump-v3 physics ticks/s (1 kHz)", f"{leg['ticks_per_s']:.0f}"),
+        ("LegJump-v3 µs per tick", f"{leg['us_per_tick']:.1f}"),
+        ("LegJump-v3 real-time factor", f"{leg['real_time_factor']:.1f}"),
         ("Hopper-v5 physics steps/s", f"{hop['physics_steps_per_s']:.0f}"),
         ("Hopper-v5 real-time factor", f"{hop['real_time_factor']:.1f}"),
         ("RTF ratio LegJump / Hopper (target >= 2)", f"{ratio:.2f}"),
@@ -125,7 +125,7 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=10.0, help="wall time per env (s)")
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
-    print(f"measuring LegJump-v2 and Hopper-v5, {args.seconds:.0f} s each ...", flush=True)
+    print(f"measuring LegJump-v3 and Hopper-v5, {args.seconds:.0f} s each ...", flush=True)
     leg = bench_legjump(args.seconds, args.seed)
     feedforward = bench_legjump(args.seconds, args.seed, {"stance_kp": 0.0, "stance_kd": 0.0})
     hop = bench_hopper(args.seconds, args.seed)

@@ -1,12 +1,12 @@
 """legjump's environment layer: robot, terrain, Bézier GRF, jump controller, IO backends, env.
 
-Importing it registers ``LegJump-v2`` (and ``LegJumpHardware-v0``, the same env on the rig:
+Importing it registers ``LegJump-v3`` (and ``LegJumpHardware-v0``, the same env on the rig:
 :mod:`leg_env.hardware`) with Gymnasium::
 
     import gymnasium as gym
     import leg_env  # noqa: F401
 
-    env = gym.make("LegJump-v2", terrain="paper-2")
+    env = gym.make("LegJump-v3", terrain="paper-2")
 
 The version is Gymnasium's: it goes up when the dynamics or the observation change
 (:class:`leg_env.env.LegJumpEnv`'s "Version History"). Only the current one is registered, so
@@ -27,7 +27,7 @@ from leg_env.action import ActionBounds, JumpAction, load_action_bounds
 from leg_env.robot import RobotParams, load_robot
 from leg_env.terrain import Segment, Terrain, generate_terrain, load_terrain
 
-ENV_ID = "LegJump-v2"
+ENV_ID = "LegJump-v3"
 """The id of the env this code runs: agent directories record it (``env_id``)."""
 HARDWARE_ENV_ID = "LegJumpHardware-v0"
 

@@ -1,4 +1,4 @@
-"""``LegJump-v2``: a boom-mounted leg jumping across piecewise-affine terrain, one jump a step.
+"""``LegJump-v3``: a boom-mounted leg jumping across piecewise-affine terrain, one jump a step.
 
 The class docstring of :class:`LegJumpEnv` is the manual.
 """
@@ -124,6 +124,10 @@ class LegJumpEnv(gym.Env):
     **Version History** (the id's ``vN``: :data:`leg_env.ENV_ID`; an agent directory records
     the version it was trained on, and loading one of another version warns, naming both)
 
+    * v3: the swing retracts the leg at a glancing touchdown (``touchdown_retraction``,
+      :func:`leg_env.swing.retraction_sweep`): the foot meets the ground inside the friction
+      cone instead of sliding at the base's speed. Every rollout whose touchdown was glancing
+      changes.
     * v2: the stance torques add the leg's own inertia (``stance_inverse_dynamics``,
       :mod:`leg_env.leg_dynamics`): the links' and rotors' share of τ = Jᵀ F, so the ground
       pushes with the commanded GRF and a take-off reaches the velocity the action's GRF implies

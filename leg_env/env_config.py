@@ -169,7 +169,7 @@ which ``render()`` draws into."""
 class EnvConfig:
     """Everything tunable of :class:`leg_env.env.LegJumpEnv` besides robot and terrain
     (``configs/env/legjump.yaml``; each key in docs/settings.md). Every key can be overridden by
-    a keyword argument of the env (``gym.make("LegJump-v2", settle_time=1.0)``)."""
+    a keyword argument of the env (``gym.make("LegJump-v3", settle_time=1.0)``)."""
 
     timestep: float = setting(
         "Physics and control tick (1 kHz: the rig's loop rate).", unit="s", range="(0, 0.01]"

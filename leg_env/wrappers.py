@@ -1,4 +1,4 @@
-"""Wrappers that adapt ``LegJump-v2`` for learning agents."""
+"""Wrappers that adapt ``LegJump-v3`` for learning agents."""
 
 from __future__ import annotations
 

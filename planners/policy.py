@@ -1,4 +1,4 @@
-"""The MIQCP planner as a policy for ``LegJump-v2``, with SB3's ``predict`` convention.
+"""The MIQCP planner as a policy for ``LegJump-v3``, with SB3's ``predict`` convention.
 
 It is an *expert*: it reads the env's terrain and the robot's touchdown state directly (the
 observation is ignored), plans with :class:`planners.miqcp.MiqcpPlanner`, and returns the
@@ -165,7 +165,7 @@ class PlannerPolicy:
     """Expert policy around the MIQCP planner.
 
     Args:
-        env: the env made by ``gym.make("LegJump-v2", ...)`` (wrappers allowed; the planner
+        env: the env made by ``gym.make("LegJump-v3", ...)`` (wrappers allowed; the planner
             acts in physical units, so give it the env without ``normalize_action``).
         mode: ``replan`` or ``open_loop``.
         effective_mass: the mass (kg) the planner lumps at the base: a number is that mass,
@@ -215,7 +215,7 @@ class PlannerPolicy:
         self.planner_kind, self.nlp_init = planner, nlp_init
         base = env.unwrapped
         if not isinstance(base, LegJumpEnv):
-            raise TypeError(f"PlannerPolicy needs a LegJump-v2 env, found {type(base).__name__}")
+            raise TypeError(f"PlannerPolicy needs a LegJump-v3 env, found {type(base).__name__}")
         self.env: LegJumpEnv = base
         self.mode = mode
         if isinstance(config, PlannerConfig):

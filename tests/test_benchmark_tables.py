@@ -110,7 +110,7 @@ def test_env_speed_table():
     assert _pipe_tables(table) == 1
     lines = table.splitlines()
     assert lines[0] == "| metric | value |" and len(lines) == 2 + 9
-    assert "| LegJump-v2 jumps/s, stance feedback off (gain 0) | 350 |" in lines
+    assert "| LegJump-v3 jumps/s, stance feedback off (gain 0) | 350 |" in lines
     assert "| RTF ratio LegJump / Hopper (target >= 2) | 2.25 |" in lines
     assert lines[-1] == "| model rebuild for a new terrain, median ms | 4.2 |"
 

@@ -30,7 +30,7 @@ def _ppo(d: Path, extra: str = "", **sizes) -> Path:
     keys = {"n_steps": 32, "batch_size": 32, "net_arch": "[16, 16]"} | sizes
     path = d / "ppo.yaml"
     path.write_text(
-        f"LegJump-v2:\n  n_timesteps: 64\n  n_envs: 1\n  normalize: false\n"
+        f"LegJump-v3:\n  n_timesteps: 64\n  n_envs: 1\n  normalize: false\n"
         f"  n_steps: {keys['n_steps']}\n  batch_size: {keys['batch_size']}\n  n_epochs: 1\n"
         f"  policy_kwargs: {{net_arch: {keys['net_arch']}}}\n{extra}"
     )
@@ -142,15 +142,15 @@ CASES = {
     ),
     "train target_kl: abc": (
         lambda d, p: _train(d, _ppo(d, "  target_kl: abc\n")),
-        "LegJump-v2.target_kl: expected a number, found 'abc'",
+        "LegJump-v3.target_kl: expected a number, found 'abc'",
     ),
     "train clip_range_vf: abc": (
         lambda d, p: _train(d, _ppo(d, "  clip_range_vf: abc\n")),
-        "LegJump-v2.clip_range_vf: expected a number, found 'abc'",
+        "LegJump-v3.clip_range_vf: expected a number, found 'abc'",
     ),
     "train rollout_buffer_class: foo": (
         lambda d, p: _train(d, _ppo(d, "  rollout_buffer_class: foo\n")),
-        "LegJump-v2.rollout_buffer_class: expected null (a class or object, not data), found 'foo'",
+        "LegJump-v3.rollout_buffer_class: expected null (a class or object, not data), found 'foo'",
     ),
     "train n_steps: 1e12": (
         lambda d, p: _train(d, _ppo(d, n_steps=10**12)),
@@ -162,15 +162,15 @@ CASES = {
     ),
     "train learning_rate: .inf": (
         lambda d, p: _train(d, _ppo(d, "  learning_rate: .inf\n")),
-        "LegJump-v2.learning_rate: must be finite, found inf",
+        "LegJump-v3.learning_rate: must be finite, found inf",
     ),
     "train learning_rate: .nan": (
         lambda d, p: _train(d, _ppo(d, "  learning_rate: .nan\n")),
-        "LegJump-v2.learning_rate: must be finite, found nan",
+        "LegJump-v3.learning_rate: must be finite, found nan",
     ),
     "train max_grad_norm: -1": (
         lambda d, p: _train(d, _ppo(d, "  max_grad_norm: -1\n")),
-        "LegJump-v2.max_grad_norm: must be > 0, found -1.0",
+        "LegJump-v3.max_grad_norm: must be > 0, found -1.0",
     ),
     "train --seed -1": (
         lambda d, p: _train(d, _ppo(d), "--seed", "-1"),

@@ -80,7 +80,7 @@ def test_an_unreachable_goal_leaves_no_target():
 
 
 def test_receding_horizon_reaches_the_goal_of_a_course_beyond_its_horizon():
-    env = gym.make("LegJump-v2", terrain=COURSE)
+    env = gym.make("LegJump-v3", terrain=COURSE)
     # fewest-jumps mode up to one jump: the graph's two jumps to the goal lie beyond it
     policy = PlannerPolicy(env, mode="replan", max_jumps=1)
     result = run_episode(env.unwrapped, policy)
@@ -94,7 +94,7 @@ def test_receding_horizon_reaches_the_goal_of_a_course_beyond_its_horizon():
 
 
 def test_short_courses_do_not_recede():
-    env = gym.make("LegJump-v2", terrain="paper-1")
+    env = gym.make("LegJump-v3", terrain="paper-1")
     policy = PlannerPolicy(env, mode="replan")
     result = run_episode(env.unwrapped, policy)
     assert result.success and not policy.receding and policy.targets == []
@@ -136,13 +136,13 @@ def test_whole_course_mode_proves_the_fewest_jumps_and_refines_its_sequence():
 
 @pytest.mark.parametrize("terrain", ["stone-down", "slope-27-ledge"])
 def test_steep_and_sloped_footholds_hold_in_closed_loop(terrain):
-    env = gym.make("LegJump-v2", terrain=terrain)
+    env = gym.make("LegJump-v3", terrain=terrain)
     result = run_episode(env.unwrapped, PlannerPolicy(env, mode="replan"))
     assert result.success, result.failure
 
 
 def test_observation_sees_the_course_ahead_as_far_as_configured():
-    env = gym.make("LegJump-v2", terrain="course-9m", n_obs_segments=8)
+    env = gym.make("LegJump-v3", terrain="course-9m", n_obs_segments=8)
     obs, _ = env.reset(seed=0)
     assert obs.shape == (5 + 5 * 8 + 4,)
     segs = env.unwrapped.terrain.segments
@@ -190,7 +190,7 @@ def test_plan_command_goes_on_beyond_fewest_jumps_mode(tmp_path, capfd):
 def test_plan_course_chains_a_plan_of_the_whole_course_within_the_limits():
     from planners import check_plan
 
-    env = gym.make("LegJump-v2", terrain="course-4m")
+    env = gym.make("LegJump-v3", terrain="course-4m")
     env.reset(seed=0)
     base = env.unwrapped
     policy = PlannerPolicy(env)

@@ -242,7 +242,7 @@ def test_the_bundled_training_options_load():
 
 
 TINY_PPO = """\
-LegJump-v2:
+LegJump-v3:
   n_timesteps: 64
   n_envs: 1
   normalize: true

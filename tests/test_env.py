@@ -23,24 +23,24 @@ def test_registered_and_makes_with_terrain_path():
 
 
 def test_gymnasium_check_env():
-    check_env(gym.make("LegJump-v2").unwrapped, skip_render_check=True)
+    check_env(gym.make("LegJump-v3").unwrapped, skip_render_check=True)
 
 
 def test_sb3_check_env_on_normalised_actions():
-    env = normalize_action(gym.make("LegJump-v2"))
+    env = normalize_action(gym.make("LegJump-v3"))
     assert np.all(env.action_space.low == -1) and np.all(env.action_space.high == 1)
     sb3_check_env(env, warn=True)
 
 
 def test_normalised_action_maps_onto_bounds():
-    env = normalize_action(gym.make("LegJump-v2", terrain="flat"))
+    env = normalize_action(gym.make("LegJump-v3", terrain="flat"))
     base = env.unwrapped
     assert np.allclose(env.action(np.ones(10, np.float32)), base.action_space.high)
     assert np.allclose(env.action(-np.ones(10, np.float32)), base.action_space.low)
 
 
 def test_reward_is_sum_of_terms():
-    env = gym.make("LegJump-v2", terrain="flat")
+    env = gym.make("LegJump-v3", terrain="flat")
     env.reset(seed=0)
     for _ in range(3):
         _, reward, terminated, truncated, info = env.step(HOP)
@@ -52,7 +52,7 @@ def test_reward_is_sum_of_terms():
 
 
 def test_info_keys_and_progress():
-    env = gym.make("LegJump-v2", terrain="flat")
+    env = gym.make("LegJump-v3", terrain="flat")
     env.reset(seed=0)
     _, _reward, terminated, _, info = env.step(HOP)
     for key in (
@@ -75,7 +75,7 @@ def test_info_keys_and_progress():
 
 def test_same_seed_same_terrain_and_trajectory_bit_for_bit():
     def run(seed):
-        env = gym.make("LegJump-v2", record_trajectory=True)
+        env = gym.make("LegJump-v3", record_trajectory=True)
         obs, _ = env.reset(seed=seed)
         out = [obs]
         infos = []
@@ -102,7 +102,7 @@ def test_same_seed_same_terrain_and_trajectory_bit_for_bit():
 
 
 def test_reset_options_terrain_and_rebuild():
-    env = gym.make("LegJump-v2", terrain="flat")
+    env = gym.make("LegJump-v3", terrain="flat")
     env.reset(seed=0)
     _, info = env.reset(options={"terrain": "paper-2"})
     assert info["terrain"] == "paper-2"
@@ -125,7 +125,7 @@ def test_reset_options_terrain_and_rebuild():
     ],
 )
 def test_bad_actions_raise(action, message):
-    env = gym.make("LegJump-v2", terrain="flat")
+    env = gym.make("LegJump-v3", terrain="flat")
     env.reset(seed=0)
     with pytest.raises(ValueError, match=message):
         env.step(action)
@@ -143,11 +143,11 @@ def test_step_after_end_raises():
 
 def test_unknown_terrain_and_override_errors():
     with pytest.raises(ConfigError, match=r"unknown terrain 'nowhere'"):
-        gym.make("LegJump-v2", terrain="nowhere")
+        gym.make("LegJump-v3", terrain="nowhere")
     with pytest.raises(ConfigError, match=r"unknown key\(s\) \['gravity'\]"):
-        gym.make("LegJump-v2", gravity=3.0)
+        gym.make("LegJump-v3", gravity=3.0)
     with pytest.raises(ConfigError, match=r"difficulty must be in \[0, 1\], found 3"):
-        gym.make("LegJump-v2", difficulty=3.0)
+        gym.make("LegJump-v3", difficulty=3.0)
 
 
 def test_stance_shorter_than_ten_ticks_is_refused_at_construction(tmp_path):
@@ -171,7 +171,7 @@ def test_overrides_reach_config():
 
 def test_rgb_render_shows_leg_on_terrain():
     env = gym.make(
-        "LegJump-v2", terrain="paper-2", render_mode="rgb_array", render_width=160, render_height=96
+        "LegJump-v3", terrain="paper-2", render_mode="rgb_array", render_width=160, render_height=96
     )
     env.reset(seed=0)
     frame = env.render()
@@ -309,7 +309,7 @@ def test_copying_an_env_is_refused_rather_than_diverging(how):
     import copy
     import pickle
 
-    env = gym.make("LegJump-v2", terrain="flat")
+    env = gym.make("LegJump-v3", terrain="flat")
     env.reset(seed=0)
     copier = {"deepcopy": copy.deepcopy, "copy": copy.copy, "pickle": pickle.dumps}[how]
     target = env if how != "copy" else env.unwrapped  # a wrapper's shallow copy shares its env

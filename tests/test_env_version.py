@@ -32,11 +32,11 @@ def no_agent_warned_yet():
 
 
 def test_only_the_current_version_is_registered():
-    assert leg_env.ENV_ID == "LegJump-v2"
+    assert leg_env.ENV_ID == "LegJump-v3"
     assert gym.spec(leg_env.ENV_ID).entry_point == "leg_env.env:LegJumpEnv"
     with pytest.raises(
         gym.error.DeprecatedEnv,
-        match=r"version v1 for `LegJump` is deprecated\. Please use `LegJump-v2`",
+        match=r"version v1 for `LegJump` is deprecated\. Please use `LegJump-v3`",
     ):
         gym.make("LegJump-v1")
 
@@ -69,7 +69,7 @@ def test_a_committed_agent_records_v0_and_loads_with_the_warning(name):
     with pytest.warns(EnvVersionWarning) as caught:
         read_agent_dir(MODELS / name)
     (message,) = [str(w.message) for w in caught]
-    assert "trained on LegJump-v0; this is LegJump-v2" in message
+    assert "trained on LegJump-v0; this is LegJump-v3" in message
     assert str(MODELS / name / "config.yaml") in message
 
 
@@ -87,7 +87,7 @@ def test_an_agent_read_again_or_copied_warns_once(tmp_path):
 def test_a_directory_without_env_id_counts_as_v0(tmp_path):
     agent = _copy("bc", tmp_path / "old", lambda cfg: cfg.pop("env_id"))
     env = LegJumpEnv()
-    with pytest.warns(EnvVersionWarning, match=r"trained on LegJump-v0 \(no env_id: .*LegJump-v2"):
+    with pytest.warns(EnvVersionWarning, match=r"trained on LegJump-v0 \(no env_id: .*LegJump-v3"):
         policy = make_policy(str(agent), env)
     obs, _ = env.reset(seed=0, options={"terrain": "flat"})
     assert env.action_space.contains(policy.predict(obs)[0])  # a warning, not a refusal

@@ -114,7 +114,7 @@ def test_sb3_checkpoint_policy_runs_on_suite(tmp_path):
 
     from leg_env.wrappers import normalize_action
 
-    env = normalize_action(gym.make("LegJump-v2", terrain="flat"))
+    env = normalize_action(gym.make("LegJump-v3", terrain="flat"))
     model = PPO("MlpPolicy", env, n_steps=32, batch_size=16, n_epochs=1, seed=0, device="cpu")
     model.learn(64)
     path = tmp_path / "ppo.zip"

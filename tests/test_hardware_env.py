@@ -160,7 +160,7 @@ def test_planner_keeps_touchdowns_within_the_rigid_booms_reach(boom, mount):
 
     rig = load_rig_config(None, boom={"mount": mount})
     slide = load_policy_config().backend_foot_slide
-    sim = gym.make("LegJump-v2", terrain="flat")
+    sim = gym.make("LegJump-v3", terrain="flat")
     sim.reset(seed=0)
     free = PlannerPolicy(sim).planner().bounds.foot_target_x
     assert PlannerPolicy(sim).planner().flight is None

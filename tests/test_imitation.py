@@ -191,7 +191,7 @@ def test_imitate_dagger_end_to_end_and_fine_tune(tmp_path, monkeypatch):
     )
     ppo = tmp_path / "ppo.yaml"
     ppo.write_text(
-        "LegJump-v2:\n  n_timesteps: 64\n  n_envs: 1\n  normalize: true\n  n_steps: 32\n"
+        "LegJump-v3:\n  n_timesteps: 64\n  n_envs: 1\n  normalize: true\n  n_steps: 32\n"
         "  batch_size: 32\n  n_epochs: 1\n  policy_kwargs: {log_std_init: -2.0}\n"
     )
     tuned = tmp_path / "tuned"

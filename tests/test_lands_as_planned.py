@@ -69,7 +69,7 @@ def _plan() -> Plan:
 
 
 def _policy(terrain: Terrain) -> PlannerPolicy:
-    env = gym.make("LegJump-v2", terrain=terrain)
+    env = gym.make("LegJump-v3", terrain=terrain)
     env.reset(seed=0)
     return PlannerPolicy(env, mode="replan")
 

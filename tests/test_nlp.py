@@ -147,7 +147,7 @@ def test_policy_spec_names_a_bad_init():
 
 @pytest.mark.slow
 def test_nlp_policy_reaches_paper_1_goal_in_closed_loop():
-    env = gym.make("LegJump-v2", terrain="paper-1")
+    env = gym.make("LegJump-v3", terrain="paper-1")
     policy = PlannerPolicy(env, planner="nlp", nlp_init="heuristic")
     result = run_episode(env.unwrapped, policy)
     assert result.success and not result.no_plan

@@ -6,7 +6,7 @@ import pytest
 import stable_baselines3 as sb3
 import torch
 
-import leg_env  # noqa: F401  (registers LegJump-v2)
+import leg_env  # noqa: F401  (registers LegJump-v3)
 from agents.numpy_policy import matches_torch, numpy_actor
 from agents.policies import SB3Policy
 from leg_env.wrappers import normalize_action
@@ -14,7 +14,7 @@ from leg_env.wrappers import normalize_action
 
 @pytest.fixture(scope="module")
 def env():
-    return normalize_action(gym.make("LegJump-v2"))
+    return normalize_action(gym.make("LegJump-v3"))
 
 
 @pytest.mark.parametrize(

@@ -18,7 +18,7 @@ from planners.rollout import plot_rollout, summary_lines
 
 @pytest.mark.parametrize("terrain", ["paper-1", "paper-2"])
 def test_planner_policy_reaches_goal_with_replanning(terrain, tmp_path):
-    env = gym.make("LegJump-v2", terrain=terrain, record_trajectory=True)
+    env = gym.make("LegJump-v3", terrain=terrain, record_trajectory=True)
     policy = PlannerPolicy(env, mode="replan")
     result = run_episode(env.unwrapped, policy)
     assert result.success, "\n".join(summary_lines(result))
@@ -36,7 +36,7 @@ def test_planner_policy_reaches_goal_with_replanning(terrain, tmp_path):
 def test_step_down_landing_keeps_the_knee_off_the_edge():
     # mixed-030 steps down 0.1 m at x = 0.59; landing short of that edge put the knee on it
     terrain = load_suite("mixed").terrain(30)
-    env = gym.make("LegJump-v2", terrain=terrain)
+    env = gym.make("LegJump-v3", terrain=terrain)
     result = run_episode(env.unwrapped, PlannerPolicy(env, mode="replan"))
     assert result.success, "\n".join(summary_lines(result))
 
@@ -46,7 +46,7 @@ def test_hop_onto_a_step_clears_its_wall():
     along the flight, meets the lower step's wall before any top. The swing is timed by the
     landing on the top (timed by the wall, the foot would hit it)."""
     terrain = load_suite("steps").terrain(16)
-    env = gym.make("LegJump-v2", terrain=terrain)
+    env = gym.make("LegJump-v3", terrain=terrain)
     result = run_episode(env.unwrapped, PlannerPolicy(env, mode="replan"), seed=16)
     assert result.success, "\n".join(summary_lines(result))
 
@@ -56,7 +56,7 @@ def test_take_off_before_a_step_up_lifts_the_foot_clear_of_its_wall():
     ``riser_margin`` from its wall and the foot lifts straight up in the world before it swings
     forward (lifted straight up from the base moving at 1.2 m/s, it hit the wall)."""
     terrain = load_suite("steps").terrain(14)
-    env = gym.make("LegJump-v2", terrain=terrain)
+    env = gym.make("LegJump-v3", terrain=terrain)
     result = run_episode(env.unwrapped, PlannerPolicy(env, mode="replan"), seed=14)
     assert result.success, "\n".join(summary_lines(result))
 
@@ -65,7 +65,7 @@ def test_hop_onto_a_step_lands_where_planned():
     """steps-015: the plan's hop onto the 13 cm step comes down onto it (``landing_descent``):
     a plan landing while still rising makes the held foot land late and long."""
     terrain = load_suite("steps").terrain(15)
-    env = gym.make("LegJump-v2", terrain=terrain)
+    env = gym.make("LegJump-v3", terrain=terrain)
     result = run_episode(env.unwrapped, PlannerPolicy(env, mode="replan"), seed=15)
     assert result.success, "\n".join(summary_lines(result))
     assert result.landing_errors and max(result.landing_errors) < 0.05
@@ -79,7 +79,7 @@ def test_swing_timing_on_hard_terrain(suite, index):
     hit_wall). hard-003's foot rises through the slope it takes off from: not a landing.
     slopes-038's first hop skims over the corner where a slope down begins."""
     terrain = load_suite(suite).terrain(index)
-    env = gym.make("LegJump-v2", terrain=terrain)
+    env = gym.make("LegJump-v3", terrain=terrain)
     result = run_episode(env.unwrapped, PlannerPolicy(env, mode="replan"), seed=index)
     assert result.success, "\n".join(summary_lines(result))
     assert result.landing_errors[0] < 0.015  # each lands its first jump where planned
@@ -92,7 +92,7 @@ def test_replan_after_a_landing_skips_the_diagnosis():
     swing damped relative to its set-point that landing was 4 cm off, no count of jumps had a
     plan from it, and the policy checked the take-off and played on its last plan.)"""
     terrain = load_suite("mixed").terrain(29)
-    env = gym.make("LegJump-v2", terrain=terrain)
+    env = gym.make("LegJump-v3", terrain=terrain)
     policy = PlannerPolicy(env, mode="replan")
     env.reset(seed=29)
     planner = policy.planner()  # the terrain's planner, kept across the rollout's reset
@@ -124,7 +124,7 @@ def test_goal_margin_shrinks_the_part_of_the_goal_open_to_a_foothold():
     to a foothold. The policy's goal margin shrinks that part (a quarter of it), so the first
     plan exists and ends inside it; the margin off the whole goal left no plan."""
     terrain = load_suite("easy").terrain(9)
-    env = gym.make("LegJump-v2", terrain=terrain)
+    env = gym.make("LegJump-v3", terrain=terrain)
     env.reset(seed=9)
     policy = PlannerPolicy(env, mode="replan")
     planner = policy.planner()
@@ -146,7 +146,7 @@ def test_goal_closed_to_footholds_gives_no_plan():
     closed = Terrain(
         "closed", (Segment(-0.5, 0.0, 0.3, 0.0), Segment(0.3, -0.05, 1.2, -0.05)), (0.35, 0.45), 0.0
     )
-    env = gym.make("LegJump-v2", terrain=closed)
+    env = gym.make("LegJump-v3", terrain=closed)
     policy = PlannerPolicy(env, mode="replan")
     result = run_episode(env.unwrapped, policy)
     lo, hi = goal_footholds(closed, policy.config)
@@ -155,7 +155,7 @@ def test_goal_closed_to_footholds_gives_no_plan():
 
 
 def test_predict_follows_sb3_convention_and_records_decision_time():
-    env = gym.make("LegJump-v2", terrain="flat")
+    env = gym.make("LegJump-v3", terrain="flat")
     obs, _ = env.reset(seed=0)
     policy = PlannerPolicy(env, mode="open_loop")
     action, state = policy.predict(obs, None, np.array([True]), deterministic=True)
@@ -172,7 +172,7 @@ def test_no_plan_on_unreachable_goal():
     far = Terrain(
         "far", (Segment(-0.5, 0.0, 0.3, 0.0), Segment(2.5, 0.0, 3.5, 0.0)), (2.8, 3.2), 0.0
     )
-    env = gym.make("LegJump-v2", terrain=far)
+    env = gym.make("LegJump-v3", terrain=far)
     obs, _ = env.reset(seed=0)
     policy = PlannerPolicy(env, max_jumps=2)
     action, _ = policy.predict(obs)
@@ -182,8 +182,8 @@ def test_no_plan_on_unreachable_goal():
 
 def test_bad_mode_and_env():
     with pytest.raises(ValueError, match=r"mode: expected one of \['replan', 'open_loop'\]"):
-        PlannerPolicy(gym.make("LegJump-v2"), mode="greedy")
-    with pytest.raises(TypeError, match="needs a LegJump-v2 env"):
+        PlannerPolicy(gym.make("LegJump-v3"), mode="greedy")
+    with pytest.raises(TypeError, match="needs a LegJump-v3 env"):
         PlannerPolicy(gym.make("CartPole-v1"))
 
 
@@ -200,7 +200,7 @@ def test_leg_mass_compensation_puts_foot_on_target():
 def test_touchdown_just_outside_the_workspace_is_moved_in_to_replan():
     # steps-049's first touchdown in closed loop: the CoM 3.7 mm into the knee clearance (3b),
     # which the planner keeps free; planned from as it is, there is no plan
-    env = gym.make("LegJump-v2", terrain=load_suite("steps").terrain(49))
+    env = gym.make("LegJump-v3", terrain=load_suite("steps").terrain(49))
     env.reset(seed=0)
     policy = PlannerPolicy(env)
     base = env.unwrapped
@@ -229,7 +229,7 @@ def test_a_landing_without_a_plan_is_rescued_within_the_knee_s_own_limit():
     from there Ω with the robot's knee clearance has no plan, and the recovery hop folded the
     leg onto the knee (long-039 with the swing's retraction). The rescue planner, whose knee
     disc is the thigh alone, has one; the policy plays its first jump. Off, the policy hops."""
-    env = gym.make("LegJump-v2", terrain="flat")
+    env = gym.make("LegJump-v3", terrain="flat")
     base = env.unwrapped
     obs, _ = env.reset(seed=0)
     forward = np.array([4.0] * 4 + [20.0] * 4 + [0.08, -0.27], np.float32)
@@ -268,7 +268,7 @@ def test_recovery_hop_brakes_a_landing_to_a_hop_in_place():
     moving forward, the stance's impulse brakes the CoM to ``recovery_hop_speed`` straight up,
     and the robot lands again next to its foothold (a GRF of the weight alone let such a
     descent fold the leg onto the ground: long-035)."""
-    env = gym.make("LegJump-v2", terrain="flat")
+    env = gym.make("LegJump-v3", terrain="flat")
     base = env.unwrapped
     policy = PlannerPolicy(env)
     env.reset(seed=0)

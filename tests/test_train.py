@@ -37,7 +37,7 @@ TINY = {
 def tiny_config(tmp_path, algo, n_timesteps=128, n_envs=1, normalize=True):
     path = tmp_path / f"{algo}.yaml"
     path.write_text(
-        f"LegJump-v2:\n  n_timesteps: {n_timesteps}\n  n_envs: {n_envs}\n"
+        f"LegJump-v3:\n  n_timesteps: {n_timesteps}\n  n_envs: {n_envs}\n"
         f"  normalize: {str(normalize).lower()}\n  policy: MlpPolicy\n  {TINY[algo]}"
         "  policy_kwargs: {net_arch: [16, 16]}\n"
     )
@@ -94,7 +94,7 @@ def test_bundled_algo_configs_load():
 )
 def test_bad_ppo_config_names_file_and_key(body, match):
     with pytest.raises(ConfigError, match=match) as err:
-        algo_config_from_dict("ppo", {"LegJump-v2": body}, "ppo.yaml")
+        algo_config_from_dict("ppo", {"LegJump-v3": body}, "ppo.yaml")
     assert "ppo.yaml" in str(err.value)
 
 

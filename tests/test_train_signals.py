@@ -24,7 +24,7 @@ eval: {freq: 1000000, episodes: 2, difficulty: 0.2}
 checkpoint_freq: 1000000
 """
 PPO = """\
-LegJump-v2:
+LegJump-v3:
   n_timesteps: 1000000
   n_envs: 2
   normalize: true

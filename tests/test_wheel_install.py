@@ -32,7 +32,7 @@ CHECK = textwrap.dedent(
 
     assert "site-packages" in leg_env.__file__, leg_env.__file__
     assert "site-packages" in str(config_dir()), config_dir()
-    env = gym.make("LegJump-v2", terrain="paper-2")
+    env = gym.make("LegJump-v3", terrain="paper-2")
     obs, _ = env.reset(seed=0)
     PlannerPolicy(env.unwrapped)
     make_policy("models/ppo", env.unwrapped).predict(obs)

@@ -1,4 +1,4 @@
-"""``legjump train``: train a Stable-Baselines3 agent on LegJump-v2 into an output directory."""
+"""``legjump train``: train a Stable-Baselines3 agent on LegJump-v3 into an output directory."""
 
 from __future__ import annotations
 

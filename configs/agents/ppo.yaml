@@ -1,8 +1,8 @@
-# PPO on LegJump-v2 (one jump per step), in the shape of rl-baselines3-zoo's hyperparams files:
+# PPO on LegJump-v3 (one jump per step), in the shape of rl-baselines3-zoo's hyperparams files:
 # constructor keyword arguments of stable_baselines3.PPO verbatim, plus n_timesteps, n_envs,
 # normalize (VecNormalize on observations) and policy_kwargs as data (activation_fn by name).
 # Loaded by agents.agent_config.load_algo_config; an unknown key is an error.
-LegJump-v2:
+LegJump-v3:
   n_timesteps: 1000000     # jumps
   n_envs: auto             # worker processes (SubprocVecEnv): the machine's cores; --n-envs overrides
   normalize: true

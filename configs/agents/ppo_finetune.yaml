@@ -3,7 +3,7 @@
 # exploration anew. The jumps are narrow targets: models/dagger's success falls fast with noise
 # on its actions (benchmarks/results/action_noise.json), so the std is small, and a smaller
 # learning rate keeps the BC weights from washing out.
-LegJump-v2:
+LegJump-v3:
   n_timesteps: 1000000
   n_envs: auto             # worker processes (SubprocVecEnv): the machine's cores; --n-envs overrides
   normalize: true          # the init's statistics, kept fixed

@@ -1,5 +1,5 @@
-# SAC on LegJump-v2, rl-baselines3-zoo shape (see ppo.yaml).
-LegJump-v2:
+# SAC on LegJump-v3, rl-baselines3-zoo shape (see ppo.yaml).
+LegJump-v3:
   n_timesteps: 1000000
   n_envs: auto             # worker processes (SubprocVecEnv): the machine's cores; --n-envs overrides
   normalize: true

@@ -1,6 +1,6 @@
-# TD3 on LegJump-v2, rl-baselines3-zoo shape (see ppo.yaml); noise_type/noise_std as in the
+# TD3 on LegJump-v3, rl-baselines3-zoo shape (see ppo.yaml); noise_type/noise_std as in the
 # zoo: Gaussian action noise of that standard deviation in the [-1, 1] action box.
-LegJump-v2:
+LegJump-v3:
   n_timesteps: 1000000
   n_envs: auto             # worker processes (SubprocVecEnv): the machine's cores; --n-envs overrides
   normalize: true

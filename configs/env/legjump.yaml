@@ -1,6 +1,6 @@
 # Settings of LegJumpEnv and its jump controller (leg_env.env_config.EnvConfig). Each key's
 # meaning, unit and range: docs/settings.md. Every key can be overridden by a keyword argument
-# of the env (gym.make("LegJump-v2", ...)).
+# of the env (gym.make("LegJump-v3", ...)).
 timestep: 0.001          # s
 max_jumps: null
 min_jumps: 6
@@ -24,7 +24,7 @@ controller:
   swing_retract: 0.3
   swing_extend: 0.35
   swing_end: 0.85
-  touchdown_retraction: false  # why false: docs/design.md, "Swing-leg retraction"
+  touchdown_retraction: true  # sweep the leg back into a glancing touchdown (docs/design.md)
   min_extend_time: 0.04  # s
   landing_reach: 0.02    # m
   corner_skim: 0.01      # m

@@ -2,7 +2,7 @@
 and an emulated boom rig (``legjump rig emulate``). ``docs/hardware.md`` is the manual.
 
     import gymnasium as gym
-    import leg_env  # registers LegJump-v2 and LegJumpHardware-v0
+    import leg_env  # registers LegJump-v3 and LegJumpHardware-v0
 
     env = gym.make("LegJumpHardware-v0", terrain="paper-2", address="127.0.0.1:9870")
 """

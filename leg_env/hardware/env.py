@@ -15,7 +15,7 @@ from leg_env.robot import RobotParams, load_robot
 
 
 class LegJumpHardwareEnv(LegJumpEnv):
-    """The env of ``LegJump-v2`` (same spaces, reward, termination, ``info``) on the rig.
+    """The env of ``LegJump-v3`` (same spaces, reward, termination, ``info``) on the rig.
 
     Differences, all from the backend: it is not deterministic; ``reset()`` turns the torques
     off and waits for the operator to place the leg at the terrain's start (a prompt, or the
@@ -27,13 +27,13 @@ class LegJumpHardwareEnv(LegJumpEnv):
     ends the session; so do Ctrl-C during a step and the interpreter's exit.
 
     Args:
-        terrain: as for ``LegJump-v2``; an emulator is sent it at reset, on a real rig the
+        terrain: as for ``LegJump-v3``; an emulator is sent it at reset, on a real rig the
             operator builds it.
         address: the rig, ``"HOST:PORT"`` (default: ``link`` in ``configs/rig/driver.yaml``).
         operator: ``"auto"``, ``"prompt"``, ``"emulator"`` or a callable (see :class:`RigIO`).
         log_dir: directory for the per-tick logs (None: none).
         rig: directory of the rig's files or :class:`RigConfig` (default ``configs/rig/``).
-        robot, config, render_mode, record_trajectory, **overrides: as for ``LegJump-v2``.
+        robot, config, render_mode, record_trajectory, **overrides: as for ``LegJump-v3``.
     """
 
     metadata: ClassVar[dict[str, Any]] = {**LegJumpEnv.metadata}
