@@ -2,8 +2,9 @@
 generator's seven suites: before and after the base clearance, with the policy's check
 that the controller lands each planned jump where the plan does, with the stance torques that
 take the leg's own inertia into account, with the swing's lift kept within reach, and with
-the hop that brakes a touchdown where no plan is found, with the knee clearance, and with the
-swing-leg retraction (off by default).
+the hop that brakes a touchdown where no plan is found, with the knee clearance, with the
+swing-leg retraction, and with the rescue planner alone and beside the retraction
+(``LegJump-v3``).
 
 Summarises the ``legjump evaluate`` outputs kept under ``benchmarks/results/course_suites/``
 (``SUITE--TAG/results.json``), each made by
@@ -25,7 +26,11 @@ hop brakes the touchdown: ``PlannerPolicy.recovery_action``), ``knee`` is 042c77
 ``knee_clearance`` group: a flight past a step-down corner lets the leg extend only where its
 trailing knee cannot reach the corner), ``retraction`` is 9eb6148 (branch ``retract``: 6b12828,
 the knee row's planner refactored without a plan changing, with the swing's
-``touchdown_retraction`` on, which main keeps off; long and wild only). Writes
+``touchdown_retraction`` on, which main kept off then; long and wild only), ``rescue-only``
+is 525190b (the planner policy's rescue planner where a touchdown has no plan, the swing
+without the retraction as in ``LegJump-v2``; long only), ``rescue`` is 8d1a155
+(``LegJump-v3``: the retraction on and the rescue; measured at 525190b with
+``touchdown_retraction: true``, the code of 8d1a155; long and wild). Writes
 ``benchmarks/results/course_suites.json`` with one row per run.
 
     python benchmarks/course_suites.py
@@ -51,6 +56,8 @@ TAGS = {
     "recovery": "5cd9eaf",
     "knee": "042c774",
     "retraction": "9eb6148",
+    "rescue-only": "525190b",
+    "rescue": "8d1a155",
 }
 """Each run's tag and the commit it was measured at (the docstring says what each holds)."""
 
