@@ -29,8 +29,7 @@ the knee row's planner refactored without a plan changing, with the swing's
 ``touchdown_retraction`` on, which main kept off then; long and wild only), ``rescue-only``
 is 525190b (the planner policy's rescue planner where a touchdown has no plan, the swing
 without the retraction as in ``LegJump-v2``; long only), ``rescue`` is 8d1a155
-(``LegJump-v3``: the retraction on and the rescue; measured at 525190b with
-``touchdown_retraction: true``, the code of 8d1a155; long and wild). Writes
+(``LegJump-v3``: the retraction on and the rescue; every suite). Writes
 ``benchmarks/results/course_suites.json`` with one row per run.
 
     python benchmarks/course_suites.py
