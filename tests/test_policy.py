@@ -263,6 +263,20 @@ def test_a_landing_without_a_plan_is_rescued_within_the_knee_s_own_limit():
     np.testing.assert_array_equal(action, off.recovery_action())
 
 
+@pytest.mark.slow
+def test_a_long_course_lands_on_the_knee_disc_s_edge_and_is_rescued():
+    """long-039's third landing (a swept touchdown 7 mm ahead of its plan, the CoM on the edge
+    of Ω's knee disc coming down at 1 m/s) has no plan within the knee's margin; before the
+    rescue the recovery hop folded the leg onto the knee there. Closed loop it is rescued and
+    the course is cleared."""
+    suite = load_suite("long")
+    env = gym.make("LegJump-v3", terrain=suite.terrain(39), max_jumps=suite.max_jumps)
+    policy = PlannerPolicy(env)
+    result = run_episode(env.unwrapped, policy, seed=39)
+    assert result.success, "\n".join(summary_lines(result))
+    assert policy.rescues >= 1
+
+
 def test_recovery_hop_brakes_a_landing_to_a_hop_in_place():
     """Without a plan the policy hops in place: from a landing coming down at ~1 m/s and
     moving forward, the stance's impulse brakes the CoM to ``recovery_hop_speed`` straight up,
