@@ -552,10 +552,13 @@ class PlannerPolicy:
     def _rescued(self) -> np.ndarray | None:
         """After a touchdown from which the planner has no plan: the first jump of the rescue
         planner's (:meth:`rescue_horizon`), or None where it has none either, where the rescue
-        is off (``rescue_knee_clearance`` null) or before the first jump (a start without a
-        plan is the planner's ``no_plan``). The plan's landings go to the robot's own margin
-        again: the next touchdown plans with the policy's planner first."""
-        if self.policy_config.rescue_knee_clearance is None or self.env.jumps == 0:
+        is off (``rescue_knee_clearance`` null, or no less than the robot's own, which leaves
+        nothing new to plan) or before the first jump (a start without a plan is the planner's
+        ``no_plan``). The plan's landings go to the robot's own margin again: the next
+        touchdown plans with the policy's planner first."""
+        knee = self.policy_config.rescue_knee_clearance
+        own = self.env.robot.workspace.knee_clearance
+        if knee is None or knee >= own or self.env.jumps == 0:
             return None
         found = self.rescue_horizon().plan(self.planning_start(self.touchdown_state()))
         if found is None:

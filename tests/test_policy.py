@@ -254,13 +254,14 @@ def test_a_landing_without_a_plan_is_rescued_within_the_knee_s_own_limit():
     assert not own.ok and any("Ω" in v or "workspace" in v for v in own.violations), own
     assert not np.allclose(action, policy.recovery_action())
 
-    off = PlannerPolicy(
-        env, policy_config=dataclasses.replace(policy.policy_config, rescue_knee_clearance=None)
-    )
-    off.touchdown_state = lambda: start
-    action, _ = off.predict(obs)
-    assert off.rescues == 0
-    np.testing.assert_array_equal(action, off.recovery_action())
+    # off, or no wider than the robot's own Ω (nothing new to plan): the hop
+    for knee_off in (None, base.robot.workspace.knee_clearance):
+        config = dataclasses.replace(policy.policy_config, rescue_knee_clearance=knee_off)
+        off = PlannerPolicy(env, policy_config=config)
+        off.touchdown_state = lambda: start
+        action, _ = off.predict(obs)
+        assert off.rescues == 0
+        np.testing.assert_array_equal(action, off.recovery_action())
 
 
 @pytest.mark.slow
