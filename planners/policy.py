@@ -533,13 +533,7 @@ class PlannerPolicy:
         where no target has a plan, play on the last plan."""
         found = self.horizon().plan(self.planning_start(self.touchdown_state()))
         if found is not None:
-            plan, target, _ = found
-            self.plan, self._step_in_plan = plan, 0
-            self.plans.append(plan)
-            self.targets.append(target)
-            if self.initial_plan is None:
-                self.initial_plan = plan
-            return self._play()
+            return self._play_toward(found[0], found[1])
         if (rescued := self._rescued()) is not None:
             return rescued
         if self.plan is None:
@@ -563,10 +557,16 @@ class PlannerPolicy:
         found = self.rescue_horizon().plan(self.planning_start(self.touchdown_state()))
         if found is None:
             return None
-        self.plan, self._step_in_plan = found[0], 0
-        self.plans.append(found[0])
-        self.targets.append(found[1])
         self.rescues += 1
+        return self._play_toward(found[0], found[1])
+
+    def _play_toward(self, plan: Plan, target: Target) -> np.ndarray:
+        """Adopt a receding decision's ``plan`` toward ``target`` and play its first jump."""
+        self.plan, self._step_in_plan = plan, 0
+        self.plans.append(plan)
+        self.targets.append(target)
+        if self.initial_plan is None:
+            self.initial_plan = plan
         return self._play()
 
     def _play(self) -> np.ndarray:
