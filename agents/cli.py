@@ -86,6 +86,17 @@ def _raise_terminated(signum, frame) -> None:
     raise Terminated
 
 
+def _signal_behind(exc: BaseException) -> BaseException | None:
+    """The Ctrl-C or SIGTERM that ``exc`` is, or was raised from: a C extension whose
+    initialization a signal interrupts (MuJoCo's, during import) raises ``ImportError`` from
+    it, and that must exit as the signal does, not as a crash."""
+    while exc is not None:
+        if isinstance(exc, (KeyboardInterrupt, Terminated)):
+            return exc
+        exc = exc.__cause__
+    return None
+
+
 def guarded(
     body: Callable[[], int | None],
     label: Callable[[], str],
@@ -99,13 +110,16 @@ def guarded(
     previous = signal.signal(signal.SIGTERM, _raise_terminated) if in_main else None
     try:
         return int(body() or 0)
-    except KeyboardInterrupt:
-        print(f"{label()}: interrupted", file=sys.stderr)
-        return EXIT_SIGINT
-    except Terminated:
-        print(f"{label()}: terminated", file=sys.stderr)
-        return EXIT_SIGTERM
-    except _input_errors() as exc:
+    except BaseException as exc:
+        signalled = _signal_behind(exc)
+        if isinstance(signalled, KeyboardInterrupt):
+            print(f"{label()}: interrupted", file=sys.stderr)
+            return EXIT_SIGINT
+        if isinstance(signalled, Terminated):
+            print(f"{label()}: terminated", file=sys.stderr)
+            return EXIT_SIGTERM
+        if not isinstance(exc, _input_errors()):
+            raise
         if debug():
             traceback.print_exc()
         print(f"{label()}: error: {exc}", file=sys.stderr)

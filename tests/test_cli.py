@@ -184,17 +184,52 @@ def test_ctrl_c_stops_a_scip_plan_within_seconds(tmp_path):
     assert "failed" not in log.read_text()
 
 
-def test_sigterm_while_the_command_loads_ends_cleanly():
-    """A SIGTERM while the command loads its modules (MuJoCo, the planner: about a second)
-    exits 143 with one line, not by the signal's default action."""
+def _catches_sigterm(pid: int) -> bool:
+    """Whether process ``pid`` has a SIGTERM handler installed (Linux's /proc)."""
+    with open(f"/proc/{pid}/status") as status:
+        caught = next(line for line in status if line.startswith("SigCgt:"))
+    return bool(int(caught.split()[1], 16) >> (signal.SIGTERM - 1) & 1)
+
+
+@pytest.mark.parametrize("delay", [0.0, 0.3, 0.6])
+def test_sigterm_while_the_command_loads_ends_cleanly(delay):
+    """A SIGTERM while the command loads its modules (MuJoCo, the planner: about a second),
+    once the command handles it, exits 143 with one line, not by the signal's default action
+    nor as the ImportError a C extension's interrupted initialization raises."""
     proc = subprocess.Popen(
         [sys.executable, "-m", "agents.cli", "evaluate", "--policy", "planner", "--suite", "hard"],
         stderr=subprocess.PIPE, text=True,
     )  # fmt: skip
-    time.sleep(1.0)  # the interpreter is up, the command's modules are loading
+    deadline = time.monotonic() + 30
+    while not _catches_sigterm(proc.pid) and time.monotonic() < deadline:
+        time.sleep(0.01)
+    time.sleep(delay)  # somewhere in the command's imports
     proc.send_signal(signal.SIGTERM)
     assert proc.wait(30) == 143
-    assert "terminated" in proc.stderr.read()
+    err = proc.stderr.read()
+    assert "terminated" in err
+    assert "Traceback" not in err
+
+
+def test_a_signal_an_import_turned_into_an_error_exits_as_the_signal(capfd):
+    """MuJoCo's pybind11 modules raise ``ImportError: initialization failed`` from a signal
+    raised during their import: the command exits 143 (130 for Ctrl-C), one line."""
+    from agents.cli import Terminated, guarded
+
+    def interrupted_import(signal_exc):
+        def body():
+            try:
+                raise signal_exc
+            except BaseException as exc:
+                raise ImportError("initialization failed") from exc
+
+        return body
+
+    assert guarded(interrupted_import(Terminated()), lambda: "legjump x") == 143
+    assert guarded(interrupted_import(KeyboardInterrupt()), lambda: "legjump x") == 130
+    assert capfd.readouterr().err == "legjump x: terminated\nlegjump x: interrupted\n"
+    with pytest.raises(ImportError):  # an import that fails by itself is still a crash
+        guarded(lambda: __import__("no_such_module_anywhere"), lambda: "legjump x")
 
 
 def test_parser_and_early_input_errors_load_no_heavy_module():
