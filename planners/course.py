@@ -12,13 +12,13 @@ planner decides what is truly feasible). The **cost-to-go** of a cell is the few
 from it to the goal's part open to a last foothold (breadth-first, backward from the goal).
 
 The **terminal cost** of a landing cell reached in ``h`` jumps is ``h + cost_to_go``: the jumps
-the whole course needs through it. Candidates are ordered by it, then by the most jumps used
-within the horizon (a plan that looks farther ahead), then by the distance from the middle of
-the cell's segment (a landing error either way stays on it), then by the most progress (the
-cell's centre x); each segment's best candidate comes before the second of any, so a few tries
-span several segments. A cell from which the goal cannot be reached has no cost and is never a
-target, so a
-landing is always one from which the course goes on. Jumps backward (to a cell whose centre
+the whole course needs through it. Adjacent cells of one segment that the same number of graph
+jumps reaches, with the same cost, are one candidate spanning them (the graph cannot tell them
+apart; the planner picks the landing within), so each candidate of a cost is another stretch of
+ground. Candidates are ordered by terminal cost, then by the most jumps used within the horizon
+(a plan that looks farther ahead), then by the most progress (the span's centre x). A cell from
+which the goal cannot be reached has no cost and is never a target, so a landing is always one
+from which the course goes on. Jumps backward (to a cell whose centre
 lies behind the current foothold) are not in the graph.
 """
 
@@ -138,9 +138,10 @@ class CourseGraph:
 
     def targets(self, start: Cell, horizon: int) -> list[Target]:
         """The landings within ``horizon`` graph jumps of ``start`` from which the goal can be
-        reached, best first: least terminal cost (jumps through the cell to the goal), then the
-        most jumps within the horizon, then the nearest the middle of its segment, then the
-        most progress; each segment's best comes before any segment's second."""
+        reached, best first: least terminal cost (jumps through the landing to the goal), then
+        the most jumps within the horizon, then the most progress. Adjacent cells of one
+        segment with the same graph jumps and cost are one target spanning them: the graph
+        cannot tell them apart, and the planner chooses the landing within it."""
         frontier: list[Cell | None] = [None]
         found: dict[Cell, int] = {}
         for h in range(1, horizon + 1):
@@ -152,18 +153,25 @@ class CourseGraph:
                         found[b] = h
                         nxt.append(b)
             frontier = nxt
-        costs = dict(zip(self.cells, self.cost_to_go))
-        out = [Target(c, h, int(h + costs[c])) for c, h in found.items() if costs[c] < math.inf]
-        out.sort(key=lambda t: (t.cost, -t.jumps, self.off_centre(t.cell), -t.cell.centre))
-        firsts = {t.cell.segment: t for t in reversed(out)}  # each segment's best
-        best = [t for t in out if firsts[t.cell.segment] is t]
-        return best + [t for t in out if firsts[t.cell.segment] is not t]
-
-    def off_centre(self, c: Cell) -> float:
-        """m from the centre of ``c`` to the middle of its segment's footholds: a landing in
-        the middle leaves the most room for a landing error either way."""
-        cells = [d for d in self.cells if d.segment == c.segment and d.goal == c.goal]
-        return abs(c.centre - 0.5 * (cells[0].lo + cells[-1].hi))
+        out: list[Target] = []
+        for cell, cost in zip(self.cells, self.cost_to_go):  # by segment, then x
+            if cell not in found or cost == math.inf:
+                continue
+            t = Target(cell, found[cell], int(found[cell] + cost))
+            prev = out[-1].cell if out else None
+            if (
+                prev is not None
+                and not (prev.goal or cell.goal)
+                and prev.segment == cell.segment
+                and math.isclose(prev.hi, cell.lo, abs_tol=1e-9)
+                and (out[-1].jumps, out[-1].cost) == (t.jumps, t.cost)
+            ):
+                t = Target(Cell(cell.segment, prev.lo, cell.hi), t.jumps, t.cost)
+                out[-1] = t
+            else:
+                out.append(t)
+        out.sort(key=lambda t: (t.cost, -t.jumps, -t.cell.centre))
+        return out
 
 
 __all__ = ["Cell", "CourseGraph", "JumpReach", "Target"]
