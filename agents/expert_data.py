@@ -227,7 +227,7 @@ def cache_key(tasks: list[EpisodeTask], expert_mode: str) -> str:
     bounds, planner, policy margins) and the source of the code that runs them
     (:func:`source_digest`)."""
     from planners.miqcp import load_planner_config
-    from planners.policy import load_policy_config
+    from planners.policy_config import load_policy_config
 
     env = LegJumpEnv()
     key = {

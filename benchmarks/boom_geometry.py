@@ -38,7 +38,7 @@ from agents.markdown import pipe_table
 from agents.stamp import stamped, write_result
 from benchmarks.rig_link import CONFIG, policy_cases, run_policy
 from leg_env.hardware.config import load_rig_config
-from planners.policy import load_policy_config
+from planners.policy_config import load_policy_config
 
 OUT = Path(__file__).parent / "results"
 

@@ -181,7 +181,8 @@ CONFIG = "config"
 
 
 def _policy_episode(env, terrain, mass, slide, seed=0, flight=True) -> dict:
-    from planners.policy import PlannerPolicy, load_policy_config
+    from planners.policy import PlannerPolicy
+    from planners.policy_config import load_policy_config
 
     terrain = load_terrain(terrain) if isinstance(terrain, str) else terrain
     config = dataclasses.replace(load_policy_config(), backend_flight=flight)

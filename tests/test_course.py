@@ -16,7 +16,8 @@ from leg_env.terrain import Segment, Terrain, load_terrain
 from planners.course import CourseGraph, JumpReach
 from planners.miqcp import load_planner_config
 from planners.plan import TouchdownState
-from planners.policy import PlannerPolicy, load_policy_config
+from planners.policy import PlannerPolicy
+from planners.policy_config import load_policy_config
 
 COURSE = Terrain(
     "four-platforms",
@@ -131,7 +132,7 @@ def test_short_courses_do_not_recede():
 
 def test_bad_horizon_config_names_the_field(tmp_path, monkeypatch):
     from leg_env.config import config_dir, from_dict, load_yaml
-    from planners.policy import PolicyConfig
+    from planners.policy_config import PolicyConfig
 
     data = load_yaml(config_dir() / "planner" / "policy.yaml")
     data["horizon_reach"] = {**data["horizon_reach"], "up": -0.1}

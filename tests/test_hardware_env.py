@@ -156,7 +156,8 @@ def test_planner_keeps_touchdowns_within_the_rigid_booms_reach(boom, mount):
     On either mount the planner plans with the boom's flight; without the boom, ballistic."""
     from leg_env.hardware.boom import BoomFlight
     from leg_env.hardware.config import load_rig_config
-    from planners.policy import PlannerPolicy, load_policy_config
+    from planners.policy import PlannerPolicy
+    from planners.policy_config import load_policy_config
 
     rig = load_rig_config(None, boom={"mount": mount})
     slide = load_policy_config().backend_foot_slide

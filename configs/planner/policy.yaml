@@ -1,4 +1,4 @@
-# PlannerPolicy (planners.policy; dataclass planners.policy.PolicyConfig): margins that keep a
+# PlannerPolicy (planners.policy; dataclass planners.policy_config.PolicyConfig): margins that keep a
 # plan away from the edges where a small tracking error turns success into failure.
 goal_margin: 0.1           # m, the planner aims this far inside the part of the goal open to a
                            # last foothold (at most a quarter of its width)
