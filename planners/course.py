@@ -12,14 +12,15 @@ planner decides what is truly feasible). The **cost-to-go** of a cell is the few
 from it to the goal's part open to a last foothold (breadth-first, backward from the goal).
 
 The **terminal cost** of a landing cell reached in ``h`` jumps is ``h + cost_to_go``: the jumps
-the whole course needs through it. Adjacent cells of one segment that the same number of graph
-jumps reaches, with the same cost, are one candidate spanning them (the graph cannot tell them
-apart; the planner picks the landing within), so each candidate of a cost is another stretch of
-ground. Candidates are ordered by terminal cost, then by the most jumps used within the horizon
-(a plan that looks farther ahead), then by the most progress (the span's centre x). A cell from
-which the goal cannot be reached has no cost and is never a target, so a landing is always one
-from which the course goes on. Jumps backward (to a cell whose centre
-lies behind the current foothold) are not in the graph.
+the whole course needs through it. Candidates are ordered by it (never a dearer one before a
+cheaper), then, within a cost, by the most jumps used within the horizon (a plan that looks
+farther ahead), then by the distance from the middle of the cell's segment (a landing error
+either way stays on it), then by the most progress (the cell's centre x), each segment's best
+before any segment's second, so a few tries span several segments. Where none of them has a
+plan, :meth:`CourseGraph.spans` offers wider targets: runs of adjacent cells of one segment
+with the same graph jumps and cost, merged. A cell from which the goal cannot be reached has no
+cost and is never a target, so a landing is always one from which the course goes on. Jumps
+backward (to a cell whose centre lies behind the current foothold) are not in the graph.
 """
 
 from __future__ import annotations
@@ -137,11 +138,43 @@ class CourseGraph:
         )
 
     def targets(self, start: Cell, horizon: int) -> list[Target]:
-        """The landings within ``horizon`` graph jumps of ``start`` from which the goal can be
-        reached, best first: least terminal cost (jumps through the landing to the goal), then
-        the most jumps within the horizon, then the most progress. Adjacent cells of one
-        segment with the same graph jumps and cost are one target spanning them: the graph
-        cannot tell them apart, and the planner chooses the landing within it."""
+        """The cells within ``horizon`` graph jumps of ``start`` from which the goal can be
+        reached, best first: least terminal cost (jumps through the cell to the goal); within
+        a cost, the most jumps within the horizon, then the nearest the middle of its segment,
+        then the most progress, each segment's best before any segment's second."""
+        out = sorted(
+            self._reached(start, horizon),
+            key=lambda t: (t.cost, -t.jumps, self.off_centre(t.cell), -t.cell.centre),
+        )
+        firsts = {(t.cost, t.cell.segment): t for t in reversed(out)}
+        order = {t: i for i, t in enumerate(out)}
+        return sorted(
+            out, key=lambda t: (t.cost, firsts[t.cost, t.cell.segment] is not t, order[t])
+        )
+
+    def spans(self, start: Cell, horizon: int) -> list[Target]:
+        """:meth:`targets` with each run of adjacent cells of one segment, reached in as many
+        graph jumps at the same cost, merged into one target spanning them (the planner then
+        picks the landing within it), by least cost, the most jumps, then the most progress:
+        where no cell has a plan, the landing may lie anywhere on such a stretch."""
+        out: list[Target] = []
+        for t in sorted(self._reached(start, horizon), key=lambda t: (t.cell.segment, t.cell.lo)):
+            prev = out[-1] if out else None
+            if (
+                prev is not None
+                and not (prev.cell.goal or t.cell.goal)
+                and prev.cell.segment == t.cell.segment
+                and math.isclose(prev.cell.hi, t.cell.lo, abs_tol=1e-9)
+                and (prev.jumps, prev.cost) == (t.jumps, t.cost)
+            ):
+                out[-1] = Target(Cell(t.cell.segment, prev.cell.lo, t.cell.hi), t.jumps, t.cost)
+            else:
+                out.append(t)
+        return sorted(out, key=lambda t: (t.cost, -t.jumps, -t.cell.centre))
+
+    def _reached(self, start: Cell, horizon: int) -> list[Target]:
+        """Every cell within ``horizon`` graph jumps of ``start`` from which the goal can be
+        reached, as a target (its fewest graph jumps and terminal cost)."""
         frontier: list[Cell | None] = [None]
         found: dict[Cell, int] = {}
         for h in range(1, horizon + 1):
@@ -153,25 +186,14 @@ class CourseGraph:
                         found[b] = h
                         nxt.append(b)
             frontier = nxt
-        out: list[Target] = []
-        for cell, cost in zip(self.cells, self.cost_to_go):  # by segment, then x
-            if cell not in found or cost == math.inf:
-                continue
-            t = Target(cell, found[cell], int(found[cell] + cost))
-            prev = out[-1].cell if out else None
-            if (
-                prev is not None
-                and not (prev.goal or cell.goal)
-                and prev.segment == cell.segment
-                and math.isclose(prev.hi, cell.lo, abs_tol=1e-9)
-                and (out[-1].jumps, out[-1].cost) == (t.jumps, t.cost)
-            ):
-                t = Target(Cell(cell.segment, prev.lo, cell.hi), t.jumps, t.cost)
-                out[-1] = t
-            else:
-                out.append(t)
-        out.sort(key=lambda t: (t.cost, -t.jumps, -t.cell.centre))
-        return out
+        costs = dict(zip(self.cells, self.cost_to_go))
+        return [Target(c, h, int(h + costs[c])) for c, h in found.items() if costs[c] < math.inf]
+
+    def off_centre(self, c: Cell) -> float:
+        """m from the centre of ``c`` to the middle of its segment's footholds: a landing in
+        the middle leaves the most room for a landing error either way."""
+        cells = [d for d in self.cells if d.segment == c.segment and d.goal == c.goal]
+        return abs(c.centre - 0.5 * (cells[0].lo + cells[-1].hi))
 
 
 __all__ = ["Cell", "CourseGraph", "JumpReach", "Target"]

@@ -93,7 +93,8 @@ class RecedingHorizon:
 
     def plan(self, start: TouchdownState) -> tuple[Plan, Target, int] | None:
         """The plan of at most ``horizon_jumps`` jumps from ``start`` toward the best of the
-        course graph's targets that has one (up to ``candidates`` of them, best first; each
+        course graph's targets that has one (up to ``candidates`` cells, best first, then as
+        many of its spans where no cell has a plan at all; each
         with its graph jumps, at least two where the target is not the goal and the horizon
         allows, then more up to the horizon) whose first jump the controller lands as planned,
         else the best with a plan; its target, and the offset of its window's segment indices;
@@ -101,7 +102,11 @@ class RecedingHorizon:
         horizon = self.horizon_jumps or self.config.max_jumps
         here = self.graph.from_foothold(start.foothold[0], start.segment)
         first = None  # the best plan the controller would not land as planned
-        for target in self.graph.targets(here, horizon)[: self.candidates]:
+        cells = self.graph.targets(here, horizon)[: self.candidates]
+        spans = [t for t in self.graph.spans(here, horizon) if t not in cells]
+        for k, target in enumerate(cells + spans[: self.candidates]):
+            if k == len(cells) and first is not None:
+                break  # a cell's plan, landed elsewhere, before a wider target's
             planner, offset = self.window_planner(start.segment, target)
             local = dataclasses.replace(start, segment=start.segment - offset)
             # a jump that ends a plan lands in any state: only the goal's may, so toward a

@@ -59,43 +59,35 @@ def test_targets_rank_by_terminal_cost_and_span_segments():
     targets = g.targets(here, 2)
     assert targets and all(t.jumps <= 2 and not t.cell.goal for t in targets)
     costs = [t.cost for t in targets]
-    assert costs == sorted(costs)  # no target before a cheaper one
+    assert costs == sorted(costs)  # never a dearer target before a cheaper one
     assert costs[0] == g.goal_jumps(here)  # the best lies on a shortest path
-    for t in targets:  # a span of adjacent cells of one segment, each with the target's cost
-        inside = [
-            c for c in g.cells if c.segment == t.cell.segment and t.cell.lo <= c.centre <= t.cell.hi
-        ]
-        assert math.isclose(inside[0].lo, t.cell.lo) and math.isclose(inside[-1].hi, t.cell.hi)
-        assert all(t.cost == t.jumps + g.cost_to_go[g.cells.index(c)] for c in inside)
-    # a stretch of equal cost is one target: no two of one cost on one segment touch
-    for a, b in itertools.pairwise(targets):
-        assert not (a.cell.segment == b.cell.segment and (a.cost, a.jumps) == (b.cost, b.jumps)
-                    and math.isclose(a.cell.hi, b.cell.lo))  # fmt: skip
+    for cost in set(costs):  # within a cost, each segment's best first
+        tier = [t for t in targets if t.cost == cost]
+        firsts = {t.cell.segment for t in tier}
+        assert len({t.cell.segment for t in tier[: len(firsts)]}) == len(firsts)
+    for t in targets:  # the terminal cost: jumps there, then the cell's cost-to-go
+        assert t.cost == t.jumps + g.cost_to_go[g.cells.index(t.cell)]
     # within reach, the goal is the only best target
     last = g.from_foothold(7.2, 9)
     assert g.targets(last, 2)[0].cell.goal
 
 
-def test_a_cheaper_landing_on_the_goal_s_segment_comes_before_the_current_tread():
-    """Below two stairs (wild-047's last three segments), the landings on the top, which the
-    goal shares, reach the goal in fewer jumps than staying on the current tread: every one
-    comes first, so a decision does not spend itself hopping on the tread (wild-047 did, for
-    every jump it had, when each segment's best cell went before any segment's second)."""
-    stairs = Terrain(
-        "stairs",
-        (Segment(1.6, 0.392, 2.032, 0.392), Segment(2.032, 0.559, 2.182, 0.559),
-         Segment(2.182, 0.798, 3.722, 0.798)),
-        (3.24, 3.52),
-        1.889,
-    )  # fmt: skip
-    g = _graph(stairs)
-    targets = g.targets(g.from_foothold(1.889, 0), 2)
-    tread = [i for i, t in enumerate(targets) if t.cell.segment == 0]
-    top = [i for i, t in enumerate(targets) if t.cell.segment == 2 and not t.cell.goal]
-    assert tread and top and max(top) < min(tread)
-    assert targets[tread[0]].cost > targets[top[0]].cost
-    # the top's landings of one cost are one stretch, not ten cells spending the tries
-    assert len(top) == len({(targets[i].cost, targets[i].jumps) for i in top})
+def test_spans_merge_a_segment_s_cells_of_one_cost():
+    g = _graph(load_terrain("course-9m"))
+    here = g.from_foothold(0.0, 0)
+    cells, spans = g.targets(here, 2), g.spans(here, 2)
+    assert [t.cost for t in spans] == sorted(t.cost for t in spans)
+    assert len(spans) < len(cells)
+    for t in spans:  # each the union of the cells it covers, all of its cost and jumps
+        ours = [c for c in cells if c.cell.segment == t.cell.segment]
+        inside = sorted((c for c in ours if t.cell.lo <= c.cell.centre <= t.cell.hi),
+                        key=lambda c: c.cell.lo)  # fmt: skip
+        assert math.isclose(inside[0].cell.lo, t.cell.lo)
+        assert math.isclose(inside[-1].cell.hi, t.cell.hi)
+        assert all((c.cost, c.jumps) == (t.cost, t.jumps) for c in inside)
+    for a, b in itertools.pairwise(sorted(spans, key=lambda t: t.cell.lo)):  # maximal runs
+        assert not (a.cell.segment == b.cell.segment and (a.cost, a.jumps) == (b.cost, b.jumps)
+                    and math.isclose(a.cell.hi, b.cell.lo))  # fmt: skip
 
 
 def test_an_unreachable_goal_leaves_no_target():
