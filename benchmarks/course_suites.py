@@ -3,8 +3,8 @@ generator's seven suites: before and after the base clearance, with the policy's
 that the controller lands each planned jump where the plan does, with the stance torques that
 take the leg's own inertia into account, with the swing's lift kept within reach, and with
 the hop that brakes a touchdown where no plan is found, with the knee clearance, with the
-swing-leg retraction, and with the rescue planner alone and beside the retraction
-(``LegJump-v3``).
+swing-leg retraction, with the rescue planner alone and beside the retraction
+(``LegJump-v3``), and with the receding horizon's targets in terminal-cost order.
 
 Summarises the ``legjump evaluate`` outputs kept under ``benchmarks/results/course_suites/``
 (``SUITE--TAG/results.json``), each made by
@@ -29,7 +29,11 @@ the knee row's planner refactored without a plan changing, with the swing's
 ``touchdown_retraction`` on, which main kept off then; long and wild only), ``rescue-only``
 is 525190b (the planner policy's rescue planner where a touchdown has no plan, the swing
 without the retraction as in ``LegJump-v2``; long only), ``rescue`` is 8d1a155
-(``LegJump-v3``: the retraction on and the rescue; every suite). Writes
+(``LegJump-v3``: the retraction on and the rescue; every suite), ``targets`` is fb8c6ef (the
+receding horizon tries its targets in terminal-cost order, each segment's best first within a
+cost, and where no cell has a plan a segment's run of cells of one cost as one span; every
+suite, measured beside another benchmark on the same two cores, so its decision times are
+longer than a quiet machine's and not comparable with the other rows). Writes
 ``benchmarks/results/course_suites.json`` with one row per run.
 
     python benchmarks/course_suites.py
@@ -57,6 +61,7 @@ TAGS = {
     "retraction": "9eb6148",
     "rescue-only": "525190b",
     "rescue": "8d1a155",
+    "targets": "fb8c6ef",
 }
 """Each run's tag and the commit it was measured at (the docstring says what each holds)."""
 
