@@ -238,8 +238,9 @@ def predict_touchdown(
     (a path rising into a slope or through a step's wall waits till it is out; one skimming
     over a corner within ``corner_skim`` flies on), or, for a path that peaks within
     ``landing_reach`` under a surface it is inside (a jump planned to land at its apex, flown
-    a little low), at its apex. The controller times the swing by it, and a planning policy
-    checks with it that a jump lands where the plan says."""
+    a little low) or on it between two ticks (every tick inside), at its apex. The
+    controller times the swing by it, and a planning policy checks with it that a jump lands
+    where the plan says."""
     x0, z0, vx, vz = foot
     dt = FLIGHT_PREDICTION_STEP
     t = dt
@@ -254,8 +255,8 @@ def predict_touchdown(
             if not above and t - dt < t_apex <= t:  # it peaked inside: just under the top,
                 xa, za = x0 + vx * t_apex, z0 + 0.5 * vz * t_apex  # it lands there
                 ga = ground.height(xa)
-                if ga is not None and 0.0 <= ga - za <= cfg.landing_reach:
-                    return Touchdown(t_apex, xa, True, ga - za)
+                if ga is not None and ga - za <= cfg.landing_reach:
+                    return Touchdown(t_apex, xa, True, max(ga - za, 0.0))
             if z >= z_prev or ground.through_riser(x_prev, z_prev, x):
                 above = False  # rising into a slope or a step's wall: wait till it is out
             elif above and not ground.near_corner(x, cfg.corner_skim):

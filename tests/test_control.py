@@ -207,6 +207,18 @@ def test_a_foot_peaking_just_under_a_top_lands_there_at_its_apex():
     assert swing.times[2] == pytest.approx(t_apex, abs=FLIGHT_PREDICTION_STEP)
 
 
+def test_a_foot_peaking_on_a_top_between_ticks_lands_there_at_its_apex():
+    """A plan that lands at its apex exactly on a platform's top (the optimum rides the
+    constraint): the held foot peaks 0.01 mm above the top, every 5 ms tick of the prediction
+    just inside it. It lands there at its apex, the target as given (long-029: the prediction
+    found no touchdown, the swing was timed for ``max_flight_time`` and the tucked foot hit
+    the step's wall)."""
+    swing, target, t_apex, _ = _apex_case(-1e-5)
+    assert swing.target == target
+    assert swing.t_land == pytest.approx(t_apex, abs=1e-9)
+    assert swing.times[2] == pytest.approx(t_apex, abs=FLIGHT_PREDICTION_STEP)
+
+
 def test_a_foot_peaking_deep_under_a_top_lands_beyond_it():
     """Deeper than ``landing_reach`` under the top, the foot flies on and lands on the ground
     past the platform, with the target as given."""
