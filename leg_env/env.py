@@ -129,9 +129,9 @@ class LegJumpEnv(gym.Env):
       cone instead of sliding at the base's speed. Every rollout whose touchdown was glancing
       changes. Fixed within v3, no version of its own: a flight whose held foot peaks on a
       surface between two ticks of the touchdown prediction (within ½ g dt², 0.12 mm, above
-      it) lands at its apex; it had been predicted never to touch down, the swing timed for
-      ``max_flight_time`` (the planner's apex landings on a step ride that edge; no other
-      rollout changes).
+      it), or meets it within the tick of its apex, lands at its apex; either had been
+      predicted never to touch down, the swing timed for ``max_flight_time`` (the planner's
+      apex landings on a step or an up-slope ride that edge; no other rollout changes).
     * v2: the stance torques add the leg's own inertia (``stance_inverse_dynamics``,
       :mod:`leg_env.leg_dynamics`): the links' and rotors' share of τ = Jᵀ F, so the ground
       pushes with the commanded GRF and a take-off reaches the velocity the action's GRF implies

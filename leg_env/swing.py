@@ -238,7 +238,8 @@ def predict_touchdown(
     (a path rising into a slope or through a step's wall waits till it is out; one skimming
     over a corner within ``corner_skim`` flies on), or, for a path that peaks within
     ``landing_reach`` under a surface it is inside (a jump planned to land at its apex, flown
-    a little low) or on it between two ticks (every tick inside), at its apex. The
+    a little low), or on it between two ticks, or that meets it within the tick of its apex
+    (a hop landing at its apex on an up-slope, which is no path rising into it), at its apex. The
     controller times the swing by it, and a planning policy checks with it that a jump lands
     where the plan says."""
     x0, z0, vx, vz = foot
@@ -252,8 +253,8 @@ def predict_touchdown(
         z = z0 + vz * t - 0.5 * GRAVITY * t * t
         g = ground.height(x)
         if g is not None and z <= g:
-            if not above and t - dt < t_apex <= t:  # it peaked inside: just under the top,
-                xa, za = x0 + vx * t_apex, z0 + 0.5 * vz * t_apex  # it lands there
+            if t - dt < t_apex <= t:  # it peaked inside (just under the top) or met the
+                xa, za = x0 + vx * t_apex, z0 + 0.5 * vz * t_apex  # ground at its apex: there
                 ga = ground.height(xa)
                 if ga is not None and ga - za <= cfg.landing_reach:
                     return Touchdown(t_apex, xa, True, max(ga - za, 0.0))

@@ -27,6 +27,7 @@ from leg_env.swing import (
     FLIGHT_PREDICTION_STEP,
     landing_origin,
     plan_swing,
+    predict_touchdown,
     retraction_sweep,
     swing_target,
 )
@@ -217,6 +218,29 @@ def test_a_foot_peaking_on_a_top_between_ticks_lands_there_at_its_apex():
     assert swing.target == target
     assert swing.t_land == pytest.approx(t_apex, abs=1e-9)
     assert swing.times[2] == pytest.approx(t_apex, abs=FLIGHT_PREDICTION_STEP)
+
+
+def test_a_foot_meeting_an_up_slope_at_its_apex_lands_there():
+    """A short hop planned to land at its apex on an up-slope (long-030's tenth jump): the
+    held foot is above the slope, then meets it within the tick that holds the apex, the
+    tick after it still a hair higher than the tick before. It lands there, at its apex (it
+    had been taken for a path rising into the slope, which then never came out of it: no
+    touchdown, the swing timed for ``max_flight_time``)."""
+    vx, vz, k, t_meet = 1.0, GRAVITY * 0.0497, 0.3, 0.0495
+    x0, z0 = 0.2, 0.05
+
+    def path(t):
+        return x0 + vx * t, z0 + vz * t - 0.5 * GRAVITY * t * t
+
+    xm, zm = path(t_meet)  # the slope passes through the path here, just before the apex
+    slope = Segment(-0.5, zm + k * (-0.5 - xm), 1.5, zm + k * (1.5 - xm))
+    ground = Ground(Terrain("up-slope", (slope,), (1.0, 1.4), 0.0), 0.0)
+    assert path(0.0)[1] > ground.height(x0)  # the held foot starts above the slope
+    touchdown = predict_touchdown(ground, CFG.controller, (x0, z0, vx, vz))
+    assert touchdown.apex
+    assert touchdown.time == pytest.approx(vz / GRAVITY)
+    assert touchdown.x == pytest.approx(path(vz / GRAVITY)[0])
+    assert 0.0 <= touchdown.lift <= CFG.controller.landing_reach
 
 
 def test_a_foot_peaking_deep_under_a_top_lands_beyond_it():
