@@ -4,7 +4,8 @@ that the controller lands each planned jump where the plan does, with the stance
 take the leg's own inertia into account, with the swing's lift kept within reach, and with
 the hop that brakes a touchdown where no plan is found, with the knee clearance, with the
 swing-leg retraction, with the rescue planner alone and beside the retraction
-(``LegJump-v3``), and with the receding horizon's targets in terminal-cost order.
+(``LegJump-v3``), with the receding horizon's targets in terminal-cost order, and with the
+controller's touchdown prediction finding the apex landings it had missed.
 
 Summarises the ``legjump evaluate`` outputs kept under ``benchmarks/results/course_suites/``
 (``SUITE--TAG/results.json``), each made by
@@ -33,7 +34,11 @@ without the retraction as in ``LegJump-v2``; long only), ``rescue`` is 8d1a155
 receding horizon tries its targets in terminal-cost order, each segment's best first within a
 cost, and where no cell has a plan a segment's run of cells of one cost as one span; every
 suite, measured beside another benchmark on the same two cores, so its decision times are
-longer than a quiet machine's and not comparable with the other rows). Writes
+longer than a quiet machine's and not comparable with the other rows), ``apex`` is 55df9ac
+(the controller's touchdown prediction lands a held foot that peaks on a surface between two
+of its ticks, or meets it within its apex's tick, at its apex, where it had found no
+touchdown and timed the swing for ``max_flight_time``; every suite, on a quiet machine).
+Writes
 ``benchmarks/results/course_suites.json`` with one row per run.
 
     python benchmarks/course_suites.py
@@ -62,6 +67,7 @@ TAGS = {
     "rescue-only": "525190b",
     "rescue": "8d1a155",
     "targets": "fb8c6ef",
+    "apex": "55df9ac",
 }
 """Each run's tag and the commit it was measured at (the docstring says what each holds)."""
 
