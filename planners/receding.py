@@ -101,12 +101,20 @@ class RecedingHorizon:
         None where no candidate has a plan."""
         horizon = self.horizon_jumps or self.config.max_jumps
         here = self.graph.from_foothold(start.foothold[0], start.segment)
-        first = None  # the best plan the controller would not land as planned
         cells = self.graph.targets(here, horizon)[: self.candidates]
+        found = self._first_plan(start, cells, horizon)
+        if found is not None:
+            return found
         spans = [t for t in self.graph.spans(here, horizon) if t not in cells]
-        for k, target in enumerate(cells + spans[: self.candidates]):
-            if k == len(cells) and first is not None:
-                break  # a cell's plan, landed elsewhere, before a wider target's
+        return self._first_plan(start, spans[: self.candidates], horizon)
+
+    def _first_plan(
+        self, start: TouchdownState, targets: list[Target], horizon: int
+    ) -> tuple[Plan, Target, int] | None:
+        """The first of ``targets`` with a plan whose first jump the controller lands as
+        planned, else the first with a plan, else None (see :meth:`plan`)."""
+        first = None  # the best plan the controller would not land as planned
+        for target in targets:
             planner, offset = self.window_planner(start.segment, target)
             local = dataclasses.replace(start, segment=start.segment - offset)
             # a jump that ends a plan lands in any state: only the goal's may, so toward a
