@@ -13,7 +13,6 @@ ratio and clamped share, jumps, simulated time and decision times.
 
 from __future__ import annotations
 
-import json
 from collections import Counter
 from collections.abc import Callable, Iterator
 from dataclasses import asdict, dataclass, field
@@ -25,6 +24,7 @@ import numpy as np
 from agents.markdown import pipe_table
 from agents.parallel import Backend, Setup, ShippedAgent, landed, run_jobs, ship_agent
 from agents.policies import make_policy
+from agents.stamp import write_result
 from agents.suites import Suite
 from leg_env.control import Phase, Trajectory
 from leg_env.env import LegJumpEnv
@@ -366,11 +366,15 @@ def markdown_table(summaries: list[dict[str, Any]]) -> str:
 def write_results(
     summary: dict[str, Any], out_dir: str | Path, plot: bool = True
 ) -> dict[str, Path]:
-    """``results.json``, ``results.md`` and (with ``plot``) ``results.png`` in ``out_dir``."""
+    """``results.json`` (stamped with the commit, packages and machine:
+    :func:`agents.stamp.write_result`), ``results.md`` and (with ``plot``) ``results.png`` in
+    ``out_dir``."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    paths = {"json": out / "results.json", "md": out / "results.md"}
-    paths["json"].write_text(json.dumps(summary, indent=2))
+    paths = {
+        "json": write_result(out / "results.json", summary, indent=2),
+        "md": out / "results.md",
+    }
     paths["md"].write_text(markdown_table([summary]) + "\n")
     if plot:
         from agents.plot import plot_results

@@ -157,6 +157,7 @@ def test_signal_stops_evaluate_workers_and_writes_partial_results(tmp_path, sig,
                                     "legjump evaluate: interrupted")  # fmt: skip
     summary = json.loads((out / "results.json").read_text())
     assert summary["partial"] is True and 1 <= summary["episodes"] < 60
+    assert re.fullmatch(r"[0-9a-f]{40}", summary["stamp"]["git_commit"])  # which code made it
 
 
 @pytest.mark.slow
