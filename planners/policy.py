@@ -38,6 +38,7 @@ always tries one jump more (a local method proves no absence of a take-off).
 from __future__ import annotations
 
 import dataclasses
+import math
 import time
 from pathlib import Path
 from typing import Any
@@ -326,15 +327,14 @@ class PlannerPolicy:
         return self.env.effective_mass
 
     def planning_start(self, start: TouchdownState) -> TouchdownState:
-        """``start`` with its CoM moved into Ω where a touchdown left it by at most
-        ``start_into_workspace`` (m): the planner starts only inside Ω, whose knee clearance
-        is a margin the leg may use at a touchdown, and a replan from a state millimetres off
-        beats playing on a plan made for a touchdown centimetres off. Farther out, or inside,
-        ``start`` as it is."""
+        """``start`` with its CoM moved onto Ω where a touchdown left it outside by at most
+        :meth:`start_allowance` (m): the planner starts only inside Ω, whose knee clearance
+        is a margin the leg may use at a touchdown. Farther out, or inside, ``start`` as it
+        is."""
         robot, slope = self.env.robot, self.env.terrain.slope_angle(start.segment)
         p = np.subtract(start.com, start.foothold)
         depth = -float(workspace_margin(robot, p, slope))
-        if depth <= 0 or depth > self.policy_config.start_into_workspace:
+        if depth <= 0 or depth > self.start_allowance(start):
             return start
         a, b = boundary_rows(robot, slope, p, START_INSET)
         for a_i, b_i in zip(a, b, strict=True):  # onto each violated row's line (unit normals)
@@ -343,6 +343,23 @@ class PlannerPolicy:
             return start
         com = np.add(start.foothold, p)
         return dataclasses.replace(start, com=(float(com[0]), float(com[1])))
+
+    def start_allowance(self, start: TouchdownState) -> float:
+        """m a touchdown's CoM may be moved onto Ω before the planner starts there: the
+        configured ``start_into_workspace``, or, where the touchdown ends a jump of the
+        current plan whose next jump would be played instead, how far that jump's planned
+        touchdown lies from ``start`` (the CoM's distance plus the velocity's over one stance,
+        ``stance_time`` · |Δv|). The moved start then is closer to the robot's state than the
+        state the stale jump was made for, so replanning from it is the better guess."""
+        allowed = self.policy_config.start_into_workspace
+        plan, k = self.plan, self._step_in_plan
+        if plan is None or not 0 < k < len(plan.jumps):
+            return allowed
+        nxt = plan.jumps[k]
+        stale = math.dist(start.com, nxt.com_touchdown) + self.env.robot.stance_time * math.dist(
+            start.com_vel, nxt.vel_touchdown
+        )
+        return max(allowed, stale)
 
     def touchdown_state(self) -> TouchdownState:
         """The env's state at the current touchdown (whole-robot CoM), as the planner's start."""

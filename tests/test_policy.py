@@ -223,6 +223,41 @@ def test_touchdown_just_outside_the_workspace_is_moved_in_to_replan():
     assert policy.planning_start(inside) is inside
 
 
+def test_a_touchdown_farther_off_than_the_stale_jump_s_start_is_moved_in_to_replan():
+    """long-009's fourth touchdown: the CoM 2.02 cm past Ω's reach, beyond
+    ``start_into_workspace``, while the plan's next jump was made for a touchdown 2 cm and
+    0.45 m/s away. Moved onto Ω the start is nearer the robot's state than the stale jump's,
+    so the policy replans from it; with the stale start as near as the move, it stays as it
+    is (and the policy plays on)."""
+    env = gym.make("LegJump-v3", terrain="flat")
+    env.reset(seed=0)
+    policy = PlannerPolicy(env)
+    base = env.unwrapped
+    x = 0.6
+    p = np.array([-0.2366, 0.2977])  # |p| = 0.380 m: r_max is 0.36 m
+    start = TouchdownState((x, 0.0), 0, (x + p[0], p[1]), (2.14, -0.86))
+    depth = -workspace_margin(base.robot, p, 0.0)
+    assert policy.policy_config.start_into_workspace < depth < 0.021
+    assert policy.planning_start(start) is start  # no plan in play: the configured allowance
+    plan = policy.planner().plan(
+        TouchdownState((0.0, 0.0), 0, (-0.02, 0.25), (0.0, 0.0)), 2, explain=False
+    )
+    assert plan.feasible
+    stale = dataclasses.replace(
+        plan.jumps[1],
+        com_touchdown=(start.com[0] + 0.02, start.com[1]),
+        vel_touchdown=(2.39, -1.24),
+    )
+    policy.plan, policy._step_in_plan = dataclasses.replace(plan, jumps=(plan.jumps[0], stale)), 1
+    moved = policy.planning_start(start)
+    assert workspace_margin(base.robot, np.subtract(moved.com, moved.foothold), 0.0) >= 0
+    assert np.linalg.norm(np.subtract(moved.com, start.com)) < 0.021
+    assert moved.com_vel == start.com_vel
+    near = dataclasses.replace(stale, com_touchdown=start.com, vel_touchdown=start.com_vel)
+    policy.plan = dataclasses.replace(plan, jumps=(plan.jumps[0], near))
+    assert policy.planning_start(start) is start
+
+
 def test_a_landing_without_a_plan_is_rescued_within_the_knee_s_own_limit():
     """The touchdown the receding horizon's plans favour on long courses (the CoM 0.234 m
     behind the foot, on the edge of Ω's knee disc, coming down at 1 m/s), met a few mm off:

@@ -6,7 +6,8 @@ foot_target_margin: 0.02   # m, the planned foot target stays this far inside th
                            # (room for the leg-mass compensation of the target)
 compensation_iterations: 3 # fixed-point steps of the leg-mass foot-target compensation
 start_into_workspace: 0.02 # m, a touchdown CoM at most this far outside Ω is moved onto Ω before
-                           # replanning (the planner starts only inside Ω)
+                           # replanning (the planner starts only inside Ω); farther where the
+                           # plan's next jump was made for a state farther off (docs/planner.md)
 recovery_hop_speed: 0.3   # m/s, where no plan is found the robot hops in place, its CoM braked to
                            # this speed straight up (a 5 mm hop): the next touchdown near rest
 rescue_knee_clearance: 0.0 # m: before that hop, a touchdown without a plan is planned once more
