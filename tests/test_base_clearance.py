@@ -200,18 +200,20 @@ def test_the_tucked_foot_depth_is_the_controllers_tuck_and_the_foots_radius(robo
     "where",
     [
         "stairs-narrow",  # the base box on a 0.2 m tread's riser in the stance
-        ("wild", 8),  # the tucked foot against a 46 cm ledge's wall, the base above its corner
-        ("wild", 20),  # the base box met a riser's corner
+        ("wild", 8, 8),  # the tucked foot against a 46 cm ledge's wall, the base above its corner
+        ("wild", 22, 20),  # the base box met a riser's corner
     ],
 )
 def test_courses_the_base_and_foot_once_hit_now_succeed_in_closed_loop(where):
     """Closed loop, planner policy (replanning): terrains where the base box or the tucked foot
-    met a step's corner before the base clearance (each failed so at 70315c1)."""
+    met a step's corner before the base clearance (each failed so at 70315c1). A course is a
+    suite's generator draw (which stays the same when the suite is rebuilt) and the episode's
+    seed."""
     if isinstance(where, str):
         terrain, seed = load_terrain(where), 0
     else:
-        suite = load_suite(where[0])
-        terrain, seed = suite.terrain(where[1]), where[1]
+        name, draw, seed = where
+        terrain = load_suite(name).draw(draw)
     env = LegJumpEnv(terrain=terrain)
     result = run_episode(env, PlannerPolicy(env, mode="replan"), seed=seed)
     env.close()
