@@ -4,8 +4,9 @@ that the controller lands each planned jump where the plan does, with the stance
 take the leg's own inertia into account, with the swing's lift kept within reach, and with
 the hop that brakes a touchdown where no plan is found, with the knee clearance, with the
 swing-leg retraction, with the rescue planner alone and beside the retraction
-(``LegJump-v3``), with the receding horizon's targets in terminal-cost order, and with the
-controller's touchdown prediction finding the apex landings it had missed.
+(``LegJump-v3``), with the receding horizon's targets in terminal-cost order, with the
+controller's touchdown prediction finding the apex landings it had missed, and with a
+touchdown off Ω moved onto it as far as the stale plan is off.
 
 Summarises the ``legjump evaluate`` outputs kept under ``benchmarks/results/course_suites/``
 (``SUITE--TAG/results.json``), each made by
@@ -37,7 +38,13 @@ suite, measured beside another benchmark on the same two cores, so its decision 
 longer than a quiet machine's and not comparable with the other rows), ``apex`` is 55df9ac
 (the controller's touchdown prediction lands a held foot that peaks on a surface between two
 of its ticks, or meets it within its apex's tick, at its apex, where it had found no
-touchdown and timed the swing for ``max_flight_time``; every suite, on a quiet machine).
+touchdown and timed the swing for ``max_flight_time``; every suite, on a quiet machine),
+``allowance`` is 3c8209b (a touchdown outside Ω is moved onto it before replanning by as much
+as the followed plan's next jump is off the measured state, not only ``start_into_workspace``;
+and ``wild`` rebuilt by ``python -m agents.suite_check`` with that planner, which dropped four
+more draws, so from wild-007 on its terrains are later draws than in the earlier rows; every
+suite, on a quiet machine that is not the earlier rows' one: decision times are not comparable
+with theirs).
 Writes
 ``benchmarks/results/course_suites.json`` with one row per run.
 
@@ -68,6 +75,7 @@ TAGS = {
     "rescue": "8d1a155",
     "targets": "fb8c6ef",
     "apex": "55df9ac",
+    "allowance": "3c8209b",
 }
 """Each run's tag and the commit it was measured at (the docstring says what each holds)."""
 
