@@ -21,7 +21,9 @@ recedes instead: every decision plans at most
 ``horizon_jumps`` jumps, to the goal once it is within reach and otherwise to the best
 intermediate landing by the graph's terminal cost (jumps to the goal through it), on the part
 of the terrain from the current segment to that landing's, and executes only the first jump
-(:mod:`planners.receding`).
+(:mod:`planners.receding`). Where the goal lies beyond ``horizon_jumps`` but within
+``max_jumps``, the episode recedes too when the receding decision's first jump lands nearer
+the goal by the graph; otherwise the fewest-jumps search plans the whole course.
 
 The planner's point mass is the whole robot, so the policy hands it the whole-robot CoM
 (:func:`leg_env.robot.com_offset`), not the base, and converts the planned landing back into a
@@ -133,7 +135,8 @@ class PlannerPolicy:
         plans: every plan of the episode, in order.
         executed: the planned jump behind each action of the episode, in order.
         receding: whether this episode plans with the receding horizon (its goal lies beyond
-            the planner's ``max_jumps`` jumps of the start, by the course graph).
+            the planner's ``max_jumps`` jumps of the start by the course graph, or beyond
+            ``horizon_jumps`` with a first jump that progresses).
         targets: the landing each receding decision planned toward, in order.
     """
 
@@ -404,6 +407,8 @@ class PlannerPolicy:
         planner = self.planner()
         if self.env.jumps == 0 and self.mode == "replan":
             self.receding = self.horizon().recedes(self.touchdown_state())
+            if not self.receding and (action := self._start_receding()) is not None:
+                return action
         if self.receding:
             return self._decide_receding()
         fresh = self.plan is None
@@ -415,7 +420,7 @@ class PlannerPolicy:
             if retry and planner.takes_off(start):
                 plan = planner.plan(start, left + 1, explain=False)
             astray = plan.feasible and not self.lands_as_planned(plan)
-            if astray and self.mode == "replan" and self.horizon().recedes(start, beyond=False):
+            if astray and self.mode == "replan" and self.horizon().recedes(start, beyond=0):
                 # the controller would put the first jump down elsewhere: this decision
                 # toward intermediate landings instead, each checked alike
                 return self._decide_receding()
@@ -424,7 +429,7 @@ class PlannerPolicy:
                 self.plans.append(plan)
                 if fresh:
                     self.initial_plan = plan
-            elif self.mode == "replan" and self.horizon().recedes(start, beyond=False):
+            elif self.mode == "replan" and self.horizon().recedes(start, beyond=0):
                 # no plan to the goal from here (at the start, or a replan after a landing off
                 # the plan): more jumps toward intermediate landings, not the stale plan's jump
                 self.receding = True
@@ -480,7 +485,7 @@ class PlannerPolicy:
         start = self.planning_start(start or self.touchdown_state())
         if not self.horizon().recedes(start):
             plan = self.planner().plan(start, explain=True)  # a failure says why
-            if plan.feasible or not self.horizon().recedes(start, beyond=False):
+            if plan.feasible or not self.horizon().recedes(start, beyond=0):
                 return plan
         return self.horizon().chain(start, self.env.max_jumps)
 
@@ -498,6 +503,26 @@ class PlannerPolicy:
             self.planned_foothold = None
             return self.recovery_action()
         return self._play()
+
+    def _start_receding(self) -> np.ndarray | None:
+        """At the start of a course whose goal the course graph puts beyond ``horizon_jumps``
+        but within the planner's ``max_jumps``: the receding horizon's first jump, where its
+        plan's first jump lands nearer the goal by the graph, and the episode recedes from
+        then on; None otherwise (fewest-jumps mode decides). The receding decision solves
+        windows of at most ``horizon_jumps`` jumps, where the fewest-jumps search tries every
+        count up to ``max_jumps`` over the whole course (its costliest decision, seconds at 3
+        jumps); a first jump without progress (a hop in place before the jump to a landing
+        the graph puts one jump away) would be played again from the next touchdown, so that
+        start is left to the full search."""
+        horizon = self.horizon()
+        start = self.planning_start(self.touchdown_state())
+        if horizon.horizon_jumps is None or not horizon.recedes(start, horizon.horizon_jumps):
+            return None
+        found = horizon.plan(start)
+        if found is None or not horizon.progresses(start, found[0], found[2]):
+            return None
+        self.receding = True
+        return self._play_toward(found[0], found[1])
 
     def _rescued(self) -> np.ndarray | None:
         """After a touchdown from which the planner has no plan: the first jump of the rescue

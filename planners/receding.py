@@ -1,8 +1,9 @@
 """The planner policy's receding horizon on one terrain: plans of at most ``horizon_jumps`` jumps
 toward intermediate landings, and their chain over a whole course.
 
-A course whose goal lies beyond the planner's ``max_jumps`` jumps (or from whose touchdown the
-fewest-jumps planner finds none) is planned one decision at a time: each plans toward the best
+A course whose goal lies beyond the planner's ``max_jumps`` jumps (or beyond ``horizon_jumps``
+where the first decision's first jump progresses, or from whose touchdown the fewest-jumps
+planner finds none) is planned one decision at a time: each plans toward the best
 landing cell of the course graph (:mod:`planners.course`, the terminal cost), on the part of the
 terrain from the current segment to that cell's (a *window*, its planner built once), and only
 the first jump is played. :class:`planners.policy.PlannerPolicy` builds one
@@ -57,17 +58,31 @@ class RecedingHorizon:
         self.make_planner, self.lands_as_planned = make_planner, lands_as_planned
         self._windows: dict[tuple[int, Target], MiqcpPlanner] = {}
 
-    def recedes(self, start: TouchdownState, beyond: bool = True) -> bool:
+    def recedes(self, start: TouchdownState, beyond: int | None = None) -> bool:
         """Whether the course may be planned with the receding horizon from ``start``: a
-        ``horizon_jumps`` is set and the course graph reaches the goal, with ``beyond`` in more
-        jumps than the planner's ``max_jumps`` (fewest-jumps mode would not reach it; without
-        ``beyond``, asked where fewest-jumps mode found no plan); a goal the coarse graph
+        ``horizon_jumps`` is set and the course graph reaches the goal in more than ``beyond``
+        jumps (None: the planner's ``max_jumps``, beyond which fewest-jumps mode would not
+        reach it; 0: asked where fewest-jumps mode found no plan); a goal the coarse graph
         cannot reach at all is left to the planner."""
         if self.horizon_jumps is None:
             return False
+        most = self.config.max_jumps if beyond is None else beyond
+        return most < self.goal_jumps(start) < math.inf
+
+    def goal_jumps(self, start: TouchdownState) -> float:
+        """The course graph's fewest jumps from ``start``'s foothold to the goal (inf: none)."""
         graph = self.graph
-        jumps = graph.goal_jumps(graph.from_foothold(start.foothold[0], start.segment))
-        return (self.config.max_jumps if beyond else 0) < jumps < math.inf
+        return graph.goal_jumps(graph.from_foothold(start.foothold[0], start.segment))
+
+    def progresses(self, start: TouchdownState, plan: Plan, offset: int) -> bool:
+        """Whether the first jump of ``plan`` (a window's, its segments ``offset`` from the
+        terrain's) lands where the course graph needs fewer jumps to the goal than from
+        ``start``."""
+        nxt = plan.jumps[1] if len(plan.jumps) > 1 else None
+        if nxt is None:
+            return True  # one jump, to the target: the goal's, or a landing nearer it
+        landing = dataclasses.replace(start, foothold=nxt.foothold, segment=nxt.segment + offset)
+        return self.goal_jumps(landing) < self.goal_jumps(start)
 
     def window_planner(self, segment: int, target: Target) -> tuple[MiqcpPlanner, int]:
         """The planner from terrain segment ``segment`` to ``target``'s landing, and the

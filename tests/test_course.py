@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import leg_env  # noqa: F401
+from agents.suites import load_suite
 from leg_env.config import ConfigError
 from leg_env.episode import run_episode
 from leg_env.terrain import Segment, Terrain, load_terrain
@@ -113,6 +114,40 @@ def test_receding_horizon_reaches_the_goal_of_a_course_beyond_its_horizon():
     assert any(not t.cell.goal for t in policy.targets) and policy.targets[-1].cell.goal
     assert len(result.jumps) >= 2
     assert np.median(result.landing_errors) < 0.03
+
+
+def test_a_start_beyond_the_horizon_recedes_where_its_first_jump_progresses():
+    """wild-000: the course graph puts the goal three jumps out, within the planner's
+    max_jumps but beyond the horizon's two. The first decision is the receding horizon's (a
+    window of two jumps, not the fewest-jumps search up to three over the whole course), and
+    its first jump lands where the graph needs fewer jumps to the goal."""
+    env = gym.make("LegJump-v3", terrain=load_suite("wild").terrain(0))
+    obs, _ = env.reset(seed=0)
+    policy = PlannerPolicy(env)
+    horizon = policy.horizon()
+    start = policy.planning_start(policy.touchdown_state())
+    assert horizon.goal_jumps(start) == 3 == policy.config.max_jumps
+    policy.predict(obs)
+    plan = policy.plans[-1]
+    assert policy.receding and len(plan.jumps) <= policy.policy_config.horizon_jumps
+    assert horizon.progresses(start, plan, start.segment)
+
+
+def test_a_start_whose_receding_first_jump_is_a_hop_in_place_plans_the_whole_course():
+    """steps-039: the goal needs three jumps and the graph says one. The receding horizon's
+    best plan (two jumps to the tread before the drop) opens with a hop in place, which from
+    the next touchdown it would fly again until the jumps run out; so that start plans by the
+    fewest-jumps search, three jumps to the goal, and the episode succeeds."""
+    env = gym.make("LegJump-v3", terrain=load_suite("steps").terrain(39))
+    env.reset(seed=39)
+    policy = PlannerPolicy(env)
+    horizon = policy.horizon()
+    start = policy.planning_start(policy.touchdown_state())
+    found = horizon.plan(start)
+    assert found is not None and not horizon.progresses(start, found[0], found[2])
+    result = run_episode(env.unwrapped, policy, seed=39)
+    assert not policy.receding and len(policy.initial_plan.jumps) == 3
+    assert result.success, result.failure
 
 
 def test_short_courses_do_not_recede():

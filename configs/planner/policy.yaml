@@ -28,7 +28,9 @@ backend_flight: true       # plan each flight with the backend's flight model wh
 horizon_jumps: 2           # on a course whose goal lies beyond the planner's max_jumps of the
                            # start (by the course graph, planners/course.py), each decision plans
                            # at most this many jumps toward the best intermediate landing and
-                           # executes the first; null: always plan to the goal
+                           # executes the first (beyond this many but within max_jumps too, where
+                           # the first jump progresses: docs/planner.md); null: always plan to
+                           # the goal
 horizon_candidates: 4      # intermediate landings tried per decision, best first
 horizon_cell: 0.1          # m, width of the course graph's landing cells
 horizon_reach:             # the course graph's bounds of one jump (m), coarse: the planner decides
