@@ -6,7 +6,8 @@ the hop that brakes a touchdown where no plan is found, with the knee clearance,
 swing-leg retraction, with the rescue planner alone and beside the retraction
 (``LegJump-v3``), with the receding horizon's targets in terminal-cost order, with the
 controller's touchdown prediction finding the apex landings it had missed, and with a
-touchdown off Ω moved onto it as far as the stale plan is off.
+touchdown off Ω moved onto it as far as the stale plan is off, and with such a
+course's first decision receding where its first jump progresses.
 
 Summarises the ``legjump evaluate`` outputs kept under ``benchmarks/results/course_suites/``
 (``SUITE--TAG/results.json``), each made by
@@ -44,7 +45,9 @@ as the followed plan's next jump is off the measured state, not only ``start_int
 and ``wild`` rebuilt by ``python -m agents.suite_check`` with that planner, which dropped four
 more draws, so from wild-007 on its terrains are later draws than in the earlier rows; every
 suite, on a quiet machine that is not the earlier rows' one: decision times are not comparable
-with theirs).
+with theirs), ``progress`` is 050c5b7 (the first decision of a course the graph puts beyond
+``horizon_jumps`` but within ``max_jumps`` recedes where its first jump lands nearer the goal
+by the graph; every suite, on the ``allowance`` row's machine).
 Writes
 ``benchmarks/results/course_suites.json`` with one row per run.
 
@@ -76,6 +79,7 @@ TAGS = {
     "targets": "fb8c6ef",
     "apex": "55df9ac",
     "allowance": "3c8209b",
+    "progress": "050c5b7",
 }
 """Each run's tag and the commit it was measured at (the docstring says what each holds)."""
 
