@@ -119,6 +119,24 @@ def test_a_cutoff_below_the_optimum_stops_the_milp_with_nothing_below(paper1, mo
     assert iterations[1] < iterations[0]
 
 
+def test_an_exception_raised_in_the_node_callback_ends_the_solve(paper1):
+    """A Ctrl-C's or SIGTERM's handler that runs while HiGHS calls back into Python raises
+    there, and HiGHS drops what its callback raises and solves on (the command would then run
+    on for minutes): the solve interrupts HiGHS and raises it once HiGHS returns."""
+    planner, mdl, theta = paper1
+    session = SolverSession(mdl, planner.config)
+    calls = []
+
+    def signalled() -> bool:
+        calls.append(1)
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        session.solve(theta, halt=signalled, warm=False)
+    assert len(calls) == 1  # interrupted at the first callback, not solved on
+    assert session.solve(theta, warm=False).status == "optimal"  # the session goes on
+
+
 def test_solver_over_a_free_licence_limit_is_named(make_planner, monkeypatch):
     """A cvxpy solver failing on a model over its free licence's row limit (Gurobi's pip
     licence: 2000 rows) says so with the model's size; under the limit it says the size and

@@ -120,17 +120,24 @@ class HighsProgram:
             h.setSolution(sol)
         floor = None if cutoff is None else cutoff - options.get("mip_rel_gap", 0.0) * abs(cutoff)
         bounded: list[bool] = []  # the dual bound reached the cutoff
+        raised: list[BaseException] = []  # raised in the callback, re-raised after the solve
         if floor is not None or halt is not None:
 
             def stop(event) -> None:
-                if halt is not None and halt():
-                    event.interrupt()
-                elif floor is not None and event.data_out.mip_dual_bound >= floor:
-                    bounded.append(True)
-                    event.interrupt()
+                try:
+                    if halt is not None and halt():
+                        event.interrupt()
+                    elif floor is not None and event.data_out.mip_dual_bound >= floor:
+                        bounded.append(True)
+                        event.interrupt()
+                except BaseException as exc:  # HiGHS drops what a callback raises: a Ctrl-C's
+                    raised.append(exc)  # or SIGTERM's exception, raised in this thread by the
+                    event.interrupt()  # signal handler, would be lost and the command go on
 
             h.cbMipInterrupt.subscribe(stop)
         h.run()
+        if raised:
+            raise raised[0]
         if h.getModelStatus().name == "kInterrupt":
             # with the bound at the cutoff less the gap, no solution lies further below it
             return (SolveStatus.INFEASIBLE if bounded else SolveStatus.INTERRUPTED), None, None
