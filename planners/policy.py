@@ -516,7 +516,7 @@ class PlannerPolicy:
         start is left to the full search."""
         horizon = self.horizon()
         start = self.planning_start(self.touchdown_state())
-        if horizon.horizon_jumps is None or not horizon.recedes(start, horizon.horizon_jumps):
+        if not horizon.recedes(start, horizon.horizon_jumps):  # False without a horizon
             return None
         found = horizon.plan(start)
         if found is None or not horizon.progresses(start, found[0], found[2]):
