@@ -40,7 +40,6 @@ always tries one jump more (a local method proves no absence of a take-off).
 from __future__ import annotations
 
 import dataclasses
-import math
 import time
 from pathlib import Path
 from typing import Any
@@ -48,59 +47,27 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from leg_env.action import ActionBounds, JumpAction
+from leg_env.action import JumpAction
 from leg_env.backend import EffectiveMass, lumped_mass
 from leg_env.env import LegJumpEnv
 from leg_env.ground import Ground
-from leg_env.robot import (
-    RobotParams,
-    com_offset,
-    com_state,
-    inverse_kinematics,
-    workspace_margin,
-)
+from leg_env.robot import RobotParams, com_state
 from leg_env.swing import predict_touchdown
 from leg_env.terrain import Terrain
 from planners.course import CourseGraph, Target
+from planners.foot_target import compensated_foot_target, planning_bounds
 from planners.miqcp import MiqcpPlanner, PlannerConfig, load_planner_config
 from planners.miqcp.flight_model import FlightModel
 from planners.miqcp.groups.footholds import goal_footholds
-from planners.miqcp.workspace import boundary_rows
 from planners.plan import Plan, PlanJump, TouchdownState, ballistic_arc
 from planners.policy_config import PolicyConfig, load_policy_config
+from planners.policy_start import moved_onto_workspace, start_allowance
 from planners.receding import RecedingHorizon
+from planners.recovery import recovery_action
 
 MODES = ("replan", "open_loop")
 PLANNERS = ("miqcp", "nlp")
 """The planners a :class:`PlannerPolicy` can plan with."""
-START_INSET = 1e-4
-"""m inside Ω that :meth:`PlannerPolicy.planning_start` puts a start it moves."""
-
-
-def compensated_foot_target(
-    robot: RobotParams, com_landing: np.ndarray, foothold: np.ndarray, iterations: int
-) -> np.ndarray:
-    """Foot target relative to the base that puts the foot on ``foothold`` when the whole-robot
-    CoM is at ``com_landing``: solves f = foothold - com + com_offset(IK(f)) by fixed point."""
-    f = foothold - com_landing
-    for _ in range(iterations):
-        f = foothold - com_landing + com_offset(robot, inverse_kinematics(robot, f))
-    return f
-
-
-def _within_reach(bounds: ActionBounds, reach: float | None) -> ActionBounds:
-    """``bounds`` with the foot target's x inside [-reach, reach] (None: as it is)."""
-    if reach is None:
-        return bounds
-    xl, xh = bounds.foot_target_x
-    return dataclasses.replace(bounds, foot_target_x=(max(xl, -reach), min(xh, reach)))
-
-
-def _shrunk(bounds: ActionBounds, margin: float) -> ActionBounds:
-    (xl, xh), (zl, zh) = bounds.foot_target_x, bounds.foot_target_z
-    return dataclasses.replace(
-        bounds, foot_target_x=(xl + margin, xh - margin), foot_target_z=(zl + margin, zh - margin)
-    )
 
 
 class PlannerPolicy:
@@ -228,8 +195,9 @@ class PlannerPolicy:
         :class:`planners.nlp.NlpPlanner` (which plans ballistic flights only, so a backend's
         flight model is refused)."""
         env = self.env
-        bounds = _shrunk(env.bounds, self.policy_config.foot_target_margin)
-        bounds = _within_reach(bounds, self.foot_reach())
+        bounds = planning_bounds(
+            env.bounds, self.policy_config.foot_target_margin, self.foot_reach()
+        )
         stand = env.config.stand_height
         if kind == "miqcp":
             return MiqcpPlanner(
@@ -331,38 +299,20 @@ class PlannerPolicy:
 
     def planning_start(self, start: TouchdownState) -> TouchdownState:
         """``start`` with its CoM moved onto Ω where a touchdown left it outside by at most
-        :meth:`start_allowance` (m): the planner starts only inside Ω, whose knee clearance
-        is a margin the leg may use at a touchdown. Farther out, or inside, ``start`` as it
-        is."""
-        robot, slope = self.env.robot, self.env.terrain.slope_angle(start.segment)
-        p = np.subtract(start.com, start.foothold)
-        depth = -float(workspace_margin(robot, p, slope))
-        if depth <= 0 or depth > self.start_allowance(start):
-            return start
-        a, b = boundary_rows(robot, slope, p, START_INSET)
-        for a_i, b_i in zip(a, b, strict=True):  # onto each violated row's line (unit normals)
-            p = p - max(float(a_i @ p - b_i), 0.0) * a_i
-        if workspace_margin(robot, p, slope) < 0:
-            return start
-        com = np.add(start.foothold, p)
-        return dataclasses.replace(start, com=(float(com[0]), float(com[1])))
+        :meth:`start_allowance` (m) (:func:`planners.policy_start.moved_onto_workspace`);
+        farther out, or inside, ``start`` as it is."""
+        slope = self.env.terrain.slope_angle(start.segment)
+        return moved_onto_workspace(self.env.robot, slope, start, self.start_allowance(start))
 
     def start_allowance(self, start: TouchdownState) -> float:
-        """m a touchdown's CoM may be moved onto Ω before the planner starts there: the
-        configured ``start_into_workspace``, or, where the touchdown ends a jump of the
-        current plan whose next jump would be played instead, how far that jump's planned
-        touchdown lies from ``start`` (the CoM's distance plus the velocity's over one stance,
-        ``stance_time`` · |Δv|). The moved start then is closer to the robot's state than the
-        state the stale jump was made for, so replanning from it is the better guess."""
-        allowed = self.policy_config.start_into_workspace
+        """m a touchdown's CoM may be moved onto Ω before the planner starts there
+        (:func:`planners.policy_start.start_allowance`): ``start_into_workspace``, or more
+        where the touchdown ends a jump of the current plan whose next jump would be played
+        instead and lies farther off."""
         plan, k = self.plan, self._step_in_plan
-        if plan is None or not 0 < k < len(plan.jumps):
-            return allowed
-        nxt = plan.jumps[k]
-        stale = math.dist(start.com, nxt.com_touchdown) + self.env.robot.stance_time * math.dist(
-            start.com_vel, nxt.vel_touchdown
-        )
-        return max(allowed, stale)
+        stale = plan.jumps[k] if plan is not None and 0 < k < len(plan.jumps) else None
+        allowed = self.policy_config.start_into_workspace
+        return start_allowance(allowed, self.env.robot.stance_time, start, stale)
 
     def touchdown_state(self) -> TouchdownState:
         """The env's state at the current touchdown (whole-robot CoM), as the planner's start."""
@@ -572,25 +522,16 @@ class PlannerPolicy:
         return action.to_array().astype(np.float32)
 
     def recovery_action(self) -> np.ndarray:
-        """The action where there is no plan to follow: a hop in place that brakes the
-        touchdown's CoM velocity to ``recovery_hop_speed`` straight up (the stance's GRF
-        impulse: a Bézier curve's mean is its coefficients' mean), so the next touchdown comes
-        near rest over the same foothold and is planned afresh; a GRF of the weight alone would
-        let a landing's descent fold the leg until the knee or the base hits the ground. The
-        horizontal force stays within the controller's ``stand_friction`` share of the cone
-        (where the braking would leave it, it brakes less), the whole within the action box."""
+        """The action where there is no plan to follow: the braking hop in place of
+        :func:`planners.recovery.recovery_action`, from the touchdown's CoM velocity to
+        ``recovery_hop_speed`` straight up, its horizontal force within the controller's
+        ``stand_friction`` share of the cone."""
         env = self.env
-        robot, low, high = env.robot, env.action_space.low, env.action_space.high
-        vx, vz = self.touchdown_state().com_vel
-        mass, stance, weight = robot.mass, robot.stance_time, robot.weight
-        # grf_z = [m g, c, c, c, c, 0]: mean (m g + 4 c) / 6; grf_x = [0, c, c, c, c, 0]: 4 c / 6
-        up = self.policy_config.recovery_hop_speed - vz
-        cz = (6.0 * (mass * up / stance + weight) - weight) / 4.0
-        cx = -1.5 * mass * vx / stance
-        mu = env.config.controller.stand_friction * robot.friction
-        cx = max(-mu * cz, min(cx, mu * cz))
-        a = np.zeros(10, np.float32)
-        a[0:4], a[4:8] = cx, cz
-        a[8] = 0.0
-        a[9] = 0.5 * (low[9] + high[9])
-        return np.clip(a, low, high)
+        return recovery_action(
+            env.robot,
+            env.action_space.low,
+            env.action_space.high,
+            self.touchdown_state().com_vel,
+            self.policy_config.recovery_hop_speed,
+            env.config.controller.stand_friction,
+        )

@@ -11,8 +11,10 @@ from agents.suites import load_suite
 from leg_env.episode import run_episode
 from leg_env.robot import com_offset, inverse_kinematics, load_robot, workspace_margin
 from planners import TouchdownState, check_plan
+from planners.foot_target import compensated_foot_target
 from planners.miqcp.groups.footholds import goal_footholds
-from planners.policy import START_INSET, PlannerPolicy, compensated_foot_target
+from planners.policy import PlannerPolicy
+from planners.policy_start import START_INSET
 from planners.rollout import plot_rollout, summary_lines
 
 
