@@ -3,8 +3,10 @@
 A **cell** is one policy (one seed of it) on one terrain set with one robot, evaluated by
 :func:`agents.evaluate.iter_episodes` and kept as ``DIR/cells/ROBOT/SET/POLICY.json`` (the
 summary with its episodes, the commit, the package versions and the machine); a cell whose
-file exists with the same policy and episode count is read, not run again, so an interrupted
-benchmark resumes where it stopped. The report covers every cell in ``DIR``:
+file exists with the same policy, episode count and inputs (:func:`inputs_digest`: the code
+and configs that run an episode, the policy's files) is read, not run again, so an interrupted
+benchmark resumes where it stopped, and a changed planner, controller or model runs afresh.
+The report covers every cell in ``DIR``:
 
 * ``benchmark.json``: each cell's summary (without its episodes) and the aggregates;
 * ``benchmark.md``: success per set with the landing limits and without, the costs (impulse,
@@ -24,7 +26,9 @@ impulse or peak force there).
 from __future__ import annotations
 
 import contextlib
+import functools
 import glob
+import hashlib
 import json
 import math
 import os
@@ -38,6 +42,7 @@ from typing import Any
 import numpy as np
 
 from agents.evaluate import iter_episodes, summarise
+from agents.expert_data import ROLLOUT_PACKAGES, source_digest
 from agents.markdown import pipe_table
 from agents.stamp import write_result
 from agents.suites import Suite, bundled_suites, load_suite
@@ -186,6 +191,33 @@ def machine() -> dict[str, Any]:
     }
 
 
+@functools.cache
+def _code_digest() -> str:
+    """SHA-256 (hex) over the source of the packages that run an episode
+    (:data:`agents.expert_data.ROLLOUT_PACKAGES`: env, controller, planner) and every
+    bundled config's YAML (names and bytes, sorted)."""
+    h = hashlib.sha256(source_digest(ROLLOUT_PACKAGES).encode())
+    root = config_dir()
+    for f in sorted(root.rglob("*.yaml")):
+        h.update(f.relative_to(root).as_posix().encode() + b"\0" + f.read_bytes())
+    return h.hexdigest()
+
+
+def inputs_digest(spec: str) -> str:
+    """SHA-256 (hex) of what a cell of the policy ``spec`` depends on besides its key's
+    names: :func:`_code_digest`, and the files of the policy where ``spec`` names one (an
+    agent directory's top-level files, a model file, ``ALGO:PATH``'s file)."""
+    h = hashlib.sha256(_code_digest().encode())
+    path = Path(spec)
+    if not path.exists() and ":" in spec:
+        path = Path(spec.split(":", 1)[1])
+    files = sorted(p for p in path.iterdir() if p.is_file()) if path.is_dir() else [path]
+    for f in files:
+        if f.is_file():
+            h.update(f.name.encode() + b"\0" + f.read_bytes())
+    return h.hexdigest()
+
+
 def cell_path(out: Path, robot: str, set_name: str, run: PolicyRun) -> Path:
     return out / CELLS / robot / set_name / f"{run.tag}.json"
 
@@ -232,6 +264,7 @@ def run_cell(
         "set": set_name,
         "options": [list(o) for o in run.options],
         "requested": n,
+        "inputs": inputs_digest(run.spec),
     }
     if path.is_file():
         kept = json.loads(path.read_text())

@@ -20,6 +20,10 @@ def run(*argv: str) -> int:
     return main(["benchmark", *argv])
 
 
+def _refuse(*args, **kwargs):
+    raise AssertionError("a kept cell was run again")
+
+
 def test_planner_and_td3_on_easy_write_every_output_and_resume(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(ROOT)
     out = tmp_path / "b"
@@ -43,16 +47,33 @@ def test_planner_and_td3_on_easy_write_every_output_and_resume(tmp_path, monkeyp
     assert set(report["aggregates"]["success"]) == {"generated"}
 
     # a second run reads every cell back instead of running it
-    def refuse(*args, **kwargs):
-        raise AssertionError("a kept cell was run again")
-
-    monkeypatch.setattr(benchmark, "iter_episodes", refuse)
+    monkeypatch.setattr(benchmark, "iter_episodes", _refuse)
     capsys.readouterr()
     assert run(*argv, "--out", str(out)) == 0
     assert "[2/2]" in capsys.readouterr().out
     # another episode count is another cell
     with pytest.raises(AssertionError, match="run again"):
         run("--policies", "models/td3", "--suites", "easy", "--episodes", "3", "--out", str(out))
+    # so is changed code or config (the planner's, the controller's): the cell is stale
+    monkeypatch.setattr(benchmark, "_code_digest", lambda: "another checkout")
+    with pytest.raises(AssertionError, match="run again"):
+        run("--policies", "planner", "--suites", "easy", "--episodes", "2", "--out", str(out))
+
+
+def test_a_retrained_model_in_the_same_directory_is_run_again(tmp_path, monkeypatch):
+    """A cell is keyed by its policy's files too: the same path with another model (a seed
+    retrained into it) is evaluated afresh, not read back."""
+    monkeypatch.chdir(ROOT)
+    agent = tmp_path / "runs" / "td3-s0"
+    shutil.copytree(ROOT / "models" / "td3", agent)
+    argv = ("--policies", str(agent), "--suites", "paper-1", "--episodes", "1")
+    assert run(*argv, "--out", str(tmp_path / "b")) == 0
+    monkeypatch.setattr(benchmark, "iter_episodes", _refuse)
+    assert run(*argv, "--out", str(tmp_path / "b")) == 0  # the same files: read back
+    with (agent / "progress.csv").open("a") as f:
+        f.write("\n")
+    with pytest.raises(AssertionError, match="run again"):
+        run(*argv, "--out", str(tmp_path / "b"))
 
 
 def test_seeds_of_one_learner_are_one_row_with_per_seed_numbers(tmp_path, monkeypatch):
