@@ -30,18 +30,26 @@ def _front(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
     return out
 
 
+def policy_colors(policies: list[str]) -> dict[str, Any]:
+    """One distinct colour per policy, by name: matplotlib's ten-colour cycle repeats past ten
+    policies, so more take ``tab20``'s twenty (sorted names, so every figure agrees)."""
+    names = sorted(set(policies))
+    cmap = plt.get_cmap("tab10" if len(names) <= 10 else "tab20")
+    return {name: cmap(i % cmap.N) for i, name in enumerate(names)}
+
+
 def plot_pareto(costs: dict[str, Any], group: str, path: Path) -> Path:
     """Success (filled: without the landing limits; hollow: with them) against each cost of
     :data:`COSTS`, one point per policy, with the Pareto front of the filled points."""
     fig, axes = plt.subplots(1, len(COSTS), figsize=(6 * len(COSTS), 5))
-    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    colors = policy_colors(list(costs))
     for ax, (key, label, log) in zip(axes, COSTS):
         points = []
-        for k, (policy, c) in enumerate(costs.items()):
+        for policy, c in costs.items():
             pooled = c["cost_group"]
             if pooled is None or pooled[key] is None:
                 continue
-            x, color = pooled[key], colors[k % len(colors)]
+            x, color = pooled[key], colors[policy]
             ax.scatter(x, pooled["success"], s=60, color=color, label=policy)
             ax.scatter(x, pooled["success_enforced"], s=60, facecolors="none", edgecolors=color)
             ax.plot([x, x], [pooled["success_enforced"], pooled["success"]], color=color, lw=0.8)
@@ -67,6 +75,7 @@ def plot_aggregate(agg: dict[str, Any], path: Path) -> Path:
     """Per suite group: the interquartile mean of the success rate with its 95 % interval
     (without and with the landing limits), and the performance profile."""
     groups = list(agg["success"])
+    colors = policy_colors([p for g in groups for p in agg["success"][g]["policies"]])
     fig, axes = plt.subplots(len(groups), 2, figsize=(13, 2.2 + 2.6 * len(groups)), squeeze=False)
     for row, group in enumerate(groups):
         est = agg["success"][group]
@@ -93,9 +102,9 @@ def plot_aggregate(agg: dict[str, Any], path: Path) -> Path:
         taus = est["taus"]
         for p in policies:
             v = est["policies"][p]
-            line = ax.plot(taus, v["profile"], label=p)[0]
+            ax.plot(taus, v["profile"], label=p, color=colors[p])
             lo, hi = v["profile_ci95"]
-            ax.fill_between(taus, lo, hi, color=line.get_color(), alpha=0.15)
+            ax.fill_between(taus, lo, hi, color=colors[p], alpha=0.15)
         ax.set_xlabel("success rate τ")
         ax.set_ylabel("share of runs with success > τ")
         ax.set_title(f"{group}: performance profile")

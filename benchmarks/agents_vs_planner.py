@@ -10,8 +10,10 @@ run resumes):
 
 Those subsets are what 30 minutes of a shared 2-core machine allowed (the planner's cells take
 most of it); ``legjump benchmark`` runs any larger one. ``--seeds LABEL=GLOB`` (repeatable) adds
-a learner trained from several seeds to every run as one row (``td3-v2=runs/td3-v2-s*``: the
-commands in ``models/README.md``); the committed report was made with it.
+a learner trained from several seeds to every run as one row (``'td3-v3=runs/td3-v3-s[0-9]'``:
+the commands in ``models/README.md``); the committed report was made with it. A kept cell is
+read back only while the code, configs and model files it ran with are unchanged, so the
+planner's cells can be run first and the learners' as their seeds finish.
 
 Then moves the report beside the other results: ``benchmarks/results/agents_vs_planner.json``,
 ``.md`` (the full table, every cell), ``.png`` (success against cost) and
