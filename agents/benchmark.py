@@ -5,7 +5,8 @@ A **cell** is one policy (one seed of it) on one terrain set with one robot, eva
 summary with its episodes, the commit, the package versions and the machine); a cell whose
 file exists with the same policy, episode count and inputs (:func:`inputs_digest`: the code
 and configs that run an episode, the policy's files) is read, not run again, so an interrupted
-benchmark resumes where it stopped, and a changed planner, controller or model runs afresh.
+benchmark resumes where it stopped, and a changed planner, controller or model runs afresh
+(a planner change only the planner's rows).
 The report covers every cell in ``DIR``:
 
 * ``benchmark.json``: each cell's summary (without its episodes) and the aggregates;
@@ -191,23 +192,38 @@ def machine() -> dict[str, Any]:
     }
 
 
+PLANNER_KINDS = ("planner", "nlp")
+"""Policy kinds (``KIND[:ARG]``) whose episodes run the planner's code."""
+
+
+def rollout_packages(spec: str) -> tuple[str, ...]:
+    """The packages whose code runs an episode of the policy ``spec``: the env's (physics,
+    controller, observation) for every policy, the planner's too for a planner policy."""
+    kind = spec.partition(":")[0]
+    return ROLLOUT_PACKAGES if kind in PLANNER_KINDS else ("leg_env",)
+
+
 @functools.cache
-def _code_digest() -> str:
-    """SHA-256 (hex) over the source of the packages that run an episode
-    (:data:`agents.expert_data.ROLLOUT_PACKAGES`: env, controller, planner) and every
-    bundled config's YAML (names and bytes, sorted)."""
-    h = hashlib.sha256(source_digest(ROLLOUT_PACKAGES).encode())
+def _code_digest(packages: tuple[str, ...]) -> str:
+    """SHA-256 (hex) over the source of ``packages`` (:func:`rollout_packages`) and the
+    bundled configs' YAML (names and bytes, sorted): every one, but the planner's
+    (``configs/planner/``) where ``packages`` leave the planner out."""
+    h = hashlib.sha256(source_digest(packages).encode())
     root = config_dir()
     for f in sorted(root.rglob("*.yaml")):
-        h.update(f.relative_to(root).as_posix().encode() + b"\0" + f.read_bytes())
+        rel = f.relative_to(root)
+        if rel.parts[0] == "planner" and "planners" not in packages:
+            continue
+        h.update(rel.as_posix().encode() + b"\0" + f.read_bytes())
     return h.hexdigest()
 
 
 def inputs_digest(spec: str) -> str:
     """SHA-256 (hex) of what a cell of the policy ``spec`` depends on besides its key's
-    names: :func:`_code_digest`, and the files of the policy where ``spec`` names one (an
+    names: :func:`_code_digest` of its :func:`rollout_packages` (so a planner change leaves
+    the learners' cells standing), and the files of the policy where ``spec`` names one (an
     agent directory's top-level files, a model file, ``ALGO:PATH``'s file)."""
-    h = hashlib.sha256(_code_digest().encode())
+    h = hashlib.sha256(_code_digest(rollout_packages(spec)).encode())
     path = Path(spec)
     if not path.exists() and ":" in spec:
         path = Path(spec.split(":", 1)[1])
@@ -251,9 +267,11 @@ def run_cell(
     jobs: int,
     out: Path,
     provenance: dict[str, Any],
+    inputs: str,
 ) -> dict[str, Any]:
-    """The summary of one cell: read from its file if that holds the same run, else evaluated
-    and written (renamed into place, so an interrupted cell leaves no file)."""
+    """The summary of one cell: read from its file if that holds the same run (``inputs``:
+    the policy's :func:`inputs_digest`), else evaluated and written (renamed into place, so
+    an interrupted cell leaves no file)."""
     path = cell_path(out, robot, set_name, run)
     n = min(episodes, terrain_set.n_terrains)
     key = {
@@ -264,7 +282,7 @@ def run_cell(
         "set": set_name,
         "options": [list(o) for o in run.options],
         "requested": n,
-        "inputs": inputs_digest(run.spec),
+        "inputs": inputs,
     }
     if path.is_file():
         kept = json.loads(path.read_text())

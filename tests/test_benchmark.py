@@ -54,10 +54,21 @@ def test_planner_and_td3_on_easy_write_every_output_and_resume(tmp_path, monkeyp
     # another episode count is another cell
     with pytest.raises(AssertionError, match="run again"):
         run("--policies", "models/td3", "--suites", "easy", "--episodes", "3", "--out", str(out))
-    # so is changed code or config (the planner's, the controller's): the cell is stale
-    monkeypatch.setattr(benchmark, "_code_digest", lambda: "another checkout")
+    # so is changed code or config (the planner's, the controller's): the cell is stale,
+    # but a learner's episodes do not run the planner, so its cell stands a planner change
+    code = benchmark._code_digest
+    monkeypatch.setattr(
+        benchmark, "_code_digest", lambda pk: "another planner" if "planners" in pk else code(pk)
+    )
+    assert (
+        run("--policies", "models/td3", "--suites", "easy", "--episodes", "2", "--out", str(out))
+        == 0
+    )
     with pytest.raises(AssertionError, match="run again"):
         run("--policies", "planner", "--suites", "easy", "--episodes", "2", "--out", str(out))
+    monkeypatch.setattr(benchmark, "_code_digest", lambda pk: "another env")
+    with pytest.raises(AssertionError, match="run again"):
+        run("--policies", "models/td3", "--suites", "easy", "--episodes", "2", "--out", str(out))
 
 
 def test_a_retrained_model_in_the_same_directory_is_run_again(tmp_path, monkeypatch):
@@ -168,3 +179,29 @@ def test_interval_estimates_are_reproducible_and_leave_numpy_alone():
     assert a == b
     assert a["g"]["policies"]["x"]["iqm_ci95"] != c["g"]["policies"]["x"]["iqm_ci95"]
     assert (np.random.get_state()[1] == before).all()  # noqa: NPY002
+
+
+def test_a_learner_s_inputs_leave_the_planner_s_code_and_configs_out(tmp_path, monkeypatch):
+    """A planner config's change keys the planner's cells afresh and leaves a learner's
+    standing; an env config's change keys both afresh."""
+    configs = tmp_path / "configs"
+    shutil.copytree(benchmark.config_dir(), configs)
+    monkeypatch.setattr(benchmark, "config_dir", lambda: configs)
+
+    def digests():
+        benchmark._code_digest.cache_clear()
+        return benchmark.inputs_digest("planner"), benchmark.inputs_digest("models/td3")
+
+    try:
+        planner, learner = digests()
+        assert planner != learner
+        with (configs / "planner" / "miqcp.yaml").open("a") as f:
+            f.write("\n# changed\n")
+        planner2, learner2 = digests()
+        assert planner2 != planner and learner2 == learner
+        with (configs / "env" / "legjump.yaml").open("a") as f:
+            f.write("\n# changed\n")
+        planner3, learner3 = digests()
+        assert planner3 != planner2 and learner3 != learner2
+    finally:
+        benchmark._code_digest.cache_clear()

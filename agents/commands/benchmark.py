@@ -58,6 +58,7 @@ def run(args: argparse.Namespace) -> int:
     from agents.agent_dir import provenance
     from agents.benchmark import (
         default_policies,
+        inputs_digest,
         load_benchmark_config,
         parse_policies,
         robots,
@@ -83,13 +84,14 @@ def run(args: argparse.Namespace) -> int:
         raise CommandError(str(exc)) from exc
     out = output_dir(args.out, "--out")
     stamp = provenance()
+    inputs = {run.spec: inputs_digest(run.spec) for run in runs}  # each policy's files read once
     total = len(runs) * len(chosen) * len(robot_names)
     done = 0
     for robot in robot_names:
         for name in chosen:
             for policy in runs:
                 summary = run_cell(policy, name, sets[name], robot, args.episodes, args.jobs,
-                                   out, stamp)  # fmt: skip
+                                   out, stamp, inputs[policy.spec])  # fmt: skip
                 done += 1
                 print(
                     f"[{done}/{total}] {policy.tag} on {name} ({robot}): success "
