@@ -61,7 +61,7 @@ from planners.miqcp.flight_model import FlightModel
 from planners.miqcp.groups.footholds import goal_footholds
 from planners.plan import Plan, PlanJump, TouchdownState, ballistic_arc
 from planners.policy_config import PolicyConfig, load_policy_config
-from planners.policy_start import moved_onto_workspace, start_allowance
+from planners.policy_start import moved_onto_workspace, outruns_knee_clearance, start_allowance
 from planners.receding import RecedingHorizon
 from planners.recovery import recovery_action
 
@@ -442,10 +442,15 @@ class PlannerPolicy:
     def _decide_receding(self) -> np.ndarray:
         """Plan toward the best target (:meth:`RecedingHorizon.plan`) and play its first jump;
         where no target has a plan, play on the last plan."""
-        found = self.horizon().plan(self.planning_start(self.touchdown_state()))
+        start = self.planning_start(self.touchdown_state())
+        slope = self.env.terrain.slope_angle(start.segment)
+        outruns = outruns_knee_clearance(self.env.robot, slope, start)
+        if outruns and (rescued := self._rescued()) is not None:
+            return rescued  # no plan keeps this start out of the policy's knee disc
+        found = self.horizon().plan(start)
         if found is not None:
             return self._play_toward(found[0], found[1])
-        if (rescued := self._rescued()) is not None:
+        if not outruns and (rescued := self._rescued()) is not None:
             return rescued
         if self.plan is None:
             self.no_plan = True

@@ -7,6 +7,10 @@ be moved is :func:`start_allowance`: the configured ``start_into_workspace``, or
 touchdown ends a jump of a plan whose next jump would be played instead, how far that jump's
 planned touchdown lies from the measured one (the moved start is then the better guess of the
 robot's state).
+
+A touchdown whose CoM moves into Ω's knee disc faster than the stance can stop it within the
+clearance it has (:func:`outruns_knee_clearance`) has no plan that keeps the CoM out of that
+disc; the policy asks its rescue planner, whose disc is narrower, first.
 """
 
 from __future__ import annotations
@@ -16,7 +20,7 @@ import math
 
 import numpy as np
 
-from leg_env.robot import RobotParams, workspace_margin
+from leg_env.robot import GRAVITY, RobotParams, com_jacobian, knee_disc, workspace_margin
 from planners.miqcp.workspace import boundary_rows
 from planners.plan import PlanJump, TouchdownState
 
@@ -57,3 +61,25 @@ def start_allowance(
         start.com_vel, stale.vel_touchdown
     )
     return max(allowed, off)
+
+
+def outruns_knee_clearance(robot: RobotParams, slope: float, start: TouchdownState) -> bool:
+    """Whether ``start``'s CoM moves into Ω's knee disc (on a foothold of slope ``slope``,
+    rad) faster than any stance keeps it out: stopping the speed v into the disc within the
+    clearance d the CoM has from it takes v² / 2d of acceleration away from the disc, more
+    than the largest GRF the torque limits allow at the start's configuration gives (the
+    friction cone, which limits it further, left out: a start this says no of has no plan).
+    A CoM not moving into the disc, or not outside it, is False."""
+    p = np.subtract(start.com, start.foothold)
+    centre, radius = knee_disc(robot, slope)
+    away = p - centre
+    depth = float(np.linalg.norm(away)) - radius  # m outside the disc
+    normal = away / float(np.linalg.norm(away))
+    speed = -float(normal @ start.com_vel)  # m/s into the disc
+    if speed <= 0 or depth < 0:
+        return False
+    g = com_jacobian(robot, p, slope).T / robot.tau_max[:, None]  # torque ratios per newton
+    # the largest normal·F with every |torque ratio| <= 1: F = g⁻¹ s over the box's corners
+    force = float(np.abs(np.linalg.solve(g.T, normal)).sum())
+    accel = force / robot.mass - GRAVITY * normal[1]
+    return accel <= 0 or speed**2 > 2 * accel * depth

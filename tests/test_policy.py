@@ -9,12 +9,18 @@ import pytest
 import leg_env  # noqa: F401
 from agents.suites import load_suite
 from leg_env.episode import run_episode
-from leg_env.robot import com_offset, inverse_kinematics, load_robot, workspace_margin
+from leg_env.robot import (
+    com_offset,
+    inverse_kinematics,
+    knee_disc,
+    load_robot,
+    workspace_margin,
+)
 from planners import TouchdownState, check_plan
 from planners.foot_target import compensated_foot_target
 from planners.miqcp.groups.footholds import goal_footholds
 from planners.policy import PlannerPolicy
-from planners.policy_start import START_INSET
+from planners.policy_start import START_INSET, outruns_knee_clearance
 from planners.rollout import plot_rollout, summary_lines
 
 
@@ -337,3 +343,27 @@ def test_recovery_hop_brakes_a_landing_to_a_hop_in_place():
     # at the middle of the action's height range, slower than it landed
     vx2, vz2 = policy.touchdown_state().com_vel
     assert abs(vx2) < 0.1 and -0.9 < vz2 < 0.0 and abs(vz2) < abs(vz)
+
+
+def test_a_start_moving_into_the_knee_disc_faster_than_a_stance_stops_it_has_no_plan(
+    robot, flat, make_planner
+):
+    """long-002's seventh touchdown (relative to its foothold): moved onto Ω, 0.08 mm out of
+    the knee disc, moving into it at 0.14 m/s, which takes 131 m/s² to stop there, against
+    50 m/s² from the largest GRF the torques allow. The planner has no plan from it; the
+    rescue planner's narrower disc (no clearance) leaves room and has one. Farther from the
+    disc, or moving out of it, the same start is not flagged."""
+    start = TouchdownState((0.0, 0.0), 0, (-0.0678, 0.2004), (1.708, -1.297))
+    assert 0 < workspace_margin(robot, np.subtract(start.com, start.foothold), 0.0) < 1e-4
+    assert outruns_knee_clearance(robot, 0.0, start)
+    assert not make_planner(flat).plan(start).feasible
+    rescue = dataclasses.replace(robot.workspace, knee_clearance=0.0)
+    assert (
+        make_planner(flat, robot_=dataclasses.replace(robot, workspace=rescue)).plan(start).feasible
+    )
+    centre, _ = knee_disc(robot, 0.0)
+    away = np.subtract(start.com, centre) / np.linalg.norm(np.subtract(start.com, centre))
+    farther = dataclasses.replace(start, com=tuple(np.add(start.com, 0.005 * away)))  # 5 mm
+    assert not outruns_knee_clearance(robot, 0.0, farther)
+    leaving = dataclasses.replace(start, com_vel=(-1.708, 1.297))
+    assert not outruns_knee_clearance(robot, 0.0, leaving)
