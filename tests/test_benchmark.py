@@ -11,6 +11,8 @@ import pytest
 from processes import stop_when
 
 import agents.benchmark as benchmark
+import agents.benchmark_cells as bench_cells
+import agents.benchmark_stats as bench_stats
 from agents.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -47,7 +49,7 @@ def test_planner_and_td3_on_easy_write_every_output_and_resume(tmp_path, monkeyp
     assert set(report["aggregates"]["success"]) == {"generated"}
 
     # a second run reads every cell back instead of running it
-    monkeypatch.setattr(benchmark, "iter_episodes", _refuse)
+    monkeypatch.setattr(bench_cells, "iter_episodes", _refuse)
     capsys.readouterr()
     assert run(*argv, "--out", str(out)) == 0
     assert "[2/2]" in capsys.readouterr().out
@@ -56,9 +58,9 @@ def test_planner_and_td3_on_easy_write_every_output_and_resume(tmp_path, monkeyp
         run("--policies", "models/td3", "--suites", "easy", "--episodes", "3", "--out", str(out))
     # so is changed code or config (the planner's, the controller's): the cell is stale,
     # but a learner's episodes do not run the planner, so its cell stands a planner change
-    code = benchmark._code_digest
+    code = bench_cells._code_digest
     monkeypatch.setattr(
-        benchmark, "_code_digest", lambda pk: "another planner" if "planners" in pk else code(pk)
+        bench_cells, "_code_digest", lambda pk: "another planner" if "planners" in pk else code(pk)
     )
     assert (
         run("--policies", "models/td3", "--suites", "easy", "--episodes", "2", "--out", str(out))
@@ -66,7 +68,7 @@ def test_planner_and_td3_on_easy_write_every_output_and_resume(tmp_path, monkeyp
     )
     with pytest.raises(AssertionError, match="run again"):
         run("--policies", "planner", "--suites", "easy", "--episodes", "2", "--out", str(out))
-    monkeypatch.setattr(benchmark, "_code_digest", lambda pk: "another env")
+    monkeypatch.setattr(bench_cells, "_code_digest", lambda pk: "another env")
     with pytest.raises(AssertionError, match="run again"):
         run("--policies", "models/td3", "--suites", "easy", "--episodes", "2", "--out", str(out))
 
@@ -79,7 +81,7 @@ def test_a_retrained_model_in_the_same_directory_is_run_again(tmp_path, monkeypa
     shutil.copytree(ROOT / "models" / "td3", agent)
     argv = ("--policies", str(agent), "--suites", "paper-1", "--episodes", "1")
     assert run(*argv, "--out", str(tmp_path / "b")) == 0
-    monkeypatch.setattr(benchmark, "iter_episodes", _refuse)
+    monkeypatch.setattr(bench_cells, "iter_episodes", _refuse)
     assert run(*argv, "--out", str(tmp_path / "b")) == 0  # the same files: read back
     with (agent / "progress.csv").open("a") as f:
         f.write("\n")
@@ -173,9 +175,9 @@ def test_interval_estimates_are_reproducible_and_leave_numpy_alone():
     config = benchmark.load_benchmark_config()
     np.random.seed(11)  # noqa: NPY002
     before = np.random.get_state()[1].copy()  # noqa: NPY002
-    a = benchmark.interval_estimates(matrices, config, seed=5)
-    b = benchmark.interval_estimates(matrices, config, seed=5)
-    c = benchmark.interval_estimates(matrices, config, seed=6)
+    a = bench_stats.interval_estimates(matrices, config, seed=5)
+    b = bench_stats.interval_estimates(matrices, config, seed=5)
+    c = bench_stats.interval_estimates(matrices, config, seed=6)
     assert a == b
     assert a["g"]["policies"]["x"]["iqm_ci95"] != c["g"]["policies"]["x"]["iqm_ci95"]
     assert (np.random.get_state()[1] == before).all()  # noqa: NPY002
@@ -185,12 +187,12 @@ def test_a_learner_s_inputs_leave_the_planner_s_code_and_configs_out(tmp_path, m
     """A planner config's change keys the planner's cells afresh and leaves a learner's
     standing; an env config's change keys both afresh."""
     configs = tmp_path / "configs"
-    shutil.copytree(benchmark.config_dir(), configs)
-    monkeypatch.setattr(benchmark, "config_dir", lambda: configs)
+    shutil.copytree(bench_cells.config_dir(), configs)
+    monkeypatch.setattr(bench_cells, "config_dir", lambda: configs)
 
     def digests():
-        benchmark._code_digest.cache_clear()
-        return benchmark.inputs_digest("planner"), benchmark.inputs_digest("models/td3")
+        bench_cells._code_digest.cache_clear()
+        return bench_cells.inputs_digest("planner"), bench_cells.inputs_digest("models/td3")
 
     try:
         planner, learner = digests()
@@ -204,4 +206,4 @@ def test_a_learner_s_inputs_leave_the_planner_s_code_and_configs_out(tmp_path, m
         planner3, learner3 = digests()
         assert planner3 != planner2 and learner3 != learner2
     finally:
-        benchmark._code_digest.cache_clear()
+        bench_cells._code_digest.cache_clear()

@@ -58,14 +58,13 @@ def run(args: argparse.Namespace) -> int:
     from agents.agent_dir import provenance
     from agents.benchmark import (
         default_policies,
-        inputs_digest,
         load_benchmark_config,
         parse_policies,
         robots,
-        run_cell,
         terrain_sets,
-        write_report,
     )
+    from agents.benchmark_cells import inputs_digest, run_cell
+    from agents.benchmark_report import write_report
     from agents.cli import CommandError
     from agents.outputs import output_dir
 
