@@ -7,17 +7,11 @@ import numpy as np
 import pytest
 from pinned import pinned_config
 
-from leg_env.robot import inverse_kinematics, joint_torques, torque_ratio, workspace_margin
+from leg_env.robot import inverse_kinematics, joint_torques, torque_ratio
 from leg_env.terrain import load_terrain
 from planners import TouchdownState, check_plan
 from planners.miqcp.extract import extract
-from planners.miqcp.refinement import (
-    add_workspace_cut,
-    check_samples,
-    cut_rows,
-    refine,
-    torque_ok,
-)
+from planners.miqcp.refinement import check_samples, cut_rows, refine, torque_ok
 from planners.miqcp.search import Search
 from planners.miqcp.sequences import FootholdSequence
 from planners.miqcp.session import SolverSession
@@ -113,31 +107,3 @@ def test_dense_check_switches_on_rows_where_a_round_leaves_the_model(robot, make
     assert refine(planner.problem, mdl, plan, sequence, sol.x)
     assert (sequence.hull >= hull).all() and (sequence.kappa <= kappa).all()
     assert (sequence.hull > hull).any() or (sequence.kappa < kappa).any() or sequence.cuts
-
-
-def test_a_boundary_row_the_sample_already_meets_moves_past_it(robot, paper1):
-    """Where the path leaves Ω between samples that are inside it, a row of the boundary
-    crossed there that the sample's solved value already meets would change nothing (the next
-    round would find the same violation: long-002's sixth decision ran its 30 rounds so): the
-    row moves ``inset`` inside the sample's value. A row the value violates stays where the
-    boundary puts it."""
-    planner, mdl = paper1
-    n_pts, inset = len(mdl.points), 1e-3
-    knee = np.array([-0.2, 0.2])  # 4 cm inside the knee-clearance disc: outside Ω
-    inside = np.array([0.0, 0.3])  # under the hip, inside Ω
-    assert workspace_margin(robot, knee, 0.0) < 0 < workspace_margin(robot, inside, 0.0)
-
-    def cut(current):
-        sequence = FootholdSequence(
-            (0,), np.ones(n_pts), np.zeros(n_pts), np.ones(n_pts), np.zeros(n_pts)
-        )
-        assert add_workspace_cut(planner.problem, sequence, 1, knee, 0.0, inset, current)
-        (row,) = sequence.cuts
-        return row
-
-    plain = cut(None)
-    assert np.all(plain.a @ inside <= plain.b)  # the boundary's row: the value meets it
-    moved = cut(inside)
-    assert moved.a == pytest.approx(plain.a)
-    assert moved.a @ inside - moved.b == pytest.approx(np.full(len(moved.b), inset))
-    assert cut(knee).b == pytest.approx(plain.b)  # the value violates the row: kept

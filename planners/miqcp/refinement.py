@@ -107,20 +107,13 @@ def add_workspace_cut(
     p: np.ndarray,
     slope: float,
     inset: float,
-    current: np.ndarray | None = None,
 ) -> bool:
     """Rows keeping sample ``idx``'s CoM offset ``inset`` (m) inside each row of Ω that ``p``
-    (m) violates (:func:`planners.miqcp.workspace.boundary_rows`). Where the sample's value in
-    the solved round (``current``, m) already meets a row (the path leaves Ω between samples
-    that are inside it), the row moves to ``inset`` inside that value: a row the solution meets
-    would change nothing, and the next round would find the same violation. Returns whether
-    rows were added."""
+    (m) violates (:func:`planners.miqcp.workspace.boundary_rows`). Returns whether rows were
+    added."""
     a, b = boundary_rows(prob.robot, slope, p, inset)
     if not len(b):
         return False
-    if current is not None:
-        value = a @ current
-        b = np.where(value <= b, value - inset, b)
     sequence.cuts.append(Cut(idx, "p", a, b))
     return True
 
@@ -222,8 +215,7 @@ def _tighten(prob, mdl, sequence, values, excess, depth, candidate) -> bool:
         sequence.kappa[i] *= cfg.torque_tighten / max(worst, 1.0)
     for i, (worst, at, slope) in depth.items():
         if candidate[i]:
-            inset = worst + cfg.cell_shrink
-            changed |= add_workspace_cut(prob, sequence, i, at, slope, inset, p_all[i])
+            changed |= add_workspace_cut(prob, sequence, i, at, slope, worst + cfg.cell_shrink)
         else:
             sequence.shrink[i] += worst + cfg.cell_shrink
             changed = True
