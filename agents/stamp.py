@@ -47,8 +47,9 @@ def stamp() -> dict[str, Any]:
 
 
 def stamped(row: dict[str, Any]) -> dict[str, Any]:
-    """``row`` with this run's ``stamp`` (a row that later runs merge beside their own)."""
-    return {**row, "stamp": stamp()}
+    """``row`` with this run's ``stamp`` as its first key, so a reader of the file's head
+    sees the commit (a row that later runs merge beside their own)."""
+    return {"stamp": stamp(), **{k: v for k, v in row.items() if k != "stamp"}}
 
 
 def write_result(path: str | os.PathLike, result: dict[str, Any], indent: int = 1) -> Path:
