@@ -67,14 +67,16 @@ def outruns_knee_clearance(robot: RobotParams, slope: float, start: TouchdownSta
     """Whether ``start``'s CoM moves into Ω's knee disc (on a foothold of slope ``slope``,
     rad) faster than any stance keeps it out: stopping the speed v into the disc within the
     clearance d the CoM has from it takes v² / 2d of acceleration away from the disc, more
-    than the largest GRF the torque limits allow at the start's configuration gives (the
-    friction cone, which limits it further, left out: a start this says no of has no plan).
-    A CoM not moving into the disc, or not outside it, is False."""
+    than the largest GRF the torque limits allow at the start's configuration gives. The
+    friction cone, which limits the GRF further, is left out, so the bound only errs high:
+    a start flagged here has no plan. A CoM not moving into the disc, or not outside it, is
+    not flagged."""
     p = np.subtract(start.com, start.foothold)
     centre, radius = knee_disc(robot, slope)
     away = p - centre
-    depth = float(np.linalg.norm(away)) - radius  # m outside the disc
-    normal = away / float(np.linalg.norm(away))
+    distance = float(np.linalg.norm(away))
+    depth = distance - radius  # m outside the disc
+    normal = away / distance
     speed = -float(normal @ start.com_vel)  # m/s into the disc
     if speed <= 0 or depth < 0:
         return False
